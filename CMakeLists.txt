@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(set_inspector LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+# The binary finds assets/, configs/ and web/static/ here unless --root says otherwise.
+add_compile_definitions(SET_SOURCE_ROOT="${CMAKE_SOURCE_DIR}")
+
+# Debian's mujocoConfig.cmake names include folders of -dev packages MuJoCo's headers never use
+# (qhull, lodepng), so we find the library and headers directly.
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+add_library(mujoco_lib INTERFACE)
+target_link_libraries(mujoco_lib INTERFACE ${MUJOCO_LIBRARY})
+target_include_directories(mujoco_lib INTERFACE ${MUJOCO_INCLUDE_DIR})
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(estimator)
+add_subdirectory(engine)
+add_subdirectory(web)
+add_subdirectory(app)
+add_subdirectory(tests)

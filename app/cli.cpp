@@ -1,0 +1,96 @@
+#include "app/cli.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace set::cli {
+
+Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv) {
+  for (const auto& f : flags) {
+    flags_[f.name] = f;
+    if (!f.default_value.empty()) values_[f.name] = f.default_value;
+  }
+  for (size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a == "--help" || a == "-h") {
+      help_ = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    std::string name = a.substr(2), value;
+    auto eq = name.find('=');
+    bool inline_value = eq != std::string::npos;
+    if (inline_value) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    auto it = flags_.find(name);
+    if (it == flags_.end()) throw UsageError("unknown flag --" + name + " (see --help)");
+    if (it->second.value_name.empty()) {
+      if (inline_value) throw UsageError("flag --" + name + " takes no value");
+      values_[name] = "1";
+    } else {
+      if (!inline_value) {
+        if (i + 1 >= argv.size()) throw UsageError("flag --" + name + " needs a value " + it->second.value_name);
+        value = argv[++i];
+      }
+      values_[name] = value;
+    }
+  }
+}
+
+bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string Args::str(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? std::string() : it->second;
+}
+
+double Args::number(const std::string& name, double lo, double hi) const {
+  std::string s = str(name);
+  size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(x))
+    throw UsageError("--" + name + " expects a number, got '" + s + "'");
+  if (x < lo || x > hi) {
+    std::ostringstream m;
+    m << "--" << name << " = " << s << " is outside [" << lo << ", " << hi << "]";
+    throw UsageError(m.str());
+  }
+  return x;
+}
+
+long long Args::integer(const std::string& name, long long lo, long long hi) const {
+  std::string s = str(name);
+  size_t used = 0;
+  long long x = 0;
+  try {
+    x = std::stoll(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size()) throw UsageError("--" + name + " expects an integer, got '" + s + "'");
+  if (x < lo || x > hi)
+    throw UsageError("--" + name + " = " + s + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+
+std::string usage(const std::string& command, const std::string& summary, const std::vector<Flag>& flags) {
+  std::ostringstream out;
+  out << "usage: set-inspector " << command << " [flags]\n\n" << summary << "\n\nflags:\n";
+  for (const auto& f : flags) {
+    std::string left = "  --" + f.name + (f.value_name.empty() ? "" : " " + f.value_name);
+    out << left << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << f.help;
+    if (!f.default_value.empty()) out << " (default " << f.default_value << ")";
+    out << "\n";
+  }
+  out << "  --help                    this text\n";
+  return out.str();
+}
+
+}  // namespace set::cli

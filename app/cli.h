@@ -1,0 +1,41 @@
+#pragma once
+// Flag parsing shared by every subcommand: --key value and --flag, with --help text.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace set::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Flag {
+  std::string name;         // without dashes
+  std::string value_name;   // empty: a switch without a value
+  std::string help;
+  std::string default_value;
+};
+
+class Args {
+ public:
+  // Throws UsageError on an unknown flag or a missing value. "--help" sets help().
+  Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv);
+  bool help() const { return help_; }
+  bool has(const std::string& name) const;
+  std::string str(const std::string& name) const;
+  double number(const std::string& name, double lo, double hi) const;
+  long long integer(const std::string& name, long long lo, long long hi) const;
+  bool on(const std::string& name) const { return has(name); }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::map<std::string, Flag> flags_;
+  bool help_ = false;
+};
+
+std::string usage(const std::string& command, const std::string& summary, const std::vector<Flag>& flags);
+
+}  // namespace set::cli

@@ -1,0 +1,112 @@
+#include "common/config_reader.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace set {
+
+namespace {
+std::string range_text(double lo, double hi) {
+  std::ostringstream s;
+  s << "[" << lo << ", " << hi << "]";
+  return s.str();
+}
+}  // namespace
+
+ConfigReader ConfigReader::from_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot open the file");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError(file.string() + ": not valid JSON: " + e.what());
+  }
+  if (!json.is_object()) throw ConfigError(file.string() + ": the top level must be a JSON object");
+  return ConfigReader(std::move(json), file.string());
+}
+
+ConfigReader::ConfigReader(nlohmann::json json, std::string file, std::string prefix)
+    : json_(std::move(json)), file_(std::move(file)), prefix_(std::move(prefix)) {}
+
+void ConfigReader::fail(const std::string& key, const std::string& what) const {
+  throw ConfigError(file_ + ": key \"" + prefix_ + key + "\": " + what);
+}
+
+bool ConfigReader::has(const std::string& key) const { return json_.contains(key); }
+
+const nlohmann::json& ConfigReader::at(const std::string& key) {
+  if (!json_.contains(key)) fail(key, "missing");
+  read_.insert(key);
+  return json_.at(key);
+}
+
+const nlohmann::json& ConfigReader::raw(const std::string& key) { return at(key); }
+
+double ConfigReader::number(const std::string& key, double lo, double hi) {
+  const auto& v = at(key);
+  if (!v.is_number()) fail(key, "expected a number in " + range_text(lo, hi) + ", got " + v.dump());
+  double x = v.get<double>();
+  if (!(x >= lo && x <= hi)) fail(key, "value " + v.dump() + " is outside " + range_text(lo, hi));
+  return x;
+}
+
+double ConfigReader::number_or(const std::string& key, double fallback, double lo, double hi) {
+  return has(key) ? number(key, lo, hi) : fallback;
+}
+
+int ConfigReader::integer(const std::string& key, int lo, int hi) {
+  const auto& v = at(key);
+  if (!v.is_number_integer()) fail(key, "expected an integer in " + range_text(lo, hi) + ", got " + v.dump());
+  auto x = v.get<long long>();
+  if (x < lo || x > hi) fail(key, "value " + v.dump() + " is outside " + range_text(lo, hi));
+  return static_cast<int>(x);
+}
+
+bool ConfigReader::boolean(const std::string& key) {
+  const auto& v = at(key);
+  if (!v.is_boolean()) fail(key, "expected true or false, got " + v.dump());
+  return v.get<bool>();
+}
+
+std::string ConfigReader::string(const std::string& key, const std::vector<std::string>& allowed) {
+  const auto& v = at(key);
+  if (!v.is_string()) fail(key, "expected a string, got " + v.dump());
+  auto s = v.get<std::string>();
+  if (allowed.empty()) return s;
+  for (const auto& a : allowed)
+    if (a == s) return s;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  fail(key, "value \"" + s + "\" is not one of: " + list);
+}
+
+std::vector<double> ConfigReader::number_list(const std::string& key, double lo, double hi, size_t count) {
+  const auto& v = at(key);
+  if (!v.is_array() || (count && v.size() != count))
+    fail(key, "expected an array of " + (count ? std::to_string(count) + " " : std::string()) +
+                  "numbers in " + range_text(lo, hi) + ", got " + v.dump());
+  std::vector<double> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number()) fail(key, "element " + std::to_string(i) + " is not a number: " + v[i].dump());
+    double x = v[i].get<double>();
+    if (!(x >= lo && x <= hi))
+      fail(key, "element " + std::to_string(i) + " = " + v[i].dump() + " is outside " + range_text(lo, hi));
+    out.push_back(x);
+  }
+  return out;
+}
+
+ConfigReader ConfigReader::child(const std::string& key) {
+  const auto& v = at(key);
+  if (!v.is_object()) fail(key, "expected an object, got " + v.dump());
+  return ConfigReader(v, file_, prefix_ + key + ".");
+}
+
+void ConfigReader::finish() const {
+  for (const auto& [key, value] : json_.items()) {
+    if (!read_.count(key) && key.rfind("_comment", 0) != 0) fail(key, "unknown key");
+  }
+}
+
+}  // namespace set

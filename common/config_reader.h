@@ -1,0 +1,56 @@
+#pragma once
+// Reads JSON configs with errors that name the file, the key and the allowed range.
+// Every key must be read: unknown keys are an error (ConfigReader::finish).
+#include <array>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace set {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class ConfigReader {
+ public:
+  // Parses the file; a missing file or a JSON syntax error throws ConfigError naming it.
+  static ConfigReader from_file(const std::filesystem::path& file);
+  ConfigReader(nlohmann::json json, std::string file, std::string prefix = "");
+
+  double number(const std::string& key, double lo, double hi);
+  double number_or(const std::string& key, double fallback, double lo, double hi);
+  int integer(const std::string& key, int lo, int hi);
+  bool boolean(const std::string& key);
+  std::string string(const std::string& key, const std::vector<std::string>& allowed = {});
+  template <size_t N>
+  std::array<double, N> numbers(const std::string& key, double lo, double hi) {
+    std::array<double, N> out{};
+    auto values = number_list(key, lo, hi, N);
+    for (size_t i = 0; i < N; ++i) out[i] = values[i];
+    return out;
+  }
+  // count 0 means any length.
+  std::vector<double> number_list(const std::string& key, double lo, double hi, size_t count = 0);
+  bool has(const std::string& key) const;
+  ConfigReader child(const std::string& key);
+  const nlohmann::json& raw(const std::string& key);
+
+  // Throws if any key of this object was never read (typos are errors, not silent defaults).
+  void finish() const;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  const nlohmann::json& at(const std::string& key);
+  nlohmann::json json_;
+  std::string file_;
+  std::string prefix_;
+  std::set<std::string> read_;
+};
+
+}  // namespace set

@@ -1,0 +1,5 @@
+# The simulated robot and its policy. MuJoCo, Eigen, estimator/ interfaces.
+file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(set_engine STATIC ${ENGINE_SOURCES})
+target_include_directories(set_engine PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(set_engine PUBLIC set_estimator mujoco_lib Eigen3::Eigen)

@@ -1,0 +1,162 @@
+#include "estimator/dataset.h"
+
+#include <cmath>
+#include <fstream>
+
+#include "common/random.h"
+#include "estimator/io/npy.h"
+
+namespace set {
+
+void Dataset::validate(const std::string& where) const {
+  auto fail = [&](const std::string& what) { return FormatError(where + ": " + what); };
+  if (obs_dim <= 0 || priv_dim <= 0) throw fail("obs_dim and priv_dim must be positive");
+  if (obs.size() % obs_dim != 0) throw fail("obs size is not a multiple of obs_dim");
+  if (static_cast<int64_t>(priv.size()) != rows() * priv_dim)
+    throw fail("obs has " + std::to_string(rows()) + " rows but priv has " + std::to_string(priv.size() / priv_dim));
+  if (rows() > 0 && (episode_start.empty() || episode_start[0] != 0))
+    throw fail("episode_start must begin with 0");
+  for (size_t e = 1; e < episode_start.size(); ++e)
+    if (episode_start[e] <= episode_start[e - 1] || episode_start[e] >= rows())
+      throw fail("episode_start[" + std::to_string(e) + "] = " + std::to_string(episode_start[e]) +
+                 " is not increasing inside [1, rows)");
+  if (episode_tasks.size() != episode_start.size())
+    throw fail(std::to_string(episode_start.size()) + " episodes but " + std::to_string(episode_tasks.size()) +
+               " entries in episode_tasks");
+}
+
+Dataset load_dataset(const std::filesystem::path& dir) {
+  const std::string where = dir.string();
+  if (!std::filesystem::is_directory(dir)) throw FormatError(where + ": dataset directory does not exist");
+  Dataset d;
+  const auto meta_file = dir / "meta.json";
+  std::ifstream in(meta_file);
+  if (!in) throw FormatError(meta_file.string() + ": missing (every dataset has a meta.json)");
+  try {
+    d.meta = nlohmann::json::parse(in);
+    if (!d.meta.is_object()) throw FormatError(meta_file.string() + ": must be a JSON object");
+    for (const char* key : {"obs_dim", "priv_dim", "rows", "episode_tasks"})
+      if (!d.meta.contains(key)) throw FormatError(meta_file.string() + ": key \"" + key + "\" is missing");
+    d.obs_dim = d.meta.at("obs_dim").get<int>();
+    d.priv_dim = d.meta.at("priv_dim").get<int>();
+    d.episode_tasks = d.meta.at("episode_tasks").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(meta_file.string() + ": " + e.what());
+  }
+  if (d.obs_dim <= 0 || d.obs_dim > 4096 || d.priv_dim <= 0 || d.priv_dim > 4096)
+    throw FormatError(meta_file.string() + ": obs_dim and priv_dim must be in [1, 4096]");
+  NpyMatrix obs = read_npy_matrix(dir / "obs.npy", d.obs_dim);
+  NpyMatrix priv = read_npy_matrix(dir / "priv.npy", d.priv_dim);
+  d.obs = std::move(obs.values);
+  d.priv = std::move(priv.values);
+  d.episode_start = read_npy_int64(dir / "episode_start.npy");
+  int64_t meta_rows = 0;
+  try {
+    meta_rows = d.meta.at("rows").get<int64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(meta_file.string() + ": key \"rows\": " + e.what());
+  }
+  if (meta_rows != obs.rows)
+    throw FormatError(where + ": meta.json says " + std::to_string(meta_rows) + " rows, obs.npy has " +
+                      std::to_string(obs.rows));
+  d.validate(where);
+  return d;
+}
+
+void save_dataset(const std::filesystem::path& dir, const Dataset& data) {
+  data.validate(dir.string());
+  std::filesystem::create_directories(dir);
+  nlohmann::json meta = data.meta;
+  meta["obs_dim"] = data.obs_dim;
+  meta["priv_dim"] = data.priv_dim;
+  meta["rows"] = data.rows();
+  meta["episode_tasks"] = data.episode_tasks;
+  write_npy(dir / "obs.npy", data.obs.data(), data.rows(), data.obs_dim);
+  write_npy(dir / "priv.npy", data.priv.data(), data.rows(), data.priv_dim);
+  write_npy(dir / "episode_start.npy", data.episode_start);
+  std::ofstream out(dir / "meta.json");
+  out << meta.dump(2) << "\n";
+  if (!out) throw FormatError((dir / "meta.json").string() + ": write failed");
+}
+
+DatasetSplit split_by_episode(const Dataset& data, double val_fraction, double test_fraction, uint64_t seed) {
+  const int n = data.episodes();
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  Rng rng(derive_seed("dataset-split", seed, 0));
+  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng.index(i + 1)]);
+  auto count = [&](double fraction) {
+    int k = static_cast<int>(std::lround(fraction * n));
+    if (fraction > 0 && k == 0 && n >= 3) k = 1;
+    return k;
+  };
+  int n_test = count(test_fraction), n_val = count(val_fraction);
+  while (n_test + n_val >= n && (n_test > 0 || n_val > 0)) (n_test >= n_val ? n_test : n_val)--;
+  DatasetSplit s;
+  for (int i = 0; i < n; ++i) {
+    if (i < n_test) s.test.push_back(order[i]);
+    else if (i < n_test + n_val) s.val.push_back(order[i]);
+    else s.train.push_back(order[i]);
+  }
+  return s;
+}
+
+nlohmann::json Normalization::to_json() const {
+  return {{"obs_mean", obs_mean}, {"obs_std", obs_std}, {"priv_mean", priv_mean}, {"priv_std", priv_std}};
+}
+
+Normalization Normalization::from_json(const nlohmann::json& j, int obs_dim, int priv_dim, const std::string& where) {
+  Normalization n;
+  auto get = [&](const char* key, int dim) {
+    if (!j.is_object() || !j.contains(key)) throw FormatError(where + ": normalization key '" + key + "' is missing");
+    std::vector<float> v;
+    try {
+      v = j.at(key).get<std::vector<float>>();
+    } catch (const nlohmann::json::exception& e) {
+      throw FormatError(where + ": normalization key '" + key + "': " + e.what());
+    }
+    if (static_cast<int>(v.size()) != dim)
+      throw FormatError(where + ": normalization '" + key + "' has " + std::to_string(v.size()) +
+                        " entries, expected " + std::to_string(dim));
+    return v;
+  };
+  n.obs_mean = get("obs_mean", obs_dim);
+  n.obs_std = get("obs_std", obs_dim);
+  n.priv_mean = get("priv_mean", priv_dim);
+  n.priv_std = get("priv_std", priv_dim);
+  for (float s : n.obs_std)
+    if (!(s > 0)) throw FormatError(where + ": normalization obs_std must be positive");
+  for (float s : n.priv_std)
+    if (!(s > 0)) throw FormatError(where + ": normalization priv_std must be positive");
+  return n;
+}
+
+Normalization compute_normalization(const Dataset& data, const std::vector<int>& episodes) {
+  auto stats = [&](const std::vector<float>& values, int dim, std::vector<float>& mean, std::vector<float>& stdev) {
+    std::vector<double> sum(dim, 0.0), sum2(dim, 0.0);
+    int64_t count = 0;
+    for (int e : episodes)
+      for (int64_t r = data.episode_begin(e); r < data.episode_end(e); ++r, ++count)
+        for (int k = 0; k < dim; ++k) sum[k] += values[r * dim + k];
+    mean.assign(dim, 0.f);
+    stdev.assign(dim, 1.f);
+    if (count == 0) return;
+    for (int k = 0; k < dim; ++k) mean[k] = static_cast<float>(sum[k] / count);
+    for (int e : episodes)  // two passes: no cancellation for large offsets such as h
+      for (int64_t r = data.episode_begin(e); r < data.episode_end(e); ++r)
+        for (int k = 0; k < dim; ++k) {
+          double d = values[r * dim + k] - sum[k] / count;
+          sum2[k] += d * d;
+        }
+    for (int k = 0; k < dim; ++k) {
+      double s = std::sqrt(sum2[k] / count);
+      stdev[k] = s < 1e-6 ? 1.f : static_cast<float>(s);
+    }
+  };
+  Normalization n;
+  stats(data.obs, data.obs_dim, n.obs_mean, n.obs_std);
+  stats(data.priv, data.priv_dim, n.priv_mean, n.priv_std);
+  return n;
+}
+
+}  // namespace set

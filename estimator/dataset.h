@@ -1,0 +1,67 @@
+#pragma once
+// A dataset directory, one row per estimator tick (DESIGN.md "File formats"):
+//   meta.json          {"obs_dim": 47, "priv_dim": 4, "rows": N, "episode_tasks": ["walk", ...], ...}
+//                      plus whatever the collector records (rates, seeds, noise, git revision),
+//                      kept as it is in Dataset::meta.
+//   obs.npy            N x 47 float32, o in DESIGN.md's order
+//   priv.npy           N x 4  float32, o' = (h, vx, vy, vz)
+//   episode_start.npy  int64, the first row of each episode, increasing, starting at 0
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "estimator/io/format_error.h"
+
+namespace set {
+
+struct Dataset {
+  int obs_dim = 47;
+  int priv_dim = 4;
+  std::vector<float> obs;    // rows x obs_dim, row-major
+  std::vector<float> priv;   // rows x priv_dim
+  std::vector<int64_t> episode_start;
+  std::vector<std::string> episode_tasks;  // one per episode
+  nlohmann::json meta = nlohmann::json::object();
+
+  int64_t rows() const { return static_cast<int64_t>(obs.size()) / obs_dim; }
+  int episodes() const { return static_cast<int>(episode_start.size()); }
+  int64_t episode_begin(int e) const { return episode_start[e]; }
+  int64_t episode_end(int e) const { return e + 1 < episodes() ? episode_start[e + 1] : rows(); }
+  int64_t episode_length(int e) const { return episode_end(e) - episode_begin(e); }
+  const float* obs_row(int64_t r) const { return obs.data() + r * obs_dim; }
+  const float* priv_row(int64_t r) const { return priv.data() + r * priv_dim; }
+
+  // Throws FormatError (naming `where`) when sizes, episode starts or tasks are inconsistent.
+  void validate(const std::string& where) const;
+};
+
+// Throws FormatError naming the directory or file for a missing array, a wrong shape, a bad meta.json.
+Dataset load_dataset(const std::filesystem::path& dir);
+// Creates the directory; fills obs_dim, priv_dim, rows and episode_tasks into meta.json.
+void save_dataset(const std::filesystem::path& dir, const Dataset& data);
+
+// Episodes (indices) of each split, chosen by a seeded shuffle: the same seed gives the same split.
+struct DatasetSplit {
+  std::vector<int> train, val, test;
+};
+// At least one training episode; val/test get at least one episode each when their fraction is > 0
+// and there are enough episodes (>= 3).
+DatasetSplit split_by_episode(const Dataset& data, double val_fraction, double test_fraction, uint64_t seed);
+
+// Per-dimension mean and standard deviation of inputs and targets.
+struct Normalization {
+  std::vector<float> obs_mean, obs_std;    // obs_dim
+  std::vector<float> priv_mean, priv_std;  // priv_dim
+
+  nlohmann::json to_json() const;
+  // Throws FormatError naming `where` for missing keys or wrong lengths.
+  static Normalization from_json(const nlohmann::json& j, int obs_dim, int priv_dim, const std::string& where);
+};
+// Statistics over the rows of the given episodes only (the training split). A dimension that does
+// not vary (std < 1e-6, e.g. the jump signal in walking data) gets std 1 so it passes unscaled.
+Normalization compute_normalization(const Dataset& data, const std::vector<int>& episodes);
+
+}  // namespace set

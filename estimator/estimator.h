@@ -1,0 +1,16 @@
+#pragma once
+#include <string_view>
+
+#include "estimator/types.h"
+
+namespace set {
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  virtual void reset() = 0;  // new episode
+  virtual Privileged update(const Observation& o, const ImuExtension& imu) = 0;  // once per tick
+  virtual std::string_view name() const = 0;
+};
+
+}  // namespace set

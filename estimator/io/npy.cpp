@@ -1,0 +1,183 @@
+#include "estimator/io/npy.h"
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace set {
+
+static_assert(std::endian::native == std::endian::little, ".npy files are written little-endian");
+
+namespace {
+
+const char kMagic[] = "\x93NUMPY";
+
+void write_with_header(const std::filesystem::path& file, const std::string& dict, const void* data, size_t bytes) {
+  // Version 1.0: magic(6) version(2) u16 header length, header padded with spaces and ended by
+  // '\n' so the data starts at a multiple of 64 bytes.
+  std::string header = dict;
+  while ((10 + header.size() + 1) % 64 != 0) header.push_back(' ');
+  header.push_back('\n');
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw FormatError(file.string() + ": cannot write the .npy file");
+  out.write(kMagic, 6);
+  const char version[2] = {1, 0};
+  out.write(version, 2);
+  uint16_t len = static_cast<uint16_t>(header.size());
+  out.write(reinterpret_cast<const char*>(&len), 2);
+  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+  if (!out) throw FormatError(file.string() + ": write failed (disk full?)");
+}
+
+struct Parsed {
+  std::string descr;
+  std::vector<int64_t> shape;
+  std::string bytes;   // the whole file
+  size_t data_begin = 0;
+};
+
+Parsed parse(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw FormatError(name + ": cannot open the .npy file (missing?)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  Parsed p;
+  p.bytes = s.str();
+  const std::string& b = p.bytes;
+  if (b.size() < 10 || b.compare(0, 6, kMagic, 6) != 0) throw FormatError(name + ": not a .npy file (bad magic)");
+  size_t header_len = 0, header_begin = 0;
+  if (b[6] == 1) {
+    header_len = static_cast<unsigned char>(b[8]) | (static_cast<unsigned char>(b[9]) << 8);
+    header_begin = 10;
+  } else if (b[6] == 2 || b[6] == 3) {
+    if (b.size() < 12) throw FormatError(name + ": truncated .npy header");
+    uint32_t n = 0;
+    std::memcpy(&n, b.data() + 8, 4);
+    header_len = n;
+    header_begin = 12;
+  } else {
+    throw FormatError(name + ": unsupported .npy version " + std::to_string(static_cast<int>(b[6])));
+  }
+  if (header_begin + header_len > b.size()) throw FormatError(name + ": truncated .npy header");
+  const std::string header = b.substr(header_begin, header_len);
+  p.data_begin = header_begin + header_len;
+  auto bad = [&](const std::string& what) { return FormatError(name + ": bad .npy header (" + what + "): " + header); };
+
+  auto descr_at = header.find("'descr'");
+  if (descr_at == std::string::npos) throw bad("no 'descr'");
+  auto q1 = header.find('\'', header.find(':', descr_at) + 1);
+  auto q2 = q1 == std::string::npos ? q1 : header.find('\'', q1 + 1);
+  if (q2 == std::string::npos) throw bad("unreadable 'descr'");
+  p.descr = header.substr(q1 + 1, q2 - q1 - 1);
+
+  auto fortran_at = header.find("'fortran_order'");
+  if (fortran_at == std::string::npos) throw bad("no 'fortran_order'");
+  auto colon = header.find(':', fortran_at);
+  if (colon == std::string::npos || header.find("False", colon) != header.find_first_not_of(' ', colon + 1))
+    throw FormatError(name + ": Fortran-order arrays are not supported (save with C order)");
+
+  auto shape_at = header.find("'shape'");
+  if (shape_at == std::string::npos) throw bad("no 'shape'");
+  auto open = header.find('(', shape_at), close = header.find(')', shape_at);
+  if (open == std::string::npos || close == std::string::npos || close < open) throw bad("unreadable 'shape'");
+  std::string dims = header.substr(open + 1, close - open - 1);
+  std::stringstream ds(dims);
+  std::string item;
+  while (std::getline(ds, item, ',')) {
+    auto first = item.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
+    try {
+      size_t used = 0;
+      long long v = std::stoll(item.substr(first), &used);
+      if (v < 0) throw bad("negative dimension");
+      p.shape.push_back(v);
+    } catch (const std::logic_error&) {
+      throw bad("non-integer dimension '" + item + "'");
+    }
+  }
+  return p;
+}
+
+size_t element_size(const std::string& descr) {
+  if (descr == "<f4" || descr == "<i4") return 4;
+  if (descr == "<f8" || descr == "<i8") return 8;
+  return 0;
+}
+
+void check_size(const std::filesystem::path& file, const Parsed& p, size_t count) {
+  size_t need = count * element_size(p.descr);
+  size_t have = p.bytes.size() - p.data_begin;
+  if (have < need)
+    throw FormatError(file.string() + ": truncated .npy data: " + std::to_string(need) + " bytes expected, " +
+                      std::to_string(have) + " present");
+}
+
+}  // namespace
+
+void write_npy(const std::filesystem::path& file, const float* values, int64_t rows, int64_t cols) {
+  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(rows) + ", " +
+                     std::to_string(cols) + "), }";
+  write_with_header(file, dict, values, static_cast<size_t>(rows * cols) * sizeof(float));
+}
+
+void write_npy(const std::filesystem::path& file, const std::vector<int64_t>& values) {
+  std::string dict = "{'descr': '<i8', 'fortran_order': False, 'shape': (" + std::to_string(values.size()) + ",), }";
+  write_with_header(file, dict, values.data(), values.size() * sizeof(int64_t));
+}
+
+NpyMatrix read_npy_matrix(const std::filesystem::path& file, int64_t expected_cols) {
+  Parsed p = parse(file);
+  if (p.descr != "<f4" && p.descr != "<f8")
+    throw FormatError(file.string() + ": dtype '" + p.descr + "', expected float32 ('<f4') or float64 ('<f8')");
+  if (p.shape.size() != 2)
+    throw FormatError(file.string() + ": expected a 2-D array, got " + std::to_string(p.shape.size()) + "-D");
+  if (expected_cols >= 0 && p.shape[1] != expected_cols)
+    throw FormatError(file.string() + ": has " + std::to_string(p.shape[1]) + " columns, expected " +
+                      std::to_string(expected_cols));
+  if (p.shape[0] > (int64_t{1} << 40) || p.shape[1] > (int64_t{1} << 20))
+    throw FormatError(file.string() + ": implausible shape");
+  NpyMatrix m{p.shape[0], p.shape[1], {}};
+  size_t count = static_cast<size_t>(m.rows * m.cols);
+  check_size(file, p, count);
+  m.values.resize(count);
+  const char* src = p.bytes.data() + p.data_begin;
+  if (p.descr == "<f4") {
+    std::memcpy(m.values.data(), src, count * 4);
+  } else {
+    for (size_t i = 0; i < count; ++i) {
+      double v;
+      std::memcpy(&v, src + 8 * i, 8);
+      m.values[i] = static_cast<float>(v);
+    }
+  }
+  return m;
+}
+
+std::vector<int64_t> read_npy_int64(const std::filesystem::path& file) {
+  Parsed p = parse(file);
+  if (p.descr != "<i8" && p.descr != "<i4")
+    throw FormatError(file.string() + ": dtype '" + p.descr + "', expected int64 ('<i8') or int32 ('<i4')");
+  if (p.shape.size() != 1)
+    throw FormatError(file.string() + ": expected a 1-D array, got " + std::to_string(p.shape.size()) + "-D");
+  if (p.shape[0] > (int64_t{1} << 40)) throw FormatError(file.string() + ": implausible shape");
+  size_t count = static_cast<size_t>(p.shape[0]);
+  check_size(file, p, count);
+  std::vector<int64_t> out(count);
+  const char* src = p.bytes.data() + p.data_begin;
+  for (size_t i = 0; i < count; ++i) {
+    if (p.descr == "<i8") {
+      std::memcpy(&out[i], src + 8 * i, 8);
+    } else {
+      int32_t v;
+      std::memcpy(&v, src + 4 * i, 4);
+      out[i] = v;
+    }
+  }
+  return out;
+}
+
+}  // namespace set

@@ -1,0 +1,38 @@
+#pragma once
+// Named views into one flat parameter buffer (llama2.c style), shared by SET and the MLP:
+// the same list drives weight files, initialization and AdamW's weight-decay groups.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "estimator/io/safetensors.h"
+
+namespace set {
+
+struct ParamTensor {
+  std::string name;            // PyTorch-style, e.g. "blocks.0.attn.c_attn.weight"
+  std::vector<int64_t> shape;  // PyTorch's: a Linear weight is [out, in]
+  size_t offset = 0;           // into the flat buffer
+  size_t count = 0;
+  bool decay = false;          // AdamW weight decay: Linear weights only (not LayerNorm, bias, embeddings)
+};
+
+class ParamList {
+ public:
+  // Appends a tensor; returns its offset.
+  size_t add(const std::string& name, const std::vector<int64_t>& shape, bool decay);
+  const std::vector<ParamTensor>& tensors() const { return tensors_; }
+  size_t total() const { return total_; }
+
+ private:
+  std::vector<ParamTensor> tensors_;
+  size_t total_ = 0;
+};
+
+// Copies every tensor of the list out of params into a TensorFile (metadata left to the caller).
+TensorFile params_to_file(const ParamList& list, const float* params);
+// Fills params from the file, checking every tensor's presence and shape, and that the file holds
+// no tensor the model does not know (a weight file of another model is an error, not ignored).
+void params_from_file(const ParamList& list, const TensorFile& file, float* params);
+
+}  // namespace set

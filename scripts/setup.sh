@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs what is missing (Debian packages only), then configures and builds into build/.
+# Sourced by scripts/run.sh and scripts/test.sh; safe to run again: it does nothing when all is there.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
+
+# Build toolchain and libraries (see README, "Dependencies", for why each one is here).
+PACKAGES=(
+  g++ cmake make pkg-config ca-certificates
+  libmujoco-dev libmujoco-samples libeigen3-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev
+  libosmesa6-dev libcpp-httplib-dev libturbojpeg0-dev
+)
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"
+  elif command -v sudo >/dev/null 2>&1; then sudo "$@"
+  else echo "setup: need root (or sudo) to install: ${MISSING[*]}" >&2; exit 1
+  fi
+}
+
+MISSING=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || MISSING+=("$p")
+done
+if [ ${#MISSING[@]} -gt 0 ]; then
+  echo "setup: installing ${MISSING[*]}"
+  as_root apt-get update
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${MISSING[@]}"
+fi
+
+JOBS="$(nproc 2>/dev/null || echo 2)"
+cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD_DIR" -j"$JOBS"

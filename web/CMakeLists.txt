@@ -1,0 +1,11 @@
+# The HTTP server. Until the inspector lands this is an empty library.
+file(GLOB_RECURSE WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(WEB_SOURCES)
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  add_library(set_web STATIC ${WEB_SOURCES})
+  target_include_directories(set_web PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(set_web PUBLIC set_engine PkgConfig::HTTPLIB)
+else()
+  add_library(set_web INTERFACE)
+  target_link_libraries(set_web INTERFACE set_engine)
+endif()
