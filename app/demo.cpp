@@ -6,51 +6,67 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/sim.h"
+#include "engine/episode.h"
 
 namespace set::app {
 
 int demo(const Argv& argv) {
   const std::vector<cli::Flag> flags = {
-      {"seconds", "S", "simulated duration", "5"},
+      {"seconds", "S", "simulated duration", "12"},
       {"seed", "N", "episode seed", "1"},
       {"every", "S", "print a telemetry line every S simulated seconds", "0.25"},
+      {"estimator", "NAME", "estimator that drives the policy: truth | none", "truth"},
+      {"vx", "V", "forward command after the first 2 s, m/s (then it steps through a schedule)", "0.8"},
   };
   cli::Args args(flags, argv);
   if (args.help()) {
-    std::cout << cli::usage("demo", "Run a headless demo episode and print live telemetry.", flags);
+    std::cout << cli::usage("demo", "Run a headless demo episode and print live telemetry: the robot stands up,\n"
+                                    "trots forward, turns and runs, driven by the chosen estimator.", flags);
     return 0;
   }
   double seconds = args.number("seconds", 0.01, 3600);
   double every = args.number("every", 0.001, 3600);
+  double vx = args.number("vx", -1.0, 2.0);
   auto seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
 
-  Sim sim(load_engine_config(default_root()));
-  sim.reset(seed);
-  JointTargets hold;
-  hold.q = stand_joint_pose(sim.config().robot);
-  for (int k = 0; k < kNumJoints; ++k) {
-    hold.kp[k] = sim.config().robot.default_kp[k % 3];
-    hold.kd[k] = sim.config().robot.default_kd[k % 3];
-  }
-  std::printf("demo: seed %llu, %.1f kg, h*_walk %.3f m, friction %.2f (standing under joint PD)\n",
-              static_cast<unsigned long long>(seed), sim.total_mass(), sim.stand_height(), sim.domain().friction);
-  std::printf("%8s %8s %8s %8s %8s  %s\n", "t [s]", "h [m]", "vx", "vy", "vz", "contacts FR FL RR RL");
+  EngineConfig engine = load_engine_config(default_root());
+  Episode episode(engine, policy_config_for(engine));
+  episode.add_builtin_estimator("truth");
+  episode.add_builtin_estimator("none");
+  std::string driver = args.str("estimator");
+  if (driver != "truth" && driver != "none") throw cli::UsageError("--estimator must be truth or none");
+  episode.set_driver(driver == "truth" ? 0 : 1);
+  episode.reset(seed, InitialPose::Stand, StateId::StandUp);
+  const Sim& sim = episode.sim();
+  std::printf("demo: seed %llu, %.2f kg, h*_walk %.3f m, friction %.2f, driver %s\n",
+              static_cast<unsigned long long>(seed), sim.total_mass(), sim.stand_height(), sim.domain().friction,
+              driver.c_str());
+  std::printf("%7s %-10s %6s %6s | %6s %6s | %6s %6s | %6s %6s | %s\n", "t [s]", "state", "h", "h_est", "vx_cmd", "vx",
+              "vy_cmd", "vy", "wz_cmd", "wz", "contacts");
   auto wall_start = std::chrono::steady_clock::now();
   double next_print = 0;
   while (sim.time() < seconds) {
-    if (sim.time() >= next_print) {
-      auto p = sim.truth();
-      auto c = sim.foot_contacts();
-      std::printf("%8.3f %8.4f %8.3f %8.3f %8.3f  %d %d %d %d\n", sim.time(), p.h, p.vx, p.vy, p.vz, c[0], c[1], c[2],
-                  c[3]);
+    double t = sim.time();
+    Command c;
+    if (t >= 2) c.vx = vx;
+    if (t >= 5) c.yaw_rate = 1.0;
+    if (t >= 7) c.yaw_rate = 0, c.vy = 0.3;
+    if (t >= 9) c.vy = 0, c.vx = 1.5;
+    episode.set_command(c);
+    if (episode.tick() && t >= next_print) {
+      const auto& row = episode.last_row();
+      const auto& est = row.estimates[episode.driver()];
+      const auto& c2 = row.contacts;
+      std::printf("%7.2f %-10s %6.3f %6.3f | %6.2f %6.2f | %6.2f %6.2f | %6.2f %6.2f | %d%d%d%d\n", row.time,
+                  state_name(row.state), row.truth.h, est.h, row.command.vx, row.truth.vx, row.command.vy,
+                  row.truth.vy, row.command.yaw_rate, row.observation.omega(2), c2[0], c2[1], c2[2], c2[3]);
       std::fflush(stdout);
       next_print += every;
     }
-    sim.step(hold);
   }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::printf("demo: %.2f s simulated in %.2f s wall (%.1fx real time)\n", sim.time(), wall, sim.time() / wall);
+  std::printf("demo: %.2f s simulated in %.2f s wall (%.1fx real time), %d divergences\n", sim.time(), wall,
+              sim.time() / wall, sim.divergences());
   return 0;
 }
 

@@ -60,7 +60,7 @@ std::vector<float> init_set_params(const SetConfig& c, uint64_t seed) {
   return w;
 }
 
-void save_set_model(const std::filesystem::path& file, const SetModelFile& m) {
+void save_set_model(const std::filesystem::path& file, const SetModelFile& m, const nlohmann::json& training) {
   SetLayout L = make_set_layout(m.config);
   if (m.params.size() != L.params.total())
     throw FormatError(file.string() + ": parameter count " + std::to_string(m.params.size()) +
@@ -69,6 +69,7 @@ void save_set_model(const std::filesystem::path& file, const SetModelFile& m) {
   f.metadata["format"] = "set-inspector";
   f.metadata["config"] = m.config.to_json().dump();
   f.metadata["normalization"] = m.normalization.to_json().dump();
+  if (!training.is_null()) f.metadata["training"] = training.dump();
   write_safetensors(file, f);
 }
 

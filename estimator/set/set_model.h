@@ -43,8 +43,10 @@ struct SetModelFile {
   std::vector<float> params;  // make_set_layout(config).params.total()
 };
 
-// The model config and normalization go into __metadata__ ("config", "normalization").
-void save_set_model(const std::filesystem::path& file, const SetModelFile& model);
+// The model config and normalization go into __metadata__ ("config", "normalization"), and
+// `training` (how it was made: config, split, best step), when given, into "training".
+void save_set_model(const std::filesystem::path& file, const SetModelFile& model,
+                    const nlohmann::json& training = nullptr);
 // Throws FormatError naming the file: bad file, not a SET file, wrong shapes, wrong dims.
 SetModelFile load_set_model(const std::filesystem::path& file);
 

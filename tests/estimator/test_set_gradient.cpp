@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "estimator/set/set_forward.h"
 
@@ -66,7 +68,8 @@ void check_gradients(double dropout) {
       norm_fd += fd * fd;
     }
     double rel = std::sqrt(diff2) / std::max({std::sqrt(norm_a), std::sqrt(norm_fd), 1e-12});
-    if (getenv("SET_PRINT_REL")) printf("%s %.3g\n", t.name.c_str(), rel);
+    if (std::getenv("SET_PRINT_REL"))  // prints every tensor's error
+      printf("%s %.3g\n", t.name.c_str(), rel);
     EXPECT_LT(rel, 1e-6) << t.name << ": relative error " << rel << " (|grad| " << std::sqrt(norm_a) << ")";
     EXPECT_GT(norm_a, 0.0) << t.name << " gets no gradient";
   }

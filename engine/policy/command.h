@@ -1,0 +1,33 @@
+#pragma once
+// The user's command to the policy (cmd in o: vx, vy, yaw rate, target jump height, jump signal).
+#include <algorithm>
+#include <string>
+
+namespace set {
+
+enum class Skill { None, Jump, Backflip, Sideflip };
+
+struct Command {
+  double vx = 0, vy = 0, yaw_rate = 0;  // m/s, m/s, rad/s, body frame
+  double jump_height = 0.4;             // m, trunk-CoM apex target for every skill
+};
+
+struct CommandRange {
+  double vx_lo = -1.0, vx_hi = 2.0, vy = 0.6, yaw_rate = 2.0;
+};
+
+// Clamps into the range; returns a description of what was clamped ("" if nothing).
+inline std::string clamp_command(Command& c, const CommandRange& r = {}) {
+  std::string what;
+  auto clip = [&what](double& v, double lo, double hi, const char* name) {
+    double clipped = std::clamp(v, lo, hi);
+    if (clipped != v) what += std::string(what.empty() ? "" : ", ") + name + " clamped to [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    v = clipped;
+  };
+  clip(c.vx, r.vx_lo, r.vx_hi, "vx");
+  clip(c.vy, -r.vy, r.vy, "vy");
+  clip(c.yaw_rate, -r.yaw_rate, r.yaw_rate, "yaw_rate");
+  return what;
+}
+
+}  // namespace set

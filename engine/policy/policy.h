@@ -1,0 +1,47 @@
+#pragma once
+// The policy: an FSM of controller states (Passive, StandUp, Stand, Locomotion, Recover, and the
+// skill slot), with the reset-policy trigger as the one safety check between states.
+// Inputs are o, the estimate ô', the IMU extension and the command: never the simulator's truth.
+#include <array>
+#include <memory>
+#include <string>
+
+#include "engine/policy/fsm_state.h"
+
+namespace set {
+
+class Policy {
+ public:
+  explicit Policy(const PolicyConfig& config);
+  ~Policy();
+
+  void reset(StateId start = StateId::Locomotion);
+  // One control tick (policy rate).
+  JointTargets update(const Observation& o, const Privileged& estimate, const ImuExtension& imu,
+                      const Command& command);
+  // Estimator `none` has no height: the reset trigger then uses orientation alone.
+  void set_height_available(bool available) { height_available_ = available; }
+
+  StateId state() const { return current_->id(); }
+  const char* state_name() const { return set::state_name(state()); }
+  std::array<double, kNumLegs> stance_phase() const { return current_->stance_phase(); }
+  int reset_triggers() const { return reset_triggers_; }  // since reset()
+  bool reset_triggered_this_tick() const { return triggered_now_; }
+  const PolicyConfig& config() const { return config_; }
+  double dt() const { return dt_; }
+  void set_dt(double dt) { dt_ = dt; }
+
+ private:
+  void switch_to(StateId id, const RobotView& view);
+  FsmState& state_for(StateId id);
+
+  PolicyConfig config_;
+  std::array<std::unique_ptr<FsmState>, 6> states_;
+  FsmState* current_ = nullptr;
+  double time_in_state_ = 0, tilted_time_ = 0, dt_ = 0.002;
+  bool height_available_ = true, triggered_now_ = false, fresh_ = true;
+  StateId pending_start_ = StateId::Locomotion;
+  int reset_triggers_ = 0;
+};
+
+}  // namespace set

@@ -1,0 +1,192 @@
+#include "estimator/set/set_inference.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "estimator/set/kernels.h"
+
+namespace set {
+
+SetEstimator::LinearT SetEstimator::transposed(size_t w_offset, size_t b_offset, int out, int in) {
+  const size_t at = wt_.size();
+  wt_.resize(at + static_cast<size_t>(in) * out);
+  const float* w = params_.data() + w_offset;  // (out, in)
+  for (int o = 0; o < out; ++o)
+    for (int i = 0; i < in; ++i) wt_[at + static_cast<size_t>(i) * out + o] = w[static_cast<size_t>(o) * in + i];
+  return {wt_.data() + at, params_.data() + b_offset};  // wt_ was reserved: the pointer stays valid
+}
+
+SetEstimator::SetEstimator(const SetModelFile& model, std::string name)
+    : config_(model.config), norm_(model.normalization), name_(std::move(name)), params_(model.params) {
+  config_.validate(name_);
+  const SetLayout L = make_set_layout(config_);
+  if (params_.size() != L.params.total())
+    throw FormatError(name_ + ": SET parameter count " + std::to_string(params_.size()) + " does not match its config");
+  if (norm_.obs_mean.size() != static_cast<size_t>(config_.obs_dim) ||
+      norm_.priv_mean.size() != static_cast<size_t>(config_.priv_dim))
+    throw FormatError(name_ + ": normalization does not match the model's dims");
+  if (config_.obs_dim != kObsDim || config_.priv_dim != kPrivDim)
+    throw FormatError(name_ + ": model has obs_dim " + std::to_string(config_.obs_dim) + " and priv_dim " +
+                      std::to_string(config_.priv_dim) + ", the robot has " + std::to_string(kObsDim) + " and " +
+                      std::to_string(kPrivDim));
+  const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, H = config_.context;
+  wt_.reserve(params_.size());  // every Linear weight, transposed once; never reallocated
+  embed_obs_ = transposed(L.obs_w, L.obs_b, d, od);
+  embed_priv_ = transposed(L.priv_w, L.priv_b, d, pd);
+  head_ = transposed(L.head_w, L.head_b, pd, d);
+  blocks_.resize(config_.blocks);
+  for (int l = 0; l < config_.blocks; ++l) {
+    const auto& k = L.blocks[l];
+    BlockT& b = blocks_[l];
+    b.ln1_g = params_.data() + k.ln1_g;
+    b.ln1_b = params_.data() + k.ln1_b;
+    b.ln2_g = params_.data() + k.ln2_g;
+    b.ln2_b = params_.data() + k.ln2_b;
+    b.qkv = transposed(k.qkv_w, k.qkv_b, 3 * d, d);
+    b.proj = transposed(k.proj_w, k.proj_b, d, d);
+    b.fc = transposed(k.fc_w, k.fc_b, 4 * d, d);
+    b.mproj = transposed(k.mproj_w, k.mproj_b, d, 4 * d);
+  }
+  step_ = params_.data() + L.step;
+  eln_g_ = params_.data() + L.eln_g;
+  eln_b_ = params_.data() + L.eln_b;
+  lnf_g_ = params_.data() + L.lnf_g;
+  lnf_b_ = params_.data() + L.lnf_b;
+
+  const int T = 2 * H;
+  obs_ring_.assign(static_cast<size_t>(H) * od, 0.f);
+  priv_ring_.assign(static_cast<size_t>(H) * pd, 0.f);
+  obs_win_.assign(static_cast<size_t>(H) * od, 0.f);
+  priv_win_.assign(static_cast<size_t>(H) * pd, 0.f);
+  eo_.assign(static_cast<size_t>(H) * d, 0.f);
+  ep_.assign(static_cast<size_t>(H) * d, 0.f);
+  x_.assign(static_cast<size_t>(T) * d, 0.f);
+  a_.assign(static_cast<size_t>(T) * d, 0.f);
+  qkv_.assign(static_cast<size_t>(T) * 3 * d, 0.f);
+  y_.assign(static_cast<size_t>(T) * d, 0.f);
+  tmp_.assign(static_cast<size_t>(T) * d, 0.f);
+  hidden_.assign(static_cast<size_t>(T) * 4 * d, 0.f);
+  scores_.assign(T, 0.f);
+  out_.assign(pd, 0.f);
+  obs_in_.assign(od, 0.f);
+}
+
+std::unique_ptr<SetEstimator> SetEstimator::load(const std::filesystem::path& file, std::string name) {
+  SetModelFile m = load_set_model(file);
+  try {
+    return std::make_unique<SetEstimator>(m, std::move(name));
+  } catch (const FormatError& e) {
+    throw FormatError(file.string() + ": " + e.what());
+  }
+}
+
+void SetEstimator::reset() {
+  newest_ = -1;
+  steps_ = 0;
+}
+
+size_t SetEstimator::buffer_capacity() const {
+  size_t n = 0;
+  for (const auto* v : {&obs_ring_, &priv_ring_, &obs_win_, &priv_win_, &eo_, &ep_, &x_, &a_, &qkv_, &y_, &tmp_,
+                        &hidden_, &scores_, &out_, &obs_in_})
+    n += v->capacity();
+  return n;
+}
+
+void SetEstimator::attention_row(int i, int T, float* y_row) {
+  const int d = config_.d_model, hd = config_.head_dim(), d3 = 3 * d;
+  const float scale = 1.f / std::sqrt(static_cast<float>(hd));
+  for (int h = 0; h < config_.heads; ++h) {
+    const float* q = qkv_.data() + static_cast<size_t>(i) * d3 + h * hd;
+    float mx = -INFINITY;
+    for (int j = 0; j <= i; ++j) {
+      const float* k = qkv_.data() + static_cast<size_t>(j) * d3 + d + h * hd;
+      float s = 0;
+      for (int e = 0; e < hd; ++e) s += q[e] * k[e];
+      scores_[j] = s * scale;
+      mx = std::max(mx, scores_[j]);
+    }
+    float sum = 0;
+    for (int j = 0; j <= i; ++j) sum += (scores_[j] = std::exp(scores_[j] - mx));
+    float* y = y_row + h * hd;
+    std::fill(y, y + hd, 0.f);
+    for (int j = 0; j <= i; ++j) {
+      const float p = scores_[j] / sum;
+      const float* v = qkv_.data() + static_cast<size_t>(j) * d3 + 2 * d + h * hd;
+      for (int e = 0; e < hd; ++e) y[e] += p * v[e];
+    }
+  }
+  (void)T;
+}
+
+void SetEstimator::update_normalized(const float* obs, float* priv_out) {
+  const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, H = config_.context;
+  newest_ = (newest_ + 1) % H;
+  steps_ = std::min(steps_ + 1, H);
+  std::copy(obs, obs + od, obs_ring_.data() + static_cast<size_t>(newest_) * od);
+  const int n = steps_, T = 2 * n - 1, oldest = (newest_ - n + 1 + H) % H;
+  for (int s = 0; s < n; ++s) {  // gather the window, oldest first
+    const int slot = (oldest + s) % H;
+    std::copy_n(obs_ring_.data() + static_cast<size_t>(slot) * od, od, obs_win_.data() + static_cast<size_t>(s) * od);
+    std::copy_n(priv_ring_.data() + static_cast<size_t>(slot) * pd, pd, priv_win_.data() + static_cast<size_t>(s) * pd);
+  }
+  // Tokens: o_s at row 2s, ô'_s at row 2s + 1, both plus the step embedding of position s.
+  kernels::matmul_bias(obs_win_.data(), n, od, od, embed_obs_.wt, d, embed_obs_.b, d, eo_.data(), d);
+  if (n > 1) kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
+  for (int s = 0; s < n; ++s)
+    for (int e = 0; e < d; ++e) {
+      x_[static_cast<size_t>(2 * s) * d + e] = eo_[static_cast<size_t>(s) * d + e] + step_[static_cast<size_t>(s) * d + e];
+      if (s + 1 < n)
+        x_[static_cast<size_t>(2 * s + 1) * d + e] = ep_[static_cast<size_t>(s) * d + e] + step_[static_cast<size_t>(s) * d + e];
+    }
+  for (int r = 0; r < T; ++r) kernels::layer_norm(&x_[static_cast<size_t>(r) * d], eln_g_, eln_b_, d, &x_[static_cast<size_t>(r) * d]);
+
+  float* x = x_.data();
+  for (int l = 0; l < config_.blocks; ++l) {
+    const BlockT& b = blocks_[l];
+    const bool last = l + 1 == config_.blocks;
+    const int first = last ? T - 1 : 0;  // the last block computes only the row it reads out
+    const int rows = T - first;
+    for (int r = 0; r < T; ++r) kernels::layer_norm(x + static_cast<size_t>(r) * d, b.ln1_g, b.ln1_b, d, &a_[static_cast<size_t>(r) * d]);
+    if (last) {  // keys and values for every row, the query for the last row only
+      kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt + d, 3 * d, b.qkv.b + d, 2 * d, qkv_.data() + d, 3 * d);
+      kernels::matmul_bias(&a_[static_cast<size_t>(first) * d], 1, d, d, b.qkv.wt, 3 * d, b.qkv.b, d,
+                           &qkv_[static_cast<size_t>(first) * 3 * d], 3 * d);
+    } else {
+      kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt, 3 * d, b.qkv.b, 3 * d, qkv_.data(), 3 * d);
+    }
+    for (int i = first; i < T; ++i) attention_row(i, T, &y_[static_cast<size_t>(i) * d]);
+    float* xr = x + static_cast<size_t>(first) * d;
+    kernels::matmul_bias(&y_[static_cast<size_t>(first) * d], rows, d, d, b.proj.wt, d, b.proj.b, d, tmp_.data(), d);
+    for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
+    for (int r = 0; r < rows; ++r) kernels::layer_norm(xr + static_cast<size_t>(r) * d, b.ln2_g, b.ln2_b, d, &a_[static_cast<size_t>(r) * d]);
+    kernels::matmul_bias(a_.data(), rows, d, d, b.fc.wt, 4 * d, b.fc.b, 4 * d, hidden_.data(), 4 * d);
+    kernels::gelu(hidden_.data(), rows * 4 * d);
+    kernels::matmul_bias(hidden_.data(), rows, 4 * d, 4 * d, b.mproj.wt, d, b.mproj.b, d, tmp_.data(), d);
+    for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
+  }
+  // Head at the o_t token (the last row).
+  float* xl = x + static_cast<size_t>(T - 1) * d;
+  kernels::layer_norm(xl, lnf_g_, lnf_b_, d, a_.data());
+  kernels::matmul_bias(a_.data(), 1, d, d, head_.wt, pd, head_.b, pd, priv_out, pd);
+  std::copy(priv_out, priv_out + pd, priv_ring_.data() + static_cast<size_t>(newest_) * pd);  // fed back next tick
+}
+
+Privileged SetEstimator::update(const Observation& o, const ImuExtension&) {
+  for (int k = 0; k < kObsDim; ++k)
+    obs_in_[k] = static_cast<float>((o.values[k] - norm_.obs_mean[k]) / norm_.obs_std[k]);
+  update_normalized(obs_in_.data(), out_.data());
+  std::array<double, kPrivDim> a{};
+  for (int k = 0; k < kPrivDim; ++k) a[k] = out_[k] * static_cast<double>(norm_.priv_std[k]) + norm_.priv_mean[k];
+  return Privileged::from_array(a);
+}
+
+void SetEstimator::replace_last_feedback(const Privileged& truth) {
+  if (newest_ < 0) return;
+  const auto a = truth.as_array();
+  for (int k = 0; k < kPrivDim; ++k)
+    priv_ring_[static_cast<size_t>(newest_) * config_.priv_dim + k] =
+        static_cast<float>((a[k] - norm_.priv_mean[k]) / norm_.priv_std[k]);
+}
+
+}  // namespace set

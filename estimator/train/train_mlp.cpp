@@ -1,0 +1,63 @@
+#include "estimator/train/train_mlp.h"
+
+#include <stdexcept>
+
+#include "estimator/mlp/mlp_model.h"
+
+namespace set {
+
+namespace {
+
+class MlpTrainable : public TrainableModel {
+ public:
+  explicit MlpTrainable(const MlpConfig& c) : config_(c), layout_(make_mlp_layout(c)) {}
+  const ParamList& params() const override { return layout_.params; }
+  int window_steps() const override { return config_.history; }
+  bool pads_episode_start() const override { return true; }
+  int targets_per_window() const override { return 1; }
+  std::vector<float> init_params(uint64_t seed) const override { return init_mlp_params(config_, seed); }
+  void prepare_workers(int workers) override {
+    caches_.resize(workers);
+    targets_.resize(workers);
+  }
+  double dropout() const override { return config_.dropout; }
+  double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed, double scale,
+              float* grad, int worker) override {
+    // (count, steps, obs_dim) is already (count, steps obs_dim): the stacked input, newest last.
+    const int pd = config_.priv_dim, steps = chunk.steps;
+    std::vector<float>& target = targets_[worker];
+    target.resize(static_cast<size_t>(chunk.count) * pd);
+    for (int i = 0; i < chunk.count; ++i)
+      std::copy_n(chunk.target + (static_cast<size_t>(i) * steps + steps - 1) * pd, pd, &target[static_cast<size_t>(i) * pd]);
+    MlpCache<float>& cache = caches_[worker];
+    double sse = mlp_forward(config_, layout_, params, chunk.count, chunk.obs, target.data(), dropout_p, dropout_seed, cache);
+    if (grad)
+      mlp_backward(config_, layout_, params, chunk.count, chunk.obs, target.data(), cache, static_cast<float>(scale), grad);
+    return sse;
+  }
+  void save(const std::string& path, const std::vector<float>& params, const Normalization& norm,
+            const nlohmann::json& meta) const override {
+    save_mlp_model(path, {config_, norm, params}, meta);
+  }
+
+ private:
+  MlpConfig config_;
+  MlpLayout layout_;
+  std::vector<MlpCache<float>> caches_;
+  std::vector<std::vector<float>> targets_;
+};
+
+}  // namespace
+
+TrainResult train_mlp(const Dataset& data, const TrainConfig& config, const std::string& out_path,
+                      const ProgressCallback& progress) {
+  if (config.model != "mlp") throw std::invalid_argument("train_mlp: config.model is '" + config.model + "', not 'mlp'");
+  MlpConfig c = config.mlp;
+  c.obs_dim = data.obs_dim;
+  c.priv_dim = data.priv_dim;
+  c.validate("train_mlp");
+  MlpTrainable model(c);
+  return train_model(model, data, config, out_path, progress);
+}
+
+}  // namespace set

@@ -1,0 +1,224 @@
+#include "estimator/train/trainer.h"
+
+#include <chrono>
+#include <exception>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "common/random.h"
+#include "estimator/train/adamw.h"
+
+namespace set {
+
+namespace {
+
+// Runs f(chunk, worker) for every chunk; worker w takes chunks w, w + threads, ...
+template <typename F>
+void run_chunks(int chunks, int threads, F&& f) {
+  threads = std::max(1, std::min(threads, chunks));
+  if (threads == 1) {
+    for (int c = 0; c < chunks; ++c) f(c, 0);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](int w) {
+    try {
+      for (int c = w; c < chunks; c += threads) f(c, w);
+    } catch (...) {
+      errors[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+struct Windows {
+  std::vector<int64_t> ends;  // last row of each window
+  std::vector<int64_t> begins;  // first row of the window's episode
+};
+
+Windows enumerate_windows(const Dataset& data, const std::vector<int>& episodes, int steps, bool pads) {
+  Windows w;
+  for (int e : episodes) {
+    const int64_t b = data.episode_begin(e), end = data.episode_end(e);
+    for (int64_t r = pads ? b : b + steps - 1; r < end; ++r) {
+      w.ends.push_back(r);
+      w.begins.push_back(b);
+    }
+  }
+  return w;
+}
+
+class BatchBuilder {
+ public:
+  BatchBuilder(const Dataset& data, const Normalization& n, int steps) : data_(data), steps_(steps) {
+    const int od = data.obs_dim, pd = data.priv_dim;
+    obs_.resize(data.obs.size());
+    priv_.resize(data.priv.size());
+    for (int64_t r = 0; r < data.rows(); ++r) {
+      for (int k = 0; k < od; ++k) obs_[r * od + k] = (data.obs[r * od + k] - n.obs_mean[k]) / n.obs_std[k];
+      for (int k = 0; k < pd; ++k) priv_[r * pd + k] = (data.priv[r * pd + k] - n.priv_mean[k]) / n.priv_std[k];
+    }
+  }
+  // Fills windows [0, count) from the given (end, episode begin) pairs; noise on priv_in if std > 0.
+  void build(const std::vector<int64_t>& ends, const std::vector<int64_t>& begins, double noise_std, Rng* noise) {
+    const int od = data_.obs_dim, pd = data_.priv_dim, n = static_cast<int>(ends.size());
+    obs_b_.resize(static_cast<size_t>(n) * steps_ * od);
+    priv_b_.resize(static_cast<size_t>(n) * steps_ * pd);
+    target_b_.resize(priv_b_.size());
+    for (int i = 0; i < n; ++i)
+      for (int s = 0; s < steps_; ++s) {
+        const int64_t r = std::max(begins[i], ends[i] - steps_ + 1 + s);  // oldest row repeats at an episode start
+        const size_t w = static_cast<size_t>(i) * steps_ + s;
+        std::copy_n(&obs_[r * od], od, &obs_b_[w * od]);
+        std::copy_n(&priv_[r * pd], pd, &target_b_[w * pd]);
+        for (int k = 0; k < pd; ++k)
+          priv_b_[w * pd + k] = target_b_[w * pd + k] + (noise_std > 0 ? static_cast<float>(noise_std * noise->normal()) : 0.f);
+      }
+  }
+  WindowBatch chunk(int first, int count) const {
+    const size_t o = static_cast<size_t>(first) * steps_;
+    return {count, steps_, obs_b_.data() + o * data_.obs_dim, priv_b_.data() + o * data_.priv_dim,
+            target_b_.data() + o * data_.priv_dim};
+  }
+
+ private:
+  const Dataset& data_;
+  int steps_;
+  std::vector<float> obs_, priv_, obs_b_, priv_b_, target_b_;
+};
+
+}  // namespace
+
+TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& cfg, const std::string& out_path,
+                        const ProgressCallback& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int steps = model.window_steps(), pd = data.priv_dim;
+  if (cfg.batch_size % cfg.chunk_size != 0) throw std::invalid_argument("train: chunk_size must divide batch_size");
+  TrainResult result;
+  result.split = split_by_episode(data, cfg.val_fraction, cfg.test_fraction, cfg.split_seed);
+  if (result.split.val.empty())
+    throw std::invalid_argument("train: the dataset has " + std::to_string(data.episodes()) +
+                                " episodes, too few for a validation split (val_fraction " + std::to_string(cfg.val_fraction) + ")");
+  result.normalization = compute_normalization(data, result.split.train);
+  const Windows train = enumerate_windows(data, result.split.train, steps, model.pads_episode_start());
+  Windows val = enumerate_windows(data, result.split.val, steps, model.pads_episode_start());
+  if (train.ends.empty() || val.ends.empty())
+    throw std::invalid_argument("train: no episode is long enough for a window of " + std::to_string(steps) + " steps");
+  if (static_cast<int>(val.ends.size()) > cfg.val_windows) {  // evenly spread subset
+    Windows sub;
+    for (int i = 0; i < cfg.val_windows; ++i) {
+      size_t k = static_cast<size_t>(i) * val.ends.size() / cfg.val_windows;
+      sub.ends.push_back(val.ends[k]);
+      sub.begins.push_back(val.begins[k]);
+    }
+    val = std::move(sub);
+  }
+
+  const int P = static_cast<int>(model.params().total());
+  std::vector<float> params = model.init_params(cfg.seed);
+  AdamW opt(model.params(), cfg.adamw);
+  const int chunks = cfg.batch_size / cfg.chunk_size;
+  model.prepare_workers(cfg.threads);
+  std::vector<std::vector<float>> chunk_grads(chunks, std::vector<float>(P));
+  std::vector<float> grad(P);
+  std::vector<double> chunk_loss(chunks);
+
+  BatchBuilder val_batch(data, result.normalization, steps), train_batch(data, result.normalization, steps);
+  val_batch.build(val.ends, val.begins, 0.0, nullptr);
+  const int nval = static_cast<int>(val.ends.size());
+  const int val_chunks = (nval + cfg.chunk_size - 1) / cfg.chunk_size;
+  std::vector<double> val_loss(val_chunks);
+  auto evaluate = [&]() {
+    run_chunks(val_chunks, cfg.threads, [&](int c, int w) {
+      const int first = c * cfg.chunk_size, count = std::min(cfg.chunk_size, nval - first);
+      val_loss[c] = model.loss(params.data(), val_batch.chunk(first, count), 0.0, 0, 0.0, nullptr, w);
+    });
+    double sum = 0;
+    for (double l : val_loss) sum += l;
+    return sum / (static_cast<double>(nval) * model.targets_per_window() * pd);
+  };
+  {  // the mean predictor: normalized targets predicted as 0
+    const WindowBatch all = val_batch.chunk(0, nval);
+    double sum = 0;
+    const int per = model.targets_per_window();
+    for (int i = 0; i < nval; ++i)
+      for (int s = steps - per; s < steps; ++s)
+        for (int k = 0; k < pd; ++k) sum += std::pow(all.target[(static_cast<size_t>(i) * steps + s) * pd + k], 2);
+    result.mean_predictor_val_loss = sum / (static_cast<double>(nval) * per * pd);
+  }
+  result.initial_val_loss = result.best_val_loss = evaluate();
+  result.best_params = params;
+
+  Rng sample_rng(derive_seed("train-windows", cfg.seed, 0)), noise_rng(derive_seed("feedback-noise", cfg.seed, 0));
+  std::vector<int64_t> ends(cfg.batch_size), begins(cfg.batch_size);
+  const double scale = 1.0 / (static_cast<double>(cfg.batch_size) * model.targets_per_window() * pd);
+  auto meta = [&](int best_step, double best_val) {
+    return nlohmann::json{{"train_config", cfg.to_json()}, {"best_step", best_step}, {"best_val_loss", best_val},
+                          {"val_fraction", cfg.val_fraction}, {"test_fraction", cfg.test_fraction},
+                          {"split_seed", cfg.split_seed}, {"train_episodes", result.split.train.size()}};
+  };
+  for (int step = 0; step < cfg.steps; ++step) {
+    for (int i = 0; i < cfg.batch_size; ++i) {
+      const int k = sample_rng.index(static_cast<int>(train.ends.size()));
+      ends[i] = train.ends[k];
+      begins[i] = train.begins[k];
+    }
+    train_batch.build(ends, begins, cfg.feedback_noise_std, &noise_rng);
+    run_chunks(chunks, cfg.threads, [&](int c, int w) {
+      std::fill(chunk_grads[c].begin(), chunk_grads[c].end(), 0.f);
+      const uint64_t dropout_seed = derive_seed("dropout", cfg.seed, static_cast<uint64_t>(step) * chunks + c);
+      chunk_loss[c] = model.loss(params.data(), train_batch.chunk(c * cfg.chunk_size, cfg.chunk_size), model.dropout(),
+                                 dropout_seed, scale, chunk_grads[c].data(), w);
+    });
+    grad = chunk_grads[0];
+    double loss = chunk_loss[0];
+    for (int c = 1; c < chunks; ++c) {  // fixed order: the same sum for any thread count
+      loss += chunk_loss[c];
+      for (int i = 0; i < P; ++i) grad[i] += chunk_grads[c][i];
+    }
+    TrainProgress p;
+    p.step = step + 1;
+    p.total_steps = cfg.steps;
+    p.train_loss = loss * scale;
+    p.grad_norm = clip_global_norm(grad.data(), grad.size(), cfg.grad_clip);
+    p.learning_rate = warmup_cosine_lr(step, cfg.warmup_steps, cfg.steps, cfg.learning_rate, cfg.min_learning_rate);
+    opt.step(params.data(), grad.data(), p.learning_rate);
+    if (p.step % cfg.eval_every == 0 || p.step == cfg.steps) {
+      p.val_loss = evaluate();
+      if (p.val_loss < result.best_val_loss) {
+        result.best_val_loss = p.val_loss;
+        result.best_step = p.step;
+        result.best_params = params;
+        if (!out_path.empty()) model.save(out_path, params, result.normalization, meta(p.step, p.val_loss));
+      }
+    }
+    p.best_val_loss = result.best_val_loss;
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.curve.push_back(p);
+    if (progress) progress(p);
+  }
+  if (!out_path.empty() && result.best_step == 0)  // never improved: still leave a usable file
+    model.save(out_path, result.best_params, result.normalization, meta(0, result.best_val_loss));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.sequences_per_second = secs > 0 ? static_cast<double>(cfg.steps) * cfg.batch_size / secs : 0;
+  return result;
+}
+
+void write_loss_curve_csv(const std::string& path, const TrainResult& result) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write the loss curve");
+  out << "step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds\n";
+  for (const auto& p : result.curve) {
+    out << p.step << ',' << p.train_loss << ',';
+    if (p.val_loss >= 0) out << p.val_loss;
+    out << ',' << p.best_val_loss << ',' << p.learning_rate << ',' << p.grad_norm << ',' << p.seconds << '\n';
+  }
+}
+
+}  // namespace set

@@ -1,0 +1,77 @@
+#pragma once
+// The training loop shared by SET and the MLP: split by episode, normalization from the training
+// split, minibatches of windows that never cross an episode start, AdamW with warm-up + cosine,
+// global-norm clipping, validation every N steps, the best validation checkpoint written as
+// safetensors. Gradients are computed per chunk of windows on `threads` threads and summed in
+// chunk order, so a seed gives the same weights for any thread count.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "estimator/dataset.h"
+#include "estimator/params.h"
+#include "estimator/train/train_config.h"
+
+namespace set {
+
+// Normalized windows, row-major: (count, steps, dim).
+struct WindowBatch {
+  int count = 0;
+  int steps = 0;
+  const float* obs = nullptr;      // (count, steps, obs_dim)
+  const float* priv_in = nullptr;  // (count, steps, priv_dim) o' tokens fed in (noisy when asked)
+  const float* target = nullptr;   // (count, steps, priv_dim) true o'
+};
+
+// What the loop needs from a model. Worker w (< threads) may run concurrently with other workers.
+class TrainableModel {
+ public:
+  virtual ~TrainableModel() = default;
+  virtual const ParamList& params() const = 0;
+  virtual int window_steps() const = 0;          // steps per training window
+  virtual bool pads_episode_start() const = 0;   // windows may start before the episode (oldest row repeated)
+  virtual int targets_per_window() const = 0;    // predicted o' per window (SET: all steps; MLP: 1)
+  virtual std::vector<float> init_params(uint64_t seed) const = 0;
+  virtual void prepare_workers(int workers) = 0;
+  // Sum of squared errors over the chunk; when grad is given, adds loss_scale * d(sum)/d(params).
+  virtual double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed,
+                      double loss_scale, float* grad, int worker) = 0;
+  virtual double dropout() const = 0;
+  virtual void save(const std::string& path, const std::vector<float>& params, const Normalization& norm,
+                    const nlohmann::json& training_meta) const = 0;
+};
+
+struct TrainProgress {
+  int step = 0;  // optimizer steps done
+  int total_steps = 0;
+  double train_loss = 0;      // MSE, normalized units, this step's batch
+  double val_loss = -1;       // MSE on the validation windows; -1 when not evaluated at this step
+  double best_val_loss = -1;
+  double learning_rate = 0;
+  double grad_norm = 0;
+  double seconds = 0;         // since training started
+};
+using ProgressCallback = std::function<void(const TrainProgress&)>;
+
+struct TrainResult {
+  double initial_val_loss = 0;
+  double best_val_loss = 0;
+  int best_step = 0;
+  double mean_predictor_val_loss = 0;  // MSE of always predicting the training mean
+  double sequences_per_second = 0;
+  std::vector<TrainProgress> curve;    // one row per step
+  DatasetSplit split;
+  Normalization normalization;
+  std::vector<float> best_params;
+};
+
+// Runs the loop; writes the best checkpoint to out_path each time validation improves.
+// Throws FormatError / std::invalid_argument with context when the data cannot make a window.
+TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& config,
+                        const std::string& out_path, const ProgressCallback& progress);
+
+// step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds (val empty when not run).
+void write_loss_curve_csv(const std::string& path, const TrainResult& result);
+
+}  // namespace set

@@ -1,0 +1,153 @@
+// SetEstimator: the per-tick path equals the training forward pass on the same window, feeds back
+// its own outputs, allocates nothing per tick, and loads only matching weight files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "estimator/set/set_forward.h"
+#include "estimator/set/set_inference.h"
+#include "malloc_counter.h"
+
+using namespace set;
+
+namespace {
+
+SetModelFile random_model(int d, int heads, int blocks, int H, uint64_t seed) {
+  SetModelFile m;
+  m.config.d_model = d;
+  m.config.heads = heads;
+  m.config.blocks = blocks;
+  m.config.context = H;
+  SetLayout L = make_set_layout(m.config);
+  Rng rng(seed);
+  for (const auto& t : L.params.tensors())
+    for (size_t i = 0; i < t.count; ++i) {
+      bool gain = t.name.find("ln") != std::string::npos && t.name.ends_with(".weight");
+      m.params.push_back(static_cast<float>((gain ? 1.0 : 0.0) + 0.2 * rng.normal()));
+    }
+  m.normalization.obs_mean.assign(kObsDim, 0.1f);
+  m.normalization.obs_std.assign(kObsDim, 2.f);
+  m.normalization.priv_mean = {0.25f, 0.5f, 0.f, 0.f};
+  m.normalization.priv_std = {0.05f, 0.5f, 0.3f, 0.2f};
+  return m;
+}
+
+}  // namespace
+
+TEST(SetInference, EqualsTrainingForwardOnTheSameWindowWhileFillingAndSliding) {
+  const int H = 5;
+  SetModelFile m = random_model(32, 4, 3, H, 3);
+  SetEstimator est(m);
+  SetLayout L = make_set_layout(m.config);
+  std::vector<double> params(m.params.begin(), m.params.end());
+  Rng rng(5);
+  std::vector<std::vector<float>> obs, out;
+  for (int t = 0; t < 2 * H + 3; ++t) {
+    obs.emplace_back(kObsDim);
+    for (float& v : obs.back()) v = static_cast<float>(rng.normal());
+    out.emplace_back(kPrivDim);
+    est.update_normalized(obs.back().data(), out.back().data());
+    const int n = std::min(t + 1, H);
+    EXPECT_EQ(est.window_steps(), n);
+    // The same window through the training forward pass: o tokens, and its own outputs as o' tokens.
+    std::vector<double> wo, wp;
+    for (int s = t - n + 1; s <= t; ++s) {
+      wo.insert(wo.end(), obs[s].begin(), obs[s].end());
+      wp.insert(wp.end(), out[s].begin(), out[s].end());
+    }
+    SetCache<double> cache;
+    set_forward<double>(m.config, L, params.data(), {1, n, wo.data(), wp.data(), nullptr}, 0.0, 0, cache);
+    for (int k = 0; k < kPrivDim; ++k)
+      EXPECT_NEAR(out[t][k], cache.pred(n - 1, k), 1e-5) << "tick " << t << " dim " << k;
+  }
+}
+
+TEST(SetInference, AllocatesNothingPerTickAndBuffersKeepTheirCapacity) {
+  for (int d : {64, 128}) {
+    SetEstimator est(random_model(d, 4, 6, 20, 1));
+    const size_t capacity = est.buffer_capacity();
+    Observation o;
+    ImuExtension imu;
+    Rng rng(2);
+    size_t allocations = 0;
+    {
+      test::MallocCounter counter;
+      for (int t = 0; t < 45; ++t) {
+        for (double& v : o.values) v = rng.normal();
+        Privileged p = est.update(o, imu);
+        ASSERT_TRUE(std::isfinite(p.h));
+      }
+      allocations = counter.count();
+    }
+    EXPECT_EQ(allocations, 0u) << "d = " << d;
+    EXPECT_EQ(est.buffer_capacity(), capacity);
+    // The counter itself works: a vector allocates.
+    test::MallocCounter counter;
+    std::vector<int> v(100);
+    EXPECT_GE(counter.count(), 1u);
+  }
+}
+
+TEST(SetInference, ResetStartsAFreshWindowAndTruthCanReplaceTheFeedback) {
+  SetEstimator est(random_model(16, 2, 2, 4, 9));
+  Observation o;
+  ImuExtension imu;
+  for (int k = 0; k < kObsDim; ++k) o.values[k] = 0.01 * k;
+  Privileged first = est.update(o, imu);
+  est.update(o, imu);
+  Privileged third = est.update(o, imu);
+  est.reset();
+  EXPECT_EQ(est.window_steps(), 0);
+  Privileged again = est.update(o, imu);
+  EXPECT_DOUBLE_EQ(first.h, again.h);
+  EXPECT_DOUBLE_EQ(first.vx, again.vx);
+  // Teacher forcing changes the next output, because the o' token changed.
+  est.replace_last_feedback({0.6, 2.0, -1.0, 0.5});
+  est.update(o, imu);
+  Privileged forced = est.update(o, imu);
+  EXPECT_NE(forced.h, third.h);
+}
+
+TEST(SetInference, SaveLoadRoundTripAndMismatchedFilesAreClearErrors) {
+  auto dir = std::filesystem::temp_directory_path() / ("set_est_inf_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  SetModelFile m = random_model(16, 2, 2, 4, 4);
+  save_set_model(dir / "m.safetensors", m);
+  auto loaded = SetEstimator::load(dir / "m.safetensors", "set:all");
+  SetEstimator direct(m);
+  Observation o;
+  ImuExtension imu;
+  o.values[3] = 0.5;
+  EXPECT_FLOAT_EQ(static_cast<float>(loaded->update(o, imu).vx), static_cast<float>(direct.update(o, imu).vx));
+  EXPECT_EQ(loaded->name(), "set:all");
+  EXPECT_EQ(loaded->config().d_model, 16);
+
+  // A tensor of the wrong shape: the config says d = 16, the file holds d = 8 for one tensor.
+  TensorFile f = read_safetensors(dir / "m.safetensors");
+  TensorFile bad;
+  bad.metadata = f.metadata;
+  for (const auto& v : f.tensors()) {
+    std::vector<int64_t> shape = v.shape;
+    if (v.name == "ln_f.bias") shape = {8};
+    bad.add(v.name, shape, f.buffer().data() + v.offset);
+  }
+  write_safetensors(dir / "bad.safetensors", bad);
+  try {
+    SetEstimator::load(dir / "bad.safetensors");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("ln_f.bias"), std::string::npos) << e.what();
+  }
+  // A model for another observation size.
+  SetModelFile other = m;
+  other.config.obs_dim = 46;
+  other.normalization.obs_mean.resize(46);
+  other.normalization.obs_std.resize(46);
+  other.params = init_set_params(other.config, 1);
+  save_set_model(dir / "other.safetensors", other);
+  EXPECT_THROW(SetEstimator::load(dir / "other.safetensors"), FormatError);
+  // Missing metadata.
+  f.metadata.erase("config");
+  write_safetensors(dir / "nometa.safetensors", f);
+  EXPECT_THROW(load_set_model(dir / "nometa.safetensors"), FormatError);
+}

@@ -1,0 +1,151 @@
+// The shared training loop on SET: it learns a synthetic estimation task, is reproducible for any
+// thread count, and its config file is checked key by key. Plus AdamW and the schedule.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/config_reader.h"
+#include "estimator/set/set_inference.h"
+#include "estimator/train/adamw.h"
+#include "estimator/train/train_set.h"
+#include "synthetic_data.h"
+
+namespace fs = std::filesystem;
+using namespace set;
+
+namespace {
+
+TrainConfig tiny_set_config() {
+  TrainConfig c;
+  c.model = "set";
+  c.set.d_model = 16;
+  c.set.heads = 2;
+  c.set.blocks = 2;
+  c.set.context = 4;
+  c.set.dropout = 0.0;
+  c.steps = 1000;
+  c.batch_size = 32;
+  c.chunk_size = 8;
+  c.threads = 2;
+  c.learning_rate = 3e-3;
+  c.min_learning_rate = 3e-4;
+  c.warmup_steps = 30;
+  c.adamw.weight_decay = 0.01;
+  c.eval_every = 50;
+  c.val_windows = 400;
+  c.val_fraction = 0.2;
+  c.test_fraction = 0.1;
+  return c;
+}
+
+fs::path temp_file(const std::string& name) {
+  auto dir = fs::temp_directory_path() / ("set_est_train_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+}  // namespace
+
+TEST(TrainSet, LowersValidationLossByALargeFactorAndBeatsTheMean) {
+  Dataset data = test::synthetic_dataset(30, 60, 1);
+  const auto out = temp_file("set.safetensors");
+  int callbacks = 0;
+  TrainResult r = train_set(data, tiny_set_config(), out.string(), [&](const TrainProgress&) { ++callbacks; });
+  EXPECT_EQ(callbacks, 1000);
+  EXPECT_LT(r.best_val_loss, r.initial_val_loss / 10) << "initial " << r.initial_val_loss << " best " << r.best_val_loss;
+  EXPECT_LT(r.best_val_loss, r.mean_predictor_val_loss / 10) << "mean predictor " << r.mean_predictor_val_loss;
+  EXPECT_GT(r.best_step, 0);
+  // The checkpoint is the best one and loads as an estimator.
+  SetModelFile m = load_set_model(out);
+  EXPECT_EQ(m.params, r.best_params);
+  EXPECT_EQ(m.config.context, 4);
+  EXPECT_NE(read_safetensors(out).meta("training").find("best_step"), std::string::npos);
+  EXPECT_NO_THROW(SetEstimator::load(out));
+  // Splits are disjoint by episode and normalization is from training episodes.
+  EXPECT_EQ(r.split.train.size() + r.split.val.size() + r.split.test.size(), 30u);
+  EXPECT_EQ(r.normalization.priv_mean, compute_normalization(data, r.split.train).priv_mean);
+  write_loss_curve_csv(temp_file("curve.csv").string(), r);
+  EXPECT_GT(fs::file_size(temp_file("curve.csv")), 300u * 10);
+}
+
+TEST(TrainSet, SameWeightsForOneOrTwoThreadsWithDropoutAndFeedbackNoise) {
+  Dataset data = test::synthetic_dataset(10, 30, 2);
+  TrainConfig c = tiny_set_config();
+  c.steps = 15;
+  c.eval_every = 5;
+  c.set.dropout = 0.1;
+  c.feedback_noise_std = 0.1;
+  c.threads = 1;
+  TrainResult one = train_set(data, c, "", nullptr);
+  c.threads = 2;
+  TrainResult two = train_set(data, c, "", nullptr);
+  ASSERT_EQ(one.curve.size(), two.curve.size());
+  for (size_t i = 0; i < one.curve.size(); ++i) EXPECT_EQ(one.curve[i].train_loss, two.curve[i].train_loss);
+  EXPECT_EQ(one.best_params, two.best_params);
+  c.seed = 2;  // and the seed matters
+  TrainResult other = train_set(data, c, "", nullptr);
+  EXPECT_NE(other.best_params, two.best_params);
+}
+
+TEST(TrainConfig, ShippedConfigsParseAndBadKeysNameFileAndKey) {
+  const fs::path root = SET_SOURCE_ROOT;
+  TrainConfig set = read_train_config(root / "configs/training/set.json");
+  EXPECT_EQ(set.model, "set");
+  EXPECT_EQ(set.set.blocks, 6);
+  EXPECT_EQ(set.set.context, 20);
+  EXPECT_EQ(read_train_config(root / "configs/training/set-tf.json").feedback_noise_std, 0.0);
+  EXPECT_EQ(read_train_config(root / "configs/training/mlp.json").mlp.history, 5);
+
+  nlohmann::json j = set.to_json();
+  j["architecture"].erase("model");
+  j["architecture"].erase("obs_dim");
+  j["architecture"].erase("priv_dim");
+  EXPECT_EQ(parse_train_config(j, "x.json").to_json(), set.to_json());  // to_json and parse agree
+  auto error_of = [](nlohmann::json bad) {
+    try {
+      parse_train_config(bad, "t.json");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  nlohmann::json typo = j;
+  typo["learning_rat"] = 1e-3;
+  EXPECT_NE(error_of(typo).find("learning_rat"), std::string::npos);
+  nlohmann::json range = j;
+  range["batch_size"] = 0;
+  EXPECT_NE(error_of(range).find("batch_size"), std::string::npos);
+  nlohmann::json heads = j;
+  heads["architecture"]["heads"] = 5;
+  EXPECT_NE(error_of(heads).find("heads"), std::string::npos);
+  nlohmann::json arch = j;
+  arch["architecture"]["width"] = 3;
+  EXPECT_NE(error_of(arch).find("architecture.width"), std::string::npos);
+  nlohmann::json missing = j;
+  missing.erase("seed");
+  EXPECT_NE(error_of(missing).find("t.json"), std::string::npos);
+}
+
+TEST(AdamW, DecaysOnlyMarkedTensorsAndMovesAgainstTheGradient) {
+  ParamList list;
+  list.add("w", {2}, true);
+  list.add("b", {2}, false);
+  AdamW opt(list, {0.9, 0.999, 1e-8, 0.5});
+  std::vector<float> p = {1.f, 1.f, 1.f, 1.f}, g = {0.f, 1.f, 0.f, -1.f};
+  opt.step(p.data(), g.data(), 0.1);
+  EXPECT_FLOAT_EQ(p[0], 1.f * (1 - 0.1 * 0.5));  // decay only
+  EXPECT_NEAR(p[1], 0.95f - 0.1f, 1e-5);         // decay and a unit Adam step
+  EXPECT_FLOAT_EQ(p[2], 1.f);                    // no decay, no gradient
+  EXPECT_NEAR(p[3], 1.1f, 1e-5);
+}
+
+TEST(Schedule, WarmsUpLinearlyThenFollowsACosineToTheFloor) {
+  EXPECT_DOUBLE_EQ(warmup_cosine_lr(0, 10, 110, 1.0, 0.1), 0.1);
+  EXPECT_DOUBLE_EQ(warmup_cosine_lr(9, 10, 110, 1.0, 0.1), 1.0);
+  EXPECT_NEAR(warmup_cosine_lr(60, 10, 110, 1.0, 0.1), 0.55, 1e-12);
+  EXPECT_NEAR(warmup_cosine_lr(110, 10, 110, 1.0, 0.1), 0.1, 1e-12);
+  std::vector<float> g = {3.f, 4.f};
+  EXPECT_DOUBLE_EQ(clip_global_norm(g.data(), 2, 1.0), 5.0);
+  EXPECT_NEAR(g[0], 0.6f, 1e-6);
+  EXPECT_NEAR(g[1], 0.8f, 1e-6);
+}
