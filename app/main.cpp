@@ -20,7 +20,7 @@ const Subcommand kSubcommands[] = {
     {"demo", "Run a headless demo episode and print live telemetry.", set::app::demo},
     {"collect", "Roll out the policy with truth driving and write a dataset.", nullptr},
     {"train", "Train an estimator (set, set-tf, mlp) on datasets and write weights.", nullptr},
-    {"eval", "Reproduce the paper's tables or run a scenario over N trials.", nullptr},
+    {"eval", "Run an evaluation suite (today: the Policy I locomotion table).", set::app::eval},
     {"record", "Render a scenario headless to an MP4 video.", nullptr},
     {"tune", "Tune a skill's parameters offline (black-box search).", nullptr},
 };

@@ -48,6 +48,7 @@ void Episode::reset(uint64_t seed, InitialPose pose, StateId start) {
   command_ = Command{};
   tick_index_ = 0;
   diverged_ = false;
+  trigger_since_row_ = false;
   estimate_ = Privileged{policy_.config().stand.h_walk, 0, 0, 0};
   row_ = TelemetryRow{};
   row_.estimates.resize(estimators_.size());
@@ -77,11 +78,12 @@ bool Episode::tick() {
     row_.command = command_;
     row_.contacts = sim_.foot_contacts();
     row_.observation = o;
-    row_.reset_triggered = false;
+    row_.reset_triggered = trigger_since_row_;
+    trigger_since_row_ = false;
     sim_.clear_imu();
   }
   JointTargets targets = policy_.update(o, estimate_, sim_.imu(), command_);
-  row_.reset_triggered |= policy_.reset_triggered_this_tick();
+  trigger_since_row_ |= policy_.reset_triggered_this_tick();
   row_.state = policy_.state();
   if (sim_.step(targets).diverged) {
     diverged_ = true;

@@ -20,7 +20,7 @@ struct TelemetryRow {
   Command command;
   StateId state = StateId::Locomotion;
   std::array<bool, kNumLegs> contacts{};
-  bool reset_triggered = false;
+  bool reset_triggered = false;  // the reset policy triggered since the previous row
   Observation observation;
 };
 
@@ -60,6 +60,7 @@ class Episode {
   TelemetryRow row_;
   long tick_index_ = 0;
   bool diverged_ = false;
+  bool trigger_since_row_ = false;  // reset-policy triggers since the last row
 };
 
 // The policy config with the robot's numbers filled in from the engine config and model.

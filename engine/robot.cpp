@@ -1,11 +1,14 @@
 #include "engine/robot.h"
 
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
 namespace set {
 
 ModelPtr load_model(const std::filesystem::path& file) {
+  static std::mutex parser;  // MuJoCo's XML loader is not safe to call from two threads at once
+  std::lock_guard<std::mutex> lock(parser);
   char error[1000] = "";
   mjModel* m = mj_loadXML(file.c_str(), nullptr, error, sizeof(error));
   if (!m) throw std::runtime_error("cannot load model " + file.string() + ": " + error);

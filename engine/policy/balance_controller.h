@@ -14,6 +14,7 @@ namespace set {
 struct BodyTarget {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // body frame, m/s (z ignored)
   Eigen::Vector2d accel_bias = Eigen::Vector2d::Zero();  // horizontal feed-forward, m/s²
+  double yaw_accel_bias = 0;                              // rad/s²
   double yaw_rate = 0;
   double height = 0.25;
   double roll = 0, pitch = 0;

@@ -24,6 +24,7 @@ void Locomotion::enter(const RobotView& view) {
   gait_.reset(config_.locomotion.duty_walk);
   smoothed_ = Command{};
   velocity_integral_.setZero();
+  yaw_integral_ = 0;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     was_stance_[leg] = true;
     liftoff_[leg] = view.foot[leg];
@@ -78,6 +79,9 @@ JointTargets Locomotion::run(const PolicyTick& tick) {
                                        -c.accel_limit, c.accel_limit);
   }
   target.accel_bias = velocity_integral_;
+  yaw_integral_ = std::clamp(yaw_integral_ + c.yaw_integral_gain * (smoothed_.yaw_rate - view.omega.z()) * tick.dt,
+                             -c.yaw_accel_limit, c.yaw_accel_limit);
+  target.yaw_accel_bias = yaw_integral_;
   target.yaw_rate = smoothed_.yaw_rate;
   target.height = config_.stand.h_walk;
   auto forces = balance_.foot_forces(view, target, stance);

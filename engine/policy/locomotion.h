@@ -27,6 +27,7 @@ class Locomotion : public FsmState {
   TrotGait gait_;
   Command smoothed_;
   Eigen::Vector2d velocity_integral_ = Eigen::Vector2d::Zero();  // m/s² of accumulated correction
+  double yaw_integral_ = 0;                                        // rad/s²
   std::array<bool, kNumLegs> was_stance_{};
   std::array<Eigen::Vector3d, kNumLegs> liftoff_{};       // foot at liftoff, body frame
   std::array<Eigen::Vector3d, kNumLegs> travelled_{};     // body displacement since liftoff

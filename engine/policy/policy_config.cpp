@@ -18,6 +18,8 @@ LocomotionConfig load_locomotion_config(const std::filesystem::path& file) {
   c.command_accel = r.numbers<3>("command_accel", 0.01, 100);
   c.velocity_gain = r.number("velocity_gain", 0.0, 50);
   c.velocity_integral_gain = r.number("velocity_integral_gain", 0.0, 200);
+  c.yaw_integral_gain = r.number("yaw_integral_gain", 0.0, 500);
+  c.yaw_accel_limit = r.number("yaw_accel_limit", 0.0, 500);
   c.accel_limit = r.number("accel_limit", 0.0, 50);
   c.height_kp = r.number("height_kp", 0.0, 1000);
   c.height_kd = r.number("height_kd", 0.0, 100);

@@ -18,6 +18,8 @@ struct LocomotionConfig {
   std::array<double, 3> command_accel{2.0, 1.5, 4.0};  // command ramp: m/s², m/s², rad/s²
   double velocity_gain = 4.0;         // 1/s: body acceleration per m/s of velocity error
   double velocity_integral_gain = 8.0;  // 1/s²: integral of the velocity error (drag of stepping)
+  double yaw_integral_gain = 20.0;      // 1/s²: integral of the yaw-rate error
+  double yaw_accel_limit = 20.0;        // rad/s², clamp of that integral
   double accel_limit = 4.0;           // m/s², horizontal
   double height_kp = 100, height_kd = 15;          // 1/s², 1/s
   std::array<double, 2> attitude_kp{150, 150};     // roll, pitch: 1/s²

@@ -1,0 +1,183 @@
+#include "engine/evaluation/trials.h"
+
+#include <atomic>
+#include <cmath>
+#include <deque>
+#include <thread>
+
+#include "common/random.h"
+
+namespace set {
+
+namespace {
+
+std::unique_ptr<Episode> make_episode(const TrialSetup& setup) {
+  auto episode = std::make_unique<Episode>(setup.engine, setup.policy);
+  episode->add_builtin_estimator(setup.estimator);
+  episode->set_driver(0);
+  return episode;
+}
+
+double true_yaw_rate(const Sim& sim) {  // body-frame ω_z from the noise-free gyro
+  return sim.data()->sensordata[sim.index().gyro_adr + 2];
+}
+
+// Stride-averaged tracking error accumulated at estimator ticks.
+class TrackingMeter {
+ public:
+  explicit TrackingMeter(int window) : window_(window) {}
+  void restart() { samples_.clear(); }
+  void add(const Sim& sim, const Command& c, bool counted) {
+    auto truth = sim.truth();
+    samples_.push_back({truth.vx, truth.vy, true_yaw_rate(sim)});
+    if (static_cast<int>(samples_.size()) > window_) samples_.pop_front();
+    if (!counted || static_cast<int>(samples_.size()) < window_) return;
+    std::array<double, 3> mean{};
+    for (const auto& s : samples_)
+      for (int i = 0; i < 3; ++i) mean[i] += s[i] / window_;
+    sum_[0] += (mean[0] - c.vx) * (mean[0] - c.vx);
+    sum_[1] += (mean[1] - c.vy) * (mean[1] - c.vy);
+    sum_[2] += (mean[2] - c.yaw_rate) * (mean[2] - c.yaw_rate);
+    ++count_;
+  }
+  double rmse(int i) const { return count_ ? std::sqrt(sum_[i] / count_) : 0.0; }
+
+ private:
+  int window_;
+  std::deque<std::array<double, 3>> samples_;
+  std::array<double, 3> sum_{};
+  long count_ = 0;
+};
+
+int stride_window(const TrialSetup& setup) {
+  return std::max(1, static_cast<int>(std::lround(setup.policy.locomotion.gait_period * setup.engine.sim.estimator_hz)));
+}
+
+}  // namespace
+
+bool has_fallen(const Sim& sim) {
+  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
+  return sim.truth().h < 0.12 || R[8] < 0.5;
+}
+
+TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed, double seconds) {
+  auto episode = make_episode(setup);
+  episode->reset(seed);
+  episode->set_command(command);
+  TrackingMeter meter(stride_window(setup));
+  TrackingResult result;
+  while (episode->sim().time() < seconds) {
+    if (episode->tick()) meter.add(episode->sim(), episode->command(), episode->sim().time() >= 1.0);
+    if (has_fallen(episode->sim())) {
+      result.fell = true;
+      break;
+    }
+  }
+  result.rmse_vx = meter.rmse(0);
+  result.rmse_vy = meter.rmse(1);
+  result.rmse_yaw = meter.rmse(2);
+  return result;
+}
+
+EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double seconds) {
+  auto episode = make_episode(setup);
+  episode->reset(seed);
+  Rng rng(derive_seed("random-commands", seed, 0));
+  const auto& range = setup.policy.command_range;
+  TrackingMeter meter(stride_window(setup));
+  EpisodeResult result;
+  double next_change = 0, changed_at = 0;
+  const double h_walk = setup.policy.stand.h_walk;
+  while (episode->sim().time() < seconds) {
+    double t = episode->sim().time();
+    if (t >= next_change) {
+      Command c;
+      c.vx = rng.uniform(range.vx_lo, range.vx_hi);
+      c.vy = rng.uniform(-range.vy, range.vy);
+      c.yaw_rate = rng.uniform(-range.yaw_rate, range.yaw_rate);
+      episode->set_command(c);
+      changed_at = t;
+      next_change = t + rng.uniform(2.0, 5.0);
+      meter.restart();
+    }
+    if (episode->tick()) {
+      meter.add(episode->sim(), episode->command(), t - changed_at >= 1.0);
+      if (episode->last_row().reset_triggered) {
+        ++result.reset_triggers;
+        if (episode->last_row().truth.h > h_walk) ++result.false_resets;
+      }
+    }
+    if (has_fallen(episode->sim())) {
+      result.fell = true;
+      break;
+    }
+  }
+  result.rmse_vx = meter.rmse(0);
+  result.rmse_vy = meter.rmse(1);
+  result.rmse_yaw = meter.rmse(2);
+  return result;
+}
+
+PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& dv, uint64_t seed) {
+  auto episode = make_episode(setup);
+  episode->reset(seed);
+  Rng rng(derive_seed("push-trial", seed, 0));
+  Command c;
+  c.vx = rng.uniform(-0.5, 1.0);
+  c.vy = rng.uniform(-0.2, 0.2);
+  c.yaw_rate = rng.uniform(-0.5, 0.5);
+  episode->set_command(c);
+  const double push_time = rng.uniform(2.0, 3.0);
+  episode->sim().push(push_for_velocity_change(dv, episode->sim().total_mass(), push_time, 0.1));
+  while (episode->sim().time() < push_time + 3.0) {
+    episode->tick();
+    if (has_fallen(episode->sim())) return {false};
+  }
+  return {true};
+}
+
+RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
+  auto episode = make_episode(setup);
+  episode->reset(seed);
+  Rng rng(derive_seed("fall-trial", seed, 0));
+  Command c;
+  c.vx = rng.uniform(0.0, 1.0);
+  episode->set_command(c);
+  // A strong sideways shove plus a roll torque knocks the robot onto its side or back.
+  const double push_time = rng.uniform(1.5, 2.5);
+  double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
+  Push p = push_for_velocity_change({0, side * rng.uniform(1.5, 2.5), 0}, episode->sim().total_mass(), push_time, 0.15);
+  p.torque = {side * -rng.uniform(6.0, 10.0), 0, 0};
+  episode->sim().push(p);
+  RecoveryResult result;
+  double fell_at = 0;
+  while (episode->sim().time() < push_time + 12.0) {
+    bool row = episode->tick();
+    double t = episode->sim().time();
+    if (!result.fell && has_fallen(episode->sim())) {
+      result.fell = true;
+      fell_at = t;
+    }
+    if (row && episode->last_row().reset_triggered) result.triggered = true;
+    if (result.fell && result.triggered && episode->policy().state() == StateId::Locomotion && !has_fallen(episode->sim()) &&
+        episode->sim().truth().h > 0.2) {
+      result.time_to_stand = t - fell_at;
+      result.stood = result.time_to_stand <= 8.0;
+      break;
+    }
+    if (result.fell && t - fell_at > 8.0) break;
+  }
+  return result;
+}
+
+void parallel_for(int count, int threads, const std::function<void(int)>& job) {
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t)
+    pool.emplace_back([&] {
+      for (int i = next++; i < count; i = next++) job(i);
+    });
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace set
