@@ -23,9 +23,11 @@ std::array<Eigen::Vector3d, kNumLegs> BalanceController::foot_forces(const Robot
   // Desired body acceleration: horizontal velocity tracking, height servo along the vertical.
   const Eigen::Vector3d up = -view.gravity;
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  // Turning at constant body-frame velocity needs the centripetal acceleration ω × v.
+  const Eigen::Vector2d centripetal(-target.yaw_rate * target.velocity.y(), target.yaw_rate * target.velocity.x());
   for (int i = 0; i < 2; ++i)
-    accel[i] = std::clamp(c.velocity_gain * (target.velocity[i] - view.velocity[i]) + target.accel_bias[i], -c.accel_limit,
-                          c.accel_limit);
+    accel[i] = std::clamp(c.velocity_gain * (target.velocity[i] - view.velocity[i]) + target.accel_bias[i] + centripetal[i],
+                          -c.accel_limit, c.accel_limit);
   accel -= up * up.dot(accel);  // keep the horizontal part horizontal
   double vertical = c.height_kp * (target.height - view.height) - c.height_kd * view.vertical_velocity;
   accel += up * std::clamp(vertical, -0.8 * kGravity, 2.0 * kGravity);

@@ -152,7 +152,7 @@ ScenarioRequest parse_scenario(const nlohmann::json& scenario, const CommandRang
                         "description"}, "scenario: ");
   ScenarioRequest r;
   auto seed = scenario.find("seed");
-  if (seed == scenario.end() || !seed->is_number_unsigned())
+  if (seed == scenario.end() || !seed->is_number_integer() || (!seed->is_number_unsigned() && seed->get<int64_t>() < 0))
     throw std::invalid_argument("seed: missing or not a non-negative integer");
   r.seed = seed->get<uint64_t>();
   if (scenario.contains("estimator")) {

@@ -1,0 +1,33 @@
+#pragma once
+// Where a dataset or a weight file came from: content hashes of files and of the policy's
+// configs, and the git revision of the source tree. Recorded in meta.json and in weight metadata
+// so that a retuned policy shows which data and weights must be redone (DESIGN.md "Budgets").
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace set {
+
+// 64-bit FNV-1a, as 16 lowercase hex digits.
+std::string fnv1a_hex(uint64_t hash);
+uint64_t fnv1a(const void* data, size_t size, uint64_t hash = 0xCBF29CE484222325ull);
+// Hash of a file's bytes; throws std::runtime_error naming the file when it cannot be read.
+uint64_t hash_file(const std::filesystem::path& file, uint64_t hash = 0xCBF29CE484222325ull);
+
+// The files that define the policy's behaviour: configs/policy/*.json, configs/skills/*.json
+// (when present) and configs/robot.json, relative to root, sorted by name.
+std::vector<std::filesystem::path> policy_config_files(const std::filesystem::path& root);
+// FNV-1a over each file's relative name and bytes, in that order ("fnv1a64:<hex>").
+std::string policy_config_hash(const std::filesystem::path& root);
+
+// Hash of a dataset directory: its .npy files in name order, names and bytes ("fnv1a64:<hex>").
+std::string dataset_hash(const std::filesystem::path& dir);
+
+struct GitRevision {
+  std::string commit;  // "unknown" when git or the repository is unavailable
+  bool dirty = false;  // uncommitted changes in the tree
+};
+GitRevision git_revision(const std::filesystem::path& root);
+
+}  // namespace set
