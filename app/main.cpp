@@ -16,13 +16,13 @@ struct Subcommand {
 };
 
 const Subcommand kSubcommands[] = {
-    {"serve", "Start the web inspector: live sim, video, plots, controls.", nullptr},
+    {"serve", "Start the web inspector: live sim, video, plots, controls.", set::app::serve},
     {"demo", "Run a headless demo episode and print live telemetry.", set::app::demo},
-    {"collect", "Roll out the policy with truth driving and write a dataset.", nullptr},
-    {"train", "Train an estimator (set, set-tf, mlp) on datasets and write weights.", nullptr},
+    {"collect", "Roll out the policy with truth driving and write a dataset.", set::app::collect},
+    {"train", "Train an estimator (set, set-tf, mlp) on datasets and write weights.", set::app::train},
     {"eval", "Run an evaluation suite (today: the Policy I locomotion table).", set::app::eval},
     {"record", "Render a scenario headless to an MP4 video.", nullptr},
-    {"tune", "Tune a skill's parameters offline (black-box search).", nullptr},
+    {"tune", "Tune a skill's keyframes offline (cross-entropy method).", set::app::tune},
 };
 
 void print_overview() {

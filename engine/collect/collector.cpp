@@ -45,6 +45,21 @@ void append(std::vector<float>& to, const double* values, int count) {
   for (int i = 0; i < count; ++i) to.push_back(static_cast<float>(values[i]));
 }
 
+// A shadow estimator that keeps the IMU extension each tick hands the estimators.
+class ImuRecorder : public Estimator {
+ public:
+  explicit ImuRecorder(ImuRows& rows) : rows_(rows) {}
+  void reset() override {}
+  Privileged update(const Observation&, const ImuExtension& imu) override {
+    rows_.append(imu);
+    return {};
+  }
+  std::string_view name() const override { return "imu-recorder"; }
+
+ private:
+  ImuRows& rows_;
+};
+
 void add_driver(Episode& episode, const CollectSetup& setup, const std::string& driver) {
   add_estimators(episode, {driver}, setup.root);
   episode.set_driver(0);
@@ -71,15 +86,18 @@ uint64_t collect_episode_seed(const std::string& task_flag, uint64_t seed, int i
 EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions& options, const std::string& task,
                                 uint64_t episode_seed, const EpisodeHook& hook) {
   if (task != "walk") throw TaskUnavailable("task '" + task + "' needs Policy II skills, not built yet");
-  Episode episode(setup.engine, setup.policy);
-  add_driver(episode, setup, options.driver);
-  if (hook) hook(episode);
-  episode.reset(episode_seed);
-
   EpisodeRecording rec;
   rec.task = task;
   rec.seed = episode_seed;
   const int estimator_hz = setup.engine.sim.estimator_hz;
+  rec.imu.samples_per_row = std::min(kMaxImuSamples, setup.engine.sim.physics_hz / estimator_hz);
+  rec.imu.dt = 1.0 / setup.engine.sim.physics_hz;
+  Episode episode(setup.engine, setup.policy);
+  add_driver(episode, setup, options.driver);
+  episode.add_estimator(std::make_unique<ImuRecorder>(rec.imu));
+  if (hook) hook(episode);
+  episode.reset(episode_seed);
+
   rec.planned_rows = static_cast<int64_t>(std::ceil(options.seconds * estimator_hz - 1e-9));
   Rng commands(derive_seed("collect-commands", episode_seed, 0));
   Rng pushes(derive_seed("collect-pushes", episode_seed, 0));
@@ -90,7 +108,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   double next_change = 0, changed_at = 0;
   int driver = episode.driver();
 
-  while (episode.sim().time() < options.seconds) {
+  const long policy_ticks = rec.planned_rows * setup.engine.sim.policy_per_estimator();
+  for (long tick = 0; tick < policy_ticks; ++tick) {  // counted, not timed: no extra row from rounding
     const double t = episode.sim().time();
     if (t >= next_change) {  // a new command segment
       Command c;
@@ -104,8 +123,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       changed_at = t;
       next_change = t + hold;
       tracking.restart();
-      if (pushes.uniform() < options.push_probability && hold > 1.0) {
-        const double at = t + pushes.uniform(0.5, hold - 0.5);
+      if (pushes.uniform() < options.push_probability) {  // somewhere in the middle of the segment
+        const double at = t + hold * pushes.uniform(0.25, 0.75);
         const double speed = pushes.uniform(options.push_speed[0], options.push_speed[1]);
         const double angle = pushes.uniform(-std::numbers::pi, std::numbers::pi);
         const std::array<double, 3> dv{speed * std::cos(angle), speed * std::sin(angle), 0.0};
@@ -150,6 +169,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       break;
     }
   }
+  rec.imu.truncate(rec.rows);  // a tick that diverged reached the recorder but not the rows
   return rec;
 }
 
@@ -209,6 +229,10 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
     c.command.insert(c.command.end(), r.command.begin(), r.command.end());
     c.contacts.insert(c.contacts.end(), r.contacts.begin(), r.contacts.end());
     c.state.insert(c.state.end(), r.state.begin(), r.state.end());
+    c.imu.samples_per_row = r.imu.samples_per_row;
+    c.imu.dt = r.imu.dt;
+    c.imu.imu.insert(c.imu.imu.end(), r.imu.imu.begin(), r.imu.imu.end());
+    c.imu.stance_phase.insert(c.imu.stance_phase.end(), r.imu.stance_phase.begin(), r.imu.stance_phase.end());
     seeds.push_back(r.seed);
     episode_info.push_back({{"seed", r.seed},
                             {"task", r.task},
@@ -269,6 +293,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
       {"git_dirty", git.dirty},
       {"policy_config_hash", policy_config_hash(setup.root)},
       {"policy_config_files", policy_files},
+      {"config_file_hashes", config_file_hashes(setup.root)},
       {"counts",
        {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged},
         {"rows_cut_after_fall", s.rows_cut}, {"empty_episodes_dropped", s.empty_dropped}, {"pushes", s.pushes},
@@ -285,7 +310,12 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
         {"time", "rows x 1 float32: s since the episode start"},
         {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
         {"state", "rows int64: the policy FSM state (state_names)"},
-        {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"}}},
+        {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"},
+        {"imu", "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
+                "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
+        {"stance_phase", "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)"}}},
+      {"imu_samples_per_row", c.imu.samples_per_row},
+      {"imu_dt", c.imu.dt},
   };
   if (options.driver != "truth") {
     d.meta["arrays"]["estimate"] = "rows x 4 float32: the driver's estimate of o'";
@@ -334,6 +364,8 @@ void DatasetWriter::commit(const Collection& c) {
   write_npy(tmp_ / "command.npy", c.command.data(), n, 4);
   write_npy(tmp_ / "contacts.npy", c.contacts.data(), n, 4);
   write_npy(tmp_ / "state.npy", c.state);
+  write_npy(tmp_ / "imu.npy", c.imu.imu.data(), n, 1 + 6 * static_cast<int64_t>(c.imu.samples_per_row));
+  write_npy(tmp_ / "stance_phase.npy", c.imu.stance_phase.data(), n, kNumLegs);
   std::error_code ec;
   if (replace_ && fs::exists(out_, ec)) fs::remove_all(out_);
   fs::rename(tmp_, out_);

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/collect/offline_eval.h"
 #include "engine/episode.h"
 #include "estimator/dataset.h"
 
@@ -46,6 +47,7 @@ struct EpisodeRecording {
   std::vector<float> command;   // rows x 4: vx, vy, yaw rate, jump height
   std::vector<float> contacts;  // rows x 4: true foot contacts (FR, FL, RR, RL), 0 or 1
   std::vector<int64_t> state;   // rows: StateId of the policy's FSM
+  ImuRows imu;                  // the IMU extension the estimators saw (samples, stance phase)
   int64_t planned_rows = 0;     // estimator ticks in `seconds`
   bool fell = false;
   double fell_at = -1;          // s
@@ -90,6 +92,7 @@ struct Collection {
   Dataset dataset;                 // obs, priv, episode_start, tasks, meta
   std::vector<float> estimate, time, command, contacts;
   std::vector<int64_t> state;
+  ImuRows imu;
   CollectSummary summary;
 };
 
@@ -99,8 +102,8 @@ void validate_collect_options(const CollectOptions& options);
 Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook = nullptr,
                    std::string* note = nullptr);
 
-// Writes out/ as DESIGN.md's dataset plus the extra arrays (time, command, state, contacts, and
-// estimate when a learned estimator drove). Everything goes to "<out>.tmp" first and is renamed
+// Writes out/ as DESIGN.md's dataset plus the extra arrays (time, command, state, contacts, imu,
+// stance_phase, and estimate when a learned estimator drove). Everything goes to "<out>.tmp" first and is renamed
 // on success. An existing out is an error unless replace is set.
 class DatasetWriter {
  public:

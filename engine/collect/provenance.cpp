@@ -60,9 +60,20 @@ uint64_t hash_named_files(const fs::path& base, const std::vector<fs::path>& fil
 
 std::vector<fs::path> policy_config_files(const fs::path& root) {
   std::vector<fs::path> files = json_files_in(root, "configs/policy");
-  for (auto& f : json_files_in(root, "configs/skills")) files.push_back(f);
   files.push_back("configs/robot.json");
   return files;
+}
+
+nlohmann::json config_file_hashes(const fs::path& root) {
+  std::vector<fs::path> files = json_files_in(root, "configs/policy");
+  for (auto& f : json_files_in(root, "configs/skills")) files.push_back(f);
+  for (const char* f : {"configs/robot.json", "configs/sim.json", "configs/sensors.json", "configs/randomization.json"})
+    files.emplace_back(f);
+  nlohmann::json hashes = nlohmann::json::object();
+  std::error_code ec;
+  for (const auto& f : files)
+    if (fs::is_regular_file(root / f, ec)) hashes[f.generic_string()] = "fnv1a64:" + fnv1a_hex(hash_file(root / f));
+  return hashes;
 }
 
 std::string policy_config_hash(const fs::path& root) {

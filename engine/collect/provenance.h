@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace set {
 
 // 64-bit FNV-1a, as 16 lowercase hex digits.
@@ -15,11 +17,15 @@ uint64_t fnv1a(const void* data, size_t size, uint64_t hash = 0xCBF29CE484222325
 // Hash of a file's bytes; throws std::runtime_error naming the file when it cannot be read.
 uint64_t hash_file(const std::filesystem::path& file, uint64_t hash = 0xCBF29CE484222325ull);
 
-// The files that define the policy's behaviour: configs/policy/*.json, configs/skills/*.json
-// (when present) and configs/robot.json, relative to root, sorted by name.
+// The files that define the walking policy: configs/policy/*.json sorted by name, then
+// configs/robot.json, relative to root. (Skill configs, configs/skills/*.json, are hashed one by
+// one in config_file_hashes: retuning the recovery skill does not change walking data.)
 std::vector<std::filesystem::path> policy_config_files(const std::filesystem::path& root);
 // FNV-1a over each file's relative name and bytes, in that order ("fnv1a64:<hex>").
 std::string policy_config_hash(const std::filesystem::path& root);
+// Every config that shapes the data, each file's own hash: configs/policy/*.json,
+// configs/skills/*.json, robot, sim, sensors, randomization. Missing files are left out.
+nlohmann::json config_file_hashes(const std::filesystem::path& root);
 
 // Hash of a dataset directory: its .npy files in name order, names and bytes ("fnv1a64:<hex>").
 std::string dataset_hash(const std::filesystem::path& dir);

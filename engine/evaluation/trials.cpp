@@ -146,8 +146,8 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
   // A strong sideways shove plus a roll torque knocks the robot onto its side or back.
   const double push_time = rng.uniform(1.5, 2.5);
   double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
-  Push p = push_for_velocity_change({0, side * rng.uniform(1.5, 2.5), 0}, episode->sim().total_mass(), push_time, 0.15);
-  p.torque = {side * -rng.uniform(6.0, 10.0), 0, 0};
+  Push p = push_for_velocity_change({0, side * rng.uniform(2.0, 2.5), 0}, episode->sim().total_mass(), push_time, 0.15);
+  p.torque = {side * -rng.uniform(15.0, 25.0), 0, 0};
   episode->sim().push(p);
   RecoveryResult result;
   double fell_at = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // The user's command to the policy (cmd in o: vx, vy, yaw rate, target jump height, jump signal).
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace set {
@@ -14,6 +15,9 @@ struct Command {
 
 struct CommandRange {
   double vx_lo = -1.0, vx_hi = 2.0, vy = 0.6, yaw_rate = 2.0;
+  // The envelope inside the box: turning at speed asks for a centripetal acceleration |vx·ω|,
+  // and fast running leaves less lateral authority (vy tapers by half from |vx| = 1 to 2 m/s).
+  double centripetal = 1.5;  // m/s², well inside the 0.4 friction floor of the randomization (3.9 m/s²)
 };
 
 // Clamps into the range; returns a description of what was clamped ("" if nothing).
@@ -25,8 +29,10 @@ inline std::string clamp_command(Command& c, const CommandRange& r = {}) {
     v = clipped;
   };
   clip(c.vx, r.vx_lo, r.vx_hi, "vx");
-  clip(c.vy, -r.vy, r.vy, "vy");
-  clip(c.yaw_rate, -r.yaw_rate, r.yaw_rate, "yaw_rate");
+  double vy_max = r.vy * (1.0 - 0.5 * std::clamp(std::abs(c.vx) - 1.0, 0.0, 1.0));
+  clip(c.vy, -vy_max, vy_max, "vy");
+  double yaw_max = std::min(r.yaw_rate, r.centripetal / std::max(std::abs(c.vx), 1e-3));
+  clip(c.yaw_rate, -yaw_max, yaw_max, "yaw_rate");
   return what;
 }
 

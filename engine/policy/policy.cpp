@@ -13,7 +13,7 @@ Policy::Policy(const PolicyConfig& config) : config_(config) {
   states_[static_cast<int>(StateId::StandUp)] = std::make_unique<StandUp>(config);
   states_[static_cast<int>(StateId::Stand)] = std::make_unique<Stand>(config);
   states_[static_cast<int>(StateId::Locomotion)] = std::make_unique<Locomotion>(config);
-  states_[static_cast<int>(StateId::Recover)] = std::make_unique<Recover>(config);
+  states_[static_cast<int>(StateId::Recover)] = std::make_unique<Recover>(config.recover);
   // StateId::Skill: the jump skills plug in here (Policy II).
   reset();
 }

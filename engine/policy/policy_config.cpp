@@ -55,6 +55,7 @@ PolicyConfig load_policy_config(const std::filesystem::path& root) {
   PolicyConfig c;
   c.locomotion = load_locomotion_config(root / "configs/policy/locomotion.json");
   c.stand = load_stand_config(root / "configs/policy/stand.json");
+  c.recover = load_recover_config(root / "configs/skills/recover.json");
   return c;
 }
 

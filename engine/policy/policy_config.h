@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "engine/policy/command.h"
+#include "engine/policy/recover_config.h"
 
 namespace set {
 
@@ -43,6 +44,7 @@ struct StandConfig {
 struct PolicyConfig {
   LocomotionConfig locomotion;
   StandConfig stand;
+  RecoverConfig recover;
   CommandRange command_range;
   std::array<double, 3> stand_pose{0, 0.8, -1.5};
   double mass = 8.52;                 // kg, the nominal robot
@@ -51,7 +53,7 @@ struct PolicyConfig {
 
 LocomotionConfig load_locomotion_config(const std::filesystem::path& file);
 StandConfig load_stand_config(const std::filesystem::path& file);
-// configs/policy/{locomotion,stand}.json under root.
+// configs/policy/{locomotion,stand}.json and configs/skills/recover.json under root.
 PolicyConfig load_policy_config(const std::filesystem::path& root);
 
 }  // namespace set

@@ -6,9 +6,6 @@
 namespace set {
 
 namespace {
-constexpr std::array<double, 3> kFold{0.0, 1.38, -2.5};
-constexpr double kFoldTime = 0.8, kRollTime = 0.6, kSettleTime = 0.6;
-constexpr std::array<double, 3> kKp{60, 80, 60}, kKd{2.5, 2.0, 1.5};
 
 std::array<double, kNumJoints> measured(const RobotView& view) {
   std::array<double, kNumJoints> q{};
@@ -17,22 +14,21 @@ std::array<double, kNumJoints> measured(const RobotView& view) {
   return q;
 }
 
-// Legs on the side that is up swing over the top to push the robot over (an "elbow swing").
-std::array<double, kNumJoints> roll_pose(int direction) {
-  std::array<double, kNumJoints> q = uniform_pose(kFold);
+bool is_left(int leg) { return leg == 1 || leg == 3; }
+
+// One pose for the pushing side and one for the other, abad mirrored outward.
+std::array<double, kNumJoints> sided_pose(bool push_left, const std::array<double, 3>& push,
+                                          const std::array<double, 3>& other) {
+  std::array<double, kNumJoints> q{};
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    bool left = leg == 1 || leg == 3;
-    bool pushing = (direction > 0) == left;
-    if (pushing) {
-      q[3 * leg] = left ? 0.68 : -0.68;
-      q[3 * leg + 1] = -0.9;
-      q[3 * leg + 2] = -0.6;
-    } else {
-      q[3 * leg] = left ? -0.6 : 0.6;
-    }
+    const auto& p = is_left(leg) == push_left ? push : other;
+    q[3 * leg] = (is_left(leg) ? 1.0 : -1.0) * p[0];
+    q[3 * leg + 1] = p[1];
+    q[3 * leg + 2] = p[2];
   }
   return q;
 }
+
 }  // namespace
 
 void Recover::begin(Phase phase, const RobotView& view, double now) {
@@ -45,36 +41,42 @@ void Recover::enter(const RobotView& view) { begin(Phase::Fold, view, 0.0); }
 
 JointTargets Recover::run(const PolicyTick& tick) {
   const RobotView& view = tick.view;
+  const RecoverConfig& c = config_;
   double t = tick.time_in_state - phase_start_;
   auto ramp = [&](const std::array<double, kNumJoints>& goal, double duration) {
     double s = std::clamp(t / duration, 0.0, 1.0);
     s = s * s * (3 - 2 * s);
     std::array<double, kNumJoints> pose{};
     for (int k = 0; k < kNumJoints; ++k) pose[k] = from_[k] + s * (goal[k] - from_[k]);
-    return joint_pose_targets(pose, kKp, kKd);
+    return joint_pose_targets(pose, c.kp, c.kd);
   };
+  const auto fold = uniform_pose(c.fold_pose);
   switch (phase_) {
     case Phase::Fold:
-      if (t >= kFoldTime + 0.3) {
-        if (view.upright < 0.5) {
-          // Roll towards the side the robot already leans to: gravity's body-y tells which.
-          roll_direction_ = view.gravity.y() > 0 ? 1 : -1;
-          begin(Phase::RollOver, view, tick.time_in_state);
+      if (t >= c.fold_time + c.fold_settle) {
+        if (view.upright < c.stand_up_cos) {
+          // Gravity's body-y says which side is nearer the ground (+y: the left side).
+          bool left_low = view.gravity.y() > 0;
+          push_left_ = c.push_low_side ? left_low : !left_low;
+          begin(Phase::Reach, view, tick.time_in_state);
         } else {
           begin(Phase::Done, view, tick.time_in_state);
         }
       }
-      return ramp(uniform_pose(kFold), kFoldTime);
-    case Phase::RollOver:
-      if (t >= kRollTime) begin(Phase::Settle, view, tick.time_in_state);
-      return ramp(roll_pose(roll_direction_), kRollTime * 0.5);
+      return ramp(fold, c.fold_time);
+    case Phase::Reach:
+      if (t >= c.reach_time) begin(Phase::Snap, view, tick.time_in_state);
+      return ramp(sided_pose(push_left_, c.push_reach, c.other_reach), 0.8 * c.reach_time);
+    case Phase::Snap:
+      if (t >= c.snap_ramp + c.snap_hold) begin(Phase::Settle, view, tick.time_in_state);
+      return ramp(sided_pose(push_left_, c.push_snap, c.other_snap), c.snap_ramp);
     case Phase::Settle:
-      if (t >= kSettleTime) begin(Phase::Fold, view, tick.time_in_state);
-      return ramp(uniform_pose(kFold), kSettleTime * 0.7);
+      if (t >= c.settle_time) begin(Phase::Fold, view, tick.time_in_state);
+      return ramp(fold, 0.7 * c.settle_time);
     case Phase::Done:
       break;
   }
-  return joint_pose_targets(uniform_pose(kFold), kKp, kKd);
+  return joint_pose_targets(fold, c.kp, c.kd);
 }
 
 std::optional<StateId> Recover::next(const PolicyTick&) const {

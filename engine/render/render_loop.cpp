@@ -70,7 +70,8 @@ void RenderLoop::run() {
     bool pose_changed = status.pose_seq != last_pose;
     auto now = Clock::now();
     bool watched = viewers_ > 0;
-    bool want = last_pose == 0 || camera_changed || (pose_changed && (watched || now - last_frame > std::chrono::seconds(1)));
+    bool want =
+        last_pose == 0 || camera_changed || (pose_changed && (watched || now - last_frame > std::chrono::seconds(1)));
     if (!want) {
       session_.wait_pose(status.pose_seq, std::chrono::milliseconds(50));
       continue;

@@ -18,7 +18,7 @@ struct CameraPose {
 };
 
 constexpr CameraPose kCameras[] = {
-    {"track", 135, -18, 1.4, true}, {"side", 90, -8, 1.6, true},    {"front", 180, -8, 1.6, true},
+    {"track", 135, -18, 1.4, true}, {"side", 90, -8, 1.6, true},     {"front", 180, -8, 1.6, true},
     {"top", 90, -89, 2.2, true},    {"fixed", 120, -25, 4.0, false},
 };
 
@@ -71,9 +71,12 @@ Renderer::Renderer(const mjModel* model, int trunk_body, const RenderOptions& op
   mjv_defaultOption(&option_);
   mjr_defaultContext(&context_);
   mjv_makeScene(model_, &scene_, 2000);
+  scene_.flags[mjRND_SHADOW] = options_.shadows ? 1 : 0;
+  scene_.flags[mjRND_REFLECTION] = options_.reflections ? 1 : 0;
   mjr_makeContext(model_, &context_, mjFONTSCALE_150);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
-  if (context_.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("MuJoCo: the off-screen buffer is not available");
+  if (context_.currentBuffer != mjFB_OFFSCREEN)
+    throw std::runtime_error("MuJoCo: the off-screen buffer is not available");
   rgb_.resize(static_cast<size_t>(3) * options_.width * options_.height);
   jpeg_ = tjInitCompress();
   if (!jpeg_) throw std::runtime_error("libturbojpeg: tjInitCompress failed");

@@ -3,11 +3,11 @@
 // owns its own mjModel copy (off-screen buffer size and quality set before the GL context is
 // made) and its own mjData, filled from a qpos copy: it never touches the sim's mjData.
 // Every call must come from the thread that constructed it (the GL context is current there).
+#include <mujoco/mujoco.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 namespace set::render {
 
@@ -16,6 +16,9 @@ struct RenderOptions {
   int offsamples = -1;            // MSAA samples; -1 keeps the model's (scene.xml: 0)
   int shadowsize = -1;            // shadow map size; -1 keeps the model's (scene.xml: 1024)
   int jpeg_quality = 80;
+  bool shadows = true;
+  // The floor's reflectance is 0.05: barely visible, but a second pass over the robot in llvmpipe.
+  bool reflections = false;
 };
 
 // track: follows the trunk from behind-left; side, front, top: follow it from fixed directions;

@@ -12,9 +12,9 @@
 namespace set::session {
 
 struct Frame {
-  uint64_t seq = 0;             // 1, 2, ... per published frame
-  double sim_time = 0;          // s, the sim time of the pose it shows
-  uint64_t pose_seq = 0;        // the pose snapshot it was rendered from
+  uint64_t seq = 0;       // 1, 2, ... per published frame
+  double sim_time = 0;    // s, the sim time of the pose it shows
+  uint64_t pose_seq = 0;  // the pose snapshot it was rendered from
   std::chrono::steady_clock::time_point rendered_at;
   int width = 0, height = 0;
   std::string camera;

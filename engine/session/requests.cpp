@@ -50,10 +50,14 @@ std::optional<std::array<double, 3>> named_push_direction(const std::string& nam
 
 const char* skill_name(Skill skill) {
   switch (skill) {
-    case Skill::Jump: return "jump";
-    case Skill::Backflip: return "backflip";
-    case Skill::Sideflip: return "sideflip";
-    case Skill::None: break;
+    case Skill::Jump:
+      return "jump";
+    case Skill::Backflip:
+      return "backflip";
+    case Skill::Sideflip:
+      return "sideflip";
+    case Skill::None:
+      break;
   }
   return "none";
 }
@@ -95,7 +99,8 @@ Request request_from_event(const nlohmann::json& event, const CommandRange& rang
                            const std::string& where) {
   if (!event.is_object()) throw std::invalid_argument(where + "must be an object");
   auto type_it = event.find("type");
-  if (type_it == event.end() || !type_it->is_string()) throw std::invalid_argument(where + "type: missing or not a string");
+  if (type_it == event.end() || !type_it->is_string())
+    throw std::invalid_argument(where + "type: missing or not a string");
   std::string type = *type_it;
   if (type == "command") {
     allow_only(event, {"t", "type", "vx", "vy", "yaw_rate"}, where);
@@ -115,8 +120,14 @@ Request request_from_event(const nlohmann::json& event, const CommandRange& rang
     return SkillReq{*skill_from_name(*s), h};
   }
   if (type == "push") {
-    allow_only(event, {"t", "type", "dv", "force", "direction", "duration"}, where);
+    allow_only(event, {"t", "type", "dv", "force", "direction", "duration", "frame"}, where);
     PushRequest p;
+    if (event.contains("frame")) {
+      const auto& f = event["frame"];
+      if (!f.is_string() || (f != "heading" && f != "world"))
+        throw std::invalid_argument(where + "frame: must be heading (default) or world");
+      p.world_frame = f == "world";
+    }
     if (event.contains("dv") == event.contains("force"))
       throw std::invalid_argument(where + "dv: give exactly one of dv (m/s) or force (N)");
     p.kind = event.contains("dv") ? PushKind::VelocityChange : PushKind::Force;
@@ -127,7 +138,8 @@ Request request_from_event(const nlohmann::json& event, const CommandRange& rang
       auto named = named_push_direction(d);
       if (!named) throw std::invalid_argument(where + "direction: unknown name (front, back, left, right, up, down)");
       p.direction = *named;
-    } else if (d.is_array() && d.size() == 3 && std::all_of(d.begin(), d.end(), [](auto& x) { return x.is_number(); })) {
+    } else if (d.is_array() && d.size() == 3 &&
+               std::all_of(d.begin(), d.end(), [](auto& x) { return x.is_number(); })) {
       for (int i = 0; i < 3; ++i) p.direction[i] = d[i].template get<double>();
     } else {
       throw std::invalid_argument(where + "direction: must be [x, y, z] or a name");
@@ -148,8 +160,9 @@ Request request_from_event(const nlohmann::json& event, const CommandRange& rang
 ScenarioRequest parse_scenario(const nlohmann::json& scenario, const CommandRange& range,
                                const EstimatorLookup& estimator, const std::function<bool(Skill)>& skill_available) {
   if (!scenario.is_object()) throw std::invalid_argument("scenario: must be a JSON object");
-  allow_only(scenario, {"format", "seed", "duration", "randomization", "initial", "estimator", "events", "name",
-                        "description"}, "scenario: ");
+  allow_only(scenario,
+             {"format", "seed", "duration", "randomization", "initial", "estimator", "events", "name", "description"},
+             "scenario: ");
   ScenarioRequest r;
   auto seed = scenario.find("seed");
   if (seed == scenario.end() || !seed->is_number_integer() || (!seed->is_number_unsigned() && seed->get<int64_t>() < 0))
@@ -175,8 +188,9 @@ ScenarioRequest parse_scenario(const nlohmann::json& scenario, const CommandRang
       throw std::invalid_argument(where + "skill: '" + skill_name(s->skill) + "' is not available yet in the policy");
     r.events.push_back(ev);
   }
-  std::stable_sort(r.events.begin(), r.events.end(),
-                   [](const nlohmann::json& a, const nlohmann::json& b) { return a["t"].get<double>() < b["t"].get<double>(); });
+  std::stable_sort(r.events.begin(), r.events.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a["t"].get<double>() < b["t"].get<double>();
+  });
   return r;
 }
 

@@ -4,13 +4,12 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/policy/command.h"
 
@@ -29,6 +28,7 @@ struct PushRequest {
   double magnitude = 0.5;                    // m/s (velocity change) or N (force)
   std::array<double, 3> direction{1, 0, 0};  // heading frame: x forward, y left, z up (yaw only)
   double duration = 0.1;                     // s
+  bool world_frame = false;                  // direction in world axes instead (a drag on the video)
 };
 // front | back | left | right | up | down, in the heading frame; nullopt for any other name.
 std::optional<std::array<double, 3>> named_push_direction(const std::string& name);
@@ -36,25 +36,41 @@ std::optional<std::array<double, 3>> named_push_direction(const std::string& nam
 // Limits every request is checked against (the server reports them in its errors).
 struct Limits {
   static constexpr double kSpeedMin = 0.1, kSpeedMax = 2.0;
-  static constexpr double kPushDvMax = 3.0;       // m/s
-  static constexpr double kPushForceMax = 400.0;  // N
+  static constexpr double kPushDvMax = 3.0;                                 // m/s
+  static constexpr double kPushForceMax = 400.0;                            // N
   static constexpr double kPushDurationMin = 0.01, kPushDurationMax = 1.0;  // s
   static constexpr double kJumpHeightMin = 0.2, kJumpHeightMax = 1.0;       // m, trunk-CoM apex
   static constexpr int kStepTicksMax = 5000;
 };
 
-const char* skill_name(Skill skill);            // jump | backflip | sideflip
+const char* skill_name(Skill skill);  // jump | backflip | sideflip
 std::optional<Skill> skill_from_name(const std::string& name);
 
-
-struct CommandRequest { Command command; };
-struct SkillReq { Skill skill; double height; };  // height < 0: keep the current target
-struct PushReq { PushRequest push; };
-struct EstimatorRequest { int index; };
-struct PauseRequest { bool paused; };
-struct StepRequest { int ticks; };
-struct SpeedRequest { double speed; };
-struct ResetRequest { uint64_t seed; };
+struct CommandRequest {
+  Command command;
+};
+struct SkillReq {
+  Skill skill;
+  double height;
+};  // height < 0: keep the current target
+struct PushReq {
+  PushRequest push;
+};
+struct EstimatorRequest {
+  int index;
+};
+struct PauseRequest {
+  bool paused;
+};
+struct StepRequest {
+  int ticks;
+};
+struct SpeedRequest {
+  double speed;
+};
+struct ResetRequest {
+  uint64_t seed;
+};
 struct ScenarioRequest {
   uint64_t seed = 0;
   std::vector<nlohmann::json> events;  // checked, sorted by "t"

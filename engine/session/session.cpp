@@ -12,7 +12,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 // Wraps an estimator to time its update() (the "estimator latency" of the telemetry).
 class TimedEstimator : public Estimator {
@@ -94,7 +96,8 @@ void Session::stop() {
 
 int Session::estimator_index(const std::string& name) const {
   auto it = std::find(estimator_names_.begin(), estimator_names_.end(), name);
-  if (it == estimator_names_.end() && name == "set") it = std::find(estimator_names_.begin(), estimator_names_.end(), "set:all");
+  if (it == estimator_names_.end() && name == "set")
+    it = std::find(estimator_names_.begin(), estimator_names_.end(), "set:all");
   return it == estimator_names_.end() ? -1 : static_cast<int>(it - estimator_names_.begin());
 }
 
@@ -162,16 +165,17 @@ uint64_t Session::set_speed(double speed) {
   return submit(SpeedRequest{speed});
 }
 
-uint64_t Session::reset(std::optional<uint64_t> seed) {
-  return submit(ResetRequest{seed ? *seed : status().seed});
-}
+uint64_t Session::reset(std::optional<uint64_t> seed) { return submit(ResetRequest{seed ? *seed : status().seed}); }
 
 uint64_t Session::load_scenario(const nlohmann::json& scenario) {
-  ScenarioRequest r = parse_scenario(scenario, command_range_, [this](const std::string& name) {
-    int i = estimator_index(name);
-    if (i < 0) throw std::invalid_argument("estimator '" + name + "' is not loaded in this session");
-    return i;
-  }, [this](Skill s) { return skill_available(s); });
+  ScenarioRequest r = parse_scenario(
+      scenario, command_range_,
+      [this](const std::string& name) {
+        int i = estimator_index(name);
+        if (i < 0) throw std::invalid_argument("estimator '" + name + "' is not loaded in this session");
+        return i;
+      },
+      [this](Skill s) { return skill_available(s); });
   return submit(std::move(r));
 }
 
@@ -272,7 +276,7 @@ void Session::apply(const Request& request) {
   } else if (auto* r = std::get_if<PushReq>(&request)) {
     const PushRequest& p = r->push;
     const double* R = sim.data()->xmat + 9 * trunk_body_;
-    double yaw = std::atan2(R[3], R[0]), c = std::cos(yaw), s = std::sin(yaw);
+    double yaw = p.world_frame ? 0.0 : std::atan2(R[3], R[0]), c = std::cos(yaw), s = std::sin(yaw);
     std::array<double, 3> world{c * p.direction[0] - s * p.direction[1], s * p.direction[0] + c * p.direction[1],
                                 p.direction[2]};
     Push push;
@@ -289,7 +293,8 @@ void Session::apply(const Request& request) {
     record_event({{"type", "push"},
                   {p.kind == PushKind::VelocityChange ? "dv" : "force", p.magnitude},
                   {"direction", p.direction},
-                  {"duration", p.duration}});
+                  {"duration", p.duration},
+                  {"frame", p.world_frame ? "world" : "heading"}});
   } else if (auto* r = std::get_if<EstimatorRequest>(&request)) {
     episode_->set_driver(r->index);
     record_event({{"type", "estimator"}, {"name", estimator_names_[r->index]}});
@@ -326,7 +331,8 @@ void Session::apply_due_scenario_events() {
   while (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].at("t").get<double>() <= t + 1e-9) {
     const auto& event = scheduled_[next_scheduled_++];
     try {
-      apply(request_from_event(event, command_range_, [this](const std::string& name) { return estimator_index(name); }));
+      apply(
+          request_from_event(event, command_range_, [this](const std::string& name) { return estimator_index(name); }));
     } catch (const std::exception&) {
       // Checked at load; an event that cannot apply now (e.g. a skill gone) is skipped.
     }

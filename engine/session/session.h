@@ -12,14 +12,13 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <variant>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/episode.h"
 #include "engine/session/frame_slot.h"
@@ -137,7 +136,10 @@ class Session {
   const FrameSlot& frames() const { return frames_; }
 
  private:
-  struct Queued { uint64_t id; Request request; };
+  struct Queued {
+    uint64_t id;
+    Request request;
+  };
 
   uint64_t submit(Request request);
   void run();

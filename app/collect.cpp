@@ -1,0 +1,91 @@
+// set-inspector collect: roll out the policy (truth driving by default) and write a dataset.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "common/paths.h"
+#include "engine/collect/collector.h"
+#include "engine/collect/progress_bar.h"
+#include "engine/collect/tasks.h"
+#include "engine/estimator_factory.h"
+
+namespace set::app {
+
+int collect(const Argv& argv) {
+  const std::vector<cli::Flag> flags = {
+      {"task", "NAME", "walk, jump, backflip, sideflip, or all (every task the policy has)", "walk"},
+      {"episodes", "N", "episodes to roll out", ""},
+      {"seed", "S", "dataset seed; episode i gets derive_seed(\"collect-<task>\", S, i)", "1"},
+      {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},
+      {"seconds", "T", "episode length in seconds (shorter when it falls)", "20"},
+      {"threads", "N", "worker threads (the dataset is the same for any count)", "2"},
+      {"driver", "NAME", "estimator driving the policy: truth (the paper's stage-2 data) or any other, "
+                         "e.g. set:walk, to measure it in the loop", "truth"},
+      {"force", "", "replace DIR if it exists", ""},
+      {"quiet", "", "no progress bar", ""},
+  };
+  cli::Args args(flags, argv);
+  if (args.help()) {
+    std::cout << cli::usage("collect",
+                            "Roll the policy out through randomized commands (held 2-5 s), occasional pushes,\n"
+                            "sensor noise and domain randomization, and write a dataset (obs.npy, priv.npy,\n"
+                            "episode_start.npy, extras and meta.json; DESIGN.md's format). Rows after a fall are cut.",
+                            flags);
+    return 0;
+  }
+  CollectOptions options;
+  options.task = args.str("task");
+  if (!is_task_name(options.task))
+    throw cli::UsageError("unknown --task '" + options.task + "' (" + join(task_names()) + ")");
+  try {
+    select_tasks(options.task);
+  } catch (const TaskUnavailable& e) {
+    throw cli::UsageError(e.what());
+  }
+  if (!args.has("episodes")) throw cli::UsageError("--episodes N is required");
+  options.episodes = static_cast<int>(args.integer("episodes", 1, 1000000));
+  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  options.seconds = args.number("seconds", 0.1, 3600);
+  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  options.progress = !args.on("quiet");
+  options.driver = args.str("driver");
+  if (!args.has("out") || args.str("out").empty()) throw cli::UsageError("--out DIR is required");
+  try {
+    parse_estimator_name(options.driver);
+  } catch (const EstimatorError& e) {
+    throw cli::UsageError(std::string("--driver: ") + e.what());
+  }
+
+  CollectSetup setup;
+  setup.root = default_root();
+  setup.engine = load_engine_config(setup.root);
+  setup.policy = policy_config_for(setup.engine);
+  if (options.driver != "truth") {  // fail now, not in the first episode, on missing weights
+    if (!is_builtin_estimator(options.driver))
+      for (const auto& note : make_estimator(options.driver, setup.root).notes) std::cerr << "note: " << note << "\n";
+  }
+  DatasetWriter writer(args.str("out"), args.on("force"));  // a bad --out fails here, before any work
+
+  if (const std::string note = select_tasks(options.task).note; !note.empty()) std::cerr << "note: " << note << "\n";
+  const auto start = std::chrono::steady_clock::now();
+  Collection c = collect(setup, options);
+  writer.commit(c);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const CollectSummary& s = c.summary;
+  std::printf("wrote %s: %d episodes (%s), %lld rows, %s of collection with %d thread%s\n", args.str("out").c_str(),
+              s.episodes - s.empty_dropped, options.task.c_str(), static_cast<long long>(s.rows),
+              format_duration(seconds).c_str(), options.threads, options.threads == 1 ? "" : "s");
+  std::printf("driver %s; falls %d (rows cut after them: %lld, diverged %d); pushes %d; reset triggers %d (false: %d)\n",
+              options.driver.c_str(), s.falls, static_cast<long long>(s.rows_cut), s.diverged, s.pushes,
+              s.reset_triggers, s.false_resets);
+  std::printf("velocity tracking (stride-averaged, 1 s after each command change): vx %.3f  vy %.3f m/s  yaw %.3f rad/s\n",
+              s.tracking_rmse[0], s.tracking_rmse[1], s.tracking_rmse[2]);
+  if (options.driver != "truth")
+    std::printf("driver estimate RMSE (in the loop): h %.4f m  vx %.4f  vy %.4f  vz %.4f m/s\n", s.estimate_rmse[0],
+                s.estimate_rmse[1], s.estimate_rmse[2], s.estimate_rmse[3]);
+  return 0;
+}
+
+}  // namespace set::app

@@ -1,0 +1,158 @@
+// set-inspector serve: the live sim, the renderer and the web server, until SIGINT/SIGTERM.
+#include <pthread.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "common/paths.h"
+#include "engine/estimator_factory.h"
+#include "engine/render/render_loop.h"
+#include "engine/session/session.h"
+#include "web/server.h"
+
+namespace set::app {
+
+namespace {
+
+// kf and the learned estimators (with their weight files) from engine/estimator_factory.h; one that
+// cannot be made is left out with a note, and the session lists it as missing.
+session::Session::EstimatorFactory learned_estimators(const std::filesystem::path& root,
+                                                      std::vector<std::string>& notes) {
+  return [root, &notes](const std::string& name, const Episode&) -> std::unique_ptr<Estimator> {
+    try {
+      MadeEstimator made = make_estimator(name, root);
+      for (const auto& n : made.notes) notes.push_back(name + ": " + n);
+      return std::move(made.estimator);
+    } catch (const std::exception& e) {
+      notes.push_back(name + ": " + e.what());
+      return nullptr;
+    }
+  };
+}
+
+// Every estimator that can be made now, plus the bare learned kinds (listed as missing without weights).
+std::vector<std::string> wanted_estimators(const std::filesystem::path& root) {
+  std::vector<std::string> names = available_estimators(root);
+  for (const char* kind : {"set", "mlp"}) {
+    bool any = false;
+    for (const auto& n : names) any |= n == kind || n.rfind(std::string(kind) + ":", 0) == 0;
+    if (!any) names.push_back(kind);
+  }
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+int serve(const Argv& argv) {
+  const std::vector<cli::Flag> flags = {
+      {"host", "ADDR", "address to bind (127.0.0.1: this machine only; see the README for an SSH tunnel)", "127.0.0.1"},
+      {"port", "N", "TCP port", "8080"},
+      {"scenario", "FILE", "play this scenario file (seed and timed events) from the start", ""},
+      {"seed", "N", "episode seed", "1"},
+      {"estimator", "NAME", "estimator that drives the policy at start", "truth"},
+      {"speed", "X", "sim speed factor, 0.1 to 2", "1"},
+      {"width", "PX", "video width", "640"},
+      {"height", "PX", "video height", "480"},
+      {"fps", "N", "most video frames per second", "30"},
+      {"shadows", "", "render shadows (about 2x the software-rendering cost: ~35 vs ~17 ms a frame at 640x480)", ""},
+      {"max-viewers", "N", "stream clients of each kind (video, telemetry); 503 beyond", "16"},
+  };
+  cli::Args args(flags, argv);
+  if (args.help()) {
+    std::cout << cli::usage("serve",
+                            "Start the web inspector: the robot runs live in real time; open the printed URL for\n"
+                            "video, estimated-vs-true plots and controls. Stops on Ctrl-C or SIGTERM.",
+                            flags);
+    return 0;
+  }
+  web::ServerOptions server_options;
+  server_options.host = args.str("host");
+  server_options.port = static_cast<int>(args.integer("port", 1, 65535));
+  server_options.max_stream_clients = static_cast<int>(args.integer("max-viewers", 1, 256));
+  server_options.static_dir = default_root() / "web" / "static";
+  server_options.uplot_dir = default_root() / "node_modules" / "uplot" / "dist";
+  render::RenderOptions render_options;
+  render_options.width = static_cast<int>(args.integer("width", 16, 1920));
+  render_options.height = static_cast<int>(args.integer("height", 16, 1080));
+  if (render_options.width % 2 || render_options.height % 2) throw cli::UsageError("--width and --height must be even");
+  double fps = args.number("fps", 1, 60);
+  render_options.shadows = args.on("shadows");
+  session::SessionOptions session_options;
+  session_options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 53));
+  session_options.driver = args.str("estimator");
+  session_options.speed = args.number("speed", session::Limits::kSpeedMin, session::Limits::kSpeedMax);
+  nlohmann::json scenario;
+  if (args.has("scenario") && !args.str("scenario").empty()) {
+    std::ifstream in(args.str("scenario"));
+    if (!in) throw cli::UsageError("--scenario: cannot read " + args.str("scenario"));
+    try {
+      scenario = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(args.str("scenario") + ": " + e.what());
+    }
+  }
+
+  // Refuse early, before the sim starts, if another server answers on the port.
+  if (web::port_answers(server_options.host, server_options.port))
+    throw std::runtime_error("port " + std::to_string(server_options.port) + " on " + server_options.host +
+                             " already answers: another server runs there (choose one with --port)");
+
+  // Threads started from here on inherit this mask: SIGINT/SIGTERM arrive only in sigtimedwait below.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  EngineConfig engine = load_engine_config(default_root());
+  std::vector<std::string> estimator_notes;
+  session::Session live(engine, policy_config_for(engine), wanted_estimators(default_root()), session_options,
+                        learned_estimators(default_root(), estimator_notes));
+  if (!scenario.is_null()) live.load_scenario(scenario);  // throws with the key at fault
+  render::RenderLoop video(live, render_options, fps);
+  web::Server server(live, &video, server_options);
+  int port = server.bind();
+  live.start();
+  video.start();
+  server.start();
+
+  std::printf("serve: http://%s:%d/  (driver %s, estimators %s)\n", server_options.host.c_str(), port,
+              live.status().driver.c_str(), joined(live.estimator_names()).c_str());
+  if (!live.missing_estimators().empty())
+    std::printf("serve: not loaded (no weights or not built yet): %s\n", joined(live.missing_estimators()).c_str());
+  for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
+  std::printf("serve: skills: %s\n",
+              live.skill_available(Skill::Jump) ? "jump, backflip, sideflip" : "none yet (jump buttons answer 409)");
+  if (!server.uplot_available())
+    std::printf("serve: uPlot not installed (npm ci): the dashboard falls back to simple canvas plots\n");
+  for (int i = 0; i < 100 && !video.ready(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (!video.failure().empty()) std::printf("serve: no video: %s\n", video.failure().c_str());
+  std::fflush(stdout);
+
+  siginfo_t info;
+  timespec tick{0, 200'000'000};
+  while (sigtimedwait(&stop_signals, &info, &tick) < 0) {
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  std::printf("serve: %s, stopping\n", info.si_signo == SIGINT ? "SIGINT" : "SIGTERM");
+  std::fflush(stdout);
+  server.stop();
+  video.stop();
+  live.stop();
+  std::printf("serve: stopped in %.0f ms\n",
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+
+}  // namespace set::app

@@ -1,0 +1,81 @@
+// set-inspector tune: offline black-box tuning of a skill's keyframes (cross-entropy method),
+// with truth driving plus noise and randomization; writes configs/skills/NAME.json.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "common/paths.h"
+#include "engine/episode.h"
+#include "engine/tuning/cem.h"
+#include "engine/tuning/recover_objective.h"
+
+namespace set::app {
+
+int tune(const Argv& argv) {
+  const std::vector<cli::Flag> flags = {
+      {"skill", "NAME", "recover (jump, backflip, sideflip come with Policy II)", "recover"},
+      {"iterations", "N", "CEM iterations", "12"},
+      {"population", "N", "candidates per iteration", "24"},
+      {"elites", "N", "candidates kept to refit the search distribution", "6"},
+      {"trials", "N", "episodes per candidate (side and back alternate)", "6"},
+      {"seed", "S", "tuning seed: candidates and episodes derive from it", "1"},
+      {"threads", "N", "worker threads", "2"},
+      {"out", "FILE", "where to write the tuned config (default: configs/skills/NAME.json)", ""},
+  };
+  cli::Args args(flags, argv);
+  if (args.help()) {
+    std::cout << cli::usage("tune", "Tune a skill's keyframes offline with the cross-entropy method, truth driving\n"
+                                    "with sensor noise and randomization on. Deterministic for a seed.", flags);
+    return 0;
+  }
+  std::string skill = args.str("skill");
+  if (skill == "jump" || skill == "backflip" || skill == "sideflip") {
+    std::cerr << "set-inspector tune: skill '" << skill << "' needs Policy II, not built yet\n";
+    return 2;
+  }
+  if (skill != "recover") throw cli::UsageError("unknown --skill '" + skill + "' (recover)");
+  CemOptions options;
+  options.iterations = static_cast<int>(args.integer("iterations", 1, 1000));
+  options.population = static_cast<int>(args.integer("population", 2, 1000));
+  options.elites = std::min(options.population, static_cast<int>(args.integer("elites", 1, 1000)));
+  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  const int trials = static_cast<int>(args.integer("trials", 1, 1000));
+  std::filesystem::path out = args.str("out").empty() ? default_root() / "configs/skills/recover.json" : std::filesystem::path(args.str("out"));
+
+  TrialSetup setup;
+  setup.engine = load_engine_config(default_root());
+  setup.policy = policy_config_for(setup.engine);
+  RecoverConfig start = setup.policy.recover;
+  auto bounds = RecoverConfig::bounds();
+  std::vector<double> stddev;
+  for (const auto& b : bounds) stddev.push_back(0.25 * (b[1] - b[0]));
+  RecoverScore baseline = score_recover(setup, start, trials, options.seed);
+  std::printf("tune recover: start config succeeds %.0f%% (score %.3f); %d iterations x %d candidates x %d trials\n",
+              100 * baseline.success_rate, baseline.score, options.iterations, options.population, trials);
+  auto objective = [&](const std::vector<double>& x, int) {
+    RecoverConfig c = start;
+    c.from_vector(x);
+    return score_recover(setup, c, trials, options.seed).score;
+  };
+  auto result = cem_maximize(start.to_vector(), stddev, bounds, objective, options, [](const CemIteration& it) {
+    std::printf("  iteration %3d: best %.3f, elite mean %.3f, best so far %.3f\n", it.iteration + 1, it.best,
+                it.elite_mean, it.best_so_far);
+    std::fflush(stdout);
+  });
+  RecoverConfig best = start;
+  best.from_vector(result.best);
+  RecoverScore final_score = score_recover(setup, best, trials, options.seed);
+  if (final_score.score <= baseline.score) {
+    std::printf("tune recover: no candidate beat the start config; %s left unchanged\n", out.c_str());
+    return 0;
+  }
+  save_recover_config(best, out);
+  std::printf("tune recover: best succeeds %.0f%% in %.2f s on average (score %.3f); wrote %s\n",
+              100 * final_score.success_rate, final_score.mean_time, final_score.score, out.c_str());
+  return 0;
+}
+
+}  // namespace set::app

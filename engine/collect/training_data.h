@@ -1,0 +1,39 @@
+#pragma once
+// The datasets a model is trained on: one or more dataset directories concatenated in the order
+// given (their episodes keep their tasks), with the provenance recorded in the weight file.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "estimator/dataset.h"
+
+namespace set {
+
+struct DatasetSource {
+  std::filesystem::path dir;
+  std::string hash;                // dataset_hash(dir): the .npy files
+  std::string policy_config_hash;  // from its meta.json ("" when it records none)
+  std::string git_revision;
+  std::string task;
+  int episodes = 0;
+  int64_t rows = 0;
+  nlohmann::json to_json() const;
+};
+
+struct TrainingData {
+  Dataset dataset;
+  std::vector<DatasetSource> sources;
+  // The policy config hash the data came from: the one every source agrees on, "mixed" when
+  // they differ, "" when none records it.
+  std::string policy_config_hash() const;
+};
+
+// Throws FormatError naming the directory (missing, bad, dims that differ between sources).
+TrainingData load_training_data(const std::vector<std::filesystem::path>& dirs);
+
+// "a,b,c" -> {"a", "b", "c"}; empty items are an error (std::invalid_argument).
+std::vector<std::string> split_list(const std::string& text, const std::string& what);
+
+}  // namespace set

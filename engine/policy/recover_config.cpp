@@ -1,0 +1,87 @@
+#include "engine/policy/recover_config.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/config_reader.h"
+
+namespace set {
+
+namespace {
+constexpr std::array<double, 2> kAbad{-0.68, 0.68}, kHip{-1.0, 3.1}, kKnee{-2.53, -0.52};
+}
+
+std::vector<double> RecoverConfig::to_vector() const {
+  std::vector<double> v;
+  for (const auto* pose : {&push_reach, &push_snap, &other_reach, &other_snap}) v.insert(v.end(), pose->begin(), pose->end());
+  v.insert(v.end(), {reach_time, snap_ramp, snap_hold, push_low_side ? 1.0 : -1.0});
+  return v;
+}
+
+void RecoverConfig::from_vector(const std::vector<double>& v) {
+  auto b = bounds();
+  auto at = [&](size_t i) { return std::clamp(v[i], b[i][0], b[i][1]); };
+  size_t i = 0;
+  for (auto* pose : {&push_reach, &push_snap, &other_reach, &other_snap})
+    for (auto& x : *pose) x = at(i++);
+  reach_time = at(i++);
+  snap_ramp = at(i++);
+  snap_hold = at(i++);
+  push_low_side = at(i++) > 0;
+}
+
+std::vector<std::array<double, 2>> RecoverConfig::bounds() {
+  std::vector<std::array<double, 2>> b;
+  for (int pose = 0; pose < 4; ++pose) b.insert(b.end(), {kAbad, kHip, kKnee});
+  b.insert(b.end(), {{0.2, 1.5}, {0.03, 0.5}, {0.2, 1.5}, {-1.0, 1.0}});
+  return b;
+}
+
+RecoverConfig load_recover_config(const std::filesystem::path& file) {
+  auto r = ConfigReader::from_file(file);
+  RecoverConfig c;
+  c.fold_pose = r.numbers<3>("fold_pose", -3.2, 3.2);
+  c.fold_time = r.number("fold_time", 0.05, 5);
+  c.fold_settle = r.number("fold_settle", 0, 5);
+  c.push_reach = r.numbers<3>("push_reach", -3.2, 3.2);
+  c.push_snap = r.numbers<3>("push_snap", -3.2, 3.2);
+  c.other_reach = r.numbers<3>("other_reach", -3.2, 3.2);
+  c.other_snap = r.numbers<3>("other_snap", -3.2, 3.2);
+  c.reach_time = r.number("reach_time", 0.01, 5);
+  c.snap_ramp = r.number("snap_ramp", 0.01, 5);
+  c.snap_hold = r.number("snap_hold", 0.01, 5);
+  c.settle_time = r.number("settle_time", 0.01, 5);
+  c.push_low_side = r.boolean("push_low_side");
+  c.stand_up_cos = r.number("stand_up_cos", -1, 1);
+  c.kp = r.numbers<3>("kp", 0, 500);
+  c.kd = r.numbers<3>("kd", 0, 50);
+  r.finish();
+  return c;
+}
+
+void save_recover_config(const RecoverConfig& c, const std::filesystem::path& file) {
+  nlohmann::ordered_json j;
+  j["_comment"] = "Reset-policy keyframes; tuned by: set-inspector tune --skill recover (README). Poses: abad (outward +), hip, knee in rad.";
+  j["fold_pose"] = c.fold_pose;
+  j["fold_time"] = c.fold_time;
+  j["fold_settle"] = c.fold_settle;
+  j["push_reach"] = c.push_reach;
+  j["push_snap"] = c.push_snap;
+  j["other_reach"] = c.other_reach;
+  j["other_snap"] = c.other_snap;
+  j["reach_time"] = c.reach_time;
+  j["snap_ramp"] = c.snap_ramp;
+  j["snap_hold"] = c.snap_hold;
+  j["settle_time"] = c.settle_time;
+  j["push_low_side"] = c.push_low_side;
+  j["stand_up_cos"] = c.stand_up_cos;
+  j["kp"] = c.kp;
+  j["kd"] = c.kd;
+  std::ofstream out(file);
+  if (!out) throw ConfigError(file.string() + ": cannot write");
+  out << j.dump(2) << "\n";
+}
+
+}  // namespace set

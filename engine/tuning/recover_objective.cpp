@@ -1,0 +1,49 @@
+#include "engine/tuning/recover_objective.h"
+
+#include <algorithm>
+
+#include "common/random.h"
+
+namespace set {
+
+RecoverTrial recover_trial(const TrialSetup& setup, const RecoverConfig& config, InitialPose pose, uint64_t seed,
+                           double time_limit) {
+  PolicyConfig policy = setup.policy;
+  policy.recover = config;
+  Episode episode(setup.engine, policy);
+  episode.add_builtin_estimator(setup.estimator);
+  episode.reset(seed, pose, StateId::Recover);
+  RecoverTrial trial;
+  const Sim& sim = episode.sim();
+  while (sim.time() < time_limit) {
+    episode.tick();
+    trial.best_upright = std::max(trial.best_upright, sim.data()->xmat[9 * sim.index().trunk_body + 8]);
+    if (episode.policy().state() == StateId::Locomotion && !has_fallen(sim) && sim.truth().h > 0.2) {
+      trial.time_to_stand = sim.time();
+      break;
+    }
+  }
+  return trial;
+}
+
+RecoverScore score_recover(const TrialSetup& setup, const RecoverConfig& config, int trials, uint64_t seed,
+                           double time_limit) {
+  RecoverScore s;
+  int successes = 0;
+  double time_sum = 0;
+  for (int i = 0; i < trials; ++i) {
+    InitialPose pose = i % 2 ? InitialPose::Back : InitialPose::Side;
+    RecoverTrial trial = recover_trial(setup, config, pose, derive_seed("tune-recover", seed, i), time_limit);
+    s.mean_best_upright += trial.best_upright / trials;
+    if (trial.time_to_stand >= 0) {
+      ++successes;
+      time_sum += trial.time_to_stand;
+    }
+  }
+  s.success_rate = trials ? static_cast<double>(successes) / trials : 0;
+  s.mean_time = successes ? time_sum / successes : time_limit;
+  s.score = s.success_rate - 0.1 * s.mean_time + 0.3 * s.mean_best_upright;
+  return s;
+}
+
+}  // namespace set

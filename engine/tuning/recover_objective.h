@@ -1,0 +1,30 @@
+#pragma once
+// How well a reset policy works: from lying on the side and on the back (alternating), with
+// noise and randomization on and truth driving, the share of trials back on its feet in
+// Locomotion within the time limit, minus a small penalty for the time it took, plus a small
+// reward for how close to upright it got.
+#include <cstdint>
+
+#include "engine/evaluation/trials.h"
+
+namespace set {
+
+struct RecoverScore {
+  double score = 0;
+  double success_rate = 0;
+  double mean_time = 0;  // s, of the successful trials
+  double mean_best_upright = 0;  // best cos(tilt) reached per trial: shapes the search before any success
+};
+
+RecoverScore score_recover(const TrialSetup& setup, const RecoverConfig& config, int trials, uint64_t seed,
+                           double time_limit = 8.0);
+
+struct RecoverTrial {
+  double time_to_stand = -1;  // s, or < 0 if it did not stand in time
+  double best_upright = -1;   // the largest cos(tilt) reached
+};
+// One trial: starts in pose with the policy in Recover.
+RecoverTrial recover_trial(const TrialSetup& setup, const RecoverConfig& config, InitialPose pose, uint64_t seed,
+                           double time_limit);
+
+}  // namespace set

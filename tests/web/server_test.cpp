@@ -1,0 +1,480 @@
+// The web server against a live session on an ephemeral loopback port: every route's happy path
+// and bad input, the SSE and MJPEG streams, the viewer cap, and a prompt stop.
+#include "web/server.h"
+
+#include "common/paths.h"
+#include "engine/render/render_loop.h"
+#include "engine/session/session.h"
+
+// After the engine headers (see web/server_context.h).
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+namespace set::web {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+struct Live {
+  std::unique_ptr<session::Session> session;
+  std::unique_ptr<render::RenderLoop> video;
+  std::unique_ptr<Server> server;
+  int port = 0;
+
+  explicit Live(bool start_video = true, int max_viewers = 16) {
+    EngineConfig engine = load_engine_config(project_root());
+    session = std::make_unique<session::Session>(
+        engine, policy_config_for(engine), std::vector<std::string>{"truth", "none", "set"}, session::SessionOptions{});
+    render::RenderOptions ro;
+    ro.width = 320, ro.height = 240;  // small: the tests check the protocol, not the picture
+    video = std::make_unique<render::RenderLoop>(*session, ro, 30);
+    ServerOptions so;
+    so.port = 0;
+    so.max_stream_clients = max_viewers;
+    so.max_body_bytes = 4096;
+    so.static_dir = project_root() / "web" / "static";
+    so.uplot_dir = project_root() / "node_modules" / "uplot" / "dist";
+    server = std::make_unique<Server>(*session, video.get(), so);
+    port = server->bind();
+    session->start();
+    if (start_video) video->start();
+    server->start();
+  }
+  ~Live() {
+    server->stop();
+    video->stop();
+    session->stop();
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(10, 0);
+    c.set_connection_timeout(5, 0);
+    return c;
+  }
+  json wait_state() const {
+    auto c = client();
+    for (auto give_up = Clock::now() + 30s; Clock::now() < give_up; std::this_thread::sleep_for(20ms)) {
+      auto r = c.Get("/api/state");
+      if (r && r->status == 200) return json::parse(r->body);
+    }
+    ADD_FAILURE() << "/api/state never answered 200";
+    return {};
+  }
+};
+
+// One server for the tests that do not stop or starve it.
+class ServerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    live_ = new Live();
+    live_->wait_state();
+  }
+  static void TearDownTestSuite() {
+    delete live_;
+    live_ = nullptr;
+  }
+  httplib::Result post(const std::string& path, const std::string& body) {
+    auto c = live_->client();
+    return c.Post(path.c_str(), body, "application/json");
+  }
+  json post_ok(const std::string& path, const json& body) {
+    auto r = post(path, body.dump());
+    EXPECT_TRUE(r) << path;
+    if (!r) return {};
+    EXPECT_EQ(r->status, 200) << path << " " << body.dump() << " -> " << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    return json::parse(r->body);
+  }
+  // A 4xx with a JSON body {"error": ...}; returns the body.
+  json post_refused(const std::string& path, const std::string& body, int status) {
+    auto r = post(path, body);
+    EXPECT_TRUE(r) << path;
+    if (!r) return {};
+    EXPECT_EQ(r->status, status) << path << " " << body << " -> " << r->body;
+    json j = json::parse(r->body, nullptr, false);
+    EXPECT_TRUE(j.is_object() && j.contains("error")) << r->body;
+    return j;
+  }
+  json state() {
+    auto c = live_->client();
+    auto r = c.Get("/api/state");
+    EXPECT_TRUE(r && r->status == 200);
+    return r ? json::parse(r->body) : json{};
+  }
+  static Live* live_;
+};
+Live* ServerTest::live_ = nullptr;
+
+TEST(ServerStart, StateAnswers503WithRetryAfterUntilTheFirstFrameExists) {
+  Live live(/*start_video=*/false);
+  auto c = live.client();
+  auto r = c.Get("/api/state");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503);
+  EXPECT_TRUE(r->has_header("Retry-After"));
+  EXPECT_TRUE(json::parse(r->body).contains("error"));
+  live.video->start();
+  json s = live.wait_state();
+  EXPECT_GE(s["video"]["frame_seq"].get<int>(), 1);
+}
+
+TEST(ServerStart, RefusesAPortThatAlreadyAnswers) {
+  Live live;
+  EXPECT_TRUE(port_answers("127.0.0.1", live.port));
+  ServerOptions so;
+  so.port = live.port;
+  Server second(*live.session, nullptr, so);
+  EXPECT_THROW(second.bind(), std::runtime_error);
+}
+
+TEST_F(ServerTest, StateDescribesTheSession) {
+  json s = state();
+  EXPECT_EQ(s["estimators"], json({"truth", "none"}));
+  EXPECT_EQ(s["missing_estimators"], json({"set"}));
+  EXPECT_EQ(s["skills"]["backflip"], false);
+  EXPECT_TRUE(s["cameras"].size() >= 4u);
+  EXPECT_TRUE(s["video"]["available"].get<bool>());
+  EXPECT_TRUE(s.contains("real_time_factor"));
+  EXPECT_TRUE(s.contains("state"));
+}
+
+TEST_F(ServerTest, CommandAppliesAndKeepsFieldsLeftOut) {
+  json r = post_ok("/api/command", {{"vx", 0.3}, {"vy", 0.1}, {"yaw_rate", -0.2}});
+  EXPECT_TRUE(r["applied"].get<bool>());
+  post_ok("/api/command", {{"vx", 0.0}});
+  json s = state();
+  EXPECT_DOUBLE_EQ(s["command"]["vx"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(s["command"]["vy"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(s["command"]["yaw_rate"].get<double>(), -0.2);
+  post_ok("/api/command", {{"vx", 0.0}, {"vy", 0.0}, {"yaw_rate", 0.0}});
+}
+
+TEST_F(ServerTest, BadCommandsGet400NamingTheField) {
+  EXPECT_EQ(post_refused("/api/command", R"({"vx": 9})", 400)["field"], "vx");
+  EXPECT_EQ(post_refused("/api/command", R"({"vy": "fast"})", 400)["field"], "vy");
+  EXPECT_EQ(post_refused("/api/command", R"({"vx": 0.1, "warp": 1})", 400)["field"], "warp");
+  post_refused("/api/command", R"({"vx": 0.1)", 400);                                             // malformed
+  post_refused("/api/command", R"([1, 2, 3])", 400);                                              // not an object
+  post_refused("/api/command", "", 400);                                                          // nothing to set
+  EXPECT_EQ(post_refused("/api/command", R"({"yaw_rate": 1e999})", 400).value("field", ""), "");  // not JSON
+}
+
+TEST_F(ServerTest, JumpIsCheckedThenAnswers409UntilThePolicyHasSkills) {
+  json j = post_refused("/api/jump", R"({"type": "backflip"})", 409);
+  EXPECT_NE(j["error"].get<std::string>().find("not available yet"), std::string::npos);
+  EXPECT_EQ(j["skill"], "backflip");
+  post_refused("/api/jump", R"({"type": "jump", "height": 0.5})", 409);
+  EXPECT_EQ(post_refused("/api/jump", R"({"type": "moonwalk"})", 400)["field"], "type");
+  EXPECT_EQ(post_refused("/api/jump", R"({"type": "jump", "height": 7})", 400)["field"], "height");
+  EXPECT_EQ(post_refused("/api/jump", R"({})", 400)["field"], "type");
+}
+
+TEST_F(ServerTest, PushTakesVelocityChangeOrForceWithADirection) {
+  post_ok("/api/push", {{"dv", 0.3}, {"direction", "left"}, {"duration", 0.05}});
+  post_ok("/api/push", {{"force", 20}, {"direction", {1, 0, 0}}, {"duration", 0.1}});
+  post_ok("/api/push", {{"dv", 0.2}});  // default direction front, default duration
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.2, "force": 10})", 400)["field"], "dv");
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 50})", 400)["field"], "dv");
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.5, "direction": "sideways"})", 400)["field"], "direction");
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.5, "direction": [0, 0, 0]})", 400)["field"], "direction");
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.5, "direction": [1, 0]})", 400)["field"], "direction");
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.5, "duration": 0})", 400)["field"], "duration");
+  EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.5, "t": 1})", 400)["field"], "t");
+}
+
+TEST_F(ServerTest, EstimatorSwitchesByNameAmongLoadedOnes) {
+  post_ok("/api/estimator", {{"name", "none"}});
+  EXPECT_EQ(state()["driver"], "none");
+  post_ok("/api/estimator", {{"name", "truth"}});
+  EXPECT_EQ(state()["driver"], "truth");
+  post_refused("/api/estimator", R"({"name": "set"})", 409);  // known, but no weights here
+  EXPECT_EQ(post_refused("/api/estimator", R"({"name": "oracle"})", 400)["field"], "name");
+  EXPECT_EQ(post_refused("/api/estimator", R"({"name": 3})", 400)["field"], "name");
+}
+
+TEST_F(ServerTest, SimPauseStepSpeedResume) {
+  post_ok("/api/sim", {{"action", "pause"}});
+  json a = state();
+  EXPECT_TRUE(a["paused"].get<bool>());
+  post_ok("/api/sim", {{"action", "step"}});
+  post_ok("/api/sim", {{"action", "step"}, {"value", 10}});
+  json b = state();
+  EXPECT_NEAR(b["time"].get<double>() - a["time"].get<double>(), 11 * live_->session->policy_dt(), 1e-9);
+  post_ok("/api/sim", {{"action", "speed"}, {"value", 0.5}});
+  EXPECT_DOUBLE_EQ(state()["speed"].get<double>(), 0.5);
+  post_ok("/api/sim", {{"action", "speed"}, {"value", 1}});
+  post_ok("/api/sim", {{"action", "resume"}});
+  EXPECT_FALSE(state()["paused"].get<bool>());
+  EXPECT_EQ(post_refused("/api/sim", R"({"action": "speed", "value": 3})", 400)["field"], "value");
+  EXPECT_EQ(post_refused("/api/sim", R"({"action": "speed"})", 400)["field"], "value");
+  EXPECT_EQ(post_refused("/api/sim", R"({"action": "step", "value": 0.5})", 400)["field"], "value");
+  EXPECT_EQ(post_refused("/api/sim", R"({"action": "rewind"})", 400)["field"], "action");
+}
+
+TEST_F(ServerTest, ResetTakesASeedAndCameraTakesAName) {
+  post_ok("/api/reset", {{"seed", 5}});
+  EXPECT_EQ(state()["seed"], 5);
+  post_ok("/api/reset", json::object());  // the same seed again
+  EXPECT_EQ(state()["seed"], 5);
+  EXPECT_EQ(post_refused("/api/reset", R"({"seed": -1})", 400)["field"], "seed");
+  EXPECT_EQ(post_refused("/api/reset", R"({"seed": "one"})", 400)["field"], "seed");
+  post_ok("/api/camera", {{"name", "side"}});
+  EXPECT_EQ(state()["video"]["camera"], "side");
+  post_ok("/api/camera", {{"name", "track"}});
+  EXPECT_EQ(post_refused("/api/camera", R"({"name": "drone"})", 400)["field"], "name");
+}
+
+TEST_F(ServerTest, ScenarioExportsAndLoads) {
+  post_ok("/api/reset", {{"seed", 11}});
+  post_ok("/api/command", {{"vx", 0.2}});
+  auto c = live_->client();
+  auto r = c.Get("/api/scenario");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  json sc = json::parse(r->body);
+  EXPECT_EQ(sc["seed"], 11);
+  ASSERT_FALSE(sc["events"].empty());
+  EXPECT_EQ(sc["events"][0]["type"], "command");
+  post_ok("/api/scenario", sc);
+  EXPECT_EQ(state()["seed"], 11);
+  EXPECT_EQ(post_refused("/api/scenario", R"({"seed": 1, "events": [{"t": 0, "type": "teleport"}]})", 400)["field"],
+            "events[0].type");
+  post_ok("/api/command", {{"vx", 0.0}});
+}
+
+TEST_F(ServerTest, TelemetryCsvHasAHeaderRowAndARowPerSample) {
+  std::this_thread::sleep_for(300ms);
+  auto c = live_->client();
+  auto r = c.Get("/api/telemetry.csv");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/csv");
+  std::string header = r->body.substr(0, r->body.find('\n'));
+  EXPECT_EQ(header.rfind("seq,episode,t,state,driver,", 0), 0u) << header;
+  EXPECT_NE(header.find("h_true"), std::string::npos);
+  EXPECT_NE(header.find("h_none"), std::string::npos);
+  EXPECT_NE(header.find("latency_us_truth"), std::string::npos);
+  size_t lines = std::count(r->body.begin(), r->body.end(), '\n');
+  EXPECT_GE(lines, 3u);
+}
+
+TEST_F(ServerTest, RecordAnswers501Json) {
+  json j = post_refused("/api/record", "{}", 501);
+  EXPECT_NE(j["error"].get<std::string>().find("not built yet"), std::string::npos);
+}
+
+TEST_F(ServerTest, ErrorsAreJsonFor404And405And413) {
+  auto c = live_->client();
+  auto r = c.Get("/api/nothing-here");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_TRUE(json::parse(r->body).contains("error"));
+  r = c.Get("/api/command");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 405);
+  EXPECT_TRUE(json::parse(r->body).contains("error"));
+  std::string big = R"({"vx": 0.1, "pad": ")" + std::string(10000, 'x') + "\"}";
+  r = c.Post("/api/command", big, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413);
+  EXPECT_TRUE(json::parse(r->body).contains("error")) << r->body;
+  r = c.Post("/api/nothing", "{}", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_TRUE(json::parse(r->body).contains("error"));
+}
+
+TEST_F(ServerTest, StaticFilesComeFromWebStaticOnlyWithoutTraversal) {
+  auto c = live_->client();
+  auto r = c.Get("/");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_NE(r->body.find("<html"), std::string::npos);
+  for (const char* bad :
+       {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/..%2fCMakeLists.txt", "/vendor/uplot/../../../package.json",
+        "/.git/config", "/app.js/../../web/server.cpp", "/vendor/uplot/package.json", "/index.html%00.js"}) {
+    r = c.Get(bad);
+    ASSERT_TRUE(r) << bad;
+    EXPECT_GE(r->status, 400) << bad;
+    EXPECT_LT(r->status, 500) << bad;
+    EXPECT_EQ(r->body.find("cmake_minimum_required"), std::string::npos) << bad;
+  }
+}
+
+// Reads a stream for `seconds`, handing each chunk to on_data; returns the response headers.
+httplib::Headers read_stream(const Live& live, const std::string& path, double seconds,
+                             const std::function<bool(const char*, size_t)>& on_data, int* status = nullptr) {
+  auto c = live.client();
+  httplib::Headers headers;
+  auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  auto r = c.Get(
+      path.c_str(),
+      [&](const httplib::Response& res) {
+        headers = res.headers;
+        if (status) *status = res.status;
+        return true;
+      },
+      [&](const char* data, size_t n) { return on_data(data, n) && Clock::now() < until; });
+  return headers;
+}
+
+TEST_F(ServerTest, EventsAreServerSentEventsWithSamplesAtTheEstimatorRate) {
+  std::string text;
+  auto t0 = Clock::now();
+  auto headers = read_stream(*live_, "/events", 2.0, [&](const char* d, size_t n) {
+    text.append(d, n);
+    return true;
+  });
+  double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  auto type = headers.find("Content-Type");
+  ASSERT_NE(type, headers.end());
+  EXPECT_EQ(type->second, "text/event-stream");
+  EXPECT_EQ(headers.count("Content-Encoding"), 0u);
+  // Messages end with a blank line; each is one "data:" line holding {"samples": [...]}.
+  size_t messages = 0, samples = 0, pos = 0;
+  double last_t = -1;
+  bool first_message = true;
+  while (true) {
+    size_t end = text.find("\n\n", pos);
+    if (end == std::string::npos) break;
+    std::string msg = text.substr(pos, end - pos);
+    pos = end + 2;
+    if (msg.rfind(":", 0) == 0) continue;  // heartbeat comment
+    ASSERT_EQ(msg.rfind("data: ", 0), 0u) << msg.substr(0, 80);
+    ASSERT_EQ(msg.find('\n'), std::string::npos) << "more than one line in a message";
+    json j = json::parse(msg.substr(6));
+    ASSERT_TRUE(j["samples"].is_array());
+    bool backlog = first_message;
+    first_message = false;
+    if (!backlog) ++messages;
+    for (const auto& s : j["samples"]) {
+      if (!backlog) ++samples;
+      EXPECT_EQ(s["truth"].size(), 4u);
+      EXPECT_TRUE(s["est"].contains("truth") && s["est"].contains("none"));
+      EXPECT_TRUE(s.contains("state") && s.contains("contacts") && s.contains("rtf") && s.contains("lat_us"));
+      double t = s["t"].get<double>();
+      if (s["episode"] == j["samples"][0]["episode"]) {
+        EXPECT_GT(t, last_t);
+      }
+      last_t = t;
+    }
+  }
+  // The first message holds up to 2 s of backlog: the rates count the others.
+  double rtf = state()["real_time_factor"].get<double>();
+  std::printf("[ SSE      ] %zu messages, %zu samples in %.2f s (real-time factor %.2f)\n", messages, samples, wall,
+              rtf);
+  EXPECT_GE(messages / wall, 10.0);
+  EXPECT_GE(samples / wall, 0.8 * 50 * std::min(1.0, rtf));
+}
+
+TEST_F(ServerTest, VideoIsMjpegWithFrameSeqAndSimTimeInEachPart) {
+  std::string data;
+  auto headers = read_stream(*live_, "/video.mjpg", 1.5, [&](const char* d, size_t n) {
+    data.append(d, n);
+    return true;
+  });
+  ASSERT_NE(headers.find("Content-Type"), headers.end());
+  EXPECT_EQ(headers.find("Content-Type")->second, "multipart/x-mixed-replace; boundary=setframe");
+  ASSERT_EQ(data.rfind("--setframe\r\n", 0), 0u) << "the stream opens with a boundary";
+  size_t pos = std::string("--setframe\r\n").size();
+  int parts = 0;
+  long last_seq = 0;
+  while (true) {
+    size_t head_end = data.find("\r\n\r\n", pos);
+    if (head_end == std::string::npos) break;
+    std::string head = data.substr(pos, head_end - pos);
+    auto value = [&](const std::string& key) {
+      size_t k = head.find(key + ": ");
+      if (k == std::string::npos) return std::string();
+      size_t e = head.find("\r\n", k);
+      return head.substr(k + key.size() + 2, e == std::string::npos ? std::string::npos : e - k - key.size() - 2);
+    };
+    ASSERT_EQ(value("Content-Type"), "image/jpeg") << head;
+    ASSERT_FALSE(value("X-Sim-Time").empty()) << head;
+    long seq = std::stol(value("X-Frame-Seq"));
+    size_t length = std::stoul(value("Content-Length"));
+    size_t body = head_end + 4;
+    if (data.size() < body + length + 14) break;  // the last part may be cut off
+    EXPECT_EQ(static_cast<unsigned char>(data[body]), 0xFF);
+    EXPECT_EQ(static_cast<unsigned char>(data[body + 1]), 0xD8);
+    EXPECT_EQ(static_cast<unsigned char>(data[body + length - 1]), 0xD9);
+    ASSERT_EQ(data.compare(body + length, 14, "\r\n--setframe\r\n"), 0) << "the boundary follows each frame at once";
+    EXPECT_GE(seq, last_seq);
+    last_seq = seq;
+    ++parts;
+    pos = body + length + 14;
+  }
+  std::printf("[ MJPEG    ] %d parts in 1.5 s at 320x240\n", parts);
+  EXPECT_GE(parts, 3);
+}
+
+TEST(ServerLimits, TheViewerPastTheCapGets503AndTheSimKeepsRunning) {
+  const int cap = 16;
+  Live live(true, cap);
+  live.wait_state();
+  std::atomic<bool> release{false};
+  std::atomic<int> open{0};
+  std::vector<std::thread> viewers;
+  for (int i = 0; i < cap; ++i) {
+    viewers.emplace_back([&] {
+      bool counted = false;
+      read_stream(live, "/video.mjpg", 60.0, [&](const char*, size_t) {
+        if (!counted) counted = true, ++open;
+        while (!release) std::this_thread::sleep_for(10ms);
+        return false;
+      });
+    });
+  }
+  for (auto give_up = Clock::now() + 30s; open < cap && Clock::now() < give_up;) std::this_thread::sleep_for(20ms);
+  ASSERT_EQ(open.load(), cap);
+  auto c = live.client();
+  auto r = c.Get("/video.mjpg");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503);
+  EXPECT_TRUE(r->has_header("Retry-After"));
+  EXPECT_NE(json::parse(r->body)["error"].get<std::string>().find("too many"), std::string::npos);
+  // REST still answers while every stream slot is taken.
+  auto s = c.Get("/api/state");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->status, 200);
+  double t0 = json::parse(s->body)["time"].get<double>();
+  std::this_thread::sleep_for(200ms);
+  EXPECT_GT(json::parse(c.Get("/api/state")->body)["time"].get<double>(), t0);
+  release = true;
+  for (auto& v : viewers) v.join();
+}
+
+TEST(ServerStop, StopsPromptlyWithStreamsOpen) {
+  auto live = std::make_unique<Live>();
+  live->wait_state();
+  std::atomic<int> open{0};
+  std::vector<std::thread> clients;
+  for (const char* path : {"/events", "/video.mjpg", "/events", "/video.mjpg"}) {
+    clients.emplace_back([&, path] {
+      bool counted = false;
+      read_stream(*live, path, 60.0, [&](const char*, size_t) {
+        if (!counted) counted = true, ++open;
+        return true;
+      });
+    });
+  }
+  for (auto give_up = Clock::now() + 30s; open < 4 && Clock::now() < give_up;) std::this_thread::sleep_for(20ms);
+  ASSERT_EQ(open.load(), 4);
+  auto t0 = Clock::now();
+  live->server->stop();
+  double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  std::printf("[ STOP     ] server stopped in %.0f ms with 4 streams open\n", ms);
+  EXPECT_LT(ms, 20000);  // a hang guard (10× the 2 s target); the figure is printed above
+  for (auto& c : clients) c.join();
+  live.reset();
+}
+
+}  // namespace
+}  // namespace set::web

@@ -1,0 +1,227 @@
+// The REST API, one row per route. Handlers check the body (web/json_body.h), call the session
+// and answer JSON; the wrapper in server.cpp turns thrown errors into 4xx JSON answers.
+#include <chrono>
+
+#include "engine/render/renderer.h"
+#include "web/json_body.h"
+#include "web/server_context.h"
+#include "web/telemetry_format.h"
+
+namespace set::web {
+
+namespace {
+
+using namespace std::chrono_literals;
+using session::Limits;
+
+// Every POST answers once its request applied at a tick boundary (or says it is still queued).
+void accepted(ServerContext& ctx, httplib::Response& res, uint64_t id,
+              nlohmann::json extra = nlohmann::json::object()) {
+  bool applied = ctx.session.wait_applied(id, 250ms);
+  extra["ok"] = true;
+  extra["id"] = id;
+  extra["applied"] = applied;
+  extra["time"] = ctx.session.status().scenario_time;
+  json_reply(res, extra);
+}
+
+nlohmann::json video_json(ServerContext& ctx) {
+  render::RenderLoop* v = ctx.video;
+  auto frame = ctx.session.frames().latest();
+  nlohmann::json j = {{"available", v && (!v->ready() || v->failure().empty())},
+                      {"viewers", ctx.video_clients.load()},
+                      {"max_viewers", ctx.options.max_stream_clients}};
+  if (v) {
+    auto st = v->stats();
+    j["camera"] = v->camera();
+    j["fps"] = st.fps;
+    j["render_ms"] = std::round(st.render_ms * 100) / 100;
+    j["jpeg_ms"] = std::round(st.jpeg_ms * 100) / 100;
+    j["width"] = v->options().width;
+    j["height"] = v->options().height;
+    if (!v->failure().empty()) j["failure"] = v->failure();
+  }
+  if (frame) {
+    j["frame_seq"] = frame->seq;
+    j["frame_time"] = frame->sim_time;
+    j["frame_age_ms"] =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame->rendered_at).count();
+  }
+  return j;
+}
+
+void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+  bool renderer_failed = ctx.video && ctx.video->ready() && !ctx.video->failure().empty();
+  if (!ctx.session.frames().latest() && !renderer_failed && ctx.video) {
+    res.set_header("Retry-After", "1");
+    return json_error(res, 503, "starting: no video frame yet");
+  }
+  session::SessionStatus st = ctx.session.status();
+  nlohmann::json skills = nlohmann::json::object();
+  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+    skills[session::skill_name(s)] = ctx.session.skill_available(s);
+  std::vector<std::string> notes;
+  bool uplot = std::filesystem::is_regular_file(ctx.options.uplot_dir / "uPlot.iife.min.js");
+  if (!uplot) notes.push_back("uPlot not installed (run npm ci): the dashboard draws simple canvas plots");
+  for (const auto& m : ctx.session.missing_estimators()) notes.push_back("estimator " + m + " not loaded (no weights)");
+  if (renderer_failed) notes.push_back("no video: " + ctx.video->failure());
+  json_reply(res, {{"time", st.scenario_time},
+                   {"paused", st.paused},
+                   {"speed", st.speed},
+                   {"real_time_factor", st.real_time_factor},
+                   {"state", st.state},
+                   {"driver", st.driver},
+                   {"seed", st.seed},
+                   {"episode", st.episode},
+                   {"command",
+                    {{"vx", st.command.vx},
+                     {"vy", st.command.vy},
+                     {"yaw_rate", st.command.yaw_rate},
+                     {"jump_height", st.command.jump_height}}},
+                   {"reset_triggers", st.reset_triggers},
+                   {"divergences", st.divergences},
+                   {"last_sample", st.last_sample},
+                   {"applied_request", st.applied_request},
+                   {"estimators", ctx.session.estimator_names()},
+                   {"missing_estimators", ctx.session.missing_estimators()},
+                   {"skills", skills},
+                   {"cameras", render::camera_names()},
+                   {"video", video_json(ctx)},
+                   {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},
+                   {"plots", uplot ? "uplot" : "canvas"},
+                   {"notes", notes},
+                   {"limits",
+                    {{"speed", {Limits::kSpeedMin, Limits::kSpeedMax}},
+                     {"push_dv", Limits::kPushDvMax},
+                     {"push_force", Limits::kPushForceMax},
+                     {"push_duration", {Limits::kPushDurationMin, Limits::kPushDurationMax}},
+                     {"jump_height", {Limits::kJumpHeightMin, Limits::kJumpHeightMax}}}}});
+}
+
+void get_api(ServerContext&, const httplib::Request&, httplib::Response& res) {
+  nlohmann::json list = nlohmann::json::array();
+  list.push_back({{"method", "GET"}, {"path", "/events"}, {"summary", "SSE telemetry: data: {\"samples\": [...]}"}});
+  list.push_back({{"method", "GET"}, {"path", "/video.mjpg"}, {"summary", "MJPEG video (X-Frame-Seq, X-Sim-Time)"}});
+  for (const Route& r : routes()) list.push_back({{"method", r.method}, {"path", r.path}, {"summary", r.summary}});
+  json_reply(res, {{"routes", list}});
+}
+
+void get_telemetry_csv(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+  res.set_header("Content-Disposition", "attachment; filename=\"telemetry.csv\"");
+  res.set_content(telemetry_csv(ctx.session.samples_after(0), ctx.session.estimator_names()), "text/csv");
+}
+
+void get_scenario(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+  res.set_header("Content-Disposition", "attachment; filename=\"scenario.json\"");
+  res.set_content(ctx.session.scenario().dump(2), "application/json");
+}
+
+void post_command(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"vx", "vy", "yaw_rate"});
+  if (!body.has("vx") && !body.has("vy") && !body.has("yaw_rate"))
+    throw HttpError(400, "vx", "give at least one of vx, vy, yaw_rate");
+  Command now = ctx.session.status().command;  // fields left out keep their value
+  auto field = [&](const char* name, double current) {
+    if (!body.has(name)) return current;
+    if (!body.json()[name].is_number()) throw HttpError(400, name, std::string(name) + ": must be a number");
+    return body.json()[name].get<double>();
+  };
+  accepted(ctx, res,
+           ctx.session.set_command(field("vx", now.vx), field("vy", now.vy), field("yaw_rate", now.yaw_rate)));
+}
+
+void post_jump(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"type", "height"});
+  std::string type = body.string("type", {"jump", "backflip", "sideflip"});
+  std::optional<double> height;
+  if (body.has("height")) height = body.number("height", Limits::kJumpHeightMin, Limits::kJumpHeightMax, "m");
+  Skill skill = *session::skill_from_name(type);
+  if (!ctx.session.skill_available(skill)) {
+    json_reply(res,
+               {{"error", "skill not available yet: the policy has no " + type + " skill in this version"},
+                {"status", 409},
+                {"field", "type"},
+                {"skill", type}},
+               409);
+    return;
+  }
+  accepted(ctx, res, ctx.session.request_skill(skill, height), {{"skill", type}});
+}
+
+void post_push(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"dv", "force", "direction", "duration", "frame"});
+  nlohmann::json event = body.json();
+  event["type"] = "push";
+  session::Request r = session::request_from_event(event, {}, {});
+  accepted(ctx, res, ctx.session.push(std::get<session::PushReq>(r).push));
+}
+
+void post_estimator(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"name"});
+  std::string name = body.string("name");
+  accepted(ctx, res, ctx.session.set_estimator(name), {{"driver", name}});
+}
+
+void post_sim(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"action", "value"});
+  std::string action = body.string("action", {"pause", "resume", "step", "speed"});
+  if (action == "pause") return accepted(ctx, res, ctx.session.pause());
+  if (action == "resume") return accepted(ctx, res, ctx.session.resume());
+  if (action == "step")
+    return accepted(ctx, res, ctx.session.step(static_cast<int>(body.integer("value", 1, Limits::kStepTicksMax, 1))));
+  if (!body.has("value")) throw HttpError(400, "value", "value: missing (the speed factor, 0.1 to 2)");
+  accepted(ctx, res, ctx.session.set_speed(body.number("value", Limits::kSpeedMin, Limits::kSpeedMax, "x")));
+}
+
+void post_reset(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"seed"});
+  std::optional<uint64_t> seed;
+  if (body.has("seed")) seed = static_cast<uint64_t>(body.integer("seed", 0, (1LL << 53)));
+  accepted(ctx, res, ctx.session.reset(seed));
+}
+
+void post_camera(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"name"});
+  std::string name = body.string("name", render::camera_names());
+  if (!ctx.video) throw HttpError(409, "name", "no renderer in this server");
+  ctx.video->set_camera(name);
+  json_reply(res, {{"ok", true}, {"camera", name}});
+}
+
+void post_scenario(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  nlohmann::json scenario;
+  try {
+    scenario = nlohmann::json::parse(req.body);
+  } catch (const nlohmann::json::exception& e) {
+    throw HttpError(400, "", std::string("malformed JSON: ") + e.what());
+  }
+  accepted(ctx, res, ctx.session.load_scenario(scenario));
+}
+
+void post_record(ServerContext&, const httplib::Request&, httplib::Response& res) {
+  json_error(res, 501, "video encoder not built yet: recording comes with the video issue");
+}
+
+}  // namespace
+
+const std::vector<Route>& routes() {
+  static const std::vector<Route> table = {
+      {"GET", "/api", get_api, "this list"},
+      {"GET", "/api/state", get_state, "status, estimators, skills, cameras, video stats (503 until the first frame)"},
+      {"GET", "/api/telemetry.csv", get_telemetry_csv, "the telemetry buffer as CSV (this episode)"},
+      {"GET", "/api/scenario", get_scenario, "this episode as a scenario: seed and timed events"},
+      {"POST", "/api/command", post_command, "{vx, vy, yaw_rate}: velocity command (m/s, m/s, rad/s)"},
+      {"POST", "/api/jump", post_jump, "{type: jump|backflip|sideflip, height?}: start a skill"},
+      {"POST", "/api/push", post_push,
+       "{dv (m/s) | force (N), direction: [x,y,z] | front|back|left|right|up, duration, frame: heading|world}"},
+      {"POST", "/api/estimator", post_estimator, "{name}: the estimator that drives the policy"},
+      {"POST", "/api/sim", post_sim, "{action: pause|resume|step|speed, value?}"},
+      {"POST", "/api/reset", post_reset, "{seed?}: new episode"},
+      {"POST", "/api/camera", post_camera, "{name: track|side|front|top|fixed}"},
+      {"POST", "/api/scenario", post_scenario, "a scenario JSON: reset to its seed and play its events"},
+      {"POST", "/api/record", post_record, "start/stop an MP4 recording (not built yet: 501)"},
+  };
+  return table;
+}
+
+}  // namespace set::web

@@ -1,0 +1,53 @@
+#pragma once
+// The web inspector's HTTP server (cpp-httplib 0.11.4): REST routes (web/routes.cpp), the SSE
+// telemetry stream, the MJPEG video stream and the dashboard's static files. It talks to the
+// sim only through session::Session and to the renderer only through its frame slot.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "engine/render/render_loop.h"
+#include "engine/session/session.h"
+
+namespace set::web {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;                    // 0: any free port (tests)
+  int max_stream_clients = 16;        // per stream kind (video, events); 503 beyond
+  size_t max_body_bytes = 64 * 1024;  // request bodies; 413 beyond
+  std::filesystem::path static_dir;   // web/static
+  std::filesystem::path uplot_dir;    // node_modules/uplot/dist (may be absent)
+};
+
+struct ServerContext;
+
+// True if something accepts TCP connections on host:port (checked before binding: the library
+// sets SO_REUSEPORT, so a second bind would silently succeed and share the port).
+bool port_answers(const std::string& host, int port);
+
+class Server {
+ public:
+  // video may be null (no renderer): /video.mjpg then answers 503 and /api/state says why.
+  Server(session::Session& session, render::RenderLoop* video, ServerOptions options);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Binds; throws std::runtime_error if the port answers already or cannot be bound. Returns the port.
+  int bind();
+  void listen();  // blocks until stop()
+  void start();   // bind() if needed, then listen() on a thread of its own
+  // Ends every stream (within ~0.1 s), closes the socket and joins the workers.
+  void stop();
+  int port() const { return port_; }
+  bool uplot_available() const;
+
+ private:
+  std::shared_ptr<ServerContext> context_;
+  int port_ = -1;
+  std::thread thread_;
+};
+
+}  // namespace set::web

@@ -1,0 +1,437 @@
+// SET Inspector dashboard: MJPEG video, SSE telemetry plots (uPlot, or a canvas fallback),
+// controls that POST to the REST API. No build step; the page state is exposed on
+// window.inspector (and data-* attributes on <body>) for end-to-end tests.
+'use strict';
+
+const QUANTITIES = [
+  { key: 'h', title: 'body height h', unit: 'm' },
+  { key: 'vx', title: 'forward velocity vx (trunk frame)', unit: 'm/s' },
+  { key: 'vy', title: 'lateral velocity vy (trunk frame)', unit: 'm/s' },
+  { key: 'vz', title: 'vertical velocity vz (trunk frame)', unit: 'm/s' },
+];
+const COLORS = ['#d53f8c', '#3182ce', '#38a169', '#dd6b20', '#805ad5', '#00a3c4', '#718096'];
+// Camera azimuths (deg) as engine/render/renderer.cpp sets them: turn a drag on the video into a world direction.
+const CAMERA_AZIMUTH = { track: 135, side: 90, front: 180, top: 90, fixed: 120 };
+
+const $ = (id) => document.getElementById(id);
+const inspector = (window.inspector = {
+  messages: 0, samples: 0, frames: 0, frameSeq: 0, videoOpen: false, state: null, last: null, episode: null, errors: [], plotKind: null,
+});
+
+// ---------------------------------------------------------------- REST
+async function post(path, body) {
+  try {
+    const r = await fetch(path, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body || {}) });
+    const j = await r.json().catch(() => ({}));
+    if (!r.ok) flash(`${path}: ${j.error || r.status}`);
+    return { ok: r.ok, status: r.status, body: j };
+  } catch (e) {
+    flash(`${path}: ${e}`);
+    return { ok: false, status: 0, body: {} };
+  }
+}
+
+let flashTimer = null;
+function flash(text) {
+  inspector.errors.push(text);
+  const n = $('notes');
+  n.textContent = text;
+  n.hidden = false;
+  clearTimeout(flashTimer);
+  flashTimer = setTimeout(showNotes, 4000);
+}
+
+let staticNotes = [];
+function showNotes() {
+  const n = $('notes');
+  n.textContent = staticNotes.join(' · ');
+  n.hidden = staticNotes.length === 0;
+}
+
+// ---------------------------------------------------------------- telemetry buffers
+let estimators = [];  // names, in the server's order
+let buf = null;       // { t: [], truth: [[],[],[],[]], est: {name: [[],[],[],[]]} }
+let rmse = null;      // { name: { sse: [4], n } } over the episode
+let dirty = false;
+
+function resetBuffers() {
+  buf = { t: [], truth: QUANTITIES.map(() => []), est: {} };
+  rmse = {};
+  for (const name of estimators) {
+    buf.est[name] = QUANTITIES.map(() => []);
+    rmse[name] = { sse: [0, 0, 0, 0], n: 0 };
+  }
+  dirty = true;
+}
+
+function windowSeconds() { return Number($('window').value); }
+
+function addSamples(samples) {
+  for (const s of samples) {
+    if (inspector.episode !== null && s.episode !== inspector.episode) resetBuffers();  // cleared on reset
+    inspector.episode = s.episode;
+    buf.t.push(s.t);
+    for (let q = 0; q < 4; q++) buf.truth[q].push(s.truth[q]);
+    for (const name of estimators) {
+      const e = s.est[name];
+      if (!e || !buf.est[name]) continue;
+      for (let q = 0; q < 4; q++) {
+        buf.est[name][q].push(e[q]);
+        const d = e[q] - s.truth[q];
+        rmse[name].sse[q] += d * d;
+      }
+      rmse[name].n += 1;
+    }
+    inspector.last = s;
+  }
+  // Keep a little more than the widest window.
+  const keepFrom = buf.t.length ? buf.t[buf.t.length - 1] - 31 : 0;
+  let drop = 0;
+  while (drop < buf.t.length && buf.t[drop] < keepFrom) drop++;
+  if (drop > 0) {
+    buf.t.splice(0, drop);
+    for (const a of buf.truth) a.splice(0, drop);
+    for (const name in buf.est) for (const a of buf.est[name]) a.splice(0, drop);
+  }
+  dirty = true;
+}
+
+// Largest true vy since sim time t0 in this episode (for tests: a push shows as a spike).
+inspector.maxVy = (t0) => {
+  let m = 0;
+  buf.t.forEach((t, i) => { if (t >= t0) m = Math.max(m, Math.abs(buf.truth[2][i])); });
+  return m;
+};
+
+function rmseText(name, q) {
+  const r = rmse[name];
+  return r && r.n ? Math.sqrt(r.sse[q] / r.n).toFixed(3) : '–';
+}
+
+// ---------------------------------------------------------------- plots
+let plots = [];  // one per quantity: { draw(), resize(), destroy() }
+
+function visibleSlice() {
+  const t = buf.t;
+  if (!t.length) return 0;
+  const from = t[t.length - 1] - windowSeconds();
+  let i = 0;
+  while (i < t.length && t[i] < from) i++;
+  return i;
+}
+
+function makeUplot(el, q) {
+  const series = [{ label: 't [s]' }, { label: 'true', stroke: '#1a202c', width: 1.5 }];
+  estimators.forEach((name, i) => series.push({ label: name, stroke: COLORS[i % COLORS.length], width: 1, dash: [6, 4] }));
+  const u = new uPlot({
+    width: el.clientWidth || 600, height: 170, series,
+    scales: { x: { time: false } },
+    axes: [{ label: 'sim time [s]' }, { label: QUANTITIES[q].unit, size: 55 }],
+    legend: { live: true },
+    cursor: { drag: { x: true, y: false } },
+  }, [[], [], ...estimators.map(() => [])], el);
+  return {
+    draw() {
+      const i = visibleSlice();
+      const data = [buf.t.slice(i), buf.truth[q].slice(i), ...estimators.map((n) => buf.est[n][q].slice(i))];
+      u.setData(data);
+      const labels = u.root.querySelectorAll('.u-legend .u-series .u-label');
+      estimators.forEach((n, k) => { if (labels[k + 2]) labels[k + 2].textContent = `${n} (RMSE ${rmseText(n, q)})`; });
+    },
+    resize() { u.setSize({ width: el.clientWidth, height: 170 }); },
+    destroy() { u.destroy(); },
+  };
+}
+
+// A small canvas plot for when uPlot is not installed: same series, toggles as checkboxes.
+function makeCanvasPlot(el, q) {
+  const legend = document.createElement('div');
+  legend.className = 'fallback-legend';
+  const names = ['true', ...estimators];
+  const shown = names.map(() => true);
+  const labels = names.map((n, k) => {
+    const l = document.createElement('label');
+    const cb = document.createElement('input');
+    cb.type = 'checkbox';
+    cb.checked = true;
+    cb.onchange = () => { shown[k] = cb.checked; dirty = true; };
+    const span = document.createElement('span');
+    span.style.color = k === 0 ? '#1a202c' : COLORS[(k - 1) % COLORS.length];
+    l.append(cb, span);
+    legend.append(l);
+    return span;
+  });
+  const canvas = document.createElement('canvas');
+  canvas.className = 'fallback';
+  el.append(canvas, legend);
+  return {
+    draw() {
+      const dpr = window.devicePixelRatio || 1;
+      const w = canvas.clientWidth, h = canvas.clientHeight;
+      canvas.width = w * dpr;
+      canvas.height = h * dpr;
+      const g = canvas.getContext('2d');
+      g.scale(dpr, dpr);
+      g.clearRect(0, 0, w, h);
+      const i0 = visibleSlice();
+      const t = buf.t.slice(i0);
+      const lines = [buf.truth[q].slice(i0), ...estimators.map((n) => buf.est[n][q].slice(i0))];
+      names.forEach((n, k) => { labels[k].textContent = k === 0 ? 'true' : `${n} (RMSE ${rmseText(n, q)})`; });
+      if (t.length < 2) return;
+      let lo = Infinity, hi = -Infinity;
+      lines.forEach((a, k) => { if (shown[k]) for (const v of a) { lo = Math.min(lo, v); hi = Math.max(hi, v); } });
+      if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
+      const pad = 0.05 * (hi - lo);
+      lo -= pad; hi += pad;
+      const x = (v) => 45 + ((v - t[0]) / (t[t.length - 1] - t[0] || 1)) * (w - 50);
+      const y = (v) => 5 + (1 - (v - lo) / (hi - lo)) * (h - 20);
+      g.fillStyle = '#6b7480';
+      g.font = '11px sans-serif';
+      g.fillText(hi.toFixed(2), 2, 12);
+      g.fillText(lo.toFixed(2), 2, h - 16);
+      g.fillText(`${t[0].toFixed(1)} s`, 45, h - 2);
+      g.fillText(`${t[t.length - 1].toFixed(1)} s`, w - 45, h - 2);
+      lines.forEach((a, k) => {
+        if (!shown[k]) return;
+        g.strokeStyle = k === 0 ? '#1a202c' : COLORS[(k - 1) % COLORS.length];
+        g.setLineDash(k === 0 ? [] : [6, 4]);
+        g.lineWidth = k === 0 ? 1.5 : 1;
+        g.beginPath();
+        a.forEach((v, j) => (j ? g.lineTo(x(t[j]), y(v)) : g.moveTo(x(t[j]), y(v))));
+        g.stroke();
+      });
+    },
+    resize() { dirty = true; },
+    destroy() { el.innerHTML = ''; },
+  };
+}
+
+function buildPlots() {
+  for (const p of plots) p.destroy();
+  const root = $('plots');
+  root.innerHTML = '';
+  const haveUplot = typeof window.uPlot === 'function';
+  inspector.plotKind = haveUplot ? 'uplot' : 'canvas';
+  $('plot-kind').textContent = haveUplot ? '' : 'uPlot is not installed (npm ci): simple canvas plots';
+  plots = QUANTITIES.map((quantity, q) => {
+    const box = document.createElement('div');
+    box.className = 'plot';
+    box.dataset.quantity = quantity.key;
+    const h = document.createElement('h3');
+    h.textContent = `${quantity.title} [${quantity.unit}] — truth solid, estimators dashed`;
+    const el = document.createElement('div');
+    box.append(h, el);
+    root.append(box);
+    return haveUplot ? makeUplot(el, q) : makeCanvasPlot(el, q);
+  });
+  dirty = true;
+}
+
+function frame() {
+  if (dirty && !$('freeze').checked && buf) {
+    for (const p of plots) p.draw();
+    dirty = false;
+  }
+  requestAnimationFrame(frame);
+}
+
+// ---------------------------------------------------------------- streams
+function connectEvents() {
+  const es = new EventSource('/events');
+  es.onopen = () => { $('banner-lost').hidden = true; };
+  es.onmessage = (ev) => {
+    const msg = JSON.parse(ev.data);
+    inspector.messages += 1;
+    inspector.samples += msg.samples.length;
+    if (buf) addSamples(msg.samples);
+    document.body.dataset.samples = inspector.samples;
+    if (inspector.last) document.body.dataset.fsmState = inspector.last.state;
+  };
+  es.onerror = () => { $('banner-lost').hidden = false; };
+}
+
+function connectVideo() {
+  const img = $('video');
+  // An MJPEG <img> fires load once; new frames are counted from the server's frame sequence.
+  img.onload = () => { inspector.videoOpen = true; $('banner-full').hidden = true; };
+  img.onerror = async () => {
+    try {
+      const r = await fetch('/api/state');
+      const s = await r.json();
+      const full = s.video && s.video.viewers >= s.video.max_viewers;
+      $('banner-full').hidden = !full;
+      if (!full && s.video && !s.video.available) flash(`no video: ${s.video.failure || 'renderer unavailable'}`);
+    } catch (e) {
+      $('banner-lost').hidden = false;
+    }
+    setTimeout(() => { img.src = `/video.mjpg?retry=${Date.now()}`; }, 3000);
+  };
+  img.src = '/video.mjpg';
+}
+
+// ---------------------------------------------------------------- state polling
+let lastEstimatorKey = '';
+function applyState(s) {
+  inspector.state = s;
+  document.body.dataset.ready = '1';
+  const key = s.estimators.join(',');
+  if (key !== lastEstimatorKey) {
+    lastEstimatorKey = key;
+    estimators = s.estimators;
+    fillSelect($('estimator'), s.estimators.concat(s.missing_estimators), s.driver, s.missing_estimators);
+    resetBuffers();
+    buildPlots();
+  }
+  if (document.activeElement !== $('estimator')) $('estimator').value = s.driver;
+  if (!$('camera').options.length) fillSelect($('camera'), s.cameras, s.video.camera || 'track', []);
+  for (const b of document.querySelectorAll('button.skill')) {
+    const ok = s.skills[b.dataset.skill];
+    b.disabled = !ok;
+    b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` : `${b.dataset.skill}: not available yet — the policy has no such skill in this version`;
+  }
+  $('pause').textContent = s.paused ? 'resume' : 'pause';
+  if (document.activeElement !== $('speed')) $('speed').value = String(s.speed);
+  staticNotes = s.notes || [];
+  if (!flashTimer) showNotes();
+  const last = inspector.last;
+  const lat = last ? Object.entries(last.lat_us).map(([n, v]) => `${n} ${v.toFixed(0)} µs`).join(', ') : '–';
+  const v = s.video || {};
+  if (inspector.videoOpen && v.frame_seq && v.frame_seq !== inspector.frameSeq) {
+    inspector.frameSeq = v.frame_seq;
+    inspector.frames += 1;
+    document.body.dataset.frames = inspector.frames;
+  }
+  $('status').textContent =
+    `t ${s.time.toFixed(2)} s │ ${s.state}${s.paused ? ' (paused)' : ''} │ driver ${s.driver} │ RTF ${s.real_time_factor.toFixed(2)} × ${s.speed}` +
+    ` │ video ${v.fps != null ? v.fps.toFixed(0) : '–'} fps, frame age ${v.frame_age_ms != null ? v.frame_age_ms.toFixed(0) : '–'} ms` +
+    ` │ estimator latency ${lat} │ reset triggers ${s.reset_triggers}${last && last.reset ? ' (now!)' : ''} │ seed ${s.seed}`;
+  document.body.dataset.fsmState = last ? last.state : s.state;
+}
+
+function fillSelect(sel, values, current, disabled) {
+  sel.innerHTML = '';
+  for (const v of values) {
+    const o = document.createElement('option');
+    o.value = o.textContent = v;
+    if (disabled.includes(v)) { o.disabled = true; o.textContent = `${v} (not loaded)`; }
+    sel.append(o);
+  }
+  sel.value = current;
+}
+
+async function pollState() {
+  try {
+    const r = await fetch('/api/state');
+    if (r.ok) {
+      applyState(await r.json());
+      $('banner-lost').hidden = true;
+    }
+  } catch (e) {
+    $('banner-lost').hidden = false;
+  }
+  setTimeout(pollState, 500);
+}
+
+// ---------------------------------------------------------------- controls
+let commandTimer = null;
+function sendCommand() {
+  clearTimeout(commandTimer);
+  commandTimer = setTimeout(() => post('/api/command', { vx: +$('vx').value, vy: +$('vy').value, yaw_rate: +$('yaw').value }), 40);
+}
+
+function bindSlider(id, onChange, digits = 2) {
+  const el = $(id), out = $(`${id}-out`);
+  const show = () => { out.textContent = Number(el.value).toFixed(digits); };
+  el.addEventListener('input', () => { show(); if (onChange) onChange(); });
+  show();
+  return (value) => { el.value = value; show(); if (onChange) onChange(); };
+}
+
+const setVx = bindSlider('vx', sendCommand);
+const setVy = bindSlider('vy', sendCommand);
+const setYaw = bindSlider('yaw', sendCommand);
+bindSlider('jump-height', null);
+bindSlider('push-dv', null, 1);
+
+function nudge(id, setter, delta) {
+  const el = $(id);
+  setter(Math.min(+el.max, Math.max(+el.min, +el.value + delta)).toFixed(2));
+}
+function stopCommand() { setVx(0); setVy(0); setYaw(0); }
+function skill(type) {
+  const b = $(type);
+  if (b.disabled) return flash(`${type}: not available yet`);
+  post('/api/jump', { type, height: +$('jump-height').value });
+}
+function push(direction, scale = 1, frame = 'heading') {
+  return post('/api/push', { dv: +(Math.min(3, +$('push-dv').value * scale)).toFixed(2), direction, duration: 0.1, frame });
+}
+function togglePause() { post('/api/sim', { action: inspector.state && inspector.state.paused ? 'resume' : 'pause' }); }
+
+$('stop-cmd').onclick = stopCommand;
+for (const b of document.querySelectorAll('button.skill')) b.onclick = () => skill(b.dataset.skill);
+for (const b of document.querySelectorAll('button.push')) b.onclick = () => push(b.dataset.dir);
+$('pause').onclick = togglePause;
+$('step').onclick = () => post('/api/sim', { action: 'step', value: 1 });
+$('speed').onchange = () => post('/api/sim', { action: 'speed', value: +$('speed').value });
+$('reset').onclick = async () => {
+  const seed = Math.max(0, Math.floor(+$('seed').value || 0));
+  const r = await post('/api/reset', { seed });
+  if (r.ok) { stopCommand(); resetBuffers(); }
+};
+$('estimator').onchange = () => post('/api/estimator', { name: $('estimator').value });
+$('camera').onchange = () => post('/api/camera', { name: $('camera').value });
+$('window').onchange = () => { dirty = true; };
+window.addEventListener('resize', () => { for (const p of plots) p.resize(); dirty = true; });
+
+document.addEventListener('keydown', (e) => {
+  if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT' || e.ctrlKey || e.metaKey || e.altKey) return;
+  const k = e.key;
+  const handled = {
+    w: () => nudge('vx', setVx, 0.1), ArrowUp: () => nudge('vx', setVx, 0.1),
+    s: () => nudge('vx', setVx, -0.1), ArrowDown: () => nudge('vx', setVx, -0.1),
+    a: () => nudge('vy', setVy, 0.1), d: () => nudge('vy', setVy, -0.1),
+    ArrowLeft: () => nudge('yaw', setYaw, 0.2), ArrowRight: () => nudge('yaw', setYaw, -0.2),
+    '0': stopCommand, Escape: stopCommand,
+    j: () => skill('jump'), b: () => skill('backflip'), l: () => skill('sideflip'),
+    p: () => push('front'), ' ': togglePause,
+  }[k.length === 1 ? k.toLowerCase() : k];
+  if (handled) { e.preventDefault(); handled(); }
+});
+
+// Push by dragging on the video (like MuJoCo simulate's Ctrl-drag): the drag's direction on the
+// screen, turned into world axes with the camera's azimuth; its length scales the Δv slider.
+(function dragToPush() {
+  const img = $('video'), svg = $('drag-arrow'), line = svg.querySelector('line');
+  let start = null;
+  img.addEventListener('mousedown', (e) => { e.preventDefault(); start = { x: e.offsetX, y: e.offsetY }; });
+  img.addEventListener('mousemove', (e) => {
+    if (!start) return;
+    svg.hidden = false;
+    line.setAttribute('x1', start.x); line.setAttribute('y1', start.y);
+    line.setAttribute('x2', e.offsetX); line.setAttribute('y2', e.offsetY);
+  });
+  const finish = (e) => {
+    if (!start) return;
+    svg.hidden = true;
+    const dx = e.offsetX - start.x, dy = e.offsetY - start.y;
+    start = null;
+    const len = Math.hypot(dx, dy);
+    if (len < 10) return;
+    const az = ((CAMERA_AZIMUTH[$('camera').value] ?? 135) * Math.PI) / 180;
+    const fwd = [Math.cos(az), Math.sin(az)], right = [Math.sin(az), -Math.cos(az)];
+    const sx = dx / len, sy = -dy / len;  // screen right, screen up
+    const dir = [sx * right[0] + sy * fwd[0], sx * right[1] + sy * fwd[1], 0];
+    push(dir, Math.min(1.5, len / 150), 'world');
+  };
+  img.addEventListener('mouseup', finish);
+  img.addEventListener('mouseleave', (e) => { if (start) finish(e); });
+})();
+
+// ---------------------------------------------------------------- start
+resetBuffers();
+buildPlots();
+connectEvents();
+connectVideo();
+pollState();
+requestAnimationFrame(frame);
