@@ -1,5 +1,4 @@
 // set-inspector train: train SET, the teacher-forced SET (set-tf) or the MLP on datasets.
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,29 +7,16 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/collect/offline_eval.h"
 #include "engine/collect/progress_bar.h"
-#include "engine/collect/provenance.h"
+#include "engine/collect/train_run.h"
 #include "engine/collect/training_data.h"
-#include "estimator/io/safetensors.h"
-#include "estimator/mlp/mlp_inference.h"
-#include "estimator/set/set_inference.h"
 #include "estimator/train/train_config.h"
-#include "estimator/train/train_mlp.h"
-#include "estimator/train/train_set.h"
 
 namespace set::app {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// FILE.safetensors -> FILE.loss.csv
-fs::path loss_curve_path(const fs::path& out) {
-  fs::path p = out;
-  p.replace_extension(".loss.csv");
-  return p;
-}
 
 void check_writable(const fs::path& out) {
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
@@ -42,10 +28,6 @@ void check_writable(const fs::path& out) {
   if (!f) throw cli::UsageError("--out " + out.string() + ": cannot write in " + dir.string());
   std::fclose(f);
   fs::remove(probe, ec);
-}
-
-nlohmann::json rmse_json(const TargetRmse& r) {
-  return {{"h", r.rmse[0]}, {"vx", r.rmse[1]}, {"vy", r.rmse[2]}, {"vz", r.rmse[3]}, {"rows", r.rows}};
 }
 
 }  // namespace
@@ -103,30 +85,24 @@ int train(const Argv& argv) {
   if (args.has("threads")) config.threads = static_cast<int>(args.integer("threads", 1, 64));
   if (args.has("seed")) config.seed = static_cast<uint64_t>(args.integer("seed", 0, 2'000'000'000));
 
-  std::vector<fs::path> dirs;
+  TrainRunOptions run;
+  run.model = model;
+  run.out = out;
+  run.config = config;
+  run.root = root;
   try {
-    for (const auto& d : split_list(args.str("data"), "--data")) dirs.emplace_back(d);
+    for (const auto& d : split_list(args.str("data"), "--data")) run.data.emplace_back(d);
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(e.what());
   }
-  TrainingData data = load_training_data(dirs);
-  const std::string data_policy_hash = data.policy_config_hash(), policy_hash_now = policy_config_hash(root);
-  if (data_policy_hash == "mixed")
-    std::cerr << "warning: the datasets come from different policy configs\n";
-  else if (!data_policy_hash.empty() && data_policy_hash != policy_hash_now)
-    std::cerr << "warning: the data was collected with policy config " << data_policy_hash << ", the policy is now "
-              << policy_hash_now << ": collect again for weights that match the current policy\n";
-  const Dataset& dataset = data.dataset;
-  std::cerr << "training " << model << " on " << dataset.episodes() << " episodes, " << dataset.rows() << " rows; "
-            << config.steps << " steps of " << config.batch_size << " windows, " << config.threads << " thread"
-            << (config.threads == 1 ? "" : "s") << ", seed " << config.seed << "\n";
-
-  fs::path partial = out;
-  partial += ".partial";  // checkpoints land here; out appears only once training and scoring are done
-  std::unique_ptr<ProgressBar> bar;
-  if (!args.on("quiet")) bar = std::make_unique<ProgressBar>(true, "train " + model, config.steps);
-  auto progress = [&](const TrainProgress& p) {
-    if (!bar) return;
+  std::cerr << "training " << model << " on " << args.str("data") << ": " << config.steps << " steps of "
+            << config.batch_size << " windows, " << config.threads << " thread" << (config.threads == 1 ? "" : "s")
+            << ", seed " << config.seed << "\n";
+  std::unique_ptr<ProgressBar> bar;  // made at the first step, after the data's notes
+  const bool quiet = args.on("quiet");
+  run.progress = [&](const TrainProgress& p) {
+    if (quiet) return;
+    if (!bar) bar = std::make_unique<ProgressBar>(true, "train " + model, p.total_steps);
     char extra[160];
     std::snprintf(extra, sizeof extra, "loss %.4f  best val %.4f  lr %.2e", p.train_loss, p.best_val_loss, p.learning_rate);
     if (p.val_loss >= 0) {
@@ -137,50 +113,19 @@ int train(const Argv& argv) {
     }
     if (p.val_loss >= 0 || p.step % 5 == 0 || p.step == p.total_steps) bar->set(p.step, extra);
   };
-  TrainResult result = model == "mlp" ? train_mlp(dataset, config, partial.string(), progress)
-                                      : train_set(dataset, config, partial.string(), progress);
+  run.warn = [&](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
+  const TrainRunResult r = run_training(run);
   bar.reset();
+  const TrainResult& result = r.train;
+  const TargetRmse &tf = r.test_teacher_forced, &ar = r.test_autoregressive;
 
-  // Score the best checkpoint on the test episodes, as it runs in the loop.
-  std::unique_ptr<Estimator> estimator;
-  if (model == "mlp") estimator = MlpEstimator::load(partial, model);
-  else estimator = SetEstimator::load(partial, model);
-  nlohmann::json test = nullptr;
-  TargetRmse tf, ar;
-  if (!result.split.test.empty()) {
-    tf = offline_rmse(*estimator, dataset, result.split.test, FeedbackMode::TeacherForced);
-    ar = offline_rmse(*estimator, dataset, result.split.test, FeedbackMode::Autoregressive);
-    test = {{"episodes", result.split.test.size()}, {"teacher_forced", rmse_json(tf)}, {"autoregressive", rmse_json(ar)}};
-  }
-
-  TensorFile weights = read_safetensors(partial);
-  nlohmann::json sources = nlohmann::json::array();
-  for (const auto& s : data.sources) sources.push_back(s.to_json());
-  const GitRevision git = git_revision(root);
-  weights.metadata["estimator"] = model;
-  weights.metadata["data"] = sources.dump();
-  weights.metadata["policy_config_hash"] = data_policy_hash;
-  weights.metadata["policy_config_hash_at_training"] = policy_hash_now;
-  weights.metadata["git_revision"] = git.commit + (git.dirty ? " (dirty)" : "");
-  weights.metadata["test_rmse"] = test.dump();
-  weights.metadata["train_summary"] = nlohmann::json{{"best_step", result.best_step},
-                                                     {"best_val_loss", result.best_val_loss},
-                                                     {"initial_val_loss", result.initial_val_loss},
-                                                     {"mean_predictor_val_loss", result.mean_predictor_val_loss},
-                                                     {"sequences_per_second", result.sequences_per_second},
-                                                     {"threads", config.threads}}
-                                          .dump();
-  write_safetensors(out, weights);
-  std::error_code ec;
-  fs::remove(partial, ec);
-  write_loss_curve_csv(loss_curve_path(out).string(), result);
-
-  std::printf("wrote %s (%.1f MB) and %s\n", out.string().c_str(), static_cast<double>(fs::file_size(out)) / 1e6,
-              loss_curve_path(out).string().c_str());
+  std::printf("wrote %s (%.1f MB) and %s; trained on %d episodes, %lld rows\n", out.string().c_str(),
+              static_cast<double>(fs::file_size(out)) / 1e6, r.loss_curve.string().c_str(), r.episodes,
+              static_cast<long long>(r.rows));
   std::printf("best validation loss %.5f at step %d (normalized MSE; start %.5f, mean predictor %.5f); %.0f sequences/s\n",
               result.best_val_loss, result.best_step, result.initial_val_loss, result.mean_predictor_val_loss,
               result.sequences_per_second);
-  if (result.split.test.empty()) {
+  if (!r.has_test) {
     std::printf("no test split (test_fraction 0 or too few episodes): no test RMSE\n");
   } else {
     std::printf("test RMSE over %zu episodes, %lld rows:\n", result.split.test.size(), static_cast<long long>(tf.rows));

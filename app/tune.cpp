@@ -19,7 +19,7 @@ int tune(const Argv& argv) {
       {"iterations", "N", "CEM iterations", "12"},
       {"population", "N", "candidates per iteration", "24"},
       {"elites", "N", "candidates kept to refit the search distribution", "6"},
-      {"trials", "N", "episodes per candidate (side and back alternate)", "6"},
+      {"trials", "N", "episodes per candidate (side, back and a pushed fall in turn)", "9"},
       {"seed", "S", "tuning seed: candidates and episodes derive from it", "1"},
       {"threads", "N", "worker threads", "2"},
       {"out", "FILE", "where to write the tuned config (default: configs/skills/NAME.json)", ""},

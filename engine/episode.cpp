@@ -59,13 +59,15 @@ std::string Episode::set_command(const Command& command) {
   return clamp_command(command_, policy_.config().command_range);
 }
 
+std::string Episode::request_skill(Skill skill) { return policy_.request_skill(skill, command_.jump_height); }
+
 bool Episode::tick() {
   Observation o = sim_.observe();
   o.values[Observation::kCmd + 0] = command_.vx;
   o.values[Observation::kCmd + 1] = command_.vy;
   o.values[Observation::kCmd + 2] = command_.yaw_rate;
   o.values[Observation::kCmd + 3] = command_.jump_height;
-  o.values[Observation::kCmd + 4] = 0.0;  // jump signal: set by the skills (Policy II)
+  o.values[Observation::kCmd + 4] = policy_.jump_signal() ? 1.0 : 0.0;  // as it stood after the last tick
   const int per_estimator = sim_.config().sim.policy_per_estimator();
   bool estimator_tick = tick_index_ % per_estimator == 0;
   if (estimator_tick) {

@@ -39,6 +39,8 @@ class Episode {
   void reset(uint64_t seed, InitialPose pose = InitialPose::Stand, StateId start = StateId::Locomotion);
   // Applies at the next tick boundary; returns what was clamped ("" if nothing).
   std::string set_command(const Command& command);
+  // Asks the policy for a skill at the command's jump height; "" if accepted, else why not.
+  std::string request_skill(Skill skill);
   // One policy tick. Returns true if an estimator tick happened (a new telemetry row).
   bool tick();
 

@@ -26,3 +26,17 @@ add_test(NAME Model.RobotLoadsInMujocoTestxml COMMAND ${MUJOCO_TESTXML} ${CMAKE_
 set_tests_properties(Model.SceneLoadsInMujocoTestxml Model.RobotLoadsInMujocoTestxml PROPERTIES
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PASS_REGULAR_EXPRESSION "Max difference : [0-9.e+-]+"
   FAIL_REGULAR_EXPRESSION "[Ee]rror")
+
+# The web inspector end to end, against a real `set-inspector serve` on a free loopback port. Both
+# run alone (RUN_SERIAL): they load the machine and would skew the timing checks of other tests.
+# Browser: Playwright (playwright-core from npm ci) drives Debian's Chromium; fails if either is missing.
+add_test(NAME Web.BrowserEndToEnd
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/browser-e2e)
+set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# Load: 8 viewers (MJPEG + SSE) and 100 commands/s for SET_LOAD_SECONDS (default 60) s.
+add_executable(test_serve_load web/load/serve_load_test.cpp)
+target_link_libraries(test_serve_load PRIVATE set_web)
+add_dependencies(test_serve_load set-inspector)
+add_test(NAME Web.ServeLoad COMMAND test_serve_load $<TARGET_FILE:set-inspector> ${CMAKE_BINARY_DIR})
+set_tests_properties(Web.ServeLoad PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

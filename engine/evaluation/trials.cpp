@@ -150,13 +150,16 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
   p.torque = {side * -rng.uniform(15.0, 25.0), 0, 0};
   episode->sim().push(p);
   RecoveryResult result;
-  double fell_at = 0;
+  double fell_at = 0, lying_since = -1;
   while (episode->sim().time() < push_time + 12.0) {
     bool row = episode->tick();
     double t = episode->sim().time();
-    if (!result.fell && has_fallen(episode->sim())) {
+    // A fall is lying on the ground for 0.3 s: a barrel roll that lands on the feet is not one.
+    bool lying = has_fallen(episode->sim()) && episode->sim().truth().h < 0.2;
+    lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
+    if (!result.fell && lying_since >= 0 && t - lying_since >= 0.3) {
       result.fell = true;
-      fell_at = t;
+      fell_at = lying_since;
     }
     if (row && episode->last_row().reset_triggered) result.triggered = true;
     if (result.fell && result.triggered && episode->policy().state() == StateId::Locomotion && !has_fallen(episode->sim()) &&

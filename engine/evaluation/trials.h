@@ -41,7 +41,7 @@ struct PushResult {
 PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& dv, uint64_t seed);
 
 struct RecoveryResult {
-  bool fell = false;       // the strong push did knock it over
+  bool fell = false;       // the strong push knocked it over: lying on the ground for 0.3 s
   bool triggered = false;  // the reset policy started
   bool stood = false;      // back in Locomotion, upright, at walking height within 8 s of the fall
   double time_to_stand = 0;

@@ -29,8 +29,12 @@ std::array<Eigen::Vector3d, kNumLegs> BalanceController::foot_forces(const Robot
     accel[i] = std::clamp(c.velocity_gain * (target.velocity[i] - view.velocity[i]) + target.accel_bias[i] + centripetal[i],
                           -c.accel_limit, c.accel_limit);
   accel -= up * up.dot(accel);  // keep the horizontal part horizontal
-  double vertical = c.height_kp * (target.height - view.height) - c.height_kd * view.vertical_velocity;
-  accel += up * std::clamp(vertical, -0.8 * kGravity, 2.0 * kGravity);
+  if (target.vertical_accel) {
+    accel += up * std::max(*target.vertical_accel, -0.8 * kGravity);  // a skill's push: its own limit
+  } else {
+    double vertical = c.height_kp * (target.height - view.height) - c.height_kd * view.vertical_velocity;
+    accel += up * std::clamp(vertical, -0.8 * kGravity, 2.0 * kGravity);
+  }
   const Eigen::Vector3d force = mass_ * (accel + kGravity * up);
   Eigen::Vector3d alpha(c.attitude_kp[0] * (target.roll - view.roll) - c.attitude_kd[0] * view.omega.x(),
                         c.attitude_kp[1] * (target.pitch - view.pitch) - c.attitude_kd[1] * view.omega.y(),

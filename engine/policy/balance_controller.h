@@ -3,6 +3,7 @@
 // among the stance feet by regularized least squares within friction cones, mapped to joint
 // torques through τ = −Jᵀ f.
 #include <array>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -18,6 +19,7 @@ struct BodyTarget {
   double yaw_rate = 0;
   double height = 0.25;
   double roll = 0, pitch = 0;
+  std::optional<double> vertical_accel;  // overrides the height servo (m/s², world vertical)
 };
 
 class BalanceController {

@@ -22,7 +22,12 @@ Locomotion::Locomotion(const PolicyConfig& config) : config_(config), balance_(c
 
 void Locomotion::enter(const RobotView& view) {
   gait_.reset(config_.locomotion.duty_walk);
+  // Start from the estimated velocity: standing that is zero, after a skill the running speed.
   smoothed_ = Command{};
+  smoothed_.vx = view.velocity.x();
+  smoothed_.vy = view.velocity.y();
+  touched_down_ = false;
+  heading_correction_ = 0;
   velocity_integral_.setZero();
   yaw_integral_ = 0;
   for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -79,15 +84,19 @@ JointTargets Locomotion::run(const PolicyTick& tick) {
                                        -c.accel_limit, c.accel_limit);
   }
   target.accel_bias = velocity_integral_;
-  yaw_integral_ = std::clamp(yaw_integral_ + c.yaw_integral_gain * (smoothed_.yaw_rate - view.omega.z()) * tick.dt,
+  // A pending heading correction adds a bounded yaw rate until the angle is turned.
+  double correction_rate = std::clamp(3.0 * heading_correction_, -1.5, 1.5);
+  heading_correction_ -= correction_rate * tick.dt;
+  target.yaw_rate = smoothed_.yaw_rate + correction_rate;
+  yaw_integral_ = std::clamp(yaw_integral_ + c.yaw_integral_gain * (target.yaw_rate - view.omega.z()) * tick.dt,
                              -c.yaw_accel_limit, c.yaw_accel_limit);
   target.yaw_accel_bias = yaw_integral_;
-  target.yaw_rate = smoothed_.yaw_rate;
   target.height = config_.stand.h_walk;
   auto forces = balance_.foot_forces(view, target, stance);
   auto tau = BalanceController::joint_torques(view, forces);
 
   JointTargets out;
+  touched_down_ = false;
   const double swing_time = (1 - gait_.duty()) * c.gait_period;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     Eigen::Vector3d q_target = view.q[leg], qd_target;
@@ -120,6 +129,7 @@ JointTargets Locomotion::run(const PolicyTick& tick) {
       kp = c.swing_kp;
       kd = c.swing_kd;
     }
+    touched_down_ |= stance[leg] && !was_stance_[leg];
     was_stance_[leg] = stance[leg];
     for (int j = 0; j < 3; ++j) {
       out.q[3 * leg + j] = q_target[j];

@@ -16,6 +16,10 @@ class Locomotion : public FsmState {
   JointTargets run(const PolicyTick& tick) override;
   std::array<double, kNumLegs> stance_phase() const override;
   const Command& smoothed_command() const { return smoothed_; }
+  // A leg went from swing to stance in the last run(): a moment to start a skill.
+  bool touched_down() const { return touched_down_; }
+  // Turn by this angle (rad) on top of the command, e.g. back to the heading before a skill.
+  void add_heading_correction(double angle) { heading_correction_ += angle; }
 
  private:
   void ramp_command(const Command& goal, double dt);
@@ -29,6 +33,8 @@ class Locomotion : public FsmState {
   Eigen::Vector2d velocity_integral_ = Eigen::Vector2d::Zero();  // m/s² of accumulated correction
   double yaw_integral_ = 0;                                        // rad/s²
   std::array<bool, kNumLegs> was_stance_{};
+  bool touched_down_ = false;
+  double heading_correction_ = 0;  // rad still to turn
   std::array<Eigen::Vector3d, kNumLegs> liftoff_{};       // foot at liftoff, body frame
   std::array<Eigen::Vector3d, kNumLegs> travelled_{};     // body displacement since liftoff
   std::array<Eigen::Vector3d, kNumLegs> nominal_{};       // stance foot under the hip

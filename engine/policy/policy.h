@@ -19,6 +19,13 @@ class Policy {
   // One control tick (policy rate).
   JointTargets update(const Observation& o, const Privileged& estimate, const ImuExtension& imu,
                       const Command& command);
+  // Asks for a skill; it starts at the next trot touchdown. Returns "" if accepted, else why not.
+  std::string request_skill(Skill skill, double height);
+  bool skill_available(Skill skill) const { return skill == Skill::Jump; }
+  Skill active_skill() const { return state() == StateId::Skill ? active_skill_ : pending_skill_; }
+  // cmd[4] of o: set by a request, cleared when ĥ reaches the target, at touchdown or after 1 s.
+  bool jump_signal() const;
+  const char* skill_phase() const;
   // Estimator `none` has no height: the reset trigger then uses orientation alone.
   void set_height_available(bool available) { height_available_ = available; }
 
@@ -42,6 +49,8 @@ class Policy {
   bool height_available_ = true, triggered_now_ = false, fresh_ = true;
   StateId pending_start_ = StateId::Locomotion;
   int reset_triggers_ = 0;
+  Skill pending_skill_ = Skill::None, active_skill_ = Skill::None;
+  double pending_height_ = 0.4;
 };
 
 }  // namespace set

@@ -56,6 +56,7 @@ PolicyConfig load_policy_config(const std::filesystem::path& root) {
   c.locomotion = load_locomotion_config(root / "configs/policy/locomotion.json");
   c.stand = load_stand_config(root / "configs/policy/stand.json");
   c.recover = load_recover_config(root / "configs/skills/recover.json");
+  c.jump = load_jump_config(root / "configs/skills/jump.json");
   return c;
 }
 

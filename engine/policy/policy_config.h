@@ -5,6 +5,7 @@
 
 #include "engine/policy/command.h"
 #include "engine/policy/recover_config.h"
+#include "engine/policy/running_jump_config.h"
 
 namespace set {
 
@@ -45,6 +46,7 @@ struct PolicyConfig {
   LocomotionConfig locomotion;
   StandConfig stand;
   RecoverConfig recover;
+  JumpConfig jump;
   CommandRange command_range;
   std::array<double, 3> stand_pose{0, 0.8, -1.5};
   double mass = 8.52;                 // kg, the nominal robot

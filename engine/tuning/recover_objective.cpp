@@ -31,9 +31,20 @@ RecoverScore score_recover(const TrialSetup& setup, const RecoverConfig& config,
   RecoverScore s;
   int successes = 0;
   double time_sum = 0;
+  TrialSetup with_config = setup;
+  with_config.policy.recover = config;
   for (int i = 0; i < trials; ++i) {
-    InitialPose pose = i % 2 ? InitialPose::Back : InitialPose::Side;
-    RecoverTrial trial = recover_trial(setup, config, pose, derive_seed("tune-recover", seed, i), time_limit);
+    RecoverTrial trial;
+    uint64_t trial_seed = derive_seed("tune-recover", seed, i);
+    if (i % 3 == 2) {  // a real fall from a strong push: legs and body in whatever state it leaves
+      RecoveryResult fall = run_fall_recovery_trial(with_config, trial_seed);
+      if (!fall.fell) continue;
+      trial.best_upright = fall.stood ? 1.0 : 0.0;
+      trial.time_to_stand = fall.stood ? fall.time_to_stand : -1.0;
+    } else {
+      InitialPose pose = i % 3 ? InitialPose::Back : InitialPose::Side;
+      trial = recover_trial(setup, config, pose, trial_seed, time_limit);
+    }
     s.mean_best_upright += trial.best_upright / trials;
     if (trial.time_to_stand >= 0) {
       ++successes;

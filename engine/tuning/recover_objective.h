@@ -1,5 +1,6 @@
 #pragma once
-// How well a reset policy works: from lying on the side and on the back (alternating), with
+// How well a reset policy works: from lying on the side, on the back, and after a real fall
+// from a strong push (in turn), with
 // noise and randomization on and truth driving, the share of trials back on its feet in
 // Locomotion within the time limit, minus a small penalty for the time it took, plus a small
 // reward for how close to upright it got.

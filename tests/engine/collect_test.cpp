@@ -13,8 +13,10 @@
 #include "engine/collect/offline_eval.h"
 #include "engine/collect/provenance.h"
 #include "engine/collect/tasks.h"
+#include "engine/collect/train_run.h"
 #include "engine/collect/training_data.h"
 #include "estimator/io/npy.h"
+#include "estimator/io/safetensors.h"
 #include "estimator/mlp/mlp_inference.h"
 #include "estimator/set/set_inference.h"
 
@@ -388,6 +390,73 @@ TEST(Provenance, PolicyConfigHashFollowsThePolicyAndRobotFiles) {
   EXPECT_TRUE(hashes.contains("configs/policy/locomotion.json"));
   EXPECT_EQ(policy_config_hash(root).rfind("fnv1a64:", 0), 0u);
   fs::remove_all(root);
+}
+
+// ---- a smoke training run (tiny model, a few steps): what the weight file and its neighbours hold ----
+
+TEST(TrainRun, WritesScoredWeightsWithProvenanceAndALossCurve) {
+  const fs::path dir = scratch("train-data"), out = scratch("model.safetensors");
+  Dataset d = synthetic_dataset(10, 30);
+  d.meta = {{"policy_config_hash", "fnv1a64:feedfeedfeedfeed"}, {"task", "walk"}};
+  save_dataset(dir, d);
+  for (const std::string model : {"set", "mlp"}) {
+    TrainRunOptions o;
+    o.model = model;
+    o.data = {dir};
+    o.out = out;
+    o.root = project_root();
+    o.config.model = model;
+    o.config.set.d_model = 16;
+    o.config.set.heads = 2;
+    o.config.set.blocks = 1;
+    o.config.set.context = 4;
+    o.config.mlp.history = 2;
+    o.config.mlp.width = 16;
+    o.config.steps = 3;
+    o.config.batch_size = 8;
+    o.config.chunk_size = 4;
+    o.config.threads = 1;
+    o.config.warmup_steps = 1;
+    o.config.eval_every = 1;
+    o.config.val_windows = 16;
+    std::vector<std::string> warnings;
+    o.warn = [&](const std::string& w) { warnings.push_back(w); };
+    const TrainRunResult r = run_training(o);
+
+    ASSERT_TRUE(fs::exists(out)) << model;
+    fs::path partial = out;
+    partial += ".partial";
+    EXPECT_FALSE(fs::exists(partial));
+    ASSERT_EQ(warnings.size(), 1u);  // the data's policy config is not today's
+    EXPECT_NE(warnings[0].find("fnv1a64:feedfeedfeedfeed"), std::string::npos);
+
+    const TensorFile weights = read_safetensors(out);
+    EXPECT_EQ(weights.meta("estimator"), model);
+    EXPECT_EQ(weights.meta("policy_config_hash"), "fnv1a64:feedfeedfeedfeed");
+    EXPECT_EQ(weights.meta("policy_config_hash_at_training"), policy_config_hash(project_root()));
+    const auto data = nlohmann::json::parse(weights.meta("data"));
+    ASSERT_EQ(data.size(), 1u);
+    EXPECT_EQ(data[0].at("hash"), dataset_hash(dir));
+    EXPECT_EQ(data[0].at("rows"), 300);
+    const auto test = nlohmann::json::parse(weights.meta("test_rmse"));
+    ASSERT_TRUE(r.has_test);
+    EXPECT_EQ(test.at("autoregressive").at("rows").get<int64_t>(), r.test_autoregressive.rows);
+    EXPECT_EQ(r.test_autoregressive.rows, 30 * static_cast<int64_t>(r.train.split.test.size()));
+    EXPECT_GT(r.test_teacher_forced.rmse[1], 0.0);
+    if (model == "mlp")
+      for (int k = 0; k < 4; ++k) EXPECT_EQ(r.test_teacher_forced.rmse[k], r.test_autoregressive.rmse[k]);
+
+    std::ifstream csv(loss_curve_path(out));
+    std::string line;
+    int lines = 0;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds");
+    while (std::getline(csv, line)) ++lines;
+    EXPECT_EQ(lines, 3);
+  }
+  fs::remove_all(dir);
+  fs::remove(out);
+  fs::remove(loss_curve_path(out));
 }
 
 }  // namespace set

@@ -1,48 +1,184 @@
-// Browser check of the dashboard (manual for now): headless Debian Chromium via playwright-core.
+// The dashboard's page checks, run by tests/web/browser_e2e.sh (ctest Web.BrowserEndToEnd) against a
+// live `set-inspector serve`. By hand:
 //   build/bin/set-inspector serve --port 18080 &
 //   node tests/web/browser_check.mjs http://127.0.0.1:18080/ out/dashboard.png
-// Waits on page state (never on networkidle: MJPEG and SSE stay open), checks that video frames
-// and telemetry arrive, the plots draw, the skill buttons say they are unavailable, a push shows
-// as a velocity spike; then saves a screenshot. Exits 1 with the reason on any failure.
+// playwright-core (npm ci) drives Debian's Chromium headless with a fresh profile. Every wait is on
+// page state (window.inspector, the DOM, /api/state): MJPEG and SSE stay open, so `networkidle`
+// never comes. Exits 1 with the reasons on any failure; saves a screenshot either way.
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 
 const url = process.argv[2] || 'http://127.0.0.1:8080/';
 const shot = process.argv[3] || 'dashboard.png';
-const browser = await chromium.launch({
+const ownProfile = !process.env.USER_DATA_DIR;
+const profile = process.env.USER_DATA_DIR || mkdtempSync(join(tmpdir(), 'set-inspector-e2e-'));
+const api = (path) => new URL(path, url).href;
+
+let failed = 0;
+const check = (ok, what) => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failed += 1;
+  return ok;
+};
+const getState = async () => {
+  const r = await fetch(api('/api/state'));
+  if (r.status !== 200) throw new Error(`/api/state answered ${r.status}`);
+  return r.json();
+};
+const sleep = (ms) => new Promise((f) => setTimeout(f, ms));
+const fmt = (x, d = 2) => (typeof x === 'number' ? x.toFixed(d) : String(x));
+
+// launchPersistentContext: Playwright does not take --user-data-dir in args; this is the same thing.
+const context = await chromium.launchPersistentContext(profile, {
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true,
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
          '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  viewport: { width: 1500, height: 1100 },
 });
-let failed = false;
-const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failed = true; };
+const pageErrors = [], consoleErrors = [];
+let page = null;
 try {
-  const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(String(e)));
-  await page.goto(url, { waitUntil: 'domcontentloaded' });
-  await page.waitForFunction(() => window.inspector && window.inspector.frames >= 3 && window.inspector.samples >= 100, null, { timeout: 20000 });
-  check(true, 'video frames and telemetry arrive');
-  const kind = await page.evaluate(() => window.inspector.plotKind);
-  check(kind === 'uplot' || kind === 'canvas', `plots drawn with ${kind}`);
-  const disabled = await page.evaluate(() => document.getElementById('backflip').disabled);
-  const skills = await page.evaluate(() => window.inspector.state && window.inspector.state.skills.backflip);
-  check(disabled === !skills, `backflip button ${disabled ? 'disabled (skill not available yet)' : 'enabled'}`);
-  const t0 = await page.evaluate(() => window.inspector.last.t);
+  page = context.pages()[0] || (await context.newPage());
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  const timeout = { timeout: 30000 };
+
+  // ---- the page loads and applies the server's state
+  const response = await page.goto(url, { waitUntil: 'domcontentloaded' });
+  check(response && response.status() === 200, `page loads (${response && response.status()})`);
+  await page.waitForFunction(() => document.body.dataset.ready === '1' && window.inspector.state, null, timeout);
+  const state0 = await getState();
+  check(true, `state applied: estimators ${state0.estimators.join(', ')}; missing ${state0.missing_estimators.join(', ') || 'none'}; plots ${state0.plots}`);
+
+  // ---- video frames arrive: the <img> decodes a frame, the browser's picture changes, and the
+  // server's frame sequence (X-Frame-Seq of each part) advances while this page watches.
+  await page.waitForFunction(() => document.getElementById('video').naturalWidth > 0, null, timeout);
+  const size = await page.evaluate(() => [document.getElementById('video').naturalWidth, document.getElementById('video').naturalHeight]);
+  check(size[0] === state0.video.width && size[1] === state0.video.height, `video decodes at ${size[0]}x${size[1]}`);
+  const videoHash = () => page.evaluate(() => {
+    const img = document.getElementById('video');
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let h = 0;
+    for (let i = 0; i < d.length; i += 7) h = (h * 31 + d[i]) >>> 0;
+    return h;
+  });
+  const seqA = (await getState()).video.frame_seq;
+  const hashA = await videoHash();
+  const t0Wall = Date.now();
+  await page.waitForFunction((n) => window.inspector.frames >= n, 5, timeout);
+  let hashB = await videoHash();
+  for (let i = 0; i < 20 && hashB === hashA; i++) { await sleep(100); hashB = await videoHash(); }
+  const sB = await getState();
+  const seqB = sB.video.frame_seq;
+  const seconds = (Date.now() - t0Wall) / 1000;
+  check(seqB > seqA, `X-Frame-Seq advances (${seqA} -> ${seqB} in ${fmt(seconds, 1)} s; server fps ${fmt(sB.video.fps, 0)}, ${sB.video.viewers} viewer(s))`);
+  check(sB.video.viewers >= 1, 'the page counts as a video viewer');
+  check(hashB !== hashA, 'the picture in the browser changes');
+
+  // ---- plots move: telemetry samples keep arriving over SSE and the plot canvases redraw
+  const plotHash = () => page.evaluate(() => {
+    const c = document.querySelector('#plots .plot canvas');
+    return c ? c.toDataURL().length + ':' + c.toDataURL().slice(-200) : null;
+  });
+  const n0 = await page.evaluate(() => window.inspector.samples);
+  const p0 = await plotHash();
+  await page.waitForFunction((n) => window.inspector.samples >= n + 50, n0, timeout);
+  await sleep(300);
+  const p1 = await plotHash();
+  const plots = await page.evaluate(() => ({
+    kind: window.inspector.plotKind, count: document.querySelectorAll('#plots .plot').length,
+    messages: window.inspector.messages, samples: window.inspector.samples,
+  }));
+  check(plots.count === 4, `four plots (h, vx, vy, vz): ${plots.count}`);
+  check(plots.kind === state0.plots, `plots drawn with ${plots.kind} (server says ${state0.plots})`);
+  check(p0 !== null && p1 !== null && p0 !== p1, 'the plot canvas redraws as samples arrive');
+  check(plots.samples > n0, `telemetry sample count grows (${n0} -> ${plots.samples}, ${plots.messages} SSE messages)`);
+  const statusText = await page.textContent('#status');
+  check(/RTF/.test(statusText) && /fps/.test(statusText), `status line: ${statusText.slice(0, 90)}…`);
+  check(await page.evaluate(() => document.getElementById('banner-lost').hidden), 'no lost-connection banner');
+
+  // ---- keys: W raises the forward command, 0 zeroes it (applied by the server)
+  await page.keyboard.press('w');
+  const vxUp = await waitFor(async () => { const s = await getState(); return s.command.vx > 0.05 && s.command.vx; }, 5000);
+  check(vxUp !== null, `key W sets vx (server command vx ${fmt(vxUp)})`);
+  await page.keyboard.press('0');
+  const vxZero = await waitFor(async () => { const s = await getState(); return Math.abs(s.command.vx) < 1e-9; }, 5000);
+  check(vxZero !== null, 'key 0 stops (server command vx 0)');
+
+  // ---- a push button makes a lateral velocity spike in the telemetry (true vy in the plot buffers)
+  await page.waitForFunction(() => window.inspector.last && ['stand', 'locomotion'].includes(window.inspector.last.state), null, timeout);
+  const tBefore = await page.evaluate(() => window.inspector.last.t);
+  await page.waitForFunction((t) => window.inspector.last.t > t + 0.5, tBefore, timeout);
+  const baseline = await page.evaluate((t) => window.inspector.maxVy(t), tBefore);
+  const tPush = await page.evaluate(() => window.inspector.last.t);
+  const dv = await page.evaluate(() => Number(document.getElementById('push-dv').value));
   await page.click('button.push[data-dir="left"]');
-  const spike = await page.waitForFunction((t0) => {
-    const s = window.inspector;
-    return s.last && s.last.t > t0 + 0.4 && s.last.t;
-  }, t0, { timeout: 10000 }).then(() => page.evaluate((t0) => {
-    // the largest lateral truth velocity since the push, from the plot buffers
-    const el = window.inspector; return el.maxVy ? el.maxVy(t0) : null;
-  }, t0));
-  check(spike === null || spike > 0.2, `push left shows as a vy spike (${spike === null ? 'n/a' : spike.toFixed(2) + ' m/s'})`);
-  check(errors.length === 0, `no page errors ${errors.join('; ')}`);
-  await page.screenshot({ path: shot });
-  console.log(`screenshot: ${shot}`);
+  await page.waitForFunction((t) => window.inspector.last.t > t + 0.6, tPush, timeout);
+  const spike = await page.evaluate((t) => window.inspector.maxVy(t), tPush);
+  check(spike > Math.max(0.3, baseline + 0.25),
+        `push left (Δv ${dv} m/s) shows as a vy spike: max |vy| ${fmt(spike)} m/s after, ${fmt(baseline)} m/s before`);
+
+  // ---- skills: the buttons follow the server's advertised availability
+  const skills = (await getState()).skills;
+  for (const name of ['jump', 'backflip', 'sideflip']) {
+    const disabled = await page.evaluate((id) => document.getElementById(id).disabled, name);
+    check(disabled === !skills[name], `${name} button ${disabled ? 'disabled' : 'enabled'} (server: ${skills[name] ? 'available' : 'not available'})`);
+  }
+  if (skills.backflip) {
+    // Policy II: Backflip starts from locomotion; the telemetry shows the skill, then locomotion again.
+    await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
+    const tFlip = await page.evaluate(() => window.inspector.last.t);
+    await page.click('#backflip');
+    const inSkill = await page.waitForFunction(
+      (t) => { const s = window.inspector.last; return s.t > t && s.state === 'skill' && s.t; }, tFlip, { timeout: 10000 })
+      .then((h) => h.jsonValue(), () => null);
+    check(inSkill !== null, `Backflip: the telemetry shows the skill (at t ${fmt(inSkill)} s)`);
+    const fsm = await page.evaluate(() => document.body.dataset.fsmState);
+    check(inSkill === null || fsm === 'skill' || fsm === 'locomotion', `Backflip: the page's FSM state shows it (${fsm})`);
+    const back = await page.waitForFunction(
+      (t) => { const s = window.inspector.last; return s.t > t && s.state === 'locomotion' && s.t; }, inSkill ?? tFlip, { timeout: 15000 })
+      .then((h) => h.jsonValue(), () => null);
+    check(back !== null, `Backflip: back to locomotion (at t ${fmt(back)} s)`);
+  } else {
+    // Until Policy II: pressing B says "not available" and nothing reaches the policy.
+    const before = (await getState()).applied_request;
+    await page.keyboard.press('b');
+    await page.waitForFunction(() => window.inspector.errors.some((e) => /backflip.*not available/.test(e)), null, { timeout: 5000 })
+      .then(() => check(true, 'key B with no backflip skill says "not available"'),
+            () => check(false, 'key B with no backflip skill says "not available"'));
+    const r = await fetch(api('/api/jump'), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{"type":"backflip"}' });
+    check(r.status === 409, `POST /api/jump backflip answers 409 (${r.status})`);
+    const after = (await getState()).applied_request;
+    check(after === before, `no request reached the session (applied_request ${before} -> ${after})`);
+  }
+
+  // ---- no page errors
+  check(pageErrors.length === 0, `no page errors${pageErrors.length ? ': ' + pageErrors.join('; ') : ''}`);
+  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join('; ') : ''}`);
 } catch (e) {
-  check(false, String(e));
+  check(false, String(e && e.stack ? e.stack : e));
 } finally {
-  await browser.close();
+  if (page) await page.screenshot({ path: shot }).then(() => console.log(`screenshot: ${shot}`), (e) => check(false, `screenshot: ${e}`));
+  await context.close();
+  if (ownProfile) rmSync(profile, { recursive: true, force: true });
 }
+console.log(failed ? `${failed} check(s) failed` : 'all page checks passed');
 process.exit(failed ? 1 : 0);
+
+// Polls fn (async) every 100 ms until it returns a truthy value (returned) or ms pass (null).
+async function waitFor(fn, ms) {
+  const until = Date.now() + ms;
+  while (Date.now() < until) {
+    const v = await fn().catch(() => null);
+    if (v !== null && v !== false && v !== undefined) return v;
+    await sleep(100);
+  }
+  return null;
+}

@@ -1,0 +1,178 @@
+#include "engine/policy/running_jump.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/config_reader.h"
+#include "engine/policy/leg_kinematics.h"
+
+namespace set {
+
+namespace {
+constexpr double kGravity = 9.81;
+}
+
+JumpConfig load_jump_config(const std::filesystem::path& file) {
+  auto r = ConfigReader::from_file(file);
+  JumpConfig c;
+  c.height_range = r.numbers<2>("height_range", 0.2, 1.0);
+  c.crouch_height = r.number("crouch_height", 0.1, 0.3);
+  c.crouch_time = r.number("crouch_time", 0.0, 1.0);
+  c.push_velocity_gain = r.number("push_velocity_gain", 0.0, 500);
+  c.push_accel_max = r.number("push_accel_max", 0.0, 100);
+  c.push_timeout = r.number("push_timeout", 0.01, 2.0);
+  c.leg_extension_limit = r.number("leg_extension_limit", 0.1, 0.32);
+  c.landing_foot_height = r.number("landing_foot_height", 0.1, 0.31);
+  c.flight_kp = r.numbers<3>("flight_kp", 0.0, 500);
+  c.flight_kd = r.numbers<3>("flight_kd", 0.0, 50);
+  c.touchdown_compression = r.number("touchdown_compression", 0.0, 0.1);
+  c.max_flight_time = r.number("max_flight_time", 0.1, 3.0);
+  c.landing_time = r.number("landing_time", 0.0, 3.0);
+  r.finish();
+  return c;
+}
+
+RunningJump::RunningJump(const PolicyConfig& policy, const JumpConfig& config)
+    : policy_(policy), config_(config), balance_(policy.locomotion, policy.mass) {}
+
+const char* RunningJump::phase_name() const {
+  switch (phase_) {
+    case Phase::Crouch: return "crouch";
+    case Phase::Push: return "push";
+    case Phase::Flight: return "flight";
+    case Phase::Land: return "land";
+    case Phase::Done: return "done";
+  }
+  return "?";
+}
+
+void RunningJump::begin(Phase phase, double now) {
+  phase_ = phase;
+  phase_start_ = now;
+}
+
+void RunningJump::enter(const RobotView& view) {
+  run_velocity_ = {view.velocity.x(), view.velocity.y(), 0};
+  jump_signal_ = true;
+  heading_change_ = 0;
+  begin(Phase::Crouch, 0);
+}
+
+Eigen::Vector3d RunningJump::landing_foot(int leg) const {
+  const double stance_time = policy_.locomotion.duty_walk * policy_.locomotion.gait_period;
+  Eigen::Vector3d hip = hip_position(leg);
+  return {hip.x() + run_velocity_.x() * stance_time / 2,
+          hip.y() + (leg == 0 || leg == 2 ? -1.0 : 1.0) * LegGeometry::kAbadToHip + run_velocity_.y() * stance_time / 2,
+          -config_.landing_foot_height};
+}
+
+// Stance legs push with the balance controller's forces; the others hold the landing pose.
+JointTargets RunningJump::stance(const RobotView& view, const BodyTarget& target,
+                                 const std::array<bool, kNumLegs>& legs) const {
+  auto forces = balance_.foot_forces(view, target, legs);
+  auto tau = BalanceController::joint_torques(view, forces);
+  JointTargets t;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (legs[leg]) {
+      const Eigen::Matrix3d J = foot_jacobian(leg, view.q[leg]);
+      Eigen::Vector3d rate = J.fullPivLu().solve(Eigen::Vector3d(-view.velocity - view.omega.cross(view.foot[leg])));
+      for (int j = 0; j < 3; ++j) {
+        t.q[3 * leg + j] = view.q[leg][j];
+        t.qd[3 * leg + j] = rate[j];
+        t.kd[3 * leg + j] = policy_.locomotion.stance_kd[j];
+        t.tau_ff[3 * leg + j] = tau[3 * leg + j];
+      }
+    } else {
+      Eigen::Vector3d q = leg_inverse_kinematics(leg, landing_foot(leg));
+      for (int j = 0; j < 3; ++j) {
+        t.q[3 * leg + j] = q[j];
+        t.kp[3 * leg + j] = config_.flight_kp[j];
+        t.kd[3 * leg + j] = config_.flight_kd[j];
+      }
+    }
+  }
+  return t;
+}
+
+JointTargets RunningJump::run(const PolicyTick& tick) {
+  const RobotView& view = tick.view;
+  now_ = tick.time_in_state;
+  heading_change_ += view.omega.z() * tick.dt;
+  const double t = now_ - phase_start_;
+  // The jump signal clears when ĥ reaches the target, at touchdown, or 1 s after the request.
+  if (view.height >= target_height_ || now_ >= 1.0) jump_signal_ = false;
+  BodyTarget target;
+  target.velocity = run_velocity_;
+  switch (phase_) {
+    case Phase::Crouch: {
+      if (t >= config_.crouch_time) begin(Phase::Push, now_);
+      target.height = config_.crouch_height;
+      return stance(view, target, push_legs_);
+    }
+    case Phase::Push: {
+      // Take-off speed that carries the CoM from ĥ to the target apex: √(2 g (h* − ĥ)).
+      double needed = std::sqrt(2 * kGravity * std::max(0.0, target_height_ - view.height));
+      double extension = 0;
+      for (int leg = 0; leg < kNumLegs; ++leg)
+        if (push_legs_[leg]) extension = std::max(extension, (view.foot[leg] - hip_position(leg)).norm());
+      if (view.vertical_velocity >= needed || extension >= config_.leg_extension_limit || t >= config_.push_timeout) {
+        begin(Phase::Flight, now_);
+      }
+      target.vertical_accel = std::clamp(config_.push_velocity_gain * (needed - view.vertical_velocity), 0.0,
+                                         config_.push_accel_max);
+      return stance(view, target, push_legs_);
+    }
+    case Phase::Flight: {
+      // Touchdown, from o: two feet pushed off the pose they hold, or (the estimate) the CoM back
+      // at walking height while falling.
+      int compressed = 0;
+      JointTargets out;
+      // The feet sweep backwards at the running speed, so they meet the ground at rest.
+      const Eigen::Vector3d sweep(-view.velocity.x(), -view.velocity.y(), 0);
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        Eigen::Vector3d foot = landing_foot(leg);
+        Eigen::Vector3d q = leg_inverse_kinematics(leg, foot);
+        Eigen::Vector3d qd = foot_jacobian(leg, view.q[leg]).fullPivLu().solve(sweep);
+        // A leg shortened, or a foot pushed up, against the pose it holds has met the ground.
+        Eigen::Vector3d hip = hip_position(leg);
+        bool shorter = (view.foot[leg] - hip).norm() < (foot - hip).norm() - config_.touchdown_compression;
+        bool raised = view.foot[leg].z() > foot.z() + config_.touchdown_compression;
+        if (t > 0.05 && (shorter || raised)) ++compressed;
+        for (int j = 0; j < 3; ++j) {
+          out.q[3 * leg + j] = q[j];
+          out.qd[3 * leg + j] = qd[j];
+          out.kp[3 * leg + j] = config_.flight_kp[j];
+          out.kd[3 * leg + j] = config_.flight_kd[j];
+        }
+      }
+      bool falling = view.vertical_velocity < 0;
+      bool low = view.height <= policy_.stand.h_walk;
+      if (t > 0.05 && falling && (compressed >= 2 || low || t >= config_.max_flight_time)) {
+        jump_signal_ = false;
+        begin(Phase::Land, now_);
+      }
+      return out;
+    }
+    case Phase::Land: {
+      if (t >= config_.landing_time) begin(Phase::Done, now_);
+      target.height = policy_.stand.h_walk;
+      return stance(view, target, {true, true, true, true});
+    }
+    case Phase::Done:
+      break;
+  }
+  target.height = policy_.stand.h_walk;
+  return stance(view, target, {true, true, true, true});
+}
+
+std::optional<StateId> RunningJump::next(const PolicyTick&) const {
+  if (phase_ == Phase::Done) return StateId::Locomotion;
+  return std::nullopt;
+}
+
+std::array<double, kNumLegs> RunningJump::stance_phase() const {
+  double p = phase_ == Phase::Flight ? -1.0 : 0.5;
+  return {p, p, p, p};
+}
+
+}  // namespace set

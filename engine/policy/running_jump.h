@@ -1,0 +1,48 @@
+#pragma once
+// The running jump (the paper's RJ): from a trot touchdown, crouch on all four feet, push until
+// the *estimated* vertical speed reaches what the target apex needs from the *estimated* height,
+// hold a landing pose in flight (feet placed for the running speed), detect touchdown from o
+// (leg compression, or the estimated height), land on all four, hand back to Locomotion.
+#include "engine/policy/balance_controller.h"
+#include "engine/policy/fsm_state.h"
+
+namespace set {
+
+
+class RunningJump : public FsmState {
+ public:
+  RunningJump(const PolicyConfig& policy, const JumpConfig& config);
+  StateId id() const override { return StateId::Skill; }
+  void enter(const RobotView& view) override;
+  JointTargets run(const PolicyTick& tick) override;
+  std::optional<StateId> next(const PolicyTick& tick) const override;
+  std::array<double, kNumLegs> stance_phase() const override;
+
+  void set_target_height(double h) { target_height_ = h; }
+  // The trot pair that has just touched down pushes; the other pair swings to the landing pose.
+  void set_push_legs(const std::array<bool, kNumLegs>& legs) { push_legs_ = legs; }
+  bool jump_signal() const { return jump_signal_; }
+  bool masks_reset_trigger() const { return phase_ == Phase::Crouch || phase_ == Phase::Push; }
+  const char* phase_name() const;
+  bool landed() const { return phase_ == Phase::Land || phase_ == Phase::Done; }
+  // Yaw turned since the request, from the gyro: Locomotion turns it back after landing.
+  double heading_change() const { return heading_change_; }
+
+ private:
+  enum class Phase { Crouch, Push, Flight, Land, Done };
+  void begin(Phase phase, double now);
+  JointTargets stance(const RobotView& view, const BodyTarget& target, const std::array<bool, kNumLegs>& legs) const;
+  Eigen::Vector3d landing_foot(int leg) const;
+
+  PolicyConfig policy_;
+  JumpConfig config_;
+  BalanceController balance_;
+  Phase phase_ = Phase::Crouch;
+  double phase_start_ = 0, target_height_ = 0.4, now_ = 0;
+  bool jump_signal_ = false;
+  double heading_change_ = 0;
+  std::array<bool, kNumLegs> push_legs_{true, true, true, true};
+  Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();  // kept through the jump
+};
+
+}  // namespace set
