@@ -5,12 +5,13 @@
 #include "app/commands.h"
 #include "common/paths.h"
 #include "engine/evaluation/locomotion_suite.h"
+#include "engine/evaluation/skill_suite.h"
 
 namespace set::app {
 
 int eval(const Argv& argv) {
   const std::vector<cli::Flag> flags = {
-      {"suite", "NAME", "locomotion: the Policy I table (tracking, episodes, pushes, falls)", "locomotion"},
+      {"suite", "NAME", "locomotion: the Policy I table; skills: the Policy II table (running jump)", "locomotion"},
       {"estimators", "LIST", "comma-separated drivers, each a column: truth, none", "truth,none"},
       {"trials", "N", "randomized episodes, pushes and falls per estimator", "100"},
       {"seed", "S", "evaluation seed (episode seeds derive from it)", "1"},
@@ -22,7 +23,9 @@ int eval(const Argv& argv) {
     std::cout << cli::usage("eval", "Run an evaluation suite and print its table (markdown).", flags);
     return 0;
   }
-  if (args.str("suite") != "locomotion") throw cli::UsageError("unknown --suite '" + args.str("suite") + "' (locomotion)");
+  const std::string suite = args.str("suite");
+  if (suite != "locomotion" && suite != "skills")
+    throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills)");
   LocomotionSuiteOptions options;
   options.trials = static_cast<int>(args.integer("trials", 1, 100000));
   options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
@@ -41,6 +44,18 @@ int eval(const Argv& argv) {
   TrialSetup setup;
   setup.engine = load_engine_config(default_root());
   setup.policy = policy_config_for(setup.engine);
+  if (suite == "skills") {
+    std::vector<SkillSuiteResult> skill_results;
+    for (const auto& name : names) {
+      setup.estimator = name;
+      skill_results.push_back(run_skill_suite(setup, Skill::Jump, options.trials, options.seed, options.threads,
+                                              options.progress));
+    }
+    std::cout << "Policy II table: seed " << options.seed << ", " << options.trials
+              << " trials per skill, running at 0.5-1.5 m/s, noise and randomization as configured\n\n"
+              << format_skill_table(skill_results);
+    return 0;
+  }
   std::vector<LocomotionSuiteResult> results;
   for (const auto& name : names) {
     setup.estimator = name;

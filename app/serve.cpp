@@ -92,6 +92,10 @@ int serve(const Argv& argv) {
   session_options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 53));
   session_options.driver = args.str("estimator");
   session_options.speed = args.number("speed", session::Limits::kSpeedMin, session::Limits::kSpeedMax);
+  // Policy II: the running jump. The policy refuses a request it cannot take (not in
+  // locomotion, height out of range, a skill already running) and the telemetry shows it.
+  session_options.skills.available = {Skill::Jump};
+  session_options.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
   nlohmann::json scenario;
   if (args.has("scenario") && !args.str("scenario").empty()) {
     std::ifstream in(args.str("scenario"));
@@ -132,8 +136,7 @@ int serve(const Argv& argv) {
   if (!live.missing_estimators().empty())
     std::printf("serve: not loaded (no weights or not built yet): %s\n", joined(live.missing_estimators()).c_str());
   for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
-  std::printf("serve: skills: %s\n",
-              live.skill_available(Skill::Jump) ? "jump, backflip, sideflip" : "none yet (jump buttons answer 409)");
+  std::printf("serve: skills: jump (backflip and sideflip are not built yet: their buttons answer 409)\n");
   if (!server.uplot_available())
     std::printf("serve: uPlot not installed (npm ci): the dashboard falls back to simple canvas plots\n");
   for (int i = 0; i < 100 && !video.ready(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -23,6 +23,7 @@ JumpConfig load_jump_config(const std::filesystem::path& file) {
   c.push_timeout = r.number("push_timeout", 0.01, 2.0);
   c.leg_extension_limit = r.number("leg_extension_limit", 0.1, 0.32);
   c.landing_foot_height = r.number("landing_foot_height", 0.1, 0.31);
+  c.tuck_foot_height = r.number("tuck_foot_height", 0.1, 0.31);
   c.flight_kp = r.numbers<3>("flight_kp", 0.0, 500);
   c.flight_kd = r.numbers<3>("flight_kd", 0.0, 50);
   c.touchdown_compression = r.number("touchdown_compression", 0.0, 0.1);
@@ -116,6 +117,9 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
       for (int leg = 0; leg < kNumLegs; ++leg)
         if (push_legs_[leg]) extension = std::max(extension, (view.foot[leg] - hip_position(leg)).norm());
       if (view.vertical_velocity >= needed || extension >= config_.leg_extension_limit || t >= config_.push_timeout) {
+        // Ballistic flight from the estimates: up at v̂z, down to walking height.
+        double vz = std::max(0.0, view.vertical_velocity), drop = std::max(0.0, view.height - policy_.stand.h_walk);
+        predicted_flight_ = (vz + std::sqrt(vz * vz + 2 * kGravity * drop)) / kGravity;
         begin(Phase::Flight, now_);
       }
       target.vertical_accel = std::clamp(config_.push_velocity_gain * (needed - view.vertical_velocity), 0.0,
@@ -127,17 +131,27 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
       // at walking height while falling.
       int compressed = 0;
       JointTargets out;
-      // The feet sweep backwards at the running speed, so they meet the ground at rest.
-      const Eigen::Vector3d sweep(-view.velocity.x(), -view.velocity.y(), 0);
+      // The feet sweep backwards at the running speed to reach the landing pose at the predicted
+      // touchdown, so they meet the ground at rest.
+      // The sweep takes the last sweep_time of the flight; before it the feet wait ahead.
+      const double remaining = std::max(0.0, predicted_flight_ - t), sweep_time = 0.06;
+      const Eigen::Vector3d sweep = remaining > 0 ? Eigen::Vector3d(-run_velocity_.x(), -run_velocity_.y(), 0)
+                                                  : Eigen::Vector3d::Zero();
       for (int leg = 0; leg < kNumLegs; ++leg) {
         Eigen::Vector3d foot = landing_foot(leg);
+        foot.head<2>() -= sweep.head<2>() * std::min(remaining, sweep_time);
+        // Tucked on the way up (clear of the ground at speed), extended for the landing.
+        double extend = std::clamp(1.0 - (remaining - 0.1) / 0.1, 0.0, 1.0);
+        foot.z() = -(config_.tuck_foot_height + extend * (config_.landing_foot_height - config_.tuck_foot_height));
         Eigen::Vector3d q = leg_inverse_kinematics(leg, foot);
-        Eigen::Vector3d qd = foot_jacobian(leg, view.q[leg]).fullPivLu().solve(sweep);
+        Eigen::Vector3d qd = Eigen::Vector3d::Zero();
+        if (remaining <= sweep_time) qd = foot_jacobian(leg, view.q[leg]).fullPivLu().solve(sweep);
         // A leg shortened, or a foot pushed up, against the pose it holds has met the ground.
         Eigen::Vector3d hip = hip_position(leg);
         bool shorter = (view.foot[leg] - hip).norm() < (foot - hip).norm() - config_.touchdown_compression;
         bool raised = view.foot[leg].z() > foot.z() + config_.touchdown_compression;
-        if (t > 0.05 && (shorter || raised)) ++compressed;
+        // Only once the legs have had 30 ms to reach the landing pose: before, they lag it.
+        if (remaining < 0.1 - 0.03 && (shorter || raised)) ++compressed;
         for (int j = 0; j < 3; ++j) {
           out.q[3 * leg + j] = q[j];
           out.qd[3 * leg + j] = qd[j];

@@ -41,6 +41,7 @@ class RunningJump : public FsmState {
   double phase_start_ = 0, target_height_ = 0.4, now_ = 0;
   bool jump_signal_ = false;
   double heading_change_ = 0;
+  double predicted_flight_ = 0;  // s, from take-off to touchdown, from the estimates
   std::array<bool, kNumLegs> push_legs_{true, true, true, true};
   Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();  // kept through the jump
 };

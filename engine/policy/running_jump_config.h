@@ -10,7 +10,8 @@ struct JumpConfig {
   double crouch_height = 0.2, crouch_time = 0.1;
   double push_velocity_gain = 40, push_accel_max = 30, push_timeout = 0.3;
   double leg_extension_limit = 0.285;  // m, hip to foot centre: stop pushing
-  double landing_foot_height = 0.23;   // m below the hip, legs in flight
+  double landing_foot_height = 0.23;   // m below the hip, legs ready to land
+  double tuck_foot_height = 0.17;      // m below the hip, legs tucked on the way up
   std::array<double, 3> flight_kp{40, 40, 40}, flight_kd{1.5, 1.5, 1.5};
   double touchdown_compression = 0.012;  // m of leg shortening that means a foot landed
   double max_flight_time = 0.8, landing_time = 0.3;

@@ -61,7 +61,7 @@ void print_phase(const Phase& p, ServerProcess& server, const LoadReport& r) {
     std::printf("  SSE                   %.1f messages/s per viewer\n", mps / p.viewers);
   }
   if (!r.commands.empty()) {
-    std::printf("  commands              %zu sent (%.1f/s), %d not 200, %d not applied; POST %.1f ms median, %.1f ms p95\n",
+    std::printf("  commands              %zu sent (%.1f/s), %d not 200, %d answered before they applied (250 ms); POST %.1f ms median, %.1f ms p95\n",
                 r.commands.size(), r.commands.size() / r.wall_s, bad, not_applied, percentile(post_ms, 0.5),
                 percentile(post_ms, 0.95));
     if (!lat.empty())

@@ -443,8 +443,9 @@ TEST(TrainRun, WritesScoredWeightsWithProvenanceAndALossCurve) {
     EXPECT_EQ(test.at("autoregressive").at("rows").get<int64_t>(), r.test_autoregressive.rows);
     EXPECT_EQ(r.test_autoregressive.rows, 30 * static_cast<int64_t>(r.train.split.test.size()));
     EXPECT_GT(r.test_teacher_forced.rmse[1], 0.0);
-    if (model == "mlp")
+    if (model == "mlp") {
       for (int k = 0; k < 4; ++k) EXPECT_EQ(r.test_teacher_forced.rmse[k], r.test_autoregressive.rmse[k]);
+    }
 
     std::ifstream csv(loss_curve_path(out));
     std::string line;

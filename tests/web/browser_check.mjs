@@ -30,17 +30,17 @@ const getState = async () => {
 const sleep = (ms) => new Promise((f) => setTimeout(f, ms));
 const fmt = (x, d = 2) => (typeof x === 'number' ? x.toFixed(d) : String(x));
 
-// launchPersistentContext: Playwright does not take --user-data-dir in args; this is the same thing.
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  viewport: { width: 1500, height: 1100 },
-});
 const pageErrors = [], consoleErrors = [];
-let page = null;
+let context = null, page = null;
 try {
+  // launchPersistentContext: Playwright refuses --user-data-dir in args; this is the same thing.
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    viewport: { width: 1500, height: 1100 },
+  });
   page = context.pages()[0] || (await context.newPage());
   page.on('pageerror', (e) => pageErrors.push(String(e)));
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
@@ -131,30 +131,35 @@ try {
     const disabled = await page.evaluate((id) => document.getElementById(id).disabled, name);
     check(disabled === !skills[name], `${name} button ${disabled ? 'disabled' : 'enabled'} (server: ${skills[name] ? 'available' : 'not available'})`);
   }
-  if (skills.backflip) {
-    // Policy II: Backflip starts from locomotion; the telemetry shows the skill, then locomotion again.
+  // Each skill the server offers (Policy II): its button starts it from locomotion; the telemetry
+  // shows the skill state, then locomotion again. Backflip first (the issue's check), then the rest.
+  for (const name of ['backflip', 'jump', 'sideflip'].filter((n) => skills[n])) {
+    const label = name[0].toUpperCase() + name.slice(1);
     await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
-    const tFlip = await page.evaluate(() => window.inspector.last.t);
-    await page.click('#backflip');
+    const tStart = await page.evaluate(() => window.inspector.last.t);
+    await page.click(`#${name}`);
     const inSkill = await page.waitForFunction(
-      (t) => { const s = window.inspector.last; return s.t > t && s.state === 'skill' && s.t; }, tFlip, { timeout: 10000 })
+      (t) => { const s = window.inspector.last; return s.t > t && s.state === 'skill' && s.t; }, tStart, { timeout: 10000 })
       .then((h) => h.jsonValue(), () => null);
-    check(inSkill !== null, `Backflip: the telemetry shows the skill (at t ${fmt(inSkill)} s)`);
-    const fsm = await page.evaluate(() => document.body.dataset.fsmState);
-    check(inSkill === null || fsm === 'skill' || fsm === 'locomotion', `Backflip: the page's FSM state shows it (${fsm})`);
+    check(inSkill !== null, `${label}: the telemetry shows the skill state (at t ${fmt(inSkill)} s)`);
     const back = await page.waitForFunction(
-      (t) => { const s = window.inspector.last; return s.t > t && s.state === 'locomotion' && s.t; }, inSkill ?? tFlip, { timeout: 15000 })
+      (t) => { const s = window.inspector.last; return s.t > t && s.state === 'locomotion' && s.t; }, inSkill ?? tStart, { timeout: 15000 })
       .then((h) => h.jsonValue(), () => null);
-    check(back !== null, `Backflip: back to locomotion (at t ${fmt(back)} s)`);
-  } else {
-    // Until Policy II: pressing B says "not available" and nothing reaches the policy.
+    check(back !== null, `${label}: then back to locomotion (at t ${fmt(back)} s)`);
+    const fsm = await page.evaluate(() => document.body.dataset.fsmState);
+    check(fsm === 'locomotion' || fsm === 'skill', `${label}: the page's FSM state shows it (${fsm})`);
+  }
+  // A skill the server does not offer: its key says "not available" and nothing reaches the session.
+  const missing = ['backflip', 'jump', 'sideflip'].find((n) => !skills[n]);
+  if (missing) {
+    const key = { jump: 'j', backflip: 'b', sideflip: 'l' }[missing];
     const before = (await getState()).applied_request;
-    await page.keyboard.press('b');
-    await page.waitForFunction(() => window.inspector.errors.some((e) => /backflip.*not available/.test(e)), null, { timeout: 5000 })
-      .then(() => check(true, 'key B with no backflip skill says "not available"'),
-            () => check(false, 'key B with no backflip skill says "not available"'));
-    const r = await fetch(api('/api/jump'), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{"type":"backflip"}' });
-    check(r.status === 409, `POST /api/jump backflip answers 409 (${r.status})`);
+    await page.keyboard.press(key);
+    const said = await page.waitForFunction((n) => window.inspector.errors.some((e) => e.startsWith(`${n}: not available`)), missing, { timeout: 5000 })
+      .then(() => true, () => false);
+    check(said, `key ${key.toUpperCase()} with no ${missing} skill says "not available"`);
+    const r = await fetch(api('/api/jump'), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ type: missing }) });
+    check(r.status === 409, `POST /api/jump ${missing} answers 409 (${r.status})`);
     const after = (await getState()).applied_request;
     check(after === before, `no request reached the session (applied_request ${before} -> ${after})`);
   }
@@ -166,7 +171,7 @@ try {
   check(false, String(e && e.stack ? e.stack : e));
 } finally {
   if (page) await page.screenshot({ path: shot }).then(() => console.log(`screenshot: ${shot}`), (e) => check(false, `screenshot: ${e}`));
-  await context.close();
+  if (context) await context.close().catch(() => {});
   if (ownProfile) rmSync(profile, { recursive: true, force: true });
 }
 console.log(failed ? `${failed} check(s) failed` : 'all page checks passed');

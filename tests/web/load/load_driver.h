@@ -496,8 +496,11 @@ class LoadRun {
         client->set_keep_alive(true);
         while (!commands_done_) {
           long i = next_index++;
+          // Jittered by up to ±period/2 (a fixed sequence), so that commands do not all fall on the
+          // same phase of the 30 fps render loop (5/s would: 200 ms is six frame periods).
+          double jitter = (static_cast<double>((static_cast<uint64_t>(i) * 2654435761u) % 1000) / 1000 - 0.5) * period;
           auto due = start + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(i * period + skip.load()));
+                                 std::chrono::duration<double>(std::max(0.0, i * period + jitter + skip.load())));
           if (Clock::now() - due > std::chrono::seconds(1)) skip = skip.load() + seconds_since(due) - period;
           std::this_thread::sleep_until(due);
           if (commands_done_) break;

@@ -1,0 +1,67 @@
+#include "engine/evaluation/skill_suite.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
+
+#include "common/random.h"
+#include "engine/evaluation/wilson.h"
+
+namespace set {
+
+const char* skill_name(Skill skill) {
+  switch (skill) {
+    case Skill::Jump: return "jump";
+    case Skill::Backflip: return "backflip";
+    case Skill::Sideflip: return "sideflip";
+    case Skill::None: break;
+  }
+  return "none";
+}
+
+SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,
+                                 bool progress) {
+  std::vector<SkillTrialResult> results(trials);
+  std::mutex mutex;
+  int done = 0;
+  parallel_for(trials, threads, [&](int i) {
+    results[i] = run_skill_trial(setup, skill, derive_seed(std::string("eval-") + skill_name(skill), seed, i));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress) std::fprintf(stderr, "\r%s (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done, trials);
+  });
+  if (progress) std::fprintf(stderr, "\n");
+  SkillSuiteResult r;
+  r.skill = skill_name(skill);
+  r.estimator = setup.estimator;
+  r.trials = trials;
+  r.torque_limit = setup.engine.robot.torque_limit;
+  std::vector<double> errors;
+  for (const auto& t : results) {
+    r.accepted += t.accepted;
+    r.successes += t.success;
+    r.apex_within_3cm += std::abs(t.apex - t.target) <= 0.03;
+    if (t.success) r.resets_in_successes += t.reset_triggers;
+    if (t.accepted) errors.push_back(std::abs(t.apex - t.target));
+  }
+  std::sort(errors.begin(), errors.end());
+  r.median_apex_error = errors.empty() ? 0 : errors[errors.size() / 2];
+  r.success_ci = wilson_interval(r.successes, r.trials);
+  return r;
+}
+
+std::string format_skill_table(const std::vector<SkillSuiteResult>& results) {
+  std::ostringstream out;
+  char line[512];
+  out << "| skill | driver | torque limit | success | Wilson 95 % | apex within ±3 cm | median apex error | "
+         "resets during successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : results) {
+    std::snprintf(line, sizeof line, "| %s | %s | %.0f N·m | %d / %d | [%.2f, %.2f] | %d / %d | %.3f m | %d |\n",
+                  r.skill.c_str(), r.estimator.c_str(), r.torque_limit, r.successes, r.trials, r.success_ci[0],
+                  r.success_ci[1], r.apex_within_3cm, r.trials, r.median_apex_error, r.resets_in_successes);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace set

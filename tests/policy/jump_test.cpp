@@ -1,0 +1,86 @@
+// Policy II rows at small N (the full table: set-inspector eval --suite skills).
+#include <gtest/gtest.h>
+
+#include "common/paths.h"
+#include "common/random.h"
+#include "engine/evaluation/skill_suite.h"
+#include "engine/evaluation/wilson.h"
+
+namespace set {
+
+namespace {
+TrialSetup truth_setup() {
+  TrialSetup s;
+  s.engine = load_engine_config(project_root());
+  s.policy = policy_config_for(s.engine);
+  return s;
+}
+}  // namespace
+
+TEST(RunningJump, LandsBackInLocomotionNearTheTargetApexWithHeadingKept) {
+  auto setup = truth_setup();
+  std::vector<SkillTrialResult> results(6);
+  parallel_for(6, 2, [&](int i) { results[i] = run_skill_trial(setup, Skill::Jump, derive_seed("test-jump", 1, i)); });
+  for (const auto& r : results) {
+    EXPECT_TRUE(r.accepted);
+    EXPECT_TRUE(r.success) << "speed " << r.speed << " target " << r.target;
+    EXPECT_NEAR(r.apex, r.target, 0.03);
+    EXPECT_LT(r.heading_change, 20.0 * M_PI / 180.0);
+    EXPECT_EQ(r.reset_triggers, 0);
+  }
+}
+
+TEST(RunningJump, RequestsOutsideLocomotionOrTheHeightRangeAreRefusedWithAReason) {
+  auto setup = truth_setup();
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator("truth");
+  episode.reset(5, InitialPose::Stand, StateId::StandUp);
+  episode.tick();
+  EXPECT_NE(episode.request_skill(Skill::Jump).find("locomotion"), std::string::npos);
+  episode.reset(5);
+  episode.tick();
+  Command c;
+  c.jump_height = 0.9;
+  episode.set_command(c);
+  EXPECT_NE(episode.request_skill(Skill::Jump).find("outside"), std::string::npos);
+  c.jump_height = 0.35;
+  episode.set_command(c);
+  EXPECT_EQ(episode.request_skill(Skill::Jump), "");
+  EXPECT_NE(episode.request_skill(Skill::Jump).find("already"), std::string::npos);
+  EXPECT_NE(episode.request_skill(Skill::Backflip).find("not available"), std::string::npos);
+}
+
+TEST(RunningJump, JumpSignalIsSetByTheRequestAndClearedByLanding) {
+  auto setup = truth_setup();
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator("truth");
+  episode.reset(6);
+  Command c;
+  c.vx = 0.8;
+  c.jump_height = 0.35;
+  episode.set_command(c);
+  while (episode.sim().time() < 2.0) episode.tick();
+  ASSERT_EQ(episode.request_skill(Skill::Jump), "");
+  bool signal_seen = false, cleared_after = false;
+  while (episode.sim().time() < 4.0) {
+    if (episode.tick()) {
+      double signal = episode.last_row().observation.cmd(4);
+      signal_seen |= signal == 1.0;
+      if (signal_seen && signal == 0.0) cleared_after = true;
+    }
+  }
+  EXPECT_TRUE(signal_seen);
+  EXPECT_TRUE(cleared_after);
+  EXPECT_EQ(episode.policy().state(), StateId::Locomotion);
+}
+
+TEST(Wilson, IntervalMatchesKnownValues) {
+  auto ci = wilson_interval(95, 100);
+  EXPECT_NEAR(ci[0], 0.888, 0.002);
+  EXPECT_NEAR(ci[1], 0.978, 0.002);
+  ci = wilson_interval(0, 10);
+  EXPECT_NEAR(ci[0], 0.0, 1e-12);
+  EXPECT_NEAR(ci[1], 0.278, 0.002);
+}
+
+}  // namespace set
