@@ -22,6 +22,7 @@ int tune(const Argv& argv) {
       {"trials", "N", "episodes per candidate (side, back and a pushed fall in turn)", "9"},
       {"seed", "S", "tuning seed: candidates and episodes derive from it", "1"},
       {"threads", "N", "worker threads", "2"},
+      {"falls-only", "", "score candidates on pushed falls only", ""},
       {"out", "FILE", "where to write the tuned config (default: configs/skills/NAME.json)", ""},
   };
   cli::Args args(flags, argv);
@@ -43,6 +44,7 @@ int tune(const Argv& argv) {
   options.threads = static_cast<int>(args.integer("threads", 1, 64));
   options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
   const int trials = static_cast<int>(args.integer("trials", 1, 1000));
+  const bool falls_only = args.on("falls-only");
   std::filesystem::path out = args.str("out").empty() ? default_root() / "configs/skills/recover.json" : std::filesystem::path(args.str("out"));
 
   TrialSetup setup;
@@ -52,13 +54,13 @@ int tune(const Argv& argv) {
   auto bounds = RecoverConfig::bounds();
   std::vector<double> stddev;
   for (const auto& b : bounds) stddev.push_back(0.25 * (b[1] - b[0]));
-  RecoverScore baseline = score_recover(setup, start, trials, options.seed);
+  RecoverScore baseline = score_recover(setup, start, trials, options.seed, 8.0, falls_only);
   std::printf("tune recover: start config succeeds %.0f%% (score %.3f); %d iterations x %d candidates x %d trials\n",
               100 * baseline.success_rate, baseline.score, options.iterations, options.population, trials);
   auto objective = [&](const std::vector<double>& x, int) {
     RecoverConfig c = start;
     c.from_vector(x);
-    return score_recover(setup, c, trials, options.seed).score;
+    return score_recover(setup, c, trials, options.seed, 8.0, falls_only).score;
   };
   auto result = cem_maximize(start.to_vector(), stddev, bounds, objective, options, [](const CemIteration& it) {
     std::printf("  iteration %3d: best %.3f, elite mean %.3f, best so far %.3f\n", it.iteration + 1, it.best,
@@ -67,7 +69,7 @@ int tune(const Argv& argv) {
   });
   RecoverConfig best = start;
   best.from_vector(result.best);
-  RecoverScore final_score = score_recover(setup, best, trials, options.seed);
+  RecoverScore final_score = score_recover(setup, best, trials, options.seed, 8.0, falls_only);
   if (final_score.score <= baseline.score) {
     std::printf("tune recover: no candidate beat the start config; %s left unchanged\n", out.c_str());
     return 0;

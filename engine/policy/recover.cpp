@@ -37,7 +37,10 @@ void Recover::begin(Phase phase, const RobotView& view, double now) {
   from_ = measured(view);
 }
 
-void Recover::enter(const RobotView& view) { begin(Phase::Fold, view, 0.0); }
+void Recover::enter(const RobotView& view) {
+  attempts_ = 0;
+  begin(Phase::Fold, view, 0.0);
+}
 
 JointTargets Recover::run(const PolicyTick& tick) {
   const RobotView& view = tick.view;
@@ -58,6 +61,10 @@ JointTargets Recover::run(const PolicyTick& tick) {
           // Gravity's body-y says which side is nearer the ground (+y: the left side).
           bool left_low = view.gravity.y() > 0;
           push_left_ = c.push_low_side ? left_low : !left_low;
+          // After two rolls that did not work, every other try pushes from the other side: stuck
+          // states (legs tangled, half on the back) get out of the same failing push.
+          if (attempts_ >= 2 && attempts_ % 2 == 0) push_left_ = !push_left_;
+          ++attempts_;
           begin(Phase::Reach, view, tick.time_in_state);
         } else {
           begin(Phase::Done, view, tick.time_in_state);

@@ -22,6 +22,7 @@ class Recover : public FsmState {
   Phase phase_ = Phase::Fold;
   double phase_start_ = 0;
   bool push_left_ = true;
+  int attempts_ = 0;  // roll-overs tried since enter()
   std::array<double, kNumJoints> from_{};
 };
 

@@ -27,7 +27,7 @@ RecoverTrial recover_trial(const TrialSetup& setup, const RecoverConfig& config,
 }
 
 RecoverScore score_recover(const TrialSetup& setup, const RecoverConfig& config, int trials, uint64_t seed,
-                           double time_limit) {
+                           double time_limit, bool falls_only) {
   RecoverScore s;
   int successes = 0;
   double time_sum = 0;
@@ -36,7 +36,7 @@ RecoverScore score_recover(const TrialSetup& setup, const RecoverConfig& config,
   for (int i = 0; i < trials; ++i) {
     RecoverTrial trial;
     uint64_t trial_seed = derive_seed("tune-recover", seed, i);
-    if (i % 3 == 2) {  // a real fall from a strong push: legs and body in whatever state it leaves
+    if (falls_only || i % 3 == 2) {  // a real fall from a strong push: legs and body in whatever state it leaves
       RecoveryResult fall = run_fall_recovery_trial(with_config, trial_seed);
       if (!fall.fell) continue;
       trial.best_upright = fall.stood ? 1.0 : 0.0;

@@ -17,8 +17,9 @@ struct RecoverScore {
   double mean_best_upright = 0;  // best cos(tilt) reached per trial: shapes the search before any success
 };
 
+// falls_only: every trial is a pushed fall (the messy states the reset policy meets in use).
 RecoverScore score_recover(const TrialSetup& setup, const RecoverConfig& config, int trials, uint64_t seed,
-                           double time_limit = 8.0);
+                           double time_limit = 8.0, bool falls_only = false);
 
 struct RecoverTrial {
   double time_to_stand = -1;  // s, or < 0 if it did not stand in time

@@ -42,8 +42,8 @@ void print_phase(const Phase& p, ServerProcess& server, const LoadReport& r) {
   for (const auto& s : r.samples)
     if (s.wall > r.samples.front().wall + 1.0) rtf_min = std::min(rtf_min, s.rtf);
   double fps = 0, mps = 0;
-  for (auto& v : r.video) fps += v->units / r.wall_s;
-  for (auto& e : r.events) mps += e->units / r.wall_s;
+  for (auto& v : r.video) fps += v->window_units / r.wall_s;
+  for (auto& e : r.events) mps += e->window_units / r.wall_s;
   int bad = 0, not_applied = 0;
   for (const auto& c : r.commands) bad += c.status != 200, not_applied += c.status == 200 && !c.applied;
   std::vector<double> post_ms;

@@ -148,6 +148,13 @@ try {
     check(back !== null, `${label}: then back to locomotion (at t ${fmt(back)} s)`);
     const fsm = await page.evaluate(() => document.body.dataset.fsmState);
     check(fsm === 'locomotion' || fsm === 'skill', `${label}: the page's FSM state shows it (${fsm})`);
+    // The robot really left the ground: the true trunk-CoM height in the telemetry CSV rises during
+    // the skill well above its height just before the button was pressed.
+    const rows = await telemetryRows();
+    const before = rows.filter((r) => r.t <= tStart && r.t > tStart - 0.5).map((r) => r.h_true);
+    const during = rows.filter((r) => r.t >= tStart && r.t <= (back ?? tStart + 5)).map((r) => r.h_true);
+    const h0 = before.length ? Math.max(...before) : NaN, apex = during.length ? Math.max(...during) : NaN;
+    check(apex > h0 + 0.05, `${label}: the true height rises from ${fmt(h0, 3)} m to ${fmt(apex, 3)} m`);
   }
   // A skill the server does not offer: its key says "not available" and nothing reaches the session.
   const missing = ['backflip', 'jump', 'sideflip'].find((n) => !skills[n]);
@@ -176,6 +183,17 @@ try {
 }
 console.log(failed ? `${failed} check(s) failed` : 'all page checks passed');
 process.exit(failed ? 1 : 0);
+
+// The session's telemetry (GET /api/telemetry.csv) as objects keyed by the header's names.
+async function telemetryRows() {
+  const text = await (await fetch(api('/api/telemetry.csv'))).text();
+  const [head, ...lines] = text.trim().split('\n');
+  const keys = head.split(',');
+  return lines.map((l) => {
+    const v = l.split(',');
+    return Object.fromEntries(keys.map((k, i) => [k, k === 'state' || k === 'driver' ? v[i] : Number(v[i])]));
+  });
+}
 
 // Polls fn (async) every 100 ms until it returns a truthy value (returned) or ms pass (null).
 async function waitFor(fn, ms) {

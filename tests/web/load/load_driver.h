@@ -214,6 +214,8 @@ struct SampleStamp {
 
 struct StreamStats {
   std::atomic<long> connections{0}, drops{0}, units{0}, bytes{0};  // units: frames or SSE messages
+  std::atomic<long> window_units{0};  // units that arrived while the load ran (LoadReport::wall_s)
+  std::atomic<long> seq_backwards{0};  // MJPEG: parts whose X-Frame-Seq went down (repeats are allowed)
   std::atomic<int> status_5xx{0}, status_other{0};                  // first status of each connection
   std::atomic<int> last_status{0};
   double max_gap_s = 0;  // longest time without a unit after the first one
@@ -366,6 +368,7 @@ class LoadRun {
       return r->status == 200 ? json::parse(r->body, nullptr, false) : json{};
     };
     load_start_ = Clock::now();
+    in_window_ = true;
     json s0 = state();
     report_.sim_start = s0.is_object() ? s0.value("time", 0.0) : 0.0;
     report_.cpu_start = server_.cpu_seconds();
@@ -382,6 +385,7 @@ class LoadRun {
     }
     commands_done_ = true;
     if (commander.joinable()) commander.join();
+    in_window_ = false;
     report_.wall_s = seconds_since(load_start_);
     json s1 = state();
     report_.sim_end = s1.is_object() ? s1.value("time", 0.0) : 0.0;
@@ -438,10 +442,14 @@ class LoadRun {
     StreamStats& stats = *report_.video[i];
     MjpegParser parser;
     double last = -1;
+    uint64_t last_seq = 0;
     stream("/video.mjpg", stats, [&](const char* data, size_t n) {
       double now = t();
       parser.feed(data, n, now, [&](const FrameStamp& f, size_t) {
+        if (f.seq < last_seq) ++stats.seq_backwards;
+        last_seq = f.seq;
         ++stats.units;
+        if (in_window_) ++stats.window_units;
         if (last >= 0 && !no_reconnect_) stats.max_gap_s = std::max(stats.max_gap_s, now - last);
         last = now;
         if (i == 0 && o_.keep_frames && !no_reconnect_) {
@@ -460,6 +468,7 @@ class LoadRun {
       parser.feed(data, n, [&](std::string_view payload) {
         double now = t();
         ++stats.units;
+        if (in_window_) ++stats.window_units;
         if (last >= 0 && !no_reconnect_) stats.max_gap_s = std::max(stats.max_gap_s, now - last);
         last = now;
         if (i != 0 || !o_.keep_samples || no_reconnect_) return;
@@ -545,7 +554,7 @@ class LoadRun {
   LoadReport report_;
   Clock::time_point t0_, load_start_;
   std::vector<std::thread> threads_;
-  std::atomic<bool> commands_done_{false}, no_reconnect_{false}, stopping_{false};
+  std::atomic<bool> commands_done_{false}, no_reconnect_{false}, stopping_{false}, in_window_{false};
   std::mutex mutex_;
 };
 

@@ -81,16 +81,17 @@ int main(int argc, char** argv) {
 
   // ---- no 5xx, every stream stayed up and kept receiving
   int stream_5xx = 0, refused = 0;
-  long drops = 0;
+  long drops = 0, backwards = 0;
   double min_fps = 1e9, min_mps = 1e9, max_gap = 0;
   for (auto& s : r.video) {
     stream_5xx += s->status_5xx, refused += s->status_other, drops += s->drops;
-    min_fps = std::min(min_fps, s->units / r.wall_s);
+    min_fps = std::min(min_fps, s->window_units / r.wall_s);
+    backwards += s->seq_backwards;
     max_gap = std::max(max_gap, s->max_gap_s);
   }
   for (auto& s : r.events) {
     stream_5xx += s->status_5xx, refused += s->status_other, drops += s->drops;
-    min_mps = std::min(min_mps, s->units / r.wall_s);
+    min_mps = std::min(min_mps, s->window_units / r.wall_s);
     max_gap = std::max(max_gap, s->max_gap_s);
   }
   int post_5xx = 0, post_other = 0, unanswered = 0, late = 0;
@@ -105,6 +106,7 @@ int main(int argc, char** argv) {
   check(refused == 0 && drops == 0, fmt("every stream stayed connected (refused %.0f, dropped %.0f)", refused, drops));
   check(min_fps >= 2, fmt("every MJPEG viewer kept receiving: at least %.1f frames/s each (hang guard: 2)", min_fps));
   check(min_mps >= 5, fmt("every SSE viewer kept receiving: at least %.1f messages/s each (hang guard: 5)", min_mps));
+  check(backwards == 0, fmt("X-Frame-Seq never goes down in any MJPEG stream (%.0f times)", backwards));
   check(max_gap < 5, fmt("longest gap in any stream %.2f s (hang guard: 5 s)", max_gap));
 
   // ---- every command applied, in order, and the last one is in effect
@@ -181,7 +183,7 @@ int main(int argc, char** argv) {
     if (s.wall > o.warmup_s) rtf_min = std::min(rtf_min, s.rtf);
   auto lat = command_to_visible(r);
   double video_fps = 0;
-  for (auto& s : r.video) video_fps += s->units / r.wall_s;
+  for (auto& s : r.video) video_fps += s->window_units / r.wall_s;
   std::printf("report: real-time factor under load %.3f (sim %.2f s / wall %.2f s; lowest 0.5 s window %.2f)\n",
               sim / r.wall_s, sim, r.wall_s, rtf_min);
   std::printf("report: video %.1f frames/s per viewer (mean of %d), SSE %.1f messages/s (lowest)\n",

@@ -1,0 +1,122 @@
+// set-inspector record: a scenario rendered headless to an MP4 (engine/video/recorder.h).
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "common/paths.h"
+#include "engine/collect/progress_bar.h"
+#include "engine/render/renderer.h"
+#include "engine/video/mp4_writer.h"
+#include "engine/video/recorder.h"
+
+namespace set::app {
+
+namespace {
+
+std::atomic<bool> g_cancel{false};
+void on_stop_signal(int) { g_cancel = true; }
+
+// SIGINT/SIGTERM stop the recording between frames (the half-written file is removed).
+struct StopSignals {
+  struct sigaction old_int {}, old_term {};
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+}  // namespace
+
+int record(const Argv& argv) {
+  std::string cameras;
+  for (const auto& c : render::camera_names()) cameras += (cameras.empty() ? "" : "|") + c;
+  const std::vector<cli::Flag> flags = {
+      {"scenario", "FILE", "scenario file (configs/scenarios/*.json: seed, duration, timed events)", ""},
+      {"estimator", "NAME[,NAME2]",
+       "estimator driving the policy (truth, none, kf, set, set:walk, mlp, ...); two names: the same "
+       "scenario and seed with each driving, side by side (default: the scenario's, else truth)",
+       ""},
+      {"out", "FILE.mp4", "the video to write (H.264, yuv420p, +faststart); replaced if it exists", ""},
+      {"seed", "S", "episode seed (default: the scenario's)", ""},
+      {"fps", "N", "frames per second of sim time", "30"},
+      {"size", "WxH", "frame size, even numbers; side by side: two panels of W/2 x H", "1280x720"},
+      {"camera", cameras, "camera: track follows from behind-left; side, front, top follow; fixed stays put", "track"},
+      {"no-overlay", "", "no plots and text burned in: the bare render", ""},
+      {"shadows", "", "render shadows (about 2x the software-rendering cost, as in serve)", ""},
+      {"crf", "N", "x264 quality, 0..51 (lower: better, bigger)", "18"},
+      {"quiet", "", "no progress bar", ""},
+  };
+  cli::Args args(flags, argv);
+  if (args.help()) {
+    std::cout << cli::usage(
+        "record",
+        "Render a scenario headless to an MP4 video. The run is deterministic and paced by sim time:\n"
+        "fps x duration frames, frame k at k/fps s, whatever the machine's speed. The overlay shows\n"
+        "estimated-vs-true trunk height and forward velocity, the FSM state and skill, the driving\n"
+        "estimator, sim time and the command. Needs the ffmpeg program (Debian package ffmpeg).\n\n"
+        "example: set-inspector record --scenario configs/scenarios/showcase.json --estimator set,kf \\\n"
+        "           --out showcase.mp4",
+        flags);
+    return 0;
+  }
+  video::RecordOptions options;
+  options.root = default_root();
+  options.scenario = args.str("scenario");
+  options.out = args.str("out");
+  if (options.out.empty()) throw cli::UsageError("--out: missing (the MP4 to write)");
+  try {
+    if (!args.str("estimator").empty()) options.estimators = video::split_estimators(args.str("estimator"));
+    auto [w, h] = video::parse_size(args.str("size"));
+    options.width = w, options.height = h;
+  } catch (const video::RecordError& e) {
+    throw cli::UsageError(e.what());
+  }
+  if (args.has("seed") && !args.str("seed").empty())
+    options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  options.fps = static_cast<int>(args.integer("fps", 1, 240));
+  options.camera = args.str("camera");
+  options.overlay = !args.on("no-overlay");
+  options.shadows = args.on("shadows");
+  options.crf = static_cast<int>(args.integer("crf", 0, 51));
+
+  std::unique_ptr<ProgressBar> bar;
+  bool quiet = args.on("quiet");
+  options.progress = [&](long done, long total) {
+    if (quiet) return;
+    if (!bar) bar = std::make_unique<ProgressBar>(true, "record", total);
+    bar->set(done, "frames");
+  };
+  options.cancel = &g_cancel;
+  StopSignals stop_signals;
+  video::RecordResult r;
+  try {
+    r = video::record_scenario(options);
+  } catch (const video::RecordError& e) {
+    bar.reset();
+    throw cli::UsageError(e.what());
+  }
+  bar.reset();
+  std::string drivers;
+  for (const auto& d : r.drivers) drivers += (drivers.empty() ? "" : " | ") + d;
+  std::printf("record: wrote %s: %ld frames, %dx%d at %d fps, %.2f s; driver %s\n", options.out.c_str(), r.frames,
+              r.width, r.height, r.fps, r.duration, drivers.c_str());
+  std::printf("record: %.1f s wall, %.2fx real time (per frame: sim %.1f ms on its thread, render %.1f ms, "
+              "overlay %.1f ms, to ffmpeg %.1f ms)\n",
+              r.wall_seconds, r.speed, r.sim_ms, r.render_ms, r.compose_ms, r.encode_wait_ms);
+  for (const auto& n : r.notes) std::printf("record: note: %s\n", n.c_str());
+  return 0;
+}
+
+}  // namespace set::app

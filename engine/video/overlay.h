@@ -1,0 +1,87 @@
+#pragma once
+// The overlay burned into recorded videos (and the compositor that puts one or two rendered
+// panels into a frame): per panel, estimated-vs-true trunk height h and forward velocity vx plots
+// (MuJoCo's mjvFigure / mjr_figure), and a text block with the driving estimator, sim time,
+// FSM state and skill phase, the command and the latest scenario event.
+//
+// The compositor owns its own OSMesa context and mjrContext (off-screen buffer of the frame's
+// size): each panel's RGB (from engine/render's Renderer) is drawn in with mjr_drawPixels, the
+// overlay drawn over it, and the frame read back with mjr_readPixels, bottom row first.
+// Every call must come from one thread; begin() makes the compositor's context current, and the
+// caller makes a renderer's context current again before rendering with it (GlContextRef).
+#include <mujoco/mujoco.h>
+
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/policy/command.h"
+#include "engine/video/gl_context.h"
+#include "estimator/estimator.h"
+
+namespace set::video {
+
+// Estimator-tick samples for the plots: the last window_s seconds.
+class PlotHistory {
+ public:
+  explicit PlotHistory(double window_s = 4.0) : window_(window_s) {}
+  void add(double t, const Privileged& truth, const Privileged& estimate);
+  void clear() { samples_.clear(); }
+  double window() const { return window_; }
+  struct Sample {
+    float t, h_true, h_est, vx_true, vx_est;
+  };
+  const std::deque<Sample>& samples() const { return samples_; }
+
+ private:
+  double window_;
+  std::deque<Sample> samples_;
+};
+
+struct PanelOverlay {
+  std::string estimator;  // the driver's name, e.g. "set:walk"
+  double time = 0;        // s, scenario time
+  std::string state;      // FSM state (locomotion, skill, recover, ...)
+  std::string skill;      // skill phase ("" outside a skill)
+  Command command;
+  std::string event;      // the latest scenario event, shown for a while after it happened
+  int reset_triggers = 0;
+};
+
+// The text block of a panel, two columns (labels, values), as mjr_overlay draws it.
+void overlay_text(const PanelOverlay& overlay, std::string& labels, std::string& values);
+
+class FrameCompositor {
+ public:
+  // Makes its own GL context (current afterwards) with an off-screen buffer of width × height.
+  // model supplies MuJoCo's fonts and limits. Throws std::runtime_error when GL fails.
+  FrameCompositor(const mjModel* model, int width, int height);
+  ~FrameCompositor();
+  FrameCompositor(const FrameCompositor&) = delete;
+  FrameCompositor& operator=(const FrameCompositor&) = delete;
+
+  void begin();  // makes the compositor's context current and selects its buffer
+  // Draws an RGB image (w × h, bottom row first) with its lower-left corner at (left, bottom).
+  void draw_image(const unsigned char* rgb, int w, int h, int left, int bottom);
+  // Draws one panel's overlay into the rectangle.
+  void draw_overlay(const PanelOverlay& overlay, const PlotHistory& plots, mjrRect viewport);
+  // Reads the frame back: width × height × 3 bytes, bottom row first.
+  const std::vector<unsigned char>& end();
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  struct Gl;
+  std::unique_ptr<Gl> gl_;
+  GlContextRef self_;
+  int width_, height_;
+  mjModel* model_ = nullptr;
+  mjrContext context_;
+  bool context_made_ = false;
+  std::unique_ptr<mjvFigure> fig_h_, fig_vx_;
+  std::vector<unsigned char> rgb_;
+};
+
+}  // namespace set::video

@@ -1,0 +1,338 @@
+#include "engine/video/recorder.h"
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "engine/estimator_factory.h"
+#include "engine/render/renderer.h"
+#include "engine/video/gl_context.h"
+#include "engine/video/mp4_writer.h"
+#include "engine/video/overlay.h"
+#include "engine/video/scenario_script.h"
+
+namespace set::video {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+constexpr double kEventShownFor = 2.5;  // s an event stays in the overlay
+
+struct PanelFrame {
+  std::vector<double> qpos;
+  struct Row {
+    double t;
+    Privileged truth, estimate;
+  };
+  std::vector<Row> rows;  // estimator ticks since the previous frame
+  PanelOverlay overlay;
+};
+
+struct FrameState {
+  long index = 0;
+  std::vector<PanelFrame> panels;
+};
+
+// The sim thread's hand-over: bounded, so the sim runs at most a few frames ahead.
+class FrameQueue {
+ public:
+  explicit FrameQueue(size_t capacity) : capacity_(capacity) {}
+  bool push(FrameState frame) {  // false once closed
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [&] { return queue_.size() < capacity_ || closed_; });
+    if (closed_) return false;
+    queue_.push_back(std::move(frame));
+    cv_.notify_all();
+    return true;
+  }
+  bool pop(FrameState& frame) {  // false when finished and empty
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [&] { return !queue_.empty() || finished_ || closed_; });
+    if (queue_.empty()) return false;
+    frame = std::move(queue_.front());
+    queue_.pop_front();
+    cv_.notify_all();
+    return true;
+  }
+  void finish(std::exception_ptr error = nullptr) {
+    std::lock_guard lock(mutex_);
+    finished_ = true;
+    error_ = error;
+    cv_.notify_all();
+  }
+  void close() {
+    std::lock_guard lock(mutex_);
+    closed_ = true;
+    cv_.notify_all();
+  }
+  std::exception_ptr error() {
+    std::lock_guard lock(mutex_);
+    return error_;
+  }
+
+ private:
+  size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<FrameState> queue_;
+  bool finished_ = false, closed_ = false;
+  std::exception_ptr error_;
+};
+
+// One episode of the recording: its estimators, driver first, then any the scenario switches to.
+struct Panel {
+  std::unique_ptr<Episode> episode;
+  std::unique_ptr<ScenarioPlayer> player;
+  std::vector<std::string> names;
+};
+
+PanelFrame snapshot(Panel& p, std::vector<TelemetryRow>&& rows) {
+  Episode& e = *p.episode;
+  PanelFrame f;
+  const mjModel* m = e.sim().model();
+  f.qpos.assign(e.sim().data()->qpos, e.sim().data()->qpos + m->nq);
+  const double t0 = p.player->start_time();
+  for (const auto& r : rows) f.rows.push_back({r.time - t0, r.truth, r.estimates[e.driver()]});
+  PanelOverlay& o = f.overlay;
+  o.estimator = std::string(e.estimators()[e.driver()]->name());
+  o.time = p.player->scenario_time();
+  o.state = e.policy().state_name();
+  o.skill = e.policy().skill_phase();
+  o.command = e.command();
+  o.reset_triggers = e.policy().reset_triggers();
+  if (p.player->last_event_time() >= 0 && o.time - p.player->last_event_time() < kEventShownFor)
+    o.event = p.player->last_event();
+  return f;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> split_estimators(const std::string& list) {
+  std::vector<std::string> names;
+  size_t at = 0;
+  while (true) {
+    size_t comma = list.find(',', at);
+    std::string name = list.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    if (name.empty()) throw RecordError("--estimator: empty name in '" + list + "' (e.g. set or set,mlp)");
+    names.push_back(name);
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (names.size() > 2) throw RecordError("--estimator: at most two estimators side by side, got '" + list + "'");
+  return names;
+}
+
+std::pair<int, int> parse_size(const std::string& text) {
+  size_t x = text.find('x');
+  auto bad = [&] { return RecordError("--size: expected WIDTHxHEIGHT such as 1280x720, got '" + text + "'"); };
+  if (x == std::string::npos || x == 0 || x + 1 >= text.size()) throw bad();
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    return std::stoi(s);
+  };
+  return {number(text.substr(0, x)), number(text.substr(x + 1))};
+}
+
+void check_record_options(const RecordOptions& o) {
+  try {
+    check_video_format(o.width, o.height, o.fps);
+  } catch (const VideoError& e) {
+    throw RecordError(std::string(o.fps < 1 || o.fps > 240 ? "--fps: " : "--size: ") + e.what());
+  }
+  if (o.estimators.size() == 2 && (o.width / 2) < 16) throw RecordError("--size: too narrow for two panels");
+  if (!render::is_camera(o.camera))
+    throw RecordError("--camera: unknown camera '" + o.camera + "' (" + joined(render::camera_names()) + ")");
+  if (o.estimators.size() > 2) throw RecordError("--estimator: at most two estimators side by side");
+  for (const auto& name : o.estimators) {
+    try {
+      parse_estimator_name(name);
+    } catch (const std::exception& e) {
+      throw RecordError(std::string("--estimator: ") + e.what());
+    }
+  }
+  if (o.scenario.empty()) throw RecordError("--scenario: missing (a scenario file such as configs/scenarios/walk.json)");
+  try {
+    check_output_path(o.out);
+  } catch (const VideoError& e) {
+    throw RecordError(std::string("--out: ") + e.what());
+  }
+}
+
+RecordResult record_scenario(const RecordOptions& options) {
+  const auto wall_start = Clock::now();
+  check_record_options(options);
+  ScenarioScript script;
+  try {
+    script = read_scenario(options.scenario);
+  } catch (const ScenarioError& e) {
+    throw RecordError(std::string("--scenario: ") + e.what());
+  }
+
+  std::vector<std::string> drivers = options.estimators;
+  if (drivers.empty()) drivers.push_back(script.estimator.empty() ? "truth" : script.estimator);
+  if (drivers.size() == 2 && !script.event_estimators.empty())
+    throw RecordError("--estimator: " + script.source +
+                      " switches estimators during the run (\"estimator\" events); side by side needs one "
+                      "driver per panel: record it with a single estimator");
+
+  EngineConfig engine = load_engine_config(options.root);
+  if (script.randomization) engine.randomization.enabled = *script.randomization;
+  const PolicyConfig policy = policy_config_for(engine);
+
+  RecordResult result;
+  std::vector<Panel> panels(drivers.size());
+  for (size_t i = 0; i < drivers.size(); ++i) {
+    Panel& p = panels[i];
+    p.names = {drivers[i]};
+    for (const auto& n : script.event_estimators)
+      if (n != drivers[i]) p.names.push_back(n);
+    p.episode = std::make_unique<Episode>(engine, policy);
+    std::vector<std::string> notes;
+    try {
+      add_estimators(*p.episode, p.names, options.root, &notes);
+    } catch (const std::exception& e) {
+      throw RecordError(std::string("--estimator: ") + e.what());
+    }
+    for (const auto& n : notes) result.notes.push_back(drivers[i] + ": " + n);
+    p.episode->set_driver(0);
+    try {
+      p.player = std::make_unique<ScenarioPlayer>(*p.episode, script, p.names);
+    } catch (const ScenarioError& e) {
+      throw RecordError(std::string("--scenario: ") + e.what());
+    }
+    p.player->reset(options.seed);
+    result.drivers.push_back(std::string(p.episode->estimators()[0]->name()));
+  }
+
+  const long total = std::lround(script.duration * options.fps);
+  if (total < 1) throw RecordError("--scenario: duration " + std::to_string(script.duration) + " s is shorter than one frame");
+  result.frames = 0;
+  result.duration = static_cast<double>(total) / options.fps;
+  result.width = options.width, result.height = options.height, result.fps = options.fps;
+
+  // GL: one renderer per panel (each tracking camera keeps its own smoothing state), then the
+  // compositor. Each Renderer leaves its context current when built: remember it.
+  const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
+  render::RenderOptions ro;
+  ro.width = panel_w;
+  ro.height = options.height;
+  ro.shadows = options.shadows;
+  std::vector<std::unique_ptr<render::Renderer>> renderers;
+  std::vector<GlContextRef> contexts;
+  const mjModel* model = panels[0].episode->sim().model();
+  const int trunk = panels[0].episode->sim().index().trunk_body;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    renderers.push_back(std::make_unique<render::Renderer>(model, trunk, ro));
+    contexts.push_back(GlContextRef::current());
+  }
+  std::unique_ptr<FrameCompositor> compositor;
+  if (options.overlay || panels.size() > 1)
+    compositor = std::make_unique<FrameCompositor>(model, options.width, options.height);
+  std::vector<PlotHistory> plots(panels.size());
+
+  Mp4Options mp4;
+  mp4.width = options.width;
+  mp4.height = options.height;
+  mp4.fps = options.fps;
+  mp4.ffmpeg = options.ffmpeg;
+  mp4.preset = options.preset;
+  mp4.crf = options.crf;
+  Mp4Writer writer(options.out, mp4);  // the temporary file exists from here on
+
+  // The sim thread: every panel to each frame's time, in lockstep.
+  FrameQueue queue(6);
+  std::atomic<double> sim_ms_total{0};
+  std::thread sim([&] {
+    try {
+      for (long k = 0; k < total; ++k) {
+        auto t0 = Clock::now();
+        const double t = static_cast<double>(k) / options.fps;
+        FrameState f;
+        f.index = k;
+        for (auto& p : panels) f.panels.push_back(snapshot(p, p.player->advance_to(t)));
+        sim_ms_total = sim_ms_total + ms_since(t0);
+        if (!queue.push(std::move(f))) return;
+      }
+      queue.finish();
+    } catch (...) {
+      queue.finish(std::current_exception());
+    }
+  });
+  struct Joiner {
+    std::thread& t;
+    FrameQueue& q;
+    ~Joiner() {
+      q.close();
+      if (t.joinable()) t.join();
+    }
+  } joiner{sim, queue};
+
+  double render_ms = 0, compose_ms = 0, write_ms = 0;
+  FrameState f;
+  while (queue.pop(f)) {
+    if (options.cancel && options.cancel->load()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
+    auto t0 = Clock::now();
+    for (size_t i = 0; i < panels.size(); ++i) {
+      contexts[i].make_current();
+      const auto& camera = options.camera;
+      if (f.index == 0 && camera != "fixed")
+        for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), camera);
+      renderers[i]->render(f.panels[i].qpos.data(), camera);
+      for (const auto& r : f.panels[i].rows) plots[i].add(r.t, r.truth, r.estimate);
+    }
+    auto t1 = Clock::now();
+    render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    const std::vector<unsigned char>* frame = &renderers[0]->rgb();
+    if (compositor) {
+      compositor->begin();
+      for (size_t i = 0; i < panels.size(); ++i) {
+        const int left = static_cast<int>(i) * panel_w;
+        compositor->draw_image(renderers[i]->rgb().data(), panel_w, options.height, left, 0);
+        if (options.overlay)
+          compositor->draw_overlay(f.panels[i].overlay, plots[i], mjrRect{left, 0, panel_w, options.height});
+      }
+      frame = &compositor->end();
+    }
+    auto t2 = Clock::now();
+    compose_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    if (options.frame_tap) options.frame_tap(f.index, *frame);
+    writer.write_frame(frame->data());
+    write_ms += ms_since(t2);
+    ++result.frames;
+    if (options.progress) options.progress(result.frames, total);
+  }
+  if (auto error = queue.error()) std::rethrow_exception(error);
+  if (options.cancel && options.cancel->load()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
+  if (result.frames != total) throw std::runtime_error("the sim thread stopped early");
+  writer.finish();
+
+  for (size_t i = 0; i < panels.size(); ++i) {
+    for (const auto& r : panels[i].player->refusals()) result.notes.push_back(result.drivers[i] + ": " + r);
+    if (panels[i].episode->sim().divergences() > 0)
+      result.notes.push_back(result.drivers[i] + ": the simulation diverged " +
+                             std::to_string(panels[i].episode->sim().divergences()) + " time(s) and was reset");
+  }
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  result.speed = result.duration / result.wall_seconds;
+  result.sim_ms = sim_ms_total / total;
+  result.render_ms = render_ms / total;
+  result.compose_ms = compose_ms / total;
+  result.encode_wait_ms = write_ms / total;
+  return result;
+}
+
+}  // namespace set::video
