@@ -15,7 +15,7 @@ namespace set::app {
 
 int collect(const Argv& argv) {
   const std::vector<cli::Flag> flags = {
-      {"task", "NAME", "walk, jump, backflip, sideflip, or all (every task the policy has)", "walk"},
+      {"task", "NAME", "walk, jump, backflip, sideflip, or all (every task the policy has skills for)", "walk"},
       {"episodes", "N", "episodes to roll out", ""},
       {"seed", "S", "dataset seed; episode i gets derive_seed(\"collect-<task>\", S, i)", "1"},
       {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},
@@ -39,8 +39,13 @@ int collect(const Argv& argv) {
   options.task = args.str("task");
   if (!is_task_name(options.task))
     throw cli::UsageError("unknown --task '" + options.task + "' (" + join(task_names()) + ")");
+  CollectSetup setup;
+  setup.root = default_root();
+  setup.engine = load_engine_config(setup.root);
+  setup.policy = policy_config_for(setup.engine);
+  TaskSelection tasks;
   try {
-    select_tasks(options.task);
+    tasks = select_tasks(options.task, policy_skills(setup.policy));
   } catch (const TaskUnavailable& e) {
     throw cli::UsageError(e.what());
   }
@@ -58,17 +63,13 @@ int collect(const Argv& argv) {
     throw cli::UsageError(std::string("--driver: ") + e.what());
   }
 
-  CollectSetup setup;
-  setup.root = default_root();
-  setup.engine = load_engine_config(setup.root);
-  setup.policy = policy_config_for(setup.engine);
   if (options.driver != "truth") {  // fail now, not in the first episode, on missing weights
     if (!is_builtin_estimator(options.driver))
       for (const auto& note : make_estimator(options.driver, setup.root).notes) std::cerr << "note: " << note << "\n";
   }
   DatasetWriter writer(args.str("out"), args.on("force"));  // a bad --out fails here, before any work
 
-  if (const std::string note = select_tasks(options.task).note; !note.empty()) std::cerr << "note: " << note << "\n";
+  if (!tasks.note.empty()) std::cerr << "note: " << tasks.note << "\n";
   const auto start = std::chrono::steady_clock::now();
   Collection c = collect(setup, options);
   writer.commit(c);
@@ -80,6 +81,7 @@ int collect(const Argv& argv) {
   std::printf("driver %s; falls %d (rows cut after them: %lld, diverged %d); pushes %d; reset triggers %d (false: %d)\n",
               options.driver.c_str(), s.falls, static_cast<long long>(s.rows_cut), s.diverged, s.pushes,
               s.reset_triggers, s.false_resets);
+  if (s.skill_requests > 0) std::printf("skill requests %d, accepted %d\n", s.skill_requests, s.skills_accepted);
   std::printf("velocity tracking (stride-averaged, 1 s after each command change): vx %.3f  vy %.3f m/s  yaw %.3f rad/s\n",
               s.tracking_rmse[0], s.tracking_rmse[1], s.tracking_rmse[2]);
   if (options.driver != "truth")

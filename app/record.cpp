@@ -1,5 +1,6 @@
 // set-inspector record: a scenario rendered headless to an MP4 (engine/video/recorder.h).
 #include <signal.h>
+#include <stdlib.h>
 
 #include <atomic>
 #include <cstdio>
@@ -43,7 +44,8 @@ int record(const Argv& argv) {
   std::string cameras;
   for (const auto& c : render::camera_names()) cameras += (cameras.empty() ? "" : "|") + c;
   const std::vector<cli::Flag> flags = {
-      {"scenario", "FILE", "scenario file (configs/scenarios/*.json: seed, duration, timed events)", ""},
+      {"scenario", "FILE", "scenario file (seed, duration, timed events); a bare name such as showcase means "
+       "configs/scenarios/showcase.json", ""},
       {"estimator", "NAME[,NAME2]",
        "estimator driving the policy (truth, none, kf, set, set:walk, mlp, ...); two names: the same "
        "scenario and seed with each driving, side by side (default: the scenario's, else truth)",
@@ -52,7 +54,8 @@ int record(const Argv& argv) {
       {"seed", "S", "episode seed (default: the scenario's)", ""},
       {"fps", "N", "frames per second of sim time", "30"},
       {"size", "WxH", "frame size, even numbers; side by side: two panels of W/2 x H", "1280x720"},
-      {"camera", cameras, "camera: track follows from behind-left; side, front, top follow; fixed stays put", "track"},
+      {"camera", "NAME", "camera: " + cameras + " (track follows from behind-left; side, front, top follow; fixed stays put)",
+       "track"},
       {"no-overlay", "", "no plots and text burned in: the bare render", ""},
       {"shadows", "", "render shadows (about 2x the software-rendering cost, as in serve)", ""},
       {"crf", "N", "x264 quality, 0..51 (lower: better, bigger)", "18"},
@@ -99,12 +102,19 @@ int record(const Argv& argv) {
     bar->set(done, "frames");
   };
   options.cancel = &g_cancel;
+  // A batch job: let llvmpipe rasterize on both cores (serve keeps it to one, for the live sim).
+  // Set LP_NUM_THREADS to choose otherwise.
+  setenv("LP_NUM_THREADS", "2", 0);
   StopSignals stop_signals;
   video::RecordResult r;
   try {
     r = video::record_scenario(options);
   } catch (const video::RecordError& e) {
     bar.reset();
+    if (g_cancel) {
+      std::cerr << "set-inspector record: stopped by a signal; " << options.out.string() << " not written\n";
+      return 130;
+    }
     throw cli::UsageError(e.what());
   }
   bar.reset();

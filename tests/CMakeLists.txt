@@ -16,6 +16,7 @@ set_test_suite(estimator set_estimator)
 set_test_suite(engine set_engine)
 set_test_suite(policy set_engine)
 set_test_suite(web set_web)
+set_test_suite(video set_web)
 
 add_subdirectory(bench)
 

@@ -83,9 +83,16 @@ uint64_t collect_episode_seed(const std::string& task_flag, uint64_t seed, int i
   return derive_seed("collect-" + task_flag, seed, static_cast<uint64_t>(index));
 }
 
+SkillAvailable policy_skills(const PolicyConfig& config) {
+  auto policy = std::make_shared<const Policy>(config);
+  return [policy](Skill skill) { return policy->skill_available(skill); };
+}
+
 EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions& options, const std::string& task,
                                 uint64_t episode_seed, const EpisodeHook& hook) {
-  if (task != "walk") throw TaskUnavailable("task '" + task + "' needs Policy II skills, not built yet");
+  const Skill skill = task_skill(task);
+  if (skill != Skill::None && !policy_skills(setup.policy)(skill))
+    throw TaskUnavailable("task '" + task + "' needs Policy II skills, not built yet");
   EpisodeRecording rec;
   rec.task = task;
   rec.seed = episode_seed;
@@ -105,25 +112,37 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   const double h_walk = setup.policy.stand.h_walk;
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
-  double next_change = 0, changed_at = 0;
+  double next_change = 0, changed_at = 0, skill_at = -1;
   int driver = episode.driver();
 
   const long policy_ticks = rec.planned_rows * setup.engine.sim.policy_per_estimator();
   for (long tick = 0; tick < policy_ticks; ++tick) {  // counted, not timed: no extra row from rounding
     const double t = episode.sim().time();
     if (t >= next_change) {  // a new command segment
+      // The order of the draws is part of the dataset format: a walk segment draws
+      // (stand?, vx, vy, yaw rate, hold), so a seed keeps giving the same episodes.
       Command c;
-      if (commands.uniform() >= options.zero_command_probability) {
+      if (skill != Skill::None) {  // run, then ask for the skill once
+        c.vx = commands.uniform(options.skill_run_speed[0], options.skill_run_speed[1]);
+        c.vy = commands.uniform(-0.2, 0.2);
+        c.yaw_rate = commands.uniform(-0.3, 0.3);
+        const auto& heights = setup.policy.jump.height_range;
+        c.jump_height = commands.uniform(heights[0], heights[1]);
+      } else if (commands.uniform() >= options.zero_command_probability) {
         c.vx = commands.uniform(range.vx_lo, range.vx_hi);
         c.vy = commands.uniform(-range.vy, range.vy);
         c.yaw_rate = commands.uniform(-range.yaw_rate, range.yaw_rate);
       }
       episode.set_command(c);
-      const double hold = commands.uniform(options.hold_seconds[0], options.hold_seconds[1]);
+      double hold = commands.uniform(options.hold_seconds[0], options.hold_seconds[1]);
+      if (skill != Skill::None) {
+        hold = std::max(hold, options.skill_segment_min);
+        skill_at = t + commands.uniform(options.skill_request_after, std::max(options.skill_request_after, hold - 1.5));
+      }
       changed_at = t;
       next_change = t + hold;
       tracking.restart();
-      if (pushes.uniform() < options.push_probability) {  // somewhere in the middle of the segment
+      if (skill == Skill::None && pushes.uniform() < options.push_probability) {  // in the middle of the segment
         const double at = t + hold * pushes.uniform(0.25, 0.75);
         const double speed = pushes.uniform(options.push_speed[0], options.push_speed[1]);
         const double angle = pushes.uniform(-std::numbers::pi, std::numbers::pi);
@@ -131,6 +150,14 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         episode.sim().push(push_for_velocity_change(dv, episode.sim().total_mass(), at, 0.1));
         rec.pushes.push_back({{"time", at}, {"dv", dv}});
       }
+    }
+    if (skill_at >= 0 && t >= skill_at) {
+      const std::string refused = episode.request_skill(skill);
+      ++rec.skill_requests;
+      rec.skills_accepted += refused.empty();
+      rec.skills.push_back({{"time", t}, {"height", episode.command().jump_height}, {"accepted", refused.empty()},
+                            {"reason", refused}});
+      skill_at = -1;
     }
     const bool row = episode.tick();
     if (episode.diverged()) {
@@ -173,8 +200,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   return rec;
 }
 
-void validate_collect_options(const CollectOptions& o) {
-  select_tasks(o.task);  // unknown or unavailable task
+void validate_collect_options(const CollectOptions& o, const SkillAvailable& available) {
+  select_tasks(o.task, available);  // unknown or unavailable task
   if (o.episodes < 1) throw std::invalid_argument("episodes must be at least 1, got " + std::to_string(o.episodes));
   if (!(o.seconds > 0)) throw std::invalid_argument("seconds per episode must be positive");
   if (o.threads < 1) throw std::invalid_argument("threads must be at least 1");
@@ -183,8 +210,9 @@ void validate_collect_options(const CollectOptions& o) {
 }
 
 Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook, std::string* note) {
-  validate_collect_options(options);
-  const TaskSelection selection = select_tasks(options.task);
+  const SkillAvailable available = policy_skills(setup.policy);
+  validate_collect_options(options, available);
+  const TaskSelection selection = select_tasks(options.task, available);
   if (note) *note = selection.note;
 
   std::vector<EpisodeRecording> recordings(options.episodes);
@@ -213,6 +241,8 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
     s.falls += r.fell;
     s.diverged += r.diverged;
     s.pushes += static_cast<int>(r.pushes.size());
+    s.skill_requests += r.skill_requests;
+    s.skills_accepted += r.skills_accepted;
     s.reset_triggers += r.reset_triggers;
     s.false_resets += r.false_resets;
     s.rows_cut += r.rows_cut();
@@ -242,7 +272,8 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
                             {"diverged", r.diverged},
                             {"rows_cut_after_fall", r.rows_cut()},
                             {"reset_triggers", r.reset_triggers},
-                            {"pushes", r.pushes}});
+                            {"pushes", r.pushes},
+                            {"skills", r.skills}});
   }
   s.rows = d.rows();
   std::array<double, 3> tracking_sq{};
@@ -288,7 +319,13 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
         {"yaw_rate", {-setup.policy.command_range.yaw_rate, setup.policy.command_range.yaw_rate}},
         {"hold_seconds", options.hold_seconds},
         {"zero_command_probability", options.zero_command_probability}}},
-      {"pushes", {{"probability_per_segment", options.push_probability}, {"speed", options.push_speed}, {"duration", 0.1}}},
+      {"pushes",
+       {{"probability_per_segment", options.push_probability}, {"speed", options.push_speed}, {"duration", 0.1},
+        {"episodes", "walk only"}}},
+      {"skill_segments",
+       {{"run_speed", options.skill_run_speed}, {"vy", {-0.2, 0.2}}, {"yaw_rate", {-0.3, 0.3}},
+        {"height_range", setup.policy.jump.height_range}, {"request_after", options.skill_request_after},
+        {"min_seconds", options.skill_segment_min}}},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
       {"policy_config_hash", policy_config_hash(setup.root)},
@@ -297,6 +334,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
       {"counts",
        {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged},
         {"rows_cut_after_fall", s.rows_cut}, {"empty_episodes_dropped", s.empty_dropped}, {"pushes", s.pushes},
+        {"skill_requests", s.skill_requests}, {"skills_accepted", s.skills_accepted},
         {"reset_triggers", s.reset_triggers}, {"false_resets", s.false_resets}}},
       {"episodes", episode_info},
       {"obs_layout", observation_layout()},

@@ -1,7 +1,8 @@
 #pragma once
 // Dataset collection (issue 5, item 1): the policy rolled out with `truth` driving (the paper's
 // stage-2 data) through randomized commands held 2–5 s across the command ranges, occasional
-// pushes, sensor noise and domain randomization from the configs. One row per estimator tick.
+// pushes, sensor noise and domain randomization from the configs; in skill episodes (jump, ...)
+// running commands with one skill request per segment. One row per estimator tick.
 //
 // Each episode is built and run from its own seed, derive_seed("collect-<task>", seed, index),
 // on a fresh Episode, and the episodes are concatenated in index order: the dataset does not
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/collect/offline_eval.h"
+#include "engine/collect/tasks.h"
 #include "engine/episode.h"
 #include "estimator/dataset.h"
 
@@ -31,8 +33,14 @@ struct CollectOptions {
   std::string driver = "truth";   // the estimator driving the policy (truth: the paper's stage-2 data)
   double zero_command_probability = 0.1;  // per command segment: stand still
   std::array<double, 2> hold_seconds{2.0, 5.0};
-  double push_probability = 0.15;          // per command segment
+  double push_probability = 0.15;          // per command segment (walk episodes)
   std::array<double, 2> push_speed{0.2, 0.6};  // m/s of whole-robot velocity change, horizontal, over 0.1 s
+  // Skill episodes (jump, ...): each segment runs forward at a speed from this range, with a small
+  // lateral and yaw command, and requests the skill once, at a target height drawn from the
+  // skill's height range, at least skill_request_after s into the segment. No pushes.
+  std::array<double, 2> skill_run_speed{0.5, 1.5};
+  double skill_request_after = 1.0;
+  double skill_segment_min = 2.5;          // s: skill segments last at least this long
 };
 
 // One episode's rows and what happened in it.
@@ -54,6 +62,8 @@ struct EpisodeRecording {
   bool diverged = false;        // the simulation blew up (also counted as a fall)
   int reset_triggers = 0, false_resets = 0;
   nlohmann::json pushes = nlohmann::json::array();  // [{time, dv}]
+  nlohmann::json skills = nlohmann::json::array();  // [{time, height, accepted, reason}]
+  int skill_requests = 0, skills_accepted = 0;
   // Stride-averaged velocity tracking (true v against the command), counted from 1 s after each
   // command change: sums of squares of (vx, vy, yaw rate) errors and their count.
   std::array<double, 3> tracking_sq{};
@@ -81,6 +91,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
 
 struct CollectSummary {
   int episodes = 0, falls = 0, diverged = 0, empty_dropped = 0, pushes = 0;
+  int skill_requests = 0, skills_accepted = 0;
   int reset_triggers = 0, false_resets = 0;
   int64_t rows = 0, rows_cut = 0;
   std::array<double, 3> tracking_rmse{};  // vx, vy, yaw rate
@@ -96,8 +107,11 @@ struct Collection {
   CollectSummary summary;
 };
 
+// Which skills the policy built from config has (Policy::skill_available).
+SkillAvailable policy_skills(const PolicyConfig& config);
+
 // Validates the options (throws std::invalid_argument / TaskUnavailable with a clear message).
-void validate_collect_options(const CollectOptions& options);
+void validate_collect_options(const CollectOptions& options, const SkillAvailable& available);
 // Runs every episode and concatenates them; `note` receives what "all" leaves out.
 Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook = nullptr,
                    std::string* note = nullptr);

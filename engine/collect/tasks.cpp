@@ -1,16 +1,15 @@
 #include "engine/collect/tasks.h"
 
 #include <algorithm>
-#include <stdexcept>
 
 namespace set {
 
 const std::vector<CollectTask>& collect_tasks() {
   static const std::vector<CollectTask> tasks = {
-      {"walk", true, ""},
-      {"jump", false, "Policy II skills, not built yet"},
-      {"backflip", false, "Policy II skills, not built yet"},
-      {"sideflip", false, "Policy II skills, not built yet"},
+      {"walk", Skill::None},
+      {"jump", Skill::Jump},
+      {"backflip", Skill::Backflip},
+      {"sideflip", Skill::Sideflip},
   };
   return tasks;
 }
@@ -27,22 +26,29 @@ bool is_task_name(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+Skill task_skill(const std::string& task) {
+  for (const auto& t : collect_tasks())
+    if (t.name == task) return t.skill;
+  throw std::invalid_argument("unknown task '" + task + "' (" + join(task_names()) + ")");
+}
+
 std::string join(const std::vector<std::string>& items, const std::string& separator) {
   std::string out;
   for (size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
   return out;
 }
 
-TaskSelection select_tasks(const std::string& task) {
+TaskSelection select_tasks(const std::string& task, const SkillAvailable& available) {
   if (!is_task_name(task)) throw std::invalid_argument("unknown task '" + task + "' (" + join(task_names()) + ")");
   TaskSelection selection;
   std::vector<std::string> missing;
   for (const auto& t : collect_tasks()) {
     if (task != "all" && t.name != task) continue;
-    if (t.available) {
+    if (t.skill == Skill::None || available(t.skill)) {
       selection.tasks.push_back(t.name);
     } else if (task != "all") {
-      throw TaskUnavailable("task '" + t.name + "' needs " + t.needs);
+      throw TaskUnavailable("task '" + t.name + "' needs Policy II skills, not built yet (the policy has no " + t.name +
+                            " skill)");
     } else {
       missing.push_back(t.name);
     }

@@ -1,18 +1,20 @@
 #pragma once
 // The tasks a dataset or a weight variant is named after (DESIGN.md "Estimator names"): walk,
-// jump, backflip, sideflip, and all (every available task, mixed). A task is available once the
-// policy has the skills its episodes need: today walking only (Policy I); the jump skills come
-// with Policy II.
+// jump, backflip, sideflip, and all (every available task, mixed). A task is available when the
+// policy has the skill its episodes need (Policy::skill_available): walking always; the running
+// jump, backflip and sideflip as Policy II provides them.
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "engine/policy/command.h"
 
 namespace set {
 
 struct CollectTask {
   std::string name;
-  bool available = false;
-  std::string needs;  // why it is unavailable ("" when available)
+  Skill skill = Skill::None;  // the skill its episodes request (None: walking only)
 };
 
 // Every single task (not "all"), in the order walk, jump, backflip, sideflip.
@@ -20,17 +22,21 @@ const std::vector<CollectTask>& collect_tasks();
 // The names accepted by --task: the single tasks and "all".
 std::vector<std::string> task_names();
 bool is_task_name(const std::string& name);
+Skill task_skill(const std::string& task);  // throws std::invalid_argument for an unknown task
+
+struct TaskUnavailable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct TaskSelection {
   std::vector<std::string> tasks;  // the episodes cycle through these, in order
   std::string note;                // what "all" leaves out, "" when nothing
 };
+using SkillAvailable = std::function<bool(Skill)>;
 // Throws std::invalid_argument for an unknown task (listing the names) and TaskUnavailable for a
-// single task the policy cannot run yet. "all" selects the available tasks and notes the others.
-struct TaskUnavailable : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-TaskSelection select_tasks(const std::string& task);
+// single task whose skill the policy lacks ("... needs Policy II skills, not built yet"). "all"
+// selects the available tasks and notes the others.
+TaskSelection select_tasks(const std::string& task, const SkillAvailable& available);
 
 std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
 

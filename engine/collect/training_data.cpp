@@ -8,8 +8,8 @@ namespace set {
 
 nlohmann::json DatasetSource::to_json() const {
   return {{"dir", dir.generic_string()}, {"hash", hash},           {"policy_config_hash", policy_config_hash},
-          {"git_revision", git_revision}, {"task", task},           {"episodes", episodes},
-          {"rows", rows}};
+          {"git_revision", git_revision}, {"task", task},           {"driver", driver},
+          {"episodes", episodes},         {"rows", rows}};
 }
 
 std::string TrainingData::policy_config_hash() const {
@@ -43,6 +43,7 @@ TrainingData load_training_data(const std::vector<std::filesystem::path>& dirs) 
     s.policy_config_hash = meta_string(d.meta, "policy_config_hash");
     s.git_revision = meta_string(d.meta, "git_revision");
     s.task = meta_string(d.meta, "task");
+    s.driver = meta_string(d.meta, "driver");
     s.episodes = d.episodes();
     s.rows = d.rows();
     if (i == 0) {

@@ -17,6 +17,7 @@ struct DatasetSource {
   std::string policy_config_hash;  // from its meta.json ("" when it records none)
   std::string git_revision;
   std::string task;
+  std::string driver;              // the estimator that drove the policy while collecting (truth: stage-2 data)
   int episodes = 0;
   int64_t rows = 0;
   nlohmann::json to_json() const;

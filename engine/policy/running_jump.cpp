@@ -161,7 +161,7 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
       }
       bool falling = view.vertical_velocity < 0;
       bool low = view.height <= policy_.stand.h_walk;
-      if (t > 0.05 && falling && (compressed >= 2 || low || t >= config_.max_flight_time)) {
+      if (t >= config_.max_flight_time || (t > 0.05 && falling && (compressed >= 2 || low))) {
         jump_signal_ = false;
         begin(Phase::Land, now_);
       }

@@ -362,6 +362,17 @@ void Session::record_event(nlohmann::json event) {
   double t = episode_->sim().time() - episode_start_time_;
   event["t"] = std::round(t * 1e4) / 1e4;
   std::lock_guard lock(out_mutex_);
+  // A command that replaces one given within the same estimator tick (20 ms) keeps only the
+  // later: a joystick sending 100 commands/s would otherwise grow the log without bound, and
+  // the scenario replays the same motion either way.
+  if (!scenario_events_.empty()) {
+    auto& last = scenario_events_.back();
+    if (event["type"] == "command" && last["type"] == "command" && event["t"].get<double>() - last["t"].get<double>() < 0.02) {
+      event["t"] = last["t"];
+      last = std::move(event);
+      return;
+    }
+  }
   scenario_events_.push_back(std::move(event));
 }
 

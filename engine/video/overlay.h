@@ -4,10 +4,12 @@
 // (MuJoCo's mjvFigure / mjr_figure), and a text block with the driving estimator, sim time,
 // FSM state and skill phase, the command and the latest scenario event.
 //
-// The compositor owns its own OSMesa context and mjrContext (off-screen buffer of the frame's
-// size): each panel's RGB (from engine/render's Renderer) is drawn in with mjr_drawPixels, the
-// overlay drawn over it, and the frame read back with mjr_readPixels, bottom row first.
-// Every call must come from one thread; begin() makes the compositor's context current, and the
+// Two ways to burn it in. OverlayPainter (the fast path, what record uses): in the Renderer's own
+// GL context, straight over the frame it has just rendered, then read back. FrameCompositor (the
+// fallback, and for any RGB picture, e.g. the web session's frames): its own OSMesa context and
+// mjrContext; the picture is drawn in with mjr_drawPixels (about 2 ms at 640x480), the overlay over
+// it, the frame read back with mjr_readPixels. Both give bottom-row-first RGB. Every call to one of
+// them must come from one thread; FrameCompositor::begin() makes its context current, and the
 // caller makes a renderer's context current again before rendering with it (GlContextRef).
 #include <mujoco/mujoco.h>
 
@@ -49,8 +51,39 @@ struct PanelOverlay {
   int reset_triggers = 0;
 };
 
-// The text block of a panel, two columns (labels, values), as mjr_overlay draws it.
-void overlay_text(const PanelOverlay& overlay, std::string& labels, std::string& values);
+// The text block of a panel, two columns (labels, values), as mjr_overlay draws it; compact: three
+// short lines for a small panel.
+void overlay_text(const PanelOverlay& overlay, std::string& labels, std::string& values, bool compact = false);
+
+// Draws one panel's overlay (plots and text) into the current framebuffer at viewport.
+void draw_panel_overlay(const PanelOverlay& overlay, const PlotHistory& plots, mjrRect viewport, mjvFigure& fig_h,
+                        mjvFigure& fig_vx, const mjrContext* context);
+
+// The overlay drawn straight over the picture a Renderer has just rendered, in the renderer's own GL
+// context and framebuffer (which MuJoCo leaves bound after mjr_readPixels), then read back: no copy
+// of the picture through GL. Made and used with that renderer's context current, on its thread.
+// The first paint checks that the bound framebuffer does hold the renderer's picture (it would not
+// with multisampling); if not, paint() returns false and the caller composes with FrameCompositor.
+class OverlayPainter {
+ public:
+  OverlayPainter(const mjModel* model, int width, int height);
+  ~OverlayPainter();  // with the same context current
+  OverlayPainter(const OverlayPainter&) = delete;
+  OverlayPainter& operator=(const OverlayPainter&) = delete;
+
+  // rendered: the renderer's rgb() for the frame now in its framebuffer. out: the frame with the
+  // overlay, width × height × 3, bottom row first. False (out untouched) when it cannot paint in place.
+  bool paint(const std::vector<unsigned char>& rendered, const PanelOverlay& overlay, const PlotHistory& plots,
+             std::vector<unsigned char>& out);
+
+ private:
+  int width_, height_;
+  mjModel* model_ = nullptr;
+  mjrContext context_;
+  bool context_made_ = false;
+  int verified_ = 0;  // 0: not yet, 1: in place works, -1: it does not
+  std::unique_ptr<mjvFigure> fig_h_, fig_vx_;
+};
 
 class FrameCompositor {
  public:

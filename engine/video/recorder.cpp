@@ -41,36 +41,38 @@ struct FrameState {
   std::vector<PanelFrame> panels;
 };
 
-// The sim thread's hand-over: bounded, so the sim runs at most a few frames ahead.
-class FrameQueue {
+// A bounded hand-over between two threads, so a stage runs at most a few frames ahead.
+template <class T>
+class Handoff {
  public:
-  explicit FrameQueue(size_t capacity) : capacity_(capacity) {}
-  bool push(FrameState frame) {  // false once closed
+  explicit Handoff(size_t capacity) : capacity_(capacity) {}
+  bool push(T item) {  // false once closed
     std::unique_lock lock(mutex_);
     cv_.wait(lock, [&] { return queue_.size() < capacity_ || closed_; });
     if (closed_) return false;
-    queue_.push_back(std::move(frame));
+    queue_.push_back(std::move(item));
     cv_.notify_all();
     return true;
   }
-  bool pop(FrameState& frame) {  // false when finished and empty
+  bool pop(T& item) {  // false when finished and empty, or closed
     std::unique_lock lock(mutex_);
     cv_.wait(lock, [&] { return !queue_.empty() || finished_ || closed_; });
-    if (queue_.empty()) return false;
-    frame = std::move(queue_.front());
+    if (closed_ || queue_.empty()) return false;
+    item = std::move(queue_.front());
     queue_.pop_front();
     cv_.notify_all();
     return true;
   }
-  void finish(std::exception_ptr error = nullptr) {
+  void finish(std::exception_ptr error = nullptr) {  // the producer is done (or failed)
     std::lock_guard lock(mutex_);
     finished_ = true;
-    error_ = error;
+    if (error && !error_) error_ = error;
     cv_.notify_all();
   }
-  void close() {
+  void close(std::exception_ptr error = nullptr) {  // the consumer gives up (or failed)
     std::lock_guard lock(mutex_);
     closed_ = true;
+    if (error && !error_) error_ = error;
     cv_.notify_all();
   }
   std::exception_ptr error() {
@@ -82,9 +84,16 @@ class FrameQueue {
   size_t capacity_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<FrameState> queue_;
+  std::deque<T> queue_;
   bool finished_ = false, closed_ = false;
   std::exception_ptr error_;
+};
+
+// What the render stage hands the compose stage: each panel's picture and its overlay data.
+struct RenderedFrame {
+  long index = 0;
+  std::vector<std::vector<unsigned char>> rgb;  // per panel, bottom row first
+  std::vector<PanelFrame> panels;               // qpos dropped
 };
 
 // One episode of the recording: its estimators, driver first, then any the scenario switches to.
@@ -120,6 +129,19 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 }  // namespace
+
+std::filesystem::path resolve_scenario(const std::filesystem::path& scenario, const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (scenario.empty() || fs::exists(scenario, ec) || scenario.is_absolute()) return scenario;
+  if (fs::exists(root / scenario, ec)) return root / scenario;
+  if (!scenario.has_parent_path()) {
+    fs::path named = root / "configs" / "scenarios" / scenario;
+    if (!named.has_extension()) named += ".json";
+    if (fs::exists(named, ec)) return named;
+  }
+  return scenario;
+}
 
 std::vector<std::string> split_estimators(const std::string& list) {
   std::vector<std::string> names;
@@ -177,7 +199,7 @@ RecordResult record_scenario(const RecordOptions& options) {
   check_record_options(options);
   ScenarioScript script;
   try {
-    script = read_scenario(options.scenario);
+    script = read_scenario(resolve_scenario(options.scenario, options.root));
   } catch (const ScenarioError& e) {
     throw RecordError(std::string("--scenario: ") + e.what());
   }
@@ -207,7 +229,7 @@ RecordResult record_scenario(const RecordOptions& options) {
     } catch (const std::exception& e) {
       throw RecordError(std::string("--estimator: ") + e.what());
     }
-    for (const auto& n : notes) result.notes.push_back(drivers[i] + ": " + n);
+    for (const auto& n : notes) result.notes.push_back(n);
     p.episode->set_driver(0);
     try {
       p.player = std::make_unique<ScenarioPlayer>(*p.episode, script, p.names);
@@ -224,8 +246,9 @@ RecordResult record_scenario(const RecordOptions& options) {
   result.duration = static_cast<double>(total) / options.fps;
   result.width = options.width, result.height = options.height, result.fps = options.fps;
 
-  // GL: one renderer per panel (each tracking camera keeps its own smoothing state), then the
-  // compositor. Each Renderer leaves its context current when built: remember it.
+  // GL: one renderer per panel (each tracking camera keeps its own smoothing state: MuJoCo moves a
+  // tracking camera's lookat a fifth of the way per render), each with an overlay painter in its
+  // context. Each Renderer leaves its context current when built: remember it.
   const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
   render::RenderOptions ro;
   ro.width = panel_w;
@@ -233,16 +256,31 @@ RecordResult record_scenario(const RecordOptions& options) {
   ro.shadows = options.shadows;
   std::vector<std::unique_ptr<render::Renderer>> renderers;
   std::vector<GlContextRef> contexts;
-  const mjModel* model = panels[0].episode->sim().model();
+  // A copy for all the GL work: the sim's own model changes if an episode diverges and is reset.
+  ModelPtr render_model(mj_copyModel(nullptr, panels[0].episode->sim().model()));
+  const mjModel* model = render_model.get();
   const int trunk = panels[0].episode->sim().index().trunk_body;
+  std::vector<std::unique_ptr<OverlayPainter>> painters;  // one per renderer, in its context
+  struct FreeInOwnContext {  // each renderer and painter frees its GL objects with its context current
+    std::vector<std::unique_ptr<render::Renderer>>& renderers;
+    std::vector<std::unique_ptr<OverlayPainter>>& painters;
+    std::vector<GlContextRef>& contexts;
+    ~FreeInOwnContext() {
+      for (size_t i = renderers.size(); i-- > 0;) {
+        try {
+          if (i < contexts.size()) contexts[i].make_current();
+        } catch (...) {
+        }
+        if (i < painters.size()) painters[i].reset();
+        renderers[i].reset();
+      }
+    }
+  } free_gl{renderers, painters, contexts};
   for (size_t i = 0; i < panels.size(); ++i) {
     renderers.push_back(std::make_unique<render::Renderer>(model, trunk, ro));
     contexts.push_back(GlContextRef::current());
+    if (options.overlay) painters.push_back(std::make_unique<OverlayPainter>(model, panel_w, options.height));
   }
-  std::unique_ptr<FrameCompositor> compositor;
-  if (options.overlay || panels.size() > 1)
-    compositor = std::make_unique<FrameCompositor>(model, options.width, options.height);
-  std::vector<PlotHistory> plots(panels.size());
 
   Mp4Options mp4;
   mp4.width = options.width;
@@ -253,71 +291,121 @@ RecordResult record_scenario(const RecordOptions& options) {
   mp4.crf = options.crf;
   Mp4Writer writer(options.out, mp4);  // the temporary file exists from here on
 
-  // The sim thread: every panel to each frame's time, in lockstep.
-  FrameQueue queue(6);
-  std::atomic<double> sim_ms_total{0};
+  // Three stages, each on its own thread: the sim steps every panel to each frame's time in
+  // lockstep; this thread does all the GL work (render, overlay painted in place, read back: one
+  // thread, because llvmpipe rasterizes every context of a process on one shared rasterizer); the
+  // writer thread puts the panels side by side and feeds ffmpeg (a process of its own).
+  Handoff<FrameState> states(4);
+  Handoff<RenderedFrame> rendered(3);
+  std::atomic<double> sim_ms{0}, write_ms{0};
+  std::atomic<long> written{0};
+  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+
   std::thread sim([&] {
     try {
-      for (long k = 0; k < total; ++k) {
+      for (long k = 0; k < total && !cancelled(); ++k) {
         auto t0 = Clock::now();
         const double t = static_cast<double>(k) / options.fps;
         FrameState f;
         f.index = k;
         for (auto& p : panels) f.panels.push_back(snapshot(p, p.player->advance_to(t)));
-        sim_ms_total = sim_ms_total + ms_since(t0);
-        if (!queue.push(std::move(f))) return;
+        sim_ms = sim_ms + ms_since(t0);
+        if (!states.push(std::move(f))) return;
       }
-      queue.finish();
+      states.finish();
     } catch (...) {
-      queue.finish(std::current_exception());
+      states.finish(std::current_exception());
     }
   });
-  struct Joiner {
-    std::thread& t;
-    FrameQueue& q;
-    ~Joiner() {
-      q.close();
-      if (t.joinable()) t.join();
-    }
-  } joiner{sim, queue};
-
-  double render_ms = 0, compose_ms = 0, write_ms = 0;
-  FrameState f;
-  while (queue.pop(f)) {
-    if (options.cancel && options.cancel->load()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
-    auto t0 = Clock::now();
-    for (size_t i = 0; i < panels.size(); ++i) {
-      contexts[i].make_current();
-      const auto& camera = options.camera;
-      if (f.index == 0 && camera != "fixed")
-        for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), camera);
-      renderers[i]->render(f.panels[i].qpos.data(), camera);
-      for (const auto& r : f.panels[i].rows) plots[i].add(r.t, r.truth, r.estimate);
-    }
-    auto t1 = Clock::now();
-    render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-    const std::vector<unsigned char>* frame = &renderers[0]->rgb();
-    if (compositor) {
-      compositor->begin();
-      for (size_t i = 0; i < panels.size(); ++i) {
-        const int left = static_cast<int>(i) * panel_w;
-        compositor->draw_image(renderers[i]->rgb().data(), panel_w, options.height, left, 0);
-        if (options.overlay)
-          compositor->draw_overlay(f.panels[i].overlay, plots[i], mjrRect{left, 0, panel_w, options.height});
+  std::thread encoder([&] {
+    try {
+      std::vector<unsigned char> side_by_side;
+      RenderedFrame f;
+      while (rendered.pop(f)) {
+        auto t0 = Clock::now();
+        const std::vector<unsigned char>* frame = &f.rgb[0];
+        if (f.rgb.size() > 1) {  // panels left to right, row by row (bottom row first, as GL gives them)
+          side_by_side.resize(static_cast<size_t>(options.width) * options.height * 3);
+          const size_t row = static_cast<size_t>(panel_w) * 3, out_row = static_cast<size_t>(options.width) * 3;
+          for (size_t i = 0; i < f.rgb.size(); ++i)
+            for (int y = 0; y < options.height; ++y)
+              std::copy_n(f.rgb[i].data() + y * row, row, side_by_side.data() + y * out_row + i * row);
+          frame = &side_by_side;
+        }
+        if (options.frame_tap) options.frame_tap(f.index, *frame);
+        writer.write_frame(frame->data());
+        write_ms = write_ms + ms_since(t0);
+        ++written;
+        if (options.progress) options.progress(written, total);
       }
-      frame = &compositor->end();
+    } catch (...) {
+      rendered.close(std::current_exception());
+      return;
     }
-    auto t2 = Clock::now();
-    compose_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
-    if (options.frame_tap) options.frame_tap(f.index, *frame);
-    writer.write_frame(frame->data());
-    write_ms += ms_since(t2);
-    ++result.frames;
-    if (options.progress) options.progress(result.frames, total);
+    rendered.close();
+  });
+  struct Joiner {  // on any exit: stop every stage and wait for it
+    std::thread &sim, &encoder;
+    Handoff<FrameState>& states;
+    Handoff<RenderedFrame>& rendered;
+    ~Joiner() {
+      states.close();
+      rendered.close();
+      if (sim.joinable()) sim.join();
+      if (encoder.joinable()) encoder.join();
+    }
+  } joiner{sim, encoder, states, rendered};
+
+  std::vector<PlotHistory> plots(panels.size());
+  std::unique_ptr<FrameCompositor> fallback;  // only if painting in place does not work here
+  double render_ms = 0, overlay_ms = 0;
+  FrameState f;
+  while (!cancelled() && states.pop(f)) {
+    RenderedFrame out;
+    out.index = f.index;
+    for (size_t i = 0; i < panels.size(); ++i) {
+      auto t0 = Clock::now();
+      contexts[i].make_current();
+      if (f.index == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
+        for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), options.camera);
+      renderers[i]->render(f.panels[i].qpos.data(), options.camera);
+      auto t1 = Clock::now();
+      render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      std::vector<unsigned char> picture;
+      if (options.overlay) {
+        for (const auto& r : f.panels[i].rows) plots[i].add(r.t, r.truth, r.estimate);
+        const PanelOverlay& o = f.panels[i].overlay;
+        if (!painters[i]->paint(renderers[i]->rgb(), o, plots[i], picture)) {
+          if (!fallback) {
+            fallback = std::make_unique<FrameCompositor>(model, panel_w, options.height);
+            result.notes.push_back("overlay: composed through a second GL context (cannot paint in place here)");
+          }
+          fallback->begin();
+          fallback->draw_image(renderers[i]->rgb().data(), panel_w, options.height, 0, 0);
+          fallback->draw_overlay(o, plots[i], mjrRect{0, 0, panel_w, options.height});
+          picture = fallback->end();
+        }
+        overlay_ms += ms_since(t1);
+      } else {
+        picture = renderers[i]->rgb();
+      }
+      out.rgb.push_back(std::move(picture));
+      f.panels[i].qpos.clear();
+      out.panels.push_back(std::move(f.panels[i]));
+    }
+    if (!rendered.push(std::move(out))) break;  // the writer stage failed
   }
-  if (auto error = queue.error()) std::rethrow_exception(error);
-  if (options.cancel && options.cancel->load()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
-  if (result.frames != total) throw std::runtime_error("the sim thread stopped early");
+  rendered.finish();
+  encoder.join();
+  if (fallback) {
+    fallback->begin();
+    fallback.reset();  // frees its GL objects in its own context
+  }
+  if (auto error = rendered.error()) std::rethrow_exception(error);
+  if (auto error = states.error()) std::rethrow_exception(error);
+  if (cancelled()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
+  result.frames = written;
+  if (result.frames != total) throw std::runtime_error("the recording stopped early");
   writer.finish();
 
   for (size_t i = 0; i < panels.size(); ++i) {
@@ -328,9 +416,9 @@ RecordResult record_scenario(const RecordOptions& options) {
   }
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   result.speed = result.duration / result.wall_seconds;
-  result.sim_ms = sim_ms_total / total;
+  result.sim_ms = sim_ms / total;
   result.render_ms = render_ms / total;
-  result.compose_ms = compose_ms / total;
+  result.compose_ms = overlay_ms / total;
   result.encode_wait_ms = write_ms / total;
   return result;
 }

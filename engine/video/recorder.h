@@ -7,8 +7,9 @@
 // machine's speed. With two estimators, two episodes (same scenario, same seed, each with its own
 // estimator driving) are stepped to each frame time in turn and rendered side by side.
 //
-// A sim thread steps the episodes and hands frame states to this thread, which renders, composes
-// the overlay and feeds ffmpeg (its own process, so it encodes on the other core).
+// A sim thread steps the episodes and hands frame states to the calling thread, which does all the
+// GL work (render, overlay painted in place, read back); a writer thread puts the panels side by
+// side and feeds ffmpeg (its own process, so it encodes on the other core).
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -67,6 +68,9 @@ void check_record_options(const RecordOptions& options);
 // is created), VideoError (ffmpeg missing or failing: the file is removed) or std::runtime_error.
 RecordResult record_scenario(const RecordOptions& options);
 
+// The scenario file as given if it exists, else relative to the project root, else a bare name
+// under root/configs/scenarios/ ("showcase" -> configs/scenarios/showcase.json).
+std::filesystem::path resolve_scenario(const std::filesystem::path& scenario, const std::filesystem::path& root);
 // "set,mlp" -> {"set", "mlp"}; throws RecordError for an empty name or more than two.
 std::vector<std::string> split_estimators(const std::string& list);
 // "1280x720" -> {1280, 720}; throws RecordError.

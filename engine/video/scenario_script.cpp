@@ -102,9 +102,13 @@ ScenarioScript read_scenario(const std::filesystem::path& file) {
 ScenarioPlayer::ScenarioPlayer(Episode& episode, const ScenarioScript& script, std::vector<std::string> names)
     : episode_(episode), script_(script), names_(std::move(names)) {
   session::ScenarioRequest r;
+  // The recording picks the driver (the scenario's "estimator" is only its default): the parser
+  // checks the events alone.
+  nlohmann::json events_only = script.json;
+  events_only.erase("estimator");
   try {
     r = session::parse_scenario(
-        script.json, episode.policy().config().command_range,
+        events_only, episode.policy().config().command_range,
         [this](const std::string& name) {
           int i = index_of(name);
           if (i < 0) throw std::invalid_argument("estimator '" + name + "' is not loaded in this recording");

@@ -181,27 +181,68 @@ TEST(Collect, RowsAfterAFallAreCutAndCounted) {
   EXPECT_TRUE(c.dataset.meta.at("episodes")[0].at("fell").get<bool>());
 }
 
-TEST(Collect, TasksWithoutPolicyIISkillsAreRefusedAndAllNamesThem) {
-  EXPECT_THROW(select_tasks("run"), std::invalid_argument);
+TEST(Collect, TasksWithoutTheirSkillAreRefusedAndAllNamesThem) {
+  const SkillAvailable walking_only = [](Skill) { return false; };
+  EXPECT_THROW(select_tasks("run", walking_only), std::invalid_argument);
   for (const char* task : {"jump", "backflip", "sideflip"}) {
     try {
-      select_tasks(task);
+      select_tasks(task, walking_only);
       FAIL() << task << " was accepted";
     } catch (const TaskUnavailable& e) {
       EXPECT_NE(std::string(e.what()).find("needs Policy II skills, not built yet"), std::string::npos) << e.what();
     }
   }
-  const TaskSelection all = select_tasks("all");
+  const TaskSelection all = select_tasks("all", walking_only);
   EXPECT_EQ(all.tasks, std::vector<std::string>{"walk"});
   for (const char* missing : {"jump", "backflip", "sideflip"}) EXPECT_NE(all.note.find(missing), std::string::npos);
-  EXPECT_TRUE(select_tasks("walk").note.empty());
+  EXPECT_TRUE(select_tasks("walk", walking_only).note.empty());
+
+  const SkillAvailable with_jump = [](Skill s) { return s == Skill::Jump; };
+  const TaskSelection some = select_tasks("all", with_jump);
+  EXPECT_EQ(some.tasks, (std::vector<std::string>{"walk", "jump"}));
+  const std::string left_out = some.note.substr(some.note.find("only:"));
+  EXPECT_EQ(left_out.find("jump"), std::string::npos) << some.note;
+  EXPECT_NE(left_out.find("backflip, sideflip"), std::string::npos) << some.note;
+}
+
+TEST(Collect, AvailabilityFollowsThePolicy) {
+  const CollectSetup setup = default_setup();
+  const SkillAvailable skills = policy_skills(setup.policy);
+  const Policy policy(setup.policy);
+  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) EXPECT_EQ(skills(s), policy.skill_available(s));
+  for (const auto& t : collect_tasks()) {
+    if (t.skill == Skill::None || skills(t.skill)) continue;
+    CollectOptions o = tiny_options();
+    o.task = t.name;
+    EXPECT_THROW(collect(setup, o), TaskUnavailable) << t.name;
+  }
+}
+
+// Skill episodes run forward and request the skill once per segment; the jump signal in o shows it.
+TEST(Collect, JumpEpisodesRequestTheSkillAndItsSignalReachesTheObservation) {
+  const CollectSetup setup = default_setup();
+  ASSERT_TRUE(policy_skills(setup.policy)(Skill::Jump)) << "the policy has no running jump";
+  CollectOptions o = tiny_options(1, 8.0);
+  o.task = "jump";
+  Collection c = collect(setup, o);
+  EXPECT_GE(c.summary.skill_requests, 2);
+  EXPECT_GE(c.summary.skills_accepted, 1);
+  int signal_rows = 0, skill_rows = 0;
+  for (int64_t r = 0; r < c.dataset.rows(); ++r) {
+    signal_rows += c.dataset.obs_row(r)[Observation::kCmd + 4] == 1.f;
+    skill_rows += c.state[r] == static_cast<int64_t>(StateId::Skill);
+  }
+  EXPECT_GT(signal_rows, 0);
+  EXPECT_GT(skill_rows, 0);
+  EXPECT_EQ(c.dataset.episode_tasks, std::vector<std::string>{"jump"});
+  EXPECT_EQ(c.dataset.meta.at("seed_purpose"), "collect-jump");
 }
 
 TEST(Collect, BadOptionsAreClearErrors) {
   CollectOptions o = tiny_options();
   o.episodes = 0;
   try {
-    validate_collect_options(o);
+    validate_collect_options(o, [](Skill) { return false; });
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("episodes"), std::string::npos);
@@ -209,7 +250,7 @@ TEST(Collect, BadOptionsAreClearErrors) {
   o = tiny_options();
   o.task = "trot";
   try {
-    validate_collect_options(o);
+    validate_collect_options(o, [](Skill) { return false; });
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("unknown task 'trot'"), std::string::npos);

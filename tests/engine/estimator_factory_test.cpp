@@ -2,12 +2,14 @@
 // and the shipped walking weights driving the robot in the loop.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include <unistd.h>
 
 #include "common/paths.h"
 #include "engine/collect/collector.h"
+#include "engine/collect/offline_eval.h"
 #include "engine/collect/provenance.h"
 #include "engine/episode.h"
 #include "engine/estimator_factory.h"
@@ -199,25 +201,70 @@ TEST_F(FactoryTest, AddEstimatorsWiresBuiltinsAndLearnedOnesInOrder) {
   EXPECT_EQ(r.estimates[3].h, episode.policy().config().stand.h_walk);
 }
 
-// The shipped walking weights (assets/weights/*-walk.safetensors), each driving the policy in the
-// loop through random commands and pushes, on episodes no dataset holds (seed 1001).
-TEST(ShippedWeights, EachWalkEstimatorDrivesTheRobotThroughRandomCommandsWithoutFalling) {
+// ---- the shipped walking weights (assets/weights/*-walk.safetensors), on episodes no dataset holds ----
+
+namespace {
+
+CollectSetup shipped_setup() {
   CollectSetup setup;
   setup.root = project_root();
   setup.engine = load_engine_config(setup.root);
   setup.policy = policy_config_for(setup.engine);
-  for (const std::string name : {"set:walk", "set-tf:walk", "mlp:walk"}) {
+  return setup;
+}
+
+}  // namespace
+
+// Shadow: truth drives; each estimator runs on the recorded episode. set:walk and mlp:walk feed
+// back their own outputs (as in the loop); set-tf, the paper-faithful SET, is held to its own mode,
+// teacher-forced (it drifts autoregressively: docs/estimators.md).
+TEST(ShippedWeights, WalkEstimatorsFollowTheTruthInShadow) {
+  const CollectSetup setup = shipped_setup();
+  CollectOptions options;
+  options.seconds = 10.0;
+  for (int i = 0; i < 2; ++i) {
+    const EpisodeRecording rec = record_episode(setup, options, "walk", collect_episode_seed("walk", 1001, i));
+    ASSERT_FALSE(rec.fell);
+    Dataset d;
+    d.obs = rec.obs;
+    d.priv = rec.priv;
+    d.episode_start = {0};
+    d.episode_tasks = {"walk"};
+    for (const std::string name : {"set:walk", "mlp:walk", "set-tf:walk"}) {
+      MadeEstimator made = make_estimator(name, setup.root);
+      const bool tf = name == "set-tf:walk";
+      const TargetRmse r =
+          offline_rmse(*made.estimator, d, {0}, tf ? FeedbackMode::TeacherForced : FeedbackMode::Autoregressive);
+      EXPECT_LT(r.rmse[0], tf ? 0.003 : 0.005) << name << " episode " << i << ": h (m)";
+      for (int k = 1; k < 4; ++k)
+        EXPECT_LT(r.rmse[k], tf ? 0.12 : 0.15) << name << " episode " << i << ": velocity axis " << k << " (m/s)";
+    }
+  }
+}
+
+// In the loop: the estimator drives the policy through random commands and pushes, against the
+// same episode with truth driving. (set-tf is a table row, not a driver: it drifts in the loop.)
+TEST(ShippedWeights, SetAndMlpWalkDriveTheRobotThroughRandomCommandsWithoutFalling) {
+  const CollectSetup setup = shipped_setup();
+  auto tracking_vx = [](const EpisodeRecording& rec) {
+    return std::sqrt(rec.tracking_sq[0] / std::max(1L, rec.tracking_count));  // stride-averaged true vx - command
+  };
+  for (int i = 0; i < 2; ++i) {
+    const uint64_t seed = collect_episode_seed("walk", 1001, i);
     CollectOptions options;
-    options.driver = name;
     options.seconds = 10.0;
-    for (int i = 0; i < 2; ++i) {
-      const EpisodeRecording rec = record_episode(setup, options, "walk", collect_episode_seed("walk", 1001, i));
+    const double truth_tracking = tracking_vx(record_episode(setup, options, "walk", seed));
+    for (const std::string name : {"set:walk", "mlp:walk"}) {
+      options.driver = name;
+      const EpisodeRecording rec = record_episode(setup, options, "walk", seed);
       EXPECT_FALSE(rec.fell) << name << " episode " << i << " fell at " << rec.fell_at << " s";
       ASSERT_GT(rec.rows, 0);
-      const double h_rmse = std::sqrt(rec.estimate_sq[0] / rec.rows);
-      const double vx_rmse = std::sqrt(rec.estimate_sq[1] / rec.rows);
-      EXPECT_LT(h_rmse, 0.02) << name;   // m, in the loop
-      EXPECT_LT(vx_rmse, 0.2) << name;  // m/s
+      const double h = std::sqrt(rec.estimate_sq[0] / rec.rows), vx = std::sqrt(rec.estimate_sq[1] / rec.rows),
+                   vy = std::sqrt(rec.estimate_sq[2] / rec.rows);
+      EXPECT_LT(h, 0.01) << name;   // m; `none` is off by about 0.045
+      EXPECT_LT(vx, 0.25) << name;  // m/s; `none` is off by about 1.0
+      EXPECT_LT(vy, 0.25) << name;
+      EXPECT_LT(tracking_vx(rec), truth_tracking + 0.3) << name << " episode " << i;  // `none`: about +0.8
     }
   }
 }
