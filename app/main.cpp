@@ -20,7 +20,7 @@ const Subcommand kSubcommands[] = {
     {"demo", "Run a headless demo episode and print live telemetry.", set::app::demo},
     {"collect", "Roll out the policy with truth driving and write a dataset.", set::app::collect},
     {"train", "Train an estimator (set, set-tf, mlp) on datasets and write weights.", set::app::train},
-    {"eval", "Run an evaluation suite (today: the Policy I locomotion table).", set::app::eval},
+    {"eval", "Run an evaluation suite: the Policy I (locomotion) or Policy II (skills) table.", set::app::eval},
     {"record", "Render a scenario headless to an MP4 video.", set::app::record},
     {"tune", "Tune a skill's keyframes offline (cross-entropy method).", set::app::tune},
 };
