@@ -1,5 +1,7 @@
 #include "engine/session/requests.h"
 
+#include "engine/sim.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -192,6 +194,23 @@ ScenarioRequest parse_scenario(const nlohmann::json& scenario, const CommandRang
     return a["t"].get<double>() < b["t"].get<double>();
   });
   return r;
+}
+
+Push to_engine_push(const PushRequest& p, const Sim& sim) {
+  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
+  double yaw = p.world_frame ? 0.0 : std::atan2(R[3], R[0]), c = std::cos(yaw), s = std::sin(yaw);
+  std::array<double, 3> world{c * p.direction[0] - s * p.direction[1], s * p.direction[0] + c * p.direction[1],
+                              p.direction[2]};
+  if (p.kind == PushKind::VelocityChange) {
+    std::array<double, 3> dv{};
+    for (int i = 0; i < 3; ++i) dv[i] = p.magnitude * world[i];
+    return push_for_velocity_change(dv, sim.total_mass(), sim.time(), p.duration);
+  }
+  Push push;
+  for (int i = 0; i < 3; ++i) push.force[i] = p.magnitude * world[i];
+  push.start = sim.time();
+  push.duration = p.duration;
+  return push;
 }
 
 }  // namespace set::session

@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/perturbation.h"
 #include "engine/policy/command.h"
 
 namespace set::session {
@@ -30,6 +31,14 @@ struct PushRequest {
   double duration = 0.1;                     // s
   bool world_frame = false;                  // direction in world axes instead (a drag on the video)
 };
+}  // namespace set::session
+namespace set {
+class Sim;  // engine/sim.h
+}  // namespace set
+namespace set::session {
+// The engine Push for a request, starting now: heading-frame directions are turned by the trunk's
+// current yaw; a velocity change becomes the force that gives the whole robot that Δv.
+Push to_engine_push(const PushRequest& request, const Sim& sim);
 // front | back | left | right | up | down, in the heading frame; nullopt for any other name.
 std::optional<std::array<double, 3>> named_push_direction(const std::string& name);
 

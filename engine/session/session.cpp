@@ -275,21 +275,7 @@ void Session::apply(const Request& request) {
     record_event({{"type", "jump"}, {"skill", skill_name(r->skill)}, {"height", c.jump_height}});
   } else if (auto* r = std::get_if<PushReq>(&request)) {
     const PushRequest& p = r->push;
-    const double* R = sim.data()->xmat + 9 * trunk_body_;
-    double yaw = p.world_frame ? 0.0 : std::atan2(R[3], R[0]), c = std::cos(yaw), s = std::sin(yaw);
-    std::array<double, 3> world{c * p.direction[0] - s * p.direction[1], s * p.direction[0] + c * p.direction[1],
-                                p.direction[2]};
-    Push push;
-    if (p.kind == PushKind::VelocityChange) {
-      std::array<double, 3> dv{};
-      for (int i = 0; i < 3; ++i) dv[i] = p.magnitude * world[i];
-      push = push_for_velocity_change(dv, sim.total_mass(), sim.time(), p.duration);
-    } else {
-      for (int i = 0; i < 3; ++i) push.force[i] = p.magnitude * world[i];
-      push.start = sim.time();
-      push.duration = p.duration;
-    }
-    sim.push(push);
+    sim.push(to_engine_push(p, sim));
     record_event({{"type", "push"},
                   {p.kind == PushKind::VelocityChange ? "dv" : "force", p.magnitude},
                   {"direction", p.direction},

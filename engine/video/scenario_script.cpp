@@ -186,22 +186,7 @@ void ScenarioPlayer::apply(const session::Request& request) {
   } else if (auto* r = std::get_if<session::PushReq>(&request)) {
     Sim& sim = episode_.sim();
     const session::PushRequest& p = r->push;
-    const int trunk = sim.index().trunk_body;
-    const double* R = sim.data()->xmat + 9 * trunk;
-    double yaw = p.world_frame ? 0.0 : std::atan2(R[3], R[0]), c = std::cos(yaw), s = std::sin(yaw);
-    std::array<double, 3> world{c * p.direction[0] - s * p.direction[1], s * p.direction[0] + c * p.direction[1],
-                                p.direction[2]};
-    Push push;
-    if (p.kind == session::PushKind::VelocityChange) {
-      std::array<double, 3> dv{};
-      for (int i = 0; i < 3; ++i) dv[i] = p.magnitude * world[i];
-      push = push_for_velocity_change(dv, sim.total_mass(), sim.time(), p.duration);
-    } else {
-      for (int i = 0; i < 3; ++i) push.force[i] = p.magnitude * world[i];
-      push.start = sim.time();
-      push.duration = p.duration;
-    }
-    sim.push(push);
+    sim.push(session::to_engine_push(p, sim));
     std::snprintf(text, sizeof text, "push %.1f %s %s", p.magnitude,
                   p.kind == session::PushKind::VelocityChange ? "m/s" : "N", direction_text(p.direction).c_str());
   } else if (auto* r = std::get_if<session::EstimatorRequest>(&request)) {
