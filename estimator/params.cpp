@@ -30,4 +30,15 @@ void params_from_file(const ParamList& list, const TensorFile& file, float* para
   }
 }
 
+void write_model_file(const std::filesystem::path& file, const ParamList& list, const float* params,
+                      const nlohmann::json& config, const nlohmann::json& normalization,
+                      const nlohmann::json& training) {
+  TensorFile f = params_to_file(list, params);
+  f.metadata["format"] = "set-inspector";
+  f.metadata["config"] = config.dump();
+  f.metadata["normalization"] = normalization.dump();
+  if (!training.is_null()) f.metadata["training"] = training.dump();
+  write_safetensors(file, f);
+}
+
 }  // namespace set

@@ -2,8 +2,11 @@
 // Named views into one flat parameter buffer (llama2.c style), shared by SET and the MLP:
 // the same list drives weight files, initialization and AdamW's weight-decay groups.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "estimator/io/safetensors.h"
 
@@ -34,5 +37,10 @@ TensorFile params_to_file(const ParamList& list, const float* params);
 // Fills params from the file, checking every tensor's presence and shape, and that the file holds
 // no tensor the model does not know (a weight file of another model is an error, not ignored).
 void params_from_file(const ParamList& list, const TensorFile& file, float* params);
+// Writes a model's weight file: its tensors plus the metadata every estimator file carries
+// (format, model config, normalization, and the training record when there is one).
+void write_model_file(const std::filesystem::path& file, const ParamList& list, const float* params,
+                      const nlohmann::json& config, const nlohmann::json& normalization,
+                      const nlohmann::json& training);
 
 }  // namespace set

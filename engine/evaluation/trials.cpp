@@ -41,6 +41,13 @@ class TrackingMeter {
     ++count_;
   }
   double rmse(int i) const { return count_ ? std::sqrt(sum_[i] / count_) : 0.0; }
+  // Writes the three RMSEs into any result with rmse_vx, rmse_vy and rmse_yaw.
+  template <typename Result>
+  void report(Result& result) const {
+    result.rmse_vx = rmse(0);
+    result.rmse_vy = rmse(1);
+    result.rmse_yaw = rmse(2);
+  }
 
  private:
   int window_;
@@ -73,9 +80,7 @@ TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& comman
       break;
     }
   }
-  result.rmse_vx = meter.rmse(0);
-  result.rmse_vy = meter.rmse(1);
-  result.rmse_yaw = meter.rmse(2);
+  meter.report(result);
   return result;
 }
 
@@ -112,9 +117,7 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double 
       break;
     }
   }
-  result.rmse_vx = meter.rmse(0);
-  result.rmse_vy = meter.rmse(1);
-  result.rmse_yaw = meter.rmse(2);
+  meter.report(result);
   return result;
 }
 

@@ -84,12 +84,7 @@ void save_mlp_model(const std::filesystem::path& file, const MlpModelFile& m, co
   MlpLayout L = make_mlp_layout(m.config);
   if (m.params.size() != L.params.total())
     throw FormatError(file.string() + ": MLP parameter count does not match its config");
-  TensorFile f = params_to_file(L.params, m.params.data());
-  f.metadata["format"] = "set-inspector";
-  f.metadata["config"] = m.config.to_json().dump();
-  f.metadata["normalization"] = m.normalization.to_json().dump();
-  if (!training.is_null()) f.metadata["training"] = training.dump();
-  write_safetensors(file, f);
+  write_model_file(file, L.params, m.params.data(), m.config.to_json(), m.normalization.to_json(), training);
 }
 
 MlpModelFile load_mlp_model(const std::filesystem::path& file) {

@@ -65,12 +65,7 @@ void save_set_model(const std::filesystem::path& file, const SetModelFile& m, co
   if (m.params.size() != L.params.total())
     throw FormatError(file.string() + ": parameter count " + std::to_string(m.params.size()) +
                       " does not match the config (" + std::to_string(L.params.total()) + ")");
-  TensorFile f = params_to_file(L.params, m.params.data());
-  f.metadata["format"] = "set-inspector";
-  f.metadata["config"] = m.config.to_json().dump();
-  f.metadata["normalization"] = m.normalization.to_json().dump();
-  if (!training.is_null()) f.metadata["training"] = training.dump();
-  write_safetensors(file, f);
+  write_model_file(file, L.params, m.params.data(), m.config.to_json(), m.normalization.to_json(), training);
 }
 
 SetModelFile load_set_model(const std::filesystem::path& file) {
