@@ -22,7 +22,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
   SkillTrialResult r;
   Command c;
   c.vx = r.speed = rng.uniform(0.5, 1.5);
-  const auto& range = setup.policy.jump.height_range;
+  const auto range = episode.policy().height_range(skill);
   c.jump_height = r.target = rng.uniform(range[0], range[1]);
   episode.set_command(c);
   const double request_time = rng.uniform(2.5, 4.0);

@@ -39,6 +39,11 @@ std::array<Eigen::Vector3d, kNumLegs> BalanceController::foot_forces(const Robot
   Eigen::Vector3d alpha(c.attitude_kp[0] * (target.roll - view.roll) - c.attitude_kd[0] * view.omega.x(),
                         c.attitude_kp[1] * (target.pitch - view.pitch) - c.attitude_kd[1] * view.omega.y(),
                         c.attitude_kd[2] * (target.yaw_rate - view.omega.z()) + target.yaw_accel_bias);
+  if (target.spin_axis == 0 || target.spin_axis == 1) {
+    const int other = 1 - target.spin_axis;
+    alpha[target.spin_axis] = target.spin_accel;
+    alpha[other] = -c.attitude_kd[other] * view.omega[other];
+  }
   const Eigen::Vector3d moment(c.body_inertia[0] * alpha.x(), c.body_inertia[1] * alpha.y(),
                                c.body_inertia[2] * alpha.z());
 

@@ -20,6 +20,11 @@ struct BodyTarget {
   double height = 0.25;
   double roll = 0, pitch = 0;
   std::optional<double> vertical_accel;  // overrides the height servo (m/s², world vertical)
+  // A flip's push: this body-frame angular acceleration (rad/s²) about spin_axis (0 roll,
+  // 1 pitch) replaces the attitude servo there; the other tilt axis keeps its rate damping only
+  // (its angle from gravity means little far from upright).
+  int spin_axis = -1;
+  double spin_accel = 0;
 };
 
 class BalanceController {

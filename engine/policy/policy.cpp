@@ -1,5 +1,9 @@
 #include "engine/policy/policy.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "engine/policy/flip.h"
 #include "engine/policy/locomotion.h"
 #include "engine/policy/passive.h"
 #include "engine/policy/recover.h"
@@ -15,16 +19,23 @@ Policy::Policy(const PolicyConfig& config) : config_(config) {
   states_[static_cast<int>(StateId::Stand)] = std::make_unique<Stand>(config);
   states_[static_cast<int>(StateId::Locomotion)] = std::make_unique<Locomotion>(config);
   states_[static_cast<int>(StateId::Recover)] = std::make_unique<Recover>(config.recover);
-  // StateId::Skill: the skill slot. Backflip and sideflip plug in beside the running jump.
-  states_[static_cast<int>(StateId::Skill)] = std::make_unique<RunningJump>(config, config.jump);
+  // StateId::Skill: the skill slot, holding whichever skill runs.
+  skills_[0] = std::make_unique<RunningJump>(config, config.jump);
+  if (config.backflip) skills_[1] = std::make_unique<Flip>(config, *config.backflip);
+  if (config.sideflip) skills_[2] = std::make_unique<Flip>(config, *config.sideflip);
   reset();
 }
 
 Policy::~Policy() = default;
 
 FsmState& Policy::state_for(StateId id) {
-  auto& s = states_[static_cast<int>(id)];
-  return s ? *s : *states_[static_cast<int>(StateId::Locomotion)];
+  if (id == StateId::Skill) return active();
+  return *states_[static_cast<int>(id)];
+}
+
+SkillState* Policy::skill_state(Skill skill) const {
+  int i = static_cast<int>(skill) - static_cast<int>(Skill::Jump);
+  return i >= 0 && i < static_cast<int>(skills_.size()) ? skills_[i].get() : nullptr;
 }
 
 void Policy::reset(StateId start) {
@@ -56,7 +67,7 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
   bool tilted = view.upright < config_.stand.reset_cos_threshold;
   tilted_time_ = (tilted && low) ? tilted_time_ + dt_ : 0;
   bool can_trigger = state() == StateId::Locomotion || state() == StateId::Stand || state() == StateId::Skill;
-  if (state() == StateId::Skill && static_cast<RunningJump&>(*current_).masks_reset_trigger()) tilted_time_ = 0;
+  if (state() == StateId::Skill && active().masks_reset_trigger()) tilted_time_ = 0;
   if (can_trigger && tilted_time_ >= config_.stand.reset_hold_time) {
     pending_skill_ = Skill::None;
     triggered_now_ = true;
@@ -64,26 +75,36 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
     tilted_time_ = 0;
     switch_to(StateId::Recover, view);
   }
-  PolicyTick tick{view, command, imu, dt_, time_in_state_};
+  // A pending skill with an approach speed slows the trot first (straight ahead, no turning).
+  Command effective = command;
+  std::optional<double> approach = pending_skill_ != Skill::None ? skill_state(pending_skill_)->approach_speed()
+                                                                  : std::nullopt;
+  if (approach) {
+    effective.vx = std::clamp(command.vx, -*approach, *approach);
+    effective.vy = effective.yaw_rate = 0;
+  }
+  pending_time_ = pending_skill_ != Skill::None ? pending_time_ + dt_ : 0;
+  PolicyTick tick{view, effective, imu, dt_, time_in_state_};
   if (auto next = current_->next(tick)) {
     double heading_change =
-        state() == StateId::Skill ? static_cast<RunningJump&>(*current_).heading_change() : 0.0;
+        state() == StateId::Skill ? active().heading_change() : 0.0;
     switch_to(*next, view);
     if (*next == StateId::Locomotion) static_cast<Locomotion&>(*current_).add_heading_correction(-heading_change);
     tick.time_in_state = 0;
   }
   // A requested skill starts when a trot pair has just touched down: all four feet are then
   // on or near the ground.
-  if (pending_skill_ != Skill::None && state() == StateId::Locomotion &&
+  const bool slowed = !approach || std::abs(view.velocity.x() - effective.vx) < 0.15 || pending_time_ > 2.0;
+  if (pending_skill_ != Skill::None && state() == StateId::Locomotion && slowed &&
       static_cast<Locomotion&>(*current_).touched_down()) {
-    auto& jump = static_cast<RunningJump&>(state_for(StateId::Skill));
-    jump.set_target_height(pending_height_);
+    active_skill_ = pending_skill_;
+    pending_skill_ = Skill::None;
+    SkillState& skill = active();
+    skill.set_target_height(pending_height_);
     std::array<bool, kNumLegs> push_legs{};
     auto phase = current_->stance_phase();
     for (int leg = 0; leg < kNumLegs; ++leg) push_legs[leg] = phase[leg] >= 0 && phase[leg] < 0.5;
-    jump.set_push_legs(push_legs);
-    active_skill_ = pending_skill_;
-    pending_skill_ = Skill::None;
+    skill.set_push_legs(push_legs);
     switch_to(StateId::Skill, view);
     tick.time_in_state = 0;
   }
@@ -93,10 +114,13 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
 }
 
 std::string Policy::request_skill(Skill skill, double height) {
-  if (!skill_available(skill)) return "this skill is not available yet (Policy II: the running jump only)";
+  if (!skill_available(skill)) {
+    const char* name = skill == Skill::Backflip ? "backflip" : skill == Skill::Sideflip ? "sideflip" : "none";
+    return std::string("skill '") + name + "' is not available: this policy has no configs/skills/" + name + ".json";
+  }
   if (state() == StateId::Skill || pending_skill_ != Skill::None) return "a skill is already running";
   if (state() != StateId::Locomotion) return std::string("skills start from locomotion; the robot is in ") + state_name();
-  const auto& range = config_.jump.height_range;
+  const auto range = skill_state(skill)->height_range();
   if (!(height >= range[0] && height <= range[1]))
     return "target height " + std::to_string(height) + " m is outside [" + std::to_string(range[0]) + ", " +
            std::to_string(range[1]) + "]";
@@ -107,12 +131,12 @@ std::string Policy::request_skill(Skill skill, double height) {
 
 bool Policy::jump_signal() const {
   if (pending_skill_ != Skill::None) return true;
-  return state() == StateId::Skill && static_cast<const RunningJump&>(*current_).jump_signal();
+  return state() == StateId::Skill && active().jump_signal();
 }
 
 const char* Policy::skill_phase() const {
   if (state() != StateId::Skill) return pending_skill_ != Skill::None ? "pending" : "";
-  return static_cast<const RunningJump&>(*current_).phase_name();
+  return active().phase_name();
 }
 
 }  // namespace set

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/policy/fsm_state.h"
+#include "engine/policy/skill_state.h"
 
 namespace set {
 
@@ -21,7 +21,12 @@ class Policy {
                       const Command& command);
   // Asks for a skill; it starts at the next trot touchdown. Returns "" if accepted, else why not.
   std::string request_skill(Skill skill, double height);
-  bool skill_available(Skill skill) const { return skill == Skill::Jump; }
+  bool skill_available(Skill skill) const { return skill_state(skill) != nullptr; }
+  // The apex targets a skill accepts (m); {0, 0} where the skill is not available.
+  std::array<double, 2> height_range(Skill skill) const {
+    auto* s = skill_state(skill);
+    return s ? s->height_range() : std::array<double, 2>{0, 0};
+  }
   Skill active_skill() const { return state() == StateId::Skill ? active_skill_ : pending_skill_; }
   // cmd[4] of o: set by a request, cleared when ĥ reaches the target, at touchdown or after 1 s.
   bool jump_signal() const;
@@ -41,11 +46,14 @@ class Policy {
  private:
   void switch_to(StateId id, const RobotView& view);
   FsmState& state_for(StateId id);
+  SkillState* skill_state(Skill skill) const;
+  SkillState& active() const { return *skill_state(active_skill_); }
 
   PolicyConfig config_;
-  std::array<std::unique_ptr<FsmState>, 6> states_;
+  std::array<std::unique_ptr<FsmState>, 5> states_;   // by StateId, all but Skill
+  std::array<std::unique_ptr<SkillState>, 3> skills_;  // Jump, Backflip, Sideflip; null: not available
   FsmState* current_ = nullptr;
-  double time_in_state_ = 0, tilted_time_ = 0, dt_ = 0.002;
+  double time_in_state_ = 0, tilted_time_ = 0, dt_ = 0.002, pending_time_ = 0;
   bool height_available_ = true, triggered_now_ = false, fresh_ = true;
   StateId pending_start_ = StateId::Locomotion;
   int reset_triggers_ = 0;

@@ -57,6 +57,10 @@ PolicyConfig load_policy_config(const std::filesystem::path& root) {
   c.stand = load_stand_config(root / "configs/policy/stand.json");
   c.recover = load_recover_config(root / "configs/skills/recover.json");
   c.jump = load_jump_config(root / "configs/skills/jump.json");
+  if (std::filesystem::exists(root / "configs/skills/backflip.json"))
+    c.backflip = load_flip_config(root / "configs/skills/backflip.json");
+  if (std::filesystem::exists(root / "configs/skills/sideflip.json"))
+    c.sideflip = load_flip_config(root / "configs/skills/sideflip.json");
   return c;
 }
 

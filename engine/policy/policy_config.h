@@ -2,8 +2,10 @@
 // The policy's parameters (configs/policy/*.json): frozen after tuning, the same for every estimator.
 #include <array>
 #include <filesystem>
+#include <optional>
 
 #include "engine/policy/command.h"
+#include "engine/policy/flip_config.h"
 #include "engine/policy/recover_config.h"
 #include "engine/policy/running_jump_config.h"
 
@@ -47,6 +49,7 @@ struct PolicyConfig {
   StandConfig stand;
   RecoverConfig recover;
   JumpConfig jump;
+  std::optional<FlipConfig> backflip, sideflip;  // a flip is available when its config file exists
   CommandRange command_range;
   std::array<double, 3> stand_pose{0, 0.8, -1.5};
   double mass = 8.52;                 // kg, the nominal robot
@@ -55,7 +58,8 @@ struct PolicyConfig {
 
 LocomotionConfig load_locomotion_config(const std::filesystem::path& file);
 StandConfig load_stand_config(const std::filesystem::path& file);
-// configs/policy/{locomotion,stand}.json and configs/skills/recover.json under root.
+// configs/policy/{locomotion,stand}.json and configs/skills/{recover,jump,backflip,sideflip}.json
+// under root (the flips only where their files exist).
 PolicyConfig load_policy_config(const std::filesystem::path& root);
 
 }  // namespace set

@@ -4,29 +4,28 @@
 // hold a landing pose in flight (feet placed for the running speed), detect touchdown from o
 // (leg compression, or the estimated height), land on all four, hand back to Locomotion.
 #include "engine/policy/balance_controller.h"
-#include "engine/policy/fsm_state.h"
+#include "engine/policy/skill_state.h"
 
 namespace set {
 
 
-class RunningJump : public FsmState {
+class RunningJump : public SkillState {
  public:
   RunningJump(const PolicyConfig& policy, const JumpConfig& config);
-  StateId id() const override { return StateId::Skill; }
   void enter(const RobotView& view) override;
   JointTargets run(const PolicyTick& tick) override;
   std::optional<StateId> next(const PolicyTick& tick) const override;
   std::array<double, kNumLegs> stance_phase() const override;
 
-  void set_target_height(double h) { target_height_ = h; }
+  void set_target_height(double h) override { target_height_ = h; }
+  std::array<double, 2> height_range() const override { return config_.height_range; }
   // The trot pair that has just touched down pushes; the other pair swings to the landing pose.
-  void set_push_legs(const std::array<bool, kNumLegs>& legs) { push_legs_ = legs; }
-  bool jump_signal() const { return jump_signal_; }
-  bool masks_reset_trigger() const { return phase_ == Phase::Crouch || phase_ == Phase::Push; }
-  const char* phase_name() const;
+  void set_push_legs(const std::array<bool, kNumLegs>& legs) override { push_legs_ = legs; }
+  bool jump_signal() const override { return jump_signal_; }
+  bool masks_reset_trigger() const override { return phase_ == Phase::Crouch || phase_ == Phase::Push; }
+  const char* phase_name() const override;
   bool landed() const { return phase_ == Phase::Land || phase_ == Phase::Done; }
-  // Yaw turned since the request, from the gyro: Locomotion turns it back after landing.
-  double heading_change() const { return heading_change_; }
+  double heading_change() const override { return heading_change_; }
 
  private:
   enum class Phase { Crouch, Push, Flight, Land, Done };
