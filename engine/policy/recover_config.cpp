@@ -44,7 +44,9 @@ RecoverConfig load_recover_config(const std::filesystem::path& file) {
   RecoverConfig c;
   c.fold_pose = r.numbers<3>("fold_pose", -3.2, 3.2);
   c.fold_time = r.number("fold_time", 0.05, 5);
-  c.fold_settle = r.number("fold_settle", 0, 5);
+  c.still_rate = r.number("still_rate", 0, 50);
+  c.still_time = r.number("still_time", 0, 5);
+  c.hold_max = r.number("hold_max", 0, 5);
   c.push_reach = r.numbers<3>("push_reach", -3.2, 3.2);
   c.push_snap = r.numbers<3>("push_snap", -3.2, 3.2);
   c.other_reach = r.numbers<3>("other_reach", -3.2, 3.2);
@@ -54,6 +56,11 @@ RecoverConfig load_recover_config(const std::filesystem::path& file) {
   c.snap_hold = r.number("snap_hold", 0.01, 5);
   c.settle_time = r.number("settle_time", 0.01, 5);
   c.push_low_side = r.boolean("push_low_side");
+  c.stuck_roll = r.number("stuck_roll", 0, 3.2);
+  c.catch_overshoot = r.boolean("catch_overshoot");
+  c.catch_roll = r.number("catch_roll", 0, 3.2);
+  c.catch_rate = r.number("catch_rate", 0, 50);
+  c.catch_pose = r.numbers<3>("catch_pose", -3.2, 3.2);
   c.stand_up_cos = r.number("stand_up_cos", -1, 1);
   c.kp = r.numbers<3>("kp", 0, 500);
   c.kd = r.numbers<3>("kd", 0, 50);
@@ -66,7 +73,9 @@ void save_recover_config(const RecoverConfig& c, const std::filesystem::path& fi
   j["_comment"] = "Reset-policy keyframes; tuned by: set-inspector tune --skill recover (README). Poses: abad (outward +), hip, knee in rad.";
   j["fold_pose"] = c.fold_pose;
   j["fold_time"] = c.fold_time;
-  j["fold_settle"] = c.fold_settle;
+  j["still_rate"] = c.still_rate;
+  j["still_time"] = c.still_time;
+  j["hold_max"] = c.hold_max;
   j["push_reach"] = c.push_reach;
   j["push_snap"] = c.push_snap;
   j["other_reach"] = c.other_reach;
@@ -76,6 +85,11 @@ void save_recover_config(const RecoverConfig& c, const std::filesystem::path& fi
   j["snap_hold"] = c.snap_hold;
   j["settle_time"] = c.settle_time;
   j["push_low_side"] = c.push_low_side;
+  j["stuck_roll"] = c.stuck_roll;
+  j["catch_overshoot"] = c.catch_overshoot;
+  j["catch_roll"] = c.catch_roll;
+  j["catch_rate"] = c.catch_rate;
+  j["catch_pose"] = c.catch_pose;
   j["stand_up_cos"] = c.stand_up_cos;
   j["kp"] = c.kp;
   j["kd"] = c.kd;
