@@ -1,48 +1,186 @@
-// set-inspector eval: measured tables. Today: --suite locomotion (the Policy I table).
+// set-inspector eval: measured tables. --suite locomotion (Policy I), --suite skills (Policy II),
+// --suite paper (the paper's tables and figures, into a report directory), and --scenario FILE for
+// custom runs: each listed estimator drives N trials drawn from the scenario template, every
+// listed estimator scored in shadow on each run.
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
+#include "engine/collect/progress_bar.h"
+#include "engine/estimator_factory.h"
+#include "engine/evaluation/eval_results.h"
 #include "engine/evaluation/locomotion_suite.h"
+#include "engine/evaluation/paper_suite.h"
+#include "engine/evaluation/scenario_run.h"
 #include "engine/evaluation/skill_suite.h"
+#include "engine/video/recorder.h"
 
 namespace set::app {
 
+namespace {
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> names;
+  for (size_t start = 0; start <= list.size();) {
+    size_t comma = list.find(',', start);
+    names.push_back(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return names;
+}
+
+std::string rmse_cells(const std::array<double, 4>& r) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.4f | %.3f | %.3f | %.3f", r[0], r[1], r[2], r[3]);
+  return text;
+}
+
+int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
+  const std::filesystem::path file = video::resolve_scenario(args.str("scenario"), root);
+  ScenarioRunSpec spec;
+  spec.engine = load_engine_config(root);
+  spec.policy = policy_config_for(spec.engine);
+  try {
+    spec.scenario = read_scenario_template(file);
+  } catch (const video::ScenarioError& e) {
+    throw cli::UsageError(std::string("--scenario: ") + e.what());
+  }
+  spec.source = file.string();
+  spec.task = spec.scenario.is_object() && spec.scenario.value("name", "").size() ? spec.scenario.value("name", "")
+                                                                                    : file.stem().string();
+  spec.trials = static_cast<int>(args.integer("trials", 1, 100000));
+  spec.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  spec.estimators = split_list(args.has("estimators") ? args.str("estimators") : "set,mlp,kf,truth,none");
+  spec.teacher_forced = args.on("teacher-forced");
+  for (const auto& name : spec.estimators) {
+    if (std::count(spec.estimators.begin(), spec.estimators.end(), name) > 1)
+      throw cli::UsageError("--estimators: '" + name + "' is listed twice");
+    if (is_builtin_estimator(name)) continue;
+    try {
+      for (const auto& note : make_estimator(name, root).notes) std::cerr << "note: " << note << "\n";
+    } catch (const EstimatorError& e) {
+      throw cli::UsageError(std::string("--estimators: ") + e.what());
+    }
+  }
+  const int threads = static_cast<int>(args.integer("threads", 1, 64));
+  try {
+    trial_scenarios(spec);  // a bad template or a skill the policy lacks fails before anything runs
+  } catch (const video::ScenarioError& e) {
+    throw cli::UsageError(std::string("--scenario: ") + e.what());
+  }
+  std::vector<RunResult> runs;
+  std::vector<TrialLog> logs;
+  {
+    ProgressBar bar(!args.on("quiet"), "eval " + spec.task,
+                    static_cast<long>(spec.trials) * static_cast<long>(spec.estimators.size()));
+    for (const auto& driver : spec.estimators) {
+      spec.driver = driver;
+      auto run_logs = run_scenario_trials(spec, threads, &bar);
+      runs.push_back(summarize_run(run_logs, driver, spec.task, spec.seed));
+      logs.insert(logs.end(), run_logs.begin(), run_logs.end());
+    }
+  }
+  std::cout << "eval --scenario " << file.string() << ": " << spec.trials << " trials per driver, seed " << spec.seed
+            << "\n\n| driver | falls | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : runs) {
+    char text[256];
+    std::snprintf(text, sizeof text, "| %s | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n", r.estimator.c_str(),
+                  r.falls, r.successes, r.attempts, r.success_ci[0], r.success_ci[1], rmse_cells(r.rmse).c_str(),
+                  r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
+    std::cout << text;
+  }
+  if (args.has("json")) {
+    const std::filesystem::path out = args.str("json");
+    nlohmann::json runs_json = nlohmann::json::array();
+    for (const auto& r : runs) runs_json.push_back(to_json(r));
+    nlohmann::json results = {{"format", "set-inspector results 1"}, {"scenario", file.string()},
+                              {"seed", spec.seed},                   {"trials", spec.trials},
+                              {"estimators", spec.estimators},       {"runs", runs_json}};
+    results.update(provenance_of(spec.estimators, root));
+    std::ofstream json(out);
+    json << results.dump(2) << "\n";
+    if (!json) throw std::runtime_error("--json: cannot write " + out.string());
+    std::filesystem::path trials = out;
+    trials.replace_extension(".trials.jsonl");
+    write_trials_jsonl(trials, logs);
+    std::cerr << "wrote " << out.string() << " and " << trials.string() << "\n";
+  }
+  return 0;
+}
+
+int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
+  if (!args.has("out")) throw cli::UsageError("--suite paper needs --out DIR (report.md, results.json, figures)");
+  PaperSuiteOptions options;
+  options.root = root;
+  options.out = args.str("out");
+  options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 0;
+  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  options.progress = !args.on("quiet");
+  PaperSuiteResult r = run_paper_suite(options);
+  std::cout << "eval --suite paper: " << r.logs.size() << " trials (N = " << r.trials << " per cell) in "
+            << format_duration(r.seconds) << "; wrote " << (options.out / "report.md").string() << ", results.json, "
+            << "trials.jsonl and the figures\n";
+  return 0;
+}
+
+}  // namespace
+
 int eval(const Argv& argv) {
   const std::vector<cli::Flag> flags = {
-      {"suite", "NAME", "locomotion: the Policy I table; skills: the Policy II table (running jump)", "locomotion"},
-      {"estimators", "LIST", "comma-separated drivers, each a column: truth, none", "truth,none"},
-      {"trials", "N", "randomized episodes, pushes and falls per estimator", "100"},
-      {"seed", "S", "evaluation seed (episode seeds derive from it)", "1"},
+      {"suite", "NAME",
+       "locomotion: the Policy I table; skills: the Policy II table (running jump); paper: the paper's tables "
+       "and figures into --out DIR",
+       ""},
+      {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see README", ""},
+      {"estimators", "LIST",
+       "comma-separated estimators, each driving one run (suites locomotion, skills: truth, none; default truth,none. "
+       "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
+       ""},
+      {"trials", "N", "trials per driver (suites locomotion, skills: 100; paper: configs/evaluation/paper.json)", ""},
+      {"seed", "S", "evaluation seed (episode seeds and drawn scenario values derive from it)", "1"},
       {"threads", "N", "worker threads", "2"},
+      {"json", "OUT", "--scenario: write results.json there (and the per-trial logs beside it, .trials.jsonl)", ""},
+      {"out", "DIR", "--suite paper: the report directory", ""},
+      {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
       {"quiet", "", "no progress bars", ""},
   };
   cli::Args args(flags, argv);
   if (args.help()) {
-    std::cout << cli::usage("eval", "Run an evaluation suite and print its table (markdown).", flags);
+    std::cout << cli::usage("eval",
+                            "Run an evaluation suite and print its table (markdown), write the paper report, or run\n"
+                            "a scenario template with each listed estimator driving.\n"
+                            "examples: set-inspector eval --suite paper --out eval-report\n"
+                            "          set-inspector eval --scenario jump --estimators set,mlp,kf,truth,none "
+                            "--trials 20 --seed 1 --json jump.json",
+                            flags);
     return 0;
   }
-  const std::string suite = args.str("suite");
+  const std::filesystem::path root = default_root();
+  if (args.has("scenario") && args.has("suite")) throw cli::UsageError("give --suite or --scenario, not both");
+  if (args.has("scenario")) {
+    if (!args.has("trials")) throw cli::UsageError("--scenario needs --trials N");
+    return eval_scenario(args, root);
+  }
+  const std::string suite = args.has("suite") ? args.str("suite") : "locomotion";
+  if (suite == "paper") return eval_paper(args, root);
   if (suite != "locomotion" && suite != "skills")
-    throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills)");
+    throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, paper)");
   LocomotionSuiteOptions options;
-  options.trials = static_cast<int>(args.integer("trials", 1, 100000));
+  options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 100;
   options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
   options.threads = static_cast<int>(args.integer("threads", 1, 64));
   options.progress = !args.on("quiet");
-  std::vector<std::string> names;
-  std::string list = args.str("estimators");
-  for (size_t start = 0; start <= list.size();) {
-    size_t comma = list.find(',', start);
-    std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  std::vector<std::string> names = split_list(args.has("estimators") ? args.str("estimators") : "truth,none");
+  for (const auto& name : names)
     if (name != "truth" && name != "none") throw cli::UsageError("unknown estimator '" + name + "' (truth, none)");
-    names.push_back(name);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
   TrialSetup setup;
-  setup.engine = load_engine_config(default_root());
+  setup.engine = load_engine_config(root);
   setup.policy = policy_config_for(setup.engine);
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;

@@ -12,7 +12,7 @@ PACKAGES=(
   g++ cmake make pkg-config ca-certificates
   libmujoco-dev libmujoco-samples libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  libosmesa6-dev libcpp-httplib-dev libturbojpeg0-dev ffmpeg
+  libosmesa6-dev libcpp-httplib-dev libturbojpeg0-dev ffmpeg libcairo2-dev
   chromium
 )
 

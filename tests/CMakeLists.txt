@@ -17,6 +17,7 @@ set_test_suite(engine set_engine)
 set_test_suite(policy set_engine)
 set_test_suite(web set_web)
 set_test_suite(video set_web)
+set_test_suite(evaluation set_engine)
 
 add_subdirectory(bench)
 

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common/random.h"
+#include "engine/evaluation/tracking_meter.h"
 
 namespace set {
 
@@ -17,44 +18,6 @@ std::unique_ptr<Episode> make_episode(const TrialSetup& setup) {
   episode->set_driver(0);
   return episode;
 }
-
-double true_yaw_rate(const Sim& sim) {  // body-frame ω_z from the noise-free gyro
-  return sim.data()->sensordata[sim.index().gyro_adr + 2];
-}
-
-// Stride-averaged tracking error accumulated at estimator ticks.
-class TrackingMeter {
- public:
-  explicit TrackingMeter(int window) : window_(window) {}
-  void restart() { samples_.clear(); }
-  void add(const Sim& sim, const Command& c, bool counted) {
-    auto truth = sim.truth();
-    samples_.push_back({truth.vx, truth.vy, true_yaw_rate(sim)});
-    if (static_cast<int>(samples_.size()) > window_) samples_.pop_front();
-    if (!counted || static_cast<int>(samples_.size()) < window_) return;
-    std::array<double, 3> mean{};
-    for (const auto& s : samples_)
-      for (int i = 0; i < 3; ++i) mean[i] += s[i] / window_;
-    sum_[0] += (mean[0] - c.vx) * (mean[0] - c.vx);
-    sum_[1] += (mean[1] - c.vy) * (mean[1] - c.vy);
-    sum_[2] += (mean[2] - c.yaw_rate) * (mean[2] - c.yaw_rate);
-    ++count_;
-  }
-  double rmse(int i) const { return count_ ? std::sqrt(sum_[i] / count_) : 0.0; }
-  // Writes the three RMSEs into any result with rmse_vx, rmse_vy and rmse_yaw.
-  template <typename Result>
-  void report(Result& result) const {
-    result.rmse_vx = rmse(0);
-    result.rmse_vy = rmse(1);
-    result.rmse_yaw = rmse(2);
-  }
-
- private:
-  int window_;
-  std::deque<std::array<double, 3>> samples_;
-  std::array<double, 3> sum_{};
-  long count_ = 0;
-};
 
 int stride_window(const TrialSetup& setup) {
   return std::max(1, static_cast<int>(std::lround(setup.policy.locomotion.gait_period * setup.engine.sim.estimator_hz)));

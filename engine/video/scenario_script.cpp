@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/evaluation/scenario_template.h"
 #include "engine/perturbation.h"
 
 namespace set::video {
@@ -23,14 +24,70 @@ std::string direction_text(const std::array<double, 3>& d) {
   return buf;
 }
 
+// Every event is an object with a known type and a time no earlier than the one before it.
+void check_event_types_and_order(const nlohmann::json& events, const std::string& source) {
+  auto fail = [&](size_t k, const std::string& what) {
+    throw ScenarioError(source + ": events[" + std::to_string(k) + "]" + what + event_kind(events, k));
+  };
+  double previous = -1;
+  for (size_t k = 0; k < events.size(); ++k) {
+    const auto& ev = events[k];
+    if (!ev.is_object()) fail(k, ": must be an object {\"t\", \"type\", ...}");
+    auto type = ev.find("type");
+    if (type == ev.end() || !type->is_string()) fail(k, ".type: missing or not a string (command, jump, push, estimator)");
+    const std::string name = *type;
+    if (name != "command" && name != "jump" && name != "push" && name != "estimator")
+      fail(k, ".type: unknown event type '" + name + "' (command, jump, push, estimator)");
+    auto t = ev.find("t");
+    if (t == ev.end() || !t->is_number()) fail(k, ".t: missing or not a number (s from the scenario start)");
+    double at = t->get<double>();
+    if (!std::isfinite(at) || at < 0) fail(k, ".t: " + t->dump() + " s is not a time >= 0");
+    if (at < previous) {
+      char text[160];
+      std::snprintf(text, sizeof text, ".t: %g s is before the previous event's %g s; events must be in time order", at,
+                    previous);
+      fail(k, text);
+    }
+    previous = at;
+  }
+}
+
 }  // namespace
 
-ScenarioScript scenario_from_json(const nlohmann::json& json, const std::string& source) {
+void check_scenario_events(const ScenarioScript& script, const CommandRange& range,
+                           const std::function<bool(Skill)>& skill_available) {
+  const auto& events = script.json.value("events", nlohmann::json::array());
+  for (size_t k = 0; k < events.size(); ++k) {
+    const std::string where = "events[" + std::to_string(k) + "].";
+    session::Request request;
+    try {
+      request = session::request_from_event(events[k], range, [](const std::string&) { return 0; }, where);
+    } catch (const std::exception& e) {
+      throw ScenarioError(script.source + ": " + e.what() + event_kind(events, k));
+    }
+    if (auto* s = std::get_if<session::SkillReq>(&request); s && skill_available && !skill_available(s->skill))
+      throw ScenarioError(script.source + ": " + where + "skill: '" + session::skill_name(s->skill) +
+                          "' is not available yet in the policy" + event_kind(events, k));
+  }
+}
+
+ScenarioScript scenario_from_json(const nlohmann::json& file_json, const std::string& source) {
   ScenarioScript s;
   s.source = source;
-  s.json = json;
   auto fail = [&](const std::string& what) { throw ScenarioError(source + ": " + what); };
-  if (!json.is_object()) fail("must be a JSON object");
+  if (!file_json.is_object()) fail("must be a JSON object");
+  nlohmann::json json = file_json;
+  if (has_drawn_values(file_json)) {
+    // A template: a fixed run (record, serve) draws its values from the scenario's own seed.
+    auto seed = file_json.find("seed");
+    uint64_t value_seed = seed != file_json.end() && seed->is_number_unsigned() ? seed->get<uint64_t>() : 0;
+    try {
+      json = draw_scenario_values(file_json, value_seed);
+    } catch (const ScenarioTemplateError& e) {
+      fail(e.what());
+    }
+  }
+  s.json = json;
   auto seed = json.find("seed");
   if (seed == json.end() || !seed->is_number_integer() || (!seed->is_number_unsigned() && seed->get<int64_t>() < 0))
     fail("seed: missing or not a non-negative integer");
@@ -77,6 +134,7 @@ ScenarioScript scenario_from_json(const nlohmann::json& json, const std::string&
   }
   if (json.contains("events")) {
     if (!json["events"].is_array()) fail("events: must be an array");
+    check_event_types_and_order(json["events"], source);
     for (const auto& ev : json["events"])
       if (ev.is_object() && ev.value("type", "") == "estimator" && ev.contains("name") && ev["name"].is_string()) {
         std::string n = ev["name"];
@@ -106,6 +164,8 @@ ScenarioPlayer::ScenarioPlayer(Episode& episode, const ScenarioScript& script, s
   // checks the events alone.
   nlohmann::json events_only = script.json;
   events_only.erase("estimator");
+  check_scenario_events(script, episode.policy().config().command_range,
+                        [&episode](Skill s) { return episode.policy().skill_available(s); });
   try {
     r = session::parse_scenario(
         events_only, episode.policy().config().command_range,

@@ -11,6 +11,7 @@
 //               {"t": 5, "type": "push", "dv": 1.5, "direction": "left"}, {"t": 8, "type": "estimator", "name": "kf"}]}
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -39,10 +40,18 @@ struct ScenarioScript {
 };
 
 // Reads the JSON and checks what the session's parser leaves to the player (duration,
-// randomization, initial); events are checked when the player is made. Throws ScenarioError
-// naming the file and the key.
+// randomization, initial, each event's type and time order); event values are checked when the
+// player is made (check_scenario_events). A template's ranges ({"uniform"}, {"choice"}:
+// engine/evaluation/scenario_template.h) are drawn from the scenario's own seed. Throws
+// ScenarioError naming the file and the key.
 ScenarioScript read_scenario(const std::filesystem::path& file);
 ScenarioScript scenario_from_json(const nlohmann::json& json, const std::string& source = "scenario");
+
+// Checks each event's values as the session's parser does (command ranges, push limits, skill
+// names) and, when skill_available is given, that the policy has the skill. Throws ScenarioError
+// "FILE: events[3].dv: ... (in a push event)" naming the file, the event and the field.
+void check_scenario_events(const ScenarioScript& script, const CommandRange& range,
+                           const std::function<bool(Skill)>& skill_available = {});
 
 // Plays a script's events on one episode.
 class ScenarioPlayer {

@@ -1,0 +1,236 @@
+#include "engine/evaluation/scenario_run.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/random.h"
+#include "engine/estimator_factory.h"
+#include "engine/evaluation/scenario_template.h"
+#include "engine/evaluation/teacher_forced.h"
+#include "engine/evaluation/tracking_meter.h"
+#include "engine/evaluation/trials.h"
+
+namespace set {
+
+namespace {
+
+constexpr double kWindowAfterTouchdown = 0.5;  // s: the skill window ends here (DESIGN.md)
+constexpr double kWindowIfNoTouchdown = 3.0;   // s after the request, when the skill never lands
+constexpr double kSuccessHold = 2.0;           // s after touchdown in Locomotion with no fall
+constexpr double kResetWithin = 2.0;           // s from a fall to the reset policy's trigger
+constexpr double kStandWithin = 8.0;           // s from a fall to standing in Locomotion
+
+double yaw_of(const Sim& sim) {
+  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
+  return std::atan2(R[3], R[0]);
+}
+double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+// One skill request of the scenario, followed from the request to its verdict.
+struct SkillWatch {
+  double requested_at = 0, landed_at = -1;
+  Skill skill = Skill::Jump;
+  bool started = false, decided = false;
+  double yaw_before = 0, rotation = 0, last_pitch = 0, last_roll = 0;
+  bool open(double t) const {
+    if (landed_at >= 0) return t <= landed_at + kWindowAfterTouchdown;
+    return t <= requested_at + kWindowIfNoTouchdown;
+  }
+};
+
+std::vector<std::pair<double, Skill>> skill_requests(const video::ScenarioScript& script) {
+  std::vector<std::pair<double, Skill>> out;
+  for (const auto& ev : script.json.value("events", nlohmann::json::array()))
+    if (ev.value("type", "") == "jump") out.push_back({ev.at("t").get<double>(), *session::skill_from_name(ev.at("skill"))});
+  return out;
+}
+
+}  // namespace
+
+video::ScenarioScript trial_scenario(const nlohmann::json& scenario, const std::string& source, uint64_t seed, int index) {
+  nlohmann::json drawn;
+  try {
+    drawn = draw_scenario_values(scenario, derive_seed("eval-scenario-values", seed, index));
+  } catch (const ScenarioTemplateError& e) {
+    throw video::ScenarioError(source + ": " + e.what());
+  }
+  if (drawn.is_object()) drawn["seed"] = derive_seed("eval-scenario", seed, index);
+  return video::scenario_from_json(drawn, source);
+}
+
+std::vector<video::ScenarioScript> trial_scenarios(const ScenarioRunSpec& spec) {
+  std::vector<video::ScenarioScript> scripts;
+  Policy policy(spec.policy);
+  for (int i = 0; i < spec.trials; ++i) {
+    scripts.push_back(trial_scenario(spec.scenario, spec.source, spec.seed, i));
+    video::check_scenario_events(scripts.back(), spec.policy.command_range,
+                                 [&policy](Skill s) { return policy.skill_available(s); });
+    for (const auto& ev : scripts.back().json.value("events", nlohmann::json::array()))
+      if (ev.value("type", "") == "estimator")
+        throw video::ScenarioError(spec.source + ": estimator events have no place in an evaluation (each run has "
+                                                 "one driver, from --estimators)");
+  }
+  return scripts;
+}
+
+TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioScript& script, int index, Trace* trace) {
+  EngineConfig engine = spec.engine;
+  if (script.randomization) engine.randomization.enabled = *script.randomization;
+  Episode episode(engine, spec.policy);
+  add_estimators(episode, spec.estimators, engine.root);
+  std::vector<std::string> names = spec.estimators;
+  if (spec.teacher_forced)
+    for (const auto& name : spec.estimators) {
+      if (is_builtin_estimator(name)) continue;
+      const std::string kind = parse_estimator_name(name).kind;
+      if (kind != "set" && kind != "set-tf") continue;
+      MadeEstimator made = make_estimator(name, engine.root);
+      std::unique_ptr<SetEstimator> set(dynamic_cast<SetEstimator*>(made.estimator.release()));
+      if (!set) continue;
+      names.push_back(name + "/tf");
+      episode.add_estimator(std::make_unique<TeacherForcedSet>(std::move(set), episode.sim(), names.back()));
+    }
+  const int driver = static_cast<int>(std::find(names.begin(), names.end(), spec.driver) - names.begin());
+  if (driver >= static_cast<int>(spec.estimators.size()))
+    throw std::invalid_argument("eval: the driver '" + spec.driver + "' is not among the estimators");
+  episode.set_driver(driver);
+  video::ScenarioPlayer player(episode, script, names);
+  player.reset();
+
+  TrialLog log;
+  log.task = spec.task;
+  log.driver = spec.driver;
+  log.condition = spec.condition;
+  log.index = index;
+  log.seed = script.seed;
+  log.estimators.resize(names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    log.estimators[i].name = names[i];
+    for (int k = 0; k < 4; ++k) log.estimators[i].histogram[k].limit = k == 0 ? 0.05 : 1.0;  // m, m/s
+  }
+  if (trace) trace->names = names;
+
+  const Sim& sim = episode.sim();
+  const double h_walk = spec.policy.stand.h_walk, dt = episode.policy().dt();
+  TrackingMeter meter(static_cast<int>(std::lround(spec.policy.locomotion.gait_period * engine.sim.estimator_hz)));
+  auto requests = skill_requests(script);
+  log.skill_requests = static_cast<int>(requests.size());
+  std::vector<SkillWatch> watches;
+  Command last_command = episode.command();
+  double changed_at = 0;
+  bool triggered_after_fall = false;
+  double lying_since = -1, last_trigger = -1;
+  struct HeldRow {
+    std::vector<Privileged> estimates;
+    std::array<double, 4> truth;
+    bool in_window;
+  };
+  std::vector<HeldRow> held;
+  while (player.scenario_time() < script.duration - 0.5 * dt) {
+    player.apply_due();
+    const double t = player.scenario_time();
+    while (watches.size() < requests.size() && requests[watches.size()].first <= t + 1e-9) {
+      SkillWatch w;
+      w.requested_at = t;
+      w.skill = requests[watches.size()].second;
+      w.yaw_before = yaw_of(sim);
+      watches.push_back(w);
+    }
+    const Command& c = episode.command();
+    if (c.vx != last_command.vx || c.vy != last_command.vy || c.yaw_rate != last_command.yaw_rate) {
+      last_command = c;
+      changed_at = t;
+      meter.restart();
+    }
+    const bool row = episode.tick();
+    const StateId state = episode.policy().state();
+    const bool in_skill = state == StateId::Skill;
+    const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
+    const double pitch = std::atan2(-R[6], R[8]), roll = std::atan2(R[7], R[8]);
+    bool in_window = false;
+    for (auto& w : watches) {
+      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < kWindowIfNoTouchdown) w.started = true;
+      if (w.started && w.landed_at < 0) {
+        if (in_skill)
+          w.rotation += std::abs(wrap(pitch - w.last_pitch)) * (w.skill == Skill::Backflip) +
+                        std::abs(wrap(roll - w.last_roll)) * (w.skill == Skill::Sideflip);
+        if (!in_skill || std::string(episode.policy().skill_phase()) == "land") w.landed_at = t;
+      }
+      w.last_pitch = pitch;
+      w.last_roll = roll;
+      in_window |= w.open(t);
+      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + kSuccessHold) {
+        w.decided = true;
+        const bool rotated = w.skill == Skill::Jump || std::abs(w.rotation - 2 * M_PI) <= M_PI / 6;
+        log.skill_successes += !log.fell && state == StateId::Locomotion && rotated &&
+                               std::abs(wrap(yaw_of(sim) - w.yaw_before)) <= 20.0 * M_PI / 180.0;
+      }
+    }
+    // A fall is lying on the ground for 0.3 s (as in the fall-recovery trials): a flip or a
+    // roll that lands on the feet is not one.
+    const bool lying = !in_skill && has_fallen(sim) && sim.truth().h < 0.2;
+    lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
+    if (!log.fell && lying_since >= 0 && t - lying_since >= 0.3) {
+      log.fell = true;
+      log.fell_at = lying_since;
+      // The trigger (tilt held 0.1 s) may come before the robot has lain still for 0.3 s.
+      if (last_trigger >= 0 && log.fell_at - last_trigger <= 1.0) triggered_after_fall = true;
+    }
+    if (row) {
+      const TelemetryRow& r = episode.last_row();
+      if (r.reset_triggered) {
+        last_trigger = t;
+        ++log.reset_triggers;
+        if (r.truth.h > h_walk) ++log.false_resets;
+        if (log.fell && t - log.fell_at <= kResetWithin) triggered_after_fall = true;
+      }
+      const auto truth = r.truth.as_array();
+      // Ticks while lying are held back: scored if the robot gets up within 0.3 s, dropped if
+      // that turns out to be the fall (the fall began when it started lying).
+      if (!log.fell) {
+        held.push_back({r.estimates, truth, in_window});
+        if (lying_since < 0) {
+          for (const auto& h : held)
+            for (size_t i = 0; i < names.size(); ++i) {
+              const auto estimate = h.estimates[i].as_array();
+              auto& e = log.estimators[i];
+              e.whole.add(estimate, h.truth);
+              if (h.in_window) e.window.add(estimate, h.truth);
+              for (int k = 0; k < 4; ++k) e.histogram[k].add(estimate[k] - h.truth[k]);
+            }
+          held.clear();
+        }
+      }
+      meter.add(sim, c, !log.fell && state == StateId::Locomotion && !in_window && t - changed_at >= 1.0);
+      if (trace) {
+        trace->time.push_back(t);
+        trace->truth.push_back(truth);
+        std::vector<std::array<double, 4>> estimates;
+        for (const auto& e : r.estimates) estimates.push_back(e.as_array());
+        trace->estimates.push_back(estimates);
+        trace->in_window.push_back(in_window);
+        trace->fallen.push_back(log.fell);
+      }
+    }
+    if (log.fell && !log.stood_up && t - log.fell_at <= kStandWithin && state == StateId::Locomotion &&
+        !has_fallen(sim) && sim.truth().h > 0.2)
+      log.stood_up = true;
+  }
+  for (const auto& w : watches) log.skill_started += w.started;
+  log.missed_reset = log.fell && !triggered_after_fall && player.scenario_time() - log.fell_at >= kResetWithin;
+  log.tracking_sum = meter.squared_sums();
+  log.tracking_ticks = meter.count();
+  return log;
+}
+
+std::vector<TrialLog> run_scenario_trials(const ScenarioRunSpec& spec, int threads, ProgressBar* progress) {
+  const auto scripts = trial_scenarios(spec);
+  std::vector<TrialLog> logs(scripts.size());
+  parallel_for(static_cast<int>(scripts.size()), threads, [&](int i) {
+    logs[i] = run_scenario_trial(spec, scripts[i], i);
+    if (progress) progress->advance(1, spec.task + " / " + spec.driver);
+  });
+  return logs;
+}
+
+}  // namespace set

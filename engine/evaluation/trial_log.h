@@ -1,0 +1,60 @@
+#pragma once
+// The raw record of one evaluation trial (one scenario episode with one driver), written one per
+// line to trials.jsonl: sums of squared errors and tick counts per estimator, over the whole
+// episode and over skill windows, the tracking sums, skill and reset events. Every figure of
+// results.json and report.md is a function of these records (engine/evaluation/eval_results.h).
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace set {
+
+// Error histogram of one target: kBins equal bins over [-limit, limit]; outside counts in the ends.
+struct ErrorHistogram {
+  static constexpr int kBins = 40;
+  double limit = 1;
+  std::array<int64_t, kBins> counts{};
+  void add(double error);
+};
+
+// Σ (estimate − truth)² per target h, vx, vy, vz and the ticks summed.
+struct SquaredErrors {
+  std::array<double, 4> sum{};
+  int64_t ticks = 0;
+  void add(const std::array<double, 4>& estimate, const std::array<double, 4>& truth);
+  std::array<double, 4> rmse() const;
+};
+
+struct EstimatorErrors {
+  std::string name;            // as listed ("set", "kf") or a teacher-forced twin ("set/tf")
+  SquaredErrors whole, window;  // whole episode, skill windows (both up to the first fall)
+  std::array<ErrorHistogram, 4> histogram;  // whole episode
+};
+
+struct TrialLog {
+  std::string task, driver;  // driver: the estimator driving the policy
+  std::string condition = "nominal";  // nominal: configured noise; stress: the Table III stand-in
+  int index = 0;             // trial index within the run
+  uint64_t seed = 0;         // the episode seed
+  std::vector<EstimatorErrors> estimators;
+  std::array<double, 3> tracking_sum{};  // Σ squared stride-averaged error: vx, vy, yaw rate
+  int64_t tracking_ticks = 0;
+  int skill_requests = 0;   // skill events in the scenario
+  int skill_started = 0;    // the policy took them
+  int skill_successes = 0;  // landed, in Locomotion 2 s later with no fall, heading within 20°
+  bool fell = false;        // fallen (trunk CoM below 0.12 m or tilt past 60°, outside a skill)
+  double fell_at = -1;      // s of scenario time
+  int reset_triggers = 0;
+  int false_resets = 0;     // reset-policy triggers with the true trunk CoM above h*_walk
+  bool missed_reset = false;  // fell and the reset policy did not trigger within 2 s
+  bool stood_up = false;      // fell and was back in Locomotion, upright, within 8 s
+
+  const EstimatorErrors* find(const std::string& name) const;
+};
+
+nlohmann::json to_json(const TrialLog& log);
+TrialLog trial_log_from_json(const nlohmann::json& json);  // throws std::runtime_error on a bad record
+
+}  // namespace set
