@@ -13,6 +13,7 @@
 #include "engine/estimator_factory.h"
 #include "engine/render/render_loop.h"
 #include "engine/session/session.h"
+#include "engine/video/scenario_script.h"
 #include "web/server.h"
 
 namespace set::app {
@@ -67,6 +68,7 @@ int serve(const Argv& argv) {
       {"fps", "N", "most video frames per second", "30"},
       {"shadows", "", "render shadows (about 2x the software-rendering cost: ~35 vs ~17 ms a frame at 640x480)", ""},
       {"max-viewers", "N", "stream clients of each kind (video, telemetry); 503 beyond", "16"},
+      {"recordings", "DIR", "folder for the record button's MP4s (default: a temporary folder removed at exit)", ""},
   };
   cli::Args args(flags, argv);
   if (args.help()) {
@@ -82,6 +84,7 @@ int serve(const Argv& argv) {
   server_options.max_stream_clients = static_cast<int>(args.integer("max-viewers", 1, 256));
   server_options.static_dir = default_root() / "web" / "static";
   server_options.uplot_dir = default_root() / "node_modules" / "uplot" / "dist";
+  if (args.has("recordings") && !args.str("recordings").empty()) server_options.recording_dir = args.str("recordings");
   render::RenderOptions render_options;
   render_options.width = static_cast<int>(args.integer("width", 16, 1920));
   render_options.height = static_cast<int>(args.integer("height", 16, 1080));
@@ -92,19 +95,16 @@ int serve(const Argv& argv) {
   session_options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 53));
   session_options.driver = args.str("estimator");
   session_options.speed = args.number("speed", session::Limits::kSpeedMin, session::Limits::kSpeedMax);
-  // Policy II: the running jump. The policy refuses a request it cannot take (not in
-  // locomotion, height out of range, a skill already running) and the telemetry shows it.
-  session_options.skills.available = {Skill::Jump};
+  // Policy II: every skill the policy has (Policy::skill_available). The policy refuses a request
+  // it cannot take (not in locomotion, height out of range, a skill already running) and the
+  // telemetry shows it.
+  session_options.skills.from_policy = true;
   session_options.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
   nlohmann::json scenario;
   if (args.has("scenario") && !args.str("scenario").empty()) {
-    std::ifstream in(args.str("scenario"));
-    if (!in) throw cli::UsageError("--scenario: cannot read " + args.str("scenario"));
-    try {
-      scenario = nlohmann::json::parse(in);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(args.str("scenario") + ": " + e.what());
-    }
+    if (!std::ifstream(args.str("scenario"))) throw cli::UsageError("--scenario: cannot read " + args.str("scenario"));
+    // A template's ranges are drawn from its own seed, as record does; errors name the file and key.
+    scenario = video::read_scenario(args.str("scenario")).json;
   }
 
   // Refuse early, before the sim starts, if another server answers on the port.
@@ -136,7 +136,11 @@ int serve(const Argv& argv) {
   if (!live.missing_estimators().empty())
     std::printf("serve: not loaded (no weights or not built yet): %s\n", joined(live.missing_estimators()).c_str());
   for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
-  std::printf("serve: skills: jump (backflip and sideflip are not built yet: their buttons answer 409)\n");
+  std::vector<std::string> have, lack;
+  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+    (live.skill_available(s) ? have : lack).push_back(session::skill_name(s));
+  std::printf("serve: skills: %s%s\n", have.empty() ? "none" : joined(have).c_str(),
+              lack.empty() ? "" : ("  (not in this policy; their buttons are disabled: " + joined(lack) + ")").c_str());
   if (!server.uplot_available())
     std::printf("serve: uPlot not installed (npm ci): the dashboard falls back to simple canvas plots\n");
   for (int i = 0; i < 100 && !video.ready(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -1,6 +1,7 @@
 // The REST API, one row per route. Handlers check the body (web/json_body.h), call the session
 // and answer JSON; the wrapper in server.cpp turns thrown errors into 4xx JSON answers.
 #include <chrono>
+#include <fstream>
 
 #include "engine/render/renderer.h"
 #include "web/json_body.h"
@@ -18,6 +19,7 @@ using session::Limits;
 void accepted(ServerContext& ctx, httplib::Response& res, uint64_t id,
               nlohmann::json extra = nlohmann::json::object()) {
   bool applied = ctx.session.wait_applied(id, 250ms);
+  res.set_header("X-Request-Applied", applied ? "1" : "0");  // counted by the route wrapper
   extra["ok"] = true;
   extra["id"] = id;
   extra["applied"] = applied;
@@ -47,6 +49,30 @@ nlohmann::json video_json(ServerContext& ctx) {
     j["frame_age_ms"] =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame->rendered_at).count();
   }
+  return j;
+}
+
+nlohmann::json finished_json(const video::FinishedRecording& f) {
+  return {{"number", f.number},
+          {"frames", f.frames},
+          {"duration", f.duration},
+          {"bytes", f.bytes},
+          {"repeated_frames", f.repeated},
+          {"url", "/api/recording.mp4?n=" + std::to_string(f.number)}};
+}
+
+nlohmann::json recording_json(ServerContext& ctx) {
+  if (!ctx.recorder) return {{"available", false}, {"recording", false}};
+  video::RecorderStatus s = ctx.recorder->status();
+  nlohmann::json j = {
+      {"available", true}, {"recording", s.recording}, {"max_seconds", ctx.options.max_recording_seconds}};
+  if (s.recording) {
+    j["duration"] = std::round(s.duration * 100) / 100;
+    j["full"] = s.full;
+    j["fps"] = s.fps;
+  }
+  if (!s.error.empty()) j["error"] = s.error;
+  if (s.last) j["last"] = finished_json(*s.last);
   return j;
 }
 
@@ -89,6 +115,13 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                    {"video", video_json(ctx)},
                    {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},
                    {"plots", uplot ? "uplot" : "canvas"},
+                   {"recording", recording_json(ctx)},
+                   {"requests",
+                    {{"last_id", st.applied_request},
+                     {"applied", ctx.posts_applied.load()},
+                     {"late", ctx.posts_pending.load()},
+                     {"refused", ctx.posts_refused.load()},
+                     {"failed", ctx.posts_failed.load()}}},
                    {"notes", notes},
                    {"limits",
                     {{"speed", {Limits::kSpeedMin, Limits::kSpeedMax}},
@@ -198,8 +231,50 @@ void post_scenario(ServerContext& ctx, const httplib::Request& req, httplib::Res
   accepted(ctx, res, ctx.session.load_scenario(scenario));
 }
 
-void post_record(ServerContext&, const httplib::Request&, httplib::Response& res) {
-  json_error(res, 501, "video encoder not built yet: recording comes with the video issue");
+// {"action": "start"} records what the live renderer shows; {"action": "stop"} finishes the MP4
+// and answers where to download it (GET /api/recording.mp4).
+void post_record(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"action"});
+  std::string action = body.string("action", {"start", "stop"});
+  if (!ctx.recorder || !ctx.video) throw HttpError(409, "action", "no renderer in this server: nothing to record");
+  if (!ctx.video->failure().empty()) throw HttpError(409, "action", "no video to record: " + ctx.video->failure());
+  try {
+    if (action == "start") {
+      ctx.recorder->start(ctx.video->options().width, ctx.video->options().height);
+      json_reply(res, {{"ok", true}, {"recording", true}, {"time", ctx.session.status().scenario_time}});
+      return;
+    }
+    video::FinishedRecording done = ctx.recorder->stop();
+    nlohmann::json j = finished_json(done);
+    j["ok"] = true;
+    j["recording"] = false;
+    json_reply(res, j);
+  } catch (const video::RecorderBusy& e) {
+    throw HttpError(409, "action", e.what());
+  } catch (const video::VideoError& e) {
+    // Start: the folder cannot be written or ffmpeg does not start; stop: the encoder failed.
+    throw HttpError(action == "start" ? 503 : 500, "",
+                    std::string("recording ") + (action == "start" ? "could not start: " : "failed: ") + e.what());
+  }
+}
+
+// The last finished recording, streamed from its file (opened now: a newer one may replace it).
+void get_recording(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+  auto last = ctx.recorder ? ctx.recorder->last() : std::nullopt;
+  if (!last) throw HttpError(404, "", "no finished recording yet: POST /api/record {\"action\": \"start\"}, then stop");
+  auto file = std::make_shared<std::ifstream>(last->file, std::ios::binary);
+  if (!*file) throw HttpError(404, "", "the recording's file is gone: " + last->file.string());
+  res.set_header("Content-Disposition",
+                 "attachment; filename=\"set-inspector-recording-" + std::to_string(last->number) + ".mp4\"");
+  res.set_content_provider(static_cast<size_t>(last->bytes), "video/mp4",
+                           [file](size_t offset, size_t length, httplib::DataSink& sink) {
+                             std::vector<char> chunk(std::min<size_t>(length, 64 * 1024));
+                             file->seekg(static_cast<std::streamoff>(offset));
+                             file->read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+                             std::streamsize got = file->gcount();
+                             if (got <= 0) return false;
+                             return sink.write(chunk.data(), static_cast<size_t>(got));
+                           });
 }
 
 }  // namespace
@@ -219,7 +294,8 @@ const std::vector<Route>& routes() {
       {"POST", "/api/reset", post_reset, "{seed?}: new episode"},
       {"POST", "/api/camera", post_camera, "{name: track|side|front|top|fixed}"},
       {"POST", "/api/scenario", post_scenario, "a scenario JSON: reset to its seed and play its events"},
-      {"POST", "/api/record", post_record, "start/stop an MP4 recording (not built yet: 501)"},
+      {"POST", "/api/record", post_record, "{action: start|stop}: record the live video to an MP4"},
+      {"GET", "/api/recording.mp4", get_recording, "the last finished recording (404 until one exists)"},
   };
   return table;
 }

@@ -62,6 +62,15 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     : context_(std::make_shared<ServerContext>(session, video, std::move(options))) {
   ServerContext& ctx = *context_;
   httplib::Server& http = ctx.http;
+  if (video) {
+    video::SessionRecorderOptions ro;
+    ro.dir = ctx.options.recording_dir;
+    ro.live.ffmpeg = ctx.options.ffmpeg;
+    ro.live.max_seconds = ctx.options.max_recording_seconds;
+    ro.live.fps = 30;
+    ctx.recorder = std::make_unique<video::SessionRecorder>(ro);
+    video->set_sink(ctx.recorder.get());
+  }
   // Every open connection holds a worker: one per stream client of each kind, plus room for REST.
   size_t workers = static_cast<size_t>(2 * ctx.options.max_stream_clients + 8);
   http.new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
@@ -82,16 +91,20 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   http.set_tcp_nodelay(true);
 
   // 404, 413, 400 from the library, and our own codes: always a JSON body.
-  http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    std::string message = res.status == 404   ? "no such resource: " + req.path
-                          : res.status == 413 ? "request body too large"
-                          : res.status == 405 ? "method not allowed"
-                          : res.status >= 500 ? "server error"
-                                              : "bad request";
-    json_error(res, res.status, message);
-    return httplib::Server::HandlerResponse::Handled;
-  }));
+  std::weak_ptr<ServerContext> weak = context_;
+  http.set_error_handler(
+      httplib::Server::HandlerWithResponse([weak](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        if (auto ctx = weak.lock(); ctx && req.method == "POST")
+          ++(res.status >= 500 ? ctx->posts_failed : ctx->posts_refused);
+        std::string message = res.status == 404   ? "no such resource: " + req.path
+                              : res.status == 413 ? "request body too large"
+                              : res.status == 405 ? "method not allowed"
+                              : res.status >= 500 ? "server error"
+                                                  : "bad request";
+        json_error(res, res.status, message);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "internal error";
     try {
@@ -103,7 +116,6 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     json_error(res, 500, what);
   });
 
-  std::weak_ptr<ServerContext> weak = context_;
   auto bind_handler = [weak](Handler h) {
     return [weak, h](const httplib::Request& req, httplib::Response& res) {
       auto ctx = weak.lock();
@@ -123,6 +135,13 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
       } catch (const std::exception& e) {
         json_error(res, 500, std::string("internal error: ") + e.what());
       }
+      if (req.method != "POST") return;
+      if (res.status >= 500)
+        ++ctx->posts_failed;
+      else if (res.status >= 400)
+        ++ctx->posts_refused;
+      else
+        ++(res.get_header_value("X-Request-Applied") == "0" ? ctx->posts_pending : ctx->posts_applied);
     };
   };
   // Streams and REST first (the library matches in registration order), static files last.
@@ -144,7 +163,11 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   http.Get(R"(/(.*))", bind_handler(&serve_static));
 }
 
-Server::~Server() { stop(); }
+Server::~Server() {
+  stop();
+  if (context_->video) context_->video->set_sink(nullptr);  // before the recorder goes
+  context_->recorder.reset();
+}
 
 int Server::bind() {
   if (port_ > 0) return port_;
@@ -184,6 +207,14 @@ void Server::stop() {
 
 bool Server::uplot_available() const {
   return std::filesystem::is_regular_file(context_->options.uplot_dir / "uPlot.iife.min.js");
+}
+
+}  // namespace set::web
+
+namespace set::web {
+
+std::filesystem::path Server::recorder_folder() const {
+  return context_->recorder ? context_->recorder->folder_in_use() : std::filesystem::path();
 }
 
 }  // namespace set::web

@@ -19,6 +19,11 @@ struct ServerOptions {
   size_t max_body_bytes = 64 * 1024;  // request bodies; 413 beyond
   std::filesystem::path static_dir;   // web/static
   std::filesystem::path uplot_dir;    // node_modules/uplot/dist (may be absent)
+  // POST /api/record: where the MP4s go (empty: a temporary folder removed at exit), the encoder
+  // program, and the longest recording (s of video).
+  std::filesystem::path recording_dir;
+  std::string ffmpeg = "ffmpeg";
+  double max_recording_seconds = 600;
 };
 
 struct ServerContext;
@@ -43,6 +48,8 @@ class Server {
   void stop();
   int port() const { return port_; }
   bool uplot_available() const;
+  // Where the record button's MP4s go ("" before the first recording or without a renderer).
+  std::filesystem::path recorder_folder() const;
 
  private:
   std::shared_ptr<ServerContext> context_;

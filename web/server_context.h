@@ -4,6 +4,7 @@
 // breaks Eigen's headers when they come after it.
 // clang-format off
 #include "web/server.h"
+#include "engine/video/session_recorder.h"
 #include <httplib.h>
 // clang-format on
 
@@ -19,6 +20,11 @@ struct ServerContext {
   httplib::Server http;
   std::atomic<int> video_clients{0}, event_clients{0};
   std::atomic<bool> stopping{false};
+  // The record button's recorder; null without a renderer (POST /api/record then answers 409).
+  std::unique_ptr<video::SessionRecorder> recorder;
+  // What became of the POSTs so far (GET /api/state "requests"): answered 2xx and applied at a
+  // tick boundary, 2xx but still queued at the answer, refused (4xx) and failed (5xx).
+  std::atomic<uint64_t> posts_applied{0}, posts_pending{0}, posts_refused{0}, posts_failed{0};
 
   ServerContext(session::Session& s, render::RenderLoop* v, ServerOptions o)
       : session(s), video(v), options(std::move(o)) {}

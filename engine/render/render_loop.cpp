@@ -31,6 +31,11 @@ bool RenderLoop::set_camera(const std::string& name) {
   return true;
 }
 
+void RenderLoop::set_sink(FrameSink* sink) {
+  std::lock_guard lock(sink_mutex_);
+  sink_ = sink;
+}
+
 std::string RenderLoop::camera() const {
   std::lock_guard lock(mutex_);
   return camera_;
@@ -69,7 +74,12 @@ void RenderLoop::run() {
     bool camera_changed = camera != last_camera;
     bool pose_changed = status.pose_seq != last_pose;
     auto now = Clock::now();
-    bool watched = viewers_ > 0;
+    bool recording = false;
+    {
+      std::lock_guard lock(sink_mutex_);
+      recording = sink_ && sink_->wants_frames();
+    }
+    bool watched = viewers_ > 0 || recording;
     bool want =
         last_pose == 0 || camera_changed || (pose_changed && (watched || now - last_frame > std::chrono::seconds(1)));
     if (!want) {
@@ -94,6 +104,11 @@ void RenderLoop::run() {
     frame->jpeg = renderer->encode_jpeg();
     auto t2 = Clock::now();
     frame->sim_time = status.scenario_time - (status.time - pose.time);
+    {
+      std::lock_guard lock(sink_mutex_);
+      if (sink_ && sink_->wants_frames())
+        sink_->take(renderer->rgb().data(), renderer->width(), renderer->height(), frame->sim_time);
+    }
     frame->pose_seq = pose.seq;
     frame->rendered_at = t2;
     frame->width = renderer->width();

@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "engine/render/frame_sink.h"
 #include "engine/render/renderer.h"
 #include "engine/session/session.h"
 
@@ -32,6 +33,9 @@ class RenderLoop {
   void add_viewer() { ++viewers_; }
   void remove_viewer() { --viewers_; }
   int viewers() const { return viewers_; }
+  // Every rendered frame also goes to sink (nullptr: none); returns once the previous sink is no
+  // longer in use, so it may be destroyed after set_sink(nullptr).
+  void set_sink(FrameSink* sink);
   // False (and nothing changes) if name is not one of camera_names().
   bool set_camera(const std::string& name);
   std::string camera() const;
@@ -49,6 +53,8 @@ class RenderLoop {
   double max_fps_;
   std::atomic<int> viewers_{0};
   std::atomic<bool> stopping_{false}, ready_{false};
+  std::mutex sink_mutex_;  // held while the render thread hands a frame to sink_
+  FrameSink* sink_ = nullptr;
   mutable std::mutex mutex_;  // camera_, failure_, stats_
   std::string camera_ = "track", failure_;
   RenderLoopStats stats_;

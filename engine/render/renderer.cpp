@@ -64,6 +64,8 @@ Renderer::Renderer(const mjModel* model, int trunk_body, const RenderOptions& op
   model_->vis.global.offheight = std::max(model_->vis.global.offheight, options_.height);
   if (options_.offsamples >= 0) model_->vis.quality.offsamples = options_.offsamples;
   if (options_.shadowsize >= 0) model_->vis.quality.shadowsize = options_.shadowsize;
+  if (options_.numslices >= 3) model_->vis.quality.numslices = options_.numslices;
+  if (options_.numstacks >= 2) model_->vis.quality.numstacks = options_.numstacks;
   data_ = mj_makeData(model_);
 
   mjv_defaultScene(&scene_);
@@ -73,6 +75,7 @@ Renderer::Renderer(const mjModel* model, int trunk_body, const RenderOptions& op
   mjv_makeScene(model_, &scene_, 2000);
   scene_.flags[mjRND_SHADOW] = options_.shadows ? 1 : 0;
   scene_.flags[mjRND_REFLECTION] = options_.reflections ? 1 : 0;
+  scene_.flags[mjRND_SKYBOX] = options_.skybox ? 1 : 0;
   mjr_makeContext(model_, &context_, mjFONTSCALE_150);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN)
@@ -92,7 +95,7 @@ Renderer::~Renderer() {
   if (model_) mj_deleteModel(model_);
 }
 
-void Renderer::render(const double* qpos, const std::string& camera, const std::string& overlay) {
+void Renderer::render(const double* qpos, const std::string& camera, const std::string& overlay, bool read_back) {
   mju_copy(data_->qpos, qpos, model_->nq);
   mj_fwdPosition(model_, data_);  // poses, CoMs and camera/light positions from qpos alone
 
@@ -114,7 +117,7 @@ void Renderer::render(const double* qpos, const std::string& camera, const std::
   mjv_updateScene(model_, data_, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
   mjr_render(viewport, &scene_, &context_);
   if (!overlay.empty()) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.c_str(), nullptr, &context_);
-  mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
+  if (read_back) mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
 }
 
 std::vector<unsigned char> Renderer::encode_jpeg(int quality) {

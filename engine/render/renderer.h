@@ -19,6 +19,10 @@ struct RenderOptions {
   bool shadows = true;
   // The floor's reflectance is 0.05: barely visible, but a second pass over the robot in llvmpipe.
   bool reflections = false;
+  // Tessellation of spheres, capsules and cylinders (MuJoCo's vis.quality); -1 keeps the model's.
+  // llvmpipe transforms every vertex on the calling thread: fewer slices, less of that work.
+  int numslices = -1, numstacks = -1;
+  bool skybox = true;  // off: the clear colour behind the floor (one full-screen textured pass less)
 };
 
 // track: follows the trunk from behind-left; side, front, top: follow it from fixed directions;
@@ -35,7 +39,9 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the pose qpos (nq values) from the named camera into rgb(); overlay may be empty.
-  void render(const double* qpos, const std::string& camera, const std::string& overlay = "");
+  // read_back false leaves the picture in the framebuffer only (rgb() keeps the previous frame),
+  // for a caller that draws over it and reads it back itself (video::OverlayPainter).
+  void render(const double* qpos, const std::string& camera, const std::string& overlay = "", bool read_back = true);
   // The last frame: width × height × 3 bytes, bottom row first (OpenGL order).
   const std::vector<unsigned char>& rgb() const { return rgb_; }
   // JPEG of the last frame, top row first (libturbojpeg flips while encoding).

@@ -71,6 +71,11 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
   policy_dt_ = 1.0 / engine.sim.policy_hz;
   command_range_ = policy.command_range;
   randomization_ = engine.randomization.enabled;
+  if (options_.skills.from_policy) {
+    options_.skills.available.clear();
+    for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+      if (episode_->policy().skill_available(s)) options_.skills.available.push_back(s);
+  }
   reset_episode(options_.seed);
 }
 
@@ -202,11 +207,11 @@ void Session::run() {
       if (steps_pending_ > 0) {
         tick_once();
         if (--steps_pending_ == 0) {
-          publish_status();
           {
             std::lock_guard lock(queue_mutex_);
             applied_id_ = std::max(applied_id_, step_request_id_);
           }
+          publish_status();
           applied_cv_.notify_all();
         }
         continue;
@@ -251,11 +256,11 @@ void Session::drain_requests() {
       publish_status();
       return;
     }
-    publish_status();
     {
       std::lock_guard lock(queue_mutex_);
       applied_id_ = std::max(applied_id_, q.id);
     }
+    publish_status();  // after marking it: the status a woken waiter reads names this request
     applied_cv_.notify_all();
   }
 }

@@ -26,11 +26,13 @@
 
 namespace set::session {
 
-// How a skill request reaches the policy. Policy II supplies this; until then it is empty and
-// every skill answers "not available yet".
+// How a skill request reaches the policy. Empty: every skill answers "not available yet".
 struct SkillSupport {
   std::vector<Skill> available;
   std::function<void(Episode& episode, Skill skill, double height)> request;
+  // True: `available` is filled when the session is made with every skill the policy has
+  // (Policy::skill_available), so skills that land in the policy appear without a change here.
+  bool from_policy = false;
 };
 
 struct SessionOptions {

@@ -27,6 +27,10 @@ bool LiveRecording::push(const unsigned char* rgb, double sim_time) {
   if (stopping_ || stopped_ || !error_.empty()) return false;
   ++pushed_;
   const double fps = options_.fps;
+  // A long jump is measured from the previous frame offered, dropped or not: frames dropped while
+  // the encoder was behind leave a gap that is filled, not a new stretch.
+  const double previous_offered = started_ ? offered_t_ : sim_time;
+  offered_t_ = sim_time;
   if (!started_) {
     started_ = true;
     t0_ = last_t_ = sim_time;
@@ -40,7 +44,7 @@ bool LiveRecording::push(const unsigned char* rgb, double sim_time) {
     return true;
   }
   long gap = slot - next_slot_;
-  if (gap > options_.max_gap * fps) {  // a long jump: do not fill it, start a new stretch
+  if (sim_time - previous_offered > options_.max_gap) {  // a long jump: do not fill it, start a new stretch
     t0_ = sim_time - next_slot_ / fps;
     slot = next_slot_;
     gap = 0;

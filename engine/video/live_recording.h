@@ -30,7 +30,7 @@ namespace set::video {
 struct LiveRecordingOptions {
   int fps = 30;
   double max_seconds = 600;  // push() refuses frames past this much video
-  double max_gap = 2.0;      // s: a longer jump forward in sim time is not filled (a new stretch starts)
+  double max_gap = 2.0;      // s: a longer jump forward in sim time between two pushes is not filled (a new stretch starts)
   size_t queue_frames = 8;   // frames waiting for the encoder before push() drops
   std::string ffmpeg = "ffmpeg";
   std::string preset = "veryfast";
@@ -84,7 +84,7 @@ class LiveRecording {
   std::condition_variable cv_;
   std::deque<Item> queue_;
   bool stopping_ = false, stopped_ = false, started_ = false;
-  double t0_ = 0, last_t_ = 0;
+  double t0_ = 0, last_t_ = 0, offered_t_ = 0;  // offered_t_: sim time of the last push, kept or not
   long next_slot_ = 0;      // the timeline slot the next written frame takes
   long written_ = 0, pushed_ = 0, dropped_ = 0, repeated_ = 0;
   std::string error_;

@@ -75,6 +75,9 @@ class OverlayPainter {
   // overlay, width × height × 3, bottom row first. False (out untouched) when it cannot paint in place.
   bool paint(const std::vector<unsigned char>& rendered, const PanelOverlay& overlay, const PlotHistory& plots,
              std::vector<unsigned char>& out);
+  // True once a paint found the renderer's picture in the bound framebuffer: from then on the
+  // renderer need not read its frame back (paint reads the frame with the overlay once).
+  bool verified() const { return verified_ > 0; }
 
  private:
   int width_, height_;

@@ -254,6 +254,8 @@ RecordResult record_scenario(const RecordOptions& options) {
   ro.width = panel_w;
   ro.height = options.height;
   ro.shadows = options.shadows;
+  ro.numslices = options.numslices;
+  ro.numstacks = options.numstacks;
   std::vector<std::unique_ptr<render::Renderer>> renderers;
   std::vector<GlContextRef> contexts;
   // A copy for all the GL work: the sim's own model changes if an episode diverges and is reset.
@@ -368,7 +370,9 @@ RecordResult record_scenario(const RecordOptions& options) {
       contexts[i].make_current();
       if (f.index == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
         for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), options.camera);
-      renderers[i]->render(f.panels[i].qpos.data(), options.camera);
+      // Once the painter knows the picture is in the framebuffer, it reads the frame back itself.
+      const bool read_back = !options.single_readback || !options.overlay || !painters[i]->verified();
+      renderers[i]->render(f.panels[i].qpos.data(), options.camera, "", read_back);
       auto t1 = Clock::now();
       render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
       std::vector<unsigned char> picture;

@@ -40,6 +40,11 @@ struct RecordOptions {
   int crf = 18;
   std::string preset = "veryfast";
   std::string ffmpeg = "ffmpeg";
+  // Speed knobs (the defaults are what `record` uses; bench_record compares them with the old
+  // way). Tessellation of the robot's round geoms (-1: the model's 28 × 16), and whether a frame
+  // with the overlay is read back from GL once (after the overlay) rather than twice.
+  int numslices = 16, numstacks = 8;
+  bool single_readback = true;
   int camera_warmup = 20;  // renders of the first pose so the tracking camera has settled at frame 0
   // Called after each frame is written (frame count so far, total).
   std::function<void(long done, long total)> progress;

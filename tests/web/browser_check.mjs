@@ -130,6 +130,10 @@ try {
   for (const name of ['jump', 'backflip', 'sideflip']) {
     const disabled = await page.evaluate((id) => document.getElementById(id).disabled, name);
     check(disabled === !skills[name], `${name} button ${disabled ? 'disabled' : 'enabled'} (server: ${skills[name] ? 'available' : 'not available'})`);
+    if (disabled) {
+      const title = await page.evaluate((id) => document.getElementById(id).title, name);
+      check(/not available/.test(title), `${name} button's tooltip gives the reason: "${title}"`);
+    }
   }
   // Each skill the server offers (Policy II): its button starts it from locomotion; the telemetry
   // shows the skill state, then locomotion again. Backflip first (the issue's check), then the rest.
@@ -170,6 +174,38 @@ try {
     const after = (await getState()).applied_request;
     check(after === before, `no request reached the session (applied_request ${before} -> ${after})`);
   }
+
+  // ---- the record button: the page shows it recording; stopped after 1.5 s of sim time, it offers a
+  // download link to an MP4 of that length; the status line counts the page's requests.
+  const tRec = (await getState()).time;
+  await page.click('#record');
+  const recOn = await page.waitForFunction(() => document.body.dataset.recording === '1', null, { timeout: 5000 }).then(() => true, () => false);
+  check(recOn, `record: the page shows it recording (${await page.textContent('#record')})`);
+  await waitFor(async () => (await getState()).time > tRec + 1.5, 15000);
+  await page.click('#record');
+  const link = await page.waitForFunction(() => {
+    const a = document.getElementById('recording-link');
+    return document.body.dataset.recording === '0' && !a.hidden && a.href;
+  }, null, { timeout: 15000 }).then((h) => h.jsonValue(), () => null);
+  check(link !== null, `record again: stopped, with a download link (${link})`);
+  if (link) {
+    const mp4 = await page.evaluate(async (href) => {
+      const r = await fetch(href);
+      const b = new Uint8Array(await r.arrayBuffer());
+      return { status: r.status, type: r.headers.get('content-type'), size: b.length, box: String.fromCharCode(...b.slice(4, 8)) };
+    }, link);
+    check(mp4.status === 200 && mp4.type === 'video/mp4' && mp4.box === 'ftyp' && mp4.size > 5000,
+          `the link downloads an MP4 (${mp4.status}, ${mp4.type}, ${mp4.size} bytes, first box ${mp4.box})`);
+    // It holds the sim time from the first frame rendered after the start to the last one before
+    // the stop: most of the 1.5 s waited for, and at most what passed between the two clicks.
+    const st = await getState();
+    const last = st.recording.last;
+    check(last && last.duration >= 1.2 && last.duration <= st.time - tRec + 0.1,
+          `the recording lasts the sim time recorded (${last && fmt(last.duration)} s of ${fmt(st.time - tRec)} s between the clicks)`);
+  }
+  const posts = await page.evaluate(() => window.inspector.posts);
+  const counted = await page.textContent('#status');
+  check(posts.applied >= 4 && /requests: \d+ applied/.test(counted), `the status line counts requests (${counted.slice(counted.indexOf('this page'))})`);
 
   // ---- no page errors
   check(pageErrors.length === 0, `no page errors${pageErrors.length ? ': ' + pageErrors.join('; ') : ''}`);

@@ -1,18 +1,8 @@
 // The web server against a live session on an ephemeral loopback port: every route's happy path
 // and bad input, the SSE and MJPEG streams, the viewer cap, and a prompt stop.
-#include "web/server.h"
-
-#include "common/paths.h"
-#include "engine/render/render_loop.h"
-#include "engine/session/session.h"
-
-// After the engine headers (see web/server_context.h).
-#include <gtest/gtest.h>
-#include <httplib.h>
-
 #include <atomic>
-#include <chrono>
-#include <thread>
+
+#include "tests/web/live_server.h"
 
 namespace set::web {
 namespace {
@@ -20,53 +10,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-struct Live {
-  std::unique_ptr<session::Session> session;
-  std::unique_ptr<render::RenderLoop> video;
-  std::unique_ptr<Server> server;
-  int port = 0;
-
-  explicit Live(bool start_video = true, int max_viewers = 16) {
-    EngineConfig engine = load_engine_config(project_root());
-    session = std::make_unique<session::Session>(
-        engine, policy_config_for(engine), std::vector<std::string>{"truth", "none", "set"}, session::SessionOptions{});
-    render::RenderOptions ro;
-    ro.width = 320, ro.height = 240;  // small: the tests check the protocol, not the picture
-    video = std::make_unique<render::RenderLoop>(*session, ro, 30);
-    ServerOptions so;
-    so.port = 0;
-    so.max_stream_clients = max_viewers;
-    so.max_body_bytes = 4096;
-    so.static_dir = project_root() / "web" / "static";
-    so.uplot_dir = project_root() / "node_modules" / "uplot" / "dist";
-    server = std::make_unique<Server>(*session, video.get(), so);
-    port = server->bind();
-    session->start();
-    if (start_video) video->start();
-    server->start();
-  }
-  ~Live() {
-    server->stop();
-    video->stop();
-    session->stop();
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port);
-    c.set_read_timeout(10, 0);
-    c.set_connection_timeout(5, 0);
-    return c;
-  }
-  json wait_state() const {
-    auto c = client();
-    for (auto give_up = Clock::now() + 30s; Clock::now() < give_up; std::this_thread::sleep_for(20ms)) {
-      auto r = c.Get("/api/state");
-      if (r && r->status == 200) return json::parse(r->body);
-    }
-    ADD_FAILURE() << "/api/state never answered 200";
-    return {};
-  }
-};
+using test::Live;
 
 // One server for the tests that do not stop or starve it.
 class ServerTest : public ::testing::Test {
@@ -264,9 +208,20 @@ TEST_F(ServerTest, TelemetryCsvHasAHeaderRowAndARowPerSample) {
   EXPECT_GE(lines, 3u);
 }
 
-TEST_F(ServerTest, RecordAnswers501Json) {
-  json j = post_refused("/api/record", "{}", 501);
-  EXPECT_NE(j["error"].get<std::string>().find("not built yet"), std::string::npos);
+TEST_F(ServerTest, StateCountsAppliedRefusedAndFailedRequests) {
+  json before = state()["requests"];
+  post_ok("/api/command", {{"vx", 0.0}});
+  post_ok("/api/command", {{"vx", 0.0}});
+  post_refused("/api/command", R"({"vx": 9})", 400);
+  post_refused("/api/jump", R"({"type": "backflip"})", 409);
+  post_refused("/api/command", std::string(8000, ' '), 413);  // refused by the library, still counted
+  json after = state()["requests"];
+  auto delta = [&](const char* k) { return after[k].get<long>() - before[k].get<long>(); };
+  // Other tests of this suite may not run in between; this one alone posts here.
+  EXPECT_EQ(delta("applied") + delta("late"), 2);
+  EXPECT_EQ(delta("refused"), 3);
+  EXPECT_EQ(delta("failed"), 0);
+  EXPECT_GE(after["last_id"].get<long>(), before["last_id"].get<long>() + 2);
 }
 
 TEST_F(ServerTest, ErrorsAreJsonFor404And405And413) {

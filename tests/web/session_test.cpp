@@ -174,6 +174,19 @@ TEST(Session, SkillsAnswerNotAvailableUntilThePolicyHasThem) {
   EXPECT_THROW(s->request_skill(Skill::Jump, 5.0), std::invalid_argument);  // range checked first
 }
 
+TEST(Session, SkillsFromThePolicyAreExactlyThoseThePolicyHas) {
+  SessionOptions options;
+  options.skills.from_policy = true;
+  options.skills.available = {Skill::Backflip, Skill::Sideflip};  // replaced by what the policy says
+  options.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
+  auto s = make_session(options);
+  EngineConfig engine = load_engine_config(project_root());
+  Policy policy(policy_config_for(engine));
+  for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+    EXPECT_EQ(s->skill_available(skill), policy.skill_available(skill)) << skill_name(skill);
+  EXPECT_TRUE(s->skill_available(Skill::Jump));  // the running jump is in every policy since Policy II
+}
+
 TEST(Session, SkillRequestsReachThePolicyHookWhenOneIsGiven) {
   SessionOptions options;
   std::atomic<int> calls{0};

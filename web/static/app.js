@@ -16,6 +16,7 @@ const CAMERA_AZIMUTH = { track: 135, side: 90, front: 180, top: 90, fixed: 120 }
 const $ = (id) => document.getElementById(id);
 const inspector = (window.inspector = {
   messages: 0, samples: 0, frames: 0, frameSeq: 0, videoOpen: false, state: null, last: null, episode: null, errors: [], plotKind: null,
+  posts: { applied: 0, late: 0, failed: 0 },  // this page's requests: applied at a tick, answered before applying, refused or lost
 });
 
 // ---------------------------------------------------------------- REST
@@ -23,9 +24,12 @@ async function post(path, body) {
   try {
     const r = await fetch(path, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body || {}) });
     const j = await r.json().catch(() => ({}));
-    if (!r.ok) flash(`${path}: ${j.error || r.status}`);
+    if (!r.ok) { inspector.posts.failed += 1; flash(`${path}: ${j.error || r.status}`); }
+    else if (j.applied === false) inspector.posts.late += 1;
+    else inspector.posts.applied += 1;
     return { ok: r.ok, status: r.status, body: j };
   } catch (e) {
+    inspector.posts.failed += 1;
     flash(`${path}: ${e}`);
     return { ok: false, status: 0, body: {} };
   }
@@ -289,6 +293,7 @@ function applyState(s) {
     b.disabled = !ok;
     b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` : `${b.dataset.skill}: not available yet — the policy has no such skill in this version`;
   }
+  showRecording(s.recording || {});
   $('pause').textContent = s.paused ? 'resume' : 'pause';
   if (document.activeElement !== $('speed')) $('speed').value = String(s.speed);
   staticNotes = s.notes || [];
@@ -304,8 +309,36 @@ function applyState(s) {
   $('status').textContent =
     `t ${s.time.toFixed(2)} s │ ${s.state}${s.paused ? ' (paused)' : ''} │ driver ${s.driver} │ RTF ${s.real_time_factor.toFixed(2)} × ${s.speed}` +
     ` │ video ${v.fps != null ? v.fps.toFixed(0) : '–'} fps, frame age ${v.frame_age_ms != null ? v.frame_age_ms.toFixed(0) : '–'} ms` +
-    ` │ estimator latency ${lat} │ reset triggers ${s.reset_triggers}${last && last.reset ? ' (now!)' : ''} │ seed ${s.seed}`;
+    ` │ estimator latency ${lat} │ reset triggers ${s.reset_triggers}${last && last.reset ? ' (now!)' : ''} │ seed ${s.seed}` +
+    ` │ this page's requests: ${inspector.posts.applied} applied, ${inspector.posts.late} late, ${inspector.posts.failed} failed` +
+    (s.requests ? ` (server: ${s.requests.applied} applied, ${s.requests.late} late, ${s.requests.refused} refused, ${s.requests.failed} failed)` : '');
   document.body.dataset.fsmState = last ? last.state : s.state;
+}
+
+// The record button follows the server's recorder: start, stop, and a link to the finished MP4.
+function showRecording(r) {
+  const b = $('record');
+  inspector.recording = r;
+  document.body.dataset.recording = r.recording ? '1' : '0';
+  b.disabled = !r.available;
+  b.textContent = r.recording ? `■ stop recording (${(r.duration || 0).toFixed(1)} s)` : '● record';
+  b.title = !r.available ? 'no renderer in this server: nothing to record'
+    : r.recording ? 'stop and offer the MP4 for download (R)' : 'record the live video to an MP4 (R); press again to stop';
+  $('record-status').textContent = r.error ? `recording: ${r.error}` : r.full ? 'recording full: stop it to save' : '';
+  const link = $('recording-link');
+  if (r.last) {
+    link.href = r.last.url;
+    link.download = `set-inspector-recording-${r.last.number}.mp4`;
+    link.textContent = `download the recording (${r.last.duration.toFixed(1)} s, ${(r.last.bytes / 1e6).toFixed(1)} MB)`;
+    link.hidden = false;
+    document.body.dataset.recordingUrl = r.last.url;
+  }
+}
+
+async function toggleRecording() {
+  const r = inspector.recording || {};
+  const res = await post('/api/record', { action: r.recording ? 'stop' : 'start' });
+  if (res.ok) showRecording(res.body.recording ? { ...r, available: true, recording: true, duration: 0 } : { available: true, recording: false, last: res.body });
 }
 
 function fillSelect(sel, values, current, disabled) {
@@ -372,6 +405,7 @@ $('stop-cmd').onclick = stopCommand;
 for (const b of document.querySelectorAll('button.skill')) b.onclick = () => skill(b.dataset.skill);
 for (const b of document.querySelectorAll('button.push')) b.onclick = () => push(b.dataset.dir);
 $('pause').onclick = togglePause;
+$('record').onclick = toggleRecording;
 $('step').onclick = () => post('/api/sim', { action: 'step', value: 1 });
 $('speed').onchange = () => post('/api/sim', { action: 'speed', value: +$('speed').value });
 $('reset').onclick = async () => {
@@ -394,7 +428,7 @@ document.addEventListener('keydown', (e) => {
     ArrowLeft: () => nudge('yaw', setYaw, 0.2), ArrowRight: () => nudge('yaw', setYaw, -0.2),
     '0': stopCommand, Escape: stopCommand,
     j: () => skill('jump'), b: () => skill('backflip'), l: () => skill('sideflip'),
-    p: () => push('front'), ' ': togglePause,
+    p: () => push('front'), r: toggleRecording, ' ': togglePause,
   }[k.length === 1 ? k.toLowerCase() : k];
   if (handled) { e.preventDefault(); handled(); }
 });

@@ -1,0 +1,205 @@
+// The dashboard's record button over HTTP: POST /api/record starts and stops a recording of the
+// live video, GET /api/recording.mp4 hands out the MP4 (H.264, yuv420p, the video's size, as long
+// as the sim time that passed), and every way it can go wrong answers a JSON error.
+#include "tests/video/video_support.h"
+#include "tests/web/live_server.h"
+
+namespace set::web {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using nlohmann::json;
+using test::Live;
+using video::test::TempDir;
+
+struct Answer {
+  int status = 0;
+  json body;
+};
+
+Answer post(const Live& live, const std::string& path, const std::string& body) {
+  auto c = live.client();
+  auto r = c.Post(path.c_str(), body, "application/json");
+  if (!r) return {};
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << path;
+  return {r->status, json::parse(r->body, nullptr, false)};
+}
+
+json state(const Live& live) {
+  auto c = live.client();
+  auto r = c.Get("/api/state");
+  return r && r->status == 200 ? json::parse(r->body) : json{};
+}
+
+void wait_scenario_time(const Live& live, double t) {
+  for (auto give_up = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < give_up;
+       std::this_thread::sleep_for(20ms))
+    if (live.session->status().scenario_time >= t) return;
+  ADD_FAILURE() << "the sim did not reach t = " << t;
+}
+
+// Under load the encoder may start after the sim has moved on: wait for recorded frames too.
+void wait_recorded(const Live& live, double seconds) {
+  for (auto give_up = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < give_up;
+       std::this_thread::sleep_for(20ms))
+    if (state(live)["recording"].value("duration", 0.0) >= seconds) return;
+  ADD_FAILURE() << "the recording did not reach " << seconds << " s";
+}
+
+TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
+  TempDir dir;
+  Live live(true, 16, [&](ServerOptions& o) { o.recording_dir = dir.path / "recordings"; });
+  live.wait_state();
+  auto c = live.client();
+  auto none = c.Get("/api/recording.mp4");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 404);
+  EXPECT_TRUE(json::parse(none->body).contains("error"));
+
+  Answer started = post(live, "/api/record", R"({"action": "start"})");
+  ASSERT_EQ(started.status, 200) << started.body.dump();
+  double t_start = started.body["time"].get<double>();
+  EXPECT_TRUE(state(live)["recording"]["recording"].get<bool>());
+  Answer again = post(live, "/api/record", R"({"action": "start"})");
+  EXPECT_EQ(again.status, 409);
+  EXPECT_NE(again.body["error"].get<std::string>().find("already recording"), std::string::npos);
+
+  wait_scenario_time(live, t_start + 1.5);  // nobody watches the stream: the recording alone keeps frames coming
+  double t_stop = live.session->status().scenario_time;
+  Answer stopped = post(live, "/api/record", R"({"action": "stop"})");
+  ASSERT_EQ(stopped.status, 200) << stopped.body.dump();
+  double span = t_stop - t_start;
+  long frames = stopped.body["frames"].get<long>();
+  // 30 fps of sim time from the first frame rendered after the start to the last before the stop:
+  // each end may miss up to one render interval (0.1 s when a loaded machine renders at 10 fps).
+  EXPECT_GE(frames, std::lround(30 * (span - 0.25)));
+  EXPECT_LE(frames, std::lround(30 * (span + 0.5)));
+  EXPECT_DOUBLE_EQ(stopped.body["duration"].get<double>(), frames / 30.0);
+  EXPECT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 409);  // nothing records now
+
+  json rec = state(live)["recording"];
+  EXPECT_FALSE(rec["recording"].get<bool>());
+  ASSERT_TRUE(rec.contains("last"));
+  std::string url = rec["last"]["url"];
+  auto mp4 = c.Get(url.c_str());
+  ASSERT_TRUE(mp4);
+  ASSERT_EQ(mp4->status, 200);
+  EXPECT_EQ(mp4->get_header_value("Content-Type"), "video/mp4");
+  EXPECT_NE(mp4->get_header_value("Content-Disposition").find("attachment"), std::string::npos);
+  EXPECT_EQ(mp4->body.size(), rec["last"]["bytes"].get<size_t>());
+  fs::path file = dir.path / "download.mp4";
+  std::ofstream(file, std::ios::binary) << mp4->body;
+  json p = video::test::probe(file);
+  ASSERT_FALSE(p.contains("error")) << p.dump();
+  EXPECT_EQ(p["streams"][0]["codec_name"], "h264");
+  EXPECT_EQ(p["streams"][0]["pix_fmt"], "yuv420p");
+  EXPECT_EQ(p["streams"][0]["width"], 320);
+  EXPECT_EQ(p["streams"][0]["height"], 240);
+  EXPECT_EQ(std::stol(p["streams"][0]["nb_read_frames"].get<std::string>()), frames);
+  auto boxes = video::test::mp4_boxes(file);
+  auto at = [&](const char* b) { return std::find(boxes.begin(), boxes.end(), b) - boxes.begin(); };
+  EXPECT_LT(at("moov"), at("mdat"));  // +faststart: plays while it downloads
+
+  // A second recording: a new number, served from now on; the folder given keeps both.
+  ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
+  wait_scenario_time(live, t_stop + 0.6);
+  wait_recorded(live, 0.1);
+  Answer second = post(live, "/api/record", R"({"action": "stop"})");
+  ASSERT_EQ(second.status, 200) << second.body.dump();
+  EXPECT_EQ(second.body["number"].get<int>(), stopped.body["number"].get<int>() + 1);
+  auto newer = c.Get("/api/recording.mp4");
+  ASSERT_TRUE(newer);
+  EXPECT_EQ(newer->body.size(), second.body["bytes"].get<size_t>());
+  size_t mp4s = 0;
+  for (const auto& e : fs::directory_iterator(dir.path / "recordings")) mp4s += e.path().extension() == ".mp4";
+  EXPECT_EQ(mp4s, 2u);
+}
+
+TEST(RecordRoute, TheTemporaryFolderKeepsOnlyTheLastRecordingAndGoesWithTheServer) {
+  fs::path folder;
+  {
+    Live live;
+    live.wait_state();
+    for (int k = 0; k < 2; ++k) {
+      double t0 = live.session->status().scenario_time;
+      ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
+      wait_scenario_time(live, t0 + 0.4);
+      wait_recorded(live, 0.1);
+      ASSERT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 200);
+    }
+    folder = live.server->recorder_folder();
+    ASSERT_FALSE(folder.empty());
+    size_t files = 0;
+    for (const auto& e : fs::directory_iterator(folder)) files += e.is_regular_file();
+    EXPECT_EQ(files, 1u);
+  }
+  EXPECT_FALSE(fs::exists(folder)) << folder;
+}
+
+TEST(RecordRoute, BadBodiesGet400NamingTheField) {
+  Live live;
+  live.wait_state();
+  EXPECT_EQ(post(live, "/api/record", R"({"action": "rewind"})").body["field"], "action");
+  EXPECT_EQ(post(live, "/api/record", R"({})").body["field"], "action");
+  Answer extra = post(live, "/api/record", R"({"action": "start", "fps": 60})");
+  EXPECT_EQ(extra.status, 400);
+  EXPECT_EQ(extra.body["field"], "fps");
+  EXPECT_EQ(post(live, "/api/record", R"({"action": )").status, 400);
+  EXPECT_FALSE(state(live)["recording"]["recording"].get<bool>());
+}
+
+TEST(RecordRoute, WithoutFfmpegStartAnswers503NamingTheProgram) {
+  Live live(true, 16, [](ServerOptions& o) { o.ffmpeg = "set-inspector-no-such-ffmpeg"; });
+  live.wait_state();
+  Answer a = post(live, "/api/record", R"({"action": "start"})");
+  EXPECT_EQ(a.status, 503);
+  EXPECT_NE(a.body["error"].get<std::string>().find("set-inspector-no-such-ffmpeg"), std::string::npos) << a.body;
+  json rec = state(live)["recording"];
+  EXPECT_FALSE(rec["recording"].get<bool>());
+  EXPECT_NE(rec["error"].get<std::string>().find("no-such-ffmpeg"), std::string::npos);
+  EXPECT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 409);
+  EXPECT_TRUE(live.session->running());
+}
+
+TEST(RecordRoute, AnUnwritableFolderAnswers503NamingIt) {
+  TempDir dir;
+  fs::path blocked = dir.write("not-a-folder", "x");  // a file where the folder should be
+  Live live(true, 16, [&](ServerOptions& o) { o.recording_dir = blocked / "recordings"; });
+  live.wait_state();
+  Answer a = post(live, "/api/record", R"({"action": "start"})");
+  EXPECT_EQ(a.status, 503);
+  EXPECT_NE(a.body["error"].get<std::string>().find("not-a-folder"), std::string::npos) << a.body;
+}
+
+TEST(RecordRoute, AnEncoderThatDiesMidwayMakesStopAnswer500AndKeepsNothing) {
+  TempDir dir;
+  // Reads a little, complains and exits: like a disk that fills up under ffmpeg.
+  fs::path fake = dir.write("dying-ffmpeg.sh",
+                            "#!/bin/sh\nhead -c 300000 >/dev/null\necho 'No space left on device' >&2\nexit 1\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  Live live(true, 16, [&](ServerOptions& o) {
+    o.ffmpeg = fake.string();
+    o.recording_dir = dir.path / "recordings";
+  });
+  live.wait_state();
+  double t0 = live.session->status().scenario_time;
+  ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
+  wait_scenario_time(live, t0 + 1.0);  // 30 frames of 230 kB: the fake is gone after two
+  Answer a = post(live, "/api/record", R"({"action": "stop"})");
+  EXPECT_EQ(a.status, 500);
+  EXPECT_NE(a.body["error"].get<std::string>().find("recording failed"), std::string::npos) << a.body;
+  json rec = state(live)["recording"];
+  EXPECT_FALSE(rec["recording"].get<bool>());
+  EXPECT_FALSE(rec.contains("last"));
+  EXPECT_FALSE(rec.value("error", "").empty());
+  for (const auto& e : fs::directory_iterator(dir.path / "recordings")) ADD_FAILURE() << "left behind: " << e.path();
+  auto c = live.client();
+  auto r = c.Get("/api/recording.mp4");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);  // it can try again
+}
+
+}  // namespace
+}  // namespace set::web
