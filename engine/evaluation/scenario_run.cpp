@@ -6,6 +6,7 @@
 #include "common/random.h"
 #include "engine/estimator_factory.h"
 #include "engine/evaluation/scenario_template.h"
+#include "engine/evaluation/skill_trials.h"
 #include "engine/evaluation/teacher_forced.h"
 #include "engine/evaluation/tracking_meter.h"
 #include "engine/evaluation/trials.h"
@@ -20,11 +21,6 @@ constexpr double kSuccessHold = 2.0;           // s after touchdown in Locomotio
 constexpr double kResetWithin = 2.0;           // s from a fall to the reset policy's trigger
 constexpr double kStandWithin = 8.0;           // s from a fall to standing in Locomotion
 
-double yaw_of(const Sim& sim) {
-  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
-  return std::atan2(R[3], R[0]);
-}
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
 // One skill request of the scenario, followed from the request to its verdict.
 struct SkillWatch {
@@ -133,7 +129,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
       SkillWatch w;
       w.requested_at = t;
       w.skill = requests[watches.size()].second;
-      w.yaw_before = yaw_of(sim);
+      w.yaw_before = trunk_yaw(sim);
       watches.push_back(w);
     }
     const Command& c = episode.command();
@@ -152,8 +148,8 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
       if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < kWindowIfNoTouchdown) w.started = true;
       if (w.started && w.landed_at < 0) {
         if (in_skill)
-          w.rotation += std::abs(wrap(pitch - w.last_pitch)) * (w.skill == Skill::Backflip) +
-                        std::abs(wrap(roll - w.last_roll)) * (w.skill == Skill::Sideflip);
+          w.rotation += std::abs(wrap_angle(pitch - w.last_pitch)) * (w.skill == Skill::Backflip) +
+                        std::abs(wrap_angle(roll - w.last_roll)) * (w.skill == Skill::Sideflip);
         if (!in_skill || std::string(episode.policy().skill_phase()) == "land") w.landed_at = t;
       }
       w.last_pitch = pitch;
@@ -161,9 +157,8 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
       in_window |= w.open(t);
       if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + kSuccessHold) {
         w.decided = true;
-        const bool rotated = w.skill == Skill::Jump || std::abs(w.rotation - 2 * M_PI) <= M_PI / 6;
-        log.skill_successes += !log.fell && state == StateId::Locomotion && rotated &&
-                               std::abs(wrap(yaw_of(sim) - w.yaw_before)) <= 20.0 * M_PI / 180.0;
+        log.skill_successes += !log.fell && skill_succeeded(w.skill, state == StateId::Locomotion, w.rotation,
+                                                            wrap_angle(trunk_yaw(sim) - w.yaw_before));
       }
     }
     // A fall is lying on the ground for 0.3 s (as in the fall-recovery trials): a flip or a

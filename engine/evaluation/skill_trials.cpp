@@ -6,13 +6,17 @@
 
 namespace set {
 
-namespace {
-double yaw_of(const Sim& sim) {
+double trunk_yaw(const Sim& sim) {
   const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
   return std::atan2(R[3], R[0]);
 }
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
-}  // namespace
+
+double wrap_angle(double a) { return std::remainder(a, 2 * M_PI); }
+
+bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double heading_change) {
+  const bool rotated = skill == Skill::Jump || std::abs(rotation - 2 * M_PI) <= M_PI / 6;
+  return in_locomotion && rotated && std::abs(heading_change) <= 20.0 * M_PI / 180.0;
+}
 
 SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
   Episode episode(setup.engine, setup.policy);
@@ -31,7 +35,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     episode.tick();
     if (has_fallen(sim)) return r;
   }
-  const double yaw_before = yaw_of(sim);
+  const double yaw_before = trunk_yaw(sim);
   r.accepted = episode.request_skill(skill).empty();
   if (!r.accepted) return r;
   double landed_at = -1, last_pitch = 0, last_roll = 0;
@@ -43,8 +47,8 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     double pitch = std::atan2(-R[6], R[8]), roll = std::atan2(R[7], R[8]);
     if (episode.policy().state() == StateId::Skill) {
       started = true;
-      r.rotation += std::abs(wrap(pitch - last_pitch)) * (skill == Skill::Backflip) +
-                    std::abs(wrap(roll - last_roll)) * (skill == Skill::Sideflip);
+      r.rotation += std::abs(wrap_angle(pitch - last_pitch)) * (skill == Skill::Backflip) +
+                    std::abs(wrap_angle(roll - last_roll)) * (skill == Skill::Sideflip);
       if (landed_at < 0) r.apex = std::max(r.apex, sim.truth().h);
     }
     last_pitch = pitch;
@@ -55,10 +59,9 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     if (landed_at >= 0 && sim.time() >= landed_at + 2.0) break;
   }
   r.landed = landed_at >= 0;
-  r.heading_change = std::abs(wrap(yaw_of(sim) - yaw_before));
-  bool rotated = skill == Skill::Jump || std::abs(r.rotation - 2 * M_PI) <= M_PI / 6;
-  r.success = r.landed && episode.policy().state() == StateId::Locomotion && rotated &&
-              r.heading_change <= 20.0 * M_PI / 180.0;
+  r.heading_change = std::abs(wrap_angle(trunk_yaw(sim) - yaw_before));
+  r.success = r.landed &&
+              skill_succeeded(skill, episode.policy().state() == StateId::Locomotion, r.rotation, r.heading_change);
   return r;
 }
 

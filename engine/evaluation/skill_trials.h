@@ -16,6 +16,13 @@ struct SkillTrialResult {
   double speed = 0;        // m/s, the running command
 };
 
+// The true trunk yaw (rad), for metrics; and an angle wrapped into [−π, π].
+double trunk_yaw(const Sim& sim);
+double wrap_angle(double a);
+// The success rule once a skill has landed and 2 s have passed: back in Locomotion, a flip has
+// turned 360° ± 30° (rotation, rad), the heading has changed by at most 20° (rad).
+bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double heading_change);
+
 // Running at a speed drawn from [0.5, 1.5] m/s, the skill is requested at a random time.
 SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed);
 

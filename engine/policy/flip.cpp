@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/policy/leg_kinematics.h"
+#include "engine/policy/stance_targets.h"
 
 namespace set {
 
@@ -63,29 +64,10 @@ Eigen::Vector3d Flip::flight_foot(const RobotView& view, int leg, double height,
 
 JointTargets Flip::stance(const RobotView& view, const BodyTarget& target, const std::array<bool, kNumLegs>& legs,
                           double foot_height) const {
-  auto forces = balance_.foot_forces(view, target, legs);
-  auto tau = BalanceController::joint_torques(view, forces);
-  JointTargets t;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    if (legs[leg]) {
-      const Eigen::Matrix3d J = foot_jacobian(leg, view.q[leg]);
-      Eigen::Vector3d rate = J.fullPivLu().solve(Eigen::Vector3d(-view.velocity - view.omega.cross(view.foot[leg])));
-      for (int j = 0; j < 3; ++j) {
-        t.q[3 * leg + j] = view.q[leg][j];
-        t.qd[3 * leg + j] = rate[j];
-        t.kd[3 * leg + j] = policy_.locomotion.stance_kd[j];
-        t.tau_ff[3 * leg + j] = tau[3 * leg + j];
-      }
-    } else {
-      Eigen::Vector3d q = leg_inverse_kinematics(leg, flight_foot(view, leg, foot_height, false));
-      for (int j = 0; j < 3; ++j) {
-        t.q[3 * leg + j] = q[j];
-        t.kp[3 * leg + j] = config_.flight_kp[j];
-        t.kd[3 * leg + j] = config_.flight_kd[j];
-      }
-    }
-  }
-  return t;
+  std::array<Eigen::Vector3d, kNumLegs> feet;
+  for (int leg = 0; leg < kNumLegs; ++leg) feet[leg] = flight_foot(view, leg, foot_height, false);
+  return stance_targets(balance_, view, target, legs, feet, policy_.locomotion.stance_kd, config_.flight_kp,
+                        config_.flight_kd);
 }
 
 // The planted pair holds the trunk; the trailing pair lifts and sets down under its hips, a
@@ -106,21 +88,14 @@ JointTargets Flip::step(const RobotView& view, double progress) const {
     const double lift = progress < 0.6 ? 0.05 : -0.01;
     Eigen::Vector3d foot(hip.x() + run_velocity_.x() * config_.crouch_time,
                          hip.y() + (hip.y() > 0 ? 1.0 : -1.0) * LegGeometry::kAbadToHip, ground + lift);
-    Eigen::Vector3d q = leg_inverse_kinematics(leg, foot);
-    for (int j = 0; j < 3; ++j) {
-      t.q[3 * leg + j] = q[j];
-      t.qd[3 * leg + j] = 0;
-      t.tau_ff[3 * leg + j] = 0;
-      t.kp[3 * leg + j] = policy_.locomotion.swing_kp[j];
-      t.kd[3 * leg + j] = policy_.locomotion.swing_kd[j];
-    }
+    set_leg_pd(t, leg, leg_inverse_kinematics(leg, foot), Eigen::Vector3d::Zero(), policy_.locomotion.swing_kp,
+               policy_.locomotion.swing_kd);
   }
   return t;
 }
 
-JointTargets Flip::push(const RobotView& view, const BodyTarget& base, double share) {
+JointTargets Flip::push(const RobotView& view, const BodyTarget& base, double rate, double share) {
   BodyTarget target = base;
-  const double rate = config_.direction * view.omega[config_.axis];
   target.spin_axis = config_.axis;
   target.spin_accel = share * config_.direction *
                       std::clamp(config_.spin_gain * (config_.spin_rate - rate), 0.0, config_.spin_accel_max);
@@ -156,7 +131,7 @@ JointTargets Flip::run(const PolicyTick& tick) {
         begin(Phase::Launch, now_);
       }
       target.vertical_accel = config_.rotate_accel;
-      return push(view, target, 1.0);
+      return push(view, target, rate, 1.0);
     }
     case Phase::Launch: {
       bool extended = false;
@@ -169,7 +144,7 @@ JointTargets Flip::run(const PolicyTick& tick) {
       const double needed = std::sqrt(2 * kGravity * std::max(0.0, target_height_ - view.height));
       target.vertical_accel =
           std::clamp(config_.push_velocity_gain * (needed - view.vertical_velocity), 0.0, config_.push_accel_max);
-      return push(view, target, config_.launch_spin);
+      return push(view, target, rate, config_.launch_spin);
     }
     default:
       break;
@@ -187,16 +162,11 @@ JointTargets Flip::run(const PolicyTick& tick) {
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const double height = opened_ ? config_.landing_foot_height : config_.tuck_foot_height;
       const Eigen::Vector3d foot = flight_foot(view, leg, height, opened_);
-      const Eigen::Vector3d q = leg_inverse_kinematics(leg, foot);
-      const Eigen::Vector3d hip = hip_position(leg);
       if (opened_ && t_flight - opened_at_ > 0.03 &&
-          extension(view, leg) < (foot - hip).norm() - config_.touchdown_compression)
+          extension(view, leg) < (foot - hip_position(leg)).norm() - config_.touchdown_compression)
         ++compressed;
-      for (int j = 0; j < 3; ++j) {
-        out.q[3 * leg + j] = q[j];
-        out.kp[3 * leg + j] = config_.flight_kp[j];
-        out.kd[3 * leg + j] = config_.flight_kd[j];
-      }
+      set_leg_pd(out, leg, leg_inverse_kinematics(leg, foot), Eigen::Vector3d::Zero(), config_.flight_kp,
+                 config_.flight_kd);
     }
     const bool falling = view.vertical_velocity < 0, low = view.height <= policy_.stand.h_walk;
     if (t_flight >= config_.max_flight_time || (opened_ && falling && (compressed >= 2 || low))) {

@@ -38,7 +38,8 @@ class Flip : public SkillState {
   JointTargets stance(const RobotView& view, const BodyTarget& target, const std::array<bool, kNumLegs>& legs,
                       double foot_height) const;
   JointTargets step(const RobotView& view, double progress) const;
-  JointTargets push(const RobotView& view, const BodyTarget& target, double spin_share);
+  // rate: the turn rate about the flip axis (signed with the flip's direction), rad/s.
+  JointTargets push(const RobotView& view, const BodyTarget& target, double rate, double spin_share);
   Eigen::Vector3d flight_foot(const RobotView& view, int leg, double height, bool along_gravity) const;
 
   PolicyConfig policy_;

@@ -5,6 +5,7 @@
 
 #include "common/config_reader.h"
 #include "engine/policy/leg_kinematics.h"
+#include "engine/policy/stance_targets.h"
 
 namespace set {
 
@@ -70,29 +71,10 @@ Eigen::Vector3d RunningJump::landing_foot(int leg) const {
 // Stance legs push with the balance controller's forces; the others hold the landing pose.
 JointTargets RunningJump::stance(const RobotView& view, const BodyTarget& target,
                                  const std::array<bool, kNumLegs>& legs) const {
-  auto forces = balance_.foot_forces(view, target, legs);
-  auto tau = BalanceController::joint_torques(view, forces);
-  JointTargets t;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    if (legs[leg]) {
-      const Eigen::Matrix3d J = foot_jacobian(leg, view.q[leg]);
-      Eigen::Vector3d rate = J.fullPivLu().solve(Eigen::Vector3d(-view.velocity - view.omega.cross(view.foot[leg])));
-      for (int j = 0; j < 3; ++j) {
-        t.q[3 * leg + j] = view.q[leg][j];
-        t.qd[3 * leg + j] = rate[j];
-        t.kd[3 * leg + j] = policy_.locomotion.stance_kd[j];
-        t.tau_ff[3 * leg + j] = tau[3 * leg + j];
-      }
-    } else {
-      Eigen::Vector3d q = leg_inverse_kinematics(leg, landing_foot(leg));
-      for (int j = 0; j < 3; ++j) {
-        t.q[3 * leg + j] = q[j];
-        t.kp[3 * leg + j] = config_.flight_kp[j];
-        t.kd[3 * leg + j] = config_.flight_kd[j];
-      }
-    }
-  }
-  return t;
+  std::array<Eigen::Vector3d, kNumLegs> feet;
+  for (int leg = 0; leg < kNumLegs; ++leg) feet[leg] = landing_foot(leg);
+  return stance_targets(balance_, view, target, legs, feet, policy_.locomotion.stance_kd, config_.flight_kp,
+                        config_.flight_kd);
 }
 
 JointTargets RunningJump::run(const PolicyTick& tick) {
@@ -152,12 +134,7 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
         bool raised = view.foot[leg].z() > foot.z() + config_.touchdown_compression;
         // Only once the legs have had 30 ms to reach the landing pose: before, they lag it.
         if (remaining < 0.1 - 0.03 && (shorter || raised)) ++compressed;
-        for (int j = 0; j < 3; ++j) {
-          out.q[3 * leg + j] = q[j];
-          out.qd[3 * leg + j] = qd[j];
-          out.kp[3 * leg + j] = config_.flight_kp[j];
-          out.kd[3 * leg + j] = config_.flight_kd[j];
-        }
+        set_leg_pd(out, leg, q, qd, config_.flight_kp, config_.flight_kd);
       }
       bool falling = view.vertical_velocity < 0;
       bool low = view.height <= policy_.stand.h_walk;
