@@ -134,7 +134,7 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
 int eval(const Argv& argv) {
   const std::vector<cli::Flag> flags = {
       {"suite", "NAME",
-       "locomotion: the Policy I table; skills: the Policy II table (running jump); paper: the paper's tables "
+       "locomotion: the Policy I table; skills: the Policy II table (jump, backflip, sideflip); paper: the paper's tables "
        "and figures into --out DIR",
        ""},
       {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see README", ""},
@@ -142,6 +142,7 @@ int eval(const Argv& argv) {
        "comma-separated estimators, each driving one run (suites locomotion, skills: truth, none; default truth,none. "
        "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
        ""},
+      {"skills", "LIST", "--suite skills: the skills to measure (those without a config are skipped)", "jump,backflip,sideflip"},
       {"trials", "N", "trials per driver (suites locomotion, skills: 100; paper: configs/evaluation/paper.json)", ""},
       {"seed", "S", "evaluation seed (episode seeds and drawn scenario values derive from it)", "1"},
       {"threads", "N", "worker threads", "2"},
@@ -184,10 +185,22 @@ int eval(const Argv& argv) {
   setup.policy = policy_config_for(setup.engine);
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;
-    for (const auto& name : names) {
-      setup.estimator = name;
-      skill_results.push_back(run_skill_suite(setup, Skill::Jump, options.trials, options.seed, options.threads,
-                                              options.progress));
+    for (const auto& wanted : split_list(args.str("skills"))) {
+      const Skill skill = wanted == "jump"       ? Skill::Jump
+                          : wanted == "backflip" ? Skill::Backflip
+                          : wanted == "sideflip" ? Skill::Sideflip
+                                                     : Skill::None;
+      if (skill == Skill::None) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
+      if (!Policy(setup.policy).skill_available(skill)) {
+        std::cerr << "set-inspector eval: skipping " << wanted << ": configs/skills/" << wanted
+                  << ".json does not exist\n";
+        continue;
+      }
+      for (const auto& name : names) {
+        setup.estimator = name;
+        skill_results.push_back(
+            run_skill_suite(setup, skill, options.trials, options.seed, options.threads, options.progress));
+      }
     }
     std::cout << "Policy II table: seed " << options.seed << ", " << options.trials
               << " trials per skill, running at 0.5-1.5 m/s, noise and randomization as configured\n\n"

@@ -69,6 +69,10 @@ int serve(const Argv& argv) {
       {"shadows", "", "render shadows (about 2x the software-rendering cost: ~35 vs ~17 ms a frame at 640x480)", ""},
       {"max-viewers", "N", "stream clients of each kind (video, telemetry); 503 beyond", "16"},
       {"recordings", "DIR", "folder for the record button's MP4s (default: a temporary folder removed at exit)", ""},
+      {"reports", "DIR",
+       "the dashboard's report tab: the folder `eval --suite paper --out DIR` wrote, or a folder of such folders "
+       "(the newest report.md is shown)",
+       ""},
   };
   cli::Args args(flags, argv);
   if (args.help()) {
@@ -85,6 +89,8 @@ int serve(const Argv& argv) {
   server_options.static_dir = default_root() / "web" / "static";
   server_options.uplot_dir = default_root() / "node_modules" / "uplot" / "dist";
   if (args.has("recordings") && !args.str("recordings").empty()) server_options.recording_dir = args.str("recordings");
+  if (args.has("reports") && !args.str("reports").empty())
+    server_options.reports_dir = std::filesystem::absolute(args.str("reports"));
   render::RenderOptions render_options;
   render_options.width = static_cast<int>(args.integer("width", 16, 1920));
   render_options.height = static_cast<int>(args.integer("height", 16, 1080));

@@ -1,6 +1,7 @@
 // set-inspector tune: offline black-box tuning of a skill's keyframes (cross-entropy method),
 // with truth driving plus noise and randomization; writes configs/skills/NAME.json.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -9,17 +10,67 @@
 #include "common/paths.h"
 #include "engine/episode.h"
 #include "engine/tuning/cem.h"
+#include "engine/tuning/flip_objective.h"
 #include "engine/tuning/recover_objective.h"
 
 namespace set::app {
 
+namespace {
+
+// A flip's plan, tuned from the shipped file (or, where none exists yet, the file --out names).
+int tune_flip(const std::string& name, const CemOptions& options, int trials, const std::filesystem::path& out) {
+  const Skill skill = name == "backflip" ? Skill::Backflip : Skill::Sideflip;
+  TrialSetup setup;
+  setup.engine = load_engine_config(default_root());
+  setup.policy = policy_config_for(setup.engine);
+  const std::filesystem::path shipped = default_root() / ("configs/skills/" + name + ".json");
+  const std::filesystem::path from = std::filesystem::exists(shipped) ? shipped : out;
+  if (!std::filesystem::exists(from))
+    throw cli::UsageError("tune --skill " + name + ": needs a start plan at " + shipped.string() + " or --out FILE");
+  const FlipConfig start = load_flip_config(from);
+  const auto bounds = flip_plan_bounds(start, setup.engine.robot.torque_limit);
+  std::vector<double> x0 = flip_plan_vector(start), stddev;
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    x0[i] = std::clamp(x0[i], bounds[i][0], bounds[i][1]);
+    stddev.push_back(0.08 * (bounds[i][1] - bounds[i][0]));
+  }
+  FlipScore baseline = score_flip(setup, skill, start, trials, options.seed);
+  std::printf("tune %s: start plan (%s) succeeds %.0f%% (score %.3f); %d iterations x %d candidates x %d trials, %.0f N·m\n",
+              name.c_str(), from.c_str(), 100 * baseline.success_rate, baseline.score, options.iterations,
+              options.population, trials, setup.engine.robot.torque_limit);
+  std::fflush(stdout);
+  auto plan = [&](const std::vector<double>& x) {
+    FlipConfig c = start;
+    set_flip_plan_vector(c, x);
+    return c;
+  };
+  auto objective = [&](const std::vector<double>& x, int) { return score_flip(setup, skill, plan(x), trials, options.seed).score; };
+  auto result = cem_maximize(x0, stddev, bounds, objective, options, [](const CemIteration& it) {
+    std::printf("  iteration %3d: best %.3f, elite mean %.3f, best so far %.3f\n", it.iteration + 1, it.best,
+                it.elite_mean, it.best_so_far);
+    std::fflush(stdout);
+  });
+  const FlipConfig best = plan(result.best);
+  const FlipScore final_score = score_flip(setup, skill, best, trials, options.seed);
+  if (final_score.score <= baseline.score) {
+    std::printf("tune %s: no candidate beat the start plan; %s left unchanged\n", name.c_str(), out.c_str());
+    return 0;
+  }
+  save_flip_config(best, out);
+  std::printf("tune %s: best succeeds %.0f%%, mean turn %.0f deg (score %.3f); wrote %s\n", name.c_str(),
+              100 * final_score.success_rate, final_score.mean_rotation * 180 / M_PI, final_score.score, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
 int tune(const Argv& argv) {
   const std::vector<cli::Flag> flags = {
-      {"skill", "NAME", "recover (jump, backflip, sideflip come with Policy II)", "recover"},
+      {"skill", "NAME", "recover | backflip | sideflip", "recover"},
       {"iterations", "N", "CEM iterations", "12"},
       {"population", "N", "candidates per iteration", "24"},
       {"elites", "N", "candidates kept to refit the search distribution", "6"},
-      {"trials", "N", "episodes per candidate (side, back and a pushed fall in turn)", "9"},
+      {"trials", "N", "episodes per candidate (recover: side, back and a pushed fall in turn; flips: running trials)", "9"},
       {"seed", "S", "tuning seed: candidates and episodes derive from it", "1"},
       {"threads", "N", "worker threads", "2"},
       {"falls-only", "", "score candidates on pushed falls only", ""},
@@ -32,11 +83,13 @@ int tune(const Argv& argv) {
     return 0;
   }
   std::string skill = args.str("skill");
-  if (skill == "jump" || skill == "backflip" || skill == "sideflip") {
-    std::cerr << "set-inspector tune: skill '" << skill << "' needs Policy II, not built yet\n";
+  if (skill == "jump") {
+    std::cerr << "set-inspector tune: the running jump is not keyframed: it plans its push from the estimated height\n"
+                 "  (configs/skills/jump.json holds its gains)\n";
     return 2;
   }
-  if (skill != "recover") throw cli::UsageError("unknown --skill '" + skill + "' (recover)");
+  if (skill != "recover" && skill != "backflip" && skill != "sideflip")
+    throw cli::UsageError("unknown --skill '" + skill + "' (recover, backflip, sideflip)");
   CemOptions options;
   options.iterations = static_cast<int>(args.integer("iterations", 1, 1000));
   options.population = static_cast<int>(args.integer("population", 2, 1000));
@@ -45,7 +98,9 @@ int tune(const Argv& argv) {
   options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
   const int trials = static_cast<int>(args.integer("trials", 1, 1000));
   const bool falls_only = args.on("falls-only");
-  std::filesystem::path out = args.str("out").empty() ? default_root() / "configs/skills/recover.json" : std::filesystem::path(args.str("out"));
+  std::filesystem::path out = args.str("out").empty() ? default_root() / ("configs/skills/" + skill + ".json")
+                                                     : std::filesystem::path(args.str("out"));
+  if (skill != "recover") return tune_flip(skill, options, trials, out);
 
   TrialSetup setup;
   setup.engine = load_engine_config(default_root());

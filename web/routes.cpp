@@ -1,7 +1,6 @@
 // The REST API, one row per route. Handlers check the body (web/json_body.h), call the session
 // and answer JSON; the wrapper in server.cpp turns thrown errors into 4xx JSON answers.
 #include <chrono>
-#include <fstream>
 
 #include "engine/render/renderer.h"
 #include "web/json_body.h"
@@ -116,6 +115,7 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                    {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},
                    {"plots", uplot ? "uplot" : "canvas"},
                    {"recording", recording_json(ctx)},
+                   {"save_last", save_last_json(ctx)},
                    {"requests",
                     {{"last_id", st.applied_request},
                      {"applied", ctx.posts_applied.load()},
@@ -135,7 +135,8 @@ void get_api(ServerContext&, const httplib::Request&, httplib::Response& res) {
   nlohmann::json list = nlohmann::json::array();
   list.push_back({{"method", "GET"}, {"path", "/events"}, {"summary", "SSE telemetry: data: {\"samples\": [...]}"}});
   list.push_back({{"method", "GET"}, {"path", "/video.mjpg"}, {"summary", "MJPEG video (X-Frame-Seq, X-Sim-Time)"}});
-  for (const Route& r : routes()) list.push_back({{"method", r.method}, {"path", r.path}, {"summary", r.summary}});
+  for (const Route& r : routes())
+    list.push_back({{"method", r.method}, {"path", r.shown ? r.shown : r.path}, {"summary", r.summary}});
   json_reply(res, {{"routes", list}});
 }
 
@@ -262,25 +263,15 @@ void post_record(ServerContext& ctx, const httplib::Request& req, httplib::Respo
 void get_recording(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
   auto last = ctx.recorder ? ctx.recorder->last() : std::nullopt;
   if (!last) throw HttpError(404, "", "no finished recording yet: POST /api/record {\"action\": \"start\"}, then stop");
-  auto file = std::make_shared<std::ifstream>(last->file, std::ios::binary);
-  if (!*file) throw HttpError(404, "", "the recording's file is gone: " + last->file.string());
-  res.set_header("Content-Disposition",
-                 "attachment; filename=\"set-inspector-recording-" + std::to_string(last->number) + ".mp4\"");
-  res.set_content_provider(static_cast<size_t>(last->bytes), "video/mp4",
-                           [file](size_t offset, size_t length, httplib::DataSink& sink) {
-                             std::vector<char> chunk(std::min<size_t>(length, 64 * 1024));
-                             file->seekg(static_cast<std::streamoff>(offset));
-                             file->read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-                             std::streamsize got = file->gcount();
-                             if (got <= 0) return false;
-                             return sink.write(chunk.data(), static_cast<size_t>(got));
-                           });
+  if (!send_attachment(res, last->file, "set-inspector-recording-" + std::to_string(last->number) + ".mp4",
+                       "video/mp4"))
+    throw HttpError(404, "", "the recording's file is gone: " + last->file.string());
 }
 
 }  // namespace
 
 const std::vector<Route>& routes() {
-  static const std::vector<Route> table = {
+  static const std::vector<Route> core = {
       {"GET", "/api", get_api, "this list"},
       {"GET", "/api/state", get_state, "status, estimators, skills, cameras, video stats (503 until the first frame)"},
       {"GET", "/api/telemetry.csv", get_telemetry_csv, "the telemetry buffer as CSV (this episode)"},
@@ -297,6 +288,11 @@ const std::vector<Route>& routes() {
       {"POST", "/api/record", post_record, "{action: start|stop}: record the live video to an MP4"},
       {"GET", "/api/recording.mp4", get_recording, "the last finished recording (404 until one exists)"},
   };
+  static const std::vector<Route> table = [] {  // with the routes of their own files
+    std::vector<Route> all = core;
+    for (const auto* more : {&save_last_routes(), &report_routes()}) all.insert(all.end(), more->begin(), more->end());
+    return all;
+  }();
   return table;
 }
 

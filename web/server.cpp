@@ -71,6 +71,10 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     ctx.recorder = std::make_unique<video::SessionRecorder>(ro);
     video->set_sink(ctx.recorder.get());
   }
+  video::LastSecondsOptions lo;
+  lo.dir = ctx.options.recording_dir;
+  lo.ffmpeg = ctx.options.ffmpeg;
+  ctx.saver = std::make_unique<video::LastSecondsSaver>(session, lo);
   // Every open connection holds a worker: one per stream client of each kind, plus room for REST.
   size_t workers = static_cast<size_t>(2 * ctx.options.max_stream_clients + 8);
   http.new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
@@ -167,6 +171,7 @@ Server::~Server() {
   stop();
   if (context_->video) context_->video->set_sink(nullptr);  // before the recorder goes
   context_->recorder.reset();
+  context_->saver.reset();  // cancels a clip being rendered and joins its thread
 }
 
 int Server::bind() {
@@ -216,5 +221,7 @@ namespace set::web {
 std::filesystem::path Server::recorder_folder() const {
   return context_->recorder ? context_->recorder->folder_in_use() : std::filesystem::path();
 }
+
+std::filesystem::path Server::save_last_folder() const { return context_->saver->folder_in_use(); }
 
 }  // namespace set::web

@@ -24,6 +24,9 @@ struct ServerOptions {
   std::filesystem::path recording_dir;
   std::string ffmpeg = "ffmpeg";
   double max_recording_seconds = 600;
+  // GET /api/report: the folder `eval --suite paper --out DIR` wrote (or a folder of such folders:
+  // the newest report.md is served); empty: the route answers 503 saying how to give one.
+  std::filesystem::path reports_dir;
 };
 
 struct ServerContext;
@@ -50,6 +53,8 @@ class Server {
   bool uplot_available() const;
   // Where the record button's MP4s go ("" before the first recording or without a renderer).
   std::filesystem::path recorder_folder() const;
+  // Where "save the last 20 s" puts its MP4s ("" before the first clip).
+  std::filesystem::path save_last_folder() const;
 
  private:
   std::shared_ptr<ServerContext> context_;

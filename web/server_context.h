@@ -4,6 +4,7 @@
 // breaks Eigen's headers when they come after it.
 // clang-format off
 #include "web/server.h"
+#include "engine/video/last_seconds_saver.h"
 #include "engine/video/session_recorder.h"
 #include <httplib.h>
 // clang-format on
@@ -22,6 +23,8 @@ struct ServerContext {
   std::atomic<bool> stopping{false};
   // The record button's recorder; null without a renderer (POST /api/record then answers 409).
   std::unique_ptr<video::SessionRecorder> recorder;
+  // "Save the last 20 s": re-renders the session's state history into an MP4 (web/save_last_routes.cpp).
+  std::unique_ptr<video::LastSecondsSaver> saver;
   // What became of the POSTs so far (GET /api/state "requests"): answered 2xx and applied at a
   // tick boundary, 2xx but still queued at the answer, refused (4xx) and failed (5xx).
   std::atomic<uint64_t> posts_applied{0}, posts_pending{0}, posts_refused{0}, posts_failed{0};
@@ -37,10 +40,14 @@ struct Route {
   const char* path;
   Handler handler;
   const char* summary;
+  const char* shown = nullptr;  // the path as GET /api lists it, when `path` is a pattern
 };
 
 // The REST table (web/routes.cpp), the streams (web/streams.cpp), static files (web/static_files.cpp).
 const std::vector<Route>& routes();
+const std::vector<Route>& save_last_routes();       // web/save_last_routes.cpp
+const std::vector<Route>& report_routes();          // web/report_routes.cpp
+nlohmann::json save_last_json(ServerContext& ctx);  // GET /api/state "save_last"
 void stream_events(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void stream_video(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void serve_static(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
@@ -48,5 +55,9 @@ void serve_static(ServerContext& ctx, const httplib::Request& req, httplib::Resp
 // A JSON answer: {"error": message, "status": code, "field"?: name}.
 void json_error(httplib::Response& res, int status, const std::string& message, const std::string& field = "");
 void json_reply(httplib::Response& res, const nlohmann::json& body, int status = 200);
+// Streams a file as a download (web/file_download.cpp), opened now: a newer file may replace it
+// by name while it streams. False (res untouched) if it cannot be opened.
+bool send_attachment(httplib::Response& res, const std::filesystem::path& file, const std::string& download_name,
+                     const char* content_type);
 
 }  // namespace set::web

@@ -92,7 +92,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
                                 uint64_t episode_seed, const EpisodeHook& hook) {
   const Skill skill = task_skill(task);
   if (skill != Skill::None && !policy_skills(setup.policy)(skill))
-    throw TaskUnavailable("task '" + task + "' needs Policy II skills, not built yet");
+    throw TaskUnavailable("task '" + task + "': the policy has no " + task + " skill (configs/skills/" + task +
+                          ".json is missing)");
   EpisodeRecording rec;
   rec.task = task;
   rec.seed = episode_seed;

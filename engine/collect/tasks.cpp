@@ -47,15 +47,15 @@ TaskSelection select_tasks(const std::string& task, const SkillAvailable& availa
     if (t.skill == Skill::None || available(t.skill)) {
       selection.tasks.push_back(t.name);
     } else if (task != "all") {
-      throw TaskUnavailable("task '" + t.name + "' needs Policy II skills, not built yet (the policy has no " + t.name +
-                            " skill)");
+      throw TaskUnavailable("task '" + t.name + "': the policy has no " + t.name + " skill (configs/skills/" + t.name +
+                            ".json is missing)");
     } else {
       missing.push_back(t.name);
     }
   }
   if (!missing.empty())
     selection.note = "task 'all' covers " + join(selection.tasks) + " only: " + join(missing) +
-                     " need Policy II skills, not built yet";
+                     " left out (the policy has no such skill: configs/skills/NAME.json is missing)";
   return selection;
 }
 

@@ -34,8 +34,8 @@ struct TaskSelection {
 };
 using SkillAvailable = std::function<bool(Skill)>;
 // Throws std::invalid_argument for an unknown task (listing the names) and TaskUnavailable for a
-// single task whose skill the policy lacks ("... needs Policy II skills, not built yet"). "all"
-// selects the available tasks and notes the others.
+// single task whose skill the policy lacks ("task 'sideflip': the policy has no sideflip skill
+// (configs/skills/sideflip.json is missing)"). "all" selects the available tasks and notes the others.
 TaskSelection select_tasks(const std::string& task, const SkillAvailable& available);
 
 std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");

@@ -27,7 +27,8 @@ struct SkillWatch {
   double requested_at = 0, landed_at = -1;
   Skill skill = Skill::Jump;
   bool started = false, decided = false;
-  double yaw_before = 0, rotation = 0, last_pitch = 0, last_roll = 0;
+  double yaw_before = 0;
+  FlipTurnMeter turn{Skill::Jump};
   bool open(double t) const {
     if (landed_at >= 0) return t <= landed_at + kWindowAfterTouchdown;
     return t <= requested_at + kWindowIfNoTouchdown;
@@ -129,6 +130,8 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
       SkillWatch w;
       w.requested_at = t;
       w.skill = requests[watches.size()].second;
+      w.turn = FlipTurnMeter(w.skill);
+      w.turn.update(sim, false);
       w.yaw_before = trunk_yaw(sim);
       watches.push_back(w);
     }
@@ -141,23 +144,17 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
     const bool row = episode.tick();
     const StateId state = episode.policy().state();
     const bool in_skill = state == StateId::Skill;
-    const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
-    const double pitch = std::atan2(-R[6], R[8]), roll = std::atan2(R[7], R[8]);
     bool in_window = false;
     for (auto& w : watches) {
       if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < kWindowIfNoTouchdown) w.started = true;
-      if (w.started && w.landed_at < 0) {
-        if (in_skill)
-          w.rotation += std::abs(wrap_angle(pitch - w.last_pitch)) * (w.skill == Skill::Backflip) +
-                        std::abs(wrap_angle(roll - w.last_roll)) * (w.skill == Skill::Sideflip);
-        if (!in_skill || std::string(episode.policy().skill_phase()) == "land") w.landed_at = t;
-      }
-      w.last_pitch = pitch;
-      w.last_roll = roll;
+      w.turn.update(sim, w.started && in_skill && !w.decided);  // through the landing too
+      if (w.started && w.landed_at < 0 &&
+          (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
+        w.landed_at = t;
       in_window |= w.open(t);
       if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + kSuccessHold) {
         w.decided = true;
-        log.skill_successes += !log.fell && skill_succeeded(w.skill, state == StateId::Locomotion, w.rotation,
+        log.skill_successes += !log.fell && skill_succeeded(w.skill, state == StateId::Locomotion, w.turn.rotation(),
                                                             wrap_angle(trunk_yaw(sim) - w.yaw_before));
       }
     }

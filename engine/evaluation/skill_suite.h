@@ -14,6 +14,9 @@ struct SkillSuiteResult {
   std::array<double, 2> success_ci{0, 1};
   double median_apex_error = 0;  // m, |apex − target|
   double torque_limit = 12;
+  // Flips only: as many deliberately failed flips (a torque against the turn early in flight).
+  int failed_trials = 0, failed_fell = 0, failed_stood = 0, failed_triggers_in_air = 0;
+  std::array<double, 2> failed_ci{0, 1};  // Wilson 95 % of stood / fell
 };
 
 SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,

@@ -1,11 +1,12 @@
 #pragma once
-// A running flip (the paper's RB and RS): from a trot touchdown (the trot slowed to the approach
-// speed), step the trailing pair under its hips and crouch on all four feet; push
-// with all four, the lead legs (front for a backflip, the rising side for a sideflip) turning the
-// trunk about the pivot legs; let the lead legs go and push on with the pivot legs to the take-off
-// speed the apex needs from the *estimated* height; tuck in flight, unfold along gravity when the
-// gyro-integrated turn nears a full circle; detect touchdown from o; land on all four, back to
-// Locomotion.
+// A running flip (the paper's RB and RS), played back from an offline-tuned plan as MIT's Mini
+// Cheetah flips are (shared/research/controllers.md §1.2): from a trot touchdown (the trot slowed
+// to the approach speed) the trailing pair steps under its hips; all four legs gather into the
+// crouch pose by PD; the push plays the plan's feed-forward torque knots on hip and knee (no PD:
+// the lead legs throw the trunk up about the pivot legs, then the pivot legs push off); in flight
+// the legs tuck, and unfold for the landing when the gyro-integrated turn reaches the plan's
+// opening angle (or earlier, when the *estimated* height and vertical velocity say the ground is
+// near); touchdown is read from the estimate; land by PD, back to Locomotion.
 #include "engine/policy/balance_controller.h"
 #include "engine/policy/flip_config.h"
 #include "engine/policy/skill_state.h"
@@ -31,16 +32,14 @@ class Flip : public SkillState {
   double turned() const { return turned_; }  // rad about the flip axis, from the gyro
 
  private:
-  enum class Phase { Step, Crouch, Rotate, Launch, Flight, Land, Done };
+  enum class Phase { Step, Crouch, Push, Flight, Land, Done };
   void begin(Phase phase, double now);
   bool is_lead(int leg) const;
-  double extension(const RobotView& view, int leg) const;
-  JointTargets stance(const RobotView& view, const BodyTarget& target, const std::array<bool, kNumLegs>& legs,
-                      double foot_height) const;
+  const FlipGroup& group(int leg) const { return is_lead(leg) ? config_.lead : config_.pivot; }
+  JointTargets pose(LegTriple FlipGroup::*which, double kp, double kd) const;
+  JointTargets push(double progress) const;
   JointTargets step(const RobotView& view, double progress) const;
-  // rate: the turn rate about the flip axis (signed with the flip's direction), rad/s.
-  JointTargets push(const RobotView& view, const BodyTarget& target, double rate, double spin_share);
-  Eigen::Vector3d flight_foot(const RobotView& view, int leg, double height, bool along_gravity) const;
+  bool ground_is_near(const RobotView& view) const;
 
   PolicyConfig policy_;
   FlipConfig config_;
@@ -48,8 +47,7 @@ class Flip : public SkillState {
   Phase phase_ = Phase::Crouch;
   double phase_start_ = 0, now_ = 0, target_height_ = 0.45;
   bool jump_signal_ = false, opened_ = false;
-  double heading_change_ = 0, turned_ = 0, opened_at_ = 0;
-  std::array<bool, kNumLegs> pushing_{true, true, true, true};
+  double heading_change_ = 0, turned_ = 0;
   std::array<bool, kNumLegs> planted_{true, true, true, true};  // the trot pair that touched down
   Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();
 };

@@ -1,8 +1,44 @@
 #include "engine/policy/flip_config.h"
 
+#include <fstream>
+
 #include "common/config_reader.h"
 
 namespace set {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979;
+
+FlipGroup load_group(ConfigReader r) {
+  FlipGroup g;
+  g.crouch = r.numbers<3>("crouch", -kPi, kPi);
+  g.tuck = r.numbers<3>("tuck", -kPi, kPi);
+  g.land = r.numbers<3>("land", -kPi, kPi);
+  const std::vector<double> flat = r.number_list("torque", -100, 100);
+  if (flat.size() < 6 || flat.size() % 3 != 0)
+    throw ConfigError(r.file() + ": torque: needs at least two knots of (abad, hip, knee), got " +
+                      std::to_string(flat.size()) + " numbers");
+  for (size_t i = 0; i < flat.size(); i += 3) g.torque.push_back({flat[i], flat[i + 1], flat[i + 2]});
+  r.finish();
+  return g;
+}
+
+nlohmann::ordered_json group_json(const FlipGroup& g) {
+  nlohmann::ordered_json j;
+  j["crouch"] = g.crouch;
+  std::vector<double> flat;
+  for (const auto& k : g.torque) flat.insert(flat.end(), k.begin(), k.end());
+  j["torque"] = flat;
+  j["tuck"] = g.tuck;
+  j["land"] = g.land;
+  return j;
+}
+
+// The sideflip pushes sideways with the abad joints too; the backflip holds them.
+bool tunes_abad(const FlipConfig& c) { return c.axis == 0; }
+
+}  // namespace
 
 FlipConfig load_flip_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
@@ -12,29 +48,102 @@ FlipConfig load_flip_config(const std::filesystem::path& file) {
   c.height_range = r.numbers<2>("height_range", 0.2, 1.0);
   c.approach_speed = r.number("approach_speed", 0.0, 2.0);
   c.step_time = r.number("step_time", 0.0, 0.5);
-  c.rotate_accel = r.number("rotate_accel", -9.81, 50);
-  c.crouch_height = r.number("crouch_height", 0.1, 0.3);
   c.crouch_time = r.number("crouch_time", 0.0, 1.0);
-  c.crouch_tilt = r.number("crouch_tilt", 0.0, 0.6);
-  c.launch_spin = r.number("launch_spin", 0.0, 1.0);
-  c.push_velocity_gain = r.number("push_velocity_gain", 0.0, 500);
-  c.push_accel_max = r.number("push_accel_max", 0.0, 100);
-  c.spin_rate = r.number("spin_rate", 0.0, 30);
-  c.spin_gain = r.number("spin_gain", 0.0, 500);
-  c.spin_accel_max = r.number("spin_accel_max", 0.0, 1000);
-  c.lead_release = r.number("lead_release", 0.0, 3.2);
-  c.push_timeout = r.number("push_timeout", 0.01, 2.0);
-  c.leg_extension_limit = r.number("leg_extension_limit", 0.1, 0.32);
-  c.tuck_foot_height = r.number("tuck_foot_height", 0.08, 0.31);
-  c.landing_foot_height = r.number("landing_foot_height", 0.1, 0.31);
-  c.open_time = r.number("open_time", 0.0, 1.0);
-  c.flight_kp = r.numbers<3>("flight_kp", 0.0, 500);
-  c.flight_kd = r.numbers<3>("flight_kd", 0.0, 50);
-  c.touchdown_compression = r.number("touchdown_compression", 0.0, 0.1);
+  c.push_time = r.number("push_time", 0.05, 1.0);
+  c.lead = load_group(r.child("lead"));
+  c.pivot = load_group(r.child("pivot"));
+  if (c.lead.torque.size() != c.pivot.torque.size())
+    throw ConfigError(file.string() + ": lead.torque and pivot.torque need the same number of knots");
+  c.open_turn = r.number("open_turn", 0.0, 7.0);
+  c.open_lead_time = r.number("open_lead_time", 0.0, 1.0);
+  c.pose_kp = r.number("pose_kp", 0, 500);
+  c.pose_kd = r.number("pose_kd", 0, 50);
+  c.tuck_kp = r.number("tuck_kp", 0, 500);
+  c.tuck_kd = r.number("tuck_kd", 0, 50);
+  c.land_kp = r.number("land_kp", 0, 500);
+  c.land_kd = r.number("land_kd", 0, 50);
+  c.touchdown_height = r.number("touchdown_height", 0.05, 0.6);
   c.max_flight_time = r.number("max_flight_time", 0.1, 3.0);
   c.landing_time = r.number("landing_time", 0.0, 3.0);
   r.finish();
   return c;
+}
+
+void save_flip_config(const FlipConfig& c, const std::filesystem::path& file) {
+  nlohmann::ordered_json j;
+  j["_comment"] =
+      "Running flip plan; tuned by: set-inspector tune --skill " + std::string(c.axis == 1 ? "backflip" : "sideflip") +
+      " (README). Legs: (abad outward +, hip, knee), rad or N·m; lead = legs that rise with the turn.";
+  j["axis"] = c.axis;
+  j["direction"] = c.direction;
+  j["height_range"] = c.height_range;
+  j["approach_speed"] = c.approach_speed;
+  j["step_time"] = c.step_time;
+  j["crouch_time"] = c.crouch_time;
+  j["push_time"] = c.push_time;
+  j["lead"] = group_json(c.lead);
+  j["pivot"] = group_json(c.pivot);
+  j["open_turn"] = c.open_turn;
+  j["open_lead_time"] = c.open_lead_time;
+  j["pose_kp"] = c.pose_kp;
+  j["pose_kd"] = c.pose_kd;
+  j["tuck_kp"] = c.tuck_kp;
+  j["tuck_kd"] = c.tuck_kd;
+  j["land_kp"] = c.land_kp;
+  j["land_kd"] = c.land_kd;
+  j["touchdown_height"] = c.touchdown_height;
+  j["max_flight_time"] = c.max_flight_time;
+  j["landing_time"] = c.landing_time;
+  std::ofstream out(file);
+  if (!out) throw ConfigError(file.string() + ": cannot write");
+  out << j.dump(2) << "\n";
+}
+
+// Layout: crouch_time, push_time, open_turn, then per group (lead, pivot): crouch hip, knee
+// (and abad for a sideflip), torque knots (hip, knee, and abad for a sideflip), tuck and land
+// hip, knee.
+std::vector<double> flip_plan_vector(const FlipConfig& c) {
+  std::vector<double> x{c.crouch_time, c.push_time, c.open_turn};
+  const int first = tunes_abad(c) ? 0 : 1;
+  for (const FlipGroup* g : {&c.lead, &c.pivot}) {
+    for (int j = first; j < 3; ++j) x.push_back(g->crouch[j]);
+    for (const auto& k : g->torque)
+      for (int j = first; j < 3; ++j) x.push_back(k[j]);
+    for (int j = 1; j < 3; ++j) x.push_back(g->tuck[j]);
+    for (int j = 1; j < 3; ++j) x.push_back(g->land[j]);
+  }
+  return x;
+}
+
+void set_flip_plan_vector(FlipConfig& c, const std::vector<double>& x) {
+  size_t i = 0;
+  c.crouch_time = x.at(i++);
+  c.push_time = x.at(i++);
+  c.open_turn = x.at(i++);
+  const int first = tunes_abad(c) ? 0 : 1;
+  for (FlipGroup* g : {&c.lead, &c.pivot}) {
+    for (int j = first; j < 3; ++j) g->crouch[j] = x.at(i++);
+    for (auto& k : g->torque)
+      for (int j = first; j < 3; ++j) k[j] = x.at(i++);
+    for (int j = 1; j < 3; ++j) g->tuck[j] = x.at(i++);
+    for (int j = 1; j < 3; ++j) g->land[j] = x.at(i++);
+  }
+}
+
+std::vector<std::array<double, 2>> flip_plan_bounds(const FlipConfig& c, double torque_limit) {
+  // Joint ranges of the model (assets/cyberdog2.xml), front hip the narrower one; abad ±0.68.
+  const std::array<double, 2> abad{-0.68, 0.68}, hip{-0.9, 2.7}, knee{-2.5, -0.55};
+  std::vector<std::array<double, 2>> b{{0.1, 0.5}, {0.15, 0.7}, {3.0, 6.2}};
+  const int first = tunes_abad(c) ? 0 : 1;
+  const std::array<std::array<double, 2>, 3> pose{abad, hip, knee};
+  for (const FlipGroup* g : {&c.lead, &c.pivot}) {
+    for (int j = first; j < 3; ++j) b.push_back(pose[j]);
+    for (size_t k = 0; k < g->torque.size(); ++k)
+      for (int j = first; j < 3; ++j) b.push_back({-torque_limit, torque_limit});
+    for (int j = 1; j < 3; ++j) b.push_back(pose[j]);
+    for (int j = 1; j < 3; ++j) b.push_back(pose[j]);
+  }
+  return b;
 }
 
 }  // namespace set

@@ -1,35 +1,49 @@
 #pragma once
-// A running flip's parameters (configs/skills/{backflip,sideflip}.json).
+// A running flip's plan (configs/skills/{backflip,sideflip}.json), tuned offline by
+// `set-inspector tune --skill backflip|sideflip`: poses and feed-forward torque knots for two leg
+// groups — the lead legs (those that rise with the turn: the front pair for a backflip, the
+// rising side for a sideflip) and the pivot legs (the others). Leg values are (abad, hip, knee),
+// rad or N·m, with abad signed outward (+ away from the body's midline), as in the reset policy.
 #include <array>
 #include <filesystem>
+#include <vector>
 
 namespace set {
+
+using LegTriple = std::array<double, 3>;  // abad (outward +), hip, knee
+
+struct FlipGroup {
+  LegTriple crouch{0, 1.2, -2.2};      // rad: gathered on all four feet before the push
+  std::vector<LegTriple> torque;       // N·m: knots spread evenly over the push, linear between
+  LegTriple tuck{0, 1.6, -2.4};        // rad: folded in flight
+  LegTriple land{0, 0.8, -1.5};        // rad: unfolded for the landing
+};
 
 struct FlipConfig {
   int axis = 1;            // body axis of the turn: 0 roll (sideflip), 1 pitch (backflip)
   double direction = -1;   // sign of the turn about that axis (pitch −1: nose up, backwards)
-  std::array<double, 2> height_range{0.4, 0.5};  // m, trunk-CoM apex targets accepted
-  double approach_speed = 0.6;  // m/s: the trot slows to this before the flip starts
+  std::array<double, 2> height_range{0.4, 0.5};  // m: apex targets accepted (the plan is fixed)
+  double approach_speed = 0.3;  // m/s: the trot slows to this before the flip starts
   double step_time = 0.12;      // s: the trailing trot pair steps under its hips
-  double crouch_height = 0.18, crouch_time = 0.1;
-  double crouch_tilt = 0;      // rad against the turn (nose down for a backflip): a longer lead stroke
-  double launch_spin = 1;      // share of the spin demand kept while the pivot legs push alone
-  // Rotate (all four feet): the lead legs (the side that rises) turn the trunk about the pivot
-  // legs at angular acceleration towards spin_rate, lifting the CoM at rotate_accel; they let go
-  // at lead_release rad or full extension. Launch (pivot legs): vertical acceleration to the
-  // take-off speed the apex needs, until full extension or push_timeout.
-  double rotate_accel = 5;
-  double push_velocity_gain = 40, push_accel_max = 30;
-  double spin_rate = 9, spin_gain = 40, spin_accel_max = 150;
-  double lead_release = 1.0, push_timeout = 0.4;
-  double leg_extension_limit = 0.29;  // m, hip to foot centre
-  double tuck_foot_height = 0.15;     // m from the hip, legs folded in flight
-  double landing_foot_height = 0.23;  // m from the hip along gravity, legs ready to land
-  double open_time = 0.12;            // s before the turn completes: unfold for the landing
-  std::array<double, 3> flight_kp{40, 40, 40}, flight_kd{1.5, 1.5, 1.5};
-  double touchdown_compression = 0.012;
-  double max_flight_time = 0.9, landing_time = 0.2;
+  double crouch_time = 0.25;    // s: PD to the crouch pose
+  double push_time = 0.45;      // s: feed-forward torques alone on hip and knee (abad held by PD)
+  FlipGroup lead, pivot;
+  double open_turn = 5.0;       // rad turned (gyro-integrated): unfold for the landing
+  // ...or earlier, when the estimated fall (ĥ, world v̂z) reaches the landing height within this.
+  double open_lead_time = 0.0;  // s; 0: the turn alone decides
+  double pose_kp = 40, pose_kd = 1;  // crouch and the abad hold
+  double tuck_kp = 20, tuck_kd = 1, land_kp = 25, land_kd = 1.5;
+  double touchdown_height = 0.30;  // m: ĥ below this while falling, unfolded, counts as touchdown
+  double max_flight_time = 0.9, landing_time = 0.4;
 };
+
 FlipConfig load_flip_config(const std::filesystem::path& file);
+void save_flip_config(const FlipConfig& config, const std::filesystem::path& file);
+
+// The tuner's view: the crouch, the push time, every torque knot, the opening turn, the tuck and
+// landing poses, as one vector with bounds (torques within ±torque_limit).
+std::vector<double> flip_plan_vector(const FlipConfig& config);
+void set_flip_plan_vector(FlipConfig& config, const std::vector<double>& x);
+std::vector<std::array<double, 2>> flip_plan_bounds(const FlipConfig& config, double torque_limit);
 
 }  // namespace set

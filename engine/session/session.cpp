@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/session/requests.h"
 #include "engine/simple_estimators.h"
@@ -76,6 +77,8 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
     for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
       if (episode_->policy().skill_available(s)) options_.skills.available.push_back(s);
   }
+  history_ = std::make_unique<StateHistory>(model_->nq, options_.history_fps, options_.history_seconds);
+  history_frame_.qpos.assign(static_cast<size_t>(model_->nq), 0.0);
   reset_episode(options_.seed);
 }
 
@@ -272,12 +275,16 @@ void Session::apply(const Request& request) {
     c.vx = r->command.vx, c.vy = r->command.vy, c.yaw_rate = r->command.yaw_rate;
     episode_->set_command(c);
     record_event({{"type", "command"}, {"vx", c.vx}, {"vy", c.vy}, {"yaw_rate", c.yaw_rate}});
+    last_event_time_ = sim.time() - episode_start_time_;
+    std::snprintf(last_event_.data(), last_event_.size(), "command vx %.2f vy %.2f yaw %.2f", c.vx, c.vy, c.yaw_rate);
   } else if (auto* r = std::get_if<SkillReq>(&request)) {
     Command c = episode_->command();
     if (r->height > 0) c.jump_height = r->height;
     episode_->set_command(c);
     if (options_.skills.request) options_.skills.request(*episode_, r->skill, c.jump_height);
     record_event({{"type", "jump"}, {"skill", skill_name(r->skill)}, {"height", c.jump_height}});
+    last_event_time_ = sim.time() - episode_start_time_;
+    std::snprintf(last_event_.data(), last_event_.size(), "%s to %.2f m", skill_name(r->skill), c.jump_height);
   } else if (auto* r = std::get_if<PushReq>(&request)) {
     const PushRequest& p = r->push;
     sim.push(to_engine_push(p, sim));
@@ -286,9 +293,14 @@ void Session::apply(const Request& request) {
                   {"direction", p.direction},
                   {"duration", p.duration},
                   {"frame", p.world_frame ? "world" : "heading"}});
+    last_event_time_ = sim.time() - episode_start_time_;
+    std::snprintf(last_event_.data(), last_event_.size(), "push %.1f %s", p.magnitude,
+                  p.kind == PushKind::VelocityChange ? "m/s" : "N");
   } else if (auto* r = std::get_if<EstimatorRequest>(&request)) {
     episode_->set_driver(r->index);
     record_event({{"type", "estimator"}, {"name", estimator_names_[r->index]}});
+    last_event_time_ = sim.time() - episode_start_time_;
+    std::snprintf(last_event_.data(), last_event_.size(), "driver -> %s", estimator_names_[r->index].c_str());
   } else if (auto* r = std::get_if<PauseRequest>(&request)) {
     if (paused_ && !r->paused) {
       anchor_pacing();
@@ -336,6 +348,9 @@ void Session::reset_episode(uint64_t seed) {
   episode_start_time_ = episode_->sim().time();
   scheduled_.clear();
   next_scheduled_ = 0;
+  row_in_episode_ = false;
+  last_event_[0] = '\0';
+  last_event_time_ = -1;
   {
     std::lock_guard lock(out_mutex_);
     if (status_.last_sample > 0 || pose_seq_ > 0) ++episode_count_;
@@ -386,6 +401,12 @@ void Session::tick_once() {
     rtf_wall_ = now, rtf_sim_ = sim.time();
   }
   tick_pose_only();
+  row_in_episode_ = row_in_episode_ || new_row;
+  history_due_ -= policy_dt_;
+  if (history_due_ <= 1e-9) {  // the first tick at or after each video frame's sim time
+    history_due_ += 1.0 / history_->fps();
+    record_history();
+  }
   if (new_row) {
     const TelemetryRow& row = episode_->last_row();
     for (size_t i = 0; i < latency_us_.size(); ++i) latency_us_[i] = *latency_slots_[i];
@@ -415,6 +436,30 @@ void Session::tick_once() {
   publish_status();
   pose_cv_.notify_all();
   if (new_row) samples_cv_.notify_all();
+}
+
+void Session::record_history() {
+  const Sim& sim = episode_->sim();
+  HistoryFrame& f = history_frame_;
+  std::copy_n(sim.data()->qpos, f.qpos.size(), f.qpos.begin());
+  f.time = sim.time() - episode_start_time_;
+  f.episode = episode_count_;
+  const TelemetryRow& row = episode_->last_row();
+  f.driver = episode_->driver();
+  if (row_in_episode_ && f.driver < static_cast<int>(row.estimates.size())) {
+    f.row_time = row.time - episode_start_time_;
+    f.truth = row.truth;
+    f.estimate = row.estimates[static_cast<size_t>(f.driver)];
+  } else {
+    f.row_time = -1;
+  }
+  f.state = episode_->policy().state();
+  std::snprintf(f.skill_phase.data(), f.skill_phase.size(), "%s", episode_->policy().skill_phase());
+  f.command = episode_->command();
+  f.reset_triggers = episode_->policy().reset_triggers();
+  f.event = last_event_;
+  f.event_time = last_event_time_;
+  history_->record(f);
 }
 
 void Session::publish_status() {

@@ -23,6 +23,7 @@
 #include "engine/episode.h"
 #include "engine/session/frame_slot.h"
 #include "engine/session/requests.h"
+#include "engine/session/state_history.h"
 
 namespace set::session {
 
@@ -42,6 +43,8 @@ struct SessionOptions {
   double speed = 1.0;
   std::string driver = "truth";
   size_t telemetry_capacity = 50 * 120;  // rows: two minutes at 50 Hz
+  // The state history behind "save the last 20 s": one entry per video frame of sim time.
+  double history_fps = 30, history_seconds = 20;
   SkillSupport skills;
 };
 
@@ -136,6 +139,8 @@ class Session {
   int trunk_body() const { return trunk_body_; }
   FrameSlot& frames() { return frames_; }
   const FrameSlot& frames() const { return frames_; }
+  // The last history_seconds of sim time, history_fps entries a second (thread-safe to read).
+  const StateHistory& history() const { return *history_; }
 
  private:
   struct Queued {
@@ -155,6 +160,7 @@ class Session {
   void reset_episode(uint64_t seed);
   void anchor_pacing();
   void record_event(nlohmann::json event);
+  void record_history();  // one StateHistory entry from the episode as it stands
   int estimator_index(const std::string& name) const;
 
   SessionOptions options_;
@@ -179,6 +185,12 @@ class Session {
   double episode_start_time_ = 0;
   std::vector<nlohmann::json> scheduled_;  // scenario events not played yet, sorted by t
   size_t next_scheduled_ = 0;
+  std::unique_ptr<StateHistory> history_;
+  HistoryFrame history_frame_;         // filled in place each video frame (its qpos sized once)
+  double history_due_ = 0;             // s of sim time until the next history entry
+  bool row_in_episode_ = false;        // the episode's last_row() belongs to this episode
+  std::array<char, 64> last_event_{};  // the latest request applied, for the saved clips' overlay
+  double last_event_time_ = -1;
 
   // The request queue.
   mutable std::mutex queue_mutex_;

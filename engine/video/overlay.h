@@ -4,7 +4,12 @@
 // (MuJoCo's mjvFigure / mjr_figure), and a text block with the driving estimator, sim time,
 // FSM state and skill phase, the command and the latest scenario event.
 //
-// Two ways to burn it in. OverlayPainter (the fast path, what record uses): in the Renderer's own
+// PlotHistory, PanelOverlay and overlay_text are shared with the CPU overlay (cpu_overlay.h), which
+// is what record draws. The GL drawing here (mjr_figure, mjr_overlay) is the old way, 2.5-4 ms of
+// the GL thread a frame at 640x480 in llvmpipe, kept as bench_record's baseline (RecordOptions::gl_overlay) and for
+// history_render.
+//
+// Two ways to burn it in with GL. OverlayPainter (the faster): in the Renderer's own
 // GL context, straight over the frame it has just rendered, then read back. FrameCompositor (the
 // fallback, and for any RGB picture, e.g. the web session's frames): its own OSMesa context and
 // mjrContext; the picture is drawn in with mjr_drawPixels (about 2 ms at 640x480), the overlay over

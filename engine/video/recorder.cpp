@@ -11,6 +11,7 @@
 
 #include "engine/estimator_factory.h"
 #include "engine/render/renderer.h"
+#include "engine/video/cpu_overlay.h"
 #include "engine/video/gl_context.h"
 #include "engine/video/mp4_writer.h"
 #include "engine/video/overlay.h"
@@ -247,8 +248,8 @@ RecordResult record_scenario(const RecordOptions& options) {
   result.width = options.width, result.height = options.height, result.fps = options.fps;
 
   // GL: one renderer per panel (each tracking camera keeps its own smoothing state: MuJoCo moves a
-  // tracking camera's lookat a fifth of the way per render), each with an overlay painter in its
-  // context. Each Renderer leaves its context current when built: remember it.
+  // tracking camera's lookat a fifth of the way per render), each, with gl_overlay, with an overlay
+  // painter in its context. Each Renderer leaves its context current when built: remember it.
   const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
   render::RenderOptions ro;
   ro.width = panel_w;
@@ -256,6 +257,7 @@ RecordResult record_scenario(const RecordOptions& options) {
   ro.shadows = options.shadows;
   ro.numslices = options.numslices;
   ro.numstacks = options.numstacks;
+  ro.exact_buffer = options.exact_render_buffer;
   std::vector<std::unique_ptr<render::Renderer>> renderers;
   std::vector<GlContextRef> contexts;
   // A copy for all the GL work: the sim's own model changes if an episode diverges and is reset.
@@ -281,7 +283,8 @@ RecordResult record_scenario(const RecordOptions& options) {
   for (size_t i = 0; i < panels.size(); ++i) {
     renderers.push_back(std::make_unique<render::Renderer>(model, trunk, ro));
     contexts.push_back(GlContextRef::current());
-    if (options.overlay) painters.push_back(std::make_unique<OverlayPainter>(model, panel_w, options.height));
+    if (options.overlay && options.gl_overlay)
+      painters.push_back(std::make_unique<OverlayPainter>(model, panel_w, options.height));
   }
 
   Mp4Options mp4;
@@ -294,12 +297,13 @@ RecordResult record_scenario(const RecordOptions& options) {
   Mp4Writer writer(options.out, mp4);  // the temporary file exists from here on
 
   // Three stages, each on its own thread: the sim steps every panel to each frame's time in
-  // lockstep; this thread does all the GL work (render, overlay painted in place, read back: one
-  // thread, because llvmpipe rasterizes every context of a process on one shared rasterizer); the
-  // writer thread puts the panels side by side and feeds ffmpeg (a process of its own).
+  // lockstep; this thread does all the GL work (render and read back: one thread, because llvmpipe
+  // rasterizes every context of a process on one shared rasterizer); the writer thread draws each
+  // panel's overlay on the CPU, puts the panels side by side and feeds ffmpeg (a process of its own).
   Handoff<FrameState> states(4);
   Handoff<RenderedFrame> rendered(3);
-  std::atomic<double> sim_ms{0}, write_ms{0};
+  std::atomic<double> sim_ms{0}, write_ms{0}, cpu_overlay_ms{0};
+  const bool cpu_overlay = options.overlay && !options.gl_overlay;
   std::atomic<long> written{0};
   auto cancelled = [&] { return options.cancel && options.cancel->load(); };
 
@@ -322,9 +326,20 @@ RecordResult record_scenario(const RecordOptions& options) {
   std::thread encoder([&] {
     try {
       std::vector<unsigned char> side_by_side;
+      std::vector<PlotHistory> histories(panels.size());
+      std::vector<std::unique_ptr<CpuOverlayPainter>> overlays;
+      if (cpu_overlay)
+        for (size_t i = 0; i < panels.size(); ++i)
+          overlays.push_back(std::make_unique<CpuOverlayPainter>(panel_w, options.height));
       RenderedFrame f;
       while (rendered.pop(f)) {
         auto t0 = Clock::now();
+        for (size_t i = 0; i < overlays.size(); ++i) {
+          for (const auto& r : f.panels[i].rows) histories[i].add(r.t, r.truth, r.estimate);
+          overlays[i]->paint(f.rgb[i], f.panels[i].overlay, histories[i]);
+        }
+        auto t1 = Clock::now();
+        cpu_overlay_ms = cpu_overlay_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
         const std::vector<unsigned char>* frame = &f.rgb[0];
         if (f.rgb.size() > 1) {  // panels left to right, row by row (bottom row first, as GL gives them)
           side_by_side.resize(static_cast<size_t>(options.width) * options.height * 3);
@@ -336,7 +351,7 @@ RecordResult record_scenario(const RecordOptions& options) {
         }
         if (options.frame_tap) options.frame_tap(f.index, *frame);
         writer.write_frame(frame->data());
-        write_ms = write_ms + ms_since(t0);
+        write_ms = write_ms + ms_since(t1);
         ++written;
         if (options.progress) options.progress(written, total);
       }
@@ -370,13 +385,13 @@ RecordResult record_scenario(const RecordOptions& options) {
       contexts[i].make_current();
       if (f.index == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
         for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), options.camera);
-      // Once the painter knows the picture is in the framebuffer, it reads the frame back itself.
-      const bool read_back = !options.single_readback || !options.overlay || !painters[i]->verified();
+      // Once the GL painter knows the picture is in the framebuffer, it reads the frame back itself.
+      const bool read_back = painters.empty() || !options.single_readback || !painters[i]->verified();
       renderers[i]->render(f.panels[i].qpos.data(), options.camera, "", read_back);
       auto t1 = Clock::now();
       render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
       std::vector<unsigned char> picture;
-      if (options.overlay) {
+      if (!painters.empty()) {
         for (const auto& r : f.panels[i].rows) plots[i].add(r.t, r.truth, r.estimate);
         const PanelOverlay& o = f.panels[i].overlay;
         if (!painters[i]->paint(renderers[i]->rgb(), o, plots[i], picture)) {
@@ -422,7 +437,7 @@ RecordResult record_scenario(const RecordOptions& options) {
   result.speed = result.duration / result.wall_seconds;
   result.sim_ms = sim_ms / total;
   result.render_ms = render_ms / total;
-  result.compose_ms = overlay_ms / total;
+  result.compose_ms = (overlay_ms + cpu_overlay_ms) / total;
   result.encode_wait_ms = write_ms / total;
   return result;
 }

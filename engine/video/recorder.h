@@ -8,8 +8,8 @@
 // estimator driving) are stepped to each frame time in turn and rendered side by side.
 //
 // A sim thread steps the episodes and hands frame states to the calling thread, which does all the
-// GL work (render, overlay painted in place, read back); a writer thread puts the panels side by
-// side and feeds ffmpeg (its own process, so it encodes on the other core).
+// GL work (render, read back); a writer thread draws each panel's overlay on the CPU, puts the
+// panels side by side and feeds ffmpeg (its own process, so it encodes on the other core).
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -41,10 +41,15 @@ struct RecordOptions {
   std::string preset = "veryfast";
   std::string ffmpeg = "ffmpeg";
   // Speed knobs (the defaults are what `record` uses; bench_record compares them with the old
-  // way). Tessellation of the robot's round geoms (-1: the model's 28 × 16), and whether a frame
-  // with the overlay is read back from GL once (after the overlay) rather than twice.
+  // way). Tessellation of the robot's round geoms (-1: the model's 28 × 16). gl_overlay: the old
+  // overlay, MuJoCo's figures and text drawn in the renderer's GL context (2.5-4 ms of the GL thread
+  // a frame at 640x480 in llvmpipe) instead of on the CPU into the read-back frame (cpu_overlay.h); with it,
+  // single_readback reads a frame back once (after the overlay) rather than twice.
+  // exact_render_buffer false: the renderer's off-screen buffer as big as the model's (the old way).
   int numslices = 16, numstacks = 8;
+  bool gl_overlay = false;
   bool single_readback = true;
+  bool exact_render_buffer = true;  // render::RenderOptions::exact_buffer
   int camera_warmup = 20;  // renders of the first pose so the tracking camera has settled at frame 0
   // Called after each frame is written (frame count so far, total).
   std::function<void(long done, long total)> progress;
@@ -60,7 +65,9 @@ struct RecordResult {
   double speed = 0;          // duration / wall_seconds: × real time
   std::vector<std::string> drivers;  // what each panel's estimator resolved to ("set:walk")
   std::vector<std::string> notes;    // estimator fallbacks, refused skill requests
-  // Mean milliseconds per frame in each stage (the sim thread runs beside the others).
+  // Mean milliseconds per frame in each stage (the sim thread runs beside the others). compose_ms:
+  // the overlay (on the writer thread, or in GL with gl_overlay); encode_wait_ms: side by side and
+  // the pipe to ffmpeg.
   double sim_ms = 0, render_ms = 0, compose_ms = 0, encode_wait_ms = 0;
   int width = 0, height = 0, fps = 0;
 };

@@ -189,7 +189,10 @@ TEST(Collect, TasksWithoutTheirSkillAreRefusedAndAllNamesThem) {
       select_tasks(task, walking_only);
       FAIL() << task << " was accepted";
     } catch (const TaskUnavailable& e) {
-      EXPECT_NE(std::string(e.what()).find("needs Policy II skills, not built yet"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(std::string("the policy has no ") + task + " skill (configs/skills/" + task +
+                                           ".json is missing)"),
+                std::string::npos)
+          << e.what();
     }
   }
   const TaskSelection all = select_tasks("all", walking_only);
@@ -203,18 +206,32 @@ TEST(Collect, TasksWithoutTheirSkillAreRefusedAndAllNamesThem) {
   const std::string left_out = some.note.substr(some.note.find("only:"));
   EXPECT_EQ(left_out.find("jump"), std::string::npos) << some.note;
   EXPECT_NE(left_out.find("backflip, sideflip"), std::string::npos) << some.note;
+  EXPECT_NE(left_out.find("configs/skills/"), std::string::npos) << some.note;
 }
 
 TEST(Collect, AvailabilityFollowsThePolicy) {
-  const CollectSetup setup = default_setup();
-  const SkillAvailable skills = policy_skills(setup.policy);
-  const Policy policy(setup.policy);
+  const CollectSetup shipped = default_setup();
+  const SkillAvailable skills = policy_skills(shipped.policy);
+  const Policy policy(shipped.policy);
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) EXPECT_EQ(skills(s), policy.skill_available(s));
-  for (const auto& t : collect_tasks()) {
-    if (t.skill == Skill::None || skills(t.skill)) continue;
+  EXPECT_TRUE(skills(Skill::Backflip)) << "configs/skills/backflip.json ships";
+  EXPECT_NO_THROW(select_tasks("backflip", skills));
+
+  // A policy without its flips (whichever configs ship): their tasks are refused, naming the file.
+  CollectSetup no_flips = default_setup();
+  no_flips.policy.backflip.reset();
+  no_flips.policy.sideflip.reset();
+  for (const char* task : {"backflip", "sideflip"}) {
     CollectOptions o = tiny_options();
-    o.task = t.name;
-    EXPECT_THROW(collect(setup, o), TaskUnavailable) << t.name;
+    o.task = task;
+    try {
+      collect(no_flips, o);
+      ADD_FAILURE() << task << " was collected without its skill";
+    } catch (const TaskUnavailable& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("configs/skills/") + task + ".json is missing"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 

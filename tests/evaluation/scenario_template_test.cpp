@@ -103,24 +103,38 @@ TEST(ScenarioTemplate, RecordsReaderNamesTheEventOfAnUnknownTypeOrATimeOutOfOrde
   }
 }
 
-TEST(ScenarioTemplate, ShippedTemplatesDrawValidTrialsOrSayTheSkillIsNotAvailable) {
-  Policy policy(policy_config_for(load_engine_config(project_root())));
+// Each flip template against a policy that has the flip and one that lacks it, whichever flip
+// configs ship (a stand-in plan gives the policy a sideflip: only its presence is checked here).
+TEST(ScenarioTemplate, ShippedTemplatesDrawValidTrialsWhenThePolicyHasTheSkill) {
   for (const std::string task : {"walk", "jump", "backflip", "sideflip", "reset"}) {
     SCOPED_TRACE(task);
     ScenarioRunSpec spec = spec_for(task, {"truth"}, "truth", 20);
     EXPECT_TRUE(has_drawn_values(spec.scenario)) << "a template draws something per trial";
-    const Skill skill = task == "backflip" ? Skill::Backflip : task == "sideflip" ? Skill::Sideflip : Skill::Jump;
-    if (policy.skill_available(skill)) {
-      EXPECT_EQ(trial_scenarios(spec).size(), 20u);
-    } else {
-      try {
-        trial_scenarios(spec);
-        ADD_FAILURE() << "the policy has no " << task << " skill, yet the template was accepted";
-      } catch (const video::ScenarioError& e) {
-        EXPECT_NE(std::string(e.what()).find("'" + task + "' is not available"), std::string::npos) << e.what();
-      }
+    FlipConfig sideflip;
+    sideflip.axis = 0;
+    spec.policy.backflip = load_flip_config(project_root() / "configs/skills/backflip.json");
+    spec.policy.sideflip = sideflip;
+    EXPECT_EQ(trial_scenarios(spec).size(), 20u);
+  }
+}
+
+TEST(ScenarioTemplate, FlipTemplatesSayTheSkillIsNotAvailableWhenThePolicyLacksIt) {
+  for (const std::string task : {"backflip", "sideflip"}) {
+    SCOPED_TRACE(task);
+    ScenarioRunSpec spec = spec_for(task, {"truth"}, "truth", 20);
+    spec.policy.backflip.reset();
+    spec.policy.sideflip.reset();
+    try {
+      trial_scenarios(spec);
+      ADD_FAILURE() << "the policy has no " << task << " skill, yet the template was accepted";
+    } catch (const video::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + task + "' is not available"), std::string::npos) << e.what();
     }
   }
+  ScenarioRunSpec jump = spec_for("jump", {"truth"}, "truth", 20);  // the other templates need no flip
+  jump.policy.backflip.reset();
+  jump.policy.sideflip.reset();
+  EXPECT_EQ(trial_scenarios(jump).size(), 20u);
 }
 
 }  // namespace

@@ -1,94 +1,158 @@
-// The flip skill's machinery (engine/policy/flip.*). No flip config ships yet (it does not
-// complete a full turn at 12 N·m: see the README, "Policy II"), so these tests build the config
-// in code and check what the skill does do: it slows the trot to its approach speed, runs its
-// phases in order, turns the trunk the configured way while pushing, and holds off the reset
-// trigger while it pushes.
+// The running flips (engine/policy/flip.*) with their shipped plans (configs/skills/{backflip,
+// sideflip}.json): available only with their config, a full turn from a run landing back in
+// Locomotion, the phases in order, no reset trigger while flipping, the reset policy catching a
+// flip made to fail, and the plan file's round trip and errors.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "common/paths.h"
 #include "engine/episode.h"
+#include "engine/evaluation/skill_trials.h"
 #include "engine/policy/flip_config.h"
 
 namespace set {
 
 namespace {
-FlipConfig pushing_backflip() {
-  FlipConfig c;
-  c.axis = 1;
-  c.direction = -1;
-  c.crouch_height = 0.17, c.crouch_time = 0.15, c.crouch_tilt = 0.2;
-  c.rotate_accel = 10, c.spin_accel_max = 150, c.lead_release = 1.2;
-  c.push_accel_max = 20, c.launch_spin = 0.3;
-  return c;
-}
-}  // namespace
 
-TEST(Flip, IsAvailableOnlyWithItsConfigAndRefusedWithTheFileNamedOtherwise) {
-  EngineConfig engine = load_engine_config(project_root());
-  PolicyConfig policy = policy_config_for(engine);
-  policy.backflip.reset();
-  Policy without(policy);
-  EXPECT_FALSE(without.skill_available(Skill::Backflip));
-  EXPECT_NE(without.request_skill(Skill::Backflip, 0.45).find("configs/skills/backflip.json"), std::string::npos);
-  policy.backflip = pushing_backflip();
-  Policy with(policy);
-  EXPECT_TRUE(with.skill_available(Skill::Backflip));
-  EXPECT_EQ(with.height_range(Skill::Backflip), policy.backflip->height_range);
+TrialSetup shipped_setup() {
+  TrialSetup setup;
+  setup.engine = load_engine_config(project_root());
+  setup.policy = policy_config_for(setup.engine);
+  return setup;
 }
 
-TEST(Flip, SlowsToItsApproachSpeedRunsItsPhasesInOrderAndTurnsBackwards) {
-  EngineConfig engine = load_engine_config(project_root());
-  PolicyConfig policy = policy_config_for(engine);
-  policy.backflip = pushing_backflip();
-  Episode episode(engine, policy);
+// The phases a flip goes through from a run, in order of first appearance.
+std::vector<std::string> flip_phases(Skill skill, uint64_t seed, int* triggers_while_flipping) {
+  TrialSetup setup = shipped_setup();
+  Episode episode(setup.engine, setup.policy);
   episode.add_builtin_estimator("truth");
-  episode.reset(3);
+  episode.reset(seed);
   Command c;
-  c.vx = 1.2;
+  c.vx = 1.0;
   c.jump_height = 0.45;
   episode.set_command(c);
   const Sim& sim = episode.sim();
   while (sim.time() < 2.5) episode.tick();
-  ASSERT_EQ(episode.request_skill(Skill::Backflip), "");
+  EXPECT_EQ(episode.request_skill(skill), "");
   std::vector<std::string> phases;
-  double speed_at_start = -1, pitch_rate_min = 0;
-  int triggers_while_pushing = 0;
-  while (sim.time() < 6.0) {
+  *triggers_while_flipping = 0;
+  while (sim.time() < 7.0) {
     episode.tick();
     if (episode.policy().state() != StateId::Skill) {
       if (!phases.empty()) break;
       continue;
     }
-    std::string phase = episode.policy().skill_phase();
-    if (phases.empty()) speed_at_start = sim.truth().vx;
+    const std::string phase = episode.policy().skill_phase();
     if (phases.empty() || phases.back() != phase) phases.push_back(phase);
-    if (phase == "rotate" || phase == "launch") {
-      pitch_rate_min = std::min(pitch_rate_min, sim.data()->qvel[4]);  // trunk y rate, body frame
-      triggers_while_pushing += episode.policy().reset_triggered_this_tick();
+    *triggers_while_flipping += episode.policy().reset_triggered_this_tick();
+  }
+  return phases;
+}
+
+}  // namespace
+
+TEST(Flip, IsAvailableOnlyWithItsConfigAndRefusedWithTheFileNamedOtherwise) {
+  EngineConfig engine = load_engine_config(project_root());
+  PolicyConfig policy = policy_config_for(engine);
+  ASSERT_TRUE(policy.backflip.has_value()) << "configs/skills/backflip.json is shipped";
+  Policy with(policy);
+  EXPECT_TRUE(with.skill_available(Skill::Backflip));
+  EXPECT_EQ(with.height_range(Skill::Backflip), policy.backflip->height_range);
+  policy.backflip.reset();
+  Policy without(policy);
+  EXPECT_FALSE(without.skill_available(Skill::Backflip));
+  EXPECT_NE(without.request_skill(Skill::Backflip, 0.45).find("configs/skills/backflip.json"), std::string::npos);
+}
+
+TEST(Flip, BackflipRunsItsPhasesInOrderAndNeverTriggersTheResetPolicy) {
+  int triggers = -1;
+  const auto phases = flip_phases(Skill::Backflip, 3, &triggers);
+  const std::vector<std::string> expected{"step", "crouch", "push", "flight", "land", "done"};
+  ASSERT_EQ(phases, expected);
+  EXPECT_EQ(triggers, 0);
+}
+
+// Most of a handful of running flips (fixed seeds) turn a full circle, land in Locomotion with
+// the heading kept, and never trigger the reset policy. The acceptance rate over 100 trials is
+// measured by `eval --suite skills` (README), not here.
+void expect_most_flips_succeed(Skill skill, const std::vector<uint64_t>& seeds, int at_least) {
+  const TrialSetup setup = shipped_setup();
+  int successes = 0;
+  for (uint64_t seed : seeds) {
+    const SkillTrialResult r = run_skill_trial(setup, skill, seed);
+    EXPECT_TRUE(r.accepted) << "seed " << seed;
+    successes += r.success;
+    if (r.success) {
+      EXPECT_NEAR(r.rotation, 2 * M_PI, M_PI / 6) << "seed " << seed;
+      EXPECT_EQ(r.reset_triggers, 0) << "seed " << seed;
     }
   }
-  const std::vector<std::string> expected{"step", "crouch", "rotate", "launch", "flight"};
-  ASSERT_GE(phases.size(), expected.size());
-  for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(phases[i], expected[i]);
-  EXPECT_LT(speed_at_start, policy.backflip->approach_speed + 0.25);
-  EXPECT_LT(pitch_rate_min, -4.0);  // nose up: a backward turn
-  EXPECT_EQ(triggers_while_pushing, 0);
+  EXPECT_GE(successes, at_least) << "of " << seeds.size();
+}
+
+TEST(Flip, BackflipFromARunTurnsAFullCircleAndRunsOn) { expect_most_flips_succeed(Skill::Backflip, {11, 12, 13, 14}, 3); }
+
+TEST(Flip, SideflipFromARunTurnsAFullCircleAndRunsOn) {
+  ASSERT_TRUE(shipped_setup().policy.sideflip.has_value()) << "configs/skills/sideflip.json is shipped";
+  expect_most_flips_succeed(Skill::Sideflip, {21, 22, 23, 24}, 2);
+}
+
+TEST(Flip, AFlipMadeToFailIsCaughtByTheResetPolicyOnTheGroundNotInTheAir) {
+  const TrialSetup setup = shipped_setup();
+  for (uint64_t seed : {31u, 32u}) {
+    const FailedFlipResult r = run_failed_flip_trial(setup, Skill::Backflip, seed);
+    ASSERT_TRUE(r.pushed) << "seed " << seed;
+    EXPECT_TRUE(r.fell) << "seed " << seed;
+    EXPECT_TRUE(r.triggered) << "seed " << seed;
+    EXPECT_TRUE(r.stood) << "seed " << seed;
+    EXPECT_EQ(r.triggers_in_air, 0) << "seed " << seed;
+  }
+}
+
+TEST(Flip, PlanFileRoundTripsAndItsVectorCoversEveryTunedValue) {
+  const FlipConfig shipped = load_flip_config(project_root() / "configs/skills/backflip.json");
+  const auto file = std::filesystem::temp_directory_path() / "set_flip_round_trip.json";
+  save_flip_config(shipped, file);
+  const FlipConfig back = load_flip_config(file);
+  EXPECT_EQ(flip_plan_vector(back), flip_plan_vector(shipped));
+  EXPECT_EQ(back.lead.torque.size(), shipped.lead.torque.size());
+  std::filesystem::remove(file);
+  FlipConfig changed = shipped;
+  std::vector<double> x = flip_plan_vector(shipped);
+  for (double& v : x) v += 0.01;
+  set_flip_plan_vector(changed, x);
+  EXPECT_EQ(flip_plan_vector(changed), x);
+  EXPECT_NE(changed.pivot.torque.back()[2], shipped.pivot.torque.back()[2]);
+  EXPECT_EQ(flip_plan_bounds(shipped, 12.0).size(), x.size());
 }
 
 TEST(Flip, ConfigErrorsNameTheFileAndTheKey) {
-  const auto file = std::filesystem::temp_directory_path() / "set_flip_bad_axis.json";
-  std::ofstream(file) << R"({"axis": 2})";
-  try {
-    load_flip_config(file);
-    FAIL() << "axis 2 was accepted";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("set_flip_bad_axis.json"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("axis"), std::string::npos) << e.what();
-  }
+  const auto file = std::filesystem::temp_directory_path() / "set_flip_bad.json";
+  auto expect_error = [&](const std::string& json, const std::string& key) {
+    std::ofstream(file) << json;
+    try {
+      load_flip_config(file);
+      ADD_FAILURE() << "accepted: " << json;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("set_flip_bad.json"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error(R"({"axis": 2})", "axis");
+  nlohmann::json shipped;
+  std::ifstream(project_root() / "configs/skills/backflip.json") >> shipped;
+  nlohmann::json odd = shipped;
+  odd["lead"]["torque"].erase(0);
+  expect_error(odd.dump(), "torque");
+  nlohmann::json fewer = shipped;
+  for (int i = 0; i < 3; ++i) fewer["pivot"]["torque"].erase(0);
+  expect_error(fewer.dump(), "knots");
   std::filesystem::remove(file);
 }
 

@@ -47,7 +47,38 @@ TEST(RunningJump, RequestsOutsideLocomotionOrTheHeightRangeAreRefusedWithAReason
   episode.set_command(c);
   EXPECT_EQ(episode.request_skill(Skill::Jump), "");
   EXPECT_NE(episode.request_skill(Skill::Jump).find("already"), std::string::npos);
-  EXPECT_NE(episode.request_skill(Skill::Backflip).find("not available"), std::string::npos);
+  EXPECT_NE(episode.request_skill(Skill::Backflip).find("already"), std::string::npos);  // the shipped backflip
+}
+
+TEST(RunningJump, SkillsThePolicyLacksAreRefusedNamingTheirConfigFile) {
+  auto setup = truth_setup();
+  setup.policy.backflip.reset();
+  setup.policy.sideflip.reset();
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator("truth");
+  episode.reset(5);
+  episode.tick();
+  Command c;
+  c.jump_height = 0.35;
+  episode.set_command(c);
+  EXPECT_EQ(episode.request_skill(Skill::Backflip),
+            "skill 'backflip' is not available: this policy has no configs/skills/backflip.json");
+  EXPECT_EQ(episode.request_skill(Skill::Sideflip),
+            "skill 'sideflip' is not available: this policy has no configs/skills/sideflip.json");
+  EXPECT_EQ(episode.request_skill(Skill::Jump), "");  // the running jump is still there
+}
+
+TEST(RunningJump, TheShippedBackflipIsAcceptedFromLocomotion) {
+  auto setup = truth_setup();
+  ASSERT_TRUE(setup.policy.backflip.has_value()) << "configs/skills/backflip.json ships";
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator("truth");
+  episode.reset(5);
+  episode.tick();
+  Command c;
+  c.jump_height = 0.45;
+  episode.set_command(c);
+  EXPECT_EQ(episode.request_skill(Skill::Backflip), "");
 }
 
 TEST(RunningJump, JumpSignalIsSetByTheRequestAndClearedByLanding) {

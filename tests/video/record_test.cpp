@@ -185,6 +185,26 @@ TEST(Record, IsDeterministicForOneSeed) {
 
 // ---- bad requests: a clear error, and no file left behind ------------------------------------
 
+// A project root under `at` that is the real one less configs/skills/NAME.json for each of `skills`
+// (the rest linked, not copied): a policy without those skills, whichever configs ship.
+fs::path root_without_skills(const TempDir& at, const std::vector<std::string>& skills) {
+  const fs::path real = project_root(), root = at.path / "root";
+  fs::create_directories(root / "configs" / "skills");
+  for (const auto& e : fs::directory_iterator(real))
+    if (e.path().filename() != "configs") fs::create_directory_symlink(e.path(), root / e.path().filename());
+  for (const auto& e : fs::directory_iterator(real / "configs"))
+    if (e.path().filename() != "skills") fs::create_symlink(e.path(), root / "configs" / e.path().filename());
+  for (const auto& e : fs::directory_iterator(real / "configs" / "skills")) {
+    const std::string name = e.path().stem().string();
+    if (std::find(skills.begin(), skills.end(), name) == skills.end())
+      fs::create_symlink(e.path(), root / "configs" / "skills" / e.path().filename());
+  }
+  return root;
+}
+
+const char* kBackflipScenario = R"({"seed": 1, "duration": 1, "initial": {"pose": "stand", "state": "locomotion"},
+                                    "events": [{"t": 0.5, "type": "jump", "skill": "backflip"}]})";
+
 void expect_refused(const RecordOptions& o, const std::string& says, const TempDir& dir, size_t files_before) {
   try {
     record_scenario(o);
@@ -239,10 +259,11 @@ TEST(Record, RefusesBadRequestsWithAClearErrorAndLeavesNothing) {
   ++n;
   expect_refused(o, "events[0].type", dir, n);
   o = base();
-  o.scenario = dir.write("flip.json",
-                         R"({"seed": 1, "duration": 1, "events": [{"t": 0.5, "type": "jump", "skill": "backflip"}]})");
+  TempDir flipless;  // apart from dir, whose entries are counted
+  o.root = root_without_skills(flipless, {"backflip", "sideflip"});
+  o.scenario = dir.write("flip.json", kBackflipScenario);
   ++n;
-  expect_refused(o, "backflip", dir, n);
+  expect_refused(o, "'backflip' is not available", dir, n);
   o = base();
   o.scenario = dir.write("badvx.json", R"({"seed": 1, "duration": 1, "events": [{"t": 0.5, "type": "command", "vx": 9}]})");
   ++n;
@@ -250,6 +271,15 @@ TEST(Record, RefusesBadRequestsWithAClearErrorAndLeavesNothing) {
   o = base();
   o.ffmpeg = "set-no-such-ffmpeg";
   expect_refused(o, "not installed", dir, n);
+}
+
+TEST(Record, AScenarioWithTheShippedBackflipIsRecordedAndTheFlipRequested) {
+  TempDir dir;
+  RecordOptions o = small_options(dir, dir.write("flip.json", kBackflipScenario));
+  RecordResult r = record_scenario(o);
+  EXPECT_EQ(r.frames, 30);
+  EXPECT_TRUE(fs::is_regular_file(o.out));
+  for (const auto& note : r.notes) EXPECT_EQ(note.find("backflip"), std::string::npos) << "refused: " << note;
 }
 
 TEST(Record, CancellingMidwayRemovesThePartialFile) {

@@ -1,7 +1,10 @@
 // The dashboard's page checks, run by tests/web/browser_e2e.sh (ctest Web.BrowserEndToEnd) against a
 // live `set-inspector serve`. By hand:
 //   build/bin/set-inspector serve --port 18080 &
-//   node tests/web/browser_check.mjs http://127.0.0.1:18080/ out/dashboard.png
+//   node tests/web/browser_check.mjs http://127.0.0.1:18080/ out/dashboard.png out/report.png
+// (serve --reports DIR for the report tab's checks: browser_e2e.sh makes a small report)
+// WITHOUT_SKILLS=sideflip (comma-separated): skills the server's policy must lack; every other skill
+// must be offered and work. browser_e2e.sh serves a root without configs/skills/sideflip.json.
 // playwright-core (npm ci) drives Debian's Chromium headless with a fresh profile. Every wait is on
 // page state (window.inspector, the DOM, /api/state): MJPEG and SSE stay open, so `networkidle`
 // never comes. Exits 1 with the reasons on any failure; saves a screenshot either way.
@@ -12,9 +15,13 @@ import { chromium } from 'playwright-core';
 
 const url = process.argv[2] || 'http://127.0.0.1:8080/';
 const shot = process.argv[3] || 'dashboard.png';
+const reportShot = process.argv[4] || 'report.png';
 const ownProfile = !process.env.USER_DATA_DIR;
 const profile = process.env.USER_DATA_DIR || mkdtempSync(join(tmpdir(), 'set-inspector-e2e-'));
 const api = (path) => new URL(path, url).href;
+const skillNames = ['backflip', 'jump', 'sideflip'];  // backflip first: the issue's check
+const withoutSkills = (process.env.WITHOUT_SKILLS || '').split(',').filter(Boolean);
+const offered = skillNames.filter((n) => !withoutSkills.includes(n));
 
 let failed = 0;
 const check = (ok, what) => {
@@ -127,7 +134,10 @@ try {
 
   // ---- skills: the buttons follow the server's advertised availability
   const skills = (await getState()).skills;
-  for (const name of ['jump', 'backflip', 'sideflip']) {
+  for (const name of skillNames)
+    check(Boolean(skills[name]) === offered.includes(name),
+          `the server ${skills[name] ? 'offers' : 'does not offer'} ${name} (expected: ${offered.includes(name) ? 'offered' : 'not offered, WITHOUT_SKILLS'})`);
+  for (const name of skillNames) {
     const disabled = await page.evaluate((id) => document.getElementById(id).disabled, name);
     check(disabled === !skills[name], `${name} button ${disabled ? 'disabled' : 'enabled'} (server: ${skills[name] ? 'available' : 'not available'})`);
     if (disabled) {
@@ -135,9 +145,9 @@ try {
       check(/not available/.test(title), `${name} button's tooltip gives the reason: "${title}"`);
     }
   }
-  // Each skill the server offers (Policy II): its button starts it from locomotion; the telemetry
+  // Each skill the server must offer (Policy II): its button starts it from locomotion; the telemetry
   // shows the skill state, then locomotion again. Backflip first (the issue's check), then the rest.
-  for (const name of ['backflip', 'jump', 'sideflip'].filter((n) => skills[n])) {
+  for (const name of offered) {
     const label = name[0].toUpperCase() + name.slice(1);
     await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
     const tStart = await page.evaluate(() => window.inspector.last.t);
@@ -160,9 +170,8 @@ try {
     const h0 = before.length ? Math.max(...before) : NaN, apex = during.length ? Math.max(...during) : NaN;
     check(apex > h0 + 0.05, `${label}: the true height rises from ${fmt(h0, 3)} m to ${fmt(apex, 3)} m`);
   }
-  // A skill the server does not offer: its key says "not available" and nothing reaches the session.
-  const missing = ['backflip', 'jump', 'sideflip'].find((n) => !skills[n]);
-  if (missing) {
+  // A skill the server's policy lacks: its key says "not available" and nothing reaches the session.
+  for (const missing of withoutSkills) {
     const key = { jump: 'j', backflip: 'b', sideflip: 'l' }[missing];
     const before = (await getState()).applied_request;
     await page.keyboard.press(key);
@@ -203,6 +212,63 @@ try {
     check(last && last.duration >= 1.2 && last.duration <= st.time - tRec + 0.1,
           `the recording lasts the sim time recorded (${last && fmt(last.duration)} s of ${fmt(st.time - tRec)} s between the clicks)`);
   }
+  // ---- save the last 20 s: the server re-renders its buffer of recent states into an MP4 while the
+  // sim runs on; the page shows the progress, then a link to an MP4 of 30 frames per buffered second.
+  const saveBefore = await getState();
+  await page.click('#save-last');
+  const saving = await page.waitForFunction(() => document.body.dataset.saving === '1', null, { timeout: 10000 }).then(() => true, () => false);
+  check(saving, `save the last 20 s: the page shows it saving (${await page.textContent('#save-last')})`);
+  const lastLink = await page.waitForFunction(() => {
+    const a = document.getElementById('last-link');
+    return document.body.dataset.saving === '0' && !a.hidden && a.href;
+  }, null, { timeout: 240000 }).then((h) => h.jsonValue(), () => null);
+  check(lastLink !== null, `save the last 20 s: done, with a download link (${lastLink})`);
+  if (lastLink) {
+    const mp4 = await page.evaluate(async (href) => {
+      const r = await fetch(href);
+      const b = new Uint8Array(await r.arrayBuffer());
+      return { status: r.status, type: r.headers.get('content-type'), size: b.length, box: String.fromCharCode(...b.slice(4, 8)) };
+    }, lastLink);
+    check(mp4.status === 200 && mp4.type === 'video/mp4' && mp4.box === 'ftyp' && mp4.size > 5000,
+          `the link downloads an MP4 (${mp4.status}, ${mp4.type}, ${mp4.size} bytes, first box ${mp4.box})`);
+    const st = await getState();
+    const clip = st.save_last.last;
+    const want = Math.round(30 * Math.min(20, saveBefore.save_last.buffered));
+    check(clip && clip.frames >= want - 1 && clip.frames <= 600,
+          `the clip holds 30 frames per buffered second (${clip && clip.frames} frames, ${fmt(saveBefore.save_last.buffered, 1)} s buffered; rendered in ${clip && fmt(clip.render_seconds, 1)} s)`);
+    check(st.time > saveBefore.time + 0.5, `the sim ran on while the clip was made (t ${fmt(saveBefore.time)} -> ${fmt(st.time)} s)`);
+  }
+
+  // ---- the report tab: the newest report.md (serve --reports) as HTML, its table and its figure
+  await page.click('#tab-report');
+  const reportShown = await page.waitForFunction(() => document.body.dataset.report === 'shown', null, timeout).then(() => true, () => false);
+  check(reportShown, `report tab: the report is shown (${await page.textContent('#report-meta')})`);
+  const rep = await page.evaluate(() => {
+    const r = document.getElementById('report');
+    return {
+      h1: (r.querySelector('h1') || {}).textContent, h2: [...r.querySelectorAll('h2')].map((h) => h.textContent),
+      cols: r.querySelectorAll('table thead th').length, rows: r.querySelectorAll('table tbody tr').length,
+      code: (r.querySelector('table tbody td code') || {}).textContent,
+      img: (r.querySelector('img') || { getAttribute: () => null }).getAttribute('src'),
+      plotsHidden: document.getElementById('plots-view').hidden,
+    };
+  });
+  check(/Evaluation report/.test(rep.h1 || '') && rep.h2.includes('Figures'), `report tab: headings (${rep.h1}; ${rep.h2.join(', ')})`);
+  check(rep.cols === 4 && rep.rows === 2 && rep.code === 'set:walk', `report tab: the pipe table is a table (${rep.cols} columns, ${rep.rows} rows, first estimator ${rep.code})`);
+  check(rep.img === '/api/report/fig4-cross-transfer.png', `report tab: the figure comes from the report folder (${rep.img})`);
+  const figureWidth = await page.waitForFunction(() => {
+    const i = document.querySelector('#report img');
+    return i && i.complete && i.naturalWidth;
+  }, null, timeout).then((h) => h.jsonValue(), () => 0);
+  check(figureWidth === 120, `report tab: the figure decodes (${figureWidth} px wide)`);
+  check(rep.plotsHidden, 'report tab: the plots are hidden while it shows');
+  await page.screenshot({ path: reportShot, fullPage: true }).then(() => console.log(`screenshot: ${reportShot}`), (e) => check(false, `screenshot: ${e}`));
+  await page.click('#tab-plots');
+  const n1 = await page.evaluate(() => window.inspector.samples);
+  const backToPlots = await page.waitForFunction((n) => !document.getElementById('plots-view').hidden && document.getElementById('report-view').hidden &&
+    window.inspector.samples > n + 10, n1, timeout).then(() => true, () => false);
+  check(backToPlots, 'plots tab: the plots show again and samples keep arriving');
+
   const posts = await page.evaluate(() => window.inspector.posts);
   const counted = await page.textContent('#status');
   check(posts.applied >= 4 && /requests: \d+ applied/.test(counted), `the status line counts requests (${counted.slice(counted.indexOf('this page'))})`);

@@ -4,7 +4,11 @@
 # (playwright-core driving Debian's headless Chromium), then stops the server with SIGTERM.
 #   tests/web/browser_e2e.sh BUILD/bin/set-inspector SOURCE_ROOT OUT_DIR
 # Fails (never skips) when Chromium, node or node_modules is missing: scripts/setup.sh installs them.
-# Leaves OUT_DIR/dashboard.png (the screenshot) and OUT_DIR/server.log. Cleans up on every exit.
+# Leaves OUT_DIR/dashboard.png (the screenshot), OUT_DIR/report.png (the report tab) and
+# OUT_DIR/server.log. Serves a small report (OUT_DIR/report-fixture: report.md as eval --suite paper
+# writes it, with a figure made by ffmpeg) with --reports. Serves a project root without
+# configs/skills/sideflip.json (OUT_DIR/root-without-sideflip: links to SOURCE_ROOT's files), so the
+# page's checks of a skill the policy lacks run whichever flip configs ship. Cleans up on every exit.
 set -uo pipefail
 
 BIN="${1:?usage: browser_e2e.sh SET_INSPECTOR SOURCE_ROOT OUT_DIR}"
@@ -23,6 +27,34 @@ command -v node >/dev/null 2>&1 || fail "node is not on PATH: install nodejs (sc
   fail "$ROOT/node_modules/uplot is missing: run 'npm ci' in $ROOT (scripts/setup.sh does)"
 
 mkdir -p "$OUT" || fail "cannot create $OUT"
+command -v ffmpeg >/dev/null 2>&1 || fail "ffmpeg is not on PATH: install ffmpeg (scripts/setup.sh does)"
+REPORT="$OUT/report-fixture"
+rm -rf "$REPORT" && mkdir -p "$REPORT" || fail "cannot create $REPORT"
+cat >"$REPORT/report.md" <<'MD'
+# Evaluation report (browser test fixture)
+
+N = 4 trials per cell, seed 1. RMSE: h in m, velocities in m/s.
+
+## Table II: shadow RMSE
+
+| task | estimator | h | vx |
+| --- | --- | --- | --- |
+| jump | `set:walk` | 0.0123 | 0.045 |
+| jump | `mlp:walk` | 0.0234 | 0.067 |
+
+## Figures
+
+![fig4-cross-transfer.png](fig4-cross-transfer.png)
+MD
+ffmpeg -v error -y -f lavfi -i color=c=0x3182ce:s=120x80 -frames:v 1 "$REPORT/fig4-cross-transfer.png" ||
+  fail "ffmpeg could not make the fixture's figure"
+SERVE_ROOT="$OUT/root-without-sideflip"
+rm -rf "$SERVE_ROOT" && mkdir -p "$SERVE_ROOT/configs/skills" || fail "cannot create $SERVE_ROOT"
+for e in "$ROOT"/*; do [ "$(basename "$e")" = configs ] || ln -s "$e" "$SERVE_ROOT/" || fail "cannot link $e"; done
+for e in "$ROOT"/configs/*; do [ "$(basename "$e")" = skills ] || ln -s "$e" "$SERVE_ROOT/configs/" || fail "cannot link $e"; done
+for e in "$ROOT"/configs/skills/*; do
+  [ "$(basename "$e")" = sideflip.json ] || ln -s "$e" "$SERVE_ROOT/configs/skills/" || fail "cannot link $e"
+done
 PROFILE="$(mktemp -d "${TMPDIR:-/tmp}/set-inspector-e2e.XXXXXX")" || fail "mktemp failed"
 SERVER_PID=""
 LOG="$OUT/server.log"
@@ -68,7 +100,7 @@ free_port() {
 PORT=""
 for attempt in 1 2 3; do
   PORT="$(free_port)" || fail "could not find a free port"
-  "$BIN" serve --port "$PORT" >"$LOG" 2>&1 &
+  "$BIN" --root "$SERVE_ROOT" serve --port "$PORT" --reports "$REPORT" >"$LOG" 2>&1 &
   SERVER_PID=$!
   # Wait (≤ 60 s) for /api/state to answer 200 (it answers 503 until the first video frame exists).
   PORT="$PORT" PID="$SERVER_PID" node -e '
@@ -100,6 +132,6 @@ done
 [ -n "$SERVER_PID" ] || fail "no free port found in 3 tries"
 sed 's/^/browser_e2e: /' "$LOG"
 
-CHROMIUM="$CHROMIUM" USER_DATA_DIR="$PROFILE" node "$ROOT/tests/web/browser_check.mjs" \
-  "http://127.0.0.1:$PORT/" "$OUT/dashboard.png" || fail "page checks failed"
+CHROMIUM="$CHROMIUM" USER_DATA_DIR="$PROFILE" WITHOUT_SKILLS=sideflip node "$ROOT/tests/web/browser_check.mjs" \
+  "http://127.0.0.1:$PORT/" "$OUT/dashboard.png" "$OUT/report.png" || fail "page checks failed"
 stop_server || fail "the server did not stop cleanly"

@@ -25,10 +25,15 @@ struct Live {
   int port = 0;
 
   // tweak: changes the server's options before it is made (recording folder, ffmpeg program, ...).
-  explicit Live(bool start_video = true, int max_viewers = 16, std::function<void(ServerOptions&)> tweak = {}) {
+  // session_tweak: changes the session's options and the policy before the session is made (skills).
+  explicit Live(bool start_video = true, int max_viewers = 16, std::function<void(ServerOptions&)> tweak = {},
+                std::function<void(session::SessionOptions&, PolicyConfig&)> session_tweak = {}) {
     EngineConfig engine = load_engine_config(project_root());
-    session = std::make_unique<session::Session>(
-        engine, policy_config_for(engine), std::vector<std::string>{"truth", "none", "set"}, session::SessionOptions{});
+    PolicyConfig policy = policy_config_for(engine);
+    session::SessionOptions session_options;
+    if (session_tweak) session_tweak(session_options, policy);
+    session = std::make_unique<session::Session>(engine, policy, std::vector<std::string>{"truth", "none", "set"},
+                                                 std::move(session_options));
     render::RenderOptions ro;
     ro.width = 320, ro.height = 240;  // small: the tests check the protocol, not the picture
     video = std::make_unique<render::RenderLoop>(*session, ro, 30);

@@ -81,7 +81,7 @@ TEST_F(ServerTest, StateDescribesTheSession) {
   json s = state();
   EXPECT_EQ(s["estimators"], json({"truth", "none"}));
   EXPECT_EQ(s["missing_estimators"], json({"set"}));
-  EXPECT_EQ(s["skills"]["backflip"], false);
+  EXPECT_EQ(s["skills"]["backflip"], false);  // this session has no skill hook (ServerSkills below has one)
   EXPECT_TRUE(s["cameras"].size() >= 4u);
   EXPECT_TRUE(s["video"]["available"].get<bool>());
   EXPECT_TRUE(s.contains("real_time_factor"));
@@ -109,7 +109,7 @@ TEST_F(ServerTest, BadCommandsGet400NamingTheField) {
   EXPECT_EQ(post_refused("/api/command", R"({"yaw_rate": 1e999})", 400).value("field", ""), "");  // not JSON
 }
 
-TEST_F(ServerTest, JumpIsCheckedThenAnswers409UntilThePolicyHasSkills) {
+TEST_F(ServerTest, JumpIsCheckedThenAnswers409WhenTheSessionHasNoSkills) {
   json j = post_refused("/api/jump", R"({"type": "backflip"})", 409);
   EXPECT_NE(j["error"].get<std::string>().find("not available yet"), std::string::npos);
   EXPECT_EQ(j["skill"], "backflip");
@@ -117,6 +117,31 @@ TEST_F(ServerTest, JumpIsCheckedThenAnswers409UntilThePolicyHasSkills) {
   EXPECT_EQ(post_refused("/api/jump", R"({"type": "moonwalk"})", 400)["field"], "type");
   EXPECT_EQ(post_refused("/api/jump", R"({"type": "jump", "height": 7})", 400)["field"], "height");
   EXPECT_EQ(post_refused("/api/jump", R"({})", 400)["field"], "type");
+}
+
+// As serve runs it: every skill the policy has, here a policy without the sideflip (whichever
+// flip configs ship).
+TEST(ServerSkills, JumpAnswers409ForASkillThePolicyLacksAndTakesTheOthers) {
+  Live live(true, 16, {}, [](session::SessionOptions& o, PolicyConfig& policy) {
+    o.skills.from_policy = true;
+    o.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
+    policy.sideflip.reset();
+  });
+  json s = live.wait_state();
+  EXPECT_EQ(s["skills"]["jump"], true);
+  EXPECT_EQ(s["skills"]["backflip"], true);  // configs/skills/backflip.json ships
+  EXPECT_EQ(s["skills"]["sideflip"], false);
+  auto c = live.client();
+  auto r = c.Post("/api/jump", R"({"type": "sideflip"})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409) << r->body;
+  json j = json::parse(r->body, nullptr, false);
+  EXPECT_NE(j.value("error", "").find("not available"), std::string::npos) << r->body;
+  EXPECT_EQ(j.value("skill", ""), "sideflip");
+  r = c.Post("/api/jump", R"({"type": "backflip"})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body, nullptr, false).value("skill", ""), "backflip");
 }
 
 TEST_F(ServerTest, PushTakesVelocityChangeOrForceWithADirection) {

@@ -15,10 +15,21 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::unique_ptr<Session> make_session(SessionOptions options = {}) {
+// without: skills taken out of the shipped policy (as if their configs/skills/NAME.json were missing).
+std::unique_ptr<Session> make_session(SessionOptions options = {}, std::vector<Skill> without = {}) {
   EngineConfig engine = load_engine_config(project_root());
-  return std::make_unique<Session>(engine, policy_config_for(engine), std::vector<std::string>{"truth", "none", "set"},
+  PolicyConfig policy = policy_config_for(engine);
+  for (Skill skill : without) (skill == Skill::Backflip ? policy.backflip : policy.sideflip).reset();
+  return std::make_unique<Session>(engine, policy, std::vector<std::string>{"truth", "none", "set"},
                                    std::move(options));
+}
+
+// The skill support serve gives its session: every skill the policy has.
+SessionOptions policy_skills() {
+  SessionOptions options;
+  options.skills.from_policy = true;
+  options.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
+  return options;
 }
 
 // Waits (generously) until the sim has reached sim time t.
@@ -167,24 +178,46 @@ TEST(Session, EstimatorSwitchByNameAndUnknownNamesAreRefused) {
   EXPECT_EQ(s->status().driver, "none");
 }
 
-TEST(Session, SkillsAnswerNotAvailableUntilThePolicyHasThem) {
+TEST(Session, SkillsAnswerNotAvailableWithoutASkillHook) {
   auto s = make_session();
-  EXPECT_FALSE(s->skill_available(Skill::Backflip));
-  EXPECT_THROW(s->request_skill(Skill::Backflip, std::nullopt), Unavailable);
+  for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) {
+    EXPECT_FALSE(s->skill_available(skill)) << skill_name(skill);
+    EXPECT_THROW(s->request_skill(skill, std::nullopt), Unavailable) << skill_name(skill);
+  }
   EXPECT_THROW(s->request_skill(Skill::Jump, 5.0), std::invalid_argument);  // range checked first
 }
 
+TEST(Session, SkillsThePolicyLacksAnswerNotAvailableNamingTheSkill) {
+  auto s = make_session(policy_skills(), {Skill::Backflip, Skill::Sideflip});
+  EXPECT_TRUE(s->skill_available(Skill::Jump));
+  for (Skill skill : {Skill::Backflip, Skill::Sideflip}) {
+    EXPECT_FALSE(s->skill_available(skill)) << skill_name(skill);
+    try {
+      s->request_skill(skill, std::nullopt);
+      ADD_FAILURE() << skill_name(skill) << " was accepted by a policy without it";
+    } catch (const Unavailable& e) {
+      EXPECT_NE(std::string(e.what()).find(skill_name(skill)), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(s->request_skill(Skill::Backflip, 5.0), std::invalid_argument);  // range checked first
+}
+
 TEST(Session, SkillsFromThePolicyAreExactlyThoseThePolicyHas) {
-  SessionOptions options;
-  options.skills.from_policy = true;
+  SessionOptions options = policy_skills();
   options.skills.available = {Skill::Backflip, Skill::Sideflip};  // replaced by what the policy says
-  options.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
   auto s = make_session(options);
   EngineConfig engine = load_engine_config(project_root());
   Policy policy(policy_config_for(engine));
   for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
     EXPECT_EQ(s->skill_available(skill), policy.skill_available(skill)) << skill_name(skill);
-  EXPECT_TRUE(s->skill_available(Skill::Jump));  // the running jump is in every policy since Policy II
+  EXPECT_TRUE(s->skill_available(Skill::Jump));      // the running jump is in every policy since Policy II
+  EXPECT_TRUE(s->skill_available(Skill::Backflip));  // configs/skills/backflip.json ships
+  EXPECT_NO_THROW(s->request_skill(Skill::Backflip, std::nullopt));
+
+  options.skills.available = {Skill::Backflip, Skill::Sideflip};
+  auto without_sideflip = make_session(options, {Skill::Sideflip});
+  EXPECT_TRUE(without_sideflip->skill_available(Skill::Backflip));
+  EXPECT_FALSE(without_sideflip->skill_available(Skill::Sideflip));
 }
 
 TEST(Session, SkillRequestsReachThePolicyHookWhenOneIsGiven) {
@@ -286,7 +319,21 @@ TEST(Session, BadScenariosAreRefusedNamingTheKey) {
             std::string::npos);
   EXPECT_NE(message({{"seed", 1}, {"events", {{{"type", "command"}}}}}).find("events[0].t"), std::string::npos);
   EXPECT_NE(message({{"seed", 1}, {"events", {{{"t", 1}, {"type", "jump"}, {"skill", "backflip"}}}}}).find("available"),
-            std::string::npos);
+            std::string::npos);  // this session has no skill hook: no skill at all
+}
+
+TEST(Session, ScenarioSkillEventsAreCheckedAgainstThePolicysSkills) {
+  auto s = make_session(policy_skills(), {Skill::Sideflip});
+  const nlohmann::json backflip = {{"seed", 1}, {"events", {{{"t", 1}, {"type", "jump"}, {"skill", "backflip"}}}}};
+  const nlohmann::json sideflip = {{"seed", 1}, {"events", {{{"t", 1}, {"type", "jump"}, {"skill", "sideflip"}}}}};
+  EXPECT_NO_THROW(s->load_scenario(backflip));  // the shipped backflip
+  try {
+    s->load_scenario(sideflip);
+    ADD_FAILURE() << "a sideflip event was accepted by a policy without the sideflip";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sideflip"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("available"), std::string::npos) << e.what();
+  }
 }
 
 // Many threads throw good, odd and bad requests at once; the sim thread keeps stepping.

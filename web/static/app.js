@@ -294,6 +294,7 @@ function applyState(s) {
     b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` : `${b.dataset.skill}: not available yet — the policy has no such skill in this version`;
   }
   showRecording(s.recording || {});
+  showSaveLast(s.save_last || {});
   $('pause').textContent = s.paused ? 'resume' : 'pause';
   if (document.activeElement !== $('speed')) $('speed').value = String(s.speed);
   staticNotes = s.notes || [];
@@ -339,6 +340,85 @@ async function toggleRecording() {
   const r = inspector.recording || {};
   const res = await post('/api/record', { action: r.recording ? 'stop' : 'start' });
   if (res.ok) showRecording(res.body.recording ? { ...r, available: true, recording: true, duration: 0 } : { available: true, recording: false, last: res.body });
+}
+
+// "Save the last 20 s": the server re-renders its buffer of recent states into an MP4 (off the sim
+// thread); the button follows its progress and a link offers the finished clip.
+function showSaveLast(c) {
+  const b = $('save-last');
+  inspector.saveLast = c;
+  document.body.dataset.saving = c.busy ? '1' : '0';
+  b.disabled = !c.available || !!c.busy;
+  b.textContent = c.busy ? `saving… ${c.frames_done || 0}/${c.frames_total || 0} frames` : `save the last ${c.max_seconds || 20} s (MP4)`;
+  b.title = !c.available ? 'no renderer in this server: nothing to render'
+    : `re-render the last ${c.max_seconds || 20} s of sim time into an MP4 (${(c.buffered || 0).toFixed(1)} s buffered); the sim runs on meanwhile`;
+  $('save-last-status').textContent = c.error ? `save the last seconds: ${c.error}` : '';
+  const link = $('last-link');
+  if (c.last) {
+    link.href = c.last.url;
+    link.download = `set-inspector-last-${c.last.number}.mp4`;
+    link.textContent = `download the last ${c.last.duration.toFixed(1)} s (${(c.last.bytes / 1e6).toFixed(1)} MB)`;
+    link.hidden = false;
+    document.body.dataset.lastUrl = c.last.url;
+  }
+}
+
+async function saveLast() {
+  const c = inspector.saveLast || {};
+  const res = await post('/api/save_last', { seconds: c.max_seconds || 20 });
+  if (res.ok) showSaveLast({ ...c, busy: true, frames_done: 0, frames_total: res.body.frames });
+}
+
+// ---------------------------------------------------------------- the report tab
+function showView(id) {
+  for (const t of document.querySelectorAll('nav.tabs .tab')) {
+    const on = t.dataset.view === id;
+    t.setAttribute('aria-selected', on ? 'true' : 'false');
+    $(t.dataset.view).hidden = !on;
+  }
+  document.body.dataset.view = id;
+  if (id === 'report-view' && !inspector.report) loadReport();
+  if (id === 'plots-view') { for (const p of plots) p.resize(); dirty = true; }
+}
+
+// GET /api/report: report.md (drawn by markdown.js) with its figures; figures the text does not
+// show are added at the end. A missing report says why (the server's error).
+async function loadReport() {
+  const view = $('report');
+  inspector.report = { loading: true };
+  document.body.dataset.report = 'loading';
+  try {
+    const r = await fetch('/api/report');
+    const j = await r.json().catch(() => ({}));
+    if (!r.ok) {
+      view.innerHTML = '';
+      const p = document.createElement('p');
+      p.className = 'error';
+      p.textContent = `No report: ${j.error || r.status}`;
+      view.append(p);
+      $('report-meta').textContent = '';
+      inspector.report = { error: j.error || String(r.status), status: r.status };
+      document.body.dataset.report = 'missing';
+      return;
+    }
+    const figures = new Map(j.figures.map((f) => [f.name, f.url]));
+    const shown = new Set();
+    let html = window.markdownToHtml(j.markdown, (src) => {
+      if (!figures.has(src)) return null;
+      shown.add(src);
+      return figures.get(src);
+    });
+    const rest = j.figures.filter((f) => !shown.has(f.name));
+    if (rest.length) html += '<h2>More figures</h2>' + rest.map((f) => `<img src="${f.url}" alt="${f.name}">`).join('');
+    view.innerHTML = html;  // markdown.js escaped every piece of the file's text
+    $('report-meta').textContent = `${j.folder} · ${j.modified} · ${j.figures.length} figure(s)`;
+    inspector.report = { name: j.name, figures: j.figures.length, modified: j.modified };
+    document.body.dataset.report = 'shown';
+  } catch (e) {
+    inspector.report = { error: String(e) };
+    document.body.dataset.report = 'missing';
+    view.textContent = `No report: ${e}`;
+  }
 }
 
 function fillSelect(sel, values, current, disabled) {
@@ -406,6 +486,9 @@ for (const b of document.querySelectorAll('button.skill')) b.onclick = () => ski
 for (const b of document.querySelectorAll('button.push')) b.onclick = () => push(b.dataset.dir);
 $('pause').onclick = togglePause;
 $('record').onclick = toggleRecording;
+$('save-last').onclick = saveLast;
+for (const t of document.querySelectorAll('nav.tabs .tab')) t.onclick = () => showView(t.dataset.view);
+$('report-reload').onclick = loadReport;
 $('step').onclick = () => post('/api/sim', { action: 'step', value: 1 });
 $('speed').onchange = () => post('/api/sim', { action: 'speed', value: +$('speed').value });
 $('reset').onclick = async () => {
@@ -469,3 +552,4 @@ connectEvents();
 connectVideo();
 pollState();
 requestAnimationFrame(frame);
+if (location.hash === '#report') showView('report-view');
