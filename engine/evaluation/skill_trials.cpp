@@ -29,18 +29,30 @@ bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double he
   return in_locomotion && rotated && std::abs(heading_change) <= 20.0 * M_PI / 180.0;
 }
 
+namespace {
+
+// Both trials' run-up: a running speed drawn from [0.5, 1.5] m/s and an apex target from the
+// skill's range; returns the request time, drawn from [2.5, 4.0] s.
+double start_running(Episode& episode, Skill skill, Rng& rng) {
+  Command c;
+  c.vx = rng.uniform(0.5, 1.5);
+  const auto range = episode.policy().height_range(skill);
+  c.jump_height = rng.uniform(range[0], range[1]);
+  episode.set_command(c);
+  return rng.uniform(2.5, 4.0);
+}
+
+}  // namespace
+
 SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
   Episode episode(setup.engine, setup.policy);
   episode.add_builtin_estimator(setup.estimator);
   episode.reset(seed);
   Rng rng(derive_seed("skill-trial", seed, 0));
   SkillTrialResult r;
-  Command c;
-  c.vx = r.speed = rng.uniform(0.5, 1.5);
-  const auto range = episode.policy().height_range(skill);
-  c.jump_height = r.target = rng.uniform(range[0], range[1]);
-  episode.set_command(c);
-  const double request_time = rng.uniform(2.5, 4.0);
+  const double request_time = start_running(episode, skill, rng);
+  r.speed = episode.command().vx;
+  r.target = episode.command().jump_height;
   const Sim& sim = episode.sim();
   while (sim.time() < request_time) {
     episode.tick();
@@ -81,12 +93,7 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
   episode.add_builtin_estimator(setup.estimator);
   episode.reset(seed);
   Rng rng(derive_seed("failed-flip-trial", seed, 0));
-  Command c;
-  c.vx = rng.uniform(0.5, 1.5);
-  const auto range = episode.policy().height_range(skill);
-  c.jump_height = rng.uniform(range[0], range[1]);
-  episode.set_command(c);
-  const double request_time = rng.uniform(2.5, 4.0);
+  const double request_time = start_running(episode, skill, rng);
   Sim& sim = episode.sim();
   FailedFlipResult r;
   while (sim.time() < request_time) episode.tick();
