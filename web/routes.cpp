@@ -290,7 +290,7 @@ const std::vector<Route>& routes() {
   };
   static const std::vector<Route> table = [] {  // with the routes of their own files
     std::vector<Route> all = core;
-    for (const auto* more : {&save_last_routes(), &report_routes()}) all.insert(all.end(), more->begin(), more->end());
+    for (const auto* more : {&save_last_routes(), &report_routes(), &attention_routes()}) all.insert(all.end(), more->begin(), more->end());
     return all;
   }();
   return table;

@@ -54,6 +54,8 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
       missing_estimators_.push_back(name);
       continue;
     }
+    if (const auto* set_estimator = dynamic_cast<const SetEstimator*>(e.get()))
+      set_estimators_.emplace_back(static_cast<int>(estimator_names_.size()), set_estimator);
     auto timed = std::make_unique<TimedEstimator>(std::move(e));
     latency_slots_.push_back(timed->latency_slot());
     estimator_names_.push_back(name);
@@ -77,6 +79,13 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
     for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
       if (episode_->policy().skill_available(s)) options_.skills.available.push_back(s);
   }
+  size_t attention_floats = 0, longest_name = 0;
+  for (const auto& [index, estimator] : set_estimators_) {
+    attention_floats = std::max(attention_floats, estimator->last_attention().weights.size());
+    longest_name = std::max(longest_name, estimator_names_[index].size());
+  }
+  attention_.snapshot.weights.reserve(attention_floats);  // the tick copies into these, never grows them
+  attention_.estimator.reserve(longest_name);
   history_ = std::make_unique<StateHistory>(model_->nq, options_.history_fps, options_.history_seconds);
   history_frame_.qpos.assign(static_cast<size_t>(model_->nq), 0.0);
   reset_episode(options_.seed);
@@ -357,6 +366,7 @@ void Session::reset_episode(uint64_t seed) {
     samples_.clear();
     scenario_events_ = nlohmann::json::array();
     scenario_driver_ = estimator_names_[episode_->driver()];
+    attention_.snapshot.tokens = 0;  // the estimators start a fresh window
   }
   anchor_pacing();
   rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
@@ -427,7 +437,15 @@ void Session::tick_once() {
       std::lock_guard lock(queue_mutex_);
       s.applied_request = applied_id_;
     }
+    const std::pair<int, const SetEstimator*>* watched = nullptr;  // the driver if a SET, else the first
+    for (const auto& entry : set_estimators_)
+      if (!watched || entry.first == s.driver) watched = &entry;
     std::lock_guard lock(out_mutex_);
+    if (watched) {
+      attention_.estimator = estimator_names_[watched->first];
+      attention_.time = s.time;
+      attention_.snapshot = watched->second->last_attention();
+    }
     s.seq = ++sample_seq_;
     samples_.push_back(std::move(s));
     while (samples_.size() > options_.telemetry_capacity) samples_.pop_front();
@@ -515,6 +533,12 @@ uint64_t Session::wait_samples(uint64_t after_seq, std::chrono::milliseconds tim
 PoseSnapshot Session::pose() const {
   std::lock_guard lock(out_mutex_);
   return pose_;
+}
+
+std::optional<AttentionReading> Session::attention() const {
+  if (set_estimators_.empty()) return std::nullopt;
+  std::lock_guard lock(out_mutex_);
+  return attention_;
 }
 
 uint64_t Session::wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const {

@@ -24,6 +24,7 @@
 #include "engine/session/frame_slot.h"
 #include "engine/session/requests.h"
 #include "engine/session/state_history.h"
+#include "estimator/set/set_inference.h"
 
 namespace set::session {
 
@@ -78,6 +79,13 @@ struct SessionStatus {
   double scenario_time = 0;  // s since the episode began (the scenario's clock)
 };
 
+// A SET estimator's attention (its last o_t query, per block and head) at its latest tick.
+struct AttentionReading {
+  std::string estimator;  // its name in estimator_names()
+  double time = 0;        // s, episode time of that tick
+  AttentionSnapshot snapshot;
+};
+
 struct PoseSnapshot {
   uint64_t seq = 0;  // increments every tick
   double time = 0;
@@ -129,6 +137,8 @@ class Session {
   // Waits until a row with seq > after_seq exists (or the timeout, or stop); returns the newest seq.
   uint64_t wait_samples(uint64_t after_seq, std::chrono::milliseconds timeout) const;
   PoseSnapshot pose() const;
+  // The attention of the driver if it is a SET, else of the first SET loaded; nullopt with no SET.
+  std::optional<AttentionReading> attention() const;
   // Waits until a pose with seq > after_seq exists (or the timeout, or stop); returns the newest seq.
   uint64_t wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const;
   // The live session so far (since the last reset) as a scenario: seed plus timed events.
@@ -171,6 +181,7 @@ class Session {
   std::vector<std::string> estimator_names_, missing_estimators_;
   std::vector<double*> latency_slots_;  // each estimator wrapper's last update() time, µs
   std::vector<double> latency_us_;
+  std::vector<std::pair<int, const SetEstimator*>> set_estimators_;  // (index, estimator) of each SET
   CommandRange command_range_;
   bool randomization_ = true;
 
@@ -205,6 +216,7 @@ class Session {
   uint64_t sample_seq_ = 0;
   SessionStatus status_;
   PoseSnapshot pose_;
+  AttentionReading attention_;  // copied at each estimator tick into buffers sized once
   nlohmann::json scenario_events_ = nlohmann::json::array();
   std::string scenario_driver_;
 

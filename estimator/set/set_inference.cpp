@@ -69,6 +69,10 @@ SetEstimator::SetEstimator(const SetModelFile& model, std::string name)
   scores_.assign(T, 0.f);
   out_.assign(pd, 0.f);
   obs_in_.assign(od, 0.f);
+  attention_.blocks = config_.blocks;
+  attention_.heads = config_.heads;
+  attention_.capacity = T;
+  attention_.weights.assign(static_cast<size_t>(config_.blocks) * config_.heads * T, 0.f);
 }
 
 std::unique_ptr<SetEstimator> SetEstimator::load(const std::filesystem::path& file, std::string name) {
@@ -83,17 +87,19 @@ std::unique_ptr<SetEstimator> SetEstimator::load(const std::filesystem::path& fi
 void SetEstimator::reset() {
   newest_ = -1;
   steps_ = 0;
+  attention_.tokens = 0;
+  std::fill(attention_.weights.begin(), attention_.weights.end(), 0.f);
 }
 
 size_t SetEstimator::buffer_capacity() const {
   size_t n = 0;
   for (const auto* v : {&obs_ring_, &priv_ring_, &obs_win_, &priv_win_, &eo_, &ep_, &x_, &a_, &qkv_, &y_, &tmp_,
-                        &hidden_, &scores_, &out_, &obs_in_})
+                        &hidden_, &scores_, &out_, &obs_in_, &attention_.weights})
     n += v->capacity();
   return n;
 }
 
-void SetEstimator::attention_row(int i, int T, float* y_row) {
+void SetEstimator::attention_row(int i, float* y_row, float* keep) {
   const int d = config_.d_model, hd = config_.head_dim(), d3 = 3 * d;
   const float scale = 1.f / std::sqrt(static_cast<float>(hd));
   for (int h = 0; h < config_.heads; ++h) {
@@ -114,9 +120,12 @@ void SetEstimator::attention_row(int i, int T, float* y_row) {
       const float p = scores_[j] / sum;
       const float* v = qkv_.data() + static_cast<size_t>(j) * d3 + 2 * d + h * hd;
       for (int e = 0; e < hd; ++e) y[e] += p * v[e];
+      if (keep) keep[static_cast<size_t>(h) * attention_.capacity + j] = p;
     }
+    if (keep)  // tokens after the query (masked, or not in a window that is still filling)
+      std::fill(keep + static_cast<size_t>(h) * attention_.capacity + i + 1,
+                keep + static_cast<size_t>(h + 1) * attention_.capacity, 0.f);
   }
-  (void)T;
 }
 
 void SetEstimator::update_normalized(const float* obs, float* priv_out) {
@@ -155,7 +164,8 @@ void SetEstimator::update_normalized(const float* obs, float* priv_out) {
     } else {
       kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt, 3 * d, b.qkv.b, 3 * d, qkv_.data(), 3 * d);
     }
-    for (int i = first; i < T; ++i) attention_row(i, T, &y_[static_cast<size_t>(i) * d]);
+    float* keep = attention_.weights.data() + static_cast<size_t>(l) * config_.heads * attention_.capacity;
+    for (int i = first; i < T; ++i) attention_row(i, &y_[static_cast<size_t>(i) * d], i == T - 1 ? keep : nullptr);
     float* xr = x + static_cast<size_t>(first) * d;
     kernels::matmul_bias(&y_[static_cast<size_t>(first) * d], rows, d, d, b.proj.wt, d, b.proj.b, d, tmp_.data(), d);
     for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
@@ -165,6 +175,7 @@ void SetEstimator::update_normalized(const float* obs, float* priv_out) {
     kernels::matmul_bias(hidden_.data(), rows, 4 * d, 4 * d, b.mproj.wt, d, b.mproj.b, d, tmp_.data(), d);
     for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
   }
+  attention_.tokens = T;
   // Head at the o_t token (the last row).
   float* xl = x + static_cast<size_t>(T - 1) * d;
   kernels::layer_norm(xl, lnf_g_, lnf_b_, d, a_.data());

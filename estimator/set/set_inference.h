@@ -9,6 +9,7 @@
 // window (0 = oldest), as in training.
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,20 @@
 #include "estimator/set/set_model.h"
 
 namespace set {
+
+// The attention weights of the last o_t query token (the row the estimate is read from), per
+// block and head, as the latest update() computed them. Buffer sized once: (blocks, heads, 2H).
+struct AttentionSnapshot {
+  int blocks = 0, heads = 0;
+  int capacity = 0;  // 2H columns per (block, head)
+  int tokens = 0;    // tokens in the latest window (2n - 1: o_1, o'_1, ..., o_n); 0 before the first tick
+  std::vector<float> weights;  // (blocks, heads, capacity); 0 at and past `tokens`
+
+  // Weights of one head over the window's tokens (sums to 1; `tokens` long).
+  std::span<const float> row(int block, int head) const {
+    return {weights.data() + (static_cast<size_t>(block) * heads + head) * capacity, static_cast<size_t>(tokens)};
+  }
+};
 
 class SetEstimator : public Estimator {
  public:
@@ -36,6 +51,8 @@ class SetEstimator : public Estimator {
   int window_steps() const { return steps_; }
   // Sum of the capacities of all working buffers, in floats (constant after construction).
   size_t buffer_capacity() const;
+  // The last o_t query's attention, filled by every update() (no second pass, no allocation).
+  const AttentionSnapshot& last_attention() const { return attention_; }
 
  private:
   struct LinearT {  // a Linear layer's weight, transposed to (in, out), and its bias
@@ -47,7 +64,8 @@ class SetEstimator : public Estimator {
     LinearT qkv, proj, fc, mproj;
   };
   LinearT transposed(size_t w_offset, size_t b_offset, int out, int in);
-  void attention_row(int i, int T, float* y_row);  // causal attention of token i over tokens 0..i
+  // Causal attention of token i over tokens 0..i; keep (heads, 2H), when given, receives its weights.
+  void attention_row(int i, float* y_row, float* keep = nullptr);
 
   SetConfig config_;
   Normalization norm_;
@@ -63,6 +81,7 @@ class SetEstimator : public Estimator {
   int newest_ = -1, steps_ = 0;
   // Working buffers, sized for 2H tokens.
   std::vector<float> obs_win_, priv_win_, eo_, ep_, x_, a_, qkv_, y_, tmp_, hidden_, scores_, out_, obs_in_;
+  AttentionSnapshot attention_;
 };
 
 }  // namespace set

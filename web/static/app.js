@@ -553,3 +553,4 @@ connectVideo();
 pollState();
 requestAnimationFrame(frame);
 if (location.hash === '#report') showView('report-view');
+if (location.hash === '#attention') showView('attention-view');

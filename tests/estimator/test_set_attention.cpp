@@ -1,0 +1,110 @@
+// SetEstimator::last_attention(): the last o_t query's attention weights, per block and head, as
+// the tick's own forward pass computed them (equal to the training forward's softmax), allocated
+// once.
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "estimator/set/set_forward.h"
+#include "estimator/set/set_inference.h"
+#include "malloc_counter.h"
+
+using namespace set;
+
+namespace {
+
+SetModelFile small_model(int d, int heads, int blocks, int H, uint64_t seed) {
+  SetModelFile m;
+  m.config.d_model = d;
+  m.config.heads = heads;
+  m.config.blocks = blocks;
+  m.config.context = H;
+  SetLayout L = make_set_layout(m.config);
+  Rng rng(seed);
+  for (const auto& t : L.params.tensors())
+    for (size_t i = 0; i < t.count; ++i) {
+      bool gain = t.name.find("ln") != std::string::npos && t.name.ends_with(".weight");
+      m.params.push_back(static_cast<float>((gain ? 1.0 : 0.0) + 0.3 * rng.normal()));
+    }
+  m.normalization.obs_mean.assign(kObsDim, 0.f);
+  m.normalization.obs_std.assign(kObsDim, 1.f);
+  m.normalization.priv_mean.assign(kPrivDim, 0.f);
+  m.normalization.priv_std.assign(kPrivDim, 1.f);
+  return m;
+}
+
+}  // namespace
+
+TEST(SetAttention, SnapshotIsAllocatedOnceWithBlocksHeadsAndTwoHColumns) {
+  SetEstimator est(small_model(16, 2, 3, 5, 1));
+  const AttentionSnapshot& a = est.last_attention();
+  EXPECT_EQ(a.blocks, 3);
+  EXPECT_EQ(a.heads, 2);
+  EXPECT_EQ(a.capacity, 10);
+  EXPECT_EQ(a.tokens, 0);
+  EXPECT_EQ(a.weights.size(), 3u * 2u * 10u);
+}
+
+TEST(SetAttention, EachHeadSumsToOneMasksTheFutureAndEqualsTheTrainingSoftmax) {
+  const int H = 5, blocks = 3, heads = 4;
+  SetModelFile m = small_model(32, heads, blocks, H, 7);
+  SetEstimator est(m);
+  SetLayout L = make_set_layout(m.config);
+  std::vector<double> params(m.params.begin(), m.params.end());
+  Rng rng(11);
+  std::vector<std::vector<float>> obs, out;
+  const float* data = est.last_attention().weights.data();
+  for (int t = 0; t < 2 * H + 2; ++t) {  // while the window fills, then while it slides
+    obs.emplace_back(kObsDim);
+    for (float& v : obs.back()) v = static_cast<float>(rng.normal());
+    out.emplace_back(kPrivDim);
+    est.update_normalized(obs.back().data(), out.back().data());
+    const AttentionSnapshot& a = est.last_attention();
+    ASSERT_EQ(a.weights.data(), data) << "the buffer moved";
+    const int n = std::min(t + 1, H);
+    ASSERT_EQ(a.tokens, 2 * n - 1);
+    // The training forward pass on the same window keeps every softmax row: (heads * 2n, 2n).
+    std::vector<double> wo, wp;
+    for (int s = t - n + 1; s <= t; ++s) {
+      wo.insert(wo.end(), obs[s].begin(), obs[s].end());
+      wp.insert(wp.end(), out[s].begin(), out[s].end());
+    }
+    SetCache<double> cache;
+    set_forward<double>(m.config, L, params.data(), {1, n, wo.data(), wp.data(), nullptr}, 0.0, 0, cache);
+    const int T2 = 2 * n, query = 2 * n - 2;  // the o_n token
+    for (int l = 0; l < blocks; ++l)
+      for (int h = 0; h < heads; ++h) {
+        std::span<const float> row = a.row(l, h);
+        ASSERT_EQ(row.size(), static_cast<size_t>(a.tokens));
+        EXPECT_NEAR(std::accumulate(row.begin(), row.end(), 0.0), 1.0, 1e-5) << "tick " << t << " block " << l;
+        const float* full = a.weights.data() + (static_cast<size_t>(l) * heads + h) * a.capacity;
+        for (int j = a.tokens; j < a.capacity; ++j) EXPECT_EQ(full[j], 0.f) << "masked token " << j;
+        for (int j = 0; j < a.tokens; ++j) {
+          EXPECT_GE(row[j], 0.f);
+          EXPECT_NEAR(row[j], cache.blocks[l].att(h * T2 + query, j), 1e-5)
+              << "tick " << t << " block " << l << " head " << h << " token " << j;
+        }
+      }
+  }
+}
+
+TEST(SetAttention, FilledPerTickWithoutAllocationAndClearedByReset) {
+  SetEstimator est(small_model(64, 4, 6, 20, 3));
+  Observation o;
+  ImuExtension imu;
+  Rng rng(4);
+  size_t allocations = 0;
+  {
+    test::MallocCounter counter;
+    for (int t = 0; t < 25; ++t) {
+      for (double& v : o.values) v = rng.normal();
+      est.update(o, imu);
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(est.last_attention().tokens, 39);
+  est.reset();
+  EXPECT_EQ(est.last_attention().tokens, 0);
+  for (float w : est.last_attention().weights) EXPECT_EQ(w, 0.f);
+}
