@@ -185,13 +185,14 @@ int eval(const Argv& argv) {
   setup.policy = policy_config_for(setup.engine);
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;
+    const Policy policy(setup.policy);  // which skills the configs give it
     for (const auto& wanted : split_list(args.str("skills"))) {
       const Skill skill = wanted == "jump"       ? Skill::Jump
                           : wanted == "backflip" ? Skill::Backflip
                           : wanted == "sideflip" ? Skill::Sideflip
                                                      : Skill::None;
       if (skill == Skill::None) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
-      if (!Policy(setup.policy).skill_available(skill)) {
+      if (!policy.skill_available(skill)) {
         std::cerr << "set-inspector eval: skipping " << wanted << ": configs/skills/" << wanted
                   << ".json does not exist\n";
         continue;

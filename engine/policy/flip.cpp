@@ -114,33 +114,33 @@ bool Flip::ground_is_near(const RobotView& view) const {
 
 JointTargets Flip::run(const PolicyTick& tick) {
   const RobotView& view = tick.view;
-  now_ = tick.time_in_state;
-  const double t = now_ - phase_start_;
+  const double now = tick.time_in_state;
+  const double t = now - phase_start_;
   turned_ += config_.direction * view.omega[config_.axis] * tick.dt;
   heading_change_ += view.omega.dot(-view.gravity) * tick.dt;  // about the world vertical
-  if (view.height >= target_height_ || now_ >= 1.0) jump_signal_ = false;
+  if (view.height >= target_height_ || now >= 1.0) jump_signal_ = false;
   switch (phase_) {
     case Phase::Step:
-      if (t >= config_.step_time) begin(Phase::Crouch, now_);
+      if (t >= config_.step_time) begin(Phase::Crouch, now);
       return step(view, std::clamp(t / std::max(config_.step_time, 1e-3), 0.0, 1.0));
     case Phase::Crouch:
-      if (t >= config_.crouch_time) begin(Phase::Push, now_);
+      if (t >= config_.crouch_time) begin(Phase::Push, now);
       return pose(&FlipGroup::crouch, config_.pose_kp, config_.pose_kd);
     case Phase::Push:
-      if (t >= config_.push_time) begin(Phase::Flight, now_);
+      if (t >= config_.push_time) begin(Phase::Flight, now);
       return push(t / config_.push_time);
     case Phase::Flight: {
       if (!opened_ && (turned_ >= config_.open_turn || ground_is_near(view))) opened_ = true;
       const bool falling = view.vertical_velocity < 0;
       if (t >= config_.max_flight_time || (opened_ && falling && view.height <= config_.touchdown_height)) {
         jump_signal_ = false;
-        begin(Phase::Land, now_);
+        begin(Phase::Land, now);
       }
       if (!opened_) return pose(&FlipGroup::tuck, config_.tuck_kp, config_.tuck_kd);
       return pose(&FlipGroup::land, config_.land_kp, config_.land_kd);
     }
     case Phase::Land:
-      if (t >= config_.landing_time) begin(Phase::Done, now_);
+      if (t >= config_.landing_time) begin(Phase::Done, now);
       return pose(&FlipGroup::land, config_.land_kp, config_.land_kd);
     case Phase::Done:
       break;

@@ -45,7 +45,7 @@ class Flip : public SkillState {
   FlipConfig config_;
   BalanceController balance_;
   Phase phase_ = Phase::Crouch;
-  double phase_start_ = 0, now_ = 0, target_height_ = 0.45;
+  double phase_start_ = 0, target_height_ = 0.45;
   bool jump_signal_ = false, opened_ = false;
   double heading_change_ = 0, turned_ = 0;
   std::array<bool, kNumLegs> planted_{true, true, true, true};  // the trot pair that touched down

@@ -13,6 +13,7 @@
 
 #include "engine/render/renderer.h"
 #include "engine/video/history_render.h"
+#include "engine/video/output_folder.h"
 
 namespace set::video {
 
@@ -42,22 +43,9 @@ LastSecondsSaver::~LastSecondsSaver() {
 
 std::filesystem::path LastSecondsSaver::folder() {
   if (!dir_.empty()) return dir_;
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!options_.dir.empty()) {
-    if (!fs::is_directory(options_.dir, ec) && !fs::create_directories(options_.dir, ec))
-      throw VideoError("folder " + options_.dir.string() + " cannot be created: " + ec.message());
-    dir_ = options_.dir;
-    return dir_;
-  }
-  static std::atomic<int> serial{0};
-  fs::path base = fs::temp_directory_path(ec);
-  if (ec) throw VideoError("no temporary folder for the clips: " + ec.message());
-  fs::path dir = base / ("set-inspector-last-" + std::to_string(getpid()) + "-" + std::to_string(++serial));
-  if (!fs::create_directories(dir, ec))
-    throw VideoError("folder " + dir.string() + " cannot be created: " + (ec ? ec.message() : "it exists already"));
-  dir_ = dir;
-  made_dir_ = true;
+  const OutputFolder made = make_output_folder(options_.dir, "set-inspector-last", "folder", "the clips");
+  dir_ = made.path;
+  made_dir_ = made.owned;
   return dir_;
 }
 

@@ -1,9 +1,8 @@
 #include "engine/video/session_recorder.h"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <ctime>
+
+#include "engine/video/output_folder.h"
 
 namespace set::video {
 
@@ -23,23 +22,9 @@ SessionRecorder::~SessionRecorder() {
 
 std::filesystem::path SessionRecorder::folder() {
   if (!dir_.empty()) return dir_;
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!options_.dir.empty()) {
-    if (!fs::is_directory(options_.dir, ec) && !fs::create_directories(options_.dir, ec))
-      throw VideoError("recording folder " + options_.dir.string() + " cannot be created: " + ec.message());
-    dir_ = options_.dir;
-    return dir_;
-  }
-  static std::atomic<int> serial{0};
-  fs::path base = fs::temp_directory_path(ec);
-  if (ec) throw VideoError("no temporary folder for recordings: " + ec.message());
-  fs::path dir = base / ("set-inspector-recordings-" + std::to_string(getpid()) + "-" + std::to_string(++serial));
-  if (!fs::create_directories(dir, ec))
-    throw VideoError("recording folder " + dir.string() +
-                     " cannot be created: " + (ec ? ec.message() : "it exists already"));
-  dir_ = dir;
-  made_dir_ = true;
+  const OutputFolder made = make_output_folder(options_.dir, "set-inspector-recordings", "recording folder", "recordings");
+  dir_ = made.path;
+  made_dir_ = made.owned;
   return dir_;
 }
 
