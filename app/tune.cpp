@@ -10,7 +10,9 @@
 #include "common/paths.h"
 #include "engine/episode.h"
 #include "engine/tuning/cem.h"
+#include "engine/collect/training_data.h"
 #include "engine/tuning/flip_objective.h"
+#include "engine/tuning/kf_objective.h"
 #include "engine/tuning/recover_objective.h"
 
 namespace set::app {
@@ -62,6 +64,51 @@ int tune_flip(const std::string& name, const CemOptions& options, int trials, co
   return 0;
 }
 
+// The Kalman filter's noise and trust settings, on the validation episodes of the datasets.
+int tune_kf(const std::string& data, const CemOptions& options, const std::filesystem::path& out) {
+  if (data.empty()) throw cli::UsageError("tune --estimator kf needs --data DIR[,DIR...] (truth-driven datasets)");
+  std::vector<KfTuningData> sets;
+  for (const auto& dir : split_list(data, "--data")) sets.push_back(load_kf_tuning_data(dir));
+  const std::filesystem::path shipped = default_root() / "configs/estimators/kf.json";
+  const KfConfig start = std::filesystem::exists(out) ? KfConfig::read(out) : KfConfig::read(shipped);
+  auto report = [&](const char* what, const KfScore& s) {
+    std::printf("tune kf: %s cost %.3f (h / 10 mm + v / 0.1 m/s, summed)\n", what, s.cost);
+    for (size_t i = 0; i < sets.size(); ++i)
+      std::printf("  %-40s %zu validation episodes: %s\n", sets[i].name.c_str(), sets[i].episodes.size(),
+                  format_rmse(s.per_dataset[i]).c_str());
+    std::fflush(stdout);
+  };
+  const KfScore baseline = score_kf(start, sets);
+  report("start", baseline);
+  const auto bounds = kf_bounds();
+  std::vector<double> x0 = kf_vector(start), stddev;
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    x0[i] = std::clamp(x0[i], bounds[i][0], bounds[i][1]);
+    stddev.push_back(0.15 * (bounds[i][1] - bounds[i][0]));
+  }
+  auto objective = [&](const std::vector<double>& x, int) { return -score_kf(kf_from_vector(start, x), sets).cost; };
+  auto result = cem_maximize(x0, stddev, bounds, objective, options, [](const CemIteration& it) {
+    std::printf("  iteration %3d: best cost %.3f, elite mean %.3f, best so far %.3f\n", it.iteration + 1, -it.best,
+                -it.elite_mean, -it.best_so_far);
+    std::fflush(stdout);
+  });
+  const KfConfig best = kf_from_vector(start, result.best);
+  const KfScore tuned = score_kf(best, sets);
+  if (tuned.cost >= baseline.cost) {
+    std::printf("tune kf: no candidate beat the start; %s left unchanged\n", out.c_str());
+    return 0;
+  }
+  report("tuned", tuned);
+  save_kf_config(best, out,
+                 "Linear KF baseline (MIT Cheetah-Software LinearKFPositionVelocityEstimator), tuned by `set-inspector "
+                 "tune --estimator kf --data " + data + " --iterations " + std::to_string(options.iterations) +
+                     " --population " + std::to_string(options.population) + " --seed " + std::to_string(options.seed) +
+                     "` on the validation episodes (cost " + std::to_string(baseline.cost) + " -> " +
+                     std::to_string(tuned.cost) + ").");
+  std::printf("tune kf: wrote %s\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int tune(const Argv& argv) {
@@ -74,13 +121,29 @@ int tune(const Argv& argv) {
       {"seed", "S", "tuning seed: candidates and episodes derive from it", "1"},
       {"threads", "N", "worker threads", "2"},
       {"falls-only", "", "score candidates on pushed falls only", ""},
-      {"out", "FILE", "where to write the tuned config (default: configs/skills/NAME.json)", ""},
+      {"estimator", "NAME", "kf: tune the Kalman filter's noise on the validation episodes of --data instead of a skill", ""},
+      {"data", "DIR[,DIR...]", "truth-driven datasets for --estimator kf", ""},
+      {"out", "FILE", "where to write the tuned config (default: configs/skills/NAME.json; kf: configs/estimators/kf.json)", ""},
   };
   cli::Args args(flags, argv);
   if (args.help()) {
     std::cout << cli::usage("tune", "Tune a skill's keyframes offline with the cross-entropy method, truth driving\n"
-                                    "with sensor noise and randomization on. Deterministic for a seed.", flags);
+                                    "with sensor noise and randomization on; or, with --estimator kf, the Kalman\n"
+                                    "filter's noise settings on the validation episodes of datasets. Deterministic for a seed.", flags);
     return 0;
+  }
+  CemOptions options;
+  options.iterations = static_cast<int>(args.integer("iterations", 1, 1000));
+  options.population = static_cast<int>(args.integer("population", 2, 1000));
+  options.elites = std::min(options.population, static_cast<int>(args.integer("elites", 1, 1000)));
+  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  const std::string estimator = args.str("estimator");
+  if (!estimator.empty()) {
+    if (estimator != "kf")
+      throw cli::UsageError("--estimator '" + estimator + "': only kf is tuned here (set and mlp are trained: set-inspector train)");
+    return tune_kf(args.str("data"), options,
+                   args.str("out").empty() ? default_root() / "configs/estimators/kf.json" : std::filesystem::path(args.str("out")));
   }
   std::string skill = args.str("skill");
   if (skill == "jump") {
@@ -90,12 +153,6 @@ int tune(const Argv& argv) {
   }
   if (skill != "recover" && skill != "backflip" && skill != "sideflip")
     throw cli::UsageError("unknown --skill '" + skill + "' (recover, backflip, sideflip)");
-  CemOptions options;
-  options.iterations = static_cast<int>(args.integer("iterations", 1, 1000));
-  options.population = static_cast<int>(args.integer("population", 2, 1000));
-  options.elites = std::min(options.population, static_cast<int>(args.integer("elites", 1, 1000)));
-  options.threads = static_cast<int>(args.integer("threads", 1, 64));
-  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
   const int trials = static_cast<int>(args.integer("trials", 1, 1000));
   const bool falls_only = args.on("falls-only");
   std::filesystem::path out = args.str("out").empty() ? default_root() / ("configs/skills/" + skill + ".json")

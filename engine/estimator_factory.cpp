@@ -24,6 +24,11 @@ const std::vector<std::string>& weight_tasks() {
   return tasks;
 }
 
+const std::vector<std::string>& ablation_variants() {
+  static const std::vector<std::string> variants = {"walk-1e4", "walk-h1", "jump-nocmd"};
+  return variants;
+}
+
 bool is_builtin_estimator(const std::string& name) { return name == "truth" || name == "none"; }
 bool is_learned_kind(const std::string& kind) { return kind == "set" || kind == "set-tf" || kind == "mlp"; }
 
@@ -45,8 +50,11 @@ EstimatorName parse_estimator_name(const std::string& name) {
   n.task = name.substr(colon + 1);
   if (!is_learned_kind(n.kind)) throw EstimatorError("estimator '" + n.kind + "' has no weight variants (got '" + name + "')");
   const auto& tasks = weight_tasks();
-  if (std::find(tasks.begin(), tasks.end(), n.task) == tasks.end())
-    throw EstimatorError("unknown task '" + n.task + "' in estimator '" + name + "' (" + join(tasks) + ")");
+  const auto& ablations = ablation_variants();
+  if (std::find(tasks.begin(), tasks.end(), n.task) == tasks.end() &&
+      std::find(ablations.begin(), ablations.end(), n.task) == ablations.end())
+    throw EstimatorError("unknown task '" + n.task + "' in estimator '" + name + "' (" + join(tasks) +
+                         "; ablations: " + join(ablations) + ")");
   return n;
 }
 
@@ -56,8 +64,10 @@ fs::path weight_file(const fs::path& root, const std::string& kind, const std::s
 
 std::vector<std::string> available_estimators(const fs::path& root) {
   std::vector<std::string> names = {"truth", "none", "kf"};
+  std::vector<std::string> variants = weight_tasks();
+  variants.insert(variants.end(), ablation_variants().begin(), ablation_variants().end());
   for (const std::string kind : {"set", "set-tf", "mlp"})
-    for (const auto& task : weight_tasks()) {
+    for (const auto& task : variants) {
       std::error_code ec;
       if (fs::is_regular_file(weight_file(root, kind, task), ec)) names.push_back(kind + ":" + task);
     }

@@ -36,6 +36,10 @@ bool is_builtin_estimator(const std::string& name);  // truth | none
 bool is_learned_kind(const std::string& kind);       // set | set-tf | mlp
 const std::vector<std::string>& estimator_kinds();   // every kind, in the order above
 const std::vector<std::string>& weight_tasks();      // walk, jump, backflip, sideflip, all
+// The ablations' variants (the paper's Table I and our leak check): walk-1e4 (a tenth of the walk
+// data), walk-h1 (context H = 1), jump-nocmd (trained without o's cmd inputs). Named like a task:
+// set:walk-h1 is assets/weights/set-walk-h1.safetensors.
+const std::vector<std::string>& ablation_variants();
 
 // root/assets/weights/<kind>-<task>.safetensors
 std::filesystem::path weight_file(const std::filesystem::path& root, const std::string& kind, const std::string& task);

@@ -102,7 +102,9 @@ DatasetSplit split_by_episode(const Dataset& data, double val_fraction, double t
 }
 
 nlohmann::json Normalization::to_json() const {
-  return {{"obs_mean", obs_mean}, {"obs_std", obs_std}, {"priv_mean", priv_mean}, {"priv_std", priv_std}};
+  nlohmann::json j = {{"obs_mean", obs_mean}, {"obs_std", obs_std}, {"priv_mean", priv_mean}, {"priv_std", priv_std}};
+  if (!ignored_obs.empty()) j["ignored_obs"] = ignored_obs;
+  return j;
 }
 
 Normalization Normalization::from_json(const nlohmann::json& j, int obs_dim, int priv_dim, const std::string& where) {
@@ -128,6 +130,17 @@ Normalization Normalization::from_json(const nlohmann::json& j, int obs_dim, int
     if (!(s > 0)) throw FormatError(where + ": normalization obs_std must be positive");
   for (float s : n.priv_std)
     if (!(s > 0)) throw FormatError(where + ": normalization priv_std must be positive");
+  if (j.contains("ignored_obs")) {
+    try {
+      n.ignored_obs = j.at("ignored_obs").get<std::vector<int>>();
+    } catch (const nlohmann::json::exception& e) {
+      throw FormatError(where + ": normalization key 'ignored_obs': " + e.what());
+    }
+    for (int k : n.ignored_obs)
+      if (k < 0 || k >= obs_dim)
+        throw FormatError(where + ": normalization 'ignored_obs' holds " + std::to_string(k) + ", outside 0.." +
+                          std::to_string(obs_dim - 1));
+  }
   return n;
 }
 

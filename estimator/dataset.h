@@ -55,6 +55,16 @@ DatasetSplit split_by_episode(const Dataset& data, double val_fraction, double t
 struct Normalization {
   std::vector<float> obs_mean, obs_std;    // obs_dim
   std::vector<float> priv_mean, priv_std;  // priv_dim
+  // Inputs the model never sees: their normalized value is 0 in training and at inference (the leak
+  // check's SET without the cmd inputs). Stored as "ignored_obs"; absent = none.
+  std::vector<int> ignored_obs;
+
+  // o[k] as the model sees it.
+  float obs(int k, double x) const {
+    for (int i : ignored_obs)
+      if (i == k) return 0.0f;
+    return static_cast<float>((x - obs_mean[k]) / obs_std[k]);
+  }
 
   nlohmann::json to_json() const;
   // Throws FormatError naming `where` for missing keys or wrong lengths.

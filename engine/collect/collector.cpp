@@ -77,6 +77,14 @@ nlohmann::json observation_layout() {
   });
 }
 
+// The apex targets each available skill accepts (skill segments draw from their own skill's range).
+nlohmann::json skill_height_ranges(const PolicyConfig& p) {
+  nlohmann::json j = {{"jump", p.jump.height_range}};
+  if (p.backflip) j["backflip"] = p.backflip->height_range;
+  if (p.sideflip) j["sideflip"] = p.sideflip->height_range;
+  return j;
+}
+
 }  // namespace
 
 uint64_t collect_episode_seed(const std::string& task_flag, uint64_t seed, int index) {
@@ -114,6 +122,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
   double next_change = 0, changed_at = 0, skill_at = -1;
+  const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;
   int driver = episode.driver();
 
   const long policy_ticks = rec.planned_rows * setup.engine.sim.policy_per_estimator();
@@ -127,7 +136,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         c.vx = commands.uniform(options.skill_run_speed[0], options.skill_run_speed[1]);
         c.vy = commands.uniform(-0.2, 0.2);
         c.yaw_rate = commands.uniform(-0.3, 0.3);
-        const auto& heights = setup.policy.jump.height_range;
+        if (flip) c.vy = c.yaw_rate = 0;  // drawn all the same: the draw order stays the format's
+        const auto heights = episode.policy().height_range(skill);  // the skill's own targets
         c.jump_height = commands.uniform(heights[0], heights[1]);
       } else if (commands.uniform() >= options.zero_command_probability) {
         c.vx = commands.uniform(range.vx_lo, range.vx_hi);
@@ -137,8 +147,9 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       episode.set_command(c);
       double hold = commands.uniform(options.hold_seconds[0], options.hold_seconds[1]);
       if (skill != Skill::None) {
-        hold = std::max(hold, options.skill_segment_min);
-        skill_at = t + commands.uniform(options.skill_request_after, std::max(options.skill_request_after, hold - 1.5));
+        const double after = flip ? options.flip_request_after : options.skill_request_after;
+        hold = std::max(hold, flip ? options.flip_segment_min : options.skill_segment_min);
+        skill_at = t + commands.uniform(after, std::max(after, hold - 1.5));
       }
       changed_at = t;
       next_change = t + hold;
@@ -191,7 +202,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         ++rec.tracking_count;
       }
     }
-    if (has_fallen(episode.sim())) {
+    // A flip tilts past the fall rule's 60° on purpose: only outside a skill does tilt count.
+    if (has_fallen(episode.sim()) && episode.policy().state() != StateId::Skill) {
       rec.fell = true;
       rec.fell_at = episode.sim().time();
       break;
@@ -325,8 +337,10 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
         {"episodes", "walk only"}}},
       {"skill_segments",
        {{"run_speed", options.skill_run_speed}, {"vy", {-0.2, 0.2}}, {"yaw_rate", {-0.3, 0.3}},
-        {"height_range", setup.policy.jump.height_range}, {"request_after", options.skill_request_after},
-        {"min_seconds", options.skill_segment_min}}},
+        {"height_range", skill_height_ranges(setup.policy)}, {"request_after", options.skill_request_after},
+        {"min_seconds", options.skill_segment_min},
+        {"flips", {{"vy", 0}, {"yaw_rate", 0}, {"request_after", options.flip_request_after},
+                   {"min_seconds", options.flip_segment_min}}}}},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
       {"policy_config_hash", policy_config_hash(setup.root)},

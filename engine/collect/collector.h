@@ -41,6 +41,11 @@ struct CollectOptions {
   std::array<double, 2> skill_run_speed{0.5, 1.5};
   double skill_request_after = 1.0;
   double skill_segment_min = 2.5;          // s: skill segments last at least this long
+  // Flip segments run straight (no lateral or yaw command: a backflip with them fell in 5 of 12
+  // trials, none without) and leave the robot time to settle after the previous flip's landing
+  // (a second flip 0.7 s after a landing failed in 12 of 12).
+  double flip_request_after = 2.5;
+  double flip_segment_min = 4.5;
 };
 
 // One episode's rows and what happened in it.

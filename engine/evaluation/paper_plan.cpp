@@ -61,6 +61,16 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
       std::error_code ec;
       if (fs::exists(weight_file(root, kind, task), ec)) plan.variants.push_back(kind + ":" + task);
     }
+  for (const auto& variant : ablation_variants()) {
+    std::error_code ec;
+    if (fs::exists(weight_file(root, "set", variant), ec)) plan.ablations.push_back("set:" + variant);
+  }
+  auto ablations_of = [&](const std::string& task) {  // the ablations scored on a task's truth run
+    std::vector<std::string> names;
+    for (const auto& a : plan.ablations)
+      if (a.rfind("set:" + task + "-", 0) == 0) names.push_back(a);
+    return names;
+  };
   Policy probe(policy);
   for (const auto& task : jump_tasks()) {
     const Skill skill = task == "jump" ? Skill::Jump : task == "backflip" ? Skill::Backflip : Skill::Sideflip;
@@ -94,6 +104,8 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
   for (const auto& row : paper_drivers()) {
     ScenarioRunSpec s = spec_for("walk", "nominal");
     s.estimators = walk_estimators;
+    if (row.kind == "truth")
+      for (const auto& a : ablations_of("walk")) s.estimators.push_back(a);
     s.driver = plan.resolved.count(row.kind) ? plan.resolved[row.kind] : row.kind;
     add(s, plan.why_missing(row.kind));
   }
@@ -104,6 +116,7 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
     s.estimators = {"truth", "kf"};
     if (plan.resolved.count("set-tf")) s.estimators.push_back(plan.resolved["set-tf"]);
     for (const auto& v : plan.variants) s.estimators.push_back(v);
+    for (const auto& a : ablations_of(task)) s.estimators.push_back(a);
     s.driver = "truth";
     s.teacher_forced = true;
     add(s, plan.skill_missing[task]);

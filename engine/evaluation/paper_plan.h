@@ -24,6 +24,7 @@ struct PaperPlan {
   std::vector<std::string> notes;
   std::map<std::string, std::string> resolved;  // kind -> name, only for kinds that load
   std::vector<std::string> variants;            // set:<task>, mlp:<task> with weights
+  std::vector<std::string> ablations;           // set:walk-1e4, set:walk-h1, set:jump-nocmd with weights (shadow only)
   std::vector<std::string> all_estimators;      // everything some run loads
   std::map<std::string, std::string> skill_missing;  // task -> why (empty when the policy has it)
   // "" for kinds that resolve, else what to do: "no weights (...)"

@@ -1,5 +1,6 @@
 #include "engine/evaluation/paper_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -99,8 +100,17 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << row({d.label, name, plan.why_missing(d.kind).empty() ? "not run" : plan.why_missing(d.kind)});
     }
   }
-  out << row({"SET-1e4", "—", "no weights: train `set` on a tenth of the walk data (`collect --episodes 15`)"});
-  out << row({"SET-H1", "—", "no weights: train `set` with history H = 1 (a training config with \"history\": 1)"});
+  const std::vector<std::array<std::string, 3>> ablation_rows = {
+      {"SET-1e4", "set:walk-1e4", "no weights: train `set` on a tenth of the walk data into assets/weights/set-walk-1e4.safetensors"},
+      {"SET-H1", "set:walk-h1", "no weights: train `set` with context H = 1 into assets/weights/set-walk-h1.safetensors"}};
+  for (const auto& [label, name, why] : ablation_rows) {
+    if (walk_truth && walk_truth->shadow_rmse.count(name)) {
+      auto t = targets_of(walk_truth->shadow_rmse.at(name));
+      out << row({label, name, t[0], t[1], t[2], t[3], "shadow only", ""});
+    } else {
+      out << row({label, "—", why});
+    }
+  }
 
   // Table II.
   out << "\n## Table II: shadow RMSE on the jump tasks (truth driving, `configs/scenarios/<task>.json`)\n\n";
@@ -221,16 +231,25 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "\n## Leak check: the jump bit of o\n\n";
   out << "The jump bit (cmd[4] of o) clears when ĥ reaches the target, so it carries information about h. The check "
          "compares SET's skill-window h error with a SET trained without the cmd inputs.\n\n";
-  out << header({"task", "SET", "window h (full inputs)", "window h (without cmd inputs)"});
+  out << "Both are trained on the same jump data with the same recipe (`set:jump` and `set:jump-nocmd`, the latter "
+         "with `drop_command_inputs`: o's 5 cmd inputs are 0 for the model); shadow RMSE on the truth-driven runs.\n\n";
+  out << header({"task", "SET", "window h (full inputs)", "SET without cmd", "window h (without cmd inputs)",
+                 "whole h (full)", "whole h (without cmd)"});
   for (const auto& task : jump_tasks()) {
     const RunResult* run = find_run(result, task, "nominal", "truth");
-    const std::string name = resolved(plan, "set");
-    if (!run || !run->window_rmse.count(name)) {
-      out << row({task, name, unavailable_reason(plan, task, "nominal", "truth"), "—"});
+    const std::string full = "set:jump", blind = "set:jump-nocmd";
+    if (!run) {
+      out << row({task, full, unavailable_reason(plan, task, "nominal", "truth"), "—"});
       continue;
     }
-    out << row({task, name, format_h(run->window_rmse.at(name)[0]),
-                "needs weights trained without cmd inputs (no such training option yet)"});
+    if (!run->window_rmse.count(full) || !run->window_rmse.count(blind)) {
+      out << row({task, full, run->window_rmse.count(full) ? format_h(run->window_rmse.at(full)[0]) : "no weights", blind,
+                  run->window_rmse.count(blind) ? format_h(run->window_rmse.at(blind)[0])
+                                                : "no weights (train with a config holding \"drop_command_inputs\": true)"});
+      continue;
+    }
+    out << row({task, full, format_h(run->window_rmse.at(full)[0]), blind, format_h(run->window_rmse.at(blind)[0]),
+                format_h(run->shadow_rmse.at(full)[0]), format_h(run->shadow_rmse.at(blind)[0])});
   }
 
   out << "\n## Not available, and why\n\n";
@@ -239,7 +258,9 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << "- " << p.spec.task << " (" << p.spec.condition << ") driven by " << p.spec.driver << ": " << p.unavailable
           << "\n";
   out << "- Table I \"Implicit\" and Fig. 3 (training curves): need a learned policy; ours is model-based.\n";
-  out << "- SET-1e4, SET-H1, the `all` estimators and the leak check's SET without cmd inputs: no weights.\n";
+  for (const std::string name : {"set:walk-1e4", "set:walk-h1", "set:jump-nocmd"})
+    if (std::find(plan.ablations.begin(), plan.ablations.end(), name) == plan.ablations.end())
+      out << "- " << name << ": no weights.\n";
 
   out << "\n## Figures\n\n";
   for (const auto& f : figures) out << "![" << f << "](" << f << ")\n\n";

@@ -184,8 +184,7 @@ void SetEstimator::update_normalized(const float* obs, float* priv_out) {
 }
 
 Privileged SetEstimator::update(const Observation& o, const ImuExtension&) {
-  for (int k = 0; k < kObsDim; ++k)
-    obs_in_[k] = static_cast<float>((o.values[k] - norm_.obs_mean[k]) / norm_.obs_std[k]);
+  for (int k = 0; k < kObsDim; ++k) obs_in_[k] = norm_.obs(k, o.values[k]);
   update_normalized(obs_in_.data(), out_.data());
   std::array<double, kPrivDim> a{};
   for (int k = 0; k < kPrivDim; ++k) a[k] = out_[k] * static_cast<double>(norm_.priv_std[k]) + norm_.priv_mean[k];

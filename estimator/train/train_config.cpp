@@ -22,6 +22,7 @@ nlohmann::json TrainConfig::to_json() const {
           {"beta2", adamw.beta2},
           {"grad_clip", grad_clip},
           {"feedback_noise_std", feedback_noise_std},
+          {"drop_command_inputs", drop_command_inputs},
           {"eval_every", eval_every},
           {"val_windows", val_windows},
           {"val_fraction", val_fraction},
@@ -51,6 +52,7 @@ TrainConfig parse_train_config(const nlohmann::json& json, const std::string& fi
   c.adamw.beta2 = r.number("beta2", 0.0, 0.999999);
   c.grad_clip = r.number("grad_clip", 0.0, 1e6);
   c.feedback_noise_std = r.number("feedback_noise_std", 0.0, 10.0);
+  if (r.has("drop_command_inputs")) c.drop_command_inputs = r.boolean("drop_command_inputs");
   c.eval_every = r.integer("eval_every", 1, 10'000'000);
   c.val_windows = r.integer("val_windows", 1, 10'000'000);
   c.val_fraction = r.number("val_fraction", 0.0, 0.5);

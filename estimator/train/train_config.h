@@ -28,6 +28,7 @@ struct TrainConfig {
   AdamWConfig adamw;
   double grad_clip = 1.0;      // global L2 norm; 0 = off
   double feedback_noise_std = 0.0;  // exposure bias: N(0, std) added to the fed-in o' tokens (normalized units)
+  bool drop_command_inputs = false;  // the leak check: the 5 cmd inputs of o are 0 for the model (optional key)
   int eval_every = 100;        // steps between validations
   int val_windows = 1024;      // at most this many validation windows, evenly spread
   double val_fraction = 0.1;   // episodes

@@ -8,6 +8,7 @@
 
 #include "common/random.h"
 #include "estimator/train/adamw.h"
+#include "estimator/types.h"
 
 namespace set {
 
@@ -61,7 +62,7 @@ class BatchBuilder {
     obs_.resize(data.obs.size());
     priv_.resize(data.priv.size());
     for (int64_t r = 0; r < data.rows(); ++r) {
-      for (int k = 0; k < od; ++k) obs_[r * od + k] = (data.obs[r * od + k] - n.obs_mean[k]) / n.obs_std[k];
+      for (int k = 0; k < od; ++k) obs_[r * od + k] = n.obs(k, data.obs[r * od + k]);
       for (int k = 0; k < pd; ++k) priv_[r * pd + k] = (data.priv[r * pd + k] - n.priv_mean[k]) / n.priv_std[k];
     }
   }
@@ -106,6 +107,8 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
     throw std::invalid_argument("train: the dataset has " + std::to_string(data.episodes()) +
                                 " episodes, too few for a validation split (val_fraction " + std::to_string(cfg.val_fraction) + ")");
   result.normalization = compute_normalization(data, result.split.train);
+  if (cfg.drop_command_inputs)
+    for (int k = Observation::kCmd; k < kObsDim; ++k) result.normalization.ignored_obs.push_back(k);  // the 5 cmd inputs
   const Windows train = enumerate_windows(data, result.split.train, steps, model.pads_episode_start());
   Windows val = enumerate_windows(data, result.split.val, steps, model.pads_episode_start());
   if (train.ends.empty() || val.ends.empty())

@@ -255,6 +255,33 @@ TEST(Collect, JumpEpisodesRequestTheSkillAndItsSignalReachesTheObservation) {
   EXPECT_EQ(c.dataset.meta.at("seed_purpose"), "collect-jump");
 }
 
+// Flip episodes: the target height comes from the flip's own range, the run is straight, and the
+// flip's tilt past 60° is not cut as a fall.
+TEST(Collect, FlipEpisodesRunStraightAtTheFlipsHeightsAndAFlipIsNotAFall) {
+  const CollectSetup setup = default_setup();
+  ASSERT_TRUE(policy_skills(setup.policy)(Skill::Backflip)) << "the policy has no backflip";
+  CollectOptions o = tiny_options(1, 7.0);
+  o.task = "backflip";
+  o.seed = 3;
+  Collection c = collect(setup, o);
+  ASSERT_GE(c.summary.skill_requests, 1);
+  EXPECT_EQ(c.summary.skills_accepted, c.summary.skill_requests) << "heights drawn from backflip.json's range";
+  const auto range = setup.policy.backflip->height_range;
+  int skill_rows = 0, tilted_in_skill = 0;
+  for (int64_t r = 0; r < c.dataset.rows(); ++r) {
+    EXPECT_EQ(c.command[4 * r + 1], 0.f) << "vy, row " << r;
+    EXPECT_EQ(c.command[4 * r + 2], 0.f) << "yaw rate, row " << r;
+    EXPECT_GE(c.command[4 * r + 3], range[0] - 1e-6);
+    EXPECT_LE(c.command[4 * r + 3], range[1] + 1e-6);
+    const bool in_skill = c.state[r] == static_cast<int64_t>(StateId::Skill);
+    skill_rows += in_skill;
+    tilted_in_skill += in_skill && c.dataset.obs_row(r)[Observation::kGravity + 2] > -0.5f;  // past 60°
+  }
+  EXPECT_GT(tilted_in_skill, 0) << "the rows go on through the flip's upside-down part";
+  EXPECT_GT(skill_rows, 25);
+  EXPECT_EQ(c.dataset.meta.at("skill_segments").at("flips").at("vy"), 0);
+}
+
 TEST(Collect, BadOptionsAreClearErrors) {
   CollectOptions o = tiny_options();
   o.episodes = 0;

@@ -105,6 +105,18 @@ TEST_F(FactoryTest, WeightFilesAreNamedKindDashTask) {
   EXPECT_EQ(available_estimators(root_), (std::vector<std::string>{"truth", "none", "kf", "set:walk", "set-tf:jump"}));
 }
 
+// The ablations are named like tasks: set:walk-h1 is set-walk-h1.safetensors, listed and made.
+TEST_F(FactoryTest, AblationVariantsAreNamedLikeTasksAndListedWhereTheirFilesAre) {
+  EXPECT_EQ(parse_estimator_name("set:walk-h1").task, "walk-h1");
+  EXPECT_NE(error_of([] { parse_estimator_name("set:walk-h2"); }).find("ablations: walk-1e4, walk-h1, jump-nocmd"),
+            std::string::npos);
+  save_set_model(weights("set-jump-nocmd.safetensors"), small_set());
+  EXPECT_EQ(available_estimators(root_), (std::vector<std::string>{"truth", "none", "kf", "set:jump-nocmd"}));
+  MadeEstimator made = make_estimator("set:jump-nocmd", root_);
+  EXPECT_EQ(made.name, "set:jump-nocmd");
+  EXPECT_EQ(made.file, weights("set-jump-nocmd.safetensors"));
+}
+
 TEST_F(FactoryTest, BareSetFallsBackToTheBestVariantWithANote) {
   save_set_model(weights("set-jump.safetensors"), small_set());
   save_set_model(weights("set-walk.safetensors"), small_set());

@@ -109,3 +109,25 @@ TEST(Dataset, NormalizationUsesOnlyTheGivenEpisodes) {
   EXPECT_EQ(back.obs_mean, n.obs_mean);
   EXPECT_THROW(Normalization::from_json(n.to_json(), 46, 4, "x"), FormatError);
 }
+
+// The leak check's models never see some inputs: 0 for them, the file keeps which, and a bad
+// index is a clear error.
+TEST(Dataset, IgnoredInputsAreZeroForTheModelAndSurviveTheFile) {
+  Dataset d = make_dataset(4, 10);
+  Normalization n = compute_normalization(d, {0, 1, 2, 3});
+  EXPECT_FALSE(n.to_json().contains("ignored_obs")) << "absent when nothing is ignored";
+  n.ignored_obs = {42, 46};
+  EXPECT_EQ(n.obs(42, 123.0), 0.f);
+  EXPECT_EQ(n.obs(46, -5.0), 0.f);
+  EXPECT_FLOAT_EQ(n.obs(3, 200.0), static_cast<float>((200.0 - n.obs_mean[3]) / n.obs_std[3]));
+  Normalization back = Normalization::from_json(n.to_json(), 47, 4, "x");
+  EXPECT_EQ(back.ignored_obs, (std::vector<int>{42, 46}));
+  nlohmann::json bad = n.to_json();
+  bad["ignored_obs"] = {47};
+  try {
+    Normalization::from_json(bad, 47, 4, "weights.safetensors");
+    ADD_FAILURE() << "an index past obs_dim loaded";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("ignored_obs"), std::string::npos) << e.what();
+  }
+}

@@ -87,6 +87,33 @@ TEST(TrainSet, SameWeightsForOneOrTwoThreadsWithDropoutAndFeedbackNoise) {
   EXPECT_NE(other.best_params, two.best_params);
 }
 
+// drop_command_inputs (the leak check): the trained SET's output does not move with o's cmd inputs,
+// and does with the others.
+TEST(TrainSet, WithoutCommandInputsTheModelIgnoresThem) {
+  Dataset data = test::synthetic_dataset(10, 30, 3);
+  TrainConfig c = tiny_set_config();
+  c.steps = 20;
+  c.eval_every = 10;
+  c.drop_command_inputs = true;
+  const auto out = temp_file("set-nocmd.safetensors");
+  train_set(data, c, out.string(), nullptr);
+  auto run = [&](int k, double delta) {
+    auto est = SetEstimator::load(out);
+    Privileged last;
+    for (int64_t r = 0; r < 8; ++r) {
+      Observation o;
+      for (int j = 0; j < kObsDim; ++j) o.values[j] = data.obs_row(r)[j];
+      if (k >= 0) o.values[k] += delta;
+      last = est->update(o, ImuExtension{});
+    }
+    return last.as_array();
+  };
+  const auto base = run(-1, 0);
+  for (int k = Observation::kCmd; k < kObsDim; ++k) EXPECT_EQ(run(k, 3.0), base) << "cmd input " << k;
+  EXPECT_NE(run(Observation::kQ, 3.0), base) << "the joint positions still count";
+  EXPECT_EQ(nlohmann::json::parse(read_safetensors(out).meta("normalization")).at("ignored_obs").size(), 5u);
+}
+
 TEST(TrainConfig, ShippedConfigsParseAndBadKeysNameFileAndKey) {
   const fs::path root = SET_SOURCE_ROOT;
   TrainConfig set = read_train_config(root / "configs/training/set.json");

@@ -181,6 +181,40 @@ void TableOneEstimationErrorsAreRecomputedFromTheLogs() {
   }
 }
 
+// SET-1e4 and SET-H1: shadow on the truth-driven walk run where their weights ship, else "no weights".
+void AblationRowsAreRecomputedFromTheLogs() {
+  auto truth_logs = logs_of("walk", "nominal", "truth");
+  for (const auto& [label, name] : std::vector<std::pair<std::string, std::string>>{{"SET-1e4", "set:walk-1e4"},
+                                                                                    {"SET-H1", "set:walk-h1"}}) {
+    auto shadow = rmse_of(truth_logs, name, false);
+    if (shadow.ticks == 0) {
+      EXPECT_NE(row("Estimation error", {label, "—"})[2].find("no weights"), std::string::npos) << label;
+      continue;
+    }
+    auto cells = row("Estimation error", {label, name});
+    for (int k = 0; k < 4; ++k) expect_printed(cells[2 + k], shadow.rmse[k]);
+  }
+}
+
+// The leak check: set:jump against set:jump-nocmd, skill window and whole episode, h.
+void LeakCheckIsRecomputedFromTheLogs() {
+  for (const auto& task : jump_tasks()) {
+    auto logs = logs_of(task, "nominal", "truth");
+    if (logs.empty()) continue;
+    auto full = rmse_of(logs, "set:jump", true), blind = rmse_of(logs, "set:jump-nocmd", true);
+    auto cells = row("## Leak check", {task, "set:jump"});
+    if (full.ticks == 0 || blind.ticks == 0) {
+      EXPECT_NE((cells[2] + cells[4]).find("no weights"), std::string::npos) << task;
+      continue;
+    }
+    expect_printed(cells[2], full.rmse[0]);
+    EXPECT_EQ(cells[3], "set:jump-nocmd");
+    expect_printed(cells[4], blind.rmse[0]);
+    expect_printed(cells[5], rmse_of(logs, "set:jump", false).rmse[0]);
+    expect_printed(cells[6], rmse_of(logs, "set:jump-nocmd", false).rmse[0]);
+  }
+}
+
 void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
   int rows_checked = 0;
   for (const auto& task : jump_tasks()) {
@@ -307,7 +341,6 @@ void SaysPlainlyWhatIsNotAvailable() {
     if (!p.unavailable.empty()) {
       EXPECT_NE(r.find(p.unavailable), std::string::npos) << p.unavailable;
     }
-  EXPECT_NE(r.find("needs weights trained without cmd inputs"), std::string::npos);
 }
 
 void WritesThePngFiguresItLinks() {
@@ -342,6 +375,14 @@ TEST(PaperSuite, ReducedSuiteReportAndResultsAreRecomputedFromTheTrialLogs) {
   {
     SCOPED_TRACE("TableOneEstimationErrorsAreRecomputedFromTheLogs");
     TableOneEstimationErrorsAreRecomputedFromTheLogs();
+  }
+  {
+    SCOPED_TRACE("AblationRowsAreRecomputedFromTheLogs");
+    AblationRowsAreRecomputedFromTheLogs();
+  }
+  {
+    SCOPED_TRACE("LeakCheckIsRecomputedFromTheLogs");
+    LeakCheckIsRecomputedFromTheLogs();
   }
   {
     SCOPED_TRACE("TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs");
