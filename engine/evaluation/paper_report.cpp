@@ -64,7 +64,7 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       << " s. Every number below is computed from `trials.jsonl` (one record per trial); `results.json` holds the "
          "same runs. RMSE: h in m, velocities in m/s; ticks after a fall are left out and the fall counted.\n\n";
   out << "Estimators: SET = `" << resolved(plan, "set") << "`, MLP = `" << resolved(plan, "mlp") << "`, set-tf = `"
-      << resolved(plan, "set-tf") << "`, KF = `kf` (untuned `configs/estimators/kf.json`).\n\n";
+      << resolved(plan, "set-tf") << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune --estimator kf`).\n\n";
   if (!plan.notes.empty()) {
     out << "Notes:\n\n";
     for (const auto& note : plan.notes) out << "- " << note << "\n";
