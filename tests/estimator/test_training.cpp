@@ -121,7 +121,10 @@ TEST(TrainConfig, ShippedConfigsParseAndBadKeysNameFileAndKey) {
   EXPECT_EQ(set.set.blocks, 6);
   EXPECT_EQ(set.set.context, 20);
   EXPECT_EQ(read_train_config(root / "configs/training/set-tf.json").feedback_noise_std, 0.0);
-  EXPECT_EQ(read_train_config(root / "configs/training/mlp.json").mlp.history, 5);
+  const MlpConfig mlp = read_train_config(root / "configs/training/mlp.json").mlp;
+  EXPECT_EQ(mlp.layers, 3) << "the paper's";
+  EXPECT_TRUE(mlp.history == 1 || mlp.history == 5 || mlp.history == 10 || mlp.history == 20) << "a cell of the sweep";
+  EXPECT_TRUE(mlp.width == 128 || mlp.width == 256 || mlp.width == 512) << "a cell of the sweep";
 
   nlohmann::json j = set.to_json();
   j["architecture"].erase("model");
