@@ -232,10 +232,11 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "The jump bit (cmd[4] of o) clears when ĥ reaches the target, so it carries information about h. The check "
          "compares SET's skill-window h error with a SET trained without the cmd inputs.\n\n";
   out << "Both are trained on the same jump data with the same recipe (`set:jump` and `set:jump-nocmd`, the latter "
-         "with `drop_command_inputs`: o's 5 cmd inputs are 0 for the model); shadow RMSE on the truth-driven runs.\n\n";
+         "with `drop_command_inputs`: o's 5 cmd inputs are 0 for the model); shadow RMSE on the truth-driven running-jump "
+         "run, the task they were trained for.\n\n";
   out << header({"task", "SET", "window h (full inputs)", "SET without cmd", "window h (without cmd inputs)",
                  "whole h (full)", "whole h (without cmd)"});
-  for (const auto& task : jump_tasks()) {
+  for (const std::string task : {"jump"}) {
     const RunResult* run = find_run(result, task, "nominal", "truth");
     const std::string full = "set:jump", blind = "set:jump-nocmd";
     if (!run) {

@@ -196,9 +196,9 @@ void AblationRowsAreRecomputedFromTheLogs() {
   }
 }
 
-// The leak check: set:jump against set:jump-nocmd, skill window and whole episode, h.
+// The leak check: set:jump against set:jump-nocmd on the running jump, skill window and whole episode, h.
 void LeakCheckIsRecomputedFromTheLogs() {
-  for (const auto& task : jump_tasks()) {
+  for (const std::string task : {"jump"}) {
     auto logs = logs_of(task, "nominal", "truth");
     if (logs.empty()) continue;
     auto full = rmse_of(logs, "set:jump", true), blind = rmse_of(logs, "set:jump-nocmd", true);
