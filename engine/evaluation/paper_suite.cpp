@@ -110,7 +110,11 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
     run_scenario_trial(spec, scripts[r][0], 0, &trace);
     const std::string name = "trace-" + spec.task + ".png";
     write_trace_csv(options.out / ("trace-" + spec.task + ".csv"), trace);
-    plot_trace(options.out / name, trace, spec.task + ": estimated vs true o' (trial 0, truth driving)");
+    // The headline estimators and the task's own: a dozen variants in one panel hide each other.
+    std::vector<std::string> shown = {"kf", "set:" + spec.task, "mlp:" + spec.task};
+    for (const std::string kind : {"set", "mlp"})
+      if (plan.resolved.count(kind)) shown.push_back(plan.resolved.at(kind));
+    plot_trace(options.out / name, trace, spec.task + ": estimated vs true o' (trial 0, truth driving)", shown);
     figures.push_back(name);
     const std::string histogram = "errors-" + spec.task + ".png";
     plot_error_histograms(options.out / histogram, logs[r],

@@ -132,7 +132,8 @@ void write_trace_csv(const fs::path& file, const Trace& trace) {
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-void plot_trace(const fs::path& file, const Trace& trace, const std::string& title) {
+void plot_trace(const fs::path& file, const Trace& trace, const std::string& title,
+                const std::vector<std::string>& shown_names) {
   const int width = 1100, panel_h = 150, top = 50, gap = 28;
   Canvas c(width, top + 4 * (panel_h + gap) + 20);
   cairo_set_source_rgb(c.cr(), 0, 0, 0);
@@ -140,7 +141,9 @@ void plot_trace(const fs::path& file, const Trace& trace, const std::string& tit
   std::vector<size_t> shown;
   std::vector<std::pair<std::string, Colour>> entries = {{"truth", {0, 0, 0}}};
   for (size_t e = 0; e < trace.names.size(); ++e)
-    if (trace.names[e] != "none" && trace.names[e] != "truth") {
+    if (trace.names[e] != "none" && trace.names[e] != "truth" &&
+        (shown_names.empty() ||
+         std::find(shown_names.begin(), shown_names.end(), trace.names[e]) != shown_names.end())) {
       shown.push_back(e);
       entries.push_back({trace.names[e], palette(shown.size() - 1)});
     }

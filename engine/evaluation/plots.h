@@ -15,7 +15,9 @@ namespace set {
 void write_trace_csv(const std::filesystem::path& file, const Trace& trace);
 // Four panels (h, vx, vy, vz) against time: the truth in black, each estimator in colour, skill
 // windows shaded, ticks after a fall dimmed. The built-in none is left out.
-void plot_trace(const std::filesystem::path& file, const Trace& trace, const std::string& title);
+// `shown`: the estimators drawn beside the truth (empty: every one but none); the CSV keeps them all.
+void plot_trace(const std::filesystem::path& file, const Trace& trace, const std::string& title,
+                const std::vector<std::string>& shown_names = {});
 // The histograms the trial logs hold, summed over trials, one curve per estimator (fractions of
 // ticks), four panels.
 void plot_error_histograms(const std::filesystem::path& file, const std::vector<TrialLog>& logs,
