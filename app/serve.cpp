@@ -38,29 +38,18 @@ session::Session::EstimatorFactory learned_estimators(const std::filesystem::pat
   };
 }
 
-// A bare learned kind means its `all` variant, else its first variant with weights (kept bare,
-// and listed as missing, when it has none).
-std::string resolve_name(const std::vector<std::string>& available, const std::string& n) {
-  if (!parse_estimator_name(n).bare) return n;  // unknown names: a clear error
-  std::vector<std::string> order = {"all"};
-  order.insert(order.end(), weight_tasks().begin(), weight_tasks().end());
-  for (const auto& task : order)
-    if (std::find(available.begin(), available.end(), n + ":" + task) != available.end()) return n + ":" + task;
-  return n;
-}
-
 // The estimators the live session runs (each one every 50 Hz tick: 0.5 ms a SET). "all": every
 // variant with weights; otherwise the listed names, bare kinds resolved. The driver always runs.
-std::vector<std::string> wanted_estimators(const std::vector<std::string>& available, const std::string& list,
+std::vector<std::string> wanted_estimators(const std::filesystem::path& root, const std::string& list,
                                            const std::string& driver) {
   std::vector<std::string> names;
   auto add = [&](const std::string& n) {
     if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
   };
   if (list == "all")
-    for (const auto& n : available) add(n);
+    for (const auto& n : available_estimators(root)) add(n);
   else
-    for (const auto& n : split_list(list, "--estimators")) add(resolve_name(available, n));
+    for (const auto& n : split_list(list, "--estimators")) add(resolve_estimator_name(n, root));
   add(driver);
   return names;
 }
@@ -120,8 +109,7 @@ int serve(const Argv& argv) {
   render_options.shadows = args.on("shadows");
   session::SessionOptions session_options;
   session_options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 53));
-  const std::vector<std::string> available = available_estimators(default_root());
-  session_options.driver = resolve_name(available, args.str("estimator"));
+  session_options.driver = resolve_estimator_name(args.str("estimator"), default_root());
   session_options.speed = args.number("speed", session::Limits::kSpeedMin, session::Limits::kSpeedMax);
   // Policy II: every skill the policy has (Policy::skill_available). The policy refuses a request
   // it cannot take (not in locomotion, height out of range, a skill already running) and the
@@ -150,7 +138,7 @@ int serve(const Argv& argv) {
   EngineConfig engine = load_engine_config(default_root());
   std::vector<std::string> estimator_notes;
   session::Session live(engine, policy_config_for(engine),
-                        wanted_estimators(available, args.str("estimators"), session_options.driver), session_options,
+                        wanted_estimators(default_root(), args.str("estimators"), session_options.driver), session_options,
                         learned_estimators(default_root(), estimator_notes));
   if (!scenario.is_null()) live.load_scenario(scenario);  // throws with the key at fault
   render::RenderLoop video(live, render_options, fps);

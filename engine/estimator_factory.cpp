@@ -29,6 +29,15 @@ const std::vector<std::string>& ablation_variants() {
   return variants;
 }
 
+const std::vector<std::string>& weight_variants() {
+  static const std::vector<std::string> variants = [] {
+    std::vector<std::string> v = weight_tasks();
+    v.insert(v.end(), ablation_variants().begin(), ablation_variants().end());
+    return v;
+  }();
+  return variants;
+}
+
 bool is_builtin_estimator(const std::string& name) { return name == "truth" || name == "none"; }
 bool is_learned_kind(const std::string& kind) { return kind == "set" || kind == "set-tf" || kind == "mlp"; }
 
@@ -49,12 +58,10 @@ EstimatorName parse_estimator_name(const std::string& name) {
   }
   n.task = name.substr(colon + 1);
   if (!is_learned_kind(n.kind)) throw EstimatorError("estimator '" + n.kind + "' has no weight variants (got '" + name + "')");
-  const auto& tasks = weight_tasks();
-  const auto& ablations = ablation_variants();
-  if (std::find(tasks.begin(), tasks.end(), n.task) == tasks.end() &&
-      std::find(ablations.begin(), ablations.end(), n.task) == ablations.end())
-    throw EstimatorError("unknown task '" + n.task + "' in estimator '" + name + "' (" + join(tasks) +
-                         "; ablations: " + join(ablations) + ")");
+  const auto& variants = weight_variants();
+  if (std::find(variants.begin(), variants.end(), n.task) == variants.end())
+    throw EstimatorError("unknown task '" + n.task + "' in estimator '" + name + "' (" + join(weight_tasks()) +
+                         "; ablations: " + join(ablation_variants()) + ")");
   return n;
 }
 
@@ -62,12 +69,20 @@ fs::path weight_file(const fs::path& root, const std::string& kind, const std::s
   return root / "assets" / "weights" / (kind + "-" + task + ".safetensors");
 }
 
+std::string resolve_estimator_name(const std::string& name, const fs::path& root) {
+  const EstimatorName n = parse_estimator_name(name);
+  if (!n.bare) return name;
+  std::error_code ec;
+  if (fs::is_regular_file(weight_file(root, n.kind, "all"), ec)) return n.kind + ":all";
+  for (const auto& task : weight_tasks())
+    if (task != "all" && fs::is_regular_file(weight_file(root, n.kind, task), ec)) return n.kind + ":" + task;
+  return name;
+}
+
 std::vector<std::string> available_estimators(const fs::path& root) {
   std::vector<std::string> names = {"truth", "none", "kf"};
-  std::vector<std::string> variants = weight_tasks();
-  variants.insert(variants.end(), ablation_variants().begin(), ablation_variants().end());
   for (const std::string kind : {"set", "set-tf", "mlp"})
-    for (const auto& task : variants) {
+    for (const auto& task : weight_variants()) {
       std::error_code ec;
       if (fs::is_regular_file(weight_file(root, kind, task), ec)) names.push_back(kind + ":" + task);
     }
@@ -115,19 +130,13 @@ MadeEstimator make_estimator(const std::string& requested, const fs::path& root)
     made.name = "kf";
     return made;
   }
-  EstimatorName use = n;
-  fs::path file = weight_file(root, n.kind, n.task);
+  EstimatorName use = parse_estimator_name(resolve_estimator_name(requested, root));
+  use.bare = false;
+  const fs::path file = weight_file(root, use.kind, use.task);
+  if (n.bare && use.task != "all")  // a bare name: the best variant there is
+    made.notes.push_back(n.kind + ": " + relative_to_root(weight_file(root, n.kind, "all"), root) + " not found; using " +
+                         use.text() + " (" + relative_to_root(file, root) + ")");
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec) && n.bare) {  // a bare name: the best variant there is
-    for (const auto& task : weight_tasks()) {
-      if (task == "all" || !fs::is_regular_file(weight_file(root, n.kind, task), ec)) continue;
-      use.task = task;
-      made.notes.push_back(n.kind + ": " + relative_to_root(file, root) + " not found; using " + use.text() + " (" +
-                           relative_to_root(weight_file(root, n.kind, task), root) + ")");
-      file = weight_file(root, n.kind, task);
-      break;
-    }
-  }
   if (!fs::is_regular_file(file, ec))
     throw EstimatorError("estimator '" + requested + "': weight file " + relative_to_root(file, root) +
                          " not found (available: " + join(available_estimators(root)) + "; make it with "

@@ -40,6 +40,12 @@ const std::vector<std::string>& weight_tasks();      // walk, jump, backflip, si
 // data), walk-h1 (context H = 1), jump-nocmd (trained without o's cmd inputs). Named like a task:
 // set:walk-h1 is assets/weights/set-walk-h1.safetensors.
 const std::vector<std::string>& ablation_variants();
+// weight_tasks() then ablation_variants(): every variant a learned kind may name.
+const std::vector<std::string>& weight_variants();
+// A bare learned kind means its `all` variant, else its first task variant whose weight file
+// exists (walk, jump, backflip, sideflip); kept bare when none does. Other names come back as given.
+// Throws EstimatorError for an unknown name.
+std::string resolve_estimator_name(const std::string& name, const std::filesystem::path& root);
 
 // root/assets/weights/<kind>-<task>.safetensors
 std::filesystem::path weight_file(const std::filesystem::path& root, const std::string& kind, const std::string& task);

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "engine/estimator_factory.h"
+
 namespace set {
 
 namespace {
@@ -236,22 +238,19 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
          "run, the task they were trained for.\n\n";
   out << header({"task", "SET", "window h (full inputs)", "SET without cmd", "window h (without cmd inputs)",
                  "whole h (full)", "whole h (without cmd)"});
-  for (const std::string task : {"jump"}) {
-    const RunResult* run = find_run(result, task, "nominal", "truth");
-    const std::string full = "set:jump", blind = "set:jump-nocmd";
-    if (!run) {
-      out << row({task, full, unavailable_reason(plan, task, "nominal", "truth"), "—"});
-      continue;
-    }
-    if (!run->window_rmse.count(full) || !run->window_rmse.count(blind)) {
-      out << row({task, full, run->window_rmse.count(full) ? format_h(run->window_rmse.at(full)[0]) : "no weights", blind,
-                  run->window_rmse.count(blind) ? format_h(run->window_rmse.at(blind)[0])
-                                                : "no weights (train with a config holding \"drop_command_inputs\": true)"});
-      continue;
-    }
-    out << row({task, full, format_h(run->window_rmse.at(full)[0]), blind, format_h(run->window_rmse.at(blind)[0]),
-                format_h(run->shadow_rmse.at(full)[0]), format_h(run->shadow_rmse.at(blind)[0])});
-  }
+  const RunResult* jump_truth = find_run(result, "jump", "nominal", "truth");
+  const std::string full = "set:jump", blind = "set:jump-nocmd";
+  auto window_h = [&](const std::string& name, const std::string& missing) {
+    return jump_truth->window_rmse.count(name) ? format_h(jump_truth->window_rmse.at(name)[0]) : missing;
+  };
+  if (!jump_truth)
+    out << row({"jump", full, unavailable_reason(plan, "jump", "nominal", "truth"), "—"});
+  else if (!jump_truth->window_rmse.count(full) || !jump_truth->window_rmse.count(blind))
+    out << row({"jump", full, window_h(full, "no weights"), blind,
+                window_h(blind, "no weights (train with a config holding \"drop_command_inputs\": true)")});
+  else
+    out << row({"jump", full, window_h(full, ""), blind, window_h(blind, ""), format_h(jump_truth->shadow_rmse.at(full)[0]),
+                format_h(jump_truth->shadow_rmse.at(blind)[0])});
 
   out << "\n## Not available, and why\n\n";
   for (const auto& p : plan.runs)
@@ -259,9 +258,9 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << "- " << p.spec.task << " (" << p.spec.condition << ") driven by " << p.spec.driver << ": " << p.unavailable
           << "\n";
   out << "- Table I \"Implicit\" and Fig. 3 (training curves): need a learned policy; ours is model-based.\n";
-  for (const std::string name : {"set:walk-1e4", "set:walk-h1", "set:jump-nocmd"})
-    if (std::find(plan.ablations.begin(), plan.ablations.end(), name) == plan.ablations.end())
-      out << "- " << name << ": no weights.\n";
+  for (const auto& variant : ablation_variants())
+    if (std::find(plan.ablations.begin(), plan.ablations.end(), "set:" + variant) == plan.ablations.end())
+      out << "- set:" << variant << ": no weights.\n";
 
   out << "\n## Figures\n\n";
   for (const auto& f : figures) out << "![" << f << "](" << f << ")\n\n";

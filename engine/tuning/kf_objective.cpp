@@ -1,9 +1,6 @@
 #include "engine/tuning/kf_objective.h"
 
 #include <cmath>
-#include <fstream>
-
-#include <nlohmann/json.hpp>
 
 #include "estimator/io/format_error.h"
 #include "estimator/kf/kalman_filter.h"
@@ -63,29 +60,6 @@ KfConfig kf_from_vector(const KfConfig& base, const std::vector<double>& x) {
 
 std::vector<std::array<double, 2>> kf_bounds() {
   return {{-5, 1}, {-5, 1}, {-6, 0}, {-6, 0}, {-4, 1}, {-6, 0}, {0, 4}, {0.02, 0.45}, {0.0, 0.5}};
-}
-
-void save_kf_config(const KfConfig& c, const std::filesystem::path& file, const std::string& comment) {
-  nlohmann::ordered_json j;
-  j["_comment"] = comment;
-  j["imu_process_noise_position"] = c.imu_process_noise_position;
-  j["imu_process_noise_velocity"] = c.imu_process_noise_velocity;
-  j["foot_process_noise_position"] = c.foot_process_noise_position;
-  j["foot_sensor_noise_position"] = c.foot_sensor_noise_position;
-  j["foot_sensor_noise_velocity"] = c.foot_sensor_noise_velocity;
-  j["foot_height_sensor_noise"] = c.foot_height_sensor_noise;
-  j["trust_window"] = c.trust_window;
-  j["untrusted_scale"] = c.untrusted_scale;
-  j["gravity_correction_gain"] = c.gravity_correction_gain;
-  j["initial_covariance"] = c.initial_covariance;
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace set

@@ -38,7 +38,4 @@ std::vector<double> kf_vector(const KfConfig& c);
 KfConfig kf_from_vector(const KfConfig& base, const std::vector<double>& x);
 std::vector<std::array<double, 2>> kf_bounds();
 
-// configs/estimators/kf.json with a comment saying how it was made.
-void save_kf_config(const KfConfig& c, const std::filesystem::path& file, const std::string& comment);
-
 }  // namespace set

@@ -1,5 +1,11 @@
 #include "estimator/kf/kf_config.h"
 
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
 #include "common/config_reader.h"
 
 namespace set {
@@ -24,6 +30,29 @@ KfConfig KfConfig::read(const std::filesystem::path& file) {
   KfConfig c = from_reader(r);
   r.finish();
   return c;
+}
+
+void save_kf_config(const KfConfig& c, const std::filesystem::path& file, const std::string& comment) {
+  nlohmann::ordered_json j;
+  j["_comment"] = comment;
+  j["imu_process_noise_position"] = c.imu_process_noise_position;
+  j["imu_process_noise_velocity"] = c.imu_process_noise_velocity;
+  j["foot_process_noise_position"] = c.foot_process_noise_position;
+  j["foot_sensor_noise_position"] = c.foot_sensor_noise_position;
+  j["foot_sensor_noise_velocity"] = c.foot_sensor_noise_velocity;
+  j["foot_height_sensor_noise"] = c.foot_height_sensor_noise;
+  j["trust_window"] = c.trust_window;
+  j["untrusted_scale"] = c.untrusted_scale;
+  j["gravity_correction_gain"] = c.gravity_correction_gain;
+  j["initial_covariance"] = c.initial_covariance;
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace set

@@ -24,4 +24,7 @@ struct KfConfig {
   static KfConfig read(const std::filesystem::path& file);  // throws ConfigError naming file and key
 };
 
+// Writes the file read() reads (through FILE.tmp, renamed), with a comment saying how it was made.
+void save_kf_config(const KfConfig& c, const std::filesystem::path& file, const std::string& comment);
+
 }  // namespace set

@@ -8,29 +8,14 @@
 #include "estimator/set/set_forward.h"
 #include "estimator/set/set_inference.h"
 #include "malloc_counter.h"
+#include "random_set_model.h"
 
 using namespace set;
 
 namespace {
 
 SetModelFile small_model(int d, int heads, int blocks, int H, uint64_t seed) {
-  SetModelFile m;
-  m.config.d_model = d;
-  m.config.heads = heads;
-  m.config.blocks = blocks;
-  m.config.context = H;
-  SetLayout L = make_set_layout(m.config);
-  Rng rng(seed);
-  for (const auto& t : L.params.tensors())
-    for (size_t i = 0; i < t.count; ++i) {
-      bool gain = t.name.find("ln") != std::string::npos && t.name.ends_with(".weight");
-      m.params.push_back(static_cast<float>((gain ? 1.0 : 0.0) + 0.3 * rng.normal()));
-    }
-  m.normalization.obs_mean.assign(kObsDim, 0.f);
-  m.normalization.obs_std.assign(kObsDim, 1.f);
-  m.normalization.priv_mean.assign(kPrivDim, 0.f);
-  m.normalization.priv_std.assign(kPrivDim, 1.f);
-  return m;
+  return test::random_set_model(d, heads, blocks, H, seed, 0.3);
 }
 
 }  // namespace
