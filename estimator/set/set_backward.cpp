@@ -26,7 +26,7 @@ void set_backward(const SetConfig& c, const SetLayout& L, const T* P, const SetB
     // MLP: x = x_mid + drop(W_mp gelu(W_fc LN_2(x_mid) + b_fc) + b_mp)
     RowMat<T> dmo = cache.dropout ? RowMat<T>(dx.array() * bc.mlp_mask.array()) : dx;
     linear_backward(dmo, bc.act, P + k.mproj_w, G + k.mproj_w, G + k.mproj_b, &dact);
-    dact.array() *= bc.fc.unaryExpr([](T z) { return gelu_derivative(z); }).array();
+    gelu_backward(bc.fc, bc.th, dact);
     linear_backward(dact, bc.m, P + k.fc_w, G + k.fc_w, G + k.fc_b, &dtmp);
     layer_norm_backward(dtmp, bc.ln2, P + k.ln2_g, G + k.ln2_g, G + k.ln2_b, dln);
     dx += dln;  // now d(x_mid)

@@ -76,7 +76,7 @@ T set_forward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch
     // MLP.
     layer_norm_forward(bc.x_mid, P + k.ln2_g, P + k.ln2_b, bc.ln2, bc.m);
     linear_forward(bc.m, P + k.fc_w, P + k.fc_b, 4 * d, bc.fc);  // (N, 4d)
-    bc.act = bc.fc.unaryExpr([](T z) { return gelu(z); });
+    gelu_forward(bc.fc, bc.th, bc.act);
     linear_forward(bc.act, P + k.mproj_w, P + k.mproj_b, d, o);
     if (cache.dropout) {
       dropout_mask(N, d, dropout_p, rng, bc.mlp_mask);

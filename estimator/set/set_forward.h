@@ -42,6 +42,7 @@ struct SetBlockCache {
   LayerNormCache<T> ln2;
   RowMat<T> m;           // (N, d) LN_2 output
   RowMat<T> fc;          // (N, 4d) before GELU
+  RowMat<T> th;          // (N, 4d) tanh inside the GELU, for the backward pass
   RowMat<T> act;         // (N, 4d) after GELU
   RowMat<T> mlp_mask;    // (N, d)
 };
