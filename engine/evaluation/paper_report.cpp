@@ -240,17 +240,19 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                  "whole h (full)", "whole h (without cmd)"});
   const RunResult* jump_truth = find_run(result, "jump", "nominal", "truth");
   const std::string full = "set:jump", blind = "set:jump-nocmd";
-  auto window_h = [&](const std::string& name, const std::string& missing) {
-    return jump_truth->window_rmse.count(name) ? format_h(jump_truth->window_rmse.at(name)[0]) : missing;
-  };
-  if (!jump_truth)
+  if (!jump_truth) {
     out << row({"jump", full, unavailable_reason(plan, "jump", "nominal", "truth"), "—"});
-  else if (!jump_truth->window_rmse.count(full) || !jump_truth->window_rmse.count(blind))
-    out << row({"jump", full, window_h(full, "no weights"), blind,
-                window_h(blind, "no weights (train with a config holding \"drop_command_inputs\": true)")});
-  else
-    out << row({"jump", full, window_h(full, ""), blind, window_h(blind, ""), format_h(jump_truth->shadow_rmse.at(full)[0]),
-                format_h(jump_truth->shadow_rmse.at(blind)[0])});
+  } else {
+    const auto& window = jump_truth->window_rmse;
+    auto window_h = [&](const std::string& name, const std::string& missing) {
+      return window.count(name) ? format_h(window.at(name)[0]) : missing;
+    };
+    std::vector<std::string> cells = {"jump", full, window_h(full, "no weights"), blind,
+                                      window_h(blind, "no weights (train with a config holding \"drop_command_inputs\": true)")};
+    if (window.count(full) && window.count(blind))
+      for (const auto& name : {full, blind}) cells.push_back(format_h(jump_truth->shadow_rmse.at(name)[0]));
+    out << row(cells);
+  }
 
   out << "\n## Not available, and why\n\n";
   for (const auto& p : plan.runs)

@@ -91,13 +91,13 @@ __attribute__((target("avx2,fma"))) __m256 exp_avx2(__m256 x) {
   return _mm256_mul_ps(p, _mm256_castsi256_ps(e));
 }
 
-// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)), u = sqrt(2/pi) (x + 0.044715 x^3).
+// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)), u as in set_ops.h.
 __attribute__((target("avx2,fma"))) void gelu_avx2(float* x, int count) {
   int i = 0;
   for (; i + 8 <= count; i += 8) {
     const __m256 v = _mm256_loadu_ps(x + i);
     const __m256 v3 = _mm256_mul_ps(_mm256_mul_ps(v, v), v);
-    const __m256 u = _mm256_mul_ps(_mm256_set1_ps(0.7978845608028654f), _mm256_fmadd_ps(_mm256_set1_ps(0.044715f), v3, v));
+    const __m256 u = _mm256_mul_ps(_mm256_set1_ps(static_cast<float>(kGeluScale)), _mm256_fmadd_ps(_mm256_set1_ps(static_cast<float>(kGeluCubic)), v3, v));
     const __m256 e = exp_avx2(_mm256_mul_ps(_mm256_set1_ps(-2.f), u));
     _mm256_storeu_ps(x + i, _mm256_div_ps(v, _mm256_add_ps(_mm256_set1_ps(1.f), e)));
   }

@@ -75,27 +75,27 @@ void layer_norm_backward(const RowMat<T>& dy, const LayerNormCache<T>& c, const 
   }
 }
 
-// GELU, tanh approximation (GPT-2's "gelu_new"; PyTorch nn.GELU(approximate="tanh")).
+// GELU, tanh approximation (GPT-2's "gelu_new"; PyTorch nn.GELU(approximate="tanh")):
+// gelu(x) = 0.5 x (1 + tanh(u)), u = kGeluScale (x + kGeluCubic x^3).
+constexpr double kGeluScale = 0.7978845608028654;  // sqrt(2 / pi)
+constexpr double kGeluCubic = 0.044715;
 template <typename T>
 inline T gelu(T x) {
-  const T c = T(0.7978845608028654);  // sqrt(2 / pi)
-  return T(0.5) * x * (T(1) + std::tanh(c * (x + T(0.044715) * x * x * x)));
+  return T(0.5) * x * (T(1) + std::tanh(T(kGeluScale) * (x + T(kGeluCubic) * x * x * x)));
 }
 // GELU over a matrix, keeping th = tanh(u) for the backward pass. Eigen's array tanh is vectorized
 // for float (the scalar std::tanh took a third of a training step); double stays exact for the
 // gradient check.
 template <typename T>
 void gelu_forward(const RowMat<T>& z, RowMat<T>& th, RowMat<T>& act) {
-  const T c = T(0.7978845608028654);
-  th = (c * (z.array() + T(0.044715) * z.array().cube())).tanh();
+  th = (T(kGeluScale) * (z.array() + T(kGeluCubic) * z.array().cube())).tanh();
   act = T(0.5) * z.array() * (T(1) + th.array());
 }
 // d *= gelu'(z), from z and the forward pass's th.
 template <typename T>
 void gelu_backward(const RowMat<T>& z, const RowMat<T>& th, RowMat<T>& d) {
-  const T c = T(0.7978845608028654);
-  d.array() *= T(0.5) * (T(1) + th.array()) +
-               T(0.5) * c * z.array() * (T(1) - th.array().square()) * (T(1) + T(3 * 0.044715) * z.array().square());
+  d.array() *= T(0.5) * (T(1) + th.array()) + T(0.5) * T(kGeluScale) * z.array() * (T(1) - th.array().square()) *
+                                                   (T(1) + T(3 * kGeluCubic) * z.array().square());
 }
 
 // Inverted dropout mask: 0 with probability p, else 1 / (1 - p).

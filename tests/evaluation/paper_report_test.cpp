@@ -198,21 +198,19 @@ void AblationRowsAreRecomputedFromTheLogs() {
 
 // The leak check: set:jump against set:jump-nocmd on the running jump, skill window and whole episode, h.
 void LeakCheckIsRecomputedFromTheLogs() {
-  for (const std::string task : {"jump"}) {
-    auto logs = logs_of(task, "nominal", "truth");
-    if (logs.empty()) continue;
-    auto full = rmse_of(logs, "set:jump", true), blind = rmse_of(logs, "set:jump-nocmd", true);
-    auto cells = row("## Leak check", {task, "set:jump"});
-    if (full.ticks == 0 || blind.ticks == 0) {
-      EXPECT_NE((cells[2] + cells[4]).find("no weights"), std::string::npos) << task;
-      continue;
-    }
-    expect_printed(cells[2], full.rmse[0]);
-    EXPECT_EQ(cells[3], "set:jump-nocmd");
-    expect_printed(cells[4], blind.rmse[0]);
-    expect_printed(cells[5], rmse_of(logs, "set:jump", false).rmse[0]);
-    expect_printed(cells[6], rmse_of(logs, "set:jump-nocmd", false).rmse[0]);
+  auto logs = logs_of("jump", "nominal", "truth");
+  if (logs.empty()) return;
+  auto full = rmse_of(logs, "set:jump", true), blind = rmse_of(logs, "set:jump-nocmd", true);
+  auto cells = row("## Leak check", {"jump", "set:jump"});
+  if (full.ticks == 0 || blind.ticks == 0) {
+    EXPECT_NE((cells[2] + cells[4]).find("no weights"), std::string::npos);
+    return;
   }
+  expect_printed(cells[2], full.rmse[0]);
+  EXPECT_EQ(cells[3], "set:jump-nocmd");
+  expect_printed(cells[4], blind.rmse[0]);
+  expect_printed(cells[5], rmse_of(logs, "set:jump", false).rmse[0]);
+  expect_printed(cells[6], rmse_of(logs, "set:jump-nocmd", false).rmse[0]);
 }
 
 void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
