@@ -15,6 +15,7 @@
 #include "engine/estimator_factory.h"
 #include "engine/render/render_loop.h"
 #include "engine/session/session.h"
+#include "engine/video/last_seconds_saver.h"
 #include "engine/video/scenario_script.h"
 #include "web/server.h"
 
@@ -79,6 +80,8 @@ int serve(const Argv& argv) {
       {"shadows", "", "render shadows (about 2x the software-rendering cost: ~35 vs ~17 ms a frame at 640x480)", ""},
       {"max-viewers", "N", "stream clients of each kind (video, telemetry); 503 beyond", "16"},
       {"recordings", "DIR", "folder for the record button's MP4s (default: a temporary folder removed at exit)", ""},
+      {"save-nice", "N", "CPU niceness added to \"save the last 20 s\" (its render thread and ffmpeg), 0 to 19",
+       std::to_string(video::LastSecondsOptions{}.nice)},
       {"reports", "DIR",
        "the dashboard's report tab: the folder `eval --suite paper --out DIR` wrote, or a folder of such folders "
        "(the newest report.md is shown)",
@@ -99,6 +102,7 @@ int serve(const Argv& argv) {
   server_options.static_dir = default_root() / "web" / "static";
   server_options.uplot_dir = default_root() / "node_modules" / "uplot" / "dist";
   if (args.has("recordings") && !args.str("recordings").empty()) server_options.recording_dir = args.str("recordings");
+  server_options.save_nice = static_cast<int>(args.integer("save-nice", 0, 19));
   if (args.has("reports") && !args.str("reports").empty())
     server_options.reports_dir = std::filesystem::absolute(args.str("reports"));
   render::RenderOptions render_options;

@@ -35,7 +35,7 @@ set_tests_properties(Model.SceneLoadsInMujocoTestxml Model.RobotLoadsInMujocoTes
 add_test(NAME Web.BrowserEndToEnd
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/browser-e2e)
-set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # Load: 8 viewers (MJPEG + SSE) and 100 commands/s for SET_LOAD_SECONDS (default 60) s.
 add_executable(test_serve_load web/load/serve_load_test.cpp)
 target_link_libraries(test_serve_load PRIVATE set_web)

@@ -74,6 +74,7 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   video::LastSecondsOptions lo;
   lo.dir = ctx.options.recording_dir;
   lo.ffmpeg = ctx.options.ffmpeg;
+  lo.nice = ctx.options.save_nice;
   ctx.saver = std::make_unique<video::LastSecondsSaver>(session, lo);
   // Every open connection holds a worker: one per stream client of each kind, plus room for REST.
   size_t workers = static_cast<size_t>(2 * ctx.options.max_stream_clients + 8);

@@ -9,6 +9,7 @@
 
 #include "engine/render/render_loop.h"
 #include "engine/session/session.h"
+#include "engine/video/last_seconds_saver.h"
 
 namespace set::web {
 
@@ -24,6 +25,8 @@ struct ServerOptions {
   std::filesystem::path recording_dir;
   std::string ffmpeg = "ffmpeg";
   double max_recording_seconds = 600;
+  // "save the last 20 s": added to its render thread's and ffmpeg's niceness (0: as the server).
+  int save_nice = video::LastSecondsOptions{}.nice;
   // GET /api/report: the folder `eval --suite paper --out DIR` wrote (or a folder of such folders:
   // the newest report.md is served); empty: the route answers 503 saying how to give one.
   std::filesystem::path reports_dir;

@@ -4,8 +4,9 @@
 // own GL context, while the sim and the live video run on. One clip at a time; the last finished
 // one is kept for download until the next replaces it. Every method is thread-safe.
 //
-// The render thread and the ffmpeg it starts run at a lower CPU priority (nice, default +10): on a
-// machine with few cores the sim keeps real time and the clip takes longer instead.
+// The render thread and the ffmpeg it starts run at a lower CPU priority (nice, default +5): on a
+// machine with few cores the sim keeps real time and the clip takes longer instead. +10 kept the
+// live stream a little smoother but starved the clip under load (README, "Save the last 20 s").
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -28,7 +29,7 @@ struct LastSecondsOptions {
   std::string ffmpeg = "ffmpeg";
   std::string preset = "veryfast";
   int crf = 20;
-  int nice = 10;  // added to the render thread's and ffmpeg's niceness (0: as the server)
+  int nice = 5;  // added to the render thread's and ffmpeg's niceness (0: as the server)
 };
 
 struct SaveLastRequest {

@@ -218,11 +218,15 @@ try {
   await page.click('#save-last');
   const saving = await page.waitForFunction(() => document.body.dataset.saving === '1', null, { timeout: 10000 }).then(() => true, () => false);
   check(saving, `save the last 20 s: the page shows it saving (${await page.textContent('#save-last')})`);
-  const lastLink = await page.waitForFunction(() => {
+  // The clip renders at a lower CPU priority, so a busy machine slows it down: wait for as long as
+  // its frame count keeps rising, and call it stuck after 60 s without a new frame.
+  const saved = await waitWhileAdvancing(page, () => {
     const a = document.getElementById('last-link');
-    return document.body.dataset.saving === '0' && !a.hidden && a.href;
-  }, null, { timeout: 240000 }).then((h) => h.jsonValue(), () => null);
-  check(lastLink !== null, `save the last 20 s: done, with a download link (${lastLink})`);
+    const m = /(\d+)\/\d+ frames/.exec(document.getElementById('save-last').textContent);
+    return { done: document.body.dataset.saving === '0' && !a.hidden ? a.href : null, progress: m ? Number(m[1]) : -1 };
+  }, 60000);
+  const lastLink = saved.done;
+  check(lastLink !== null, `save the last 20 s: done, with a download link (${lastLink}; ${saved.why})`);
   if (lastLink) {
     const mp4 = await page.evaluate(async (href) => {
       const r = await fetch(href);
@@ -306,4 +310,17 @@ async function waitFor(fn, ms) {
     await sleep(100);
   }
   return null;
+}
+
+// Polls probe (run in the page; returns { done, progress }) every 500 ms until done is set, while
+// progress keeps rising: { done, why }, done null once progress has not risen for stallMs.
+async function waitWhileAdvancing(page, probe, stallMs) {
+  let best = -Infinity, since = Date.now();
+  for (;;) {
+    const p = await page.evaluate(probe).catch(() => ({ done: null, progress: best }));
+    if (p.done) return { done: p.done, why: 'finished' };
+    if (p.progress > best) { best = p.progress; since = Date.now(); }
+    if (Date.now() - since > stallMs) return { done: null, why: `stuck at ${best} for ${stallMs / 1000} s` };
+    await sleep(500);
+  }
 }
