@@ -23,6 +23,8 @@ int collect(const Argv& argv) {
       {"threads", "N", "worker threads (the dataset is the same for any count)", "2"},
       {"driver", "NAME", "estimator driving the policy: truth (the paper's stage-2 data) or any other, "
                          "e.g. set:walk, to measure it in the loop", "truth"},
+      {"start", "STATE", "how each episode starts: stand_up (as scenarios and the dashboard do: stand up, then walk) "
+                         "or locomotion (walking from the first tick)", "stand_up"},
       {"force", "", "replace DIR if it exists", ""},
       {"quiet", "", "no progress bar", ""},
   };
@@ -56,6 +58,9 @@ int collect(const Argv& argv) {
   options.threads = static_cast<int>(args.integer("threads", 1, 64));
   options.progress = !args.on("quiet");
   options.driver = args.str("driver");
+  if (args.str("start") != "stand_up" && args.str("start") != "locomotion")
+    throw cli::UsageError("--start must be stand_up or locomotion, not '" + args.str("start") + "'");
+  options.stand_up = args.str("start") == "stand_up";
   if (!args.has("out") || args.str("out").empty()) throw cli::UsageError("--out DIR is required");
   try {
     parse_estimator_name(options.driver);

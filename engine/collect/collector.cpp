@@ -112,7 +112,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   add_driver(episode, setup, options.driver);
   episode.add_estimator(std::make_unique<ImuRecorder>(rec.imu));
   if (hook) hook(episode);
-  episode.reset(episode_seed);
+  episode.reset(episode_seed, InitialPose::Stand, options.stand_up ? StateId::StandUp : StateId::Locomotion);
 
   rec.planned_rows = static_cast<int64_t>(std::ceil(options.seconds * estimator_hz - 1e-9));
   Rng commands(derive_seed("collect-commands", episode_seed, 0));
@@ -121,7 +121,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   const double h_walk = setup.policy.stand.h_walk;
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
-  double next_change = 0, changed_at = 0, skill_at = -1;
+  const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
+  double next_change = walks_at, changed_at = walks_at, skill_at = -1;
   const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;
   int driver = episode.driver();
 
@@ -316,6 +317,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
       {"seed_purpose", "collect-" + options.task},
       {"episode_seeds", seeds},
       {"seconds_per_episode", options.seconds},
+      {"start", options.stand_up ? "stand_up" : "locomotion"},
       {"rates", {{"physics_hz", e.sim.physics_hz}, {"policy_hz", e.sim.policy_hz}, {"estimator_hz", e.sim.estimator_hz}}},
       {"noise",
        {{"enabled", e.sensors.enabled}, {"omega", e.sensors.omega}, {"gravity", e.sensors.gravity}, {"q", e.sensors.q},

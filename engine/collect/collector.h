@@ -31,6 +31,11 @@ struct CollectOptions {
   int threads = 2;
   bool progress = true;           // a bar on stderr
   std::string driver = "truth";   // the estimator driving the policy (truth: the paper's stage-2 data)
+  // Each episode starts as every scenario and the dashboard do: standing up from the stand pose
+  // (stand_up, then stand: configs/policy/stand.json), its first command segment once the policy
+  // walks. false: in locomotion from the first tick, as every dataset before session 6 did, whose
+  // estimators never saw a stand-up and erred most there.
+  bool stand_up = true;
   double zero_command_probability = 0.1;  // per command segment: stand still
   std::array<double, 2> hold_seconds{2.0, 5.0};
   double push_probability = 0.15;          // per command segment (walk episodes)

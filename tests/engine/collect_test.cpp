@@ -236,6 +236,37 @@ TEST(Collect, AvailabilityFollowsThePolicy) {
 }
 
 // Skill episodes run forward and request the skill once per segment; the jump signal in o shows it.
+// Episodes start as scenarios do: standing up (no command), then walking on the drawn commands;
+// --start locomotion walks from the first tick.
+TEST(Collect, EpisodesStandUpFirstUnlessAskedToStartWalking) {
+  const CollectSetup setup = default_setup();
+  CollectOptions o = tiny_options(1, 3.0);
+  Collection standing = collect(setup, o);
+  const double walks_at = setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time;
+  ASSERT_GT(walks_at, 0.5);
+  ASSERT_EQ(standing.dataset.rows(), 150);
+  EXPECT_EQ(standing.state[0], static_cast<int64_t>(StateId::StandUp));
+  EXPECT_EQ(standing.dataset.meta.at("start"), "stand_up");
+  int64_t first_walk = -1;
+  for (int64_t r = 0; r < standing.dataset.rows(); ++r) {
+    const float t = standing.time[static_cast<size_t>(r)];
+    if (t < walks_at - 0.03) {
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(standing.command[4 * r + k], 0.f) << "row " << r << ": no command while standing up";
+    }
+    if (first_walk < 0 && standing.state[r] == static_cast<int64_t>(StateId::Locomotion)) first_walk = r;
+  }
+  ASSERT_GE(first_walk, 0) << "the policy walks after the stand-up";
+  EXPECT_NEAR(standing.time[static_cast<size_t>(first_walk)], walks_at, 0.05);
+  bool commanded = false;
+  for (int64_t r = first_walk; r < standing.dataset.rows(); ++r) commanded |= standing.command[4 * r] != 0.f;
+  EXPECT_TRUE(commanded);
+
+  o.stand_up = false;
+  Collection walking = collect(setup, o);
+  EXPECT_EQ(walking.state[0], static_cast<int64_t>(StateId::Locomotion));
+  EXPECT_EQ(walking.dataset.meta.at("start"), "locomotion");
+}
+
 TEST(Collect, JumpEpisodesRequestTheSkillAndItsSignalReachesTheObservation) {
   const CollectSetup setup = default_setup();
   ASSERT_TRUE(policy_skills(setup.policy)(Skill::Jump)) << "the policy has no running jump";
