@@ -38,4 +38,7 @@ class Args {
 
 std::string usage(const std::string& command, const std::string& summary, const std::vector<Flag>& flags);
 
+// "a,b,c" -> {"a", "b", "c"}, for list flags; an empty item is a UsageError naming the flag.
+std::vector<std::string> split_list(const std::string& text, const std::string& flag);
+
 }  // namespace set::cli

@@ -22,17 +22,6 @@ namespace set::app {
 
 namespace {
 
-std::vector<std::string> split_list(const std::string& list) {
-  std::vector<std::string> names;
-  for (size_t start = 0; start <= list.size();) {
-    size_t comma = list.find(',', start);
-    names.push_back(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return names;
-}
-
 std::string rmse_cells(const std::array<double, 4>& r) {
   char text[96];
   std::snprintf(text, sizeof text, "%.4f | %.3f | %.3f | %.3f", r[0], r[1], r[2], r[3]);
@@ -54,7 +43,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
                                                                                     : file.stem().string();
   spec.trials = static_cast<int>(args.integer("trials", 1, 100000));
   spec.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  spec.estimators = split_list(args.has("estimators") ? args.str("estimators") : "set,mlp,kf,truth,none");
+  spec.estimators = cli::split_list(args.has("estimators") ? args.str("estimators") : "set,mlp,kf,truth,none", "--estimators");
   spec.teacher_forced = args.on("teacher-forced");
   for (const auto& name : spec.estimators) {
     if (std::count(spec.estimators.begin(), spec.estimators.end(), name) > 1)
@@ -177,7 +166,7 @@ int eval(const Argv& argv) {
   options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
   options.threads = static_cast<int>(args.integer("threads", 1, 64));
   options.progress = !args.on("quiet");
-  std::vector<std::string> names = split_list(args.has("estimators") ? args.str("estimators") : "truth,none");
+  std::vector<std::string> names = cli::split_list(args.has("estimators") ? args.str("estimators") : "truth,none", "--estimators");
   for (const auto& name : names)
     if (name != "truth" && name != "none") throw cli::UsageError("unknown estimator '" + name + "' (truth, none)");
   TrialSetup setup;
@@ -186,7 +175,7 @@ int eval(const Argv& argv) {
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;
     const Policy policy(setup.policy);  // which skills the configs give it
-    for (const auto& wanted : split_list(args.str("skills"))) {
+    for (const auto& wanted : cli::split_list(args.str("skills"), "--skills")) {
       const Skill skill = wanted == "jump"       ? Skill::Jump
                           : wanted == "backflip" ? Skill::Backflip
                           : wanted == "sideflip" ? Skill::Sideflip

@@ -11,7 +11,6 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/collect/training_data.h"
 #include "engine/estimator_factory.h"
 #include "engine/render/render_loop.h"
 #include "engine/session/session.h"
@@ -50,7 +49,7 @@ std::vector<std::string> wanted_estimators(const std::filesystem::path& root, co
   if (list == "all")
     for (const auto& n : available_estimators(root)) add(n);
   else
-    for (const auto& n : split_list(list, "--estimators")) add(resolve_estimator_name(n, root));
+    for (const auto& n : cli::split_list(list, "--estimators")) add(resolve_estimator_name(n, root));
   add(driver);
   return names;
 }

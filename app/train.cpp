@@ -91,7 +91,7 @@ int train(const Argv& argv) {
   run.config = config;
   run.root = root;
   try {
-    for (const auto& d : split_list(args.str("data"), "--data")) run.data.emplace_back(d);
+    for (const auto& d : cli::split_list(args.str("data"), "--data")) run.data.emplace_back(d);
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(e.what());
   }

@@ -10,7 +10,6 @@
 #include "common/paths.h"
 #include "engine/episode.h"
 #include "engine/tuning/cem.h"
-#include "engine/collect/training_data.h"
 #include "engine/tuning/flip_objective.h"
 #include "engine/tuning/kf_objective.h"
 #include "engine/tuning/recover_objective.h"
@@ -68,7 +67,7 @@ int tune_flip(const std::string& name, const CemOptions& options, int trials, co
 int tune_kf(const std::string& data, const CemOptions& options, const std::filesystem::path& out) {
   if (data.empty()) throw cli::UsageError("tune --estimator kf needs --data DIR[,DIR...] (truth-driven datasets)");
   std::vector<KfTuningData> sets;
-  for (const auto& dir : split_list(data, "--data")) sets.push_back(load_kf_tuning_data(dir));
+  for (const auto& dir : cli::split_list(data, "--data")) sets.push_back(load_kf_tuning_data(dir));
   const std::filesystem::path shipped = default_root() / "configs/estimators/kf.json";
   const KfConfig start = std::filesystem::exists(out) ? KfConfig::read(out) : KfConfig::read(shipped);
   auto report = [&](const char* what, const KfScore& s) {

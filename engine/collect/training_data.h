@@ -34,7 +34,4 @@ struct TrainingData {
 // Throws FormatError naming the directory (missing, bad, dims that differ between sources).
 TrainingData load_training_data(const std::vector<std::filesystem::path>& dirs);
 
-// "a,b,c" -> {"a", "b", "c"}; empty items are an error (std::invalid_argument).
-std::vector<std::string> split_list(const std::string& text, const std::string& what);
-
 }  // namespace set
