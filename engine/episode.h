@@ -49,6 +49,7 @@ class Episode {
   Sim& sim() { return sim_; }
   const Sim& sim() const { return sim_; }
   Policy& policy() { return policy_; }
+  const Policy& policy() const { return policy_; }
   const Privileged& driver_estimate() const { return estimate_; }
   bool diverged() const { return diverged_; }
 

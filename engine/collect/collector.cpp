@@ -203,8 +203,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         ++rec.tracking_count;
       }
     }
-    // A flip tilts past the fall rule's 60° on purpose: only outside a skill does tilt count.
-    if (has_fallen(episode.sim()) && episode.policy().state() != StateId::Skill) {
+    if (has_fallen_outside_skill(episode)) {
       rec.fell = true;
       rec.fell_at = episode.sim().time();
       break;

@@ -160,7 +160,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
     }
     // A fall is lying on the ground for 0.3 s (as in the fall-recovery trials): a flip or a
     // roll that lands on the feet is not one.
-    const bool lying = !in_skill && has_fallen(sim) && sim.truth().h < 0.2;
+    const bool lying = !in_skill && is_lying(sim);
     lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
     if (!log.fell && lying_since >= 0 && t - lying_since >= 0.3) {
       log.fell = true;
@@ -204,8 +204,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
         trace->fallen.push_back(log.fell);
       }
     }
-    if (log.fell && !log.stood_up && t - log.fell_at <= kStandWithin && state == StateId::Locomotion &&
-        !has_fallen(sim) && sim.truth().h > 0.2)
+    if (log.fell && !log.stood_up && t - log.fell_at <= kStandWithin && is_back_on_feet(episode))
       log.stood_up = true;
   }
   for (const auto& w : watches) log.skill_started += w.started;

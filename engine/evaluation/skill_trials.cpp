@@ -77,8 +77,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     if (started && landed_at < 0 && episode.policy().state() != StateId::Skill) landed_at = sim.time();
     if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
     r.upright_after = sim.data()->xmat[9 * sim.index().trunk_body + 8];
-    // A flip tilts past the fall rule's 60° on purpose: only outside the skill does tilt count.
-    if (has_fallen(sim) && episode.policy().state() != StateId::Skill) return r;
+    if (has_fallen_outside_skill(episode)) return r;
     if (landed_at >= 0 && sim.time() >= landed_at + 2.0) break;
   }
   r.landed = landed_at >= 0;
@@ -119,14 +118,13 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
       r.triggered = r.pushed;
       if (sim.truth().h > h_walk) ++r.triggers_in_air;
     }
-    const bool lying = has_fallen(sim) && sim.truth().h < 0.2;
+    const bool lying = is_lying(sim);
     lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
     if (r.pushed && !r.fell && lying_since >= 0 && t - lying_since >= 0.3) {
       r.fell = true;
       fell_at = lying_since;
     }
-    if (r.fell && r.triggered && episode.policy().state() == StateId::Locomotion && !has_fallen(sim) &&
-        sim.truth().h > 0.2) {
+    if (r.fell && r.triggered && is_back_on_feet(episode)) {
       r.stood = t - fell_at <= 8.0;
       break;
     }

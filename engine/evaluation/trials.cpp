@@ -30,6 +30,16 @@ bool has_fallen(const Sim& sim) {
   return sim.truth().h < 0.12 || R[8] < 0.5;
 }
 
+bool has_fallen_outside_skill(const Episode& episode) {
+  return episode.policy().state() != StateId::Skill && has_fallen(episode.sim());
+}
+
+bool is_lying(const Sim& sim) { return has_fallen(sim) && sim.truth().h < 0.2; }
+
+bool is_back_on_feet(const Episode& episode) {
+  return episode.policy().state() == StateId::Locomotion && !has_fallen(episode.sim()) && episode.sim().truth().h > 0.2;
+}
+
 TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed, double seconds) {
   auto episode = make_episode(setup);
   episode->reset(seed);
@@ -121,15 +131,14 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
     bool row = episode->tick();
     double t = episode->sim().time();
     // A fall is lying on the ground for 0.3 s: a barrel roll that lands on the feet is not one.
-    bool lying = has_fallen(episode->sim()) && episode->sim().truth().h < 0.2;
+    bool lying = is_lying(episode->sim());
     lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
     if (!result.fell && lying_since >= 0 && t - lying_since >= 0.3) {
       result.fell = true;
       fell_at = lying_since;
     }
     if (row && episode->last_row().reset_triggered) result.triggered = true;
-    if (result.fell && result.triggered && episode->policy().state() == StateId::Locomotion && !has_fallen(episode->sim()) &&
-        episode->sim().truth().h > 0.2) {
+    if (result.fell && result.triggered && is_back_on_feet(*episode)) {
       result.time_to_stand = t - fell_at;
       result.stood = result.time_to_stand <= 8.0;
       break;

@@ -50,6 +50,13 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed);
 
 // A fall, for metrics: trunk CoM below 0.12 m or tilted past 60°.
 bool has_fallen(const Sim& sim);
+// has_fallen outside a skill: a flip tilts past 60° on purpose, so only outside one does it count.
+bool has_fallen_outside_skill(const Episode& episode);
+// Lying on the ground: fallen with the trunk CoM below 0.2 m. The recovery metrics count a fall
+// after 0.3 s of it: a roll or a flip that lands on the feet is not one.
+bool is_lying(const Sim& sim);
+// Back on its feet: walking (Locomotion), not fallen, the trunk CoM above 0.2 m.
+bool is_back_on_feet(const Episode& episode);
 
 // Runs count jobs on threads (index order of results is fixed, so results do not depend on
 // the thread count).

@@ -18,7 +18,7 @@ RecoverTrial recover_trial(const TrialSetup& setup, const RecoverConfig& config,
   while (sim.time() < time_limit) {
     episode.tick();
     trial.best_upright = std::max(trial.best_upright, sim.data()->xmat[9 * sim.index().trunk_body + 8]);
-    if (episode.policy().state() == StateId::Locomotion && !has_fallen(sim) && sim.truth().h > 0.2) {
+    if (is_back_on_feet(episode)) {
       trial.time_to_stand = sim.time();
       break;
     }
