@@ -58,9 +58,10 @@ int collect(const Argv& argv) {
   options.threads = static_cast<int>(args.integer("threads", 1, 64));
   options.progress = !args.on("quiet");
   options.driver = args.str("driver");
-  if (args.str("start") != "stand_up" && args.str("start") != "locomotion")
-    throw cli::UsageError("--start must be stand_up or locomotion, not '" + args.str("start") + "'");
-  options.stand_up = args.str("start") == "stand_up";
+  const std::string start_state = args.str("start");
+  if (start_state != "stand_up" && start_state != "locomotion")
+    throw cli::UsageError("--start must be stand_up or locomotion, not '" + start_state + "'");
+  options.stand_up = start_state == "stand_up";
   if (!args.has("out") || args.str("out").empty()) throw cli::UsageError("--out DIR is required");
   try {
     parse_estimator_name(options.driver);

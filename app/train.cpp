@@ -90,11 +90,7 @@ int train(const Argv& argv) {
   run.out = out;
   run.config = config;
   run.root = root;
-  try {
-    for (const auto& d : cli::split_list(args.str("data"), "--data")) run.data.emplace_back(d);
-  } catch (const std::invalid_argument& e) {
-    throw cli::UsageError(e.what());
-  }
+  for (const auto& d : cli::split_list(args.str("data"), "--data")) run.data.emplace_back(d);
   std::cerr << "training " << model << " on " << args.str("data") << ": " << config.steps << " steps of "
             << config.batch_size << " windows, " << config.threads << " thread" << (config.threads == 1 ? "" : "s")
             << ", seed " << config.seed << "\n";

@@ -116,7 +116,8 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
   Command last_command = episode.command();
   double changed_at = 0;
   bool triggered_after_fall = false;
-  double lying_since = -1, last_trigger = -1;
+  double last_trigger = -1;
+  LyingClock lying;
   struct HeldRow {
     std::vector<Privileged> estimates;
     std::array<double, 4> truth;
@@ -160,11 +161,9 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
     }
     // A fall is lying on the ground for 0.3 s (as in the fall-recovery trials): a flip or a
     // roll that lands on the feet is not one.
-    const bool lying = !in_skill && is_lying(sim);
-    lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
-    if (!log.fell && lying_since >= 0 && t - lying_since >= 0.3) {
+    if (lying.update(!in_skill && is_lying(sim), t) && !log.fell) {
       log.fell = true;
-      log.fell_at = lying_since;
+      log.fell_at = lying.since;
       // The trigger (tilt held 0.1 s) may come before the robot has lain still for 0.3 s.
       if (last_trigger >= 0 && log.fell_at - last_trigger <= 1.0) triggered_after_fall = true;
     }
@@ -181,7 +180,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const video::ScenarioSc
       // that turns out to be the fall (the fall began when it started lying).
       if (!log.fell) {
         held.push_back({r.estimates, truth, in_window});
-        if (lying_since < 0) {
+        if (lying.since < 0) {
           for (const auto& h : held)
             for (size_t i = 0; i < names.size(); ++i) {
               const auto estimate = h.estimates[i].as_array();

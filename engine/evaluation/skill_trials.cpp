@@ -99,7 +99,8 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
   if (!episode.request_skill(skill).empty()) return r;
   const FlipConfig& flip = skill == Skill::Backflip ? *setup.policy.backflip : *setup.policy.sideflip;
   const double h_walk = setup.policy.stand.h_walk;
-  double fell_at = 0, lying_since = -1;
+  double fell_at = 0;
+  LyingClock lying;
   while (sim.time() < request_time + 14.0) {
     const bool row = episode.tick();
     const double t = sim.time();
@@ -118,11 +119,9 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
       r.triggered = r.pushed;
       if (sim.truth().h > h_walk) ++r.triggers_in_air;
     }
-    const bool lying = is_lying(sim);
-    lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
-    if (r.pushed && !r.fell && lying_since >= 0 && t - lying_since >= 0.3) {
+    if (lying.update(is_lying(sim), t) && r.pushed && !r.fell) {
       r.fell = true;
-      fell_at = lying_since;
+      fell_at = lying.since;
     }
     if (r.fell && r.triggered && is_back_on_feet(episode)) {
       r.stood = t - fell_at <= 8.0;

@@ -126,16 +126,15 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
   p.torque = {side * -rng.uniform(15.0, 25.0), 0, 0};
   episode->sim().push(p);
   RecoveryResult result;
-  double fell_at = 0, lying_since = -1;
+  double fell_at = 0;
+  LyingClock lying;
   while (episode->sim().time() < push_time + 12.0) {
     bool row = episode->tick();
     double t = episode->sim().time();
     // A fall is lying on the ground for 0.3 s: a barrel roll that lands on the feet is not one.
-    bool lying = is_lying(episode->sim());
-    lying_since = lying ? (lying_since < 0 ? t : lying_since) : -1;
-    if (!result.fell && lying_since >= 0 && t - lying_since >= 0.3) {
+    if (lying.update(is_lying(episode->sim()), t) && !result.fell) {
       result.fell = true;
-      fell_at = lying_since;
+      fell_at = lying.since;
     }
     if (row && episode->last_row().reset_triggered) result.triggered = true;
     if (result.fell && result.triggered && is_back_on_feet(*episode)) {

@@ -52,11 +52,20 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed);
 bool has_fallen(const Sim& sim);
 // has_fallen outside a skill: a flip tilts past 60° on purpose, so only outside one does it count.
 bool has_fallen_outside_skill(const Episode& episode);
-// Lying on the ground: fallen with the trunk CoM below 0.2 m. The recovery metrics count a fall
-// after 0.3 s of it: a roll or a flip that lands on the feet is not one.
+// Lying on the ground: fallen with the trunk CoM below 0.2 m (a roll or a flip that lands on the
+// feet is not).
 bool is_lying(const Sim& sim);
 // Back on its feet: walking (Locomotion), not fallen, the trunk CoM above 0.2 m.
 bool is_back_on_feet(const Episode& episode);
+// Times the current spell of lying, tick by tick: a fall is one that lasts 0.3 s.
+struct LyingClock {
+  double since = -1;  // s, when the current spell began; -1 while not lying
+  // Follows one tick; true once the current spell has lasted 0.3 s.
+  bool update(bool lying, double t) {
+    since = lying ? (since < 0 ? t : since) : -1;
+    return since >= 0 && t - since >= 0.3;
+  }
+};
 
 // Runs count jobs on threads (index order of results is fixed, so results do not depend on
 // the thread count).
