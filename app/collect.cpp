@@ -6,10 +6,10 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/collect/collector.h"
-#include "engine/collect/progress_bar.h"
-#include "engine/collect/tasks.h"
-#include "engine/estimator_factory.h"
+#include "engine/lab/collect/collector.h"
+#include "common/progress_bar.h"
+#include "engine/robot/tasks.h"
+#include "engine/robot/estimator_factory.h"
 
 namespace set::app {
 

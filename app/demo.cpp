@@ -6,7 +6,7 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/episode.h"
+#include "engine/robot/episode.h"
 
 namespace set::app {
 

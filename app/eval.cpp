@@ -9,14 +9,14 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/collect/progress_bar.h"
-#include "engine/estimator_factory.h"
-#include "engine/evaluation/eval_results.h"
-#include "engine/evaluation/locomotion_suite.h"
-#include "engine/evaluation/paper_suite.h"
-#include "engine/evaluation/scenario_run.h"
-#include "engine/evaluation/skill_suite.h"
-#include "engine/video/recorder.h"
+#include "common/progress_bar.h"
+#include "engine/robot/estimator_factory.h"
+#include "engine/lab/evaluation/eval_results.h"
+#include "engine/lab/evaluation/locomotion_suite.h"
+#include "engine/lab/evaluation/paper_suite.h"
+#include "engine/lab/evaluation/scenario_run.h"
+#include "engine/lab/evaluation/skill_suite.h"
+#include "engine/scenario/scenario.h"
 
 namespace set::app {
 
@@ -29,13 +29,13 @@ std::string rmse_cells(const std::array<double, 4>& r) {
 }
 
 int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
-  const std::filesystem::path file = video::resolve_scenario(args.str("scenario"), root);
+  const std::filesystem::path file = resolve_scenario(args.str("scenario"), root);
   ScenarioRunSpec spec;
   spec.engine = load_engine_config(root);
   spec.policy = policy_config_for(spec.engine);
   try {
-    spec.scenario = read_scenario_template(file);
-  } catch (const video::ScenarioError& e) {
+    spec.scenario = read_scenario_json(file);
+  } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
   spec.source = file.string();
@@ -58,7 +58,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   const int threads = static_cast<int>(args.integer("threads", 1, 64));
   try {
     trial_scenarios(spec);  // a bad template or a skill the policy lacks fails before anything runs
-  } catch (const video::ScenarioError& e) {
+  } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
   std::vector<RunResult> runs;

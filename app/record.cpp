@@ -10,10 +10,10 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/collect/progress_bar.h"
-#include "engine/render/renderer.h"
-#include "engine/video/mp4_writer.h"
-#include "engine/video/recorder.h"
+#include "common/progress_bar.h"
+#include "engine/live/render/renderer.h"
+#include "engine/live/video/mp4_writer.h"
+#include "engine/live/video/recorder.h"
 
 namespace set::app {
 

@@ -11,11 +11,11 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/estimator_factory.h"
-#include "engine/render/render_loop.h"
-#include "engine/session/session.h"
-#include "engine/video/last_seconds_saver.h"
-#include "engine/video/scenario_script.h"
+#include "engine/robot/estimator_factory.h"
+#include "engine/live/render/render_loop.h"
+#include "engine/live/session/session.h"
+#include "engine/live/video/last_seconds_saver.h"
+#include "engine/scenario/scenario.h"
 #include "web/server.h"
 
 namespace set::app {
@@ -113,17 +113,13 @@ int serve(const Argv& argv) {
   session::SessionOptions session_options;
   session_options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 53));
   session_options.driver = resolve_estimator_name(args.str("estimator"), default_root());
-  session_options.speed = args.number("speed", session::Limits::kSpeedMin, session::Limits::kSpeedMax);
-  // Policy II: every skill the policy has (Policy::skill_available). The policy refuses a request
-  // it cannot take (not in locomotion, height out of range, a skill already running) and the
-  // telemetry shows it.
-  session_options.skills.from_policy = true;
-  session_options.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
+  session_options.speed = args.number("speed", Limits::kSpeedMin, Limits::kSpeedMax);
   nlohmann::json scenario;
   if (args.has("scenario") && !args.str("scenario").empty()) {
-    if (!std::ifstream(args.str("scenario"))) throw cli::UsageError("--scenario: cannot read " + args.str("scenario"));
+    const auto file = resolve_scenario(args.str("scenario"), default_root());
+    if (!std::ifstream(file)) throw cli::UsageError("--scenario: cannot read " + file.string());
     // A template's ranges are drawn from its own seed, as record does; errors name the file and key.
-    scenario = video::read_scenario(args.str("scenario")).json;
+    scenario = read_scenario_json(file);
   }
 
   // Refuse early, before the sim starts, if another server answers on the port.
@@ -158,7 +154,7 @@ int serve(const Argv& argv) {
   for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
   std::vector<std::string> have, lack;
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
-    (live.skill_available(s) ? have : lack).push_back(session::skill_name(s));
+    (live.skill_available(s) ? have : lack).push_back(skill_name(s));
   std::printf("serve: skills: %s%s\n", have.empty() ? "none" : joined(have).c_str(),
               lack.empty() ? "" : ("  (not in this policy; their buttons are disabled: " + joined(lack) + ")").c_str());
   if (!server.uplot_available())

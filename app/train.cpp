@@ -7,9 +7,9 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/collect/progress_bar.h"
-#include "engine/collect/train_run.h"
-#include "engine/collect/training_data.h"
+#include "common/progress_bar.h"
+#include "engine/lab/collect/train_run.h"
+#include "engine/lab/collect/training_data.h"
 #include "estimator/train/train_config.h"
 
 namespace set::app {

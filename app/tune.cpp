@@ -8,11 +8,11 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/episode.h"
-#include "engine/tuning/cem.h"
-#include "engine/tuning/flip_objective.h"
-#include "engine/tuning/kf_objective.h"
-#include "engine/tuning/recover_objective.h"
+#include "engine/robot/episode.h"
+#include "engine/lab/tuning/cem.h"
+#include "engine/lab/tuning/flip_objective.h"
+#include "engine/lab/tuning/kf_objective.h"
+#include "engine/lab/tuning/recover_objective.h"
 
 namespace set::app {
 

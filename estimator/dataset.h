@@ -65,6 +65,13 @@ struct Normalization {
       if (i == k) return 0.0f;
     return static_cast<float>((x - obs_mean[k]) / obs_std[k]);
   }
+  // o'[k] as the model sees it, computed in x's precision (float in training, double at a tick).
+  template <typename S>
+  float priv(int k, S x) const {
+    return static_cast<float>((x - priv_mean[k]) / priv_std[k]);
+  }
+  // The model's normalized o'[k] back in physical units.
+  double priv_value(int k, float z) const { return z * static_cast<double>(priv_std[k]) + priv_mean[k]; }
 
   nlohmann::json to_json() const;
   // Throws FormatError naming `where` for missing keys or wrong lengths.

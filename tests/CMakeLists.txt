@@ -1,23 +1,58 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per library folder: tests/<lib>/*.cpp -> test_<lib>.
+# Each layer's tests live in tests/<layer>/ and build into test_<layer> (ctest label `unit`, a
+# 120 s limit each) and, for the files named in SET_INTEGRATION_TESTS, test_<layer>_integration
+# (label `integration`, 600 s): whole episodes, trials, servers and videos. `ctest -L unit` is the
+# quick check; scripts/test.sh runs every label. Files in SET_TEST_SUPPORT hold no tests and go
+# into both executables.
+set(SET_TEST_SUPPORT malloc_counter)
+set(SET_INTEGRATION_TESTS
+  # robot
+  # lab
+  # live
+  # web
+)
 function(set_test_suite name lib)
-  file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
-  if(SOURCES)
-    add_executable(test_${name} ${SOURCES})
-    target_link_libraries(test_${name} PRIVATE ${lib} GTest::gtest_main)
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  set(unit_sources "")
+  set(integration_sources "")
+  set(support_sources "")
+  foreach(src ${sources})
+    get_filename_component(base ${src} NAME_WE)
+    if(base IN_LIST SET_TEST_SUPPORT)
+      list(APPEND support_sources ${src})
+    elseif(base IN_LIST SET_INTEGRATION_TESTS)
+      list(APPEND integration_sources ${src})
+    else()
+      list(APPEND unit_sources ${src})
+    endif()
+  endforeach()
+  foreach(kind unit integration)
+    if(${kind}_sources)
+      if(kind STREQUAL "unit")
+        set(target test_${name})
+        set(limit 120)
+      else()
+        set(target test_${name}_integration)
+        set(limit 600)
+      endif()
+      add_executable(${target} ${${kind}_sources} ${support_sources})
+      target_link_libraries(${target} PRIVATE ${lib} GTest::gtest_main)
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${kind} TIMEOUT ${limit})
+    endif()
+  endforeach()
 endfunction()
 
+set_test_suite(architecture set_common)
 set_test_suite(common set_common)
 set_test_suite(estimator set_estimator)
-set_test_suite(engine set_engine)
-set_test_suite(policy set_engine)
+set_test_suite(robot set_robot)
+set_test_suite(policy set_robot)
+set_test_suite(scenario set_lab)
+set_test_suite(live set_live)
+set_test_suite(lab set_lab)
 set_test_suite(web set_web)
-set_test_suite(video set_web)
-set_test_suite(evaluation set_engine)
 
 add_subdirectory(bench)
 
@@ -27,7 +62,7 @@ add_test(NAME Model.SceneLoadsInMujocoTestxml COMMAND ${MUJOCO_TESTXML} ${CMAKE_
 add_test(NAME Model.RobotLoadsInMujocoTestxml COMMAND ${MUJOCO_TESTXML} ${CMAKE_SOURCE_DIR}/assets/cyberdog2.xml)
 set_tests_properties(Model.SceneLoadsInMujocoTestxml Model.RobotLoadsInMujocoTestxml PROPERTIES
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PASS_REGULAR_EXPRESSION "Max difference : [0-9.e+-]+"
-  FAIL_REGULAR_EXPRESSION "[Ee]rror")
+  FAIL_REGULAR_EXPRESSION "[Ee]rror" LABELS unit)
 
 # The web inspector end to end, against a real `set-inspector serve` on a free loopback port. Both
 # run alone (RUN_SERIAL): they load the machine and would skew the timing checks of other tests.
@@ -35,10 +70,10 @@ set_tests_properties(Model.SceneLoadsInMujocoTestxml Model.RobotLoadsInMujocoTes
 add_test(NAME Web.BrowserEndToEnd
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/browser-e2e)
-set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS e2e)
 # Load: 8 viewers (MJPEG + SSE) and 100 commands/s for SET_LOAD_SECONDS (default 60) s.
 add_executable(test_serve_load web/load/serve_load_test.cpp)
 target_link_libraries(test_serve_load PRIVATE set_web)
 add_dependencies(test_serve_load set-inspector)
 add_test(NAME Web.ServeLoad COMMAND test_serve_load $<TARGET_FILE:set-inspector> ${CMAKE_BINARY_DIR})
-set_tests_properties(Web.ServeLoad PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(Web.ServeLoad PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS e2e)

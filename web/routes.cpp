@@ -2,7 +2,7 @@
 // and answer JSON; the wrapper in server.cpp turns thrown errors into 4xx JSON answers.
 #include <chrono>
 
-#include "engine/render/renderer.h"
+#include "engine/live/render/renderer.h"
 #include "web/json_body.h"
 #include "web/server_context.h"
 #include "web/telemetry_format.h"
@@ -12,7 +12,6 @@ namespace set::web {
 namespace {
 
 using namespace std::chrono_literals;
-using session::Limits;
 
 // Every POST answers once its request applied at a tick boundary (or says it is still queued).
 void accepted(ServerContext& ctx, httplib::Response& res, uint64_t id,
@@ -84,7 +83,7 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
   session::SessionStatus st = ctx.session.status();
   nlohmann::json skills = nlohmann::json::object();
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
-    skills[session::skill_name(s)] = ctx.session.skill_available(s);
+    skills[skill_name(s)] = ctx.session.skill_available(s);
   std::vector<std::string> notes;
   bool uplot = std::filesystem::is_regular_file(ctx.options.uplot_dir / "uPlot.iife.min.js");
   if (!uplot) notes.push_back("uPlot not installed (run npm ci): the dashboard draws simple canvas plots");
@@ -104,6 +103,8 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                      {"yaw_rate", st.command.yaw_rate},
                      {"jump_height", st.command.jump_height}}},
                    {"reset_triggers", st.reset_triggers},
+                   {"notice", {{"time", st.last_notice.time}, {"text", st.last_notice.text}}},
+                   {"notices", st.notices},
                    {"divergences", st.divergences},
                    {"last_sample", st.last_sample},
                    {"applied_request", st.applied_request},
@@ -169,7 +170,7 @@ void post_jump(ServerContext& ctx, const httplib::Request& req, httplib::Respons
   std::string type = body.string("type", {"jump", "backflip", "sideflip"});
   std::optional<double> height;
   if (body.has("height")) height = body.number("height", Limits::kJumpHeightMin, Limits::kJumpHeightMax, "m");
-  Skill skill = *session::skill_from_name(type);
+  Skill skill = *skill_from_name(type);
   if (!ctx.session.skill_available(skill)) {
     json_reply(res,
                {{"error", "skill not available yet: the policy has no " + type + " skill in this version"},
@@ -186,8 +187,7 @@ void post_push(ServerContext& ctx, const httplib::Request& req, httplib::Respons
   JsonBody body(req.body, {"dv", "force", "direction", "duration", "frame"});
   nlohmann::json event = body.json();
   event["type"] = "push";
-  session::Request r = session::request_from_event(event, {}, {});
-  accepted(ctx, res, ctx.session.push(std::get<session::PushReq>(r).push));
+  accepted(ctx, res, ctx.session.push(std::get<PushRequest>(request_from_json(event, {}))));
 }
 
 void post_estimator(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {

@@ -3,7 +3,7 @@
 // "save_last" follows it; GET /api/last.mp4 downloads the finished clip.
 #include <cmath>
 
-#include "engine/render/renderer.h"
+#include "engine/live/render/renderer.h"
 #include "web/json_body.h"
 #include "web/server_context.h"
 

@@ -129,7 +129,7 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
         h(*ctx, req, res);
       } catch (const HttpError& e) {
         json_error(res, e.status, e.what(), e.field);
-      } catch (const session::Unavailable& e) {
+      } catch (const Unavailable& e) {
         json_error(res, 409, e.what());
       } catch (const std::invalid_argument& e) {
         // The session's checks start with the field's name: "vx: 5 is outside [-1, 2] m/s".

@@ -7,9 +7,9 @@
 #include <string>
 #include <thread>
 
-#include "engine/render/render_loop.h"
-#include "engine/session/session.h"
-#include "engine/video/last_seconds_saver.h"
+#include "engine/live/render/render_loop.h"
+#include "engine/live/session/session.h"
+#include "engine/live/video/last_seconds_saver.h"
 
 namespace set::web {
 

@@ -4,8 +4,8 @@
 // breaks Eigen's headers when they come after it.
 // clang-format off
 #include "web/server.h"
-#include "engine/video/last_seconds_saver.h"
-#include "engine/video/session_recorder.h"
+#include "engine/live/video/last_seconds_saver.h"
+#include "engine/live/video/session_recorder.h"
 #include <httplib.h>
 // clang-format on
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/session/session.h"
+#include "engine/live/session/session.h"
 
 namespace set::web {
 

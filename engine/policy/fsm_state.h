@@ -3,7 +3,7 @@
 #include <array>
 #include <optional>
 
-#include "engine/actuator.h"
+#include "engine/robot/actuator.h"
 #include "engine/policy/command.h"
 #include "engine/policy/policy_config.h"
 #include "engine/policy/robot_view.h"

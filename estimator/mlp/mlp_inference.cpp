@@ -16,12 +16,8 @@ MlpEstimator::MlpEstimator(const MlpModelFile& m, std::string name)
   const MlpLayout L = make_mlp_layout(config_);
   if (params_.size() != L.params.total()) throw FormatError(name_ + ": MLP parameter count does not match its config");
   wt_.reserve(params_.size());
-  auto transpose = [&](size_t offset, int out, int in) {
-    const size_t at = wt_.size();
-    wt_.resize(at + static_cast<size_t>(out) * in);
-    for (int o = 0; o < out; ++o)
-      for (int i = 0; i < in; ++i) wt_[at + static_cast<size_t>(i) * out + o] = params_[offset + static_cast<size_t>(o) * in + i];
-    return wt_.data() + at;  // reserved: stays valid
+  auto transpose = [&](size_t offset, int out, int in) {  // wt_ reserved: the pointers stay valid
+    return kernels::append_transposed(wt_, params_.data() + offset, out, in);
   };
   int in = config_.input_dim();
   for (int i = 0; i < config_.layers; ++i) {
@@ -75,7 +71,7 @@ Privileged MlpEstimator::update(const Observation& o, const ImuExtension&) {
   for (int k = 0; k < kObsDim; ++k) obs_in_[k] = norm_.obs(k, o.values[k]);
   update_normalized(obs_in_.data(), out_.data());
   std::array<double, kPrivDim> a{};
-  for (int k = 0; k < kPrivDim; ++k) a[k] = out_[k] * static_cast<double>(norm_.priv_std[k]) + norm_.priv_mean[k];
+  for (int k = 0; k < kPrivDim; ++k) a[k] = norm_.priv_value(k, out_[k]);
   return Privileged::from_array(a);
 }
 

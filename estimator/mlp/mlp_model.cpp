@@ -44,8 +44,7 @@ T mlp_forward(const MlpConfig& c, const MlpLayout& L, const T* P, int B, const T
     else linear_forward(cache.act[i - 1], P + L.w[i], P + L.b[i], c.width, cache.pre[i]);
     cache.act[i] = cache.pre[i].cwiseMax(T(0));
     if (dropout_p > 0) {
-      dropout_mask(B, c.width, dropout_p, rng, cache.mask[i]);
-      cache.act[i].array() *= cache.mask[i].array();
+      apply_dropout(cache.act[i], dropout_p, rng, cache.mask[i]);
     } else {
       cache.mask[i].resize(0, 0);
     }

@@ -9,7 +9,8 @@
 #include "estimator/dataset.h"
 #include "estimator/mlp/mlp_config.h"
 #include "estimator/params.h"
-#include "estimator/set/set_ops.h"
+#include "estimator/set/dropout.h"
+#include "estimator/set/linear.h"
 
 namespace set {
 

@@ -2,9 +2,7 @@
 
 #include <immintrin.h>
 
-#include <cmath>
-
-#include "estimator/set/set_ops.h"
+#include "estimator/set/gelu.h"
 
 namespace set::kernels {
 
@@ -91,7 +89,12 @@ __attribute__((target("avx2,fma"))) __m256 exp_avx2(__m256 x) {
   return _mm256_mul_ps(p, _mm256_castsi256_ps(e));
 }
 
-// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)), u as in set_ops.h.
+void gelu_portable(float* x, int count) {
+  for (int i = 0; i < count; ++i) x[i] = set::gelu(x[i]);
+}
+
+// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)), u = kGeluScale (x + kGeluCubic x^3) as in
+// gelu.h (here with one FMA); the remainder of 8 goes to the portable loop.
 __attribute__((target("avx2,fma"))) void gelu_avx2(float* x, int count) {
   int i = 0;
   for (; i + 8 <= count; i += 8) {
@@ -101,7 +104,7 @@ __attribute__((target("avx2,fma"))) void gelu_avx2(float* x, int count) {
     const __m256 e = exp_avx2(_mm256_mul_ps(_mm256_set1_ps(-2.f), u));
     _mm256_storeu_ps(x + i, _mm256_div_ps(v, _mm256_add_ps(_mm256_set1_ps(1.f), e)));
   }
-  for (; i < count; ++i) x[i] = set::gelu(x[i]);
+  gelu_portable(x + i, count - i);
 }
 
 const bool kHasAvx2 = [] {
@@ -113,26 +116,23 @@ const bool kHasAvx2 = [] {
 
 bool using_avx2() { return kHasAvx2; }
 
+const float* append_transposed(std::vector<float>& wt, const float* W, int out, int in) {
+  const size_t at = wt.size();
+  wt.resize(at + static_cast<size_t>(in) * out);
+  for (int o = 0; o < out; ++o)
+    for (int i = 0; i < in; ++i) wt[at + static_cast<size_t>(i) * out + o] = W[static_cast<size_t>(o) * in + i];
+  return wt.data() + at;
+}
+
 void matmul_bias(const float* X, int n, int in, int ldx, const float* Wt, int ldw, const float* b, int out, float* Y,
                  int ldy) {
   if (kHasAvx2) matmul_avx2(X, n, in, ldx, Wt, ldw, b, out, Y, ldy);
   else matmul_portable(X, n, in, ldx, Wt, ldw, b, out, Y, ldy);
 }
 
-void layer_norm(const float* x, const float* g, const float* b, int d, float* y) {
-  float mean = 0;
-  for (int i = 0; i < d; ++i) mean += x[i];
-  mean /= d;
-  float var = 0;
-  for (int i = 0; i < d; ++i) var += (x[i] - mean) * (x[i] - mean);
-  var /= d;
-  const float rstd = 1.f / std::sqrt(var + static_cast<float>(kLayerNormEps));
-  for (int i = 0; i < d; ++i) y[i] = (x[i] - mean) * rstd * g[i] + b[i];
-}
-
 void gelu(float* x, int count) {
-  if (kHasAvx2) return gelu_avx2(x, count);
-  for (int i = 0; i < count; ++i) x[i] = set::gelu(x[i]);
+  if (kHasAvx2) gelu_avx2(x, count);
+  else gelu_portable(x, count);
 }
 
 }  // namespace set::kernels

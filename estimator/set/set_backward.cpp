@@ -1,78 +1,111 @@
-// SET's hand-derived backward pass, the forward pass of set_forward.cpp read bottom to top.
+// SET's hand-derived backward pass: the pieces of set_forward.cpp (head, blocks, embedding) read
+// bottom to top, with the same names and shapes. B windows of n steps, N = B 2n token rows.
 #include "estimator/set/set_forward.h"
 
 namespace set {
 
+namespace {
+
+template <typename T>
+struct Backward {
+  const SetConfig& c;
+  const SetLayout& L;
+  const T* P;  // parameters
+  T* G;        // their gradient, accumulated
+  const SetCache<T>& cache;
+  int B, n, tokens, N, d, hd;
+};
+
+// Head: dpred (B n, priv_dim) -> dx (B 2n, d), nonzero only at the o tokens that are read out.
+template <typename T>
+void head_backward(const Backward<T>& g, const RowMat<T>& dpred, RowMat<T>& dx) {
+  const SetLayout& L = g.L;
+  RowMat<T> df, dxo;  // (B n, d)
+  linear_backward(dpred, g.cache.f, g.P + L.head_w, g.G + L.head_w, g.G + L.head_b, &df);
+  layer_norm_backward(df, g.cache.lnf, g.P + L.lnf_g, g.G + L.lnf_g, g.G + L.lnf_b, dxo);
+  dx = RowMat<T>::Zero(g.N, g.d);
+  for (int r = 0; r < g.B * g.n; ++r) dx.row((r / g.n) * g.tokens + obs_token(r % g.n)) = dxo.row(r);
+}
+
+// MLP: x = x_mid + dropout(W_mp gelu(W_fc LN_2(x_mid) + b_fc) + b_mp). dx (B 2n, d) += the MLP's
+// share of d(x_mid).
+template <typename T>
+void mlp_backward(const Backward<T>& g, const SetLayout::Block& k, const SetBlockCache<T>& bc, RowMat<T>& dx) {
+  RowMat<T> dout = g.cache.dropout ? RowMat<T>(dx.array() * bc.mlp_mask.array()) : dx;  // (B 2n, d)
+  RowMat<T> dact, dm, dln;  // (B 2n, 4d), (B 2n, d), (B 2n, d)
+  linear_backward(dout, bc.act, g.P + k.mproj_w, g.G + k.mproj_w, g.G + k.mproj_b, &dact);
+  gelu_backward(bc.fc, bc.th, dact);
+  linear_backward(dact, bc.m, g.P + k.fc_w, g.G + k.fc_w, g.G + k.fc_b, &dm);
+  layer_norm_backward(dm, bc.ln2, g.P + k.ln2_g, g.G + k.ln2_g, g.G + k.ln2_b, dln);
+  dx += dln;
+}
+
+// Causal self-attention: x_mid = x_in + dropout(W_proj Attn(LN_1(x_in)) + b_proj). dx (B 2n, d)
+// += the attention's share of d(x_in).
+template <typename T>
+void attention_backward(const Backward<T>& g, const SetLayout::Block& k, const SetBlockCache<T>& bc, RowMat<T>& dx) {
+  const int d = g.d, hd = g.hd, H = g.c.heads, T2 = g.tokens;
+  const T scale = T(1) / std::sqrt(T(hd));
+  RowMat<T> dproj = g.cache.dropout ? RowMat<T>(dx.array() * bc.proj_mask.array()) : dx;  // (B 2n, d)
+  RowMat<T> dy, da, dln;  // (B 2n, d) each
+  linear_backward(dproj, bc.y, g.P + k.proj_w, g.G + k.proj_w, g.G + k.proj_b, &dy);
+  RowMat<T> dqkv = RowMat<T>::Zero(g.N, 3 * d);  // (B 2n, 3d)
+  RowMat<T> dp(T2, T2), pd(T2, T2);              // (2n, 2n) of one window and head
+  for (int b = 0; b < g.B; ++b)
+    for (int h = 0; h < H; ++h) {
+      auto q = bc.qkv.block(b * T2, h * hd, T2, hd);  // (2n, hd) each
+      auto kk = bc.qkv.block(b * T2, d + h * hd, T2, hd);
+      auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
+      auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);
+      auto dyh = dy.block(b * T2, h * hd, T2, hd);
+      if (g.cache.dropout) pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
+      else pd = p;
+      dqkv.block(b * T2, 2 * d + h * hd, T2, hd).noalias() = pd.transpose() * dyh;  // dV
+      dp.noalias() = dyh * v.transpose();
+      if (g.cache.dropout) dp.array() *= bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
+      const RowMat<T> ds = softmax_backward<T>(p, dp) * scale;                    // d(q k^T)
+      dqkv.block(b * T2, h * hd, T2, hd).noalias() = ds * kk;                      // dQ
+      dqkv.block(b * T2, d + h * hd, T2, hd).noalias() = ds.transpose() * q;       // dK
+    }
+  linear_backward(dqkv, bc.a, g.P + k.qkv_w, g.G + k.qkv_w, g.G + k.qkv_b, &da);
+  layer_norm_backward(da, bc.ln1, g.P + k.ln1_g, g.G + k.ln1_g, g.G + k.ln1_b, dln);
+  dx += dln;
+}
+
+// Embedding: x = dropout(LN_e(x0)), x0 the interleaved token embeddings plus E_step.
+//   dx (B 2n, d) -> deo, dep (B n, d) -> the embeddings' gradients
+template <typename T>
+void embedding_backward(const Backward<T>& g, const SetBatch<T>& batch, RowMat<T>& dx) {
+  const SetLayout& L = g.L;
+  if (g.cache.dropout) dx.array() *= g.cache.embed_mask.array();
+  RowMat<T> dx0;  // (B 2n, d)
+  layer_norm_backward(dx, g.cache.eln, g.P + L.eln_g, g.G + L.eln_g, g.G + L.eln_b, dx0);
+  RowMat<T> deo(g.B * g.n, g.d), dep(g.B * g.n, g.d);
+  const long window = static_cast<long>(g.n) * g.d;
+  for (int b = 0; b < g.B; ++b)
+    split_tokens(dx0.data() + 2 * b * window, g.n, g.d, deo.data() + b * window, dep.data() + b * window, g.G + L.step);
+  Eigen::Map<const RowMat<T>> obs(batch.obs, g.B * g.n, g.c.obs_dim), priv(batch.priv, g.B * g.n, g.c.priv_dim);
+  linear_backward<T>(deo, obs, g.P + L.obs_w, g.G + L.obs_w, g.G + L.obs_b, nullptr);
+  linear_backward<T>(dep, priv, g.P + L.priv_w, g.G + L.priv_w, g.G + L.priv_b, nullptr);
+}
+
+}  // namespace
+
 template <typename T>
 void set_backward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch<T>& batch,
                   const SetCache<T>& cache, T loss_scale, T* G) {
-  const int B = batch.sequences, n = batch.steps, T2 = 2 * n, N = B * T2;
-  const int d = c.d_model, hd = c.head_dim(), H = c.heads;
-  const T scale = T(1) / std::sqrt(T(hd));
-
+  const int B = batch.sequences, n = batch.steps;
+  const Backward<T> g{c, L, P, G, cache, B, n, 2 * n, B * 2 * n, c.d_model, c.head_dim()};
   // Loss: loss_scale * sum (pred - target)^2.   (B n, priv_dim)
   Eigen::Map<const RowMat<T>> target(batch.target, B * n, c.priv_dim);
   RowMat<T> dpred = T(2) * loss_scale * (cache.pred - target);
-  RowMat<T> df, dxo;
-  linear_backward(dpred, cache.f, P + L.head_w, G + L.head_w, G + L.head_b, &df);
-  layer_norm_backward(df, cache.lnf, P + L.lnf_g, G + L.lnf_g, G + L.lnf_b, dxo);
-  RowMat<T> dx = RowMat<T>::Zero(N, d);  // only the o tokens are read out
-  for (int r = 0; r < B * n; ++r) dx.row((r / n) * T2 + 2 * (r % n)) = dxo.row(r);
-
-  RowMat<T> dtmp, dln, dy, dqkv, dact;
+  RowMat<T> dx;  // (B 2n, d) gradient of the residual stream
+  head_backward(g, dpred, dx);
   for (int l = c.blocks - 1; l >= 0; --l) {
-    const SetLayout::Block& k = L.blocks[l];
-    const SetBlockCache<T>& bc = cache.blocks[l];
-    // MLP: x = x_mid + drop(W_mp gelu(W_fc LN_2(x_mid) + b_fc) + b_mp)
-    RowMat<T> dmo = cache.dropout ? RowMat<T>(dx.array() * bc.mlp_mask.array()) : dx;
-    linear_backward(dmo, bc.act, P + k.mproj_w, G + k.mproj_w, G + k.mproj_b, &dact);
-    gelu_backward(bc.fc, bc.th, dact);
-    linear_backward(dact, bc.m, P + k.fc_w, G + k.fc_w, G + k.fc_b, &dtmp);
-    layer_norm_backward(dtmp, bc.ln2, P + k.ln2_g, G + k.ln2_g, G + k.ln2_b, dln);
-    dx += dln;  // now d(x_mid)
-    // Attention: x_mid = x_in + drop(W_proj Attn(LN_1(x_in)) + b_proj)
-    RowMat<T> dproj = cache.dropout ? RowMat<T>(dx.array() * bc.proj_mask.array()) : dx;
-    linear_backward(dproj, bc.y, P + k.proj_w, G + k.proj_w, G + k.proj_b, &dy);
-    dqkv.setZero(N, 3 * d);
-    RowMat<T> dp(T2, T2), pd(T2, T2);
-    for (int b = 0; b < B; ++b)
-      for (int h = 0; h < H; ++h) {
-        auto q = bc.qkv.block(b * T2, h * hd, T2, hd);
-        auto kk = bc.qkv.block(b * T2, d + h * hd, T2, hd);
-        auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
-        auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);
-        auto dyh = dy.block(b * T2, h * hd, T2, hd);
-        if (cache.dropout) pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-        else pd = p;
-        dqkv.block(b * T2, 2 * d + h * hd, T2, hd).noalias() = pd.transpose() * dyh;  // dV
-        dp.noalias() = dyh * v.transpose();
-        if (cache.dropout) dp.array() *= bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-        // Softmax: dS_ij = P_ij (dP_ij - sum_k P_ik dP_ik); the masked P_ij = 0 give dS_ij = 0.
-        Vec<T> row_dot = (p.array() * dp.array()).rowwise().sum();
-        RowMat<T> ds = (p.array() * (dp.array().colwise() - row_dot.array())) * scale;
-        dqkv.block(b * T2, h * hd, T2, hd).noalias() = ds * kk;                       // dQ
-        dqkv.block(b * T2, d + h * hd, T2, hd).noalias() = ds.transpose() * q;        // dK
-      }
-    linear_backward(dqkv, bc.a, P + k.qkv_w, G + k.qkv_w, G + k.qkv_b, &dtmp);
-    layer_norm_backward(dtmp, bc.ln1, P + k.ln1_g, G + k.ln1_g, G + k.ln1_b, dln);
-    dx += dln;  // now d(x_in)
+    mlp_backward(g, L.blocks[l], cache.blocks[l], dx);        // now d(x_mid)
+    attention_backward(g, L.blocks[l], cache.blocks[l], dx);  // now d(x_in)
   }
-
-  // Embeddings: x = drop(LN(x0)), x0 rows = token embedding + step embedding.
-  if (cache.dropout) dx.array() *= cache.embed_mask.array();
-  RowMat<T> dx0;
-  layer_norm_backward(dx, cache.eln, P + L.eln_g, G + L.eln_g, G + L.eln_b, dx0);
-  RowMat<T> deo(B * n, d), dep(B * n, d);
-  Eigen::Map<RowMat<T>> dstep(G + L.step, c.context, d);
-  for (int b = 0; b < B; ++b)
-    for (int t = 0; t < n; ++t) {
-      deo.row(b * n + t) = dx0.row(b * T2 + 2 * t);
-      dep.row(b * n + t) = dx0.row(b * T2 + 2 * t + 1);
-      dstep.row(t) += deo.row(b * n + t) + dep.row(b * n + t);
-    }
-  Eigen::Map<const RowMat<T>> obs(batch.obs, B * n, c.obs_dim), priv(batch.priv, B * n, c.priv_dim);
-  linear_backward<T>(deo, obs, P + L.obs_w, G + L.obs_w, G + L.obs_b, nullptr);
-  linear_backward<T>(dep, priv, P + L.priv_w, G + L.priv_w, G + L.priv_b, nullptr);
+  embedding_backward(g, batch, dx);
 }
 
 template void set_backward<float>(const SetConfig&, const SetLayout&, const float*, const SetBatch<float>&,

@@ -1,96 +1,125 @@
+// SET's training forward pass in the paper's pieces: embedding, causal self-attention, MLP, block,
+// head. B windows of n steps, 2n tokens each, N = B 2n token rows in all.
 #include "estimator/set/set_forward.h"
 
-#include <limits>
-
 namespace set {
+
+namespace {
+
+// What every piece reads: sizes, parameters, and the dropout stream (masks in the pass's order).
+template <typename T>
+struct Pass {
+  const SetConfig& c;
+  const SetLayout& L;
+  const T* P;
+  int B, n;                  // windows, steps per window
+  int tokens, N;             // 2n per window, B 2n in all
+  int d, hd;                 // d_model, head_dim
+  double dropout_p;          // 0: no dropout
+  Rng& rng;
+};
+
+// Embedding: x = dropout(LN_e(x0)), x0 the interleaved tokens W_o o_t + b_o and W_p o'_t + b_p,
+// each plus E_step[t].   obs (B n, obs_dim), priv (B n, priv_dim) -> x (B 2n, d)
+template <typename T>
+void embedding(const Pass<T>& f, const SetBatch<T>& batch, SetCache<T>& cache, RowMat<T>& x) {
+  const SetLayout& L = f.L;
+  Eigen::Map<const RowMat<T>> obs(batch.obs, f.B * f.n, f.c.obs_dim), priv(batch.priv, f.B * f.n, f.c.priv_dim);
+  RowMat<T> eo, ep;  // (B n, d) each
+  linear_forward(obs, f.P + L.obs_w, f.P + L.obs_b, f.d, eo);
+  linear_forward(priv, f.P + L.priv_w, f.P + L.priv_b, f.d, ep);
+  RowMat<T> x0(f.N, f.d);  // (B 2n, d)
+  const long window = static_cast<long>(f.n) * f.d;
+  for (int b = 0; b < f.B; ++b)
+    interleave_tokens(eo.data() + b * window, ep.data() + b * window, f.P + L.step, f.n, f.n, f.d,
+                      x0.data() + 2 * b * window);
+  layer_norm_forward(x0, f.P + L.eln_g, f.P + L.eln_b, cache.eln, x);
+  if (f.dropout_p > 0) apply_dropout(x, f.dropout_p, f.rng, cache.embed_mask);
+}
+
+// Causal self-attention: per window and head, y_h = dropout(softmax(q_h k_h^T / sqrt(hd))) v_h
+// over the keys up to the query; heads side by side, then out = dropout(W_proj y + b_proj).
+//   x (B 2n, d) -> a = LN_1(x) (B 2n, d), qkv (B 2n, 3d), att (B heads 2n, 2n), y (B 2n, d) -> out (B 2n, d)
+template <typename T>
+void causal_self_attention(const Pass<T>& f, const SetLayout::Block& k, const RowMat<T>& x, SetBlockCache<T>& bc,
+                           RowMat<T>& out) {
+  const int d = f.d, hd = f.hd, H = f.c.heads, T2 = f.tokens;
+  const T scale = T(1) / std::sqrt(T(hd));
+  layer_norm_forward(x, f.P + k.ln1_g, f.P + k.ln1_b, bc.ln1, bc.a);
+  linear_forward(bc.a, f.P + k.qkv_w, f.P + k.qkv_b, 3 * d, bc.qkv);
+  bc.att.resize(f.B * H * T2, T2);
+  bc.y.resize(f.N, d);
+  if (f.dropout_p > 0) dropout_mask(f.B * H * T2, T2, f.dropout_p, f.rng, bc.att_mask);
+  RowMat<T> s(T2, T2);  // (2n, 2n) q k^T of one window and head
+  for (int b = 0; b < f.B; ++b)
+    for (int h = 0; h < H; ++h) {
+      auto q = bc.qkv.block(b * T2, h * hd, T2, hd);  // (2n, hd) each
+      auto kk = bc.qkv.block(b * T2, d + h * hd, T2, hd);
+      auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
+      s.noalias() = q * kk.transpose();
+      auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);  // (2n, 2n)
+      for (int i = 0; i < T2; ++i) {  // row i: keys 0..i, the future masked out
+        for (int j = 0; j <= i; ++j) p(i, j) = s(i, j) * scale;
+        softmax(&p(i, 0), i + 1);
+        for (int j = i + 1; j < T2; ++j) p(i, j) = 0;
+      }
+      if (f.dropout_p > 0) {
+        RowMat<T> pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
+        bc.y.block(b * T2, h * hd, T2, hd).noalias() = pd * v;
+      } else {
+        bc.y.block(b * T2, h * hd, T2, hd).noalias() = p * v;
+      }
+    }
+  linear_forward(bc.y, f.P + k.proj_w, f.P + k.proj_b, d, out);
+  if (f.dropout_p > 0) apply_dropout(out, f.dropout_p, f.rng, bc.proj_mask);
+}
+
+// MLP: out = dropout(W_mp gelu(W_fc LN_2(x) + b_fc) + b_mp).
+//   x (B 2n, d) -> m (B 2n, d), fc and act (B 2n, 4d) -> out (B 2n, d)
+template <typename T>
+void mlp(const Pass<T>& f, const SetLayout::Block& k, const RowMat<T>& x, SetBlockCache<T>& bc, RowMat<T>& out) {
+  layer_norm_forward(x, f.P + k.ln2_g, f.P + k.ln2_b, bc.ln2, bc.m);
+  linear_forward(bc.m, f.P + k.fc_w, f.P + k.fc_b, 4 * f.d, bc.fc);
+  gelu_forward(bc.fc, bc.th, bc.act);
+  linear_forward(bc.act, f.P + k.mproj_w, f.P + k.mproj_b, f.d, out);
+  if (f.dropout_p > 0) apply_dropout(out, f.dropout_p, f.rng, bc.mlp_mask);
+}
+
+// Block (GPT-2, pre-LN): x += Attn(x), then x += MLP(x).   x (B 2n, d) in place
+template <typename T>
+void block(const Pass<T>& f, const SetLayout::Block& k, RowMat<T>& x, SetBlockCache<T>& bc) {
+  bc.x_in = x;
+  RowMat<T> out;
+  causal_self_attention(f, k, x, bc, out);
+  bc.x_mid = x + out;
+  mlp(f, k, bc.x_mid, bc, out);
+  x = bc.x_mid + out;
+}
+
+// Head: ô'_t = W_head LN_f(x at the o_t token) + b_head.   x (B 2n, d) -> f (B n, d) -> pred (B n, priv_dim)
+template <typename T>
+void head(const Pass<T>& f, const RowMat<T>& x, SetCache<T>& cache) {
+  RowMat<T> xo(f.B * f.n, f.d);  // (B n, d)
+  for (int r = 0; r < f.B * f.n; ++r) xo.row(r) = x.row((r / f.n) * f.tokens + obs_token(r % f.n));
+  layer_norm_forward(xo, f.P + f.L.lnf_g, f.P + f.L.lnf_b, cache.lnf, cache.f);
+  linear_forward(cache.f, f.P + f.L.head_w, f.P + f.L.head_b, f.c.priv_dim, cache.pred);
+}
+
+}  // namespace
 
 template <typename T>
 T set_forward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch<T>& batch, double dropout_p,
               uint64_t dropout_seed, SetCache<T>& cache) {
-  const int B = batch.sequences, n = batch.steps, T2 = 2 * n, N = B * T2;
-  const int d = c.d_model, hd = c.head_dim(), H = c.heads;
-  const T scale = T(1) / std::sqrt(T(hd));
-  cache.dropout = dropout_p > 0;
   Rng rng(dropout_seed);
-
-  // Token embeddings, the step embedding added to both tokens of a step.   (B n, d) each
-  Eigen::Map<const RowMat<T>> obs(batch.obs, B * n, c.obs_dim), priv(batch.priv, B * n, c.priv_dim);
-  RowMat<T> eo, ep;
-  linear_forward(obs, P + L.obs_w, P + L.obs_b, d, eo);
-  linear_forward(priv, P + L.priv_w, P + L.priv_b, d, ep);
-  ConstWeight<T> step(P + L.step, c.context, d);
-  RowMat<T> x0(N, d);  // (B, 2n, d)
-  for (int b = 0; b < B; ++b)
-    for (int t = 0; t < n; ++t) {
-      x0.row(b * T2 + 2 * t) = eo.row(b * n + t) + step.row(t);
-      x0.row(b * T2 + 2 * t + 1) = ep.row(b * n + t) + step.row(t);
-    }
-  RowMat<T> x;
-  layer_norm_forward(x0, P + L.eln_g, P + L.eln_b, cache.eln, x);
-  if (cache.dropout) {
-    dropout_mask(N, d, dropout_p, rng, cache.embed_mask);
-    x.array() *= cache.embed_mask.array();
-  }
-
+  const int B = batch.sequences, n = batch.steps;
+  const Pass<T> f{c, L, P, B, n, 2 * n, B * 2 * n, c.d_model, c.head_dim(), dropout_p, rng};
+  cache.dropout = dropout_p > 0;
+  RowMat<T> x;  // (B 2n, d) the residual stream
+  embedding(f, batch, cache, x);
   cache.blocks.resize(c.blocks);
-  for (int l = 0; l < c.blocks; ++l) {
-    const SetLayout::Block& k = L.blocks[l];
-    SetBlockCache<T>& bc = cache.blocks[l];
-    bc.x_in = x;
-    // Causal self-attention.
-    layer_norm_forward(x, P + k.ln1_g, P + k.ln1_b, bc.ln1, bc.a);
-    linear_forward(bc.a, P + k.qkv_w, P + k.qkv_b, 3 * d, bc.qkv);  // (N, 3d)
-    bc.att.resize(B * H * T2, T2);
-    bc.y.resize(N, d);
-    if (cache.dropout) dropout_mask(B * H * T2, T2, dropout_p, rng, bc.att_mask);
-    RowMat<T> s(T2, T2);
-    for (int b = 0; b < B; ++b)
-      for (int h = 0; h < H; ++h) {
-        auto q = bc.qkv.block(b * T2, h * hd, T2, hd);
-        auto kk = bc.qkv.block(b * T2, d + h * hd, T2, hd);
-        auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
-        s.noalias() = q * kk.transpose();
-        auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);
-        for (int i = 0; i < T2; ++i) {  // softmax over j <= i; the future is masked out
-          T mx = -std::numeric_limits<T>::infinity();
-          for (int j = 0; j <= i; ++j) mx = std::max(mx, s(i, j) * scale);
-          T sum = 0;
-          for (int j = 0; j <= i; ++j) sum += (p(i, j) = std::exp(s(i, j) * scale - mx));
-          for (int j = 0; j <= i; ++j) p(i, j) /= sum;
-          for (int j = i + 1; j < T2; ++j) p(i, j) = 0;
-        }
-        if (cache.dropout) {
-          RowMat<T> pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-          bc.y.block(b * T2, h * hd, T2, hd).noalias() = pd * v;
-        } else {
-          bc.y.block(b * T2, h * hd, T2, hd).noalias() = p * v;
-        }
-      }
-    RowMat<T> o;
-    linear_forward(bc.y, P + k.proj_w, P + k.proj_b, d, o);
-    if (cache.dropout) {
-      dropout_mask(N, d, dropout_p, rng, bc.proj_mask);
-      o.array() *= bc.proj_mask.array();
-    }
-    bc.x_mid = x + o;
-    // MLP.
-    layer_norm_forward(bc.x_mid, P + k.ln2_g, P + k.ln2_b, bc.ln2, bc.m);
-    linear_forward(bc.m, P + k.fc_w, P + k.fc_b, 4 * d, bc.fc);  // (N, 4d)
-    gelu_forward(bc.fc, bc.th, bc.act);
-    linear_forward(bc.act, P + k.mproj_w, P + k.mproj_b, d, o);
-    if (cache.dropout) {
-      dropout_mask(N, d, dropout_p, rng, bc.mlp_mask);
-      o.array() *= bc.mlp_mask.array();
-    }
-    x = bc.x_mid + o;
-  }
+  for (int l = 0; l < c.blocks; ++l) block(f, L.blocks[l], x, cache.blocks[l]);
   cache.x_out = std::move(x);
-
-  // Read o'_t from the output at the o_t token.   (B n, d) -> (B n, priv_dim)
-  RowMat<T> xo(B * n, d);
-  for (int r = 0; r < B * n; ++r) xo.row(r) = cache.x_out.row((r / n) * T2 + 2 * (r % n));
-  layer_norm_forward(xo, P + L.lnf_g, P + L.lnf_b, cache.lnf, cache.f);
-  linear_forward(cache.f, P + L.head_w, P + L.head_b, c.priv_dim, cache.pred);
+  head(f, cache.x_out, cache);
   if (!batch.target) return T(0);
   Eigen::Map<const RowMat<T>> target(batch.target, B * n, c.priv_dim);
   return (cache.pred - target).squaredNorm();

@@ -7,6 +7,8 @@
 //   x   = dropout(LayerNorm(x0))
 //   x  += dropout(Attn(LN_1(x)))   x += dropout(MLP(LN_2(x)))  for each block (causal over T)
 //   ô'_t = W_head LN_f(x[o_t token]) + b_head               (n, priv_dim)
+// set_forward.cpp computes it in these pieces (embedding, causal_self_attention, mlp, block, head),
+// set_backward.cpp in their reverse; the ops are set_ops.h's, shared with the per-tick inference.
 // Departure from the paper (issue 5, README): E_step is indexed by the position inside the window
 // (0..H-1), not by the episode timestep that the paper's Alg. 1 samples; an estimator has no
 // meaningful episode start. GELU is the tanh approximation (GPT-2), LayerNorm eps 1e-5.

@@ -4,16 +4,14 @@
 #include <cmath>
 
 #include "estimator/set/kernels.h"
+#include "estimator/set/layer_norm.h"
+#include "estimator/set/softmax.h"
+#include "estimator/set/tokens.h"
 
 namespace set {
 
 SetEstimator::LinearT SetEstimator::transposed(size_t w_offset, size_t b_offset, int out, int in) {
-  const size_t at = wt_.size();
-  wt_.resize(at + static_cast<size_t>(in) * out);
-  const float* w = params_.data() + w_offset;  // (out, in)
-  for (int o = 0; o < out; ++o)
-    for (int i = 0; i < in; ++i) wt_[at + static_cast<size_t>(i) * out + o] = w[static_cast<size_t>(o) * in + i];
-  return {wt_.data() + at, params_.data() + b_offset};  // wt_ was reserved: the pointer stays valid
+  return {kernels::append_transposed(wt_, params_.data() + w_offset, out, in), params_.data() + b_offset};
 }
 
 SetEstimator::SetEstimator(const SetModelFile& model, std::string name)
@@ -99,25 +97,24 @@ size_t SetEstimator::buffer_capacity() const {
   return n;
 }
 
+// Causal attention of query token i over tokens 0..i, per head: y_h = softmax(q_h k_h^T / sqrt(hd)) v_h.
+//   qkv_ (2n - 1, 3d) -> y_row (d), heads side by side
 void SetEstimator::attention_row(int i, float* y_row, float* keep) {
   const int d = config_.d_model, hd = config_.head_dim(), d3 = 3 * d;
   const float scale = 1.f / std::sqrt(static_cast<float>(hd));
   for (int h = 0; h < config_.heads; ++h) {
     const float* q = qkv_.data() + static_cast<size_t>(i) * d3 + h * hd;
-    float mx = -INFINITY;
     for (int j = 0; j <= i; ++j) {
       const float* k = qkv_.data() + static_cast<size_t>(j) * d3 + d + h * hd;
       float s = 0;
       for (int e = 0; e < hd; ++e) s += q[e] * k[e];
       scores_[j] = s * scale;
-      mx = std::max(mx, scores_[j]);
     }
-    float sum = 0;
-    for (int j = 0; j <= i; ++j) sum += (scores_[j] = std::exp(scores_[j] - mx));
+    softmax(scores_.data(), i + 1);
     float* y = y_row + h * hd;
     std::fill(y, y + hd, 0.f);
     for (int j = 0; j <= i; ++j) {
-      const float p = scores_[j] / sum;
+      const float p = scores_[j];
       const float* v = qkv_.data() + static_cast<size_t>(j) * d3 + 2 * d + h * hd;
       for (int e = 0; e < hd; ++e) y[e] += p * v[e];
       if (keep) keep[static_cast<size_t>(h) * attention_.capacity + j] = p;
@@ -128,58 +125,77 @@ void SetEstimator::attention_row(int i, float* y_row, float* keep) {
   }
 }
 
-void SetEstimator::update_normalized(const float* obs, float* priv_out) {
-  const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, H = config_.context;
-  newest_ = (newest_ + 1) % H;
-  steps_ = std::min(steps_ + 1, H);
-  std::copy(obs, obs + od, obs_ring_.data() + static_cast<size_t>(newest_) * od);
-  const int n = steps_, T = 2 * n - 1, oldest = (newest_ - n + 1 + H) % H;
-  for (int s = 0; s < n; ++s) {  // gather the window, oldest first
+// The window's n steps, oldest first, from the rings.   obs_win_ (n, obs_dim), priv_win_ (n, priv_dim)
+void SetEstimator::gather_window(int n) {
+  const int od = config_.obs_dim, pd = config_.priv_dim, H = config_.context;
+  const int oldest = (newest_ - n + 1 + H) % H;
+  for (int s = 0; s < n; ++s) {
     const int slot = (oldest + s) % H;
     std::copy_n(obs_ring_.data() + static_cast<size_t>(slot) * od, od, obs_win_.data() + static_cast<size_t>(s) * od);
     std::copy_n(priv_ring_.data() + static_cast<size_t>(slot) * pd, pd, priv_win_.data() + static_cast<size_t>(s) * pd);
   }
-  // Tokens: o_s at row 2s, ô'_s at row 2s + 1, both plus the step embedding of position s.
-  kernels::matmul_bias(obs_win_.data(), n, od, od, embed_obs_.wt, d, embed_obs_.b, d, eo_.data(), d);
-  if (n > 1) kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
-  for (int s = 0; s < n; ++s)
-    for (int e = 0; e < d; ++e) {
-      x_[static_cast<size_t>(2 * s) * d + e] = eo_[static_cast<size_t>(s) * d + e] + step_[static_cast<size_t>(s) * d + e];
-      if (s + 1 < n)
-        x_[static_cast<size_t>(2 * s + 1) * d + e] = ep_[static_cast<size_t>(s) * d + e] + step_[static_cast<size_t>(s) * d + e];
-    }
-  for (int r = 0; r < T; ++r) kernels::layer_norm(&x_[static_cast<size_t>(r) * d], eln_g_, eln_b_, d, &x_[static_cast<size_t>(r) * d]);
+}
 
+// Embedding: x = LN_e(interleaved tokens W_o o_s + b_o, W_p ô'_s + b_p, each plus E_step[s]),
+// without the last step's ô' token (not estimated yet).   x_ (2n - 1, d)
+void SetEstimator::embedding(int n) {
+  const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, T = 2 * n - 1;
+  kernels::matmul_bias(obs_win_.data(), n, od, od, embed_obs_.wt, d, embed_obs_.b, d, eo_.data(), d);  // (n, d)
+  if (n > 1) kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
+  interleave_tokens(eo_.data(), ep_.data(), step_, n, n - 1, d, x_.data());
+  for (int r = 0; r < T; ++r) layer_norm_row(&x_[static_cast<size_t>(r) * d], eln_g_, eln_b_, d, &x_[static_cast<size_t>(r) * d]);
+}
+
+// Block l (pre-LN): x += W_proj Attn(LN_1(x)) + b_proj, then x += W_mp gelu(W_fc LN_2(x) + b_fc) + b_mp,
+// on rows first..T-1 of x_ (2n - 1, d): the last block computes only the row it reads out. Keys and
+// values always come from every row.   a_ (T, d), qkv_ (T, 3d), y_ (T, d), hidden_ (T, 4d)
+void SetEstimator::block(int l, int T) {
+  const int d = config_.d_model;
+  const BlockT& b = blocks_[l];
+  const bool last = l + 1 == config_.blocks;
+  const int first = last ? T - 1 : 0;
+  const int rows = T - first;
   float* x = x_.data();
-  for (int l = 0; l < config_.blocks; ++l) {
-    const BlockT& b = blocks_[l];
-    const bool last = l + 1 == config_.blocks;
-    const int first = last ? T - 1 : 0;  // the last block computes only the row it reads out
-    const int rows = T - first;
-    for (int r = 0; r < T; ++r) kernels::layer_norm(x + static_cast<size_t>(r) * d, b.ln1_g, b.ln1_b, d, &a_[static_cast<size_t>(r) * d]);
-    if (last) {  // keys and values for every row, the query for the last row only
-      kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt + d, 3 * d, b.qkv.b + d, 2 * d, qkv_.data() + d, 3 * d);
-      kernels::matmul_bias(&a_[static_cast<size_t>(first) * d], 1, d, d, b.qkv.wt, 3 * d, b.qkv.b, d,
-                           &qkv_[static_cast<size_t>(first) * 3 * d], 3 * d);
-    } else {
-      kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt, 3 * d, b.qkv.b, 3 * d, qkv_.data(), 3 * d);
-    }
-    float* keep = attention_.weights.data() + static_cast<size_t>(l) * config_.heads * attention_.capacity;
-    for (int i = first; i < T; ++i) attention_row(i, &y_[static_cast<size_t>(i) * d], i == T - 1 ? keep : nullptr);
-    float* xr = x + static_cast<size_t>(first) * d;
-    kernels::matmul_bias(&y_[static_cast<size_t>(first) * d], rows, d, d, b.proj.wt, d, b.proj.b, d, tmp_.data(), d);
-    for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
-    for (int r = 0; r < rows; ++r) kernels::layer_norm(xr + static_cast<size_t>(r) * d, b.ln2_g, b.ln2_b, d, &a_[static_cast<size_t>(r) * d]);
-    kernels::matmul_bias(a_.data(), rows, d, d, b.fc.wt, 4 * d, b.fc.b, 4 * d, hidden_.data(), 4 * d);
-    kernels::gelu(hidden_.data(), rows * 4 * d);
-    kernels::matmul_bias(hidden_.data(), rows, 4 * d, 4 * d, b.mproj.wt, d, b.mproj.b, d, tmp_.data(), d);
-    for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
+  for (int r = 0; r < T; ++r) layer_norm_row(x + static_cast<size_t>(r) * d, b.ln1_g, b.ln1_b, d, &a_[static_cast<size_t>(r) * d]);
+  if (last) {  // keys and values for every row, the query for the last row only
+    kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt + d, 3 * d, b.qkv.b + d, 2 * d, qkv_.data() + d, 3 * d);
+    kernels::matmul_bias(&a_[static_cast<size_t>(first) * d], 1, d, d, b.qkv.wt, 3 * d, b.qkv.b, d,
+                         &qkv_[static_cast<size_t>(first) * 3 * d], 3 * d);
+  } else {
+    kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt, 3 * d, b.qkv.b, 3 * d, qkv_.data(), 3 * d);
   }
-  attention_.tokens = T;
-  // Head at the o_t token (the last row).
-  float* xl = x + static_cast<size_t>(T - 1) * d;
-  kernels::layer_norm(xl, lnf_g_, lnf_b_, d, a_.data());
+  float* keep = attention_.weights.data() + static_cast<size_t>(l) * config_.heads * attention_.capacity;
+  for (int i = first; i < T; ++i) attention_row(i, &y_[static_cast<size_t>(i) * d], i == T - 1 ? keep : nullptr);
+  float* xr = x + static_cast<size_t>(first) * d;
+  kernels::matmul_bias(&y_[static_cast<size_t>(first) * d], rows, d, d, b.proj.wt, d, b.proj.b, d, tmp_.data(), d);
+  for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
+  // MLP
+  for (int r = 0; r < rows; ++r) layer_norm_row(xr + static_cast<size_t>(r) * d, b.ln2_g, b.ln2_b, d, &a_[static_cast<size_t>(r) * d]);
+  kernels::matmul_bias(a_.data(), rows, d, d, b.fc.wt, 4 * d, b.fc.b, 4 * d, hidden_.data(), 4 * d);
+  kernels::gelu(hidden_.data(), rows * 4 * d);
+  kernels::matmul_bias(hidden_.data(), rows, 4 * d, 4 * d, b.mproj.wt, d, b.mproj.b, d, tmp_.data(), d);
+  for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];
+}
+
+// Head at the o_t token of the newest step (the last row): ô'_t = W_head LN_f(x) + b_head.
+//   x_ row (d) -> priv_out (priv_dim)
+void SetEstimator::head(int n, float* priv_out) {
+  const int d = config_.d_model, pd = config_.priv_dim;
+  layer_norm_row(x_.data() + static_cast<size_t>(obs_token(n - 1)) * d, lnf_g_, lnf_b_, d, a_.data());
   kernels::matmul_bias(a_.data(), 1, d, d, head_.wt, pd, head_.b, pd, priv_out, pd);
+}
+
+void SetEstimator::update_normalized(const float* obs, float* priv_out) {
+  const int od = config_.obs_dim, pd = config_.priv_dim, H = config_.context;
+  newest_ = (newest_ + 1) % H;
+  steps_ = std::min(steps_ + 1, H);
+  std::copy(obs, obs + od, obs_ring_.data() + static_cast<size_t>(newest_) * od);
+  const int n = steps_, T = 2 * n - 1;  // tokens o_1, ô'_1, ..., o_n
+  gather_window(n);
+  embedding(n);
+  for (int l = 0; l < config_.blocks; ++l) block(l, T);
+  attention_.tokens = T;
+  head(n, priv_out);
   std::copy(priv_out, priv_out + pd, priv_ring_.data() + static_cast<size_t>(newest_) * pd);  // fed back next tick
 }
 
@@ -187,7 +203,7 @@ Privileged SetEstimator::update(const Observation& o, const ImuExtension&) {
   for (int k = 0; k < kObsDim; ++k) obs_in_[k] = norm_.obs(k, o.values[k]);
   update_normalized(obs_in_.data(), out_.data());
   std::array<double, kPrivDim> a{};
-  for (int k = 0; k < kPrivDim; ++k) a[k] = out_[k] * static_cast<double>(norm_.priv_std[k]) + norm_.priv_mean[k];
+  for (int k = 0; k < kPrivDim; ++k) a[k] = norm_.priv_value(k, out_[k]);
   return Privileged::from_array(a);
 }
 
@@ -195,8 +211,7 @@ void SetEstimator::replace_last_feedback(const Privileged& truth) {
   if (newest_ < 0) return;
   const auto a = truth.as_array();
   for (int k = 0; k < kPrivDim; ++k)
-    priv_ring_[static_cast<size_t>(newest_) * config_.priv_dim + k] =
-        static_cast<float>((a[k] - norm_.priv_mean[k]) / norm_.priv_std[k]);
+    priv_ring_[static_cast<size_t>(newest_) * config_.priv_dim + k] = norm_.priv(k, a[k]);
 }
 
 }  // namespace set

@@ -64,8 +64,13 @@ class SetEstimator : public Estimator {
     LinearT qkv, proj, fc, mproj;
   };
   LinearT transposed(size_t w_offset, size_t b_offset, int out, int in);
+  // The forward pass of one tick, in the pieces of the training pass (set_forward.cpp).
+  void gather_window(int n);
+  void embedding(int n);
+  void block(int l, int tokens);
   // Causal attention of token i over tokens 0..i; keep (heads, 2H), when given, receives its weights.
   void attention_row(int i, float* y_row, float* keep = nullptr);
+  void head(int steps, float* priv_out);
 
   SetConfig config_;
   Normalization norm_;

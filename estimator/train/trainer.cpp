@@ -63,7 +63,7 @@ class BatchBuilder {
     priv_.resize(data.priv.size());
     for (int64_t r = 0; r < data.rows(); ++r) {
       for (int k = 0; k < od; ++k) obs_[r * od + k] = n.obs(k, data.obs[r * od + k]);
-      for (int k = 0; k < pd; ++k) priv_[r * pd + k] = (data.priv[r * pd + k] - n.priv_mean[k]) / n.priv_std[k];
+      for (int k = 0; k < pd; ++k) priv_[r * pd + k] = n.priv(k, data.priv[r * pd + k]);
     }
   }
   // Fills windows [0, count) from the given (end, episode begin) pairs; noise on priv_in if std > 0.

@@ -21,11 +21,11 @@
 #include <vector>
 
 #include "common/paths.h"
-#include "engine/render/renderer.h"
-#include "engine/sim.h"
-#include "engine/video/cpu_overlay.h"
-#include "engine/video/overlay.h"
-#include "engine/video/recorder.h"
+#include "engine/live/render/renderer.h"
+#include "engine/robot/sim.h"
+#include "engine/live/video/cpu_overlay.h"
+#include "engine/live/video/overlay.h"
+#include "engine/live/video/recorder.h"
 
 namespace {
 

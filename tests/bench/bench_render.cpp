@@ -5,8 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include "common/paths.h"
-#include "engine/render/renderer.h"
-#include "engine/sim.h"
+#include "engine/live/render/renderer.h"
+#include "engine/robot/sim.h"
 
 namespace {
 

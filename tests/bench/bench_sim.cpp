@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "common/paths.h"
-#include "engine/sim.h"
+#include "engine/robot/sim.h"
 
 namespace {
 

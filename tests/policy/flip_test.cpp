@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "common/paths.h"
-#include "engine/episode.h"
-#include "engine/evaluation/skill_trials.h"
+#include "engine/robot/episode.h"
+#include "engine/lab/evaluation/skill_trials.h"
 #include "engine/policy/flip_config.h"
 
 namespace set {

@@ -3,8 +3,8 @@
 
 #include "common/paths.h"
 #include "common/random.h"
-#include "engine/evaluation/skill_suite.h"
-#include "engine/evaluation/wilson.h"
+#include "engine/lab/evaluation/skill_suite.h"
+#include "engine/lab/evaluation/wilson.h"
 
 namespace set {
 

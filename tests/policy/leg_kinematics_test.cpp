@@ -3,7 +3,7 @@
 #include "common/paths.h"
 #include "common/random.h"
 #include "engine/policy/leg_kinematics.h"
-#include "engine/sensors.h"
+#include "engine/robot/sensors.h"
 
 namespace set {
 

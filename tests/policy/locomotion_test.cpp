@@ -3,8 +3,8 @@
 
 #include "common/paths.h"
 #include "common/random.h"
-#include "engine/evaluation/trials.h"
-#include "engine/tuning/recover_objective.h"
+#include "engine/lab/evaluation/trials.h"
+#include "engine/lab/tuning/recover_objective.h"
 
 namespace set {
 

@@ -9,7 +9,7 @@
 #include "common/config_reader.h"
 #include "common/paths.h"
 #include "common/random.h"
-#include "engine/evaluation/trials.h"
+#include "engine/lab/evaluation/trials.h"
 #include "engine/policy/recover.h"
 
 namespace set {

@@ -2,8 +2,8 @@
 // A live server for the web tests: a session, a small render loop and the HTTP server on an
 // ephemeral loopback port, all stopped when it goes.
 #include "common/paths.h"
-#include "engine/render/render_loop.h"
-#include "engine/session/session.h"
+#include "engine/live/render/render_loop.h"
+#include "engine/live/session/session.h"
 #include "web/server.h"
 
 // After the engine headers (see web/server_context.h).

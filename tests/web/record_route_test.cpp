@@ -1,7 +1,7 @@
 // The dashboard's record button over HTTP: POST /api/record starts and stops a recording of the
 // live video, GET /api/recording.mp4 hands out the MP4 (H.264, yuv420p, the video's size, as long
 // as the sim time that passed), and every way it can go wrong answers a JSON error.
-#include "tests/video/video_support.h"
+#include "tests/live/video_support.h"
 #include "tests/web/live_server.h"
 
 namespace set::web {

@@ -1,7 +1,7 @@
 // The evaluation report over HTTP (serve --reports DIR): GET /api/report answers the newest
 // report.md with its PNG figures, GET /api/report/<name>.png serves only the PNGs of that folder,
 // and a missing folder, a missing report or a path that reaches elsewhere answers a JSON error.
-#include "tests/video/video_support.h"
+#include "tests/live/video_support.h"
 #include "tests/web/live_server.h"
 
 namespace set::web {

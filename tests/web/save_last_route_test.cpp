@@ -2,7 +2,7 @@
 // MP4 off the sim thread (the sim runs on meanwhile), GET /api/state "save_last" follows it, GET
 // /api/last.mp4 hands it out (H.264, yuv420p, the asked size, 30 frames per buffered second), and
 // every way it can go wrong answers a JSON error.
-#include "tests/video/video_support.h"
+#include "tests/live/video_support.h"
 #include "tests/web/live_server.h"
 
 namespace set::web {

@@ -109,24 +109,15 @@ TEST_F(ServerTest, BadCommandsGet400NamingTheField) {
   EXPECT_EQ(post_refused("/api/command", R"({"yaw_rate": 1e999})", 400).value("field", ""), "");  // not JSON
 }
 
-TEST_F(ServerTest, JumpIsCheckedThenAnswers409WhenTheSessionHasNoSkills) {
-  json j = post_refused("/api/jump", R"({"type": "backflip"})", 409);
-  EXPECT_NE(j["error"].get<std::string>().find("not available yet"), std::string::npos);
-  EXPECT_EQ(j["skill"], "backflip");
-  post_refused("/api/jump", R"({"type": "jump", "height": 0.5})", 409);
+TEST_F(ServerTest, JumpIsCheckedNamingTheField) {
   EXPECT_EQ(post_refused("/api/jump", R"({"type": "moonwalk"})", 400)["field"], "type");
   EXPECT_EQ(post_refused("/api/jump", R"({"type": "jump", "height": 7})", 400)["field"], "height");
   EXPECT_EQ(post_refused("/api/jump", R"({})", 400)["field"], "type");
 }
 
-// As serve runs it: every skill the policy has, here a policy without the sideflip (whichever
-// flip configs ship).
+// Every skill the policy has, here a policy without the sideflip (whichever flip configs ship).
 TEST(ServerSkills, JumpAnswers409ForASkillThePolicyLacksAndTakesTheOthers) {
-  Live live(true, 16, {}, [](session::SessionOptions& o, PolicyConfig& policy) {
-    o.skills.from_policy = true;
-    o.skills.request = [](Episode& episode, Skill skill, double) { episode.request_skill(skill); };
-    policy.sideflip.reset();
-  });
+  Live live(true, 16, {}, [](session::SessionOptions&, PolicyConfig& policy) { policy.sideflip.reset(); });
   json s = live.wait_state();
   EXPECT_EQ(s["skills"]["jump"], true);
   EXPECT_EQ(s["skills"]["backflip"], true);  // configs/skills/backflip.json ships
@@ -212,13 +203,13 @@ TEST_F(ServerTest, ScenarioExportsAndLoads) {
   EXPECT_EQ(sc["events"][0]["type"], "command");
   post_ok("/api/scenario", sc);
   EXPECT_EQ(state()["seed"], 11);
-  EXPECT_EQ(post_refused("/api/scenario", R"({"seed": 1, "events": [{"t": 0, "type": "teleport"}]})", 400)["field"],
+  EXPECT_EQ(post_refused("/api/scenario", R"({"seed": 1, "duration": 1, "events": [{"t": 0, "type": "teleport"}]})", 400)["field"],
             "events[0].type");
   post_ok("/api/command", {{"vx", 0.0}});
 }
 
 TEST_F(ServerTest, TelemetryCsvHasAHeaderRowAndARowPerSample) {
-  std::this_thread::sleep_for(300ms);
+  for (uint64_t seen = 0, k = 0; k < 15; ++k) seen = live_->session->wait_samples(seen, 10s);  // a few rows
   auto c = live_->client();
   auto r = c.Get("/api/telemetry.csv");
   ASSERT_TRUE(r);
@@ -425,7 +416,7 @@ TEST(ServerLimits, TheViewerPastTheCapGets503AndTheSimKeepsRunning) {
   ASSERT_TRUE(s);
   EXPECT_EQ(s->status, 200);
   double t0 = json::parse(s->body)["time"].get<double>();
-  std::this_thread::sleep_for(200ms);
+  for (int k = 0; k < 20; ++k) live.session->wait_pose(live.session->status().pose_seq, 10s);  // the sim moves on
   EXPECT_GT(json::parse(c.Get("/api/state")->body)["time"].get<double>(), t0);
   release = true;
   for (auto& v : viewers) v.join();

@@ -275,6 +275,14 @@ function connectVideo() {
 
 // ---------------------------------------------------------------- state polling
 let lastEstimatorKey = '';
+// The latest request the policy refused or clamped in this episode, with its reason, for 10 s.
+function showNotice(notice, now) {
+  const el = $('notice');
+  const recent = notice && notice.time >= 0 && now - notice.time < 10;
+  el.hidden = !recent;
+  if (recent) el.textContent = `t ${notice.time.toFixed(2)} s: ${notice.text}`;
+}
+
 function applyState(s) {
   inspector.state = s;
   document.body.dataset.ready = '1';
@@ -293,6 +301,7 @@ function applyState(s) {
     b.disabled = !ok;
     b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` : `${b.dataset.skill}: not available yet — the policy has no such skill in this version`;
   }
+  showNotice(s.notice, s.time);
   showRecording(s.recording || {});
   showSaveLast(s.save_last || {});
   $('pause').textContent = s.paused ? 'resume' : 'pause';

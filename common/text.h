@@ -1,0 +1,14 @@
+#pragma once
+// Lists as text: joining for messages, splitting comma-separated flags and config values.
+#include <string>
+#include <vector>
+
+namespace set {
+
+// "a, b, c" (or with another separator).
+std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
+// "a,b,c" -> {"a", "b", "c"}: split at each separator, items as they are. Empty items are kept
+// as "" so a caller can refuse them by name.
+std::vector<std::string> split(const std::string& text, char separator = ',');
+
+}  // namespace set

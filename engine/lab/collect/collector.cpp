@@ -1,0 +1,430 @@
+#include "engine/lab/collect/collector.h"
+
+#include <cmath>
+#include <numbers>
+#include <deque>
+#include <exception>
+#include <stdexcept>
+
+#include "common/parallel_for.h"
+#include "common/progress_bar.h"
+#include "common/provenance.h"
+#include "common/random.h"
+#include "engine/lab/evaluation/trials.h"
+#include "engine/robot/estimator_factory.h"
+#include "engine/robot/tasks.h"
+#include "estimator/io/npy.h"
+
+namespace set {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Stride-averaged true velocity against the command (as the Policy I trials measure tracking).
+class TrackingAverager {
+ public:
+  explicit TrackingAverager(int window) : window_(std::max(1, window)) {}
+  void restart() { samples_.clear(); }
+  // Returns true and the stride mean once the window is full.
+  bool add(const std::array<double, 3>& v, std::array<double, 3>& mean) {
+    samples_.push_back(v);
+    if (static_cast<int>(samples_.size()) > window_) samples_.pop_front();
+    if (static_cast<int>(samples_.size()) < window_) return false;
+    mean = {};
+    for (const auto& s : samples_)
+      for (int i = 0; i < 3; ++i) mean[i] += s[i] / window_;
+    return true;
+  }
+
+ private:
+  int window_;
+  std::deque<std::array<double, 3>> samples_;
+};
+
+void append(std::vector<float>& to, const double* values, int count) {
+  for (int i = 0; i < count; ++i) to.push_back(static_cast<float>(values[i]));
+}
+
+// A shadow estimator that keeps the IMU extension each tick hands the estimators.
+class ImuRecorder : public Estimator {
+ public:
+  explicit ImuRecorder(ImuRows& rows) : rows_(rows) {}
+  void reset() override {}
+  Privileged update(const Observation&, const ImuExtension& imu) override {
+    rows_.append(imu);
+    return {};
+  }
+  std::string_view name() const override { return "imu-recorder"; }
+
+ private:
+  ImuRows& rows_;
+};
+
+void add_driver(Episode& episode, const CollectSetup& setup, const std::string& driver) {
+  add_estimators(episode, {driver}, setup.root);
+  episode.set_driver(0);
+}
+
+nlohmann::json observation_layout() {
+  return nlohmann::json::array({
+      {{"name", "omega"}, {"offset", Observation::kOmega}, {"size", 3}, {"unit", "rad/s"}},
+      {{"name", "projected_gravity"}, {"offset", Observation::kGravity}, {"size", 3}, {"unit", "1"}},
+      {{"name", "q"}, {"offset", Observation::kQ}, {"size", 12}, {"unit", "rad"}},
+      {{"name", "qd"}, {"offset", Observation::kQd}, {"size", 12}, {"unit", "rad/s"}},
+      {{"name", "feet"}, {"offset", Observation::kFeet}, {"size", 12}, {"unit", "m"}},
+      {{"name", "cmd"}, {"offset", Observation::kCmd}, {"size", 5},
+       {"unit", "vx m/s, vy m/s, yaw rate rad/s, jump height m, jump signal"}},
+  });
+}
+
+// The apex targets each available skill accepts (skill segments draw from their own skill's range).
+nlohmann::json skill_height_ranges(const PolicyConfig& p) {
+  nlohmann::json j = {{"jump", p.jump.height_range}};
+  if (p.backflip) j["backflip"] = p.backflip->height_range;
+  if (p.sideflip) j["sideflip"] = p.sideflip->height_range;
+  return j;
+}
+
+}  // namespace
+
+uint64_t collect_episode_seed(const std::string& task_flag, uint64_t seed, int index) {
+  return derive_seed("collect-" + task_flag, seed, static_cast<uint64_t>(index));
+}
+
+SkillAvailable policy_skills(const PolicyConfig& config) {
+  auto policy = std::make_shared<const Policy>(config);
+  return [policy](Skill skill) { return policy->skill_available(skill); };
+}
+
+EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions& options, const std::string& task,
+                                uint64_t episode_seed, const EpisodeHook& hook) {
+  const Skill skill = task_skill(task);
+  if (skill != Skill::None && !policy_skills(setup.policy)(skill))
+    throw TaskUnavailable("task '" + task + "': the policy has no " + task + " skill (configs/skills/" + task +
+                          ".json is missing)");
+  EpisodeRecording rec;
+  rec.task = task;
+  rec.seed = episode_seed;
+  const int estimator_hz = setup.engine.sim.estimator_hz;
+  rec.imu.samples_per_row = std::min(kMaxImuSamples, setup.engine.sim.physics_hz / estimator_hz);
+  rec.imu.dt = 1.0 / setup.engine.sim.physics_hz;
+  Episode episode(setup.engine, setup.policy);
+  add_driver(episode, setup, options.driver);
+  episode.add_estimator(std::make_unique<ImuRecorder>(rec.imu));
+  if (hook) hook(episode);
+  episode.reset(episode_seed, InitialPose::Stand, options.stand_up ? StateId::StandUp : StateId::Locomotion);
+
+  rec.planned_rows = static_cast<int64_t>(std::ceil(options.seconds * estimator_hz - 1e-9));
+  Rng commands(derive_seed("collect-commands", episode_seed, 0));
+  Rng pushes(derive_seed("collect-pushes", episode_seed, 0));
+  const CommandRange& range = setup.policy.command_range;
+  const double h_walk = setup.policy.stand.h_walk;
+  const int gyro_z = episode.sim().index().gyro_adr + 2;
+  TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
+  const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
+  double next_change = walks_at, changed_at = walks_at, skill_at = -1;
+  const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;
+  int driver = episode.driver();
+
+  const long policy_ticks = rec.planned_rows * setup.engine.sim.policy_per_estimator();
+  for (long tick = 0; tick < policy_ticks; ++tick) {  // counted, not timed: no extra row from rounding
+    const double t = episode.sim().time();
+    if (t >= next_change) {  // a new command segment
+      // The order of the draws is part of the dataset format: a walk segment draws
+      // (stand?, vx, vy, yaw rate, hold), so a seed keeps giving the same episodes.
+      Command c;
+      if (skill != Skill::None) {  // run, then ask for the skill once
+        c.vx = commands.uniform(options.skill_run_speed[0], options.skill_run_speed[1]);
+        c.vy = commands.uniform(-0.2, 0.2);
+        c.yaw_rate = commands.uniform(-0.3, 0.3);
+        if (flip) c.vy = c.yaw_rate = 0;  // drawn all the same: the draw order stays the format's
+        const auto heights = episode.policy().height_range(skill);  // the skill's own targets
+        c.jump_height = commands.uniform(heights[0], heights[1]);
+      } else if (commands.uniform() >= options.zero_command_probability) {
+        c.vx = commands.uniform(range.vx_lo, range.vx_hi);
+        c.vy = commands.uniform(-range.vy, range.vy);
+        c.yaw_rate = commands.uniform(-range.yaw_rate, range.yaw_rate);
+      }
+      episode.set_command(c);
+      double hold = commands.uniform(options.hold_seconds[0], options.hold_seconds[1]);
+      if (skill != Skill::None) {
+        const double after = flip ? options.flip_request_after : options.skill_request_after;
+        hold = std::max(hold, flip ? options.flip_segment_min : options.skill_segment_min);
+        skill_at = t + commands.uniform(after, std::max(after, hold - 1.5));
+      }
+      changed_at = t;
+      next_change = t + hold;
+      tracking.restart();
+      if (skill == Skill::None && pushes.uniform() < options.push_probability) {  // in the middle of the segment
+        const double at = t + hold * pushes.uniform(0.25, 0.75);
+        const double speed = pushes.uniform(options.push_speed[0], options.push_speed[1]);
+        const double angle = pushes.uniform(-std::numbers::pi, std::numbers::pi);
+        const std::array<double, 3> dv{speed * std::cos(angle), speed * std::sin(angle), 0.0};
+        episode.sim().push(push_for_velocity_change(dv, episode.sim().total_mass(), at, 0.1));
+        rec.pushes.push_back({{"time", at}, {"dv", dv}});
+      }
+    }
+    if (skill_at >= 0 && t >= skill_at) {
+      const std::string refused = episode.request_skill(skill);
+      ++rec.skill_requests;
+      rec.skills_accepted += refused.empty();
+      rec.skills.push_back({{"time", t}, {"height", episode.command().jump_height}, {"accepted", refused.empty()},
+                            {"reason", refused}});
+      skill_at = -1;
+    }
+    const bool row = episode.tick();
+    if (episode.diverged()) {
+      rec.diverged = rec.fell = true;
+      rec.fell_at = t;
+      break;
+    }
+    if (row) {
+      const TelemetryRow& r = episode.last_row();
+      if (r.reset_triggered) {
+        ++rec.reset_triggers;
+        if (r.truth.h > h_walk) ++rec.false_resets;
+      }
+      append(rec.obs, r.observation.values.data(), kObsDim);
+      const auto truth = r.truth.as_array(), estimate = r.estimates[driver].as_array();
+      append(rec.priv, truth.data(), kPrivDim);
+      append(rec.estimate, estimate.data(), kPrivDim);
+      for (int k = 0; k < kPrivDim; ++k) rec.estimate_sq[k] += (estimate[k] - truth[k]) * (estimate[k] - truth[k]);
+      rec.time.push_back(static_cast<float>(r.time));
+      const double cmd[4] = {r.command.vx, r.command.vy, r.command.yaw_rate, r.command.jump_height};
+      append(rec.command, cmd, 4);
+      for (bool c : r.contacts) rec.contacts.push_back(c ? 1.f : 0.f);
+      rec.state.push_back(static_cast<int64_t>(r.state));
+      ++rec.rows;
+      std::array<double, 3> mean{};
+      const std::array<double, 3> v{r.truth.vx, r.truth.vy, episode.sim().data()->sensordata[gyro_z]};
+      if (tracking.add(v, mean) && r.time - changed_at >= 1.0) {
+        const double err[3] = {mean[0] - r.command.vx, mean[1] - r.command.vy, mean[2] - r.command.yaw_rate};
+        for (int i = 0; i < 3; ++i) rec.tracking_sq[i] += err[i] * err[i];
+        ++rec.tracking_count;
+      }
+    }
+    if (has_fallen_outside_skill(episode)) {
+      rec.fell = true;
+      rec.fell_at = episode.sim().time();
+      break;
+    }
+  }
+  rec.imu.truncate(rec.rows);  // a tick that diverged reached the recorder but not the rows
+  return rec;
+}
+
+void validate_collect_options(const CollectOptions& o, const SkillAvailable& available) {
+  select_tasks(o.task, available);  // unknown or unavailable task
+  if (o.episodes < 1) throw std::invalid_argument("episodes must be at least 1, got " + std::to_string(o.episodes));
+  if (!(o.seconds > 0)) throw std::invalid_argument("seconds per episode must be positive");
+  if (o.threads < 1) throw std::invalid_argument("threads must be at least 1");
+  if (!(o.hold_seconds[0] > 0 && o.hold_seconds[1] >= o.hold_seconds[0]))
+    throw std::invalid_argument("command hold range must be positive and increasing");
+}
+
+Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook, std::string* note) {
+  const SkillAvailable available = policy_skills(setup.policy);
+  validate_collect_options(options, available);
+  const TaskSelection selection = select_tasks(options.task, available);
+  if (note) *note = selection.note;
+
+  std::vector<EpisodeRecording> recordings(options.episodes);
+  std::vector<std::exception_ptr> errors(options.episodes);
+  {
+    ProgressBar bar(options.progress, "collect " + options.task, options.episodes);
+    parallel_for(options.episodes, options.threads, [&](int i) {
+      try {
+        const std::string& task = selection.tasks[i % selection.tasks.size()];
+        recordings[i] = record_episode(setup, options, task, collect_episode_seed(options.task, options.seed, i), hook);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      bar.advance(1, recordings[i].fell ? "(a fall)" : "");
+    });
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  Collection c;
+  Dataset& d = c.dataset;
+  CollectSummary& s = c.summary;
+  nlohmann::json episode_info = nlohmann::json::array(), seeds = nlohmann::json::array();
+  for (const auto& r : recordings) {
+    ++s.episodes;
+    s.falls += r.fell;
+    s.diverged += r.diverged;
+    s.pushes += static_cast<int>(r.pushes.size());
+    s.skill_requests += r.skill_requests;
+    s.skills_accepted += r.skills_accepted;
+    s.reset_triggers += r.reset_triggers;
+    s.false_resets += r.false_resets;
+    s.rows_cut += r.rows_cut();
+    if (r.rows == 0) {
+      ++s.empty_dropped;
+      continue;
+    }
+    d.episode_start.push_back(d.rows());
+    d.episode_tasks.push_back(r.task);
+    d.obs.insert(d.obs.end(), r.obs.begin(), r.obs.end());
+    d.priv.insert(d.priv.end(), r.priv.begin(), r.priv.end());
+    c.estimate.insert(c.estimate.end(), r.estimate.begin(), r.estimate.end());
+    c.time.insert(c.time.end(), r.time.begin(), r.time.end());
+    c.command.insert(c.command.end(), r.command.begin(), r.command.end());
+    c.contacts.insert(c.contacts.end(), r.contacts.begin(), r.contacts.end());
+    c.state.insert(c.state.end(), r.state.begin(), r.state.end());
+    c.imu.samples_per_row = r.imu.samples_per_row;
+    c.imu.dt = r.imu.dt;
+    c.imu.imu.insert(c.imu.imu.end(), r.imu.imu.begin(), r.imu.imu.end());
+    c.imu.stance_phase.insert(c.imu.stance_phase.end(), r.imu.stance_phase.begin(), r.imu.stance_phase.end());
+    seeds.push_back(r.seed);
+    episode_info.push_back({{"seed", r.seed},
+                            {"task", r.task},
+                            {"rows", r.rows},
+                            {"fell", r.fell},
+                            {"fell_at", r.fell ? nlohmann::json(r.fell_at) : nlohmann::json(nullptr)},
+                            {"diverged", r.diverged},
+                            {"rows_cut_after_fall", r.rows_cut()},
+                            {"reset_triggers", r.reset_triggers},
+                            {"pushes", r.pushes},
+                            {"skills", r.skills}});
+  }
+  s.rows = d.rows();
+  std::array<double, 3> tracking_sq{};
+  long tracking_count = 0;
+  std::array<double, 4> estimate_sq{};
+  for (const auto& r : recordings) {
+    for (int i = 0; i < 3; ++i) tracking_sq[i] += r.tracking_sq[i];
+    tracking_count += r.tracking_count;
+    for (int k = 0; k < 4; ++k) estimate_sq[k] += r.estimate_sq[k];
+  }
+  for (int i = 0; i < 3; ++i) s.tracking_rmse[i] = tracking_count ? std::sqrt(tracking_sq[i] / tracking_count) : 0;
+  for (int k = 0; k < 4; ++k) s.estimate_rmse[k] = s.rows ? std::sqrt(estimate_sq[k] / s.rows) : 0;
+  if (d.episode_start.empty()) throw std::runtime_error("collect: every episode was empty (a fall at the first tick)");
+
+  const EngineConfig& e = setup.engine;
+  const GitRevision git = git_revision(setup.root);
+  nlohmann::json policy_files = nlohmann::json::array();
+  for (const auto& f : policy_config_files(setup.root)) policy_files.push_back(f.generic_string());
+  std::vector<std::string> state_names;
+  for (int id = 0; id <= static_cast<int>(StateId::Skill); ++id) state_names.push_back(state_name(static_cast<StateId>(id)));
+  d.meta = {
+      {"format", "set-inspector dataset 1"},
+      {"task", options.task},
+      {"tasks_missing", selection.note},
+      {"driver", options.driver},
+      {"seed", options.seed},
+      {"seed_purpose", "collect-" + options.task},
+      {"episode_seeds", seeds},
+      {"seconds_per_episode", options.seconds},
+      {"start", options.stand_up ? "stand_up" : "locomotion"},
+      {"rates", {{"physics_hz", e.sim.physics_hz}, {"policy_hz", e.sim.policy_hz}, {"estimator_hz", e.sim.estimator_hz}}},
+      {"noise",
+       {{"enabled", e.sensors.enabled}, {"omega", e.sensors.omega}, {"gravity", e.sensors.gravity}, {"q", e.sensors.q},
+        {"qd", e.sensors.qd}, {"accel", e.sensors.accel}, {"gyro_bias_walk", e.sensors.gyro_bias_walk},
+        {"accel_bias_walk", e.sensors.accel_bias_walk}}},
+      {"randomization",
+       {{"enabled", e.randomization.enabled}, {"friction", e.randomization.friction},
+        {"payload_mass", e.randomization.payload_mass}, {"payload_com_shift", e.randomization.payload_com_shift},
+        {"motor_strength", e.randomization.motor_strength}, {"pd_gain_scale", e.randomization.pd_gain_scale},
+        {"gyro_bias", e.randomization.gyro_bias}, {"accel_bias", e.randomization.accel_bias}}},
+      {"commands",
+       {{"vx", {setup.policy.command_range.vx_lo, setup.policy.command_range.vx_hi}},
+        {"vy", {-setup.policy.command_range.vy, setup.policy.command_range.vy}},
+        {"yaw_rate", {-setup.policy.command_range.yaw_rate, setup.policy.command_range.yaw_rate}},
+        {"hold_seconds", options.hold_seconds},
+        {"zero_command_probability", options.zero_command_probability}}},
+      {"pushes",
+       {{"probability_per_segment", options.push_probability}, {"speed", options.push_speed}, {"duration", 0.1},
+        {"episodes", "walk only"}}},
+      {"skill_segments",
+       {{"run_speed", options.skill_run_speed}, {"vy", {-0.2, 0.2}}, {"yaw_rate", {-0.3, 0.3}},
+        {"height_range", skill_height_ranges(setup.policy)}, {"request_after", options.skill_request_after},
+        {"min_seconds", options.skill_segment_min},
+        {"flips", {{"vy", 0}, {"yaw_rate", 0}, {"request_after", options.flip_request_after},
+                   {"min_seconds", options.flip_segment_min}}}}},
+      {"git_revision", git.commit},
+      {"git_dirty", git.dirty},
+      {"policy_config_hash", policy_config_hash(setup.root)},
+      {"policy_config_files", policy_files},
+      {"config_file_hashes", config_file_hashes(setup.root)},
+      {"counts",
+       {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged},
+        {"rows_cut_after_fall", s.rows_cut}, {"empty_episodes_dropped", s.empty_dropped}, {"pushes", s.pushes},
+        {"skill_requests", s.skill_requests}, {"skills_accepted", s.skills_accepted},
+        {"reset_triggers", s.reset_triggers}, {"false_resets", s.false_resets}}},
+      {"episodes", episode_info},
+      {"obs_layout", observation_layout()},
+      {"priv_names", {"h", "vx", "vy", "vz"}},
+      {"priv_definition", "h: world z of the trunk CoM (m); v: trunk-CoM velocity in the trunk frame (m/s)"},
+      {"state_names", state_names},
+      {"arrays",
+       {{"obs", "rows x 47 float32: o as the estimators saw it (noisy; cmd as it stood after the previous tick)"},
+        {"priv", "rows x 4 float32: truth o' = (h, vx, vy, vz)"},
+        {"episode_start", "episodes int64: first row of each episode"},
+        {"time", "rows x 1 float32: s since the episode start"},
+        {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
+        {"state", "rows int64: the policy FSM state (state_names)"},
+        {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"},
+        {"imu", "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
+                "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
+        {"stance_phase", "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)"}}},
+      {"imu_samples_per_row", c.imu.samples_per_row},
+      {"imu_dt", c.imu.dt},
+  };
+  if (options.driver != "truth") {
+    d.meta["arrays"]["estimate"] = "rows x 4 float32: the driver's estimate of o'";
+    d.meta["driver_estimate_rmse"] = {{"h", s.estimate_rmse[0]}, {"vx", s.estimate_rmse[1]},
+                                      {"vy", s.estimate_rmse[2]}, {"vz", s.estimate_rmse[3]}};
+  } else {
+    c.estimate.clear();
+  }
+  d.meta["tracking_rmse"] = {{"vx", s.tracking_rmse[0]}, {"vy", s.tracking_rmse[1]}, {"yaw_rate", s.tracking_rmse[2]}};
+  return c;
+}
+
+DatasetWriter::DatasetWriter(const fs::path& out, bool replace) : out_(out), replace_(replace) {
+  if (out.empty()) throw std::invalid_argument("--out is empty");
+  tmp_ = out;
+  tmp_ += ".tmp";
+  std::error_code ec;
+  if (fs::exists(out, ec) && !replace)
+    throw std::runtime_error(out.string() + ": already exists (choose another --out, or --force to replace it)");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw std::runtime_error(out.string() + ": exists and is not a directory");
+  fs::remove_all(tmp_, ec);  // a stale one from an interrupted run
+  if (!fs::create_directories(tmp_, ec) || ec)
+    throw std::runtime_error(tmp_.string() + ": cannot create the output directory" + (ec ? ": " + ec.message() : ""));
+  const fs::path probe = tmp_ / ".write-test";
+  {
+    std::FILE* f = std::fopen(probe.c_str(), "wb");
+    if (!f) throw std::runtime_error(tmp_.string() + ": not writable");
+    std::fclose(f);
+  }
+  fs::remove(probe, ec);
+}
+
+DatasetWriter::~DatasetWriter() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(tmp_, ec);
+}
+
+void DatasetWriter::commit(const Collection& c) {
+  const Dataset& d = c.dataset;
+  save_dataset(tmp_, d);
+  const int64_t n = d.rows();
+  if (!c.estimate.empty()) write_npy(tmp_ / "estimate.npy", c.estimate.data(), n, 4);
+  write_npy(tmp_ / "time.npy", c.time.data(), n, 1);
+  write_npy(tmp_ / "command.npy", c.command.data(), n, 4);
+  write_npy(tmp_ / "contacts.npy", c.contacts.data(), n, 4);
+  write_npy(tmp_ / "state.npy", c.state);
+  write_npy(tmp_ / "imu.npy", c.imu.imu.data(), n, 1 + 6 * static_cast<int64_t>(c.imu.samples_per_row));
+  write_npy(tmp_ / "stance_phase.npy", c.imu.stance_phase.data(), n, kNumLegs);
+  std::error_code ec;
+  if (replace_ && fs::exists(out_, ec)) fs::remove_all(out_);
+  fs::rename(tmp_, out_);
+  committed_ = true;
+}
+
+}  // namespace set

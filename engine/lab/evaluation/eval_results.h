@@ -1,0 +1,47 @@
+#pragma once
+// results.json (README "Evaluation results"): one entry of `runs` per driver and task, every number
+// a function of that run's trial logs, so a reader (and tests/evaluation) can recompute it from
+// trials.jsonl.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/lab/evaluation/trial_log.h"
+
+namespace set {
+
+struct RunResult {
+  std::string estimator, task;  // estimator: the driver
+  std::string condition = "nominal";
+  int trials = 0;
+  uint64_t seed = 0;
+  std::array<double, 4> rmse{};  // the driver's own, in the loop: h, vx, vy, vz
+  std::map<std::string, std::array<double, 4>> shadow_rmse, window_rmse;  // every estimator scored
+  std::map<std::string, int64_t> shadow_ticks, window_ticks;
+  std::array<double, 3> tracking_rmse{};  // vx, vy, yaw rate
+  int64_t tracking_ticks = 0;
+  int attempts = 0, successes = 0;  // skill requests (or, with none, trials) and their successes
+  double success_rate = 0;
+  std::array<double, 2> success_ci{0, 1};  // Wilson 95 %
+  int falls = 0, stand_ups = 0, missed_resets = 0, false_resets = 0;
+  std::optional<double> reset_success_rate;  // stand-ups / falls; none without falls
+};
+
+// Aggregates a run's logs: RMSE = sqrt(Σ squared error / Σ ticks) over all trials; success over
+// skill requests when the scenario has skills, else over trials (a trial succeeds with no fall).
+RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& driver, const std::string& task,
+                        uint64_t seed, const std::string& condition = "nominal");
+
+nlohmann::json to_json(const RunResult& run);
+
+// The hashes of the weight files the estimators load, and the datasets their metadata names.
+nlohmann::json provenance_of(const std::vector<std::string>& estimators, const std::filesystem::path& root);
+
+void write_trials_jsonl(const std::filesystem::path& file, const std::vector<TrialLog>& logs);
+std::vector<TrialLog> read_trials_jsonl(const std::filesystem::path& file);  // throws naming the file and line
+
+}  // namespace set

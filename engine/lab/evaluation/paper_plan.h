@@ -1,0 +1,51 @@
+#pragma once
+// What eval --suite paper runs, table by table, and what it cannot run and why (no weights, a
+// skill the policy does not have yet). Estimators are named as the factory resolves them
+// ("set" -> "set:walk" while set:all has no weights).
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/lab/evaluation/paper_suite.h"
+
+namespace set {
+
+// The paper's rows, in its words, and the estimator names behind them.
+struct DriverRow {
+  std::string label, kind;  // "SET (ours)", "set"
+};
+const std::vector<DriverRow>& paper_drivers();  // SET, MLP, KF, w/o Estimator (none), Ground-true (truth)
+const std::vector<std::string>& jump_tasks();   // jump, backflip, sideflip
+
+struct PaperPlan {
+  std::vector<PlannedRun> runs;
+  std::vector<std::string> notes;
+  std::map<std::string, std::string> resolved;  // kind -> name, only for kinds that load
+  std::vector<std::string> variants;            // set:<task>, mlp:<task> with weights
+  std::vector<std::string> ablations;           // set:walk-1e4, set:walk-h1, set:jump-nocmd with weights (shadow only)
+  std::vector<std::string> all_estimators;      // everything some run loads
+  std::map<std::string, std::string> skill_missing;  // task -> why (empty when the policy has it)
+  // "" for kinds that resolve, else what to do: "no weights (...)"
+  std::string why_missing(const std::string& kind) const;
+};
+
+PaperPlan plan_paper_suite(const std::filesystem::path& root, const PaperConfig& paper, int trials, uint64_t seed);
+
+// Fig. 4: estimators trained on a task (rows) applied to a task (columns), shadow RMSE per target.
+struct CrossCell {
+  bool set_ok = false, mlp_ok = false;
+  std::array<double, 4> set{}, mlp{};
+  std::string why;  // when either is missing
+};
+struct CrossTransfer {
+  std::vector<std::string> trained_on = {"jump", "backflip", "sideflip", "all", "walk"};
+  std::vector<std::string> applied_to = {"jump", "backflip", "sideflip"};
+  std::vector<std::vector<CrossCell>> cells;  // [row][column]
+  int paper_cells_compared = 0, set_beats_mlp = 0;  // over the paper's 48 (rows jump..all × 3 × 4)
+  int walk_cells_compared = 0, walk_set_beats_mlp = 0;
+};
+CrossTransfer cross_transfer(const std::vector<RunResult>& runs, const PaperPlan& plan);
+
+}  // namespace set

@@ -1,0 +1,272 @@
+#include "engine/lab/evaluation/paper_report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include "engine/robot/estimator_factory.h"
+
+namespace set {
+
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, v);
+  return text;
+}
+
+std::string row(const std::vector<std::string>& cells) {
+  std::string out = "|";
+  for (const auto& c : cells) out += " " + c + " |";
+  return out + "\n";
+}
+
+std::string header(const std::vector<std::string>& cells) {
+  std::string out = row(cells) + "|";
+  for (size_t i = 0; i < cells.size(); ++i) out += " --- |";
+  return out + "\n";
+}
+
+const RunResult* find_run(const PaperSuiteResult& r, const std::string& task, const std::string& condition,
+                          const std::string& driver) {
+  for (const auto& run : r.runs)
+    if (run.task == task && run.condition == condition && run.estimator == driver) return &run;
+  return nullptr;
+}
+
+std::string unavailable_reason(const PaperPlan& plan, const std::string& task, const std::string& condition,
+                               const std::string& driver) {
+  for (const auto& p : plan.runs)
+    if (p.spec.task == task && p.spec.condition == condition && p.spec.driver == driver) return p.unavailable;
+  return "not planned";
+}
+
+std::string resolved(const PaperPlan& plan, const std::string& kind) {
+  auto it = plan.resolved.find(kind);
+  return it == plan.resolved.end() ? kind : it->second;
+}
+
+std::vector<std::string> targets_of(const std::array<double, 4>& r) {
+  return {format_h(r[0]), format_v(r[1]), format_v(r[2]), format_v(r[3])};
+}
+
+}  // namespace
+
+std::string format_h(double m) { return fmt("%.4f", m); }
+std::string format_v(double v) { return fmt("%.3f", v); }
+
+std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const PaperPlan& plan,
+                         const CrossTransfer& cross, const std::vector<std::string>& figures) {
+  std::ostringstream out;
+  const int n = result.trials;
+  out << "# Evaluation report (`set-inspector eval --suite paper`)\n\n";
+  out << "N = " << n << " trials per cell (the paper: 2048), seed " << (result.runs.empty() ? 0 : result.runs[0].seed)
+      << ", " << result.logs.size() << " trials in all, wall time " << fmt("%.0f", result.seconds)
+      << " s. Every number below is computed from `trials.jsonl` (one record per trial); `results.json` holds the "
+         "same runs. RMSE: h in m, velocities in m/s; ticks after a fall are left out and the fall counted.\n\n";
+  out << "Estimators: SET = `" << resolved(plan, "set") << "`, MLP = `" << resolved(plan, "mlp") << "`, set-tf = `"
+      << resolved(plan, "set-tf") << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune --estimator kf`).\n\n";
+  if (!plan.notes.empty()) {
+    out << "Notes:\n\n";
+    for (const auto& note : plan.notes) out << "- " << note << "\n";
+    out << "\n";
+  }
+
+  // Table I.
+  out << "## Table I: walking (`configs/scenarios/walk.json`, configured noise and randomization)\n\n";
+  out << "Tracking error: RMSE of the stride-averaged true body velocity against the command (m/s; yaw rate "
+         "rad/s), in Locomotion from 1 s after each command change, with each driver in the loop.\n\n";
+  out << header({"driver", "estimator", "trials", "falls", "tracking vx", "tracking vy", "tracking yaw"});
+  for (const auto& d : paper_drivers()) {
+    const std::string name = resolved(plan, d.kind);
+    if (const RunResult* run = find_run(result, "walk", "nominal", name))
+      out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls), format_v(run->tracking_rmse[0]),
+                  format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2])});
+    else
+      out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", ""});
+  }
+  out << row({"Implicit", "—", "—", "—", "not measurable: needs a learned policy (ours is model-based)", "", ""});
+  out << "\nEstimation error: shadow = on the truth-driven trajectories (every estimator sees the same data); "
+         "in-loop = the estimator's own driving run.\n\n";
+  out << header({"estimator", "model", "shadow h", "shadow vx", "shadow vy", "shadow vz", "in-loop vx", "in-loop vy"});
+  const RunResult* walk_truth = find_run(result, "walk", "nominal", "truth");
+  for (const auto& d : paper_drivers()) {
+    if (d.kind == "truth" || d.kind == "none") continue;
+    const std::string name = resolved(plan, d.kind);
+    const RunResult* own = find_run(result, "walk", "nominal", name);
+    if (walk_truth && walk_truth->shadow_rmse.count(name) && own) {
+      auto t = targets_of(walk_truth->shadow_rmse.at(name));
+      out << row({d.label, name, t[0], t[1], t[2], t[3], format_v(own->rmse[1]), format_v(own->rmse[2])});
+    } else {
+      out << row({d.label, name, plan.why_missing(d.kind).empty() ? "not run" : plan.why_missing(d.kind)});
+    }
+  }
+  const std::vector<std::array<std::string, 3>> ablation_rows = {
+      {"SET-1e4", "set:walk-1e4", "no weights: train `set` on a tenth of the walk data into assets/weights/set-walk-1e4.safetensors"},
+      {"SET-H1", "set:walk-h1", "no weights: train `set` with context H = 1 into assets/weights/set-walk-h1.safetensors"}};
+  for (const auto& [label, name, why] : ablation_rows) {
+    if (walk_truth && walk_truth->shadow_rmse.count(name)) {
+      auto t = targets_of(walk_truth->shadow_rmse.at(name));
+      out << row({label, name, t[0], t[1], t[2], t[3], "shadow only", ""});
+    } else {
+      out << row({label, "—", why});
+    }
+  }
+
+  // Table II.
+  out << "\n## Table II: shadow RMSE on the jump tasks (truth driving, `configs/scenarios/<task>.json`)\n\n";
+  out << "Whole episode and skill window (request to touchdown + 0.5 s); teacher-forced = true o' fed back as "
+         "context (only SETs feed back, so MLP and KF have no teacher-forced row).\n\n";
+  out << header({"task", "estimator", "mode", "trials", "ticks", "h", "vx", "vy", "vz", "window ticks", "window h",
+                 "window vx", "window vy", "window vz"});
+  std::vector<std::string> table2 = {resolved(plan, "set"), resolved(plan, "set-tf"), resolved(plan, "mlp"), "kf"};
+  for (const auto& task : jump_tasks()) {
+    const RunResult* run = find_run(result, task, "nominal", "truth");
+    if (!run) {
+      out << row({task, "—", "—", "—", unavailable_reason(plan, task, "nominal", "truth")});
+      continue;
+    }
+    for (const auto& name : table2)
+      for (const std::string suffix : {"", "/tf"}) {
+        const std::string key = name + suffix;
+        if (!run->shadow_rmse.count(key)) {
+          if (suffix.empty()) out << row({task, name, "shadow", "—", "no weights"});
+          continue;
+        }
+        auto w = targets_of(run->shadow_rmse.at(key));
+        auto s = targets_of(run->window_rmse.at(key));
+        out << row({task, name, suffix.empty() ? "shadow" : "teacher-forced", std::to_string(run->trials),
+                    std::to_string(run->shadow_ticks.at(key)), w[0], w[1], w[2], w[3],
+                    std::to_string(run->window_ticks.at(key)), s[0], s[1], s[2], s[3]});
+      }
+  }
+
+  // Fig. 4.
+  out << "\n## Fig. 4: cross-transfer (shadow RMSE, truth driving)\n\n";
+  out << "Estimators trained on a task (rows) applied to a task (columns). The paper's grid is trained on jump, "
+         "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra row.\n\n";
+  out << header({"trained on", "applied to", "SET h", "SET vx", "SET vy", "SET vz", "MLP h", "MLP vx", "MLP vy", "MLP vz",
+                 "SET better"});
+  for (size_t r = 0; r < cross.trained_on.size(); ++r)
+    for (size_t a = 0; a < cross.applied_to.size(); ++a) {
+      const CrossCell& cl = cross.cells[r][a];
+      if (!cl.set_ok || !cl.mlp_ok) {
+        std::string why = cl.why == "no weights"
+                              ? "no weights (train `set` and `mlp` with `set-inspector train --data <" +
+                                    cross.trained_on[r] + " dataset>`)"
+                              : cl.why == "skill not built" ? "not available: the policy has no " +
+                                                                    cross.applied_to[a] + " skill yet"
+                                                            : cl.why;
+        out << row({cross.trained_on[r], cross.applied_to[a], why});
+        continue;
+      }
+      auto s = targets_of(cl.set), m = targets_of(cl.mlp);
+      int better = 0;
+      for (int k = 0; k < 4; ++k) better += cl.set[k] < cl.mlp[k];
+      out << row({cross.trained_on[r], cross.applied_to[a], s[0], s[1], s[2], s[3], m[0], m[1], m[2], m[3],
+                  std::to_string(better) + " / 4"});
+    }
+  out << "\nSET beats MLP in " << cross.set_beats_mlp << " of " << cross.paper_cells_compared
+      << " compared cells of the paper's 48 (the paper: 32 of 48); " << 48 - cross.paper_cells_compared
+      << " cells have no weights or no skill. Walk row: " << cross.walk_set_beats_mlp << " of "
+      << cross.walk_cells_compared << ". Heatmap: `fig4-cross-transfer.png`.\n";
+
+  // Table III.
+  char stress[300];
+  std::snprintf(stress, sizeof stress,
+                "sensor noise × %.2f, friction [%.2f, %.2f], payload [%.2f, %.2f] kg, motor strength [%.2f, %.2f], PD "
+                "gains × [%.2f, %.2f] (`configs/evaluation/paper.json` \"stress\")",
+                paper.noise_scale, paper.friction[0], paper.friction[1], paper.payload_mass[0], paper.payload_mass[1],
+                paper.motor_strength[0], paper.motor_strength[1], paper.pd_gain_scale[0], paper.pd_gain_scale[1]);
+  out << "\n## Table III analogue: success rates under stronger noise and randomization\n\n";
+  out << "The stand-in for the real world: " << stress
+      << ". A skill succeeds when it lands and is back in Locomotion with no fall 2 s later, heading within 20° "
+         "(flips: 360° ± 30° turned). Wilson 95 % intervals.\n\n";
+  out << header({"task", "driver", "estimator", "trials", "successes", "rate", "Wilson 95 %", "falls"});
+  std::vector<std::string> tasks = jump_tasks();
+  for (const auto& task : jump_tasks()) tasks.push_back("distillation-" + task);
+  std::vector<std::string> separations;
+  for (const auto& task : tasks) {
+    std::vector<std::pair<std::string, const RunResult*>> measured;
+    std::vector<DriverRow> drivers = paper_drivers();
+    if (task.rfind("distillation-", 0) == 0) drivers = {{"SET (all)", "set:all"}, {"MLP (all)", "mlp:all"}};
+    for (const auto& d : drivers) {
+      const std::string name = resolved(plan, d.kind);
+      const RunResult* run = find_run(result, task, "stress", name);
+      if (!run) {
+        out << row({task, d.label, name, "—", unavailable_reason(plan, task, "stress", name)});
+        continue;
+      }
+      measured.push_back({d.label, run});
+      out << row({task, d.label, name, std::to_string(run->trials),
+                  std::to_string(run->successes) + " / " + std::to_string(run->attempts), fmt("%.2f", run->success_rate),
+                  "[" + fmt("%.2f", run->success_ci[0]) + ", " + fmt("%.2f", run->success_ci[1]) + "]",
+                  std::to_string(run->falls)});
+    }
+    for (size_t i = 0; i < measured.size(); ++i)
+      for (size_t j = 0; j < measured.size(); ++j)
+        if (measured[i].second->success_ci[0] > measured[j].second->success_ci[1])
+          separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first);
+  }
+  out << "\nReset (`configs/scenarios/reset.json`: running, then a shove that knocks the robot over): missed "
+         "triggers = falls without a reset-policy trigger within 2 s; false triggers = triggers with the true trunk CoM "
+         "above h*_walk; stand-ups = back in Locomotion, upright, within 8 s of the fall.\n\n";
+  out << header({"driver", "estimator", "trials", "falls", "stand-ups", "reset success", "missed triggers",
+                 "false triggers"});
+  for (const auto& d : paper_drivers()) {
+    const std::string name = resolved(plan, d.kind);
+    const RunResult* run = find_run(result, "reset", "stress", name);
+    if (!run) {
+      out << row({d.label, name, "—", unavailable_reason(plan, "reset", "stress", name)});
+      continue;
+    }
+    out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls), std::to_string(run->stand_ups),
+                run->reset_success_rate ? fmt("%.2f", *run->reset_success_rate) : "no falls",
+                std::to_string(run->missed_resets), std::to_string(run->false_resets)});
+  }
+  out << "\nDifferences claimed (intervals separate): "
+      << (separations.empty() ? std::string("none at this N.") : "") << "\n";
+  for (const auto& s : separations) out << "- " << s << "\n";
+
+  // Leak check.
+  out << "\n## Leak check: the jump bit of o\n\n";
+  out << "The jump bit (cmd[4] of o) clears when ĥ reaches the target, so it carries information about h. The check "
+         "compares SET's skill-window h error with a SET trained without the cmd inputs.\n\n";
+  out << "Both are trained on the same jump data with the same recipe (`set:jump` and `set:jump-nocmd`, the latter "
+         "with `drop_command_inputs`: o's 5 cmd inputs are 0 for the model); shadow RMSE on the truth-driven running-jump "
+         "run, the task they were trained for.\n\n";
+  out << header({"task", "SET", "window h (full inputs)", "SET without cmd", "window h (without cmd inputs)",
+                 "whole h (full)", "whole h (without cmd)"});
+  const RunResult* jump_truth = find_run(result, "jump", "nominal", "truth");
+  const std::string full = "set:jump", blind = "set:jump-nocmd";
+  if (!jump_truth) {
+    out << row({"jump", full, unavailable_reason(plan, "jump", "nominal", "truth"), "—"});
+  } else {
+    const auto& window = jump_truth->window_rmse;
+    auto window_h = [&](const std::string& name, const std::string& missing) {
+      return window.count(name) ? format_h(window.at(name)[0]) : missing;
+    };
+    std::vector<std::string> cells = {"jump", full, window_h(full, "no weights"), blind,
+                                      window_h(blind, "no weights (train with a config holding \"drop_command_inputs\": true)")};
+    if (window.count(full) && window.count(blind))
+      for (const auto& name : {full, blind}) cells.push_back(format_h(jump_truth->shadow_rmse.at(name)[0]));
+    out << row(cells);
+  }
+
+  out << "\n## Not available, and why\n\n";
+  for (const auto& p : plan.runs)
+    if (!p.unavailable.empty())
+      out << "- " << p.spec.task << " (" << p.spec.condition << ") driven by " << p.spec.driver << ": " << p.unavailable
+          << "\n";
+  out << "- Table I \"Implicit\" and Fig. 3 (training curves): need a learned policy; ours is model-based.\n";
+  for (const auto& variant : ablation_variants())
+    if (std::find(plan.ablations.begin(), plan.ablations.end(), "set:" + variant) == plan.ablations.end())
+      out << "- set:" << variant << ": no weights.\n";
+
+  out << "\n## Figures\n\n";
+  for (const auto& f : figures) out << "![" << f << "](" << f << ")\n\n";
+  return out.str();
+}
+
+}  // namespace set

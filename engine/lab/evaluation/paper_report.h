@@ -1,0 +1,19 @@
+#pragma once
+// report.md of eval --suite paper: Tables I–III, Fig. 4, the leak check, what is not available and
+// why, and the figures. Every number comes from the runs (and so from trials.jsonl):
+// tests/evaluation recomputes each one from the logs.
+#include <string>
+#include <vector>
+
+#include "engine/lab/evaluation/paper_plan.h"
+
+namespace set {
+
+std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const PaperPlan& plan,
+                         const CrossTransfer& cross, const std::vector<std::string>& figures);
+
+// Number formats of the report (the test reads them back): h in m to 0.1 mm, velocities to 1 mm/s.
+std::string format_h(double metres);
+std::string format_v(double metres_per_second);
+
+}  // namespace set

@@ -1,0 +1,303 @@
+#include "engine/lab/evaluation/plots.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+namespace set {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kTargets[4] = {"h (m)", "vx (m/s)", "vy (m/s)", "vz (m/s)"};
+
+struct Colour {
+  double r, g, b;
+};
+Colour palette(size_t i) {
+  static const Colour colours[] = {{0.12, 0.47, 0.71}, {1.0, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
+                                   {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
+                                   {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
+  return colours[i % (sizeof colours / sizeof colours[0])];
+}
+
+// A Cairo image surface written to a PNG when it goes out of scope through save().
+class Canvas {
+ public:
+  Canvas(int width, int height)
+      : surface_(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height)), cr_(cairo_create(surface_)) {
+    cairo_set_source_rgb(cr_, 1, 1, 1);
+    cairo_paint(cr_);
+    cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  }
+  ~Canvas() {
+    cairo_destroy(cr_);
+    cairo_surface_destroy(surface_);
+  }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+  cairo_t* cr() { return cr_; }
+  void save(const fs::path& file) {
+    cairo_surface_flush(surface_);
+    if (cairo_surface_write_to_png(surface_, file.c_str()) != CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error("cannot write " + file.string());
+  }
+  void text(double x, double y, const std::string& s, double size = 12, bool centred = false) {
+    cairo_set_font_size(cr_, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    cairo_move_to(cr_, centred ? x - e.width / 2 - e.x_bearing : x, y);
+    cairo_show_text(cr_, s.c_str());
+  }
+  void colour(const Colour& c, double alpha = 1) { cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha); }
+
+ private:
+  cairo_surface_t* surface_;
+  cairo_t* cr_;
+};
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+
+// A plot area with data ranges; maps data to pixels and draws its frame and end labels.
+struct Panel {
+  double x, y, w, h;           // pixels
+  double x0, x1, y0, y1;       // data
+  double px(double v) const { return x + (v - x0) / (x1 - x0) * w; }
+  double py(double v) const { return y + h - (v - y0) / (y1 - y0) * h; }
+  void frame(Canvas& c, const std::string& label) const {
+    cairo_t* cr = c.cr();
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    cairo_set_line_width(cr, 1);
+    cairo_rectangle(cr, x, y, w, h);
+    cairo_stroke(cr);
+    if (y0 < 0 && y1 > 0) {
+      cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+      cairo_move_to(cr, x, py(0));
+      cairo_line_to(cr, x + w, py(0));
+      cairo_stroke(cr);
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    c.text(x - 52, y + 10, number(y1), 10);
+    c.text(x - 52, y + h, number(y0), 10);
+    c.text(x, y + h + 13, number(x0), 10);
+    c.text(x + w - 30, y + h + 13, number(x1), 10);
+    c.text(x + 4, y + 14, label, 12);
+  }
+};
+
+void widen(double& lo, double& hi) {
+  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
+  double pad = 0.05 * (hi - lo);
+  lo -= pad, hi += pad;
+}
+
+void legend(Canvas& c, double x, double y, const std::vector<std::pair<std::string, Colour>>& entries) {
+  for (const auto& [name, colour] : entries) {
+    c.colour(colour);
+    cairo_rectangle(c.cr(), x, y - 9, 14, 4);
+    cairo_fill(c.cr());
+    cairo_set_source_rgb(c.cr(), 0, 0, 0);
+    c.text(x + 18, y - 4, name, 11);
+    x += 26 + 7.0 * name.size();
+  }
+}
+
+}  // namespace
+
+void write_trace_csv(const fs::path& file, const Trace& trace) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  out << "time";
+  for (const char* t : {"h", "vx", "vy", "vz"}) out << ",truth_" << t;
+  for (const auto& n : trace.names)
+    for (const char* t : {"h", "vx", "vy", "vz"}) out << "," << n << "_" << t;
+  out << ",in_window,fallen\n";
+  for (size_t i = 0; i < trace.time.size(); ++i) {
+    out << trace.time[i];
+    for (double v : trace.truth[i]) out << "," << v;
+    for (const auto& e : trace.estimates[i])
+      for (double v : e) out << "," << v;
+    out << "," << trace.in_window[i] << "," << trace.fallen[i] << "\n";
+  }
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+void plot_trace(const fs::path& file, const Trace& trace, const std::string& title,
+                const std::vector<std::string>& shown_names) {
+  const int width = 1100, panel_h = 150, top = 50, gap = 28;
+  Canvas c(width, top + 4 * (panel_h + gap) + 20);
+  cairo_set_source_rgb(c.cr(), 0, 0, 0);
+  c.text(20, 24, title, 15);
+  std::vector<size_t> shown;
+  std::vector<std::pair<std::string, Colour>> entries = {{"truth", {0, 0, 0}}};
+  for (size_t e = 0; e < trace.names.size(); ++e)
+    if (trace.names[e] != "none" && trace.names[e] != "truth" &&
+        (shown_names.empty() ||
+         std::find(shown_names.begin(), shown_names.end(), trace.names[e]) != shown_names.end())) {
+      shown.push_back(e);
+      entries.push_back({trace.names[e], palette(shown.size() - 1)});
+    }
+  legend(c, 20, top - 6, entries);
+  if (trace.time.empty()) {
+    c.save(file);
+    return;
+  }
+  for (int k = 0; k < 4; ++k) {
+    Panel p{70, top + k * (panel_h + gap) + 8.0, width - 90.0, static_cast<double>(panel_h), trace.time.front(),
+            std::max(trace.time.back(), trace.time.front() + 1e-3), 1e9, -1e9};
+    for (size_t i = 0; i < trace.time.size(); ++i) {
+      p.y0 = std::min(p.y0, trace.truth[i][k]), p.y1 = std::max(p.y1, trace.truth[i][k]);
+      for (size_t e : shown) p.y0 = std::min(p.y0, trace.estimates[i][e][k]), p.y1 = std::max(p.y1, trace.estimates[i][e][k]);
+    }
+    widen(p.y0, p.y1);
+    for (size_t i = 0; i + 1 < trace.time.size(); ++i)
+      if (trace.in_window[i] || trace.fallen[i]) {
+        cairo_set_source_rgba(c.cr(), trace.fallen[i] ? 0.9 : 1.0, trace.fallen[i] ? 0.9 : 0.93, trace.fallen[i] ? 0.9 : 0.7,
+                              1);
+        cairo_rectangle(c.cr(), p.px(trace.time[i]), p.y, p.px(trace.time[i + 1]) - p.px(trace.time[i]) + 0.5, p.h);
+        cairo_fill(c.cr());
+      }
+    auto line = [&](auto value, const Colour& colour, double width_px) {
+      c.colour(colour);
+      cairo_set_line_width(c.cr(), width_px);
+      for (size_t i = 0; i < trace.time.size(); ++i) {
+        double x = p.px(trace.time[i]), y = p.py(value(i));
+        if (i == 0)
+          cairo_move_to(c.cr(), x, y);
+        else
+          cairo_line_to(c.cr(), x, y);
+      }
+      cairo_stroke(c.cr());
+    };
+    for (size_t s = 0; s < shown.size(); ++s)
+      line([&](size_t i) { return trace.estimates[i][shown[s]][k]; }, palette(s), 1.2);
+    line([&](size_t i) { return trace.truth[i][k]; }, {0, 0, 0}, 1.6);
+    p.frame(c, std::string(kTargets[k]) + (k == 3 ? "   time (s) →" : ""));
+  }
+  c.save(file);
+}
+
+void plot_error_histograms(const fs::path& file, const std::vector<TrialLog>& logs, const std::string& title) {
+  std::vector<std::string> names;
+  std::map<std::string, std::array<ErrorHistogram, 4>> sums;
+  for (const auto& log : logs)
+    for (const auto& e : log.estimators) {
+      if (e.name == "truth" || e.name == "none") continue;
+      if (!sums.count(e.name)) {
+        names.push_back(e.name);
+        sums[e.name] = e.histogram;
+        for (auto& h : sums[e.name]) h.counts.fill(0);
+      }
+      for (int k = 0; k < 4; ++k)
+        for (int b = 0; b < ErrorHistogram::kBins; ++b) sums[e.name][k].counts[b] += e.histogram[k].counts[b];
+    }
+  const int width = 1100, panel_w = 500, panel_h = 220, top = 60;
+  Canvas c(width, top + 2 * (panel_h + 40) + 10);
+  cairo_set_source_rgb(c.cr(), 0, 0, 0);
+  c.text(20, 24, title, 15);
+  std::vector<std::pair<std::string, Colour>> entries;
+  for (size_t i = 0; i < names.size(); ++i) entries.push_back({names[i], palette(i)});
+  legend(c, 20, top - 12, entries);
+  for (int k = 0; k < 4; ++k) {
+    const double limit = names.empty() ? 1 : sums[names[0]][k].limit;
+    Panel p{70.0 + (k % 2) * (panel_w + 30), top + (k / 2) * (panel_h + 40.0), static_cast<double>(panel_w),
+            static_cast<double>(panel_h), -limit, limit, 0, 1e-9};
+    std::vector<std::array<double, ErrorHistogram::kBins>> fractions;
+    for (const auto& n : names) {
+      std::array<double, ErrorHistogram::kBins> f{};
+      int64_t total = 0;
+      for (auto v : sums[n][k].counts) total += v;
+      for (int b = 0; b < ErrorHistogram::kBins; ++b) f[b] = total ? static_cast<double>(sums[n][k].counts[b]) / total : 0;
+      for (double v : f) p.y1 = std::max(p.y1, v * 1.05);
+      fractions.push_back(f);
+    }
+    const double bin = 2 * limit / ErrorHistogram::kBins;
+    for (size_t i = 0; i < names.size(); ++i) {
+      c.colour(palette(i));
+      cairo_set_line_width(c.cr(), 1.4);
+      cairo_move_to(c.cr(), p.px(-limit), p.py(0));
+      for (int b = 0; b < ErrorHistogram::kBins; ++b) {
+        cairo_line_to(c.cr(), p.px(-limit + b * bin), p.py(fractions[i][b]));
+        cairo_line_to(c.cr(), p.px(-limit + (b + 1) * bin), p.py(fractions[i][b]));
+      }
+      cairo_line_to(c.cr(), p.px(limit), p.py(0));
+      cairo_stroke(c.cr());
+    }
+    p.frame(c, std::string("error ") + kTargets[k] + " (end bins hold the outliers)");
+  }
+  c.save(file);
+}
+
+void plot_cross_transfer(const fs::path& file, const CrossTransfer& cross) {
+  const int cell = 46, left = 120, top = 90, rows = static_cast<int>(cross.trained_on.size());
+  const int columns = static_cast<int>(cross.applied_to.size()) * 4, map_w = columns * cell;
+  Canvas c(left + 2 * map_w + 80, top + rows * cell + 70);
+  cairo_set_source_rgb(c.cr(), 0, 0, 0);
+  c.text(20, 24, "Fig. 4 analogue: shadow RMSE, trained on (rows) / applied to (columns), truth driving", 15);
+  // Colour scale per target: log10 RMSE over every value shown for that target.
+  std::array<double, 4> lo{1e9, 1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9, -1e9};
+  for (const auto& row : cross.cells)
+    for (const auto& cl : row)
+      for (int k = 0; k < 4; ++k) {
+        for (auto [ok, v] : {std::pair{cl.set_ok, cl.set[k]}, {cl.mlp_ok, cl.mlp[k]}})
+          if (ok && v > 0) lo[k] = std::min(lo[k], std::log10(v)), hi[k] = std::max(hi[k], std::log10(v));
+      }
+  for (int m = 0; m < 2; ++m) {
+    const double x0 = left + m * (map_w + 40.0);
+    cairo_set_source_rgb(c.cr(), 0, 0, 0);
+    c.text(x0 + map_w / 2.0, 50, m == 0 ? "SET" : "MLP", 14, true);
+    for (size_t a = 0; a < cross.applied_to.size(); ++a)
+      c.text(x0 + (a * 4 + 2) * cell, top - 22, cross.applied_to[a], 12, true);
+    for (int col = 0; col < columns; ++col) c.text(x0 + (col + 0.5) * cell, top - 6, kTargets[col % 4], 9, true);
+    for (int r = 0; r < rows; ++r) {
+      if (m == 0) c.text(10, top + (r + 0.6) * cell, cross.trained_on[r], 12);
+      for (int col = 0; col < columns; ++col) {
+        const CrossCell& cl = cross.cells[r][col / 4];
+        const int k = col % 4;
+        const bool ok = m == 0 ? cl.set_ok : cl.mlp_ok;
+        const double v = m == 0 ? cl.set[k] : cl.mlp[k];
+        const double x = x0 + col * cell, y = top + r * cell;
+        if (ok && v > 0) {
+          double f = hi[k] > lo[k] ? (std::log10(v) - lo[k]) / (hi[k] - lo[k]) : 0.5;
+          cairo_set_source_rgb(c.cr(), 0.2 + 0.8 * f, 0.35 + 0.45 * (1 - f), 0.9 - 0.7 * f);
+        } else {
+          cairo_set_source_rgb(c.cr(), 0.88, 0.88, 0.88);
+        }
+        cairo_rectangle(c.cr(), x + 1, y + 1, cell - 2, cell - 2);
+        cairo_fill(c.cr());
+        if (m == 0 && cl.set_ok && cl.mlp_ok && cl.set[k] < cl.mlp[k]) {
+          cairo_set_source_rgb(c.cr(), 0.85, 0, 0);
+          cairo_set_line_width(c.cr(), 2.5);
+          cairo_rectangle(c.cr(), x + 2, y + 2, cell - 4, cell - 4);
+          cairo_stroke(c.cr());
+        }
+        cairo_set_source_rgb(c.cr(), 0, 0, 0);
+        if (ok) c.text(x + cell / 2.0, y + cell / 2.0 + 4, number(v), 9, true);
+      }
+      for (size_t a = 0; a < cross.applied_to.size(); ++a) {  // the reason, across the 4 cells it covers
+        const CrossCell& cl = cross.cells[r][a];
+        if (m == 0 ? cl.set_ok : cl.mlp_ok) continue;
+        cairo_set_source_rgb(c.cr(), 0.25, 0.25, 0.25);
+        c.text(x0 + (a * 4 + 2) * cell, top + r * cell + cell / 2.0 + 4, cl.why, 11, true);
+      }
+    }
+  }
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "SET beats MLP in %d of %d compared paper cells (paper: 32 of 48); walk row: %d of %d. Red: SET better.",
+                cross.set_beats_mlp, cross.paper_cells_compared, cross.walk_set_beats_mlp, cross.walk_cells_compared);
+  c.text(20, top + rows * cell + 40, text, 12);
+  c.save(file);
+}
+
+}  // namespace set

@@ -1,0 +1,86 @@
+#include "engine/lab/evaluation/skill_suite.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
+
+#include "common/random.h"
+#include "engine/lab/evaluation/wilson.h"
+
+namespace set {
+
+SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,
+                                 bool progress) {
+  std::vector<SkillTrialResult> results(trials);
+  std::mutex mutex;
+  int done = 0;
+  parallel_for(trials, threads, [&](int i) {
+    results[i] = run_skill_trial(setup, skill, derive_seed(std::string("eval-") + skill_name(skill), seed, i));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress) std::fprintf(stderr, "\r%s (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done, trials);
+  });
+  if (progress) std::fprintf(stderr, "\n");
+  std::vector<FailedFlipResult> failed(skill == Skill::Jump ? 0 : trials);
+  done = 0;
+  parallel_for(static_cast<int>(failed.size()), threads, [&](int i) {
+    failed[i] = run_failed_flip_trial(setup, skill, derive_seed(std::string("eval-failed-") + skill_name(skill), seed, i));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress)
+      std::fprintf(stderr, "\r%s failed on purpose (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done, trials);
+  });
+  if (progress && !failed.empty()) std::fprintf(stderr, "\n");
+  SkillSuiteResult r;
+  r.failed_trials = static_cast<int>(failed.size());
+  for (const auto& f : failed) {
+    r.failed_fell += f.fell;
+    r.failed_stood += f.stood;
+    r.failed_triggers_in_air += f.triggers_in_air;
+  }
+  r.failed_ci = wilson_interval(r.failed_stood, r.failed_fell);
+  r.skill = skill_name(skill);
+  r.estimator = setup.estimator;
+  r.trials = trials;
+  r.torque_limit = setup.engine.robot.torque_limit;
+  std::vector<double> errors;
+  for (const auto& t : results) {
+    r.accepted += t.accepted;
+    r.successes += t.success;
+    r.apex_within_3cm += std::abs(t.apex - t.target) <= 0.03;
+    if (t.success) r.resets_in_successes += t.reset_triggers;
+    if (t.accepted) errors.push_back(std::abs(t.apex - t.target));
+  }
+  std::sort(errors.begin(), errors.end());
+  r.median_apex_error = errors.empty() ? 0 : errors[errors.size() / 2];
+  r.success_ci = wilson_interval(r.successes, r.trials);
+  return r;
+}
+
+std::string format_skill_table(const std::vector<SkillSuiteResult>& results) {
+  std::ostringstream out;
+  char line[512];
+  out << "| skill | driver | torque limit | success | Wilson 95 % | apex within ±3 cm | median apex error | "
+         "resets during successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : results) {
+    std::snprintf(line, sizeof line, "| %s | %s | %.0f N·m | %d / %d | [%.2f, %.2f] | %d / %d | %.3f m | %d |\n",
+                  r.skill.c_str(), r.estimator.c_str(), r.torque_limit, r.successes, r.trials, r.success_ci[0],
+                  r.success_ci[1], r.apex_within_3cm, r.trials, r.median_apex_error, r.resets_in_successes);
+    out << line;
+  }
+  bool any_flip = false;
+  for (const auto& r : results) any_flip = any_flip || r.failed_trials > 0;
+  if (!any_flip) return out.str();
+  out << "\nDeliberately failed flips (a torque against the turn early in flight):\n\n"
+         "| skill | driver | pushed flips that fell | stood within 8 s | Wilson 95 % | reset triggers in the air |\n"
+         "| --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : results) {
+    if (r.failed_trials == 0) continue;
+    std::snprintf(line, sizeof line, "| %s | %s | %d / %d | %d / %d | [%.2f, %.2f] | %d |\n", r.skill.c_str(),
+                  r.estimator.c_str(), r.failed_fell, r.failed_trials, r.failed_stood, r.failed_fell, r.failed_ci[0],
+                  r.failed_ci[1], r.failed_triggers_in_air);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace set

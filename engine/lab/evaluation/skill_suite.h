@@ -1,0 +1,26 @@
+#pragma once
+// The Policy II table: per skill, success with its Wilson 95 % interval, apex against target,
+// heading kept, and reset-policy triggers during successful skills.
+#include <string>
+#include <vector>
+
+#include "engine/lab/evaluation/skill_trials.h"
+
+namespace set {
+
+struct SkillSuiteResult {
+  std::string skill, estimator;
+  int trials = 0, accepted = 0, successes = 0, apex_within_3cm = 0, resets_in_successes = 0;
+  std::array<double, 2> success_ci{0, 1};
+  double median_apex_error = 0;  // m, |apex − target|
+  double torque_limit = 12;
+  // Flips only: as many deliberately failed flips (a torque against the turn early in flight).
+  int failed_trials = 0, failed_fell = 0, failed_stood = 0, failed_triggers_in_air = 0;
+  std::array<double, 2> failed_ci{0, 1};  // Wilson 95 % of stood / fell
+};
+
+SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,
+                                 bool progress);
+std::string format_skill_table(const std::vector<SkillSuiteResult>& results);
+
+}  // namespace set

@@ -1,0 +1,135 @@
+#include "engine/lab/evaluation/skill_trials.h"
+
+#include <cmath>
+
+#include "common/random.h"
+
+namespace set {
+
+double trunk_yaw(const Sim& sim) {
+  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
+  return std::atan2(R[3], R[0]);
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2 * M_PI); }
+
+void FlipTurnMeter::update(const Sim& sim, bool counting) {
+  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
+  const double pitch = std::atan2(-R[6], R[8]), roll = std::atan2(R[7], R[8]);
+  if (counting)
+    turn_ += skill_ == Skill::Backflip   ? wrap_angle(pitch - last_pitch_)
+             : skill_ == Skill::Sideflip ? wrap_angle(roll - last_roll_)
+                                         : 0.0;
+  last_pitch_ = pitch;
+  last_roll_ = roll;
+}
+
+bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double heading_change) {
+  const bool rotated = skill == Skill::Jump || std::abs(rotation - 2 * M_PI) <= M_PI / 6;
+  return in_locomotion && rotated && std::abs(heading_change) <= 20.0 * M_PI / 180.0;
+}
+
+namespace {
+
+// Both trials' run-up: a running speed drawn from [0.5, 1.5] m/s and an apex target from the
+// skill's range; returns the request time, drawn from [2.5, 4.0] s.
+double start_running(Episode& episode, Skill skill, Rng& rng) {
+  Command c;
+  c.vx = rng.uniform(0.5, 1.5);
+  const auto range = episode.policy().height_range(skill);
+  c.jump_height = rng.uniform(range[0], range[1]);
+  episode.set_command(c);
+  return rng.uniform(2.5, 4.0);
+}
+
+}  // namespace
+
+SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator(setup.estimator);
+  episode.reset(seed);
+  Rng rng(derive_seed("skill-trial", seed, 0));
+  SkillTrialResult r;
+  const double request_time = start_running(episode, skill, rng);
+  r.speed = episode.command().vx;
+  r.target = episode.command().jump_height;
+  const Sim& sim = episode.sim();
+  while (sim.time() < request_time) {
+    episode.tick();
+    if (has_fallen(sim)) return r;
+  }
+  const double yaw_before = trunk_yaw(sim);
+  r.accepted = episode.request_skill(skill).empty();
+  if (!r.accepted) return r;
+  double landed_at = -1;
+  FlipTurnMeter meter(skill);
+  bool started = false;
+  while (sim.time() < request_time + 6.0) {
+    bool row = episode.tick();
+    if (row && episode.last_row().reset_triggered) ++r.reset_triggers;
+    const bool in_skill = episode.policy().state() == StateId::Skill;
+    meter.update(sim, in_skill);
+    if (in_skill) {
+      started = true;
+      r.rotation = meter.rotation();
+      if (landed_at < 0) r.apex = std::max(r.apex, sim.truth().h);
+    }
+    if (started && landed_at < 0 && episode.policy().state() != StateId::Skill) landed_at = sim.time();
+    if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
+    r.upright_after = sim.data()->xmat[9 * sim.index().trunk_body + 8];
+    if (has_fallen_outside_skill(episode)) return r;
+    if (landed_at >= 0 && sim.time() >= landed_at + 2.0) break;
+  }
+  r.landed = landed_at >= 0;
+  r.heading_change = std::abs(wrap_angle(trunk_yaw(sim) - yaw_before));
+  r.success = r.landed &&
+              skill_succeeded(skill, episode.policy().state() == StateId::Locomotion, r.rotation, r.heading_change);
+  return r;
+}
+
+FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator(setup.estimator);
+  episode.reset(seed);
+  Rng rng(derive_seed("failed-flip-trial", seed, 0));
+  const double request_time = start_running(episode, skill, rng);
+  Sim& sim = episode.sim();
+  FailedFlipResult r;
+  while (sim.time() < request_time) episode.tick();
+  if (!episode.request_skill(skill).empty()) return r;
+  const FlipConfig& flip = skill == Skill::Backflip ? *setup.policy.backflip : *setup.policy.sideflip;
+  const double h_walk = setup.policy.stand.h_walk;
+  double fell_at = 0;
+  LyingClock lying;
+  while (sim.time() < request_time + 14.0) {
+    const bool row = episode.tick();
+    const double t = sim.time();
+    if (!r.pushed && episode.policy().state() == StateId::Skill &&
+        std::string(episode.policy().skill_phase()) == "flight") {
+      Push p;
+      p.body_frame = true;
+      p.start = t + rng.uniform(0.0, 0.05);
+      p.duration = 0.15;
+      p.torque[flip.axis] = -flip.direction * rng.uniform(15.0, 20.0);
+      p.force[1] = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(20.0, 40.0);
+      sim.push(p);
+      r.pushed = true;
+    }
+    if (row && episode.last_row().reset_triggered) {
+      r.triggered = r.pushed;
+      if (sim.truth().h > h_walk) ++r.triggers_in_air;
+    }
+    if (lying.update(is_lying(sim), t) && r.pushed && !r.fell) {
+      r.fell = true;
+      fell_at = lying.since;
+    }
+    if (r.fell && r.triggered && is_back_on_feet(episode)) {
+      r.stood = t - fell_at <= 8.0;
+      break;
+    }
+    if (r.fell && t - fell_at > 8.0) break;
+  }
+  return r;
+}
+
+}  // namespace set

@@ -1,0 +1,55 @@
+#pragma once
+// Policy II acceptance trials: a skill requested while running (issue "Policy II").
+#include "engine/lab/evaluation/trials.h"
+
+namespace set {
+
+struct SkillTrialResult {
+  bool accepted = false;   // the policy took the request
+  bool landed = false;     // the skill reached its landing phase
+  bool success = false;    // landed on its feet, back in Locomotion, no fall within 2 s, heading kept
+  double apex = 0;         // m, highest true trunk-CoM height between request and landing
+  double target = 0;       // m, the requested apex
+  double heading_change = 0;  // rad, |yaw after − yaw before|
+  double rotation = 0;     // rad, net pitch (backflip) or roll (sideflip) turned in the air
+  int reset_triggers = 0;  // during the skill and the 2 s after
+  double speed = 0;        // m/s, the running command
+  double upright_after = -1;  // cos(tilt) when the trial ended (shapes the flip tuner's search)
+};
+
+// The true trunk yaw (rad), for metrics; and an angle wrapped into [−π, π].
+double trunk_yaw(const Sim& sim);
+double wrap_angle(double a);
+// The net signed turn of the trunk about a flip's axis (pitch for a backflip, roll for a
+// sideflip), summed from its attitude tick by tick: wobbles while crouching or landing cancel.
+class FlipTurnMeter {
+ public:
+  explicit FlipTurnMeter(Skill skill) : skill_(skill) {}
+  // Reads the attitude; adds the change since the last call when counting.
+  void update(const Sim& sim, bool counting);
+  double rotation() const { return turn_ < 0 ? -turn_ : turn_; }  // rad
+
+ private:
+  Skill skill_;
+  double turn_ = 0, last_pitch_ = 0, last_roll_ = 0;
+};
+
+// The success rule once a skill has landed and 2 s have passed: back in Locomotion, a flip has
+// turned 360° ± 30° (rotation, rad), the heading has changed by at most 20° (rad).
+bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double heading_change);
+
+// Running at a speed drawn from [0.5, 1.5] m/s, the skill is requested at a random time.
+SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed);
+
+struct FailedFlipResult {
+  bool pushed = false;     // the flip reached its flight and the push was applied
+  bool fell = false;       // it then lay on the ground for 0.3 s
+  bool triggered = false;  // the reset policy started
+  bool stood = false;      // back in Locomotion, upright, at walking height within 8 s of the fall
+  int triggers_in_air = 0;  // reset triggers while the true trunk CoM was above h*_walk
+};
+// A flip made to fail: as run_skill_trial, then early in the flight a torque against the turn
+// (and a sideways shove) stops the rotation, so the robot comes down on its back or side.
+FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uint64_t seed);
+
+}  // namespace set

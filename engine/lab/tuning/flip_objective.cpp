@@ -1,0 +1,26 @@
+#include "engine/lab/tuning/flip_objective.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/random.h"
+
+namespace set {
+
+FlipScore score_flip(const TrialSetup& setup, Skill skill, const FlipConfig& config, int trials, uint64_t seed) {
+  TrialSetup with_plan = setup;
+  (skill == Skill::Backflip ? with_plan.policy.backflip : with_plan.policy.sideflip) = config;
+  FlipScore s;
+  int successes = 0;
+  for (int i = 0; i < trials; ++i) {
+    const SkillTrialResult r = run_skill_trial(with_plan, skill, derive_seed("tune-flip", seed, i));
+    successes += r.success;
+    s.mean_rotation += r.rotation / trials;
+    const double turn_error = std::min(std::abs(r.rotation - 2 * M_PI) / M_PI, 1.0);
+    s.score += (r.success + 0.5 * (1 - turn_error) + 0.25 * std::max(0.0, r.upright_after)) / trials;
+  }
+  s.success_rate = trials ? static_cast<double>(successes) / trials : 0;
+  return s;
+}
+
+}  // namespace set

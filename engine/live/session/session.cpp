@@ -1,0 +1,531 @@
+#include "engine/live/session/session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "common/text.h"
+#include "engine/robot/estimator_factory.h"
+#include "engine/scenario/apply.h"
+
+namespace set::session {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Wraps an estimator to time its update() (the "estimator latency" of the telemetry).
+class TimedEstimator : public Estimator {
+ public:
+  explicit TimedEstimator(std::unique_ptr<Estimator> inner) : inner_(std::move(inner)) {}
+  void reset() override { inner_->reset(); }
+  Privileged update(const Observation& o, const ImuExtension& imu) override {
+    auto t0 = Clock::now();
+    Privileged p = inner_->update(o, imu);
+    last_us_ = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    return p;
+  }
+  std::string_view name() const override { return inner_->name(); }
+  double* latency_slot() { return &last_us_; }
+
+ private:
+  std::unique_ptr<Estimator> inner_;
+  double last_us_ = 0;
+};
+
+}  // namespace
+
+Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const std::vector<std::string>& estimators,
+                 SessionOptions options, EstimatorFactory factory)
+    : options_(std::move(options)),
+      clock_(options_.clock ? options_.clock : std::make_shared<SteadyWallClock>()),
+      episode_(std::make_unique<Episode>(engine, policy)) {
+  for (const auto& name : estimators) {
+    std::unique_ptr<Estimator> e;
+    if (is_builtin_estimator(name)) {
+      e = episode_->make_builtin_estimator(name);
+    } else if (factory) {
+      e = factory(name, *episode_);
+    }
+    if (!e) {
+      missing_estimators_.push_back(name);
+      continue;
+    }
+    if (const auto* set_estimator = dynamic_cast<const SetEstimator*>(e.get()))
+      set_estimators_.emplace_back(static_cast<int>(estimator_names_.size()), set_estimator);
+    auto timed = std::make_unique<TimedEstimator>(std::move(e));
+    latency_slots_.push_back(timed->latency_slot());
+    estimator_names_.push_back(name);
+    episode_->add_estimator(std::move(timed));
+  }
+  if (estimator_names_.empty()) throw std::invalid_argument("a session needs at least one estimator");
+  latency_us_.assign(estimator_names_.size(), 0.0);
+  int driver = estimator_index(options_.driver);
+  if (driver < 0) throw std::invalid_argument("driver estimator '" + options_.driver + "' is not loaded");
+  episode_->set_driver(driver);
+  if (options_.speed < Limits::kSpeedMin || options_.speed > Limits::kSpeedMax)
+    throw std::invalid_argument("speed must be in [0.1, 2]");
+  speed_ = options_.speed;
+  model_.reset(mj_copyModel(nullptr, episode_->sim().model()));
+  trunk_body_ = episode_->sim().index().trunk_body;
+  policy_dt_ = 1.0 / engine.sim.policy_hz;
+  command_range_ = policy.command_range;
+  randomization_ = engine.randomization.enabled;
+  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+    if (episode_->policy().skill_available(s)) skills_.push_back(s);
+  size_t attention_floats = 0, longest_name = 0;
+  for (const auto& [index, estimator] : set_estimators_) {
+    attention_floats = std::max(attention_floats, estimator->last_attention().weights.size());
+    longest_name = std::max(longest_name, estimator_names_[index].size());
+  }
+  attention_.snapshot.weights.reserve(attention_floats);  // the tick copies into these, never grows them
+  attention_.estimator.reserve(longest_name);
+  history_ = std::make_unique<StateHistory>(model_->nq, options_.history_fps, options_.history_seconds);
+  history_frame_.qpos.assign(static_cast<size_t>(model_->nq), 0.0);
+  reset_episode(options_.seed, options_.pose, options_.start_state);
+}
+
+Session::~Session() { stop(); }
+
+void Session::start() {
+  if (running_) return;
+  stopping_ = false;
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+}
+
+void Session::stop() {
+  {
+    std::lock_guard lock(queue_mutex_);  // a waiter checks stopping_ under this lock: no lost wake-up
+    stopping_ = true;
+  }
+  queue_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  running_ = false;
+  samples_cv_.notify_all();
+  pose_cv_.notify_all();
+  applied_cv_.notify_all();
+  frames_.wake_all();
+}
+
+int Session::estimator_index(const std::string& name) const { return index_of_estimator(estimator_names_, name); }
+
+bool Session::skill_available(Skill skill) const {
+  return std::find(skills_.begin(), skills_.end(), skill) != skills_.end();
+}
+
+// ---- requests -----------------------------------------------------------------------------------
+
+uint64_t Session::submit(Control request) {
+  uint64_t id;
+  {
+    std::lock_guard lock(queue_mutex_);
+    id = ++next_id_;
+    queue_.push_back({id, std::move(request)});
+  }
+  queue_cv_.notify_all();
+  return id;
+}
+
+uint64_t Session::set_command(double vx, double vy, double yaw_rate) {
+  return submit(Request(make_command_request(vx, vy, yaw_rate, command_range_)));
+}
+
+uint64_t Session::request_skill(Skill skill, std::optional<double> height) {
+  if (skill == Skill::None) throw std::invalid_argument("type: must be jump, backflip or sideflip");
+  SkillRequest request = make_skill_request(skill, height);
+  if (!skill_available(skill))
+    throw Unavailable(std::string("skill not available yet: the policy has no ") + skill_name(skill) + " skill");
+  return submit(Request(request));
+}
+
+uint64_t Session::push(const PushRequest& push) { return submit(Request(validated_push(push))); }
+
+void Session::check_estimator(const std::string& name) const {
+  if (estimator_index(name) >= 0) return;
+  const std::string loaded = join(estimator_names_);
+  if (std::find(estimator_kinds().begin(), estimator_kinds().end(), name.substr(0, name.find(':'))) !=
+      estimator_kinds().end())
+    throw Unavailable("estimator '" + name + "' is not loaded in this session (loaded: " + loaded + ")");
+  throw std::invalid_argument("name: unknown estimator '" + name + "' (loaded: " + loaded + ")");
+}
+
+uint64_t Session::set_estimator(const std::string& name) {
+  check_estimator(name);
+  return submit(Request(EstimatorRequest{estimator_names_[estimator_index(name)]}));
+}
+
+uint64_t Session::pause() { return submit(PauseRequest{true}); }
+uint64_t Session::resume() { return submit(PauseRequest{false}); }
+
+uint64_t Session::step(int ticks) {
+  if (ticks < 1 || ticks > Limits::kStepTicksMax)
+    throw std::invalid_argument("value: step ticks must be in [1, " + std::to_string(Limits::kStepTicksMax) + "]");
+  return submit(StepRequest{ticks});
+}
+
+uint64_t Session::set_speed(double speed) {
+  if (!(speed >= Limits::kSpeedMin && speed <= Limits::kSpeedMax))
+    throw std::invalid_argument("value: speed must be in [0.1, 2]");
+  return submit(SpeedRequest{speed});
+}
+
+uint64_t Session::reset(std::optional<uint64_t> seed) { return submit(ResetRequest{seed ? *seed : status().seed}); }
+
+uint64_t Session::load_scenario(const nlohmann::json& json) {
+  Scenario scenario = parse_scenario(json, command_range_, "");
+  for (const auto& [t, request] : scenario.events)
+    if (auto* r = std::get_if<SkillRequest>(&request); r && !skill_available(r->skill))
+      throw Unavailable(std::string("skill not available yet: the policy has no ") + skill_name(r->skill) + " skill");
+  for (const auto& name : scenario.event_estimators()) check_estimator(name);
+  if (!scenario.estimator.empty()) check_estimator(scenario.estimator);
+  return submit(std::move(scenario));
+}
+
+bool Session::wait_applied(uint64_t id, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(queue_mutex_);
+  return applied_cv_.wait_for(lock, timeout, [&] { return applied_id_ >= id || stopping_; }) && applied_id_ >= id;
+}
+
+// ---- sim thread ---------------------------------------------------------------------------------
+
+void Session::anchor_pacing() {
+  anchor_wall_ = clock_->now();
+  anchor_sim_ = episode_->sim().time();
+}
+
+void Session::run() {
+  anchor_pacing();
+  rtf_wall_ = anchor_wall_;
+  rtf_sim_ = anchor_sim_;
+  while (!stopping_) {
+    drain_requests();
+    apply_due_scenario_events();
+    if (paused_) {
+      if (steps_pending_ > 0) {
+        tick_once();
+        if (--steps_pending_ == 0) {
+          {
+            std::lock_guard lock(queue_mutex_);
+            applied_id_ = std::max(applied_id_, step_request_id_);
+          }
+          publish_status();
+          applied_cv_.notify_all();
+        }
+        continue;
+      }
+      std::unique_lock lock(queue_mutex_);
+      queue_cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return !queue_.empty() || stopping_; });
+      continue;
+    }
+    // Real-time pacing: sim time advances speed_ seconds per wall second from the anchor.
+    auto now = clock_->now();
+    double wall = seconds_between(anchor_wall_, now);
+    double due = (episode_->sim().time() - anchor_sim_) / speed_;  // wall time the next tick is due
+    if (due > wall) {
+      auto wake = anchor_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due));
+      std::unique_lock lock(queue_mutex_);
+      clock_->wait_until(lock, queue_cv_, wake, [&] { return !queue_.empty() || stopping_.load(); });
+      continue;
+    }
+    // More than 0.1 s behind (slow machine, debugger): run on from here rather than in a burst.
+    if (wall - due > 0.1) anchor_pacing();
+    tick_once();
+  }
+}
+
+void Session::drain_requests() {
+  while (steps_pending_ == 0) {
+    Queued q;
+    {
+      std::lock_guard lock(queue_mutex_);
+      if (queue_.empty()) return;
+      q = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    bool is_step = std::holds_alternative<StepRequest>(q.request);
+    try {
+      apply(q.request);
+    } catch (const std::exception&) {
+      // Requests were checked when queued; one that still fails here changes nothing.
+    }
+    if (is_step && steps_pending_ > 0) {
+      step_request_id_ = q.id;  // marked applied once its ticks ran
+      publish_status();
+      return;
+    }
+    {
+      std::lock_guard lock(queue_mutex_);
+      applied_id_ = std::max(applied_id_, q.id);
+    }
+    publish_status();  // after marking it: the status a woken waiter reads names this request
+    applied_cv_.notify_all();
+  }
+}
+
+void Session::apply_request(const Request& request) {
+  Applied a = set::apply(*episode_, request, estimator_names_);
+  record_event(a.effective);
+  last_event_time_ = episode_->sim().time() - episode_start_time_;
+  std::snprintf(last_event_.data(), last_event_.size(), "%s", a.text.c_str());
+  if (a.outcome != Outcome::Applied) {
+    std::lock_guard lock(out_mutex_);
+    last_notice_ = {last_event_time_, a.outcome == Outcome::Clamped ? "command: " + a.reason : a.text};
+    ++notices_;
+  }
+}
+
+void Session::apply(const Control& control) {
+  if (auto* r = std::get_if<Request>(&control)) {
+    apply_request(*r);
+  } else if (auto* r = std::get_if<PauseRequest>(&control)) {
+    if (paused_ && !r->paused) {
+      anchor_pacing();
+      rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
+    }
+    paused_ = r->paused;
+    if (paused_) rtf_ = 0;
+  } else if (auto* r = std::get_if<StepRequest>(&control)) {
+    paused_ = true;
+    rtf_ = 0;
+    steps_pending_ = r->ticks;
+  } else if (auto* r = std::get_if<SpeedRequest>(&control)) {
+    speed_ = r->speed;
+    anchor_pacing();
+  } else if (auto* r = std::get_if<ResetRequest>(&control)) {
+    reset_episode(r->seed, initial_pose_, start_state_);
+  } else if (auto* scenario = std::get_if<Scenario>(&control)) {
+    reset_episode(scenario->seed, scenario->pose, scenario->start);
+    if (!scenario->estimator.empty()) {
+      episode_->set_driver(estimator_index(scenario->estimator));
+      std::lock_guard lock(out_mutex_);
+      log_.estimator = estimator_names_[episode_->driver()];
+    }
+    scheduled_ = scenario->events;
+    next_scheduled_ = 0;
+  }
+}
+
+void Session::apply_due_scenario_events() {
+  double t = episode_->sim().time() - episode_start_time_;
+  while (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].t <= t + 1e-9)
+    apply_request(scheduled_[next_scheduled_++].request);
+}
+
+void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
+  episode_->reset(seed, pose, start);
+  seed_ = seed;
+  initial_pose_ = pose;
+  start_state_ = start;
+  episode_start_time_ = episode_->sim().time();
+  scheduled_.clear();
+  next_scheduled_ = 0;
+  row_in_episode_ = false;
+  last_event_[0] = '\0';
+  last_event_time_ = -1;
+  {
+    std::lock_guard lock(out_mutex_);
+    if (status_.last_sample > 0 || pose_seq_ > 0) ++episode_count_;
+    samples_.clear();
+    log_ = Scenario{};
+    log_.seed = seed;
+    log_.randomization = randomization_;
+    log_.pose = pose;
+    log_.start = start;
+    log_.estimator = estimator_names_[episode_->driver()];
+    last_notice_ = RequestNotice{};
+    notices_ = 0;
+    attention_.snapshot.tokens = 0;  // the estimators start a fresh window
+  }
+  anchor_pacing();
+  rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
+  tick_pose_only();
+  publish_status();
+}
+
+void Session::record_event(const Request& request) {
+  const double t = std::round((episode_->sim().time() - episode_start_time_) * 1e4) / 1e4;
+  std::lock_guard lock(out_mutex_);
+  // A command that replaces one given within the same estimator tick (20 ms) keeps only the
+  // later: a joystick sending 100 commands/s would otherwise grow the log without bound, and
+  // the scenario replays the same motion either way.
+  if (!log_.events.empty()) {
+    auto& last = log_.events.back();
+    if (std::holds_alternative<CommandRequest>(request) && std::holds_alternative<CommandRequest>(last.request) &&
+        t - last.t < 0.02) {
+      last.request = request;
+      return;
+    }
+  }
+  log_.events.push_back({t, request});
+}
+
+void Session::tick_pose_only() {
+  const Sim& sim = episode_->sim();
+  std::lock_guard lock(out_mutex_);
+  pose_.seq = ++pose_seq_;
+  pose_.time = sim.time();
+  pose_.state = episode_->policy().state();
+  pose_.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
+}
+
+void Session::tick_once() {
+  bool new_row = episode_->tick();
+  const Sim& sim = episode_->sim();
+  auto now = clock_->now();
+  double window = seconds_between(rtf_wall_, now);
+  if (window >= 0.5) {
+    rtf_ = std::max(0.0, sim.time() - rtf_sim_) / window;
+    rtf_wall_ = now, rtf_sim_ = sim.time();
+  }
+  tick_pose_only();
+  row_in_episode_ = row_in_episode_ || new_row;
+  history_due_ -= policy_dt_;
+  if (history_due_ <= 1e-9) {  // the first tick at or after each video frame's sim time
+    history_due_ += 1.0 / history_->fps();
+    record_history();
+  }
+  if (new_row) {
+    const TelemetryRow& row = episode_->last_row();
+    for (size_t i = 0; i < latency_us_.size(); ++i) latency_us_[i] = *latency_slots_[i];
+    TelemetrySample s;
+    s.episode = episode_count_;
+    s.time = row.time - episode_start_time_;
+    s.truth = row.truth;
+    s.estimates = row.estimates;
+    s.latency_us = latency_us_;
+    s.driver = episode_->driver();
+    s.command = row.command;
+    s.state = row.state;
+    s.contacts = row.contacts;
+    s.reset_triggered = row.reset_triggered;
+    s.reset_triggers = episode_->policy().reset_triggers();
+    s.real_time_factor = rtf_;
+    {
+      std::lock_guard lock(queue_mutex_);
+      s.applied_request = applied_id_;
+    }
+    const std::pair<int, const SetEstimator*>* watched = nullptr;  // the driver if a SET, else the first
+    for (const auto& entry : set_estimators_)
+      if (!watched || entry.first == s.driver) watched = &entry;
+    std::lock_guard lock(out_mutex_);
+    if (watched) {
+      attention_.estimator = estimator_names_[watched->first];
+      attention_.time = s.time;
+      attention_.snapshot = watched->second->last_attention();
+    }
+    s.seq = ++sample_seq_;
+    samples_.push_back(std::move(s));
+    while (samples_.size() > options_.telemetry_capacity) samples_.pop_front();
+    status_.last_sample = sample_seq_;
+  }
+  publish_status();
+  pose_cv_.notify_all();
+  if (new_row) samples_cv_.notify_all();
+}
+
+void Session::record_history() {
+  const Sim& sim = episode_->sim();
+  HistoryFrame& f = history_frame_;
+  std::copy_n(sim.data()->qpos, f.qpos.size(), f.qpos.begin());
+  f.time = sim.time() - episode_start_time_;
+  f.episode = episode_count_;
+  const TelemetryRow& row = episode_->last_row();
+  f.driver = episode_->driver();
+  if (row_in_episode_ && f.driver < static_cast<int>(row.estimates.size())) {
+    f.row_time = row.time - episode_start_time_;
+    f.truth = row.truth;
+    f.estimate = row.estimates[static_cast<size_t>(f.driver)];
+  } else {
+    f.row_time = -1;
+  }
+  f.state = episode_->policy().state();
+  std::snprintf(f.skill_phase.data(), f.skill_phase.size(), "%s", episode_->policy().skill_phase());
+  f.command = episode_->command();
+  f.reset_triggers = episode_->policy().reset_triggers();
+  f.event = last_event_;
+  f.event_time = last_event_time_;
+  history_->record(f);
+}
+
+void Session::publish_status() {
+  const Sim& sim = episode_->sim();
+  SessionStatus s;
+  s.time = sim.time();
+  s.scenario_time = sim.time() - episode_start_time_;
+  s.paused = paused_;
+  s.speed = speed_;
+  s.real_time_factor = paused_ ? 0 : rtf_;
+  s.state = state_name(episode_->policy().state());
+  s.driver = estimator_names_[episode_->driver()];
+  s.seed = seed_;
+  s.command = episode_->command();
+  s.reset_triggers = episode_->policy().reset_triggers();
+  s.divergences = sim.divergences();
+  {
+    std::lock_guard lock(queue_mutex_);
+    s.applied_request = applied_id_;
+  }
+  std::lock_guard lock(out_mutex_);
+  s.last_notice = last_notice_;
+  s.notices = notices_;
+  s.episode = episode_count_;
+  s.last_sample = sample_seq_;
+  s.pose_seq = pose_seq_;
+  status_ = s;
+}
+
+// ---- reads --------------------------------------------------------------------------------------
+
+SessionStatus Session::status() const {
+  std::lock_guard lock(out_mutex_);
+  return status_;
+}
+
+std::vector<TelemetrySample> Session::samples_after(uint64_t after_seq, size_t max) const {
+  std::lock_guard lock(out_mutex_);
+  std::vector<TelemetrySample> out;
+  if (samples_.empty() || samples_.back().seq <= after_seq) return out;
+  // Rows are contiguous in seq, so the first wanted one is found by arithmetic.
+  uint64_t first_seq = samples_.front().seq;
+  size_t begin = after_seq >= first_seq ? static_cast<size_t>(after_seq - first_seq + 1) : 0;
+  if (samples_.size() - begin > max) begin = samples_.size() - max;
+  out.assign(samples_.begin() + static_cast<std::ptrdiff_t>(begin), samples_.end());
+  return out;
+}
+
+uint64_t Session::wait_samples(uint64_t after_seq, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(out_mutex_);
+  samples_cv_.wait_for(lock, timeout, [&] { return sample_seq_ > after_seq || stopping_; });
+  return sample_seq_;
+}
+
+PoseSnapshot Session::pose() const {
+  std::lock_guard lock(out_mutex_);
+  return pose_;
+}
+
+std::optional<AttentionReading> Session::attention() const {
+  if (set_estimators_.empty()) return std::nullopt;
+  std::lock_guard lock(out_mutex_);
+  return attention_;
+}
+
+uint64_t Session::wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(out_mutex_);
+  pose_cv_.wait_for(lock, timeout, [&] { return pose_seq_ > after_seq || stopping_; });
+  return pose_seq_;
+}
+
+nlohmann::json Session::scenario() const {
+  std::lock_guard lock(out_mutex_);
+  Scenario scenario = log_;
+  scenario.duration = std::round(status_.scenario_time * 1e3) / 1e3;
+  return to_json(scenario);
+}
+
+}  // namespace set::session

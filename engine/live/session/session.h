@@ -1,0 +1,253 @@
+#pragma once
+// The live session behind the web inspector: one sim thread owns the Episode (and so the sim's
+// mjData) and steps it in real time at a chosen speed. Every other thread talks to it through
+// this class only: requests go into a queue and apply at tick boundaries; telemetry rows, the
+// latest pose (for the renderer) and the status come out as copies taken under short locks.
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "engine/live/session/frame_slot.h"
+#include "engine/live/session/state_history.h"
+#include "engine/live/session/wall_clock.h"
+#include "engine/robot/episode.h"
+#include "engine/scenario/request.h"
+#include "engine/scenario/scenario.h"
+#include "estimator/set/set_inference.h"
+
+namespace set::session {
+
+struct SessionOptions {
+  uint64_t seed = 1;
+  InitialPose pose = InitialPose::Stand;
+  StateId start_state = StateId::StandUp;
+  double speed = 1.0;
+  std::string driver = "truth";
+  size_t telemetry_capacity = 50 * 120;  // rows: two minutes at 50 Hz
+  // The state history behind "save the last 20 s": one entry per video frame of sim time.
+  double history_fps = 30, history_seconds = 20;
+  std::shared_ptr<WallClock> clock;  // what sim time is paced against; null: the steady clock
+};
+
+// A request the episode clamped or refused, as the dashboard shows it.
+struct RequestNotice {
+  double time = -1;   // s of scenario time
+  std::string text;   // "jump refused: a skill is already running", "command: vx clamped to [...]"
+};
+
+// One estimator tick as the session saw it (the episode's TelemetryRow plus live numbers).
+struct TelemetrySample {
+  uint64_t seq = 0;      // 1, 2, ... over the session's life (not reset by reset())
+  uint64_t episode = 0;  // 0, 1, ...: increments at each reset
+  double time = 0;       // s, sim time
+  Privileged truth;
+  std::vector<Privileged> estimates;  // one per estimator_names()
+  std::vector<double> latency_us;     // each estimator's last update() wall time, µs
+  int driver = 0;
+  Command command;
+  StateId state = StateId::Passive;
+  std::array<bool, kNumLegs> contacts{};
+  bool reset_triggered = false;  // the reset-policy trigger fired in this estimator period
+  int reset_triggers = 0;        // since the episode began
+  double real_time_factor = 0;   // sim seconds per wall second, over the last ~0.5 s
+  uint64_t applied_request = 0;  // id of the last request applied before this row
+};
+
+struct SessionStatus {
+  double time = 0;
+  bool paused = false;
+  double speed = 1;
+  double real_time_factor = 0;
+  std::string state, driver;
+  uint64_t seed = 0, episode = 0, last_sample = 0, pose_seq = 0, applied_request = 0;
+  Command command;
+  int reset_triggers = 0, divergences = 0;
+  double scenario_time = 0;  // s since the episode began (the scenario's clock)
+  RequestNotice last_notice;  // the latest clamped or refused request of this episode (time < 0: none)
+  int notices = 0;            // clamped or refused requests in this episode
+};
+
+// A SET estimator's attention (its last o_t query, per block and head) at its latest tick.
+struct AttentionReading {
+  std::string estimator;  // its name in estimator_names()
+  double time = 0;        // s, episode time of that tick
+  AttentionSnapshot snapshot;
+};
+
+struct PoseSnapshot {
+  uint64_t seq = 0;  // increments every tick
+  double time = 0;
+  StateId state = StateId::Passive;
+  std::vector<double> qpos;
+};
+
+class Session {
+ public:
+  // Builds an estimator that is not built in (set, mlp, kf, ...): nullptr if it has none (no weights).
+  using EstimatorFactory = std::function<std::unique_ptr<Estimator>(const std::string& name, const Episode& episode)>;
+
+  // Builds the episode with the named estimators ("truth" and "none" are built in; others come from
+  // factory, and names it cannot build are skipped and listed in missing_estimators()).
+  Session(const EngineConfig& engine, const PolicyConfig& policy, const std::vector<std::string>& estimators,
+          SessionOptions options, EstimatorFactory factory = {});
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  void start();  // starts the sim thread
+  void stop();   // joins it; wakes every waiter
+  bool running() const { return running_; }
+
+  // Requests. Each is checked now (std::invalid_argument naming the field, or Unavailable), queued,
+  // and applied by the sim thread at the next tick boundary (even while paused). Returns its id.
+  uint64_t set_command(double vx, double vy, double yaw_rate);
+  uint64_t request_skill(Skill skill, std::optional<double> height);
+  uint64_t push(const PushRequest& push);
+  uint64_t set_estimator(const std::string& name);
+  uint64_t pause();
+  uint64_t resume();
+  uint64_t step(int ticks = 1);  // pauses, then advances exactly `ticks` policy ticks
+  uint64_t set_speed(double speed);
+  uint64_t reset(std::optional<uint64_t> seed = std::nullopt);  // nullopt: the current seed again
+  // Resets to the scenario's seed, pose and start state and plays its events at their times.
+  // Throws ScenarioError naming the key, or Unavailable for a skill or estimator this session lacks.
+  uint64_t load_scenario(const nlohmann::json& scenario);
+  // True once request id (and every earlier one) has been applied; false at the timeout.
+  bool wait_applied(uint64_t id, std::chrono::milliseconds timeout) const;
+
+  const std::vector<std::string>& estimator_names() const { return estimator_names_; }
+  const std::vector<std::string>& missing_estimators() const { return missing_estimators_; }
+  bool skill_available(Skill skill) const;
+  double policy_dt() const { return policy_dt_; }
+
+  SessionStatus status() const;
+  // Telemetry rows with seq > after_seq, oldest first, at most max of the newest.
+  std::vector<TelemetrySample> samples_after(uint64_t after_seq, size_t max = SIZE_MAX) const;
+  // Waits until a row with seq > after_seq exists (or the timeout, or stop); returns the newest seq.
+  uint64_t wait_samples(uint64_t after_seq, std::chrono::milliseconds timeout) const;
+  PoseSnapshot pose() const;
+  // The attention of the driver if it is a SET, else of the first SET loaded; nullopt with no SET.
+  std::optional<AttentionReading> attention() const;
+  // Waits until a pose with seq > after_seq exists (or the timeout, or stop); returns the newest seq.
+  uint64_t wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const;
+  // The live session so far (since the last reset) as a scenario: seed, start, driver and timed
+  // events; loading it replays the same episode.
+  nlohmann::json scenario() const;
+
+  // The unrandomized model, constant for the session's life: the renderer copies it.
+  const mjModel* model() const { return model_.get(); }
+  int trunk_body() const { return trunk_body_; }
+  FrameSlot& frames() { return frames_; }
+  const FrameSlot& frames() const { return frames_; }
+  // The last history_seconds of sim time, history_fps entries a second (thread-safe to read).
+  const StateHistory& history() const { return *history_; }
+
+ private:
+  // Session controls beside the scenario requests.
+  struct PauseRequest {
+    bool paused;
+  };
+  struct StepRequest {
+    int ticks;
+  };
+  struct SpeedRequest {
+    double speed;
+  };
+  struct ResetRequest {
+    uint64_t seed;
+  };
+  using Control = std::variant<Request, PauseRequest, StepRequest, SpeedRequest, ResetRequest, Scenario>;
+  struct Queued {
+    uint64_t id;
+    Control request;
+  };
+
+  uint64_t submit(Control request);
+  void run();
+  // Applies queued requests; stops early after a step request (the ticks come first).
+  void drain_requests();
+  void apply(const Control& control);
+  void apply_request(const Request& request);  // through engine/scenario/apply.h, logged as an event
+  void apply_due_scenario_events();
+  void tick_once();
+  void tick_pose_only();  // publishes the pose without stepping (after a reset)
+  void publish_status();
+  void reset_episode(uint64_t seed, InitialPose pose, StateId start);
+  void anchor_pacing();
+  void record_event(const Request& request);
+  void record_history();  // one StateHistory entry from the episode as it stands
+  int estimator_index(const std::string& name) const;
+  // Throws Unavailable for a known kind that is not loaded, std::invalid_argument for an unknown name.
+  void check_estimator(const std::string& name) const;
+
+  SessionOptions options_;
+  std::shared_ptr<WallClock> clock_;
+  std::unique_ptr<Episode> episode_;  // the sim thread's alone once start() ran
+  ModelPtr model_;
+  int trunk_body_ = 0;
+  double policy_dt_ = 0.002;
+  std::vector<std::string> estimator_names_, missing_estimators_;
+  std::vector<double*> latency_slots_;  // each estimator wrapper's last update() time, µs
+  std::vector<double> latency_us_;
+  std::vector<std::pair<int, const SetEstimator*>> set_estimators_;  // (index, estimator) of each SET
+  CommandRange command_range_;
+  bool randomization_ = true;
+  std::vector<Skill> skills_;  // what the policy has
+
+  // Sim-thread state (touched only by the sim thread once running).
+  bool paused_ = false;
+  double speed_ = 1;
+  int steps_pending_ = 0;
+  uint64_t step_request_id_ = 0;
+  WallClock::time_point anchor_wall_, rtf_wall_;
+  double anchor_sim_ = 0, rtf_sim_ = 0, rtf_ = 0;
+  uint64_t seed_ = 0, episode_count_ = 0, pose_seq_ = 0;
+  double episode_start_time_ = 0;
+  InitialPose initial_pose_ = InitialPose::Stand;  // how this episode started
+  StateId start_state_ = StateId::StandUp;
+  std::vector<TimedRequest> scheduled_;  // a loaded scenario's events, in time order
+  size_t next_scheduled_ = 0;
+  std::unique_ptr<StateHistory> history_;
+  HistoryFrame history_frame_;         // filled in place each video frame (its qpos sized once)
+  double history_due_ = 0;             // s of sim time until the next history entry
+  bool row_in_episode_ = false;        // the episode's last_row() belongs to this episode
+  std::array<char, 64> last_event_{};  // the latest request applied, for the saved clips' overlay
+  double last_event_time_ = -1;
+
+  // The request queue.
+  mutable std::mutex queue_mutex_;
+  mutable std::condition_variable queue_cv_, applied_cv_;
+  std::deque<Queued> queue_;
+  uint64_t next_id_ = 0, applied_id_ = 0;
+
+  // What the other threads read.
+  mutable std::mutex out_mutex_;
+  mutable std::condition_variable samples_cv_, pose_cv_;
+  std::deque<TelemetrySample> samples_;
+  uint64_t sample_seq_ = 0;
+  SessionStatus status_;
+  PoseSnapshot pose_;
+  AttentionReading attention_;  // copied at each estimator tick into buffers sized once
+  Scenario log_;                // this episode so far: its start, its driver and its requests
+  RequestNotice last_notice_;
+  int notices_ = 0;
+
+  FrameSlot frames_;
+  std::atomic<bool> running_{false}, stopping_{false};
+  std::thread thread_;
+};
+
+}  // namespace set::session

@@ -1,0 +1,25 @@
+#pragma once
+// The actuator model at physics rate: PD plus feed-forward, torque clamp, torque-speed curve.
+#include <array>
+
+#include "engine/robot/config.h"
+#include "estimator/types.h"
+
+namespace set {
+
+// What the policy asks of the joints; held between policy ticks.
+struct JointTargets {
+  std::array<double, kNumJoints> q{}, qd{}, tau_ff{};
+  std::array<double, kNumJoints> kp{}, kd{};  // N·m/rad, N·m·s/rad
+};
+
+// Limits the torque a motor can give at joint speed qd: ±torque_limit always, and when motoring
+// (torque and speed of the same sign) full torque up to speed_full_torque, falling linearly to 0
+// at speed_zero_torque. Braking torque is limited by the clamp only.
+double limit_torque(double tau, double qd, const RobotConfig& robot);
+
+// tau = strength · (kp·gain_scale·(q* − q) + kd·gain_scale·(q̇* − q̇) + τ_ff), then limited.
+void compute_torques(const JointTargets& t, const double* q, const double* qd, const RobotConfig& robot,
+                     double strength, double kp_scale, double kd_scale, double* tau_out);
+
+}  // namespace set

@@ -1,0 +1,85 @@
+#include "engine/robot/config.h"
+
+#include "common/config_reader.h"
+
+namespace set {
+
+namespace {
+std::array<double, 2> range(ConfigReader& r, const std::string& key, double lo, double hi) {
+  auto v = r.numbers<2>(key, lo, hi);
+  if (v[0] > v[1]) r.fail(key, "the lower bound exceeds the upper bound");
+  return v;
+}
+}  // namespace
+
+RobotConfig load_robot_config(const std::filesystem::path& file) {
+  auto r = ConfigReader::from_file(file);
+  RobotConfig c;
+  c.model = r.string("model");
+  c.torque_limit = r.number("torque_limit", 0.1, 100.0);
+  c.speed_full_torque = r.number("speed_full_torque", 0.0, 200.0);
+  c.speed_zero_torque = r.number("speed_zero_torque", 0.0, 200.0);
+  if (c.speed_zero_torque <= c.speed_full_torque)
+    r.fail("speed_zero_torque", "must exceed speed_full_torque");
+  c.stand_pose = r.numbers<3>("stand_pose", -3.2, 3.2);
+  c.default_kp = r.numbers<3>("default_kp", 0.0, 500.0);
+  c.default_kd = r.numbers<3>("default_kd", 0.0, 50.0);
+  r.finish();
+  return c;
+}
+
+SimConfig load_sim_config(const std::filesystem::path& file) {
+  auto r = ConfigReader::from_file(file);
+  SimConfig c;
+  c.physics_hz = r.integer("physics_hz", 500, 10000);
+  c.policy_hz = r.integer("policy_hz", 10, 10000);
+  c.estimator_hz = r.integer("estimator_hz", 10, 1000);
+  c.divergence_speed = r.number("divergence_speed", 1.0, 1e6);
+  if (c.physics_hz % c.policy_hz) r.fail("policy_hz", "must divide physics_hz");
+  if (c.policy_hz % c.estimator_hz) r.fail("estimator_hz", "must divide policy_hz");
+  if (c.physics_hz / c.estimator_hz > 64) r.fail("estimator_hz", "at most 64 physics steps per estimator tick");
+  r.finish();
+  return c;
+}
+
+SensorConfig load_sensor_config(const std::filesystem::path& file) {
+  auto r = ConfigReader::from_file(file);
+  SensorConfig c;
+  c.enabled = r.boolean("enabled");
+  c.omega = r.number("omega", 0.0, 10.0);
+  c.gravity = r.number("gravity", 0.0, 1.0);
+  c.q = r.number("q", 0.0, 1.0);
+  c.qd = r.number("qd", 0.0, 50.0);
+  c.accel = r.number("accel", 0.0, 50.0);
+  c.gyro_bias_walk = r.number("gyro_bias_walk", 0.0, 1.0);
+  c.accel_bias_walk = r.number("accel_bias_walk", 0.0, 10.0);
+  r.finish();
+  return c;
+}
+
+RandomizationConfig load_randomization_config(const std::filesystem::path& file) {
+  auto r = ConfigReader::from_file(file);
+  RandomizationConfig c;
+  c.enabled = r.boolean("enabled");
+  c.friction = range(r, "friction", 0.05, 3.0);
+  c.payload_mass = range(r, "payload_mass", 0.0, 5.0);
+  c.payload_com_shift = r.number("payload_com_shift", 0.0, 0.1);
+  c.motor_strength = range(r, "motor_strength", 0.1, 2.0);
+  c.pd_gain_scale = range(r, "pd_gain_scale", 0.1, 2.0);
+  c.gyro_bias = r.number("gyro_bias", 0.0, 1.0);
+  c.accel_bias = r.number("accel_bias", 0.0, 5.0);
+  r.finish();
+  return c;
+}
+
+EngineConfig load_engine_config(const std::filesystem::path& root, const std::filesystem::path& robot_file) {
+  EngineConfig c;
+  c.root = root;
+  c.robot = load_robot_config(robot_file.empty() ? root / "configs/robot.json" : robot_file);
+  c.sim = load_sim_config(root / "configs/sim.json");
+  c.sensors = load_sensor_config(root / "configs/sensors.json");
+  c.randomization = load_randomization_config(root / "configs/randomization.json");
+  return c;
+}
+
+}  // namespace set

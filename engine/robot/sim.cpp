@@ -1,0 +1,160 @@
+#include "engine/robot/sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace set {
+
+namespace {
+void ignore_warning(const char*) {}
+
+int warning_total(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+         d->warning[mjWARN_BADQACC].number;
+}
+}  // namespace
+
+Sim::Sim(const EngineConfig& config)
+    : config_(config),
+      base_model_(load_model(config.root / config.robot.model)),
+      model_(mj_copyModel(nullptr, base_model_.get())),
+      data_(mj_makeData(model_.get())),
+      index_(index_robot(model_.get())),
+      sensors_(model_.get(), index_, config.sensors) {
+  model_->opt.timestep = 1.0 / config_.sim.physics_hz;
+  base_model_->opt.timestep = model_->opt.timestep;
+  mju_user_warning = ignore_warning;  // divergence is detected from d->warning and handled here
+  place(InitialPose::Stand);
+  mj_forward(model_.get(), data_.get());
+  stand_height_ = data_->xipos[3 * index_.trunk_body + 2];
+  reset(0);
+}
+
+double Sim::total_mass() const {
+  double m = 0;
+  for (int b = 1; b < model_->nbody; ++b) m += model_->body_mass[b];
+  return m;
+}
+
+void Sim::place(InitialPose pose) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  auto q = stand_joint_pose(config_.robot);
+  if (pose != InitialPose::Stand) q = {0, 1.38, -2.5, 0, 1.38, -2.5, 0, 1.38, -2.5, 0, 1.38, -2.5};  // folded
+  for (int k = 0; k < kNumJoints; ++k) d->qpos[index_.qpos_adr[k]] = q[k];
+  double* quat = d->qpos + 3;  // the free joint's orientation
+  quat[0] = 1;
+  quat[1] = quat[2] = quat[3] = 0;
+  if (pose == InitialPose::Side) {  // rolled 90° onto the right side
+    quat[0] = std::sqrt(0.5);
+    quat[1] = std::sqrt(0.5);
+  } else if (pose == InitialPose::Back) {  // upside down
+    quat[0] = 0;
+    quat[1] = 1;
+  }
+  d->qpos[2] = 0;
+  mj_kinematics(m, d);
+  // Lift so the lowest point touches z = 0: standing, the feet (exact spheres); lying, any geom
+  // by its bounding sphere (the robot then settles a few millimetres).
+  double lowest = 1e9;
+  for (int g = 0; g < m->ngeom; ++g) {
+    bool foot = std::find(index_.foot_geom.begin(), index_.foot_geom.end(), g) != index_.foot_geom.end();
+    if (g == index_.floor_geom || (pose == InitialPose::Stand && !foot)) continue;
+    lowest = std::min(lowest, d->geom_xpos[3 * g + 2] - m->geom_rbound[g]);
+  }
+  d->qpos[2] = -lowest + 1e-4;
+}
+
+void Sim::reset(uint64_t seed, InitialPose pose) {
+  seed_ = seed;
+  Rng rng(derive_seed("sim-domain", seed, 0));
+  domain_ = draw_domain(config_.randomization, rng);
+  apply_domain(domain_, base_model_.get(), model_.get(), data_.get(), index_);
+  place(pose);
+  pushes_.clear();
+  imu_ = ImuExtension{};
+  imu_.dt = model_->opt.timestep;
+  torques_ = {};
+  sensors_.reset(derive_seed("sim-sensors", seed, 0), domain_.gyro_bias, domain_.accel_bias);
+  mj_forward(model_.get(), data_.get());
+  warnings_seen_ = warning_total(data_.get());
+}
+
+void Sim::apply_pushes() {
+  double t = data_->time;
+  double* xfrc = data_->xfrc_applied + 6 * index_.trunk_body;
+  for (int i = 0; i < 6; ++i) xfrc[i] = 0;
+  const double* R = data_->xmat + 9 * index_.trunk_body;
+  for (const auto& p : pushes_) {
+    if (t < p.start || t >= p.start + p.duration) continue;
+    for (int i = 0; i < 3; ++i) {
+      double f = p.force[i], tau = p.torque[i];
+      if (p.body_frame) {
+        f = R[3 * i] * p.force[0] + R[3 * i + 1] * p.force[1] + R[3 * i + 2] * p.force[2];
+        tau = R[3 * i] * p.torque[0] + R[3 * i + 1] * p.torque[1] + R[3 * i + 2] * p.torque[2];
+      }
+      xfrc[i] += f;
+      xfrc[3 + i] += tau;
+    }
+  }
+  std::erase_if(pushes_, [t](const Push& p) { return t >= p.start + p.duration; });
+}
+
+bool Sim::state_is_bad() const {
+  if (warning_total(data_.get()) != warnings_seen_) return true;
+  for (int i = 0; i < model_->nv; ++i)
+    if (!std::isfinite(data_->qvel[i]) || std::abs(data_->qvel[i]) > config_.sim.divergence_speed) return true;
+  for (int i = 0; i < model_->nq; ++i)
+    if (!std::isfinite(data_->qpos[i])) return true;
+  return false;
+}
+
+StepStatus Sim::step(const JointTargets& targets) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  double q[kNumJoints], qd[kNumJoints];
+  for (int sub = 0; sub < config_.sim.physics_per_policy(); ++sub) {
+    // Invariant: position and velocity stages are valid for the current state (mj_step1 done).
+    for (int k = 0; k < kNumJoints; ++k) {
+      q[k] = d->qpos[index_.qpos_adr[k]];
+      qd[k] = d->qvel[index_.dof_adr[k]];
+    }
+    compute_torques(targets, q, qd, config_.robot, domain_.motor_strength, domain_.kp_scale, domain_.kd_scale,
+                    torques_.data());
+    bool finite = true;
+    for (int k = 0; k < kNumJoints; ++k) {
+      finite &= std::isfinite(torques_[k]);
+      d->ctrl[index_.actuator[k]] = torques_[k];
+    }
+    if (!finite) return diverge();
+    apply_pushes();
+    mj_step2(m, d);
+    sensors_.sample_imu(d, m->opt.timestep, imu_);  // gyro and accelerometer of the state just left
+    mj_step1(m, d);
+    if (state_is_bad()) return diverge();
+  }
+  return {};
+}
+
+StepStatus Sim::diverge() {
+  ++divergences_;
+  reset(seed_);
+  return {true};
+}
+
+std::array<bool, kNumLegs> Sim::foot_contacts() const {
+  std::array<bool, kNumLegs> c{};
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& con = data_->contact[i];
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      int f = index_.foot_geom[leg];
+      if ((con.geom1 == f && con.geom2 == index_.floor_geom) || (con.geom2 == f && con.geom1 == index_.floor_geom))
+        c[leg] = true;
+    }
+  }
+  return c;
+}
+
+}  // namespace set

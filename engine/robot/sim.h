@@ -1,0 +1,76 @@
+#pragma once
+// The simulated robot: owns its mjModel copy (randomized at reset) and mjData, steps physics
+// with the actuator model at physics rate, and produces o, the IMU extension and the truth o'.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/robot/actuator.h"
+#include "engine/robot/config.h"
+#include "engine/robot/perturbation.h"
+#include "engine/robot/randomization.h"
+#include "engine/robot/robot.h"
+#include "engine/robot/sensors.h"
+
+namespace set {
+
+enum class InitialPose { Stand, Side, Back };
+
+struct StepStatus {
+  bool diverged = false;  // the state blew up: the episode was marked diverged and reset
+};
+
+class Sim {
+ public:
+  explicit Sim(const EngineConfig& config);
+
+  // New episode: draws the domain from seed, puts the robot in pose on the ground at rest.
+  void reset(uint64_t seed, InitialPose pose = InitialPose::Stand);
+  // One policy tick: physics_per_policy physics steps, PD and limits at each step.
+  StepStatus step(const JointTargets& targets);
+
+  Observation observe() { return sensors_.observe(data_.get()); }  // cmd entries zero
+  Privileged truth() const { return true_privileged(model_.get(), data_.get(), index_.trunk_body); }
+  // IMU samples since the last clear_imu (the episode clears it at every estimator tick).
+  const ImuExtension& imu() const { return imu_; }
+  void clear_imu() { imu_.count = 0; }
+
+  void push(const Push& p) { pushes_.push_back(p); }
+  std::array<bool, kNumLegs> foot_contacts() const;  // truth, for metrics only
+
+  double time() const { return data_->time; }
+  uint64_t seed() const { return seed_; }
+  int divergences() const { return divergences_; }
+  double total_mass() const;
+  double stand_height() const { return stand_height_; }  // h*_walk: trunk-CoM z at the stand pose
+  const DomainSample& domain() const { return domain_; }
+  const RobotIndex& index() const { return index_; }
+  const EngineConfig& config() const { return config_; }
+  const std::array<double, kNumJoints>& last_torques() const { return torques_; }
+  // Read-only views for the renderer's copy, the truth estimator and tests. Never for the policy.
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+  mjModel* mutable_model_for_tests() { return model_.get(); }
+
+ private:
+  void place(InitialPose pose);
+  void apply_pushes();
+  bool state_is_bad() const;
+  StepStatus diverge();  // marks the episode diverged and resets it
+
+  EngineConfig config_;
+  ModelPtr base_model_, model_;
+  DataPtr data_;
+  RobotIndex index_;
+  SensorModel sensors_;
+  DomainSample domain_;
+  ImuExtension imu_;
+  std::vector<Push> pushes_;
+  std::array<double, kNumJoints> torques_{};
+  uint64_t seed_ = 0;
+  int divergences_ = 0;
+  double stand_height_ = 0;
+  int warnings_seen_ = 0;
+};
+
+}  // namespace set

@@ -1,0 +1,50 @@
+#pragma once
+// A scenario played against one Episode headless, in sim time: its requests apply at the first
+// tick boundary at or after their times, through engine/scenario/apply.h.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/robot/episode.h"
+#include "engine/scenario/apply.h"
+#include "engine/scenario/scenario.h"
+
+namespace set {
+
+class ScenarioPlayer {
+ public:
+  // Keeps a copy of the scenario. names: the episode's estimators in order, as given (e.g.
+  // "set"). Throws ScenarioError naming the source when an "estimator" event names one that is
+  // not loaded, or a skill request asks for a skill the policy lacks.
+  ScenarioPlayer(Episode& episode, const Scenario& scenario, std::vector<std::string> names);
+
+  // Resets the episode to the scenario's seed (or seed_override), pose and start state.
+  void reset(std::optional<uint64_t> seed_override = std::nullopt);
+  double scenario_time() const;                      // s since reset
+  double start_time() const { return start_time_; }  // sim time at reset
+  // Applies every request due at the current scenario time; call before each tick.
+  void apply_due();
+  // Applies due requests, then ticks until scenario time reaches t (tick boundaries: the first
+  // tick at or after t). Returns the telemetry rows made on the way (estimator ticks).
+  std::vector<TelemetryRow> advance_to(double t);
+
+  // The latest request as text ("push 1.5 m/s left", "jump refused: ...") and its scenario time.
+  const std::string& last_event() const { return last_event_; }
+  double last_event_time() const { return last_event_time_; }
+  // Requests clamped or refused, with their times ("t 3.00 s: jump: a skill is already running").
+  const std::vector<std::string>& refusals() const { return refusals_; }
+  const std::vector<std::string>& estimator_names() const { return names_; }
+
+ private:
+  Episode& episode_;
+  Scenario scenario_;
+  std::vector<std::string> names_;
+  size_t next_ = 0;
+  double start_time_ = 0;
+  std::string last_event_;
+  double last_event_time_ = -1;
+  std::vector<std::string> refusals_;
+};
+
+}  // namespace set

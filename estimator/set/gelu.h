@@ -1,0 +1,49 @@
+#pragma once
+// GELU, tanh approximation (GPT-2's "gelu_new"; PyTorch nn.GELU(approximate="tanh")):
+//   gelu(x) = 0.5 x (1 + tanh(u)),   u = sqrt(2 / pi) (x + 0.044715 x^3)
+// One formula, gelu_tanh_arg and gelu_from_tanh, for scalars and Eigen arrays alike: the scalar
+// gelu, the training forward pass over a matrix (Eigen's vectorized tanh, keeping tanh(u) for the
+// backward pass) and the portable inference kernel. The AVX2 inference kernel (kernels.cpp)
+// evaluates the same u with FMA and 0.5 x (1 + tanh(u)) as x / (1 + exp(-2u)).
+#include <cmath>
+
+#include "estimator/set/tensor.h"
+
+namespace set {
+
+constexpr double kGeluScale = 0.7978845608028654;  // sqrt(2 / pi)
+constexpr double kGeluCubic = 0.044715;
+
+// u = kGeluScale (x + kGeluCubic x^3), T the scalar of x (a scalar or an Eigen array).
+template <typename T, typename X>
+inline auto gelu_tanh_arg(const X& x) {
+  return T(kGeluScale) * (x + T(kGeluCubic) * (x * x * x));
+}
+// 0.5 x (1 + th), th = tanh(u).
+template <typename T, typename X, typename Th>
+inline auto gelu_from_tanh(const X& x, const Th& th) {
+  return T(0.5) * x * (T(1) + th);
+}
+
+template <typename T>
+inline T gelu(T x) {
+  return gelu_from_tanh<T>(x, std::tanh(gelu_tanh_arg<T>(x)));
+}
+
+// act = gelu(z) over a matrix, keeping th = tanh(u) for the backward pass. Eigen's array tanh is
+// vectorized for float (the scalar std::tanh took a third of a training step); double stays exact
+// for the gradient check.   z, th, act (rows, 4d)
+template <typename T>
+void gelu_forward(const RowMat<T>& z, RowMat<T>& th, RowMat<T>& act) {
+  th = gelu_tanh_arg<T>(z.array()).tanh();
+  act = gelu_from_tanh<T>(z.array(), th.array());
+}
+
+// d *= gelu'(z), from z and the forward pass's th.
+template <typename T>
+void gelu_backward(const RowMat<T>& z, const RowMat<T>& th, RowMat<T>& d) {
+  d.array() *= T(0.5) * (T(1) + th.array()) + T(0.5) * T(kGeluScale) * z.array() * (T(1) - th.array().square()) *
+                                                   (T(1) + T(3 * kGeluCubic) * z.array().square());
+}
+
+}  // namespace set

@@ -1,0 +1,93 @@
+// Scenario runs: every listed estimator scored in shadow on the driver's trajectory, skill windows,
+// falls excluded, the same trials for every driver, deterministic per seed.
+#include "engine/lab/evaluation/scenario_run.h"
+
+#include "engine/lab/evaluation/eval_results.h"
+#include "tests/lab/eval_support.h"
+
+namespace set {
+namespace {
+
+using namespace set::eval_test;
+
+TEST(ScenarioRun, TruthScoresZeroAndEveryEstimatorIsScoredOnEveryTick) {
+  ScenarioRunSpec spec = spec_for("walk", {"truth", "none", "kf"}, "truth");
+  auto scripts = trial_scenarios(spec);
+  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
+  ASSERT_EQ(log.estimators.size(), 3u);
+  EXPECT_FALSE(log.fell);
+  const int64_t ticks = log.estimators[0].whole.ticks;
+  EXPECT_NEAR(ticks, 12.0 * spec.engine.sim.estimator_hz, 2) << "one row per estimator tick of the 12 s scenario";
+  for (const auto& e : log.estimators) EXPECT_EQ(e.whole.ticks, ticks) << e.name;
+  for (double s : log.find("truth")->whole.sum) EXPECT_EQ(s, 0.0);
+  const auto none = log.find("none")->whole.rmse(), kf = log.find("kf")->whole.rmse();
+  EXPECT_GT(none[1], 0.2) << "none estimates v as the command: the trot is far from it at times";
+  EXPECT_LT(kf[1], none[1]) << "the KF follows the velocity better than the command does";
+  EXPECT_EQ(log.skill_requests, 0);
+  EXPECT_EQ(log.estimators[0].window.ticks, 0) << "no skill, no window";
+  EXPECT_GT(log.tracking_ticks, 100);
+}
+
+TEST(ScenarioRun, ADriverIsScoredInTheLoopAndTheRunIsDeterministic) {
+  ScenarioRunSpec spec = spec_for("walk", {"truth", "kf"}, "kf");
+  auto scripts = trial_scenarios(spec);
+  TrialLog a = run_scenario_trial(spec, scripts[0], 0), b = run_scenario_trial(spec, scripts[0], 0);
+  EXPECT_EQ(to_json(a), to_json(b));
+  RunResult run = summarize_run({a}, "kf", "walk", spec.seed);
+  EXPECT_EQ(run.rmse, run.shadow_rmse.at("kf")) << "the driver's in-loop RMSE is its own score on its run";
+  spec.driver = "truth";
+  TrialLog truth_driven = run_scenario_trial(spec, scripts[0], 0);
+  EXPECT_NE(to_json(truth_driven)["estimators"], to_json(a)["estimators"]) << "another driver, another trajectory";
+  EXPECT_EQ(truth_driven.seed, a.seed) << "but the same episode";
+}
+
+TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
+  ScenarioRunSpec spec = spec_for("jump", {"truth", "none"}, "truth");
+  spec.teacher_forced = true;
+  auto scripts = trial_scenarios(spec);
+  Trace trace;
+  TrialLog log = run_scenario_trial(spec, scripts[0], 0, &trace);
+  EXPECT_EQ(log.skill_requests, 2);
+  EXPECT_GE(log.skill_started, 1);
+  const auto& none = *log.find("none");
+  EXPECT_GT(none.window.ticks, 25) << "at least one jump's window (0.5 s after touchdown alone is 25 ticks)";
+  EXPECT_LT(none.window.ticks, none.whole.ticks / 2);
+  int64_t in_window = 0;
+  for (bool w : trace.in_window) in_window += w;
+  EXPECT_EQ(in_window, none.window.ticks) << "the trace marks the same ticks";
+  EXPECT_GT(none.window.rmse()[0], none.whole.rmse()[0]) << "h leaves h*_walk only around jumps";
+  // The window opens at the first jump request.
+  const double first_request = scripts[0].events[2].t;
+  for (size_t i = 0; i < trace.time.size(); ++i)
+    if (trace.in_window[i]) {
+      EXPECT_NEAR(trace.time[i], first_request, 0.03);
+      break;
+    }
+}
+
+TEST(ScenarioRun, TicksAfterAFallAreLeftOutAndTheFallCounted) {
+  ScenarioRunSpec spec = spec_for("reset", {"truth"}, "truth", 1);
+  auto scripts = trial_scenarios(spec);
+  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
+  ASSERT_TRUE(log.fell) << "the shove knocks the robot over";
+  const double push_time = scripts[0].events[1].t;
+  EXPECT_GT(log.fell_at, push_time);
+  EXPECT_NEAR(log.estimators[0].whole.ticks, log.fell_at * spec.engine.sim.estimator_hz, 2)
+      << "scored up to the fall only";
+  EXPECT_GE(log.reset_triggers, 1);
+  EXPECT_FALSE(log.missed_reset);
+  RunResult run = summarize_run({log}, "truth", "reset", 3);
+  EXPECT_EQ(run.falls, 1);
+  ASSERT_TRUE(run.reset_success_rate.has_value());
+  EXPECT_EQ(*run.reset_success_rate, log.stood_up ? 1.0 : 0.0);
+}
+
+TEST(ScenarioRun, ResultsAreTheSameForAnyThreadCount) {
+  ScenarioRunSpec spec = spec_for("walk", {"truth", "none"}, "none", 2);
+  auto one = run_scenario_trials(spec, 1), two = run_scenario_trials(spec, 2);
+  ASSERT_EQ(one.size(), 2u);
+  for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(to_json(one[i]), to_json(two[i]));
+}
+
+}  // namespace
+}  // namespace set
