@@ -8,10 +8,12 @@ include(GoogleTest)
 # into both executables.
 set(SET_TEST_SUPPORT malloc_counter)
 set(SET_INTEGRATION_TESTS
-  # robot
-  # lab
-  # live
-  # web
+  test_torch_reference                                                 # estimator: against PyTorch
+  estimator_factory_test                                               # robot: the shipped weights drive
+  locomotion_test flip_test recover_test                               # policy: whole episodes
+  paper_report_test scenario_run_test                                  # lab: suites and trials
+  record_test record_cli_test                                          # live: videos
+  server_test save_last_route_test record_route_test report_routes_test  # web: a live server
 )
 function(set_test_suite name lib)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -47,8 +49,9 @@ endfunction()
 set_test_suite(architecture set_common)
 set_test_suite(common set_common)
 set_test_suite(estimator set_estimator)
-set_test_suite(robot set_robot)
-set_test_suite(policy set_robot)
+# The robot's and the policy's acceptance tests run whole trials through the lab's harness.
+set_test_suite(robot set_lab)
+set_test_suite(policy set_lab)
 set_test_suite(scenario set_lab)
 set_test_suite(live set_live)
 set_test_suite(lab set_lab)

@@ -1,14 +1,8 @@
-// `record`'s speed (× real time) with the overlay drawn on the CPU against the old GL overlay, in
-// one run: repetitions alternate the two (and a run without any overlay, the scene-only floor),
-// the medians and their ratio are printed.
+// `record`'s speed (× real time) with its overlay (drawn on the CPU into the read-back frame,
+// engine/live/video/cpu_overlay.h) against the scene-only floor (no overlay), in one run:
+// repetitions alternate the two, the medians and their ratio are printed.
 //   build/bin/bench_record [--scenario walk] [--size 640x480] [--fps 30] [--repetitions 3]
-// Old ("gl overlay"): MuJoCo's mjr_figure / mjr_overlay drawn in the renderer's GL context over the
-// rendered frame, read back once, into an off-screen buffer of the model's 1920 x 1080. Now ("cpu
-// overlay"): the scene rendered into a buffer of the frame's size and read back, the overlay drawn
-// into the RGB frame with Cairo on the writer thread. All at 16 x 8 tessellation.
-// First, where the GL thread's time goes: one renderer, one pose, per frame. (In the record runs the
-// gl overlay's "render" is only the submission: llvmpipe rasterizes the scene when the overlay's read
-// back asks for it, so that time shows up as overlay.)
+// First, where a frame's time goes: one renderer, one pose, per frame.
 // LP_NUM_THREADS as `record` sets it (2) unless given.
 #include <stdlib.h>
 
@@ -24,7 +18,6 @@
 #include "engine/live/render/renderer.h"
 #include "engine/robot/sim.h"
 #include "engine/live/video/cpu_overlay.h"
-#include "engine/live/video/overlay.h"
 #include "engine/live/video/recorder.h"
 
 namespace {
@@ -81,8 +74,8 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   fs::path out = fs::temp_directory_path() / ("bench-record-" + std::to_string(getpid()) + ".mp4");
 
-  enum Variant { kGlOverlay, kCpuOverlay, kNoOverlay };
-  const char* variant_names[] = {"gl overlay", "cpu overlay", "no overlay"};
+  enum Variant { kOverlay, kNoOverlay };
+  const char* variant_names[] = {"overlay", "no overlay"};
   auto run = [&](Variant variant) {
     set::video::RecordOptions o;
     o.root = set::project_root();
@@ -90,9 +83,7 @@ int main(int argc, char** argv) {
     o.out = out;
     o.fps = fps;
     std::tie(o.width, o.height) = set::video::parse_size(size);
-    o.gl_overlay = variant == kGlOverlay;
-    o.exact_render_buffer = variant != kGlOverlay;
-    o.overlay = variant != kNoOverlay;
+    o.overlay = variant == kOverlay;
     Run r{};
     set::video::RecordResult result = set::video::record_scenario(o);
     r.speed = result.speed;
@@ -118,7 +109,6 @@ int main(int argc, char** argv) {
     set::render::RenderOptions ro;
     ro.width = w, ro.height = h, ro.shadows = false, ro.numslices = 16, ro.numstacks = 8;
     set::render::Renderer renderer(sim.model(), sim.index().trunk_body, ro);
-    set::video::OverlayPainter gl_painter(sim.model(), w, h);
     set::video::CpuOverlayPainter cpu_painter(w, h);
     set::video::PlotHistory plots;
     for (int i = 0; i <= 200; ++i) {
@@ -128,24 +118,13 @@ int main(int argc, char** argv) {
     set::video::PanelOverlay overlay;
     overlay.estimator = "set:walk", overlay.time = 4.0, overlay.state = "locomotion", overlay.command.vx = 1.0;
     std::vector<unsigned char> frame;
-    const char* names[] = {"scene render + read back", "scene + gl overlay + read back",
-                           "scene + read back + cpu overlay", "  of which the cpu overlay alone"};
+    const char* names[] = {"scene render + read back", "scene + read back + overlay", "  of which the overlay alone"};
     std::vector<std::vector<double>> ms(std::size(names));
-    renderer.render(sim.data()->qpos, "track");  // the painter checks once that it can paint in place
-    if (!gl_painter.paint(renderer.rgb(), overlay, plots, frame)) {
-      std::fprintf(stderr, "bench_record: the gl overlay cannot paint in place here\n");
-      return 1;
-    }
+    renderer.render(sim.data()->qpos, "track");
     for (int k = 0; k < repetitions; ++k) {
       auto t0 = std::chrono::steady_clock::now();
       for (int i = 0; i < 60; ++i) renderer.render(sim.data()->qpos, "track");
       ms[0].push_back(ms_since(t0) / 60);
-      t0 = std::chrono::steady_clock::now();
-      for (int i = 0; i < 60; ++i) {
-        renderer.render(sim.data()->qpos, "track", "", false);
-        gl_painter.paint(renderer.rgb(), overlay, plots, frame);
-      }
-      ms[1].push_back(ms_since(t0) / 60);
       double cpu = 0;
       t0 = std::chrono::steady_clock::now();
       for (int i = 0; i < 60; ++i) {
@@ -155,25 +134,25 @@ int main(int argc, char** argv) {
         cpu_painter.paint(frame, overlay, plots);
         cpu += ms_since(t1);
       }
-      ms[2].push_back(ms_since(t0) / 60);
-      ms[3].push_back(cpu / 60);
+      ms[1].push_back(ms_since(t0) / 60);
+      ms[2].push_back(cpu / 60);
     }
     for (size_t v = 0; v < std::size(names); ++v)
       std::printf("per frame, %-33s %5.1f ms (median)\n", names[v], median(ms[v]));
   }
-  std::vector<std::vector<double>> speed(3), gl_ms(3), overlay_ms(3);
+  std::vector<std::vector<double>> speed(2), render_ms(2), overlay_ms(2);
   std::vector<double> ratios;
   try {
     for (int k = 0; k < repetitions; ++k) {
       std::printf("repetition %d\n", k + 1);
-      Run runs[3];
-      for (Variant v : {kGlOverlay, kCpuOverlay, kNoOverlay}) {
+      Run runs[2];
+      for (Variant v : {kOverlay, kNoOverlay}) {
         runs[v] = run(v);
         speed[v].push_back(runs[v].speed);
-        gl_ms[v].push_back(runs[v].render_ms + (v == kGlOverlay ? runs[v].overlay_ms : 0));
+        render_ms[v].push_back(runs[v].render_ms);
         overlay_ms[v].push_back(runs[v].overlay_ms);
       }
-      ratios.push_back(runs[kCpuOverlay].speed / runs[kGlOverlay].speed);
+      ratios.push_back(runs[kOverlay].speed / runs[kNoOverlay].speed);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_record: %s\n", e.what());
@@ -182,14 +161,10 @@ int main(int argc, char** argv) {
   }
   fs::remove(out);
   std::printf(
-      "median speed: gl overlay (old) %.2fx, cpu overlay (now) %.2fx, no overlay %.2fx real time; ratio now/old "
-      "%.2f (median of per-repetition ratios %.2f)\n",
-      median(speed[kGlOverlay]), median(speed[kCpuOverlay]), median(speed[kNoOverlay]),
-      median(speed[kCpuOverlay]) / median(speed[kGlOverlay]), median(ratios));
-  std::printf(
-      "median GL-thread time per frame: gl overlay %.1f ms (of which overlay %.1f), cpu overlay %.1f ms (overlay "
-      "%.1f ms on the writer thread), no overlay %.1f ms\n",
-      median(gl_ms[kGlOverlay]), median(overlay_ms[kGlOverlay]), median(gl_ms[kCpuOverlay]),
-      median(overlay_ms[kCpuOverlay]), median(gl_ms[kNoOverlay]));
+      "median speed: overlay %.2fx, no overlay %.2fx real time; ratio %.2f (median of per-repetition ratios %.2f)\n",
+      median(speed[kOverlay]), median(speed[kNoOverlay]), median(speed[kOverlay]) / median(speed[kNoOverlay]),
+      median(ratios));
+  std::printf("median per frame: render %.1f ms, overlay %.1f ms on the writer thread (no overlay: render %.1f ms)\n",
+              median(render_ms[kOverlay]), median(overlay_ms[kOverlay]), median(render_ms[kNoOverlay]));
   return 0;
 }

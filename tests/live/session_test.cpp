@@ -40,6 +40,8 @@ struct Paced {
     options.clock = clock;
     session = make_session(options);
     session->start();
+    // The sim thread anchors its pacing when it starts: let it, before the clock first moves.
+    EXPECT_TRUE(session->wait_applied(session->set_command(0, 0, 0), 10s));
   }
   // Lets `wall` seconds of wall time pass in 20 ms steps; after each the sim, when running at
   // `speed`, catches up to within two ticks before the clock moves on.

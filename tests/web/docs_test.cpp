@@ -57,7 +57,9 @@ TEST(Docs, EveryRepositoryPathTheDocsNameExists) {
     for (auto it = std::sregex_iterator(text.begin(), text.end(), quoted); it != std::sregex_iterator(); ++it) {
       std::string path = (*it)[1];
       if (path.find("docs/results/") == 0) continue;  // written by the tools, not committed by hand
-      EXPECT_TRUE(fs::exists(project_root() / path)) << file.filename() << " names " << path;
+      if (std::regex_search(path, std::regex("(^|/)[A-Z_]{3,}(\\.|/|$)"))) continue;  // a placeholder: configs/skills/NAME.json
+      const fs::path at = project_root() / path;  // a file, a folder, or a module named without .h
+      EXPECT_TRUE(fs::exists(at) || fs::exists(at.string() + ".h")) << file.filename() << " names " << path;
       ++checked;
     }
     for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {

@@ -81,7 +81,9 @@ TEST_F(ServerTest, StateDescribesTheSession) {
   json s = state();
   EXPECT_EQ(s["estimators"], json({"truth", "none"}));
   EXPECT_EQ(s["missing_estimators"], json({"set"}));
-  EXPECT_EQ(s["skills"]["backflip"], false);  // this session has no skill hook (ServerSkills below has one)
+  EXPECT_EQ(s["skills"]["jump"], true);  // every skill the policy has (ServerSkills below takes one away)
+  EXPECT_EQ(s["notices"], 0);
+  EXPECT_TRUE(s["notice"].contains("text"));
   EXPECT_TRUE(s["cameras"].size() >= 4u);
   EXPECT_TRUE(s["video"]["available"].get<bool>());
   EXPECT_TRUE(s.contains("real_time_factor"));
@@ -229,7 +231,7 @@ TEST_F(ServerTest, StateCountsAppliedRefusedAndFailedRequests) {
   post_ok("/api/command", {{"vx", 0.0}});
   post_ok("/api/command", {{"vx", 0.0}});
   post_refused("/api/command", R"({"vx": 9})", 400);
-  post_refused("/api/jump", R"({"type": "backflip"})", 409);
+  post_refused("/api/estimator", R"({"name": "mlp:walk"})", 409);  // known, not loaded
   post_refused("/api/command", std::string(8000, ' '), 413);  // refused by the library, still counted
   json after = state()["requests"];
   auto delta = [&](const char* k) { return after[k].get<long>() - before[k].get<long>(); };

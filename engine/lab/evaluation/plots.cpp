@@ -95,6 +95,36 @@ struct Panel {
   }
 };
 
+// A step of 1, 2 or 5 × 10^k that cuts [lo, hi] into at most about eight parts.
+double tick_step(double lo, double hi) {
+  const double raw = (hi - lo) / 8, base = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * base >= raw) return m * base;
+  return 10 * base;
+}
+
+// Tick marks, light grid lines and labels at every step of the x axis between its two ends.
+void draw_x_ticks(Canvas& c, const Panel& p) {
+  if (!(p.x1 > p.x0)) return;
+  cairo_t* cr = c.cr();
+  const double step = tick_step(p.x0, p.x1);
+  for (double t = std::ceil(p.x0 / step) * step; t <= p.x1 + 1e-9; t += step) {
+    const double x = std::round(p.px(t)) + 0.5;
+    cairo_set_line_width(cr, 1);
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, x, p.y);
+    cairo_line_to(cr, x, p.y + p.h);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    cairo_move_to(cr, x, p.y + p.h);
+    cairo_line_to(cr, x, p.y + p.h + 4);
+    cairo_stroke(cr);
+    if (p.px(t) - p.x < 30 || p.x + p.w - p.px(t) < 40) continue;  // the end labels are there
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    c.text(x - 8, p.y + p.h + 13, number(t), 10);
+  }
+}
+
 void widen(double& lo, double& hi) {
   if (!(hi > lo)) lo -= 0.5, hi += 0.5;
   double pad = 0.05 * (hi - lo);
@@ -167,6 +197,7 @@ void plot_trace(const fs::path& file, const Trace& trace, const std::string& tit
         cairo_rectangle(c.cr(), p.px(trace.time[i]), p.y, p.px(trace.time[i + 1]) - p.px(trace.time[i]) + 0.5, p.h);
         cairo_fill(c.cr());
       }
+    draw_x_ticks(c, p);  // under the lines
     auto line = [&](auto value, const Colour& colour, double width_px) {
       c.colour(colour);
       cairo_set_line_width(c.cr(), width_px);

@@ -41,8 +41,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the pose qpos (nq values) from the named camera into rgb(); overlay may be empty.
-  // read_back false leaves the picture in the framebuffer only (rgb() keeps the previous frame),
-  // for a caller that draws over it and reads it back itself (video::OverlayPainter).
+  // read_back false leaves the picture in the framebuffer only (rgb() keeps the previous frame):
+  // renders that only move a tracking camera need no read-back.
   void render(const double* qpos, const std::string& camera, const std::string& overlay = "", bool read_back = true);
   // The last frame: width × height × 3 bytes, bottom row first (OpenGL order).
   const std::vector<unsigned char>& rgb() const { return rgb_; }

@@ -121,12 +121,14 @@ void CpuOverlayPainter::draw_plot(const PlotAxes& a, const PlotHistory& plots, b
   canvas_.fill(f, kFigure);
   canvas_.fill(p, kPane);
 
-  // Title left, legend right in the title row: a swatch of each line and its name.
+  // Title left, legend right in the title row: a swatch of each line and its name. The long title
+  // gives way to the short one where the two would meet.
   const double title_y = f.y + std::max(2.0, 0.3 * fs) + 1.05 * fs;
-  const char* title =
-      layout.compact ? (vx ? "vx [m/s]" : "h [m]") : (vx ? "forward velocity vx [m/s]" : "trunk height h [m]");
-  canvas_.text(p.x, title_y, title, fs, kText);
   const double swatch = std::round(1.6 * fs), gap = std::round(0.4 * fs);
+  const double legend_w = canvas_.text_width("true", fs) + canvas_.text_width("est.", fs) + 2 * swatch + 4 * gap;
+  const char* title = vx ? "forward velocity vx [m/s]" : "trunk height h [m]";
+  if (layout.compact || canvas_.text_width(title, fs) + 2 * gap + legend_w > p.width) title = vx ? "vx [m/s]" : "h [m]";
+  canvas_.text(p.x, title_y, title, fs, kText);
   double x = p.x + p.width - canvas_.text_width("est.", fs);
   canvas_.text(x, title_y, "est.", fs, kText);
   x -= gap + swatch;

@@ -4,12 +4,9 @@
 // height h and forward velocity vx plots along the bottom (truth solid, estimate dashed, a legend
 // in each plot's title row), and a text block top left with the driving estimator, sim time, FSM
 // state and skill phase, the command and the latest scenario event (overlay_text).
-//
-// It replaces MuJoCo's mjr_figure / mjr_overlay in the panel's GL context (video::OverlayPainter):
-// those cost the GL thread 2.5-4 ms a frame at 640x480 in llvmpipe (many small draw calls; the
-// number of plot points hardly matters); this costs about 1.2 ms, on the writer thread.
-// (The 10 ms once reported for the GL overlay was mostly the scene itself: llvmpipe defers
-// rasterizing until a read-back, and the overlay's read-back was the first.)
+// Every MP4 with an overlay goes through it: `record` (on its writer thread) and "save the last
+// 20 s" (engine/live/video/history_render.h). Drawing on the CPU keeps the GL thread, which llvmpipe
+// shares between every context of a process, for the scene.
 #include <vector>
 
 #include "engine/live/video/overlay.h"

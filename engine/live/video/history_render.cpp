@@ -4,8 +4,7 @@
 #include <memory>
 
 #include "engine/live/render/renderer.h"
-#include "engine/live/video/gl_context.h"
-#include "engine/live/video/overlay.h"
+#include "engine/live/video/cpu_overlay.h"
 
 namespace set::video {
 
@@ -24,26 +23,6 @@ PanelOverlay overlay_of(const session::HistoryFrame& f, const std::vector<std::s
   if (f.event[0] != '\0' && f.event_time >= 0 && f.time - f.event_time < kEventShownFor) o.event = f.event.data();
   return o;
 }
-
-// The GL objects of one thread's rendering, freed in their own contexts whatever happens.
-struct Gl {
-  std::unique_ptr<render::Renderer> renderer;
-  GlContextRef context;  // the renderer's
-  std::unique_ptr<OverlayPainter> painter;
-  std::unique_ptr<FrameCompositor> fallback;  // only if painting in place does not work here
-  ~Gl() {
-    try {
-      if (fallback) {
-        fallback->begin();
-        fallback.reset();
-      }
-      if (context.valid()) context.make_current();
-    } catch (...) {
-    }
-    painter.reset();
-    renderer.reset();
-  }
-};
 
 }  // namespace
 
@@ -64,10 +43,9 @@ HistoryRenderResult render_history(const mjModel* model, int trunk_body,
     ro.shadows = options.shadows;
     ro.numslices = options.numslices;
     ro.numstacks = options.numstacks;
-    Gl gl;
-    gl.renderer = std::make_unique<render::Renderer>(model, trunk_body, ro);  // its context is current now
-    gl.context = GlContextRef::current();
-    if (options.overlay) gl.painter = std::make_unique<OverlayPainter>(model, width, height);
+    render::Renderer renderer(model, trunk_body, ro);
+    std::unique_ptr<CpuOverlayPainter> painter;
+    if (options.overlay) painter = std::make_unique<CpuOverlayPainter>(width, height);
 
     PlotHistory plots;
     uint64_t episode = frames.front().episode;
@@ -81,30 +59,18 @@ HistoryRenderResult render_history(const mjModel* model, int trunk_body,
         episode = f.episode;
         last_row = -1;
       }
-      gl.context.make_current();
       if (i == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
-        for (int w = 0; w < options.camera_warmup; ++w) gl.renderer->render(f.qpos.data(), options.camera, "", false);
-      // Once the painter knows the picture is in the framebuffer, it reads the frame back itself.
-      const bool read_back = !gl.painter || !gl.painter->verified();
-      gl.renderer->render(f.qpos.data(), options.camera, "", read_back);
-      if (!gl.painter) {
-        writer.write_frame(gl.renderer->rgb().data());
+        for (int w = 0; w < options.camera_warmup; ++w) renderer.render(f.qpos.data(), options.camera, "", false);
+      renderer.render(f.qpos.data(), options.camera, "", true);
+      if (!painter) {
+        writer.write_frame(renderer.rgb().data());
       } else {
         if (f.row_time >= 0 && f.row_time > last_row) {
           plots.add(f.row_time, f.truth, f.estimate);
           last_row = f.row_time;
         }
-        const PanelOverlay o = overlay_of(f, options.estimator_names);
-        if (!gl.painter->paint(gl.renderer->rgb(), o, plots, picture)) {
-          if (!gl.fallback) {
-            gl.fallback = std::make_unique<FrameCompositor>(model, width, height);
-            result.notes.push_back("overlay: composed through a second GL context (cannot paint in place here)");
-          }
-          gl.fallback->begin();
-          gl.fallback->draw_image(gl.renderer->rgb().data(), width, height, 0, 0);
-          gl.fallback->draw_overlay(o, plots, mjrRect{0, 0, width, height});
-          picture = gl.fallback->end();
-        }
+        picture = renderer.rgb();
+        painter->paint(picture, overlay_of(f, options.estimator_names), plots);  // as record draws it
         writer.write_frame(picture.data());
       }
       ++result.frames;

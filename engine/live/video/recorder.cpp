@@ -189,8 +189,8 @@ RecordResult record_scenario(const RecordOptions& options) {
   result.width = options.width, result.height = options.height, result.fps = options.fps;
 
   // GL: one renderer per panel (each tracking camera keeps its own smoothing state: MuJoCo moves a
-  // tracking camera's lookat a fifth of the way per render), each, with gl_overlay, with an overlay
-  // painter in its context. Each Renderer leaves its context current when built: remember it.
+  // tracking camera's lookat a fifth of the way per render). Each Renderer leaves its context
+  // current when built: remember it.
   const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
   render::RenderOptions ro;
   ro.width = panel_w;
@@ -205,10 +205,8 @@ RecordResult record_scenario(const RecordOptions& options) {
   ModelPtr render_model(mj_copyModel(nullptr, panels[0].episode->sim().model()));
   const mjModel* model = render_model.get();
   const int trunk = panels[0].episode->sim().index().trunk_body;
-  std::vector<std::unique_ptr<OverlayPainter>> painters;  // one per renderer, in its context
-  struct FreeInOwnContext {  // each renderer and painter frees its GL objects with its context current
+  struct FreeInOwnContext {  // each renderer frees its GL objects with its context current
     std::vector<std::unique_ptr<render::Renderer>>& renderers;
-    std::vector<std::unique_ptr<OverlayPainter>>& painters;
     std::vector<GlContextRef>& contexts;
     ~FreeInOwnContext() {
       for (size_t i = renderers.size(); i-- > 0;) {
@@ -216,16 +214,13 @@ RecordResult record_scenario(const RecordOptions& options) {
           if (i < contexts.size()) contexts[i].make_current();
         } catch (...) {
         }
-        if (i < painters.size()) painters[i].reset();
         renderers[i].reset();
       }
     }
-  } free_gl{renderers, painters, contexts};
+  } free_gl{renderers, contexts};
   for (size_t i = 0; i < panels.size(); ++i) {
     renderers.push_back(std::make_unique<render::Renderer>(model, trunk, ro));
     contexts.push_back(GlContextRef::current());
-    if (options.overlay && options.gl_overlay)
-      painters.push_back(std::make_unique<OverlayPainter>(model, panel_w, options.height));
   }
 
   Mp4Options mp4;
@@ -244,7 +239,6 @@ RecordResult record_scenario(const RecordOptions& options) {
   BoundedQueue<FrameState> states(4);
   BoundedQueue<RenderedFrame> rendered(3);
   std::atomic<double> sim_ms{0}, write_ms{0}, cpu_overlay_ms{0};
-  const bool cpu_overlay = options.overlay && !options.gl_overlay;
   std::atomic<long> written{0};
   auto cancelled = [&] { return options.cancel && options.cancel->load(); };
 
@@ -269,7 +263,7 @@ RecordResult record_scenario(const RecordOptions& options) {
       std::vector<unsigned char> side_by_side;
       std::vector<PlotHistory> histories(panels.size());
       std::vector<std::unique_ptr<CpuOverlayPainter>> overlays;
-      if (cpu_overlay)
+      if (options.overlay)
         for (size_t i = 0; i < panels.size(); ++i)
           overlays.push_back(std::make_unique<CpuOverlayPainter>(panel_w, options.height));
       RenderedFrame f;
@@ -314,9 +308,7 @@ RecordResult record_scenario(const RecordOptions& options) {
     }
   } joiner{sim, encoder, states, rendered};
 
-  std::vector<PlotHistory> plots(panels.size());
-  std::unique_ptr<FrameCompositor> fallback;  // only if painting in place does not work here
-  double render_ms = 0, overlay_ms = 0;
+  double render_ms = 0;
   FrameState f;
   while (!cancelled() && states.pop(f)) {
     RenderedFrame out;
@@ -326,30 +318,9 @@ RecordResult record_scenario(const RecordOptions& options) {
       contexts[i].make_current();
       if (f.index == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
         for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), options.camera);
-      // Once the GL painter knows the picture is in the framebuffer, it reads the frame back itself.
-      const bool read_back = painters.empty() || !options.single_readback || !painters[i]->verified();
-      renderers[i]->render(f.panels[i].qpos.data(), options.camera, "", read_back);
-      auto t1 = Clock::now();
-      render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-      std::vector<unsigned char> picture;
-      if (!painters.empty()) {
-        for (const auto& r : f.panels[i].rows) plots[i].add(r.t, r.truth, r.estimate);
-        const PanelOverlay& o = f.panels[i].overlay;
-        if (!painters[i]->paint(renderers[i]->rgb(), o, plots[i], picture)) {
-          if (!fallback) {
-            fallback = std::make_unique<FrameCompositor>(model, panel_w, options.height);
-            result.notes.push_back("overlay: composed through a second GL context (cannot paint in place here)");
-          }
-          fallback->begin();
-          fallback->draw_image(renderers[i]->rgb().data(), panel_w, options.height, 0, 0);
-          fallback->draw_overlay(o, plots[i], mjrRect{0, 0, panel_w, options.height});
-          picture = fallback->end();
-        }
-        overlay_ms += ms_since(t1);
-      } else {
-        picture = renderers[i]->rgb();
-      }
-      out.rgb.push_back(std::move(picture));
+      renderers[i]->render(f.panels[i].qpos.data(), options.camera);
+      render_ms += ms_since(t0);
+      out.rgb.push_back(renderers[i]->rgb());
       f.panels[i].qpos.clear();
       out.panels.push_back(std::move(f.panels[i]));
     }
@@ -357,10 +328,6 @@ RecordResult record_scenario(const RecordOptions& options) {
   }
   rendered.finish();
   encoder.join();
-  if (fallback) {
-    fallback->begin();
-    fallback.reset();  // frees its GL objects in its own context
-  }
   if (auto error = rendered.error()) std::rethrow_exception(error);
   if (auto error = states.error()) std::rethrow_exception(error);
   if (cancelled()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
@@ -378,7 +345,7 @@ RecordResult record_scenario(const RecordOptions& options) {
   result.speed = result.duration / result.wall_seconds;
   result.sim_ms = sim_ms / total;
   result.render_ms = render_ms / total;
-  result.compose_ms = (overlay_ms + cpu_overlay_ms) / total;
+  result.compose_ms = cpu_overlay_ms / total;
   result.encode_wait_ms = write_ms / total;
   return result;
 }

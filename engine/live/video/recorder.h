@@ -40,15 +40,10 @@ struct RecordOptions {
   int crf = 18;
   std::string preset = "veryfast";
   std::string ffmpeg = "ffmpeg";
-  // Speed knobs (the defaults are what `record` uses; bench_record compares them with the old
-  // way). Tessellation of the robot's round geoms (-1: the model's 28 × 16). gl_overlay: the old
-  // overlay, MuJoCo's figures and text drawn in the renderer's GL context (2.5-4 ms of the GL thread
-  // a frame at 640x480 in llvmpipe) instead of on the CPU into the read-back frame (cpu_overlay.h); with it,
-  // single_readback reads a frame back once (after the overlay) rather than twice.
-  // exact_render_buffer false: the renderer's off-screen buffer as big as the model's (the old way).
+  // Speed knobs (the defaults are what `record` uses; bench_record compares them). Tessellation
+  // of the robot's round geoms (-1: the model's 28 × 16). exact_render_buffer false: the
+  // renderer's off-screen buffer as big as the model's.
   int numslices = 16, numstacks = 8;
-  bool gl_overlay = false;
-  bool single_readback = true;
   bool exact_render_buffer = true;  // render::RenderOptions::exact_buffer
   int camera_warmup = 20;  // renders of the first pose so the tracking camera has settled at frame 0
   // Called after each frame is written (frame count so far, total).
@@ -66,8 +61,7 @@ struct RecordResult {
   std::vector<std::string> drivers;  // what each panel's estimator resolved to ("set:walk")
   std::vector<std::string> notes;    // estimator fallbacks, refused skill requests
   // Mean milliseconds per frame in each stage (the sim thread runs beside the others). compose_ms:
-  // the overlay (on the writer thread, or in GL with gl_overlay); encode_wait_ms: side by side and
-  // the pipe to ffmpeg.
+  // the CPU overlay (on the writer thread); encode_wait_ms: side by side and the pipe to ffmpeg.
   double sim_ms = 0, render_ms = 0, compose_ms = 0, encode_wait_ms = 0;
   int width = 0, height = 0, fps = 0;
 };
