@@ -19,30 +19,30 @@ int collect(const Argv& argv) {
       {"episodes", "N", "episodes to roll out", ""},
       {"seed", "S", "dataset seed; episode i gets derive_seed(\"collect-<task>\", S, i)", "1"},
       {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},
-      {"seconds", "T", "episode length in seconds (shorter when it falls)", "20"},
+      {"seconds", "T", "episode length in seconds (shorter when it falls; default: configs/collect.json)", ""},
       {"threads", "N", "worker threads (the dataset is the same for any count)", "2"},
       {"driver", "NAME", "estimator driving the policy: truth (the paper's stage-2 data) or any other, "
                          "e.g. set:walk, to measure it in the loop", "truth"},
       {"start", "STATE", "how each episode starts: stand_up (as scenarios and the dashboard do: stand up, then walk) "
-                         "or locomotion (walking from the first tick)", "stand_up"},
+                         "or locomotion (walking from the first tick); default: configs/collect.json", ""},
       {"force", "", "replace DIR if it exists", ""},
       {"quiet", "", "no progress bar", ""},
   };
   cli::Args args(flags, argv);
   if (args.help()) {
     std::cout << cli::usage("collect",
-                            "Roll the policy out through randomized commands (held 2-5 s), occasional pushes,\n"
+                            "Roll the policy out through randomized commands (configs/collect.json), occasional pushes,\n"
                             "sensor noise and domain randomization, and write a dataset (obs.npy, priv.npy,\n"
                             "episode_start.npy, extras and meta.json; DESIGN.md's format). Rows after a fall are cut.",
                             flags);
     return 0;
   }
-  CollectOptions options;
+  CollectSetup setup;
+  setup.root = default_root();
+  CollectOptions options = collect_options(setup.root);  // the design and the defaults of configs/collect.json
   options.task = args.str("task");
   if (!is_task_name(options.task))
     throw cli::UsageError("unknown --task '" + options.task + "' (" + join(task_names()) + ")");
-  CollectSetup setup;
-  setup.root = default_root();
   setup.engine = load_engine_config(setup.root);
   setup.policy = policy_config_for(setup.engine);
   TaskSelection tasks;
@@ -54,14 +54,16 @@ int collect(const Argv& argv) {
   if (!args.has("episodes")) throw cli::UsageError("--episodes N is required");
   options.episodes = static_cast<int>(args.integer("episodes", 1, 1000000));
   options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  options.seconds = args.number("seconds", 0.1, 3600);
+  if (args.has("seconds")) options.seconds = args.number("seconds", 0.1, 3600);
   options.threads = static_cast<int>(args.integer("threads", 1, 64));
   options.progress = !args.on("quiet");
   options.driver = args.str("driver");
-  const std::string start_state = args.str("start");
-  if (start_state != "stand_up" && start_state != "locomotion")
-    throw cli::UsageError("--start must be stand_up or locomotion, not '" + start_state + "'");
-  options.stand_up = start_state == "stand_up";
+  if (args.has("start")) {
+    const std::string start_state = args.str("start");
+    if (start_state != "stand_up" && start_state != "locomotion")
+      throw cli::UsageError("--start must be stand_up or locomotion, not '" + start_state + "'");
+    options.stand_up = start_state == "stand_up";
+  }
   if (!args.has("out") || args.str("out").empty()) throw cli::UsageError("--out DIR is required");
   try {
     parse_estimator_name(options.driver);

@@ -192,9 +192,11 @@ int eval(const Argv& argv) {
             run_skill_suite(setup, skill, options.trials, options.seed, options.threads, options.progress));
       }
     }
-    std::cout << "Policy II table: seed " << options.seed << ", " << options.trials
-              << " trials per skill, running at 0.5-1.5 m/s, noise and randomization as configured\n\n"
-              << format_skill_table(skill_results);
+    const SkillSuiteConfig& config = skill_suite_config(root);
+    std::cout << "Policy II table: seed " << options.seed << ", " << options.trials << " trials per skill, running at "
+              << config.run_speed[0] << "-" << config.run_speed[1]
+              << " m/s, noise and randomization as configured\n\n"
+              << format_skill_table(config, skill_results);
     return 0;
   }
   std::vector<LocomotionSuiteResult> results;
@@ -204,7 +206,7 @@ int eval(const Argv& argv) {
   }
   std::cout << "Policy I table: seed " << options.seed << ", " << options.trials
             << " trials per row, sensor noise and randomization as configured\n\n"
-            << format_locomotion_table(results);
+            << format_locomotion_table(locomotion_suite_config(root), results);
   return 0;
 }
 

@@ -97,6 +97,34 @@ std::vector<double> ConfigReader::number_list(const std::string& key, double lo,
   return out;
 }
 
+std::vector<std::vector<double>> ConfigReader::number_rows(const std::string& key, double lo, double hi,
+                                                          size_t count) {
+  const auto& v = at(key);
+  const std::string shape = "expected an array of arrays of " + std::to_string(count) + " numbers in " +
+                            range_text(lo, hi);
+  if (!v.is_array() || v.empty()) fail(key, shape + ", got " + v.dump());
+  std::vector<std::vector<double>> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_array() || v[i].size() != count) fail(key, shape + ", element " + std::to_string(i) + " is " + v[i].dump());
+    out.emplace_back();
+    for (size_t j = 0; j < count; ++j) {
+      const auto& x = v[i][j];
+      const std::string where = "element " + std::to_string(i) + "[" + std::to_string(j) + "] = " + x.dump();
+      if (!x.is_number()) fail(key, where + " is not a number");
+      const double value = x.get<double>();
+      if (!(value >= lo && value <= hi)) fail(key, where + " is outside " + range_text(lo, hi));
+      out.back().push_back(value);
+    }
+  }
+  return out;
+}
+
+std::array<double, 2> ConfigReader::interval(const std::string& key, double lo, double hi) {
+  const auto range = numbers<2>(key, lo, hi);
+  if (range[0] > range[1]) fail(key, "needs [lo, hi] with lo <= hi");
+  return range;
+}
+
 ConfigReader ConfigReader::child(const std::string& key) {
   const auto& v = at(key);
   if (!v.is_object()) fail(key, "expected an object, got " + v.dump());

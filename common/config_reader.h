@@ -36,8 +36,37 @@ class ConfigReader {
   }
   // count 0 means any length.
   std::vector<double> number_list(const std::string& key, double lo, double hi, size_t count = 0);
+  // An array of rows of N numbers each (e.g. commands [vx, vy, yaw rate]), every number in [lo, hi].
+  template <size_t N>
+  std::vector<std::array<double, N>> number_rows(const std::string& key, double lo, double hi) {
+    std::vector<std::array<double, N>> out;
+    for (const auto& values : number_rows(key, lo, hi, N)) {
+      out.emplace_back();
+      for (size_t i = 0; i < N; ++i) out.back()[i] = values[i];
+    }
+    return out;
+  }
+  std::vector<std::vector<double>> number_rows(const std::string& key, double lo, double hi, size_t count);
+  // [a, b] with lo <= a <= b <= hi: a range to draw from.
+  std::array<double, 2> interval(const std::string& key, double lo, double hi);
   bool has(const std::string& key) const;
   ConfigReader child(const std::string& key);
+  // Reads the object under key with read(ConfigReader&) and refuses its unknown keys.
+  template <typename Read>
+  auto section(const std::string& key, Read read) {
+    ConfigReader c = child(key);
+    auto value = read(c);
+    c.finish();
+    return value;
+  }
+  // Reads a whole file with read(ConfigReader&) and refuses its unknown keys.
+  template <typename Read>
+  static auto load(const std::filesystem::path& file, Read read) {
+    ConfigReader r = from_file(file);
+    auto value = read(r);
+    r.finish();
+    return value;
+  }
   const nlohmann::json& raw(const std::string& key);
 
   // Throws if any key of this object was never read (typos are errors, not silent defaults).

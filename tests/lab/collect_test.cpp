@@ -35,13 +35,13 @@ CollectSetup default_setup() {
 }
 
 CollectOptions tiny_options(int episodes = 3, double seconds = 2.0) {
-  CollectOptions o;
+  CollectOptions o = collect_options(project_root());
   o.episodes = episodes;
   o.seconds = seconds;
   o.seed = 7;
   o.progress = false;
-  o.hold_seconds = {0.5, 1.0};  // several commands even in a short episode
-  o.push_probability = 0.5;
+  o.design.hold_seconds = {0.5, 1.0};  // several commands even in a short episode
+  o.design.push_probability = 0.5;
   return o;
 }
 
@@ -171,8 +171,8 @@ TEST(Collect, EpisodeSeedsComeFromTheCollectPurposeAndIndex) {
 TEST(Collect, RowsAfterAFallAreCutAndCounted) {
   const CollectSetup setup = default_setup();
   CollectOptions options = tiny_options(1, 6.0);
-  options.push_probability = 1.0;
-  options.push_speed = {4.0, 4.0};  // a shove no trot survives
+  options.design.push_probability = 1.0;
+  options.design.push_speed = {4.0, 4.0};  // a shove no trot survives
   Collection c = collect(setup, options);
   const auto& counts = c.dataset.meta.at("counts");
   EXPECT_EQ(counts.at("falls"), 1);

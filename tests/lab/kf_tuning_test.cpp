@@ -23,12 +23,12 @@ const KfTuningData& walk_data() {
     s.root = project_root();
     s.engine = load_engine_config(s.root);
     s.policy = policy_config_for(s.engine);
-    CollectOptions o;
+    CollectOptions o = collect_options(s.root);
     o.episodes = 6;
     o.seconds = 3.0;
     o.seed = 11;
     o.progress = false;
-    o.hold_seconds = {1.0, 1.5};
+    o.design.hold_seconds = {1.0, 1.5};
     const fs::path dir = fs::temp_directory_path() / ("kf_tuning_test_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     DatasetWriter writer(dir, false);

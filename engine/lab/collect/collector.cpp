@@ -88,6 +88,14 @@ nlohmann::json skill_height_ranges(const PolicyConfig& p) {
 
 }  // namespace
 
+CollectOptions collect_options(const fs::path& root) {
+  CollectOptions options;
+  options.design = collect_config(root);
+  options.seconds = options.design.default_seconds;
+  options.stand_up = options.design.default_stand_up;
+  return options;
+}
+
 uint64_t collect_episode_seed(const std::string& task_flag, uint64_t seed, int index) {
   return derive_seed("collect-" + task_flag, seed, static_cast<uint64_t>(index));
 }
@@ -119,12 +127,14 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   Rng commands(derive_seed("collect-commands", episode_seed, 0));
   Rng pushes(derive_seed("collect-pushes", episode_seed, 0));
   const CommandRange& range = setup.policy.command_range;
+  const FallRule& fall = trial_rules(setup.root).fall;
   const double h_walk = setup.policy.stand.h_walk;
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
   const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
   double next_change = walks_at, changed_at = walks_at, skill_at = -1;
   const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;
+  const CollectConfig& design = options.design;
   int driver = episode.driver();
 
   const long policy_ticks = rec.planned_rows * setup.engine.sim.policy_per_estimator();
@@ -135,33 +145,33 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       // (stand?, vx, vy, yaw rate, hold), so a seed keeps giving the same episodes.
       Command c;
       if (skill != Skill::None) {  // run, then ask for the skill once
-        c.vx = commands.uniform(options.skill_run_speed[0], options.skill_run_speed[1]);
-        c.vy = commands.uniform(-0.2, 0.2);
-        c.yaw_rate = commands.uniform(-0.3, 0.3);
+        c.vx = commands.uniform(design.skill_run_speed[0], design.skill_run_speed[1]);
+        c.vy = commands.uniform(-design.skill_vy, design.skill_vy);
+        c.yaw_rate = commands.uniform(-design.skill_yaw_rate, design.skill_yaw_rate);
         if (flip) c.vy = c.yaw_rate = 0;  // drawn all the same: the draw order stays the format's
         const auto heights = episode.policy().height_range(skill);  // the skill's own targets
         c.jump_height = commands.uniform(heights[0], heights[1]);
-      } else if (commands.uniform() >= options.zero_command_probability) {
+      } else if (commands.uniform() >= design.zero_command_probability) {
         c.vx = commands.uniform(range.vx_lo, range.vx_hi);
         c.vy = commands.uniform(-range.vy, range.vy);
         c.yaw_rate = commands.uniform(-range.yaw_rate, range.yaw_rate);
       }
       episode.set_command(c);
-      double hold = commands.uniform(options.hold_seconds[0], options.hold_seconds[1]);
+      double hold = commands.uniform(design.hold_seconds[0], design.hold_seconds[1]);
       if (skill != Skill::None) {
-        const double after = flip ? options.flip_request_after : options.skill_request_after;
-        hold = std::max(hold, flip ? options.flip_segment_min : options.skill_segment_min);
-        skill_at = t + commands.uniform(after, std::max(after, hold - 1.5));
+        const double after = flip ? design.flip_request_after : design.skill_request_after;
+        hold = std::max(hold, flip ? design.flip_segment_min : design.skill_segment_min);
+        skill_at = t + commands.uniform(after, std::max(after, hold - design.skill_request_margin));
       }
       changed_at = t;
       next_change = t + hold;
       tracking.restart();
-      if (skill == Skill::None && pushes.uniform() < options.push_probability) {  // in the middle of the segment
-        const double at = t + hold * pushes.uniform(0.25, 0.75);
-        const double speed = pushes.uniform(options.push_speed[0], options.push_speed[1]);
+      if (skill == Skill::None && pushes.uniform() < design.push_probability) {  // in the middle of the segment
+        const double at = t + hold * pushes.uniform(design.push_at[0], design.push_at[1]);
+        const double speed = pushes.uniform(design.push_speed[0], design.push_speed[1]);
         const double angle = pushes.uniform(-std::numbers::pi, std::numbers::pi);
         const std::array<double, 3> dv{speed * std::cos(angle), speed * std::sin(angle), 0.0};
-        episode.sim().push(push_for_velocity_change(dv, episode.sim().total_mass(), at, 0.1));
+        episode.sim().push(push_for_velocity_change(dv, episode.sim().total_mass(), at, design.push_duration));
         rec.pushes.push_back({{"time", at}, {"dv", dv}});
       }
     }
@@ -198,13 +208,13 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       ++rec.rows;
       std::array<double, 3> mean{};
       const std::array<double, 3> v{r.truth.vx, r.truth.vy, episode.sim().data()->sensordata[gyro_z]};
-      if (tracking.add(v, mean) && r.time - changed_at >= 1.0) {
+      if (tracking.add(v, mean) && r.time - changed_at >= design.tracking_after) {
         const double err[3] = {mean[0] - r.command.vx, mean[1] - r.command.vy, mean[2] - r.command.yaw_rate};
         for (int i = 0; i < 3; ++i) rec.tracking_sq[i] += err[i] * err[i];
         ++rec.tracking_count;
       }
     }
-    if (has_fallen_outside_skill(episode)) {
+    if (has_fallen_outside_skill(episode, fall)) {
       rec.fell = true;
       rec.fell_at = episode.sim().time();
       break;
@@ -219,7 +229,7 @@ void validate_collect_options(const CollectOptions& o, const SkillAvailable& ava
   if (o.episodes < 1) throw std::invalid_argument("episodes must be at least 1, got " + std::to_string(o.episodes));
   if (!(o.seconds > 0)) throw std::invalid_argument("seconds per episode must be positive");
   if (o.threads < 1) throw std::invalid_argument("threads must be at least 1");
-  if (!(o.hold_seconds[0] > 0 && o.hold_seconds[1] >= o.hold_seconds[0]))
+  if (!(o.design.hold_seconds[0] > 0 && o.design.hold_seconds[1] >= o.design.hold_seconds[0]))
     throw std::invalid_argument("command hold range must be positive and increasing");
 }
 
@@ -332,17 +342,19 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
        {{"vx", {setup.policy.command_range.vx_lo, setup.policy.command_range.vx_hi}},
         {"vy", {-setup.policy.command_range.vy, setup.policy.command_range.vy}},
         {"yaw_rate", {-setup.policy.command_range.yaw_rate, setup.policy.command_range.yaw_rate}},
-        {"hold_seconds", options.hold_seconds},
-        {"zero_command_probability", options.zero_command_probability}}},
+        {"hold_seconds", options.design.hold_seconds},
+        {"zero_command_probability", options.design.zero_command_probability}}},
       {"pushes",
-       {{"probability_per_segment", options.push_probability}, {"speed", options.push_speed}, {"duration", 0.1},
-        {"episodes", "walk only"}}},
+       {{"probability_per_segment", options.design.push_probability}, {"speed", options.design.push_speed},
+        {"duration", options.design.push_duration}, {"at", options.design.push_at}, {"episodes", "walk only"}}},
       {"skill_segments",
-       {{"run_speed", options.skill_run_speed}, {"vy", {-0.2, 0.2}}, {"yaw_rate", {-0.3, 0.3}},
-        {"height_range", skill_height_ranges(setup.policy)}, {"request_after", options.skill_request_after},
-        {"min_seconds", options.skill_segment_min},
-        {"flips", {{"vy", 0}, {"yaw_rate", 0}, {"request_after", options.flip_request_after},
-                   {"min_seconds", options.flip_segment_min}}}}},
+       {{"run_speed", options.design.skill_run_speed},
+        {"vy", {-options.design.skill_vy, options.design.skill_vy}},
+        {"yaw_rate", {-options.design.skill_yaw_rate, options.design.skill_yaw_rate}},
+        {"height_range", skill_height_ranges(setup.policy)}, {"request_after", options.design.skill_request_after},
+        {"request_margin", options.design.skill_request_margin}, {"min_seconds", options.design.skill_segment_min},
+        {"flips", {{"vy", 0}, {"yaw_rate", 0}, {"request_after", options.design.flip_request_after},
+                   {"min_seconds", options.design.flip_segment_min}}}}},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
       {"policy_config_hash", policy_config_hash(setup.root)},

@@ -1,8 +1,9 @@
 #pragma once
 // Dataset collection (issue 5, item 1): the policy rolled out with `truth` driving (the paper's
-// stage-2 data) through randomized commands held 2–5 s across the command ranges, occasional
-// pushes, sensor noise and domain randomization from the configs; in skill episodes (jump, ...)
-// running commands with one skill request per segment. One row per estimator tick.
+// stage-2 data) through randomized command segments across the command ranges, occasional
+// pushes (configs/collect.json), sensor noise and domain randomization from the configs; in skill
+// episodes (jump, ...) running commands with one skill request per segment. One row per
+// estimator tick.
 //
 // Each episode is built and run from its own seed, derive_seed("collect-<task>", seed, index),
 // on a fresh Episode, and the episodes are concatenated in index order: the dataset does not
@@ -16,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/lab/collect/collect_config.h"
 #include "engine/lab/collect/offline_eval.h"
 #include "engine/robot/tasks.h"
 #include "engine/robot/episode.h"
@@ -27,31 +29,21 @@ struct CollectOptions {
   std::string task = "walk";      // walk | jump | backflip | sideflip | all
   int episodes = 1;
   uint64_t seed = 1;
-  double seconds = 20.0;          // per episode, unless it falls
+  double seconds = 0;             // per episode, unless it falls (--seconds; configs/collect.json's default)
   int threads = 2;
   bool progress = true;           // a bar on stderr
   std::string driver = "truth";   // the estimator driving the policy (truth: the paper's stage-2 data)
   // Each episode starts as every scenario and the dashboard do: standing up from the stand pose
   // (stand_up, then stand: configs/policy/stand.json), its first command segment once the policy
   // walks. false: in locomotion from the first tick, as every dataset before session 6 did, whose
-  // estimators never saw a stand-up and erred most there.
+  // estimators never saw a stand-up and erred most there. (--start; configs/collect.json's default)
   bool stand_up = true;
-  double zero_command_probability = 0.1;  // per command segment: stand still
-  std::array<double, 2> hold_seconds{2.0, 5.0};
-  double push_probability = 0.15;          // per command segment (walk episodes)
-  std::array<double, 2> push_speed{0.2, 0.6};  // m/s of whole-robot velocity change, horizontal, over 0.1 s
-  // Skill episodes (jump, ...): each segment runs forward at a speed from this range, with a small
-  // lateral and yaw command, and requests the skill once, at a target height drawn from the
-  // skill's height range, at least skill_request_after s into the segment. No pushes.
-  std::array<double, 2> skill_run_speed{0.5, 1.5};
-  double skill_request_after = 1.0;
-  double skill_segment_min = 2.5;          // s: skill segments last at least this long
-  // Flip segments run straight (no lateral or yaw command: a backflip with them fell in 5 of 12
-  // trials, none without) and leave the robot time to settle after the previous flip's landing
-  // (a second flip 0.7 s after a landing failed in 12 of 12).
-  double flip_request_after = 2.5;
-  double flip_segment_min = 4.5;
+  CollectConfig design;  // the segments, pushes and skill segments (configs/collect.json)
 };
+
+// The options of configs/collect.json under root: its design, and its defaults for seconds and
+// the start; the rest as declared above.
+CollectOptions collect_options(const std::filesystem::path& root);
 
 // One episode's rows and what happened in it.
 struct EpisodeRecording {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/random.h"
+#include "engine/lab/evaluation/locomotion_suite_config.h"
 
 namespace set {
 
@@ -48,21 +49,23 @@ double median(std::vector<double> v) {
 }  // namespace
 
 LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const LocomotionSuiteOptions& options) {
+  const LocomotionSuiteConfig& config = locomotion_suite_config(setup.engine.root);
   LocomotionSuiteResult r;
   r.estimator = setup.estimator;
-  const int per_command = std::max(1, options.trials / 10);
+  const int per_command = std::max(1, options.trials / config.tracking.trials_per_seed);
   const std::string tag = " (" + setup.estimator + ")";
 
-  // Velocity tracking: each command held 11 s; RMSE after the first second.
+  // Velocity tracking: each command held, its RMSE after settling (run_tracking_trial).
+  enum class Row { Vx, Vy, Fast, YawRate };
   struct Case {
     Command command;
-    int group;  // 0: |v| ≤ 1.5 forward/lateral, 1: vx = 2.0, 2: yaw rate
+    Row row;
   };
   std::vector<Case> cases;
-  for (double vx : {-1.0, -0.5, 0.0, 0.5, 1.0, 1.5}) cases.push_back({{vx, 0, 0}, 0});
-  for (double vy : {-0.5, -0.25, 0.25, 0.5}) cases.push_back({{0.3, vy, 0}, 0});
-  cases.push_back({{2.0, 0, 0}, 1});
-  for (double wz : {-2.0, -1.0, 1.0, 2.0}) cases.push_back({{0.3, 0, wz}, 2});
+  for (const Command& c : config.tracking.vx) cases.push_back({c, Row::Vx});
+  for (const Command& c : config.tracking.vy) cases.push_back({c, Row::Vy});
+  cases.push_back({config.tracking.fast, Row::Fast});
+  for (const Command& c : config.tracking.yaw_rate) cases.push_back({c, Row::YawRate});
   const int n_tracking = static_cast<int>(cases.size()) * per_command;
   std::vector<TrackingResult> tracking(n_tracking);
   {
@@ -76,14 +79,10 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   for (int i = 0; i < n_tracking; ++i) {
     const Case& c = cases[i / per_command];
     r.tracking_falls += tracking[i].fell;
-    if (c.group == 0) {
-      if (c.command.vy == 0) vx_rmse.push_back(tracking[i].rmse_vx);
-      else vy_rmse.push_back(tracking[i].rmse_vy);
-    } else if (c.group == 1) {
-      vx2.push_back(tracking[i].rmse_vx);
-    } else {
-      yaw_rmse.push_back(tracking[i].rmse_yaw);
-    }
+    auto& row = c.row == Row::Vx ? vx_rmse : c.row == Row::Vy ? vy_rmse : c.row == Row::Fast ? vx2 : yaw_rmse;
+    row.push_back(c.row == Row::Vy        ? tracking[i].rmse_vy
+                  : c.row == Row::YawRate ? tracking[i].rmse_yaw
+                                          : tracking[i].rmse_vx);
   }
   r.tracking_trials = n_tracking;
   r.rmse_vx = median(vx_rmse);
@@ -92,7 +91,7 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   r.rmse_vx_at_2 = median(vx2);
   r.rmse_yaw = median(yaw_rmse);
 
-  // Randomized 20 s episodes.
+  // Randomized episodes.
   std::vector<EpisodeResult> episodes(options.trials);
   {
     Progress bar(options.progress, "random episodes" + tag, options.trials);
@@ -107,13 +106,13 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
     r.false_resets += e.false_resets;
   }
 
-  // Pushes at the bar's magnitudes: forward, back, left, right in turn.
-  const std::array<std::array<double, 3>, 4> pushes{{{1.0, 0, 0}, {-1.0, 0, 0}, {0, 0.6, 0}, {0, -0.6, 0}}};
+  // Pushes at the bar's magnitudes (forward, back, left, right), in turn.
+  const auto& pushes = config.pushes.dv;
   std::vector<PushResult> push_results(options.trials);
   {
     Progress bar(options.progress, "pushes" + tag, options.trials);
     parallel_for(options.trials, options.threads, [&](int i) {
-      push_results[i] = run_push_trial(setup, pushes[i % 4], derive_seed("eval-push", options.seed, i));
+      push_results[i] = run_push_trial(setup, pushes[i % pushes.size()], derive_seed("eval-push", options.seed, i));
       bar.step();
     });
   }
@@ -138,52 +137,76 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   return r;
 }
 
-std::string format_locomotion_table(const std::vector<LocomotionSuiteResult>& results) {
+std::string format_locomotion_table(const LocomotionSuiteConfig& config,
+                                    const std::vector<LocomotionSuiteResult>& results) {
   std::ostringstream out;
   char line[512];
+  const auto& bars = config.bars;
+  auto text = [&line](const char* format, auto... values) {
+    std::snprintf(line, sizeof line, format, values...);
+    return std::string(line);
+  };
+  double vx_max = 0, push_forward = 0, push_sideways = 0;  // m/s, for the rows' names
+  for (const Command& c : config.tracking.vx) vx_max = std::max(vx_max, std::abs(c.vx));
+  for (const auto& dv : config.pushes.dv) {
+    push_forward = std::max(push_forward, std::abs(dv[0]));
+    push_sideways = std::max(push_sideways, std::abs(dv[1]));
+  }
+  const std::string at_most_vx = text("≤ %.2f m/s", bars.vx_rmse), at_most_vy = text("≤ %.2f m/s", bars.vy_rmse),
+                    at_most_yaw = text("≤ %.2f rad/s", bars.yaw_rate_rmse),
+                    pushes_bar = text("≥ %.0f %%", 100 * bars.pushes_survived),
+                    stood_bar = text("≥ %.0f %%", 100 * bars.stood_after_falls);
+  const std::string vx_row = text("vx tracking RMSE, |v| ≤ %.1f (median / worst command)", vx_max),
+                    fast_row = text("vx tracking RMSE at vx = %.1f", config.tracking.fast.vx),
+                    episodes_row = text("falls in randomized %g s episodes", config.episodes.seconds),
+                    pushes_row = text("pushes survived (%.1f m/s fwd/back, %.1f m/s sideways)", push_forward, push_sideways),
+                    stood_row = text("of those: reset triggered / stood within %g s", config.falls.stand_within);
+  const std::string tracking_falls_bar = std::to_string(bars.tracking_falls),
+                    episode_falls_bar = std::to_string(bars.episode_falls),
+                    false_resets_bar = std::to_string(bars.false_resets);
   out << "| what | bar |";
   for (const auto& r : results) out << " " << r.estimator << " |";
   out << "\n| --- | --- |";
   for (size_t i = 0; i < results.size(); ++i) out << " --- |";
   out << "\n";
-  auto row = [&](const char* what, const char* bar, auto cell) {
+  auto row = [&](const std::string& what, const std::string& bar, auto cell) {
     out << "| " << what << " | " << bar << " |";
     for (const auto& r : results) out << " " << cell(r) << " |";
     out << "\n";
   };
-  row("vx tracking RMSE, |v| ≤ 1.5 (median / worst command)", "≤ 0.10 m/s", [&](const LocomotionSuiteResult& r) {
+  row(vx_row, at_most_vx, [&](const LocomotionSuiteResult& r) {
     std::snprintf(line, sizeof line, "%.3f / %.3f", r.rmse_vx, r.rmse_vx_max);
     return std::string(line);
   });
-  row("vy tracking RMSE", "≤ 0.10 m/s", [&](const LocomotionSuiteResult& r) {
+  row("vy tracking RMSE", at_most_vy, [&](const LocomotionSuiteResult& r) {
     std::snprintf(line, sizeof line, "%.3f", r.rmse_vy);
     return std::string(line);
   });
-  row("vx tracking RMSE at vx = 2.0", "report", [&](const LocomotionSuiteResult& r) {
+  row(fast_row, "report", [&](const LocomotionSuiteResult& r) {
     std::snprintf(line, sizeof line, "%.3f", r.rmse_vx_at_2);
     return std::string(line);
   });
-  row("yaw-rate tracking RMSE", "≤ 0.15 rad/s", [&](const LocomotionSuiteResult& r) {
+  row("yaw-rate tracking RMSE", at_most_yaw, [&](const LocomotionSuiteResult& r) {
     std::snprintf(line, sizeof line, "%.3f", r.rmse_yaw);
     return std::string(line);
   });
-  row("falls in tracking trials", "0", [&](const LocomotionSuiteResult& r) {
+  row("falls in tracking trials", tracking_falls_bar, [&](const LocomotionSuiteResult& r) {
     return std::to_string(r.tracking_falls) + " / " + std::to_string(r.tracking_trials);
   });
-  row("falls in randomized 20 s episodes", "0", [&](const LocomotionSuiteResult& r) {
+  row(episodes_row, episode_falls_bar, [&](const LocomotionSuiteResult& r) {
     return std::to_string(r.episode_falls) + " / " + std::to_string(r.episodes);
   });
-  row("pushes survived (1.0 m/s fwd/back, 0.6 m/s sideways)", "≥ 95 %", [&](const LocomotionSuiteResult& r) {
+  row(pushes_row, pushes_bar, [&](const LocomotionSuiteResult& r) {
     std::snprintf(line, sizeof line, "%d / %d", r.pushes_survived, r.push_trials);
     return std::string(line);
   });
   row("strong pushes that made it fall", "—", [&](const LocomotionSuiteResult& r) {
     return std::to_string(r.falls_induced) + " / " + std::to_string(r.fall_trials);
   });
-  row("of those: reset triggered / stood within 8 s", "≥ 95 %", [&](const LocomotionSuiteResult& r) {
+  row(stood_row, stood_bar, [&](const LocomotionSuiteResult& r) {
     return std::to_string(r.resets_triggered) + " / " + std::to_string(r.stood_within_8s);
   });
-  row("false reset triggers in the randomized episodes", "0", [&](const LocomotionSuiteResult& r) {
+  row("false reset triggers in the randomized episodes", false_resets_bar, [&](const LocomotionSuiteResult& r) {
     return std::to_string(r.false_resets);
   });
   return out.str();

@@ -2,12 +2,13 @@
 // The Policy I table: every acceptance row, measured with one estimator driving.
 #include <string>
 
+#include "engine/lab/evaluation/locomotion_suite_config.h"
 #include "engine/lab/evaluation/trials.h"
 
 namespace set {
 
 struct LocomotionSuiteOptions {
-  int trials = 100;  // randomized episodes, pushes and falls each; tracking uses trials / 10 seeds per command
+  int trials = 100;  // randomized episodes, pushes and falls each; tracking: trials / trials_per_seed seeds per command
   uint64_t seed = 1;
   int threads = 2;
   bool progress = true;
@@ -27,6 +28,8 @@ struct LocomotionSuiteResult {
 };
 
 LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const LocomotionSuiteOptions& options);
-std::string format_locomotion_table(const std::vector<LocomotionSuiteResult>& results);
+// The table, its bars and row names from the suite's config (configs/evaluation/locomotion.json).
+std::string format_locomotion_table(const LocomotionSuiteConfig& config,
+                                    const std::vector<LocomotionSuiteResult>& results);
 
 }  // namespace set

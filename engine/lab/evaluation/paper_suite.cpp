@@ -20,13 +20,10 @@ PaperConfig load_paper_config(const fs::path& file) {
   c.trials = r.integer("trials", 1, 100000);
   ConfigReader s = r.child("stress");
   c.noise_scale = s.number("noise_scale", 0, 10);
-  c.friction = s.numbers<2>("friction", 0.05, 3);
-  c.payload_mass = s.numbers<2>("payload_mass", 0, 5);
-  c.motor_strength = s.numbers<2>("motor_strength", 0.3, 1.5);
-  c.pd_gain_scale = s.numbers<2>("pd_gain_scale", 0.3, 2);
-  for (const auto& [key, range] : {std::pair{"friction", c.friction}, {"payload_mass", c.payload_mass},
-                                   {"motor_strength", c.motor_strength}, {"pd_gain_scale", c.pd_gain_scale}})
-    if (range[0] > range[1]) s.fail(key, "needs [lo, hi] with lo <= hi");
+  c.friction = s.interval("friction", 0.05, 3);
+  c.payload_mass = s.interval("payload_mass", 0, 5);
+  c.motor_strength = s.interval("motor_strength", 0.3, 1.5);
+  c.pd_gain_scale = s.interval("pd_gain_scale", 0.3, 2);
   s.finish();
   r.finish();
   return c;

@@ -15,13 +15,6 @@ namespace set {
 
 namespace {
 
-constexpr double kWindowAfterTouchdown = 0.5;  // s: the skill window ends here (DESIGN.md)
-constexpr double kWindowIfNoTouchdown = 3.0;   // s after the request, when the skill never lands
-constexpr double kSuccessHold = 2.0;           // s after touchdown in Locomotion with no fall
-constexpr double kResetWithin = 2.0;           // s from a fall to the reset policy's trigger
-constexpr double kStandWithin = 8.0;           // s from a fall to standing in Locomotion
-
-
 // One skill request of the scenario, followed from the request to its verdict.
 struct SkillWatch {
   double requested_at = 0, landed_at = -1;
@@ -29,9 +22,9 @@ struct SkillWatch {
   bool started = false, decided = false;
   double yaw_before = 0;
   FlipTurnMeter turn{Skill::Jump};
-  bool open(double t) const {
-    if (landed_at >= 0) return t <= landed_at + kWindowAfterTouchdown;
-    return t <= requested_at + kWindowIfNoTouchdown;
+  bool open(double t, const ScenarioTrialWindows& windows) const {
+    if (landed_at >= 0) return t <= landed_at + windows.window_after_touchdown;
+    return t <= requested_at + windows.window_if_no_touchdown;
   }
 };
 
@@ -100,6 +93,8 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   if (trace) trace->names = names;
 
   const Sim& sim = episode.sim();
+  const TrialRules& rules = trial_rules(engine.root);
+  const ScenarioTrialWindows& windows = rules.scenario;
   const double h_walk = spec.policy.stand.h_walk, dt = episode.policy().dt();
   TrackingMeter meter(static_cast<int>(std::lround(spec.policy.locomotion.gait_period * engine.sim.estimator_hz)));
   auto requests = script.skill_requests();
@@ -109,7 +104,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   double changed_at = 0;
   bool triggered_after_fall = false;
   double last_trigger = -1;
-  LyingClock lying;
+  LyingClock lying(rules.fall);
   struct HeldRow {
     std::vector<Privileged> estimates;
     std::array<double, 4> truth;
@@ -139,25 +134,25 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
     const bool in_skill = state == StateId::Skill;
     bool in_window = false;
     for (auto& w : watches) {
-      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < kWindowIfNoTouchdown) w.started = true;
+      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows.window_if_no_touchdown) w.started = true;
       w.turn.update(sim, w.started && in_skill && !w.decided);  // through the landing too
       if (w.started && w.landed_at < 0 &&
           (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
         w.landed_at = t;
-      in_window |= w.open(t);
-      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + kSuccessHold) {
+      in_window |= w.open(t, windows);
+      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + windows.success_hold) {
         w.decided = true;
-        log.skill_successes += !log.fell && skill_succeeded(w.skill, state == StateId::Locomotion, w.turn.rotation(),
-                                                            wrap_angle(trunk_yaw(sim) - w.yaw_before));
+        log.skill_successes += !log.fell && skill_succeeded(rules.skill_success, w.skill, state == StateId::Locomotion,
+                                                            w.turn.rotation(), wrap_angle(trunk_yaw(sim) - w.yaw_before));
       }
     }
-    // A fall is lying on the ground for 0.3 s (as in the fall-recovery trials): a flip or a
+    // A fall is lying on the ground (FallRule, as in the fall-recovery trials): a flip or a
     // roll that lands on the feet is not one.
-    if (lying.update(!in_skill && is_lying(sim), t) && !log.fell) {
+    if (lying.update(!in_skill && is_lying(sim, rules.fall), t) && !log.fell) {
       log.fell = true;
       log.fell_at = lying.since;
-      // The trigger (tilt held 0.1 s) may come before the robot has lain still for 0.3 s.
-      if (last_trigger >= 0 && log.fell_at - last_trigger <= 1.0) triggered_after_fall = true;
+      // The trigger (tilt held 0.1 s) may come before the robot has lain still long enough.
+      if (last_trigger >= 0 && log.fell_at - last_trigger <= windows.trigger_before_fall) triggered_after_fall = true;
     }
     if (row) {
       const TelemetryRow& r = episode.last_row();
@@ -165,10 +160,10 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
         last_trigger = t;
         ++log.reset_triggers;
         if (r.truth.h > h_walk) ++log.false_resets;
-        if (log.fell && t - log.fell_at <= kResetWithin) triggered_after_fall = true;
+        if (log.fell && t - log.fell_at <= windows.reset_within) triggered_after_fall = true;
       }
       const auto truth = r.truth.as_array();
-      // Ticks while lying are held back: scored if the robot gets up within 0.3 s, dropped if
+      // Ticks while lying are held back: scored if the robot gets up in time, dropped if
       // that turns out to be the fall (the fall began when it started lying).
       if (!log.fell) {
         held.push_back({r.estimates, truth, in_window});
@@ -195,11 +190,11 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
         trace->fallen.push_back(log.fell);
       }
     }
-    if (log.fell && !log.stood_up && t - log.fell_at <= kStandWithin && is_back_on_feet(episode))
+    if (log.fell && !log.stood_up && t - log.fell_at <= windows.stand_within && is_back_on_feet(episode, rules.fall))
       log.stood_up = true;
   }
   for (const auto& w : watches) log.skill_started += w.started;
-  log.missed_reset = log.fell && !triggered_after_fall && player.scenario_time() - log.fell_at >= kResetWithin;
+  log.missed_reset = log.fell && !triggered_after_fall && player.scenario_time() - log.fell_at >= windows.reset_within;
   log.tracking_sum = meter.squared_sums();
   log.tracking_ticks = meter.count();
   return log;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/random.h"
+#include "engine/lab/evaluation/skill_suite_config.h"
 #include "engine/lab/evaluation/wilson.h"
 
 namespace set {
@@ -30,6 +31,7 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
       std::fprintf(stderr, "\r%s failed on purpose (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done, trials);
   });
   if (progress && !failed.empty()) std::fprintf(stderr, "\n");
+  const SkillSuiteConfig& config = skill_suite_config(setup.engine.root);
   SkillSuiteResult r;
   r.failed_trials = static_cast<int>(failed.size());
   for (const auto& f : failed) {
@@ -46,7 +48,7 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
   for (const auto& t : results) {
     r.accepted += t.accepted;
     r.successes += t.success;
-    r.apex_within_3cm += std::abs(t.apex - t.target) <= 0.03;
+    r.apex_within_bar += std::abs(t.apex - t.target) <= config.apex_error_bar;
     if (t.success) r.resets_in_successes += t.reset_triggers;
     if (t.accepted) errors.push_back(std::abs(t.apex - t.target));
   }
@@ -56,23 +58,29 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
   return r;
 }
 
-std::string format_skill_table(const std::vector<SkillSuiteResult>& results) {
+std::string format_skill_table(const SkillSuiteConfig& config, const std::vector<SkillSuiteResult>& results) {
   std::ostringstream out;
   char line[512];
-  out << "| skill | driver | torque limit | success | Wilson 95 % | apex within ±3 cm | median apex error | "
-         "resets during successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::snprintf(line, sizeof line,
+                "| skill | driver | torque limit | success | Wilson 95 %% | apex within ±%.0f cm | median apex error | "
+                "resets during successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+                100 * config.apex_error_bar);
+  out << line;
   for (const auto& r : results) {
     std::snprintf(line, sizeof line, "| %s | %s | %.0f N·m | %d / %d | [%.2f, %.2f] | %d / %d | %.3f m | %d |\n",
                   r.skill.c_str(), r.estimator.c_str(), r.torque_limit, r.successes, r.trials, r.success_ci[0],
-                  r.success_ci[1], r.apex_within_3cm, r.trials, r.median_apex_error, r.resets_in_successes);
+                  r.success_ci[1], r.apex_within_bar, r.trials, r.median_apex_error, r.resets_in_successes);
     out << line;
   }
   bool any_flip = false;
   for (const auto& r : results) any_flip = any_flip || r.failed_trials > 0;
   if (!any_flip) return out.str();
-  out << "\nDeliberately failed flips (a torque against the turn early in flight):\n\n"
-         "| skill | driver | pushed flips that fell | stood within 8 s | Wilson 95 % | reset triggers in the air |\n"
-         "| --- | --- | --- | --- | --- | --- |\n";
+  std::snprintf(line, sizeof line,
+                "\nDeliberately failed flips (a torque against the turn early in flight):\n\n"
+                "| skill | driver | pushed flips that fell | stood within %g s | Wilson 95 %% | reset triggers in the air |\n"
+                "| --- | --- | --- | --- | --- | --- |\n",
+                config.failed_flip.stand_within);
+  out << line;
   for (const auto& r : results) {
     if (r.failed_trials == 0) continue;
     std::snprintf(line, sizeof line, "| %s | %s | %d / %d | %d / %d | [%.2f, %.2f] | %d |\n", r.skill.c_str(),

@@ -4,13 +4,15 @@
 #include <string>
 #include <vector>
 
+#include "engine/lab/evaluation/skill_suite_config.h"
 #include "engine/lab/evaluation/skill_trials.h"
 
 namespace set {
 
 struct SkillSuiteResult {
   std::string skill, estimator;
-  int trials = 0, accepted = 0, successes = 0, apex_within_3cm = 0, resets_in_successes = 0;
+  int trials = 0, accepted = 0, successes = 0, resets_in_successes = 0;
+  int apex_within_bar = 0;  // apex within ± the suite's apex_error bar of the target
   std::array<double, 2> success_ci{0, 1};
   double median_apex_error = 0;  // m, |apex − target|
   double torque_limit = 12;
@@ -21,6 +23,7 @@ struct SkillSuiteResult {
 
 SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,
                                  bool progress);
-std::string format_skill_table(const std::vector<SkillSuiteResult>& results);
+// The table, its apex bar and stand window from the suite's config (configs/evaluation/skills.json).
+std::string format_skill_table(const SkillSuiteConfig& config, const std::vector<SkillSuiteResult>& results);
 
 }  // namespace set

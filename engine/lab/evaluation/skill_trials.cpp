@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/random.h"
+#include "engine/lab/evaluation/skill_suite_config.h"
 
 namespace set {
 
@@ -24,39 +25,42 @@ void FlipTurnMeter::update(const Sim& sim, bool counting) {
   last_roll_ = roll;
 }
 
-bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double heading_change) {
-  const bool rotated = skill == Skill::Jump || std::abs(rotation - 2 * M_PI) <= M_PI / 6;
-  return in_locomotion && rotated && std::abs(heading_change) <= 20.0 * M_PI / 180.0;
+bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
+                     double heading_change) {
+  const bool rotated = skill == Skill::Jump || std::abs(rotation - 2 * M_PI) <= rule.turn_tolerance;
+  return in_locomotion && rotated && std::abs(heading_change) <= rule.heading_tolerance;
 }
 
 namespace {
 
-// Both trials' run-up: a running speed drawn from [0.5, 1.5] m/s and an apex target from the
-// skill's range; returns the request time, drawn from [2.5, 4.0] s.
-double start_running(Episode& episode, Skill skill, Rng& rng) {
+// Both trials' run-up: a running speed drawn from the suite's run_speed and an apex target from
+// the skill's range; returns the request time, drawn from the suite's request_at.
+double start_running(const SkillSuiteConfig& suite, Episode& episode, Skill skill, Rng& rng) {
   Command c;
-  c.vx = rng.uniform(0.5, 1.5);
+  c.vx = rng.uniform(suite.run_speed[0], suite.run_speed[1]);
   const auto range = episode.policy().height_range(skill);
   c.jump_height = rng.uniform(range[0], range[1]);
   episode.set_command(c);
-  return rng.uniform(2.5, 4.0);
+  return rng.uniform(suite.request_at[0], suite.request_at[1]);
 }
 
 }  // namespace
 
 SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
+  const SkillSuiteConfig& suite = skill_suite_config(setup.engine.root);
+  const TrialRules& rules = trial_rules(setup.engine.root);
   Episode episode(setup.engine, setup.policy);
   episode.add_builtin_estimator(setup.estimator);
   episode.reset(seed);
   Rng rng(derive_seed("skill-trial", seed, 0));
   SkillTrialResult r;
-  const double request_time = start_running(episode, skill, rng);
+  const double request_time = start_running(suite, episode, skill, rng);
   r.speed = episode.command().vx;
   r.target = episode.command().jump_height;
   const Sim& sim = episode.sim();
   while (sim.time() < request_time) {
     episode.tick();
-    if (has_fallen(sim)) return r;
+    if (has_fallen(sim, rules.fall)) return r;
   }
   const double yaw_before = trunk_yaw(sim);
   r.accepted = episode.request_skill(skill).empty();
@@ -64,7 +68,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
   double landed_at = -1;
   FlipTurnMeter meter(skill);
   bool started = false;
-  while (sim.time() < request_time + 6.0) {
+  while (sim.time() < request_time + suite.watch) {
     bool row = episode.tick();
     if (row && episode.last_row().reset_triggered) ++r.reset_triggers;
     const bool in_skill = episode.policy().state() == StateId::Skill;
@@ -77,22 +81,25 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     if (started && landed_at < 0 && episode.policy().state() != StateId::Skill) landed_at = sim.time();
     if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
     r.upright_after = sim.data()->xmat[9 * sim.index().trunk_body + 8];
-    if (has_fallen_outside_skill(episode)) return r;
-    if (landed_at >= 0 && sim.time() >= landed_at + 2.0) break;
+    if (has_fallen_outside_skill(episode, rules.fall)) return r;
+    if (landed_at >= 0 && sim.time() >= landed_at + suite.after_landing) break;
   }
   r.landed = landed_at >= 0;
   r.heading_change = std::abs(wrap_angle(trunk_yaw(sim) - yaw_before));
-  r.success = r.landed &&
-              skill_succeeded(skill, episode.policy().state() == StateId::Locomotion, r.rotation, r.heading_change);
+  r.success = r.landed && skill_succeeded(rules.skill_success, skill, episode.policy().state() == StateId::Locomotion,
+                                          r.rotation, r.heading_change);
   return r;
 }
 
 FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
+  const SkillSuiteConfig& suite = skill_suite_config(setup.engine.root);
+  const SkillSuiteConfig::FailedFlip& plan = suite.failed_flip;
+  const FallRule& fall = trial_rules(setup.engine.root).fall;
   Episode episode(setup.engine, setup.policy);
   episode.add_builtin_estimator(setup.estimator);
   episode.reset(seed);
   Rng rng(derive_seed("failed-flip-trial", seed, 0));
-  const double request_time = start_running(episode, skill, rng);
+  const double request_time = start_running(suite, episode, skill, rng);
   Sim& sim = episode.sim();
   FailedFlipResult r;
   while (sim.time() < request_time) episode.tick();
@@ -100,18 +107,18 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
   const FlipConfig& flip = skill == Skill::Backflip ? *setup.policy.backflip : *setup.policy.sideflip;
   const double h_walk = setup.policy.stand.h_walk;
   double fell_at = 0;
-  LyingClock lying;
-  while (sim.time() < request_time + 14.0) {
+  LyingClock lying(fall);
+  while (sim.time() < request_time + plan.watch) {
     const bool row = episode.tick();
     const double t = sim.time();
     if (!r.pushed && episode.policy().state() == StateId::Skill &&
         std::string(episode.policy().skill_phase()) == "flight") {
       Push p;
       p.body_frame = true;
-      p.start = t + rng.uniform(0.0, 0.05);
-      p.duration = 0.15;
-      p.torque[flip.axis] = -flip.direction * rng.uniform(15.0, 20.0);
-      p.force[1] = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(20.0, 40.0);
+      p.start = t + rng.uniform(plan.push_delay[0], plan.push_delay[1]);
+      p.duration = plan.duration;
+      p.torque[flip.axis] = -flip.direction * rng.uniform(plan.counter_torque[0], plan.counter_torque[1]);
+      p.force[1] = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(plan.side_force[0], plan.side_force[1]);
       sim.push(p);
       r.pushed = true;
     }
@@ -119,15 +126,15 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
       r.triggered = r.pushed;
       if (sim.truth().h > h_walk) ++r.triggers_in_air;
     }
-    if (lying.update(is_lying(sim), t) && r.pushed && !r.fell) {
+    if (lying.update(is_lying(sim, fall), t) && r.pushed && !r.fell) {
       r.fell = true;
       fell_at = lying.since;
     }
-    if (r.fell && r.triggered && is_back_on_feet(episode)) {
-      r.stood = t - fell_at <= 8.0;
+    if (r.fell && r.triggered && is_back_on_feet(episode, fall)) {
+      r.stood = t - fell_at <= plan.stand_within;
       break;
     }
-    if (r.fell && t - fell_at > 8.0) break;
+    if (r.fell && t - fell_at > plan.stand_within) break;
   }
   return r;
 }

@@ -34,18 +34,21 @@ class FlipTurnMeter {
   double turn_ = 0, last_pitch_ = 0, last_roll_ = 0;
 };
 
-// The success rule once a skill has landed and 2 s have passed: back in Locomotion, a flip has
-// turned 360° ± 30° (rotation, rad), the heading has changed by at most 20° (rad).
-bool skill_succeeded(Skill skill, bool in_locomotion, double rotation, double heading_change);
+// The success rule once a skill has landed and its hold has passed: back in Locomotion, a flip
+// has turned 360° within the rule's turn tolerance (rotation, rad), the heading has changed by at
+// most its heading tolerance (rad).
+bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
+                     double heading_change);
 
-// Running at a speed drawn from [0.5, 1.5] m/s, the skill is requested at a random time.
+// Running at a speed drawn from the suite's run_speed (configs/evaluation/skills.json), the skill
+// is requested at a random time.
 SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed);
 
 struct FailedFlipResult {
   bool pushed = false;     // the flip reached its flight and the push was applied
-  bool fell = false;       // it then lay on the ground for 0.3 s
+  bool fell = false;       // it then lay on the ground (FallRule)
   bool triggered = false;  // the reset policy started
-  bool stood = false;      // back in Locomotion, upright, at walking height within 8 s of the fall
+  bool stood = false;      // back in Locomotion, upright, at walking height within the suite's stand_within
   int triggers_in_air = 0;  // reset triggers while the true trunk CoM was above h*_walk
 };
 // A flip made to fail: as run_skill_trial, then early in the flight a torque against the turn

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common/random.h"
+#include "engine/lab/evaluation/locomotion_suite_config.h"
 #include "engine/lab/evaluation/tracking_meter.h"
 
 namespace set {
@@ -25,30 +26,45 @@ int stride_window(const TrialSetup& setup) {
 
 }  // namespace
 
-bool has_fallen(const Sim& sim) {
+const FallRule& fall_rule(const Sim& sim) { return trial_rules(sim.config().root).fall; }
+
+bool has_fallen(const Sim& sim, const FallRule& rule) {
   const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
-  return sim.truth().h < 0.12 || R[8] < 0.5;
+  return sim.truth().h < rule.min_height || R[8] < rule.min_upright;
+}
+
+bool has_fallen(const Sim& sim) { return has_fallen(sim, fall_rule(sim)); }
+
+bool has_fallen_outside_skill(const Episode& episode, const FallRule& rule) {
+  return episode.policy().state() != StateId::Skill && has_fallen(episode.sim(), rule);
 }
 
 bool has_fallen_outside_skill(const Episode& episode) {
-  return episode.policy().state() != StateId::Skill && has_fallen(episode.sim());
+  return has_fallen_outside_skill(episode, fall_rule(episode.sim()));
 }
 
-bool is_lying(const Sim& sim) { return has_fallen(sim) && sim.truth().h < 0.2; }
-
-bool is_back_on_feet(const Episode& episode) {
-  return episode.policy().state() == StateId::Locomotion && !has_fallen(episode.sim()) && episode.sim().truth().h > 0.2;
+bool is_lying(const Sim& sim, const FallRule& rule) {
+  return has_fallen(sim, rule) && sim.truth().h < rule.lying_height;
 }
 
-TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed, double seconds) {
+bool is_back_on_feet(const Episode& episode, const FallRule& rule) {
+  return episode.policy().state() == StateId::Locomotion && !has_fallen(episode.sim(), rule) &&
+         episode.sim().truth().h > rule.lying_height;
+}
+
+bool is_back_on_feet(const Episode& episode) { return is_back_on_feet(episode, fall_rule(episode.sim())); }
+
+TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed) {
+  const auto& tracking = locomotion_suite_config(setup.engine.root).tracking;
+  const FallRule& fall = trial_rules(setup.engine.root).fall;
   auto episode = make_episode(setup);
   episode->reset(seed);
   episode->set_command(command);
   TrackingMeter meter(stride_window(setup));
   TrackingResult result;
-  while (episode->sim().time() < seconds) {
-    if (episode->tick()) meter.add(episode->sim(), episode->command(), episode->sim().time() >= 1.0);
-    if (has_fallen(episode->sim())) {
+  while (episode->sim().time() < tracking.seconds) {
+    if (episode->tick()) meter.add(episode->sim(), episode->command(), episode->sim().time() >= tracking.settle);
+    if (has_fallen(episode->sim(), fall)) {
       result.fell = true;
       break;
     }
@@ -57,7 +73,9 @@ TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& comman
   return result;
 }
 
-EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double seconds) {
+EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed) {
+  const auto& plan = locomotion_suite_config(setup.engine.root).episodes;
+  const FallRule& fall = trial_rules(setup.engine.root).fall;
   auto episode = make_episode(setup);
   episode->reset(seed);
   Rng rng(derive_seed("random-commands", seed, 0));
@@ -66,7 +84,7 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double 
   EpisodeResult result;
   double next_change = 0, changed_at = 0;
   const double h_walk = setup.policy.stand.h_walk;
-  while (episode->sim().time() < seconds) {
+  while (episode->sim().time() < plan.seconds) {
     double t = episode->sim().time();
     if (t >= next_change) {
       Command c;
@@ -75,17 +93,17 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double 
       c.yaw_rate = rng.uniform(-range.yaw_rate, range.yaw_rate);
       episode->set_command(c);
       changed_at = t;
-      next_change = t + rng.uniform(2.0, 5.0);
+      next_change = t + rng.uniform(plan.hold_seconds[0], plan.hold_seconds[1]);
       meter.restart();
     }
     if (episode->tick()) {
-      meter.add(episode->sim(), episode->command(), t - changed_at >= 1.0);
+      meter.add(episode->sim(), episode->command(), t - changed_at >= plan.settle);
       if (episode->last_row().reset_triggered) {
         ++result.reset_triggers;
         if (episode->last_row().truth.h > h_walk) ++result.false_resets;
       }
     }
-    if (has_fallen(episode->sim())) {
+    if (has_fallen(episode->sim(), fall)) {
       result.fell = true;
       break;
     }
@@ -95,54 +113,59 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double 
 }
 
 PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& dv, uint64_t seed) {
+  const auto& plan = locomotion_suite_config(setup.engine.root).pushes;
+  const FallRule& fall = trial_rules(setup.engine.root).fall;
   auto episode = make_episode(setup);
   episode->reset(seed);
   Rng rng(derive_seed("push-trial", seed, 0));
   Command c;
-  c.vx = rng.uniform(-0.5, 1.0);
-  c.vy = rng.uniform(-0.2, 0.2);
-  c.yaw_rate = rng.uniform(-0.5, 0.5);
+  c.vx = rng.uniform(plan.vx[0], plan.vx[1]);
+  c.vy = rng.uniform(plan.vy[0], plan.vy[1]);
+  c.yaw_rate = rng.uniform(plan.yaw_rate[0], plan.yaw_rate[1]);
   episode->set_command(c);
-  const double push_time = rng.uniform(2.0, 3.0);
-  episode->sim().push(push_for_velocity_change(dv, episode->sim().total_mass(), push_time, 0.1));
-  while (episode->sim().time() < push_time + 3.0) {
+  const double push_time = rng.uniform(plan.at[0], plan.at[1]);
+  episode->sim().push(push_for_velocity_change(dv, episode->sim().total_mass(), push_time, plan.duration));
+  while (episode->sim().time() < push_time + plan.survive) {
     episode->tick();
-    if (has_fallen(episode->sim())) return {false};
+    if (has_fallen(episode->sim(), fall)) return {false};
   }
   return {true};
 }
 
 RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
+  const auto& plan = locomotion_suite_config(setup.engine.root).falls;
+  const FallRule& fall = trial_rules(setup.engine.root).fall;
   auto episode = make_episode(setup);
   episode->reset(seed);
   Rng rng(derive_seed("fall-trial", seed, 0));
   Command c;
-  c.vx = rng.uniform(0.0, 1.0);
+  c.vx = rng.uniform(plan.vx[0], plan.vx[1]);
   episode->set_command(c);
   // A strong sideways shove plus a roll torque knocks the robot onto its side or back.
-  const double push_time = rng.uniform(1.5, 2.5);
+  const double push_time = rng.uniform(plan.at[0], plan.at[1]);
   double side = rng.uniform() < 0.5 ? -1.0 : 1.0;
-  Push p = push_for_velocity_change({0, side * rng.uniform(2.0, 2.5), 0}, episode->sim().total_mass(), push_time, 0.15);
-  p.torque = {side * -rng.uniform(15.0, 25.0), 0, 0};
+  Push p = push_for_velocity_change({0, side * rng.uniform(plan.dv[0], plan.dv[1]), 0}, episode->sim().total_mass(),
+                                    push_time, plan.duration);
+  p.torque = {side * -rng.uniform(plan.roll_torque[0], plan.roll_torque[1]), 0, 0};
   episode->sim().push(p);
   RecoveryResult result;
   double fell_at = 0;
-  LyingClock lying;
-  while (episode->sim().time() < push_time + 12.0) {
+  LyingClock lying(fall);
+  while (episode->sim().time() < push_time + plan.watch) {
     bool row = episode->tick();
     double t = episode->sim().time();
-    // A fall is lying on the ground for 0.3 s: a barrel roll that lands on the feet is not one.
-    if (lying.update(is_lying(episode->sim()), t) && !result.fell) {
+    // A fall is lying on the ground (FallRule): a barrel roll that lands on the feet is not one.
+    if (lying.update(is_lying(episode->sim(), fall), t) && !result.fell) {
       result.fell = true;
       fell_at = lying.since;
     }
     if (row && episode->last_row().reset_triggered) result.triggered = true;
-    if (result.fell && result.triggered && is_back_on_feet(*episode)) {
+    if (result.fell && result.triggered && is_back_on_feet(*episode, fall)) {
       result.time_to_stand = t - fell_at;
-      result.stood = result.time_to_stand <= 8.0;
+      result.stood = result.time_to_stand <= plan.stand_within;
       break;
     }
-    if (result.fell && t - fell_at > 8.0) break;
+    if (result.fell && t - fell_at > plan.stand_within) break;
   }
   return result;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/parallel_for.h"
+#include "engine/lab/evaluation/trial_rules.h"
 #include "engine/robot/episode.h"
 
 namespace set {
@@ -21,9 +22,9 @@ struct TrackingResult {
   double rmse_vx = 0, rmse_vy = 0, rmse_yaw = 0;  // stride-averaged, after the first second
   bool fell = false;
 };
-// A constant command held for seconds (trial starts in Locomotion, standing).
-TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed,
-                                  double seconds = 11.0);
+// A constant command held for the suite's tracking seconds (configs/evaluation/locomotion.json;
+// the trial starts in Locomotion, standing).
+TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed);
 
 struct EpisodeResult {
   bool fell = false;
@@ -31,40 +32,48 @@ struct EpisodeResult {
   int reset_triggers = 0;
   double rmse_vx = 0, rmse_vy = 0, rmse_yaw = 0;  // over the settled parts of the segments
 };
-// seconds of random commands, each held 2–5 s, drawn across the command ranges.
-EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed, double seconds = 20.0);
+// The suite's episode seconds of random commands drawn across the command ranges, each held a
+// time from its hold_seconds (configs/evaluation/locomotion.json "episodes").
+EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed);
 
 struct PushResult {
   bool survived = false;
 };
-// Trotting at a random moderate command, a push of dv (world, m/s of whole-robot velocity) over
-// 0.1 s; survived = no fall within 3 s.
+// Trotting at a random moderate command, a push of dv (world, m/s of whole-robot velocity);
+// survived = no fall soon after (configs/evaluation/locomotion.json "pushes").
 PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& dv, uint64_t seed);
 
 struct RecoveryResult {
-  bool fell = false;       // the strong push knocked it over: lying on the ground for 0.3 s
+  bool fell = false;       // the strong push knocked it over: lying on the ground (FallRule)
   bool triggered = false;  // the reset policy started
-  bool stood = false;      // back in Locomotion, upright, at walking height within 8 s of the fall
-  double time_to_stand = 0;
+  bool stood = false;      // back in Locomotion, upright, at walking height within the suite's stand_within
+  double time_to_stand = 0;  // s
 };
 RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed);
 
-// A fall, for metrics: trunk CoM below 0.12 m or tilted past 60°.
+// The fall rule (configs/evaluation/trials.json "fall") of the configs under the sim's root.
+const FallRule& fall_rule(const Sim& sim);
+// A fall, for metrics: trunk CoM too low or tilted too far (FallRule).
+bool has_fallen(const Sim& sim, const FallRule& rule);
 bool has_fallen(const Sim& sim);
 // has_fallen outside a skill: a flip tilts past 60° on purpose, so only outside one does it count.
+bool has_fallen_outside_skill(const Episode& episode, const FallRule& rule);
 bool has_fallen_outside_skill(const Episode& episode);
-// Lying on the ground: fallen with the trunk CoM below 0.2 m (a roll or a flip that lands on the
-// feet is not).
-bool is_lying(const Sim& sim);
-// Back on its feet: walking (Locomotion), not fallen, the trunk CoM above 0.2 m.
+// Lying on the ground: fallen with the trunk CoM below the rule's lying_height (a roll or a flip
+// that lands on the feet is not).
+bool is_lying(const Sim& sim, const FallRule& rule);
+// Back on its feet: walking (Locomotion), not fallen, the trunk CoM above the rule's lying_height.
+bool is_back_on_feet(const Episode& episode, const FallRule& rule);
 bool is_back_on_feet(const Episode& episode);
-// Times the current spell of lying, tick by tick: a fall is one that lasts 0.3 s.
+// Times the current spell of lying, tick by tick: a fall is one that lasts the rule's lying_seconds.
 struct LyingClock {
+  explicit LyingClock(const FallRule& rule) : seconds(rule.lying_seconds) {}
+  double seconds;     // s: a spell this long is a fall
   double since = -1;  // s, when the current spell began; -1 while not lying
-  // Follows one tick; true once the current spell has lasted 0.3 s.
+  // Follows one tick; true once the current spell has lasted `seconds`.
   bool update(bool lying, double t) {
     since = lying ? (since < 0 ? t : since) : -1;
-    return since >= 0 && t - since >= 0.3;
+    return since >= 0 && t - since >= seconds;
   }
 };
 

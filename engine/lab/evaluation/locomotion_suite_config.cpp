@@ -1,0 +1,89 @@
+#include "engine/lab/evaluation/locomotion_suite_config.h"
+
+#include "common/config_once.h"
+#include "common/config_reader.h"
+
+namespace set {
+
+namespace {
+
+Command command_of(const std::array<double, 3>& v) {
+  Command c;
+  c.vx = v[0];
+  c.vy = v[1];
+  c.yaw_rate = v[2];
+  return c;
+}
+
+std::vector<Command> commands(ConfigReader& r, const std::string& key) {
+  std::vector<Command> out;
+  for (const auto& v : r.number_rows<3>(key, -5, 5)) out.push_back(command_of(v));
+  return out;
+}
+
+}  // namespace
+
+LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& file) {
+  return ConfigReader::load(file, [](ConfigReader& r) {
+    LocomotionSuiteConfig c;
+    c.tracking = r.section("tracking", [](ConfigReader& t) {
+      LocomotionSuiteConfig::Tracking x;
+      x.seconds = t.number("seconds", 0.1, 600);
+      x.settle = t.number("settle", 0, 600);
+      x.trials_per_seed = t.integer("trials_per_seed", 1, 100000);
+      x.vx = commands(t, "vx");
+      x.vy = commands(t, "vy");
+      x.fast = command_of(t.numbers<3>("fast", -5, 5));
+      x.yaw_rate = commands(t, "yaw_rate");
+      return x;
+    });
+    c.episodes = r.section("episodes", [](ConfigReader& e) {
+      LocomotionSuiteConfig::Episodes x;
+      x.seconds = e.number("seconds", 0.1, 3600);
+      x.hold_seconds = e.interval("hold_seconds", 0.01, 600);
+      x.settle = e.number("settle", 0, 600);
+      return x;
+    });
+    c.pushes = r.section("pushes", [](ConfigReader& p) {
+      LocomotionSuiteConfig::Pushes x;
+      x.dv = p.number_rows<3>("dv", -10, 10);
+      x.vx = p.interval("vx", -5, 5);
+      x.vy = p.interval("vy", -5, 5);
+      x.yaw_rate = p.interval("yaw_rate", -5, 5);
+      x.at = p.interval("at", 0, 600);
+      x.duration = p.number("duration", 0.001, 10);
+      x.survive = p.number("survive", 0, 600);
+      return x;
+    });
+    c.falls = r.section("falls", [](ConfigReader& f) {
+      LocomotionSuiteConfig::Falls x;
+      x.vx = f.interval("vx", -5, 5);
+      x.at = f.interval("at", 0, 600);
+      x.dv = f.interval("dv", 0, 20);
+      x.roll_torque = f.interval("roll_torque", 0, 500);
+      x.duration = f.number("duration", 0.001, 10);
+      x.watch = f.number("watch", 0, 600);
+      x.stand_within = f.number("stand_within", 0, 600);
+      return x;
+    });
+    c.bars = r.section("bars", [](ConfigReader& b) {
+      LocomotionSuiteConfig::Bars x;
+      x.vx_rmse = b.number("vx_rmse", 0, 10);
+      x.vy_rmse = b.number("vy_rmse", 0, 10);
+      x.yaw_rate_rmse = b.number("yaw_rate_rmse", 0, 10);
+      x.tracking_falls = b.integer("tracking_falls", 0, 100000);
+      x.episode_falls = b.integer("episode_falls", 0, 100000);
+      x.pushes_survived = b.number("pushes_survived", 0, 1);
+      x.stood_after_falls = b.number("stood_after_falls", 0, 1);
+      x.false_resets = b.integer("false_resets", 0, 100000);
+      return x;
+    });
+    return c;
+  });
+}
+
+const LocomotionSuiteConfig& locomotion_suite_config(const std::filesystem::path& root) {
+  return config_once(root / "configs" / "evaluation" / "locomotion.json", &load_locomotion_suite_config);
+}
+
+}  // namespace set

@@ -1,0 +1,34 @@
+#include "engine/lab/evaluation/skill_suite_config.h"
+
+#include "common/config_once.h"
+#include "common/config_reader.h"
+
+namespace set {
+
+SkillSuiteConfig load_skill_suite_config(const std::filesystem::path& file) {
+  return ConfigReader::load(file, [](ConfigReader& r) {
+    SkillSuiteConfig c;
+    c.run_speed = r.interval("run_speed", -5, 5);
+    c.request_at = r.interval("request_at", 0, 600);
+    c.watch = r.number("watch", 0, 600);
+    c.after_landing = r.number("after_landing", 0, 600);
+    c.failed_flip = r.section("failed_flip", [](ConfigReader& f) {
+      SkillSuiteConfig::FailedFlip x;
+      x.push_delay = f.interval("push_delay", 0, 10);
+      x.duration = f.number("duration", 0.001, 10);
+      x.counter_torque = f.interval("counter_torque", 0, 500);
+      x.side_force = f.interval("side_force", 0, 5000);
+      x.watch = f.number("watch", 0, 600);
+      x.stand_within = f.number("stand_within", 0, 600);
+      return x;
+    });
+    c.apex_error_bar = r.section("bars", [](ConfigReader& b) { return b.number("apex_error", 0, 1); });
+    return c;
+  });
+}
+
+const SkillSuiteConfig& skill_suite_config(const std::filesystem::path& root) {
+  return config_once(root / "configs" / "evaluation" / "skills.json", &load_skill_suite_config);
+}
+
+}  // namespace set
