@@ -30,6 +30,7 @@ class TimedEstimator : public Estimator {
     return p;
   }
   std::string_view name() const override { return inner_->name(); }
+  const AttentionSnapshot* attention() const override { return inner_->attention(); }
   double* latency_slot() { return &last_us_; }
 
  private:
@@ -43,7 +44,8 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
                  SessionOptions options, EstimatorFactory factory)
     : options_(std::move(options)),
       clock_(options_.clock ? options_.clock : std::make_shared<SteadyWallClock>()),
-      episode_(std::make_unique<Episode>(engine, policy)) {
+      episode_(std::make_unique<Episode>(engine, policy)),
+      telemetry_(options_.telemetry_capacity) {
   for (const auto& name : estimators) {
     std::unique_ptr<Estimator> e;
     if (is_builtin_estimator(name)) {
@@ -55,8 +57,7 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
       missing_estimators_.push_back(name);
       continue;
     }
-    if (const auto* set_estimator = dynamic_cast<const SetEstimator*>(e.get()))
-      set_estimators_.emplace_back(static_cast<int>(estimator_names_.size()), set_estimator);
+    if (e->attention()) attending_.emplace_back(static_cast<int>(estimator_names_.size()), e.get());
     auto timed = std::make_unique<TimedEstimator>(std::move(e));
     latency_slots_.push_back(timed->latency_slot());
     estimator_names_.push_back(name);
@@ -78,8 +79,8 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
     if (episode_->policy().skill_available(s)) skills_.push_back(s);
   size_t attention_floats = 0, longest_name = 0;
-  for (const auto& [index, estimator] : set_estimators_) {
-    attention_floats = std::max(attention_floats, estimator->last_attention().weights.size());
+  for (const auto& [index, estimator] : attending_) {
+    attention_floats = std::max(attention_floats, estimator->attention()->weights.size());
     longest_name = std::max(longest_name, estimator_names_[index].size());
   }
   attention_.snapshot.weights.reserve(attention_floats);  // the tick copies into these, never grows them
@@ -106,7 +107,7 @@ void Session::stop() {
   queue_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
   running_ = false;
-  samples_cv_.notify_all();
+  telemetry_.stop();
   pose_cv_.notify_all();
   applied_cv_.notify_all();
   frames_.wake_all();
@@ -302,8 +303,7 @@ void Session::apply(const Control& control) {
     reset_episode(scenario->seed, scenario->pose, scenario->start);
     if (!scenario->estimator.empty()) {
       episode_->set_driver(estimator_index(scenario->estimator));
-      std::lock_guard lock(out_mutex_);
-      log_.estimator = estimator_names_[episode_->driver()];
+      events_.set_driver(estimator_names_[episode_->driver()]);
     }
     scheduled_ = scenario->events;
     next_scheduled_ = 0;
@@ -330,13 +330,8 @@ void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
   {
     std::lock_guard lock(out_mutex_);
     if (status_.last_sample > 0 || pose_seq_ > 0) ++episode_count_;
-    samples_.clear();
-    log_ = Scenario{};
-    log_.seed = seed;
-    log_.randomization = randomization_;
-    log_.pose = pose;
-    log_.start = start;
-    log_.estimator = estimator_names_[episode_->driver()];
+    telemetry_.clear();
+    events_.start(seed, pose, start, randomization_, estimator_names_[episode_->driver()]);
     last_notice_ = RequestNotice{};
     notices_ = 0;
     attention_.snapshot.tokens = 0;  // the estimators start a fresh window
@@ -348,20 +343,7 @@ void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
 }
 
 void Session::record_event(const Request& request) {
-  const double t = std::round((episode_->sim().time() - episode_start_time_) * 1e4) / 1e4;
-  std::lock_guard lock(out_mutex_);
-  // A command that replaces one given within the same estimator tick (20 ms) keeps only the
-  // later: a joystick sending 100 commands/s would otherwise grow the log without bound, and
-  // the scenario replays the same motion either way.
-  if (!log_.events.empty()) {
-    auto& last = log_.events.back();
-    if (std::holds_alternative<CommandRequest>(request) && std::holds_alternative<CommandRequest>(last.request) &&
-        t - last.t < 0.02) {
-      last.request = request;
-      return;
-    }
-  }
-  log_.events.push_back({t, request});
+  events_.record(episode_->sim().time() - episode_start_time_, request);
 }
 
 void Session::tick_pose_only() {
@@ -409,23 +391,19 @@ void Session::tick_once() {
       std::lock_guard lock(queue_mutex_);
       s.applied_request = applied_id_;
     }
-    const std::pair<int, const SetEstimator*>* watched = nullptr;  // the driver if a SET, else the first
-    for (const auto& entry : set_estimators_)
+    const std::pair<int, const Estimator*>* watched = nullptr;  // the driver if it attends, else the first
+    for (const auto& entry : attending_)
       if (!watched || entry.first == s.driver) watched = &entry;
     std::lock_guard lock(out_mutex_);
     if (watched) {
       attention_.estimator = estimator_names_[watched->first];
       attention_.time = s.time;
-      attention_.snapshot = watched->second->last_attention();
+      attention_.snapshot = *watched->second->attention();
     }
-    s.seq = ++sample_seq_;
-    samples_.push_back(std::move(s));
-    while (samples_.size() > options_.telemetry_capacity) samples_.pop_front();
-    status_.last_sample = sample_seq_;
+    status_.last_sample = telemetry_.push(std::move(s));
   }
   publish_status();
   pose_cv_.notify_all();
-  if (new_row) samples_cv_.notify_all();
 }
 
 void Session::record_history() {
@@ -474,7 +452,7 @@ void Session::publish_status() {
   s.last_notice = last_notice_;
   s.notices = notices_;
   s.episode = episode_count_;
-  s.last_sample = sample_seq_;
+  s.last_sample = telemetry_.last_seq();
   s.pose_seq = pose_seq_;
   status_ = s;
 }
@@ -487,21 +465,11 @@ SessionStatus Session::status() const {
 }
 
 std::vector<TelemetrySample> Session::samples_after(uint64_t after_seq, size_t max) const {
-  std::lock_guard lock(out_mutex_);
-  std::vector<TelemetrySample> out;
-  if (samples_.empty() || samples_.back().seq <= after_seq) return out;
-  // Rows are contiguous in seq, so the first wanted one is found by arithmetic.
-  uint64_t first_seq = samples_.front().seq;
-  size_t begin = after_seq >= first_seq ? static_cast<size_t>(after_seq - first_seq + 1) : 0;
-  if (samples_.size() - begin > max) begin = samples_.size() - max;
-  out.assign(samples_.begin() + static_cast<std::ptrdiff_t>(begin), samples_.end());
-  return out;
+  return telemetry_.after(after_seq, max);
 }
 
 uint64_t Session::wait_samples(uint64_t after_seq, std::chrono::milliseconds timeout) const {
-  std::unique_lock lock(out_mutex_);
-  samples_cv_.wait_for(lock, timeout, [&] { return sample_seq_ > after_seq || stopping_; });
-  return sample_seq_;
+  return telemetry_.wait(after_seq, timeout);
 }
 
 PoseSnapshot Session::pose() const {
@@ -510,7 +478,7 @@ PoseSnapshot Session::pose() const {
 }
 
 std::optional<AttentionReading> Session::attention() const {
-  if (set_estimators_.empty()) return std::nullopt;
+  if (attending_.empty()) return std::nullopt;
   std::lock_guard lock(out_mutex_);
   return attention_;
 }
@@ -521,11 +489,6 @@ uint64_t Session::wait_pose(uint64_t after_seq, std::chrono::milliseconds timeou
   return pose_seq_;
 }
 
-nlohmann::json Session::scenario() const {
-  std::lock_guard lock(out_mutex_);
-  Scenario scenario = log_;
-  scenario.duration = std::round(status_.scenario_time * 1e3) / 1e3;
-  return to_json(scenario);
-}
+nlohmann::json Session::scenario() const { return events_.to_json(status().scenario_time); }
 
 }  // namespace set::session

@@ -20,13 +20,14 @@
 #include <variant>
 #include <vector>
 
+#include "engine/live/session/event_log.h"
 #include "engine/live/session/frame_slot.h"
 #include "engine/live/session/state_history.h"
+#include "engine/live/session/telemetry_ring.h"
 #include "engine/live/session/wall_clock.h"
 #include "engine/robot/episode.h"
 #include "engine/scenario/request.h"
 #include "engine/scenario/scenario.h"
-#include "estimator/set/set_inference.h"
 
 namespace set::session {
 
@@ -48,24 +49,6 @@ struct RequestNotice {
   std::string text;   // "jump refused: a skill is already running", "command: vx clamped to [...]"
 };
 
-// One estimator tick as the session saw it (the episode's TelemetryRow plus live numbers).
-struct TelemetrySample {
-  uint64_t seq = 0;      // 1, 2, ... over the session's life (not reset by reset())
-  uint64_t episode = 0;  // 0, 1, ...: increments at each reset
-  double time = 0;       // s, sim time
-  Privileged truth;
-  std::vector<Privileged> estimates;  // one per estimator_names()
-  std::vector<double> latency_us;     // each estimator's last update() wall time, µs
-  int driver = 0;
-  Command command;
-  StateId state = StateId::Passive;
-  std::array<bool, kNumLegs> contacts{};
-  bool reset_triggered = false;  // the reset-policy trigger fired in this estimator period
-  int reset_triggers = 0;        // since the episode began
-  double real_time_factor = 0;   // sim seconds per wall second, over the last ~0.5 s
-  uint64_t applied_request = 0;  // id of the last request applied before this row
-};
-
 struct SessionStatus {
   double time = 0;
   bool paused = false;
@@ -80,7 +63,7 @@ struct SessionStatus {
   int notices = 0;            // clamped or refused requests in this episode
 };
 
-// A SET estimator's attention (its last o_t query, per block and head) at its latest tick.
+// An attending estimator's attention (SET: its last o_t query, per block and head) at its latest tick.
 struct AttentionReading {
   std::string estimator;  // its name in estimator_names()
   double time = 0;        // s, episode time of that tick
@@ -139,7 +122,8 @@ class Session {
   // Waits until a row with seq > after_seq exists (or the timeout, or stop); returns the newest seq.
   uint64_t wait_samples(uint64_t after_seq, std::chrono::milliseconds timeout) const;
   PoseSnapshot pose() const;
-  // The attention of the driver if it is a SET, else of the first SET loaded; nullopt with no SET.
+  // The attention of the driver if it attends (a SET), else of the first loaded estimator that
+  // does; nullopt when none does.
   std::optional<AttentionReading> attention() const;
   // Waits until a pose with seq > after_seq exists (or the timeout, or stop); returns the newest seq.
   uint64_t wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const;
@@ -202,7 +186,7 @@ class Session {
   std::vector<std::string> estimator_names_, missing_estimators_;
   std::vector<double*> latency_slots_;  // each estimator wrapper's last update() time, µs
   std::vector<double> latency_us_;
-  std::vector<std::pair<int, const SetEstimator*>> set_estimators_;  // (index, estimator) of each SET
+  std::vector<std::pair<int, const Estimator*>> attending_;  // (index, estimator) of each that reports attention
   CommandRange command_range_;
   bool randomization_ = true;
   std::vector<Skill> skills_;  // what the policy has
@@ -235,16 +219,15 @@ class Session {
 
   // What the other threads read.
   mutable std::mutex out_mutex_;
-  mutable std::condition_variable samples_cv_, pose_cv_;
-  std::deque<TelemetrySample> samples_;
-  uint64_t sample_seq_ = 0;
+  mutable std::condition_variable pose_cv_;
   SessionStatus status_;
   PoseSnapshot pose_;
   AttentionReading attention_;  // copied at each estimator tick into buffers sized once
-  Scenario log_;                // this episode so far: its start, its driver and its requests
   RequestNotice last_notice_;
   int notices_ = 0;
 
+  TelemetryRing telemetry_;
+  EventLog events_;  // this episode so far: its start, its driver and its requests
   FrameSlot frames_;
   std::atomic<bool> running_{false}, stopping_{false};
   std::thread thread_;

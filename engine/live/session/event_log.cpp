@@ -1,0 +1,43 @@
+#include "engine/live/session/event_log.h"
+
+#include <cmath>
+
+namespace set::session {
+
+void EventLog::start(uint64_t seed, InitialPose pose, StateId state, bool randomization, const std::string& driver) {
+  std::lock_guard lock(mutex_);
+  log_ = Scenario{};
+  log_.seed = seed;
+  log_.pose = pose;
+  log_.start = state;
+  log_.randomization = randomization;
+  log_.estimator = driver;
+}
+
+void EventLog::set_driver(const std::string& driver) {
+  std::lock_guard lock(mutex_);
+  log_.estimator = driver;
+}
+
+void EventLog::record(double t, const Request& request) {
+  t = std::round(t * 1e4) / 1e4;
+  std::lock_guard lock(mutex_);
+  if (!log_.events.empty()) {
+    auto& last = log_.events.back();
+    if (std::holds_alternative<CommandRequest>(request) && std::holds_alternative<CommandRequest>(last.request) &&
+        t - last.t < 0.02) {
+      last.request = request;
+      return;
+    }
+  }
+  log_.events.push_back({t, request});
+}
+
+nlohmann::json EventLog::to_json(double duration) const {
+  std::lock_guard lock(mutex_);
+  Scenario scenario = log_;
+  scenario.duration = std::round(duration * 1e3) / 1e3;
+  return set::to_json(scenario);
+}
+
+}  // namespace set::session

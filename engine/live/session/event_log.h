@@ -1,0 +1,30 @@
+#pragma once
+// What happened in the live session's current episode, as a scenario (engine/scenario/scenario.h):
+// how it started (seed, pose, state, driver) and every request applied, at its time. "Save as
+// scenario" writes it; loading that file replays the episode. Written by the sim thread, read by
+// any thread.
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/scenario/scenario.h"
+
+namespace set::session {
+
+class EventLog {
+ public:
+  // A new episode: its start, no events yet.
+  void start(uint64_t seed, InitialPose pose, StateId state, bool randomization, const std::string& driver);
+  void set_driver(const std::string& driver);  // the driver the episode starts with (a loaded scenario's)
+  // A request applied at scenario time t (s). A command within 20 ms of the previous command
+  // replaces it: a joystick's 100 commands/s replay as the same motion without growing the log.
+  void record(double t, const Request& request);
+  // The episode so far as a scenario file, `duration` s long.
+  nlohmann::json to_json(double duration) const;
+
+ private:
+  mutable std::mutex mutex_;
+  Scenario log_;
+};
+
+}  // namespace set::session
