@@ -27,7 +27,7 @@ void accepted(ServerContext& ctx, httplib::Response& res, uint64_t id,
 
 nlohmann::json video_json(ServerContext& ctx) {
   render::RenderLoop* v = ctx.video;
-  auto frame = ctx.session.frames().latest();
+  auto frame = v ? v->frames().latest() : nullptr;
   nlohmann::json j = {{"available", v && (!v->ready() || v->failure().empty())},
                       {"viewers", ctx.video_clients.load()},
                       {"max_viewers", ctx.options.max_stream_clients}};
@@ -76,7 +76,7 @@ nlohmann::json recording_json(ServerContext& ctx) {
 
 void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
   bool renderer_failed = ctx.video && ctx.video->ready() && !ctx.video->failure().empty();
-  if (!ctx.session.frames().latest() && !renderer_failed && ctx.video) {
+  if (ctx.video && !ctx.video->frames().latest() && !renderer_failed) {
     res.set_header("Retry-After", "1");
     return json_error(res, 503, "starting: no video frame yet");
   }

@@ -83,7 +83,7 @@ void stream_video(ServerContext& ctx, const httplib::Request&, httplib::Response
   }
   if (!admit(ctx.video_clients, ctx.options.max_stream_clients, res, "video")) return;
   video->add_viewer();
-  session::FrameSlot& frames = ctx.session.frames();
+  render::FrameSlot& frames = video->frames();
   uint64_t last = 0;
   bool opened = false;
   auto last_write = Clock::now();

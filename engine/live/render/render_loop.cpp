@@ -22,6 +22,7 @@ void RenderLoop::start() {
 void RenderLoop::stop() {
   stopping_ = true;
   if (thread_.joinable()) thread_.join();
+  frames_.wake_all();
 }
 
 bool RenderLoop::set_camera(const std::string& name) {
@@ -100,7 +101,7 @@ void RenderLoop::run() {
     auto t0 = Clock::now();
     renderer->render(pose.qpos.data(), camera, overlay);
     auto t1 = Clock::now();
-    auto frame = std::make_shared<session::Frame>();
+    auto frame = std::make_shared<Frame>();
     frame->jpeg = renderer->encode_jpeg();
     auto t2 = Clock::now();
     frame->sim_time = status.scenario_time - (status.time - pose.time);
@@ -114,7 +115,7 @@ void RenderLoop::run() {
     frame->width = renderer->width();
     frame->height = renderer->height();
     frame->camera = camera;
-    session_.frames().publish(std::move(frame));
+    frames_.publish(std::move(frame));
 
     last_pose = pose.seq;
     last_camera = camera;

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "engine/live/render/frame_sink.h"
+#include "engine/live/render/frame_slot.h"
 #include "engine/live/render/renderer.h"
 #include "engine/live/session/session.h"
 
@@ -44,6 +45,9 @@ class RenderLoop {
   std::string failure() const;
   RenderLoopStats stats() const;
   const RenderOptions& options() const { return options_; }
+  // The latest JPEG frame, for every MJPEG viewer (published by the render thread).
+  FrameSlot& frames() { return frames_; }
+  const FrameSlot& frames() const { return frames_; }
 
  private:
   void run();
@@ -58,6 +62,7 @@ class RenderLoop {
   mutable std::mutex mutex_;  // camera_, failure_, stats_
   std::string camera_ = "track", failure_;
   RenderLoopStats stats_;
+  FrameSlot frames_;
   std::thread thread_;
 };
 

@@ -110,7 +110,6 @@ void Session::stop() {
   telemetry_.stop();
   pose_cv_.notify_all();
   applied_cv_.notify_all();
-  frames_.wake_all();
 }
 
 int Session::estimator_index(const std::string& name) const { return index_of_estimator(estimator_names_, name); }

@@ -21,7 +21,6 @@
 #include <vector>
 
 #include "engine/live/session/event_log.h"
-#include "engine/live/session/frame_slot.h"
 #include "engine/live/session/state_history.h"
 #include "engine/live/session/telemetry_ring.h"
 #include "engine/live/session/wall_clock.h"
@@ -134,8 +133,6 @@ class Session {
   // The unrandomized model, constant for the session's life: the renderer copies it.
   const mjModel* model() const { return model_.get(); }
   int trunk_body() const { return trunk_body_; }
-  FrameSlot& frames() { return frames_; }
-  const FrameSlot& frames() const { return frames_; }
   // The last history_seconds of sim time, history_fps entries a second (thread-safe to read).
   const StateHistory& history() const { return *history_; }
 
@@ -228,7 +225,6 @@ class Session {
 
   TelemetryRing telemetry_;
   EventLog events_;  // this episode so far: its start, its driver and its requests
-  FrameSlot frames_;
   std::atomic<bool> running_{false}, stopping_{false};
   std::thread thread_;
 };

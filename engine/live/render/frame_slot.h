@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace set::session {
+namespace set::render {
 
 struct Frame {
   uint64_t seq = 0;       // 1, 2, ... per published frame
@@ -59,4 +59,4 @@ class FrameSlot {
   bool woken_ = false;
 };
 
-}  // namespace set::session
+}  // namespace set::render
