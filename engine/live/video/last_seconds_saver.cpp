@@ -31,22 +31,13 @@ void lower_this_threads_priority(int nice) {
 }  // namespace
 
 LastSecondsSaver::LastSecondsSaver(const session::Session& session, LastSecondsOptions options)
-    : session_(session), options_(std::move(options)) {}
+    : session_(session),
+      options_(std::move(options)),
+      folder_(options_.dir, "set-inspector-last", "folder", "the clips") {}
 
 LastSecondsSaver::~LastSecondsSaver() {
   cancel_ = true;
   if (worker_.joinable()) worker_.join();
-  std::error_code ec;
-  std::lock_guard lock(mutex_);
-  if (made_dir_) std::filesystem::remove_all(dir_, ec);  // a folder given by the user keeps its clips
-}
-
-std::filesystem::path LastSecondsSaver::folder() {
-  if (!dir_.empty()) return dir_;
-  const OutputFolder made = make_output_folder(options_.dir, "set-inspector-last", "folder", "the clips");
-  dir_ = made.path;
-  made_dir_ = made.owned;
-  return dir_;
 }
 
 SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
@@ -73,7 +64,7 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
       std::tm local{};
       localtime_r(&now, &local);
       std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
-      file = folder() / ("last-" + std::string(stamp) + "-" + std::to_string(count_ + 1) + ".mp4");
+      file = folder_.path() / ("last-" + std::string(stamp) + "-" + std::to_string(count_ + 1) + ".mp4");
     } catch (const VideoError& e) {
       error_ = e.what();
       throw;
@@ -116,7 +107,7 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
       error_ = error;
       if (clip) {
         std::error_code ec;
-        if (made_dir_ && last_ && last_->file != clip->file) std::filesystem::remove(last_->file, ec);  // keep one
+        if (folder_.owned() && last_ && last_->file != clip->file) std::filesystem::remove(last_->file, ec);  // keep one
         last_ = std::move(clip);
       }
     }
@@ -182,7 +173,7 @@ bool LastSecondsSaver::wait_idle(std::chrono::milliseconds timeout) const {
 
 std::filesystem::path LastSecondsSaver::folder_in_use() const {
   std::lock_guard lock(mutex_);
-  return dir_;
+  return folder_.made();
 }
 
 }  // namespace set::video

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "engine/live/session/session.h"
+#include "engine/live/video/output_folder.h"
 #include "engine/live/video/session_recorder.h"  // RecorderBusy
 
 namespace set::video {
@@ -84,14 +85,13 @@ class LastSecondsSaver {
   std::filesystem::path folder_in_use() const;
 
  private:
-  std::filesystem::path folder();  // creates it on first use (mutex_ held)
 
   const session::Session& session_;
   LastSecondsOptions options_;
   mutable std::mutex mutex_;
   mutable std::condition_variable idle_cv_;
-  bool busy_ = false, made_dir_ = false;
-  std::filesystem::path dir_;
+  bool busy_ = false;
+  OutputFolder folder_;  // made on first use (mutex_ held)
   uint64_t count_ = 0;
   long done_ = 0, total_ = 0;
   std::string error_;

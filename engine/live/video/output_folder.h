@@ -1,19 +1,30 @@
 #pragma once
-// Where a live recording or a saved clip goes: the folder the user gave (created if missing, and
-// kept), or a fresh temporary folder this process owns (removed with its owner).
+// Where live recordings or saved clips go, made on first use: the folder the user gave (created if
+// missing, and kept), or a fresh temporary folder this object owns and removes, with what is in
+// it, when it goes. Not thread-safe: its owner's lock guards it.
 #include <filesystem>
 #include <string>
 
 namespace set::video {
 
-struct OutputFolder {
-  std::filesystem::path path;
-  bool owned = false;  // a temporary folder made here: remove it when done
-};
+class OutputFolder {
+ public:
+  // given: the user's folder, or empty for a temporary one named temp_prefix-PID-N. label and
+  // files name it in errors: "<label> PATH cannot be created: why", "no temporary folder for <files>".
+  OutputFolder(std::filesystem::path given, std::string temp_prefix, std::string label, std::string files);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
 
-// given: the user's folder, or empty for a temporary one named temp_prefix-PID-N. Errors
-// (VideoError) say "<label> PATH cannot be created: why" or "no temporary folder for <files>".
-OutputFolder make_output_folder(const std::filesystem::path& given, const std::string& temp_prefix,
-                                const std::string& label, const std::string& files);
+  // Makes the folder on the first call. Throws VideoError.
+  const std::filesystem::path& path();
+  const std::filesystem::path& made() const { return path_; }  // "" until path() made it
+  bool owned() const { return owned_; }                        // a temporary folder: files in it are ours
+
+ private:
+  std::filesystem::path given_, path_;
+  std::string temp_prefix_, label_, files_;
+  bool owned_ = false;
+};
 
 }  // namespace set::video

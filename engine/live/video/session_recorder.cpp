@@ -6,7 +6,8 @@
 
 namespace set::video {
 
-SessionRecorder::SessionRecorder(SessionRecorderOptions options) : options_(std::move(options)) {}
+SessionRecorder::SessionRecorder(SessionRecorderOptions options)
+    : options_(std::move(options)), folder_(options_.dir, "set-inspector-recordings", "recording folder", "recordings") {}
 
 SessionRecorder::~SessionRecorder() {
   std::shared_ptr<LiveRecording> active;
@@ -15,17 +16,6 @@ SessionRecorder::~SessionRecorder() {
     active = std::move(active_);
   }
   if (active) active->cancel();
-  std::error_code ec;
-  std::lock_guard lock(mutex_);
-  if (made_dir_) std::filesystem::remove_all(dir_, ec);  // a folder given by the user keeps its recordings
-}
-
-std::filesystem::path SessionRecorder::folder() {
-  if (!dir_.empty()) return dir_;
-  const OutputFolder made = make_output_folder(options_.dir, "set-inspector-recordings", "recording folder", "recordings");
-  dir_ = made.path;
-  made_dir_ = made.owned;
-  return dir_;
 }
 
 void SessionRecorder::start(int width, int height) {
@@ -40,7 +30,7 @@ void SessionRecorder::start(int width, int height) {
     localtime_r(&now, &local);
     std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
     std::filesystem::path file =
-        folder() / ("recording-" + std::string(stamp) + "-" + std::to_string(count_ + 1) + ".mp4");
+        folder_.path() / ("recording-" + std::string(stamp) + "-" + std::to_string(count_ + 1) + ".mp4");
     active_ = std::make_shared<LiveRecording>(file, width, height, options_.live);  // starts ffmpeg
     error_.clear();
   } catch (const VideoError& e) {
@@ -78,7 +68,7 @@ FinishedRecording SessionRecorder::stop() {
   finishing_ = false;
   done.number = ++count_;
   std::error_code ec;
-  if (made_dir_ && last_ && last_->file != done.file) std::filesystem::remove(last_->file, ec);  // temporary: keep one
+  if (folder_.owned() && last_ && last_->file != done.file) std::filesystem::remove(last_->file, ec);  // temporary: keep one
   last_ = done;
   return done;
 }
@@ -105,7 +95,7 @@ std::optional<FinishedRecording> SessionRecorder::last() const {
 
 std::filesystem::path SessionRecorder::folder_in_use() const {
   std::lock_guard lock(mutex_);
-  return dir_;
+  return folder_.made();
 }
 
 bool SessionRecorder::wants_frames() const {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "engine/live/render/frame_sink.h"
+#include "engine/live/video/output_folder.h"
 #include "engine/live/video/live_recording.h"
 
 namespace set::video {
@@ -69,13 +70,12 @@ class SessionRecorder : public render::FrameSink {
   void take(const unsigned char* rgb, int width, int height, double sim_time) override;
 
  private:
-  std::filesystem::path folder();  // creates it on first use (mutex_ held)
 
   SessionRecorderOptions options_;
   mutable std::mutex mutex_;
   std::shared_ptr<LiveRecording> active_;  // shared: take() may hold it while stop() finishes it
-  bool finishing_ = false, made_dir_ = false;
-  std::filesystem::path dir_;
+  bool finishing_ = false;
+  OutputFolder folder_;  // made on first use (mutex_ held)
   uint64_t count_ = 0;
   std::string error_;
   std::optional<FinishedRecording> last_;
