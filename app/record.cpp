@@ -1,4 +1,4 @@
-// set-inspector record: a scenario rendered headless to an MP4 (engine/video/recorder.h).
+// set-inspector record: a scenario rendered headless to an MP4 (engine/live/video/recorder.h).
 #include <signal.h>
 #include <stdlib.h>
 

@@ -22,7 +22,7 @@ namespace set::app {
 
 namespace {
 
-// kf and the learned estimators (with their weight files) from engine/estimator_factory.h; one that
+// kf and the learned estimators (with their weight files) from engine/robot/estimator_factory.h; one that
 // cannot be made is left out with a note, and the session lists it as missing.
 session::Session::EstimatorFactory learned_estimators(const std::filesystem::path& root,
                                                       std::vector<std::string>& notes) {

@@ -1,5 +1,5 @@
 // "Save the last 20 s": POST /api/save_last re-renders the session's recent states into an MP4 off
-// the sim thread (engine/video/last_seconds_saver.h) and answers at once; GET /api/state
+// the sim thread (engine/live/video/last_seconds_saver.h) and answers at once; GET /api/state
 // "save_last" follows it; GET /api/last.mp4 downloads the finished clip.
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// Dataset collection (engine/collect): determinism across thread counts, what the rows hold,
+// Dataset collection (engine/lab/collect): determinism across thread counts, what the rows hold,
 // seeds, falls, bad options and the all-or-nothing output directory; offline scoring; provenance.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Tuning the KF baseline on validation data (engine/tuning/kf_objective): the cost is the shadow
+// Tuning the KF baseline on validation data (engine/lab/tuning/kf_objective): the cost is the shadow
 // RMSE on the validation episodes in units of the bars, it punishes a filter that distrusts its
 // legs, the search vector maps back to the config, and the written file reads back.
 #include <gtest/gtest.h>

@@ -43,7 +43,7 @@ Suite& suite() {
   return *s;
 }
 
-// --- recomputation from the logs, independent of engine/evaluation/eval_results.cpp ---
+// --- recomputation from the logs, independent of engine/lab/evaluation/eval_results.cpp ---
 
 std::vector<const TrialLog*> logs_of(const std::string& task, const std::string& condition, const std::string& driver) {
   std::vector<const TrialLog*> out;

@@ -1,6 +1,6 @@
 #pragma once
 // results.json (README "Evaluation results"): one entry of `runs` per driver and task, every number
-// a function of that run's trial logs, so a reader (and tests/evaluation) can recompute it from
+// a function of that run's trial logs, so a reader (and tests/lab) can recompute it from
 // trials.jsonl.
 #include <array>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #pragma once
 // report.md of eval --suite paper: Tables I–III, Fig. 4, the leak check, what is not available and
 // why, and the figures. Every number comes from the runs (and so from trials.jsonl):
-// tests/evaluation recomputes each one from the logs.
+// tests/lab recomputes each one from the logs.
 #include <string>
 #include <vector>
 

@@ -2,7 +2,7 @@
 // The raw record of one evaluation trial (one scenario episode with one driver), written one per
 // line to trials.jsonl: sums of squared errors and tick counts per estimator, over the whole
 // episode and over skill windows, the tracking sums, skill and reset events. Every figure of
-// results.json and report.md is a function of these records (engine/evaluation/eval_results.h).
+// results.json and report.md is a function of these records (engine/lab/evaluation/eval_results.h).
 #include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>

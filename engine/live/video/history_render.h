@@ -1,5 +1,5 @@
 #pragma once
-// Re-rendering recorded session states (engine/session/state_history.h) into an MP4: one video
+// Re-rendering recorded session states (engine/live/session/state_history.h) into an MP4: one video
 // frame per history entry, each rendered from its own qpos, with the overlay `record` draws
 // (engine/live/video/cpu_overlay.h: estimated-vs-true h and vx plots of the driving estimator,
 // state, command, the latest request). Runs on the calling thread, which gets a GL context of its

@@ -1,6 +1,6 @@
 #pragma once
 // The dashboard's "save the last 20 s": copies the last seconds of the live session's state history
-// (engine/session/state_history.h) and re-renders them into an MP4 on a thread of its own, with its
+// (engine/live/session/state_history.h) and re-renders them into an MP4 on a thread of its own, with its
 // own GL context, while the sim and the live video run on. One clip at a time; the last finished
 // one is kept for download until the next replaces it. Every method is thread-safe.
 //
