@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
-#include "engine/policy/leg_kinematics.h"
+#include "common/gravity.h"
+#include "estimator/kinematics.h"
 
 namespace set {
 
 namespace {
-const Eigen::Vector3d kTrunkCom(0.0273, 0.0, 0.0143);  // trunk frame (research/cyberdog2.md §2)
-constexpr double kGravity = 9.81;
+// The trunk's centre of mass as the controller models it: on the sagittal plane (y = 0), so the
+// model stays left-right symmetric; trunk frame, m.
+const Eigen::Vector3d kSagittalTrunkCom(TrunkGeometry::kComX, 0.0, TrunkGeometry::kComZ);
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
   Eigen::Matrix3d s;
@@ -30,12 +32,12 @@ std::array<Eigen::Vector3d, kNumLegs> BalanceController::foot_forces(const Robot
                           -c.accel_limit, c.accel_limit);
   accel -= up * up.dot(accel);  // keep the horizontal part horizontal
   if (target.vertical_accel) {
-    accel += up * std::max(*target.vertical_accel, -0.8 * kGravity);  // a skill's push: its own limit
+    accel += up * std::max(*target.vertical_accel, -0.8 * kGravityAcceleration);  // a skill's push: its own limit
   } else {
     double vertical = c.height_kp * (target.height - view.height) - c.height_kd * view.vertical_velocity;
-    accel += up * std::clamp(vertical, -0.8 * kGravity, 2.0 * kGravity);
+    accel += up * std::clamp(vertical, -0.8 * kGravityAcceleration, 2.0 * kGravityAcceleration);
   }
-  const Eigen::Vector3d force = mass_ * (accel + kGravity * up);
+  const Eigen::Vector3d force = mass_ * (accel + kGravityAcceleration * up);
   Eigen::Vector3d alpha(c.attitude_kp[0] * (target.roll - view.roll) - c.attitude_kd[0] * view.omega.x(),
                         c.attitude_kp[1] * (target.pitch - view.pitch) - c.attitude_kd[1] * view.omega.y(),
                         c.attitude_kd[2] * (target.yaw_rate - view.omega.z()) + target.yaw_accel_bias);
@@ -56,7 +58,7 @@ std::array<Eigen::Vector3d, kNumLegs> BalanceController::foot_forces(const Robot
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (!stance[leg]) continue;
     A.block<3, 3>(0, 3 * leg).setIdentity();
-    A.block<3, 3>(3, 3 * leg) = skew(view.foot[leg] - kTrunkCom);
+    A.block<3, 3>(3, 3 * leg) = skew(view.foot[leg] - kSagittalTrunkCom);
   }
   Eigen::Matrix<double, 6, 1> w, weights;
   w << force, moment;

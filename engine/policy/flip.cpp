@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/policy/leg_kinematics.h"
+#include "common/gravity.h"
+#include "estimator/kinematics.h"
 #include "engine/policy/stance_targets.h"
 
 namespace set {
 
 namespace {
-constexpr double kGravity = 9.81;
 bool is_left(int leg) { return leg == 1 || leg == 3; }
 double outward(int leg) { return is_left(leg) ? 1.0 : -1.0; }
 }  // namespace
@@ -108,7 +108,7 @@ bool Flip::ground_is_near(const RobotView& view) const {
   if (config_.open_lead_time <= 0 || view.vertical_velocity >= 0) return false;
   const double above = std::max(0.0, view.height - config_.touchdown_height);
   const double vz = view.vertical_velocity;
-  const double time_to_ground = (vz + std::sqrt(vz * vz + 2 * kGravity * above)) / kGravity;
+  const double time_to_ground = (vz + std::sqrt(vz * vz + 2 * kGravityAcceleration * above)) / kGravityAcceleration;
   return time_to_ground <= config_.open_lead_time;
 }
 

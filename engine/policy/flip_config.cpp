@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "common/config_reader.h"
+#include "engine/policy/joint_ranges.h"
 
 namespace set {
 
@@ -131,11 +132,9 @@ void set_flip_plan_vector(FlipConfig& c, const std::vector<double>& x) {
 }
 
 std::vector<std::array<double, 2>> flip_plan_bounds(const FlipConfig& c, double torque_limit) {
-  // Joint ranges of the model (assets/cyberdog2.xml), front hip the narrower one; abad ±0.68.
-  const std::array<double, 2> abad{-0.68, 0.68}, hip{-0.9, 2.7}, knee{-2.5, -0.55};
   std::vector<std::array<double, 2>> b{{0.1, 0.5}, {0.15, 0.7}, {3.0, 6.2}};
   const int first = tunes_abad(c) ? 0 : 1;
-  const std::array<std::array<double, 2>, 3> pose{abad, hip, knee};
+  const JointRanges& pose = kFlipJointRange;
   for (const FlipGroup* g : {&c.lead, &c.pivot}) {
     for (int j = first; j < 3; ++j) b.push_back(pose[j]);
     for (size_t k = 0; k < g->torque.size(); ++k)

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/policy/leg_kinematics.h"
+#include "common/gravity.h"
+#include "estimator/kinematics.h"
 
 namespace set {
 
 namespace {
-constexpr double kGravity = 9.81;
-constexpr double kTrunkComZ = 0.0143;  // trunk CoM above the trunk origin
 double approach(double value, double goal, double step) { return value + std::clamp(goal - value, -step, step); }
 }  // namespace
 
@@ -48,7 +47,7 @@ void Locomotion::ramp_command(const Command& goal, double dt) {
 double Locomotion::ground_z(const RobotView& view, const Eigen::Vector3d& xy, double lift) const {
   // The foot-sphere centre on flat ground lies on up·p = −(ĥ − trunk CoM offset) + radius.
   const Eigen::Vector3d up = -view.gravity;
-  double plane = -(view.height - kTrunkComZ) + LegGeometry::kFootRadius + lift;
+  double plane = -(view.height - TrunkGeometry::kComZ) + LegGeometry::kFootRadius + lift;
   return (plane - up.x() * xy.x() - up.y() * xy.y()) / std::max(up.z(), 0.3);
 }
 
@@ -61,7 +60,7 @@ Eigen::Vector3d Locomotion::foothold(int leg, const RobotView& view) const {
   Eigen::Vector2d shift(v.x() * stance_time / 2 + c.raibert_gain * (v.x() - smoothed_.vx),
                         v.y() * stance_time / 2 + c.raibert_gain * (v.y() - smoothed_.vy));
   shift += Eigen::Vector2d(-nom.y(), nom.x()) * yaw * stance_time / 2;                 // turning
-  shift += 0.5 * (view.height / kGravity) * Eigen::Vector2d(v.y() * yaw, -v.x() * yaw);  // centrifugal
+  shift += 0.5 * (view.height / kGravityAcceleration) * Eigen::Vector2d(v.y() * yaw, -v.x() * yaw);  // centrifugal
   shift = shift.cwiseMax(-c.foothold_clamp).cwiseMin(c.foothold_clamp);
   return {nom.x() + shift.x(), nom.y() + shift.y(), 0};
 }

@@ -6,12 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config_reader.h"
+#include "engine/policy/joint_ranges.h"
 
 namespace set {
-
-namespace {
-constexpr std::array<double, 2> kAbad{-0.68, 0.68}, kHip{-1.0, 3.1}, kKnee{-2.53, -0.52};
-}
 
 std::vector<double> RecoverConfig::to_vector() const {
   std::vector<double> v;
@@ -34,7 +31,7 @@ void RecoverConfig::from_vector(const std::vector<double>& v) {
 
 std::vector<std::array<double, 2>> RecoverConfig::bounds() {
   std::vector<std::array<double, 2>> b;
-  for (int pose = 0; pose < 4; ++pose) b.insert(b.end(), {kAbad, kHip, kKnee});
+  for (int pose = 0; pose < 4; ++pose) b.insert(b.end(), kJointLimits.begin(), kJointLimits.end());
   b.insert(b.end(), {{0.2, 1.5}, {0.03, 0.5}, {0.2, 1.5}, {-1.0, 1.0}});
   return b;
 }

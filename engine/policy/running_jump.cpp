@@ -4,14 +4,11 @@
 #include <cmath>
 
 #include "common/config_reader.h"
-#include "engine/policy/leg_kinematics.h"
+#include "common/gravity.h"
+#include "estimator/kinematics.h"
 #include "engine/policy/stance_targets.h"
 
 namespace set {
-
-namespace {
-constexpr double kGravity = 9.81;
-}
 
 JumpConfig load_jump_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
@@ -94,14 +91,14 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
     }
     case Phase::Push: {
       // Take-off speed that carries the CoM from ĥ to the target apex: √(2 g (h* − ĥ)).
-      double needed = std::sqrt(2 * kGravity * std::max(0.0, target_height_ - view.height));
+      double needed = std::sqrt(2 * kGravityAcceleration * std::max(0.0, target_height_ - view.height));
       double extension = 0;
       for (int leg = 0; leg < kNumLegs; ++leg)
         if (push_legs_[leg]) extension = std::max(extension, (view.foot[leg] - hip_position(leg)).norm());
       if (view.vertical_velocity >= needed || extension >= config_.leg_extension_limit || t >= config_.push_timeout) {
         // Ballistic flight from the estimates: up at v̂z, down to walking height.
         double vz = std::max(0.0, view.vertical_velocity), drop = std::max(0.0, view.height - policy_.stand.h_walk);
-        predicted_flight_ = (vz + std::sqrt(vz * vz + 2 * kGravity * drop)) / kGravity;
+        predicted_flight_ = (vz + std::sqrt(vz * vz + 2 * kGravityAcceleration * drop)) / kGravityAcceleration;
         begin(Phase::Flight, now_);
       }
       target.vertical_accel = std::clamp(config_.push_velocity_gain * (needed - view.vertical_velocity), 0.0,

@@ -1,6 +1,6 @@
 #include "engine/policy/stance_targets.h"
 
-#include "engine/policy/leg_kinematics.h"
+#include "estimator/kinematics.h"
 
 namespace set {
 

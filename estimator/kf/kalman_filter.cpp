@@ -2,12 +2,12 @@
 
 #include <algorithm>
 
+#include "common/gravity.h"
 #include "estimator/kinematics.h"
 
 namespace set {
 
 namespace {
-constexpr double kGravity = 9.81;
 using Vec3 = Eigen::Vector3d;
 
 Eigen::Matrix3d exp_so3(const Vec3& phi) {
@@ -40,7 +40,7 @@ void KalmanFilterEstimator::initialize(const Observation& o) {
   std::array<Vec3, 4> feet;
   for (int i = 0; i < 4; ++i) {
     feet[i] = R_ * leg_kinematics(i, leg_q(o, i)).foot;
-    height += (kFootRadius - feet[i].z()) / 4;  // as if every foot stood on the ground
+    height += (LegGeometry::kFootRadius - feet[i].z()) / 4;  // as if every foot stood on the ground
   }
   x_.setZero();
   x_(2) = height;
@@ -51,7 +51,7 @@ void KalmanFilterEstimator::initialize(const Observation& o) {
 
 void KalmanFilterEstimator::predict(const Vec3& gyro, const Vec3& accel, double dt) {
   R_ = R_ * exp_so3(gyro * dt);
-  const Vec3 a = R_ * accel + Vec3(0, 0, -kGravity);
+  const Vec3 a = R_ * accel + Vec3(0, 0, -kGravityAcceleration);
   x_.head<3>() += x_.segment<3>(3) * dt + 0.5 * a * dt * dt;
   x_.segment<3>(3) += a * dt;
   Eigen::Matrix<double, 18, 18> F = Eigen::Matrix<double, 18, 18>::Identity();
@@ -59,7 +59,7 @@ void KalmanFilterEstimator::predict(const Vec3& gyro, const Vec3& accel, double 
   P_ = F * P_ * F.transpose();
   for (int k = 0; k < 3; ++k) {
     P_(k, k) += dt / 20.0 * config_.imu_process_noise_position;
-    P_(3 + k, 3 + k) += dt * kGravity / 20.0 * config_.imu_process_noise_velocity;
+    P_(3 + k, 3 + k) += dt * kGravityAcceleration / 20.0 * config_.imu_process_noise_velocity;
   }
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 3; ++k)
@@ -102,7 +102,7 @@ Privileged KalmanFilterEstimator::update(const Observation& o, const ImuExtensio
     const Vec3 v_leg = -R_ * (omega.cross(leg.foot) + leg.jacobian * qd);
     y.segment<3>(12 + 3 * i) = trust * v_leg + (1.0 - trust) * x_.segment<3>(3);
     H(24 + i, 6 + 3 * i + 2) = 1.0;
-    y(24 + i) = trust * kFootRadius + (1.0 - trust) * x_(6 + 3 * i + 2);
+    y(24 + i) = trust * LegGeometry::kFootRadius + (1.0 - trust) * x_(6 + 3 * i + 2);
     noise.segment<3>(3 * i).setConstant(config_.foot_sensor_noise_position);
     noise.segment<3>(12 + 3 * i).setConstant(config_.foot_sensor_noise_velocity * inflate);
     noise(24 + i) = config_.foot_height_sensor_noise * inflate;

@@ -1,48 +1,16 @@
-// Leg kinematics (Jacobian against finite differences) and the Kalman-filter baseline on a
-// synthetic trotting trunk whose stance feet stay fixed on flat ground and whose IMU is consistent.
+// The Kalman-filter baseline on a synthetic trotting trunk whose stance feet stay fixed on flat
+// ground and whose IMU is consistent.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "common/gravity.h"
 #include "common/random.h"
 #include "estimator/kf/kalman_filter.h"
 #include "estimator/kinematics.h"
 
 using namespace set;
 using Vec3 = Eigen::Vector3d;
-
-TEST(LegKinematics, StandingPoseAndMirrorSymmetry) {
-  // abad 0, hip 0, knee 0: the foot hangs straight below the hip joint.
-  LegKinematics fr = leg_kinematics(0, {0, 0, 0});
-  EXPECT_NEAR(fr.foot.x(), 0.164 + 0.0055, 1e-12);
-  EXPECT_NEAR(fr.foot.y(), -0.042 - 0.094, 1e-12);
-  EXPECT_NEAR(fr.foot.z(), -0.12 - 0.17391, 1e-12);
-  // Standing (hip > 0, knee < 0): the foot is below and near the hip in x.
-  LegKinematics stand = leg_kinematics(1, {0, 0.8, -1.6});
-  EXPECT_LT(stand.foot.z(), -0.2);
-  EXPECT_NEAR(stand.foot.x(), 0.164, 0.06);
-  EXPECT_GT(stand.foot.y(), 0.1);  // FL is on the left
-  // RL mirrors FR in x and y for the same joint angles but the abad sign flips the y motion.
-  LegKinematics rr = leg_kinematics(2, {0.1, 0.8, -1.6}), rl = leg_kinematics(3, {-0.1, 0.8, -1.6});
-  EXPECT_NEAR(rr.foot.y(), -rl.foot.y(), 1e-12);
-  EXPECT_NEAR(rr.foot.z(), rl.foot.z(), 1e-12);
-}
-
-TEST(LegKinematics, JacobianMatchesFiniteDifferences) {
-  Rng rng(3);
-  for (int leg = 0; leg < 4; ++leg)
-    for (int trial = 0; trial < 5; ++trial) {
-      std::array<double, 3> q = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 1.5), rng.uniform(-2.5, -0.5)};
-      LegKinematics k = leg_kinematics(leg, q);
-      for (int j = 0; j < 3; ++j) {
-        auto qp = q, qm = q;
-        qp[j] += 1e-6;
-        qm[j] -= 1e-6;
-        Vec3 fd = (leg_kinematics(leg, qp).foot - leg_kinematics(leg, qm).foot) / 2e-6;
-        EXPECT_LT((fd - k.jacobian.col(j)).norm(), 1e-8) << "leg " << leg << " joint " << j;
-      }
-    }
-}
 
 TEST(KalmanFilter, StanceTrustRampsAndSwingIsUntrusted) {
   EXPECT_DOUBLE_EQ(KalmanFilterEstimator::stance_trust(-1, 0.2), 0.0);
@@ -51,22 +19,6 @@ TEST(KalmanFilter, StanceTrustRampsAndSwingIsUntrusted) {
   EXPECT_DOUBLE_EQ(KalmanFilterEstimator::stance_trust(0.5, 0.2), 1.0);
   EXPECT_DOUBLE_EQ(KalmanFilterEstimator::stance_trust(0.9, 0.2), 0.5);
 }
-
-namespace {
-
-// Joint angles that put the leg's foot at `target` (trunk frame), by Newton's method.
-std::array<double, 3> inverse_kinematics(int leg, const Vec3& target) {
-  std::array<double, 3> q = {0, 0.8, -1.6};
-  for (int it = 0; it < 50; ++it) {
-    LegKinematics k = leg_kinematics(leg, q);
-    Vec3 dq = k.jacobian.partialPivLu().solve(target - k.foot);
-    for (int j = 0; j < 3; ++j) q[j] += dq[j];
-    if (dq.norm() < 1e-13) break;
-  }
-  return q;
-}
-
-}  // namespace
 
 TEST(KalmanFilter, ConvergesToTrueHeightAndVelocityOfATrottingTrunk) {
   // Truth: the trunk origin moves at constant world velocity with constant, tilted orientation.
@@ -85,7 +37,7 @@ TEST(KalmanFilter, ConvergesToTrueHeightAndVelocityOfATrottingTrunk) {
     const double t_td = t - ph * period;  // touchdown of this cycle
     auto stand_at = [&](double when) {
       Vec3 f = p0 + v_world * when + R * nominal[leg];
-      f.z() = kFootRadius;
+      f.z() = LegGeometry::kFootRadius;
       return f;
     };
     if (ph < duty) return stand_at(t_td + 0.5 * duty * period);
@@ -102,8 +54,8 @@ TEST(KalmanFilter, ConvergesToTrueHeightAndVelocityOfATrottingTrunk) {
     for (int leg = 0; leg < 4; ++leg) {
       const Vec3 rel = R.transpose() * (foot_world(leg, t) - p);
       const Vec3 rel_next = R.transpose() * (foot_world(leg, t + 1e-5) - (p + v_world * 1e-5));
-      const auto q = inverse_kinematics(leg, rel);
-      const Vec3 qd = leg_kinematics(leg, q).jacobian.partialPivLu().solve((rel_next - rel) / 1e-5);
+      const Vec3 q = leg_inverse_kinematics(leg, rel);
+      const Vec3 qd = foot_jacobian(leg, q).partialPivLu().solve((rel_next - rel) / 1e-5);
       for (int j = 0; j < 3; ++j) {
         o.values[Observation::kQ + 3 * leg + j] = q[j] + rng.symmetric(0.002);
         o.values[Observation::kQd + 3 * leg + j] = qd[j] + rng.symmetric(0.1);
@@ -113,7 +65,7 @@ TEST(KalmanFilter, ConvergesToTrueHeightAndVelocityOfATrottingTrunk) {
     }
     imu.count = static_cast<int>(1.0 / rate / physics_dt);
     imu.dt = physics_dt;
-    const Vec3 specific_force = R.transpose() * Vec3(0, 0, 9.81);  // no acceleration: gravity only
+    const Vec3 specific_force = R.transpose() * Vec3(0, 0, kGravityAcceleration);  // no acceleration: gravity only
     for (int s = 0; s < imu.count; ++s)
       for (int k = 0; k < 3; ++k) {
         imu.gyro[s][k] = rng.symmetric(0.05);
