@@ -45,6 +45,7 @@ TEST(LegKinematics, JacobianMatchesFiniteDifferences) {
     for (int leg = 0; leg < 4; ++leg) {
       const Vec3 q = random_pose(rng);
       const Eigen::Matrix3d J = foot_jacobian(leg, q);
+      EXPECT_LT((leg_kinematics(leg, {q[0], q[1], q[2]}).jacobian - J).norm(), 1e-12);  // the KF's form
       for (int j = 0; j < 3; ++j) {
         Vec3 e = Vec3::Zero();
         e[j] = 1e-6;

@@ -27,7 +27,11 @@ TEST(LegKinematics, ForwardKinematicsMatchesMujoco) {
     sensors.feet_from_joints(q.data(), feet);
     for (int leg = 0; leg < kNumLegs; ++leg) {
       Eigen::Vector3d p = foot_position(leg, {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]});
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(p[i], feet[3 * leg + i], 1e-9) << "leg " << leg << " axis " << i;
+      Eigen::Vector3d kf = leg_kinematics(leg, {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]}).foot;  // the KF's form
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(p[i], feet[3 * leg + i], 1e-9) << "leg " << leg << " axis " << i;
+        EXPECT_NEAR(kf[i], feet[3 * leg + i], 1e-9) << "leg " << leg << " axis " << i;
+      }
     }
   }
 }
