@@ -11,21 +11,18 @@ namespace set {
 
 namespace {
 
+constexpr std::pair<InitialPose, const char*> kPoses[] = {
+    {InitialPose::Stand, "stand"}, {InitialPose::Side, "side"}, {InitialPose::Back, "back"}};
+
 const char* pose_name(InitialPose pose) {
-  switch (pose) {
-    case InitialPose::Side:
-      return "side";
-    case InitialPose::Back:
-      return "back";
-    case InitialPose::Stand:
-      break;
-  }
+  for (const auto& [p, name] : kPoses)
+    if (p == pose) return name;
   return "stand";
 }
 
 InitialPose pose_from_json(const nlohmann::json& p, const std::function<void(const std::string&)>& fail) {
-  for (InitialPose pose : {InitialPose::Stand, InitialPose::Side, InitialPose::Back})
-    if (p.is_string() && p == pose_name(pose)) return pose;
+  for (const auto& [pose, name] : kPoses)
+    if (p.is_string() && p == name) return pose;
   fail("initial.pose: must be stand, side or back");
   return InitialPose::Stand;
 }
