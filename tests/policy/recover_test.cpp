@@ -136,10 +136,11 @@ TEST(ResetPolicy, StandsUpFromLyingOnTheBackWithin8s) {
     episode.add_builtin_estimator("truth");
     episode.reset(derive_seed("test-recover-back", 1, i), InitialPose::Back, StateId::Locomotion);
     bool triggered = false, stood = false;
+    const FallRule& fall = trial_rules(s.engine.root).fall;
     while (episode.sim().time() < 8.0 && !stood) {
       episode.tick();
       triggered = triggered || episode.policy().reset_triggered_this_tick();
-      stood = triggered && episode.policy().state() == StateId::Locomotion && !has_fallen(episode.sim()) &&
+      stood = triggered && episode.policy().state() == StateId::Locomotion && !has_fallen(episode.sim(), fall) &&
               episode.sim().truth().h > 0.2;
     }
     EXPECT_TRUE(triggered) << i;

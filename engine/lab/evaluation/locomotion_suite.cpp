@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <mutex>
 #include <sstream>
 
+#include "common/progress_bar.h"
 #include "common/random.h"
 #include "engine/lab/evaluation/locomotion_suite_config.h"
 
@@ -13,31 +13,18 @@ namespace set {
 
 namespace {
 
-class Progress {
- public:
-  Progress(bool enabled, const std::string& label, int total) : enabled_(enabled), label_(label), total_(total) { draw(); }
-  void step() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
-    draw();
-  }
-  ~Progress() {
-    if (enabled_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  void draw() {
-    if (!enabled_) return;
-    int width = 30, filled = total_ ? width * done_ / total_ : width;
-    std::fprintf(stderr, "\r%-28s [%s%s] %d/%d", label_.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), done_, total_);
-    std::fflush(stderr);
-  }
-  bool enabled_;
-  std::string label_;
-  int total_, done_ = 0;
-  std::mutex mutex_;
-};
+// Trial i of n on the suite's threads with a progress bar; results in index order, the same for
+// any thread count.
+template <class Result, class Trial>
+std::vector<Result> run_trials(const LocomotionSuiteOptions& options, const std::string& label, int n, Trial trial) {
+  std::vector<Result> results(n);
+  ProgressBar bar(options.progress, label, n);
+  parallel_for(n, options.threads, [&](int i) {
+    results[i] = trial(i);
+    bar.advance();
+  });
+  return results;
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -67,14 +54,9 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   cases.push_back({config.tracking.fast, Row::Fast});
   for (const Command& c : config.tracking.yaw_rate) cases.push_back({c, Row::YawRate});
   const int n_tracking = static_cast<int>(cases.size()) * per_command;
-  std::vector<TrackingResult> tracking(n_tracking);
-  {
-    Progress bar(options.progress, "tracking" + tag, n_tracking);
-    parallel_for(n_tracking, options.threads, [&](int i) {
-      tracking[i] = run_tracking_trial(setup, cases[i / per_command].command, derive_seed("eval-tracking", options.seed, i));
-      bar.step();
-    });
-  }
+  const auto tracking = run_trials<TrackingResult>(options, "tracking" + tag, n_tracking, [&](int i) {
+    return run_tracking_trial(setup, cases[i / per_command].command, derive_seed("eval-tracking", options.seed, i));
+  });
   std::vector<double> vx_rmse, vy_rmse, yaw_rmse, vx2;
   for (int i = 0; i < n_tracking; ++i) {
     const Case& c = cases[i / per_command];
@@ -92,14 +74,9 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   r.rmse_yaw = median(yaw_rmse);
 
   // Randomized episodes.
-  std::vector<EpisodeResult> episodes(options.trials);
-  {
-    Progress bar(options.progress, "random episodes" + tag, options.trials);
-    parallel_for(options.trials, options.threads, [&](int i) {
-      episodes[i] = run_random_episode(setup, derive_seed("eval-episode", options.seed, i));
-      bar.step();
-    });
-  }
+  const auto episodes = run_trials<EpisodeResult>(options, "random episodes" + tag, options.trials, [&](int i) {
+    return run_random_episode(setup, derive_seed("eval-episode", options.seed, i));
+  });
   r.episodes = options.trials;
   for (const auto& e : episodes) {
     r.episode_falls += e.fell;
@@ -108,26 +85,16 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
 
   // Pushes at the bar's magnitudes (forward, back, left, right), in turn.
   const auto& pushes = config.pushes.dv;
-  std::vector<PushResult> push_results(options.trials);
-  {
-    Progress bar(options.progress, "pushes" + tag, options.trials);
-    parallel_for(options.trials, options.threads, [&](int i) {
-      push_results[i] = run_push_trial(setup, pushes[i % pushes.size()], derive_seed("eval-push", options.seed, i));
-      bar.step();
-    });
-  }
+  const auto push_results = run_trials<PushResult>(options, "pushes" + tag, options.trials, [&](int i) {
+    return run_push_trial(setup, pushes[i % pushes.size()], derive_seed("eval-push", options.seed, i));
+  });
   r.push_trials = options.trials;
   for (const auto& p : push_results) r.pushes_survived += p.survived;
 
   // Falls from strong pushes, caught by the reset policy.
-  std::vector<RecoveryResult> falls(options.trials);
-  {
-    Progress bar(options.progress, "falls and resets" + tag, options.trials);
-    parallel_for(options.trials, options.threads, [&](int i) {
-      falls[i] = run_fall_recovery_trial(setup, derive_seed("eval-fall", options.seed, i));
-      bar.step();
-    });
-  }
+  const auto falls = run_trials<RecoveryResult>(options, "falls and resets" + tag, options.trials, [&](int i) {
+    return run_fall_recovery_trial(setup, derive_seed("eval-fall", options.seed, i));
+  });
   r.fall_trials = options.trials;
   for (const auto& f : falls) {
     r.falls_induced += f.fell;

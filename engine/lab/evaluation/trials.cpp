@@ -26,21 +26,13 @@ int stride_window(const TrialSetup& setup) {
 
 }  // namespace
 
-const FallRule& fall_rule(const Sim& sim) { return trial_rules(sim.config().root).fall; }
-
 bool has_fallen(const Sim& sim, const FallRule& rule) {
   const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
   return sim.truth().h < rule.min_height || R[8] < rule.min_upright;
 }
 
-bool has_fallen(const Sim& sim) { return has_fallen(sim, fall_rule(sim)); }
-
 bool has_fallen_outside_skill(const Episode& episode, const FallRule& rule) {
   return episode.policy().state() != StateId::Skill && has_fallen(episode.sim(), rule);
-}
-
-bool has_fallen_outside_skill(const Episode& episode) {
-  return has_fallen_outside_skill(episode, fall_rule(episode.sim()));
 }
 
 bool is_lying(const Sim& sim, const FallRule& rule) {
@@ -51,8 +43,6 @@ bool is_back_on_feet(const Episode& episode, const FallRule& rule) {
   return episode.policy().state() == StateId::Locomotion && !has_fallen(episode.sim(), rule) &&
          episode.sim().truth().h > rule.lying_height;
 }
-
-bool is_back_on_feet(const Episode& episode) { return is_back_on_feet(episode, fall_rule(episode.sim())); }
 
 TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed) {
   const auto& tracking = locomotion_suite_config(setup.engine.root).tracking;

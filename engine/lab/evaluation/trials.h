@@ -51,20 +51,15 @@ struct RecoveryResult {
 };
 RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed);
 
-// The fall rule (configs/evaluation/trials.json "fall") of the configs under the sim's root.
-const FallRule& fall_rule(const Sim& sim);
 // A fall, for metrics: trunk CoM too low or tilted too far (FallRule).
 bool has_fallen(const Sim& sim, const FallRule& rule);
-bool has_fallen(const Sim& sim);
 // has_fallen outside a skill: a flip tilts past 60° on purpose, so only outside one does it count.
 bool has_fallen_outside_skill(const Episode& episode, const FallRule& rule);
-bool has_fallen_outside_skill(const Episode& episode);
 // Lying on the ground: fallen with the trunk CoM below the rule's lying_height (a roll or a flip
 // that lands on the feet is not).
 bool is_lying(const Sim& sim, const FallRule& rule);
 // Back on its feet: walking (Locomotion), not fallen, the trunk CoM above the rule's lying_height.
 bool is_back_on_feet(const Episode& episode, const FallRule& rule);
-bool is_back_on_feet(const Episode& episode);
 // Times the current spell of lying, tick by tick: a fall is one that lasts the rule's lying_seconds.
 struct LyingClock {
   explicit LyingClock(const FallRule& rule) : seconds(rule.lying_seconds) {}

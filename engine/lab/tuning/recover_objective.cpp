@@ -15,10 +15,11 @@ RecoverTrial recover_trial(const TrialSetup& setup, const RecoverConfig& config,
   episode.reset(seed, pose, StateId::Recover);
   RecoverTrial trial;
   const Sim& sim = episode.sim();
+  const FallRule& fall = trial_rules(setup.engine.root).fall;  // once, not every tick
   while (sim.time() < time_limit) {
     episode.tick();
     trial.best_upright = std::max(trial.best_upright, sim.data()->xmat[9 * sim.index().trunk_body + 8]);
-    if (is_back_on_feet(episode)) {
+    if (is_back_on_feet(episode, fall)) {
       trial.time_to_stand = sim.time();
       break;
     }
