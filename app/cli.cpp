@@ -80,10 +80,18 @@ long long Args::integer(const std::string& name, long long lo, long long hi) con
   return x;
 }
 
-std::string usage(const std::string& command, const std::string& summary, const std::vector<Flag>& flags) {
+Flag seed_flag(const std::string& help, const std::string& default_value) { return {"seed", "S", help, default_value}; }
+
+Flag threads_flag(const std::string& help, const std::string& default_value) {
+  return {"threads", "N", help, default_value};
+}
+
+Flag quiet_flag() { return {"quiet", "", "no progress bar", ""}; }
+
+std::string usage(const Command& command) {
   std::ostringstream out;
-  out << "usage: set-inspector " << command << " [flags]\n\n" << summary << "\n\nflags:\n";
-  for (const auto& f : flags) {
+  out << "usage: set-inspector " << command.name << " [flags]\n\n" << command.description << "\n\nflags:\n";
+  for (const auto& f : command.flags) {
     std::string left = "  --" + f.name + (f.value_name.empty() ? "" : " " + f.value_name);
     out << left << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << f.help;
     if (!f.default_value.empty()) out << " (default " << f.default_value << ")";

@@ -6,37 +6,16 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/lab/collect/collector.h"
 #include "common/progress_bar.h"
-#include "engine/robot/tasks.h"
+#include "engine/lab/collect/collector.h"
 #include "engine/robot/estimator_factory.h"
+#include "engine/robot/tasks.h"
 
 namespace set::app {
 
-int collect(const Argv& argv) {
-  const std::vector<cli::Flag> flags = {
-      {"task", "NAME", "walk, jump, backflip, sideflip, or all (every task the policy has skills for)", "walk"},
-      {"episodes", "N", "episodes to roll out", ""},
-      {"seed", "S", "dataset seed; episode i gets derive_seed(\"collect-<task>\", S, i)", "1"},
-      {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},
-      {"seconds", "T", "episode length in seconds (shorter when it falls; default: configs/collect.json)", ""},
-      {"threads", "N", "worker threads (the dataset is the same for any count)", "2"},
-      {"driver", "NAME", "estimator driving the policy: truth (the paper's stage-2 data) or any other, "
-                         "e.g. set:walk, to measure it in the loop", "truth"},
-      {"start", "STATE", "how each episode starts: stand_up (as scenarios and the dashboard do: stand up, then walk) "
-                         "or locomotion (walking from the first tick); default: configs/collect.json", ""},
-      {"force", "", "replace DIR if it exists", ""},
-      {"quiet", "", "no progress bar", ""},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage("collect",
-                            "Roll the policy out through randomized commands (configs/collect.json), occasional pushes,\n"
-                            "sensor noise and domain randomization, and write a dataset (obs.npy, priv.npy,\n"
-                            "episode_start.npy, extras and meta.json; DESIGN.md's format). Rows after a fall are cut.",
-                            flags);
-    return 0;
-  }
+namespace {
+
+int run_collect(const cli::Args& args) {
   CollectSetup setup;
   setup.root = default_root();
   CollectOptions options = collect_options(setup.root);  // the design and the defaults of configs/collect.json
@@ -52,10 +31,10 @@ int collect(const Argv& argv) {
     throw cli::UsageError(e.what());
   }
   if (!args.has("episodes")) throw cli::UsageError("--episodes N is required");
-  options.episodes = static_cast<int>(args.integer("episodes", 1, 1000000));
-  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  if (args.has("seconds")) options.seconds = args.number("seconds", 0.1, 3600);
-  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  args.read("episodes", options.episodes, 1, 1000000);
+  args.read("seed", options.seed, 0, 1LL << 62);
+  if (args.has("seconds")) args.read("seconds", options.seconds, 0.1, 3600);
+  args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
   options.driver = args.str("driver");
   if (args.has("start")) {
@@ -86,16 +65,47 @@ int collect(const Argv& argv) {
   std::printf("wrote %s: %d episodes (%s), %lld rows, %s of collection with %d thread%s\n", args.str("out").c_str(),
               s.episodes - s.empty_dropped, options.task.c_str(), static_cast<long long>(s.rows),
               format_duration(seconds).c_str(), options.threads, options.threads == 1 ? "" : "s");
-  std::printf("driver %s; falls %d (rows cut after them: %lld, diverged %d); pushes %d; reset triggers %d (false: %d)\n",
-              options.driver.c_str(), s.falls, static_cast<long long>(s.rows_cut), s.diverged, s.pushes,
-              s.reset_triggers, s.false_resets);
+  std::printf(
+      "driver %s; falls %d (rows cut after them: %lld, diverged %d); pushes %d; reset triggers %d (false: %d)\n",
+      options.driver.c_str(), s.falls, static_cast<long long>(s.rows_cut), s.diverged, s.pushes, s.reset_triggers,
+      s.false_resets);
   if (s.skill_requests > 0) std::printf("skill requests %d, accepted %d\n", s.skill_requests, s.skills_accepted);
-  std::printf("velocity tracking (stride-averaged, 1 s after each command change): vx %.3f  vy %.3f m/s  yaw %.3f rad/s\n",
-              s.tracking_rmse[0], s.tracking_rmse[1], s.tracking_rmse[2]);
+  std::printf(
+      "velocity tracking (stride-averaged, 1 s after each command change): vx %.3f  vy %.3f m/s  yaw %.3f rad/s\n",
+      s.tracking_rmse[0], s.tracking_rmse[1], s.tracking_rmse[2]);
   if (options.driver != "truth")
     std::printf("driver estimate RMSE (in the loop): h %.4f m  vx %.4f  vy %.4f  vz %.4f m/s\n", s.estimate_rmse[0],
                 s.estimate_rmse[1], s.estimate_rmse[2], s.estimate_rmse[3]);
   return 0;
+}
+
+}  // namespace
+
+cli::Command collect_command() {
+  return {"collect",
+          "Roll out the policy with truth driving and write a dataset.",
+          "Roll the policy out through randomized commands (configs/collect.json), occasional pushes,\n"
+          "sensor noise and domain randomization, and write a dataset (obs.npy, priv.npy,\n"
+          "episode_start.npy, extras and meta.json; DESIGN.md's format). Rows after a fall are cut.",
+          {
+              {"task", "NAME", "walk, jump, backflip, sideflip, or all (every task the policy has skills for)", "walk"},
+              {"episodes", "N", "episodes to roll out", ""},
+              cli::seed_flag("dataset seed; episode i gets derive_seed(\"collect-<task>\", S, i)", "1"),
+              {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},
+              {"seconds", "T", "episode length in seconds (shorter when it falls; default: configs/collect.json)", ""},
+              cli::threads_flag("worker threads (the dataset is the same for any count)", "2"),
+              {"driver", "NAME",
+               "estimator driving the policy: truth (the paper's stage-2 data) or any other, "
+               "e.g. set:walk, to measure it in the loop",
+               "truth"},
+              {"start", "STATE",
+               "how each episode starts: stand_up (as scenarios and the dashboard do: stand up, then walk) "
+               "or locomotion (walking from the first tick); default: configs/collect.json",
+               ""},
+              {"force", "", "replace DIR if it exists", ""},
+              cli::quiet_flag(),
+          },
+          run_collect};
 }
 
 }  // namespace set::app

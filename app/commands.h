@@ -1,17 +1,20 @@
 #pragma once
-// One function per subcommand, one file each (app/<name>.cpp). argv excludes the subcommand.
-#include <string>
+// One subcommand per file (app/<name>.cpp), each described by its cli::Command.
 #include <vector>
+
+#include "app/cli.h"
 
 namespace set::app {
 
-using Argv = std::vector<std::string>;
-int serve(const Argv& argv);
-int demo(const Argv& argv);
-int collect(const Argv& argv);
-int train(const Argv& argv);
-int eval(const Argv& argv);
-int record(const Argv& argv);
-int tune(const Argv& argv);
+cli::Command serve_command();
+cli::Command demo_command();
+cli::Command collect_command();
+cli::Command train_command();
+cli::Command eval_command();
+cli::Command record_command();
+cli::Command tune_command();
+
+// Every subcommand, in the order the overview lists them.
+std::vector<cli::Command> all_commands();
 
 }  // namespace set::app

@@ -10,20 +10,9 @@
 
 namespace set::app {
 
-int demo(const Argv& argv) {
-  const std::vector<cli::Flag> flags = {
-      {"seconds", "S", "simulated duration", "12"},
-      {"seed", "N", "episode seed", "1"},
-      {"every", "S", "print a telemetry line every S simulated seconds", "0.25"},
-      {"estimator", "NAME", "estimator that drives the policy: truth | none", "truth"},
-      {"vx", "V", "forward command after the first 2 s, m/s (then it steps through a schedule)", "0.8"},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage("demo", "Run a headless demo episode and print live telemetry: the robot stands up,\n"
-                                    "trots forward, turns and runs, driven by the chosen estimator.", flags);
-    return 0;
-  }
+namespace {
+
+int run_demo(const cli::Args& args) {
   double seconds = args.number("seconds", 0.01, 3600);
   double every = args.number("every", 0.001, 3600);
   double vx = args.number("vx", -1.0, 2.0);
@@ -58,8 +47,8 @@ int demo(const Argv& argv) {
       const auto& est = row.estimates[episode.driver()];
       const auto& c2 = row.contacts;
       std::printf("%7.2f %-10s %6.3f %6.3f | %6.2f %6.2f | %6.2f %6.2f | %6.2f %6.2f | %d%d%d%d\n", row.time,
-                  state_name(row.state), row.truth.h, est.h, row.command.vx, row.truth.vx, row.command.vy,
-                  row.truth.vy, row.command.yaw_rate, row.observation.omega(2), c2[0], c2[1], c2[2], c2[3]);
+                  state_name(row.state), row.truth.h, est.h, row.command.vx, row.truth.vx, row.command.vy, row.truth.vy,
+                  row.command.yaw_rate, row.observation.omega(2), c2[0], c2[1], c2[2], c2[3]);
       std::fflush(stdout);
       next_print += every;
     }
@@ -68,6 +57,23 @@ int demo(const Argv& argv) {
   std::printf("demo: %.2f s simulated in %.2f s wall (%.1fx real time), %d divergences\n", sim.time(), wall,
               sim.time() / wall, sim.divergences());
   return 0;
+}
+
+}  // namespace
+
+cli::Command demo_command() {
+  return {"demo",
+          "Run a headless demo episode and print live telemetry.",
+          "Run a headless demo episode and print live telemetry: the robot stands up,\n"
+          "trots forward, turns and runs, driven by the chosen estimator.",
+          {
+              {"seconds", "S", "simulated duration", "12"},
+              cli::seed_flag("episode seed", "1"),
+              {"every", "S", "print a telemetry line every S simulated seconds", "0.25"},
+              {"estimator", "NAME", "estimator that drives the policy: truth | none", "truth"},
+              {"vx", "V", "forward command after the first 2 s, m/s (then it steps through a schedule)", "0.8"},
+          },
+          run_demo};
 }
 
 }  // namespace set::app

@@ -10,12 +10,12 @@
 #include "app/commands.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
-#include "engine/robot/estimator_factory.h"
 #include "engine/lab/evaluation/eval_results.h"
 #include "engine/lab/evaluation/locomotion_suite.h"
 #include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/scenario_run.h"
 #include "engine/lab/evaluation/skill_suite.h"
+#include "engine/robot/estimator_factory.h"
 #include "engine/scenario/scenario.h"
 
 namespace set::app {
@@ -40,10 +40,11 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   }
   spec.source = file.string();
   spec.task = spec.scenario.is_object() && spec.scenario.value("name", "").size() ? spec.scenario.value("name", "")
-                                                                                    : file.stem().string();
-  spec.trials = static_cast<int>(args.integer("trials", 1, 100000));
-  spec.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  spec.estimators = cli::split_list(args.has("estimators") ? args.str("estimators") : "set,mlp,kf,truth,none", "--estimators");
+                                                                                  : file.stem().string();
+  args.read("trials", spec.trials, 1, 100000);
+  args.read("seed", spec.seed, 0, 1LL << 62);
+  spec.estimators =
+      cli::split_list(args.has("estimators") ? args.str("estimators") : "set,mlp,kf,truth,none", "--estimators");
   spec.teacher_forced = args.on("teacher-forced");
   for (const auto& name : spec.estimators) {
     if (std::count(spec.estimators.begin(), spec.estimators.end(), name) > 1)
@@ -78,18 +79,21 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : runs) {
     char text[256];
-    std::snprintf(text, sizeof text, "| %s | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n", r.estimator.c_str(),
-                  r.falls, r.successes, r.attempts, r.success_ci[0], r.success_ci[1], rmse_cells(r.rmse).c_str(),
-                  r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
+    std::snprintf(text, sizeof text, "| %s | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n",
+                  r.estimator.c_str(), r.falls, r.successes, r.attempts, r.success_ci[0], r.success_ci[1],
+                  rmse_cells(r.rmse).c_str(), r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
     std::cout << text;
   }
   if (args.has("json")) {
     const std::filesystem::path out = args.str("json");
     nlohmann::json runs_json = nlohmann::json::array();
     for (const auto& r : runs) runs_json.push_back(to_json(r));
-    nlohmann::json results = {{"format", "set-inspector results 1"}, {"scenario", file.string()},
-                              {"seed", spec.seed},                   {"trials", spec.trials},
-                              {"estimators", spec.estimators},       {"runs", runs_json}};
+    nlohmann::json results = {{"format", "set-inspector results 1"},
+                              {"scenario", file.string()},
+                              {"seed", spec.seed},
+                              {"trials", spec.trials},
+                              {"estimators", spec.estimators},
+                              {"runs", runs_json}};
     results.update(provenance_of(spec.estimators, root));
     std::ofstream json(out);
     json << results.dump(2) << "\n";
@@ -108,8 +112,8 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   options.root = root;
   options.out = args.str("out");
   options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 0;
-  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  args.read("seed", options.seed, 0, 1LL << 62);
+  args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
   PaperSuiteResult r = run_paper_suite(options);
   std::cout << "eval --suite paper: " << r.logs.size() << " trials (N = " << r.trials << " per cell) in "
@@ -120,37 +124,9 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
 
 }  // namespace
 
-int eval(const Argv& argv) {
-  const std::vector<cli::Flag> flags = {
-      {"suite", "NAME",
-       "locomotion: the Policy I table; skills: the Policy II table (jump, backflip, sideflip); paper: the paper's tables "
-       "and figures into --out DIR",
-       ""},
-      {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see README", ""},
-      {"estimators", "LIST",
-       "comma-separated estimators, each driving one run (suites locomotion, skills: truth, none; default truth,none. "
-       "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
-       ""},
-      {"skills", "LIST", "--suite skills: the skills to measure (those without a config are skipped)", "jump,backflip,sideflip"},
-      {"trials", "N", "trials per driver (suites locomotion, skills: 100; paper: configs/evaluation/paper.json)", ""},
-      {"seed", "S", "evaluation seed (episode seeds and drawn scenario values derive from it)", "1"},
-      {"threads", "N", "worker threads", "2"},
-      {"json", "OUT", "--scenario: write results.json there (and the per-trial logs beside it, .trials.jsonl)", ""},
-      {"out", "DIR", "--suite paper: the report directory", ""},
-      {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
-      {"quiet", "", "no progress bars", ""},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage("eval",
-                            "Run an evaluation suite and print its table (markdown), write the paper report, or run\n"
-                            "a scenario template with each listed estimator driving.\n"
-                            "examples: set-inspector eval --suite paper --out eval-report\n"
-                            "          set-inspector eval --scenario jump --estimators set,mlp,kf,truth,none "
-                            "--trials 20 --seed 1 --json jump.json",
-                            flags);
-    return 0;
-  }
+namespace {
+
+int run_eval(const cli::Args& args) {
   const std::filesystem::path root = default_root();
   if (args.has("scenario") && args.has("suite")) throw cli::UsageError("give --suite or --scenario, not both");
   if (args.has("scenario")) {
@@ -163,10 +139,11 @@ int eval(const Argv& argv) {
     throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, paper)");
   LocomotionSuiteOptions options;
   options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 100;
-  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  options.threads = static_cast<int>(args.integer("threads", 1, 64));
+  args.read("seed", options.seed, 0, 1LL << 62);
+  args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
-  std::vector<std::string> names = cli::split_list(args.has("estimators") ? args.str("estimators") : "truth,none", "--estimators");
+  std::vector<std::string> names =
+      cli::split_list(args.has("estimators") ? args.str("estimators") : "truth,none", "--estimators");
   for (const auto& name : names)
     if (name != "truth" && name != "none") throw cli::UsageError("unknown estimator '" + name + "' (truth, none)");
   TrialSetup setup;
@@ -176,12 +153,9 @@ int eval(const Argv& argv) {
     std::vector<SkillSuiteResult> skill_results;
     const Policy policy(setup.policy);  // which skills the configs give it
     for (const auto& wanted : cli::split_list(args.str("skills"), "--skills")) {
-      const Skill skill = wanted == "jump"       ? Skill::Jump
-                          : wanted == "backflip" ? Skill::Backflip
-                          : wanted == "sideflip" ? Skill::Sideflip
-                                                     : Skill::None;
-      if (skill == Skill::None) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
-      if (!policy.skill_available(skill)) {
+      const std::optional<Skill> skill = skill_from_name(wanted);
+      if (!skill) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
+      if (!policy.skill_available(*skill)) {
         std::cerr << "set-inspector eval: skipping " << wanted << ": configs/skills/" << wanted
                   << ".json does not exist\n";
         continue;
@@ -189,13 +163,12 @@ int eval(const Argv& argv) {
       for (const auto& name : names) {
         setup.estimator = name;
         skill_results.push_back(
-            run_skill_suite(setup, skill, options.trials, options.seed, options.threads, options.progress));
+            run_skill_suite(setup, *skill, options.trials, options.seed, options.threads, options.progress));
       }
     }
     const SkillSuiteConfig& config = skill_suite_config(root);
     std::cout << "Policy II table: seed " << options.seed << ", " << options.trials << " trials per skill, running at "
-              << config.run_speed[0] << "-" << config.run_speed[1]
-              << " m/s, noise and randomization as configured\n\n"
+              << config.run_speed[0] << "-" << config.run_speed[1] << " m/s, noise and randomization as configured\n\n"
               << format_skill_table(config, skill_results);
     return 0;
   }
@@ -208,6 +181,43 @@ int eval(const Argv& argv) {
             << " trials per row, sensor noise and randomization as configured\n\n"
             << format_locomotion_table(locomotion_suite_config(root), results);
   return 0;
+}
+
+}  // namespace
+
+cli::Command eval_command() {
+  return {
+      "eval",
+      "Run an evaluation suite: the Policy I (locomotion) or Policy II (skills) table.",
+      "Run an evaluation suite and print its table (markdown), write the paper report, or run\n"
+      "a scenario template with each listed estimator driving.\n"
+      "examples: set-inspector eval --suite paper --out eval-report\n"
+      "          set-inspector eval --scenario jump --estimators set,mlp,kf,truth,none "
+      "--trials 20 --seed 1 --json jump.json",
+      {
+          {"suite", "NAME",
+           "locomotion: the Policy I table; skills: the Policy II table (jump, backflip, sideflip); paper: the paper's "
+           "tables "
+           "and figures into --out DIR",
+           ""},
+          {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see README", ""},
+          {"estimators", "LIST",
+           "comma-separated estimators, each driving one run (suites locomotion, skills: truth, none; default "
+           "truth,none. "
+           "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
+           ""},
+          {"skills", "LIST", "--suite skills: the skills to measure (those without a config are skipped)",
+           "jump,backflip,sideflip"},
+          {"trials", "N", "trials per driver (suites locomotion, skills: 100; paper: configs/evaluation/paper.json)",
+           ""},
+          cli::seed_flag("evaluation seed (episode seeds and drawn scenario values derive from it)", "1"),
+          cli::threads_flag("worker threads", "2"),
+          {"json", "OUT", "--scenario: write results.json there (and the per-trial logs beside it, .trials.jsonl)", ""},
+          {"out", "DIR", "--suite paper: the report directory", ""},
+          {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
+          cli::quiet_flag(),
+      },
+      run_eval};
 }
 
 }  // namespace set::app

@@ -24,7 +24,8 @@ void on_stop_signal(int) { g_cancel = true; }
 
 // SIGINT/SIGTERM stop the recording between frames (the half-written file is removed).
 struct StopSignals {
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   StopSignals() {
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
@@ -40,40 +41,9 @@ struct StopSignals {
 
 }  // namespace
 
-int record(const Argv& argv) {
-  std::string cameras;
-  for (const auto& c : render::camera_names()) cameras += (cameras.empty() ? "" : "|") + c;
-  const std::vector<cli::Flag> flags = {
-      {"scenario", "FILE", "scenario file (seed, duration, timed events); a bare name such as showcase means "
-       "configs/scenarios/showcase.json", ""},
-      {"estimator", "NAME[,NAME2]",
-       "estimator driving the policy (truth, none, kf, set, set:walk, mlp, ...); two names: the same "
-       "scenario and seed with each driving, side by side (default: the scenario's, else truth)",
-       ""},
-      {"out", "FILE.mp4", "the video to write (H.264, yuv420p, +faststart); replaced if it exists", ""},
-      {"seed", "S", "episode seed (default: the scenario's)", ""},
-      {"fps", "N", "frames per second of sim time", "30"},
-      {"size", "WxH", "frame size, even numbers; side by side: two panels of W/2 x H", "1280x720"},
-      {"camera", "NAME", "camera: " + cameras + " (track follows from behind-left; side, front, top follow; fixed stays put)",
-       "track"},
-      {"no-overlay", "", "no plots and text burned in: the bare render", ""},
-      {"shadows", "", "render shadows (about 2x the software-rendering cost, as in serve)", ""},
-      {"crf", "N", "x264 quality, 0..51 (lower: better, bigger)", "18"},
-      {"quiet", "", "no progress bar", ""},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage(
-        "record",
-        "Render a scenario headless to an MP4 video. The run is deterministic and paced by sim time:\n"
-        "fps x duration frames, frame k at k/fps s, whatever the machine's speed. The overlay shows\n"
-        "estimated-vs-true trunk height and forward velocity, the FSM state and skill, the driving\n"
-        "estimator, sim time and the command. Needs the ffmpeg program (Debian package ffmpeg).\n\n"
-        "example: set-inspector record --scenario configs/scenarios/showcase.json --estimator set,kf \\\n"
-        "           --out showcase.mp4",
-        flags);
-    return 0;
-  }
+namespace {
+
+int run_record(const cli::Args& args) {
   video::RecordOptions options;
   options.root = default_root();
   options.scenario = args.str("scenario");
@@ -88,11 +58,11 @@ int record(const Argv& argv) {
   }
   if (args.has("seed") && !args.str("seed").empty())
     options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
-  options.fps = static_cast<int>(args.integer("fps", 1, 240));
+  args.read("fps", options.fps, 1, 240);
   options.camera = args.str("camera");
   options.overlay = !args.on("no-overlay");
   options.shadows = args.on("shadows");
-  options.crf = static_cast<int>(args.integer("crf", 0, 51));
+  args.read("crf", options.crf, 0, 51);
 
   std::unique_ptr<ProgressBar> bar;
   bool quiet = args.on("quiet");
@@ -122,11 +92,49 @@ int record(const Argv& argv) {
   for (const auto& d : r.drivers) drivers += (drivers.empty() ? "" : " | ") + d;
   std::printf("record: wrote %s: %ld frames, %dx%d at %d fps, %.2f s; driver %s\n", options.out.c_str(), r.frames,
               r.width, r.height, r.fps, r.duration, drivers.c_str());
-  std::printf("record: %.1f s wall, %.2fx real time (per frame: sim %.1f ms on its thread, render %.1f ms, "
-              "overlay %.1f ms, to ffmpeg %.1f ms)\n",
-              r.wall_seconds, r.speed, r.sim_ms, r.render_ms, r.compose_ms, r.encode_wait_ms);
+  std::printf(
+      "record: %.1f s wall, %.2fx real time (per frame: sim %.1f ms on its thread, render %.1f ms, "
+      "overlay %.1f ms, to ffmpeg %.1f ms)\n",
+      r.wall_seconds, r.speed, r.sim_ms, r.render_ms, r.compose_ms, r.encode_wait_ms);
   for (const auto& n : r.notes) std::printf("record: note: %s\n", n.c_str());
   return 0;
+}
+
+}  // namespace
+
+cli::Command record_command() {
+  std::string cameras;
+  for (const auto& c : render::camera_names()) cameras += (cameras.empty() ? "" : "|") + c;
+  return {"record",
+          "Render a scenario headless to an MP4 video.",
+          "Render a scenario headless to an MP4 video. The run is deterministic and paced by sim time:\n"
+          "fps x duration frames, frame k at k/fps s, whatever the machine's speed. The overlay shows\n"
+          "estimated-vs-true trunk height and forward velocity, the FSM state and skill, the driving\n"
+          "estimator, sim time and the command. Needs the ffmpeg program (Debian package ffmpeg).\n\n"
+          "example: set-inspector record --scenario configs/scenarios/showcase.json --estimator set,kf \\\n"
+          "           --out showcase.mp4",
+          {
+              {"scenario", "FILE",
+               "scenario file (seed, duration, timed events); a bare name such as showcase means "
+               "configs/scenarios/showcase.json",
+               ""},
+              {"estimator", "NAME[,NAME2]",
+               "estimator driving the policy (truth, none, kf, set, set:walk, mlp, ...); two names: the same "
+               "scenario and seed with each driving, side by side (default: the scenario's, else truth)",
+               ""},
+              {"out", "FILE.mp4", "the video to write (H.264, yuv420p, +faststart); replaced if it exists", ""},
+              cli::seed_flag("episode seed (default: the scenario's)", ""),
+              {"fps", "N", "frames per second of sim time", "30"},
+              {"size", "WxH", "frame size, even numbers; side by side: two panels of W/2 x H", "1280x720"},
+              {"camera", "NAME",
+               "camera: " + cameras + " (track follows from behind-left; side, front, top follow; fixed stays put)",
+               "track"},
+              {"no-overlay", "", "no plots and text burned in: the bare render", ""},
+              {"shadows", "", "render shadows (about 2x the software-rendering cost, as in serve)", ""},
+              {"crf", "N", "x264 quality, 0..51 (lower: better, bigger)", "18"},
+              cli::quiet_flag(),
+          },
+          run_record};
 }
 
 }  // namespace set::app

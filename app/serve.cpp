@@ -11,10 +11,10 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/robot/estimator_factory.h"
 #include "engine/live/render/render_loop.h"
 #include "engine/live/session/session.h"
 #include "engine/live/video/last_seconds_saver.h"
+#include "engine/robot/estimator_factory.h"
 #include "engine/scenario/scenario.h"
 #include "web/server.h"
 
@@ -62,58 +62,29 @@ std::string joined(const std::vector<std::string>& v) {
 
 }  // namespace
 
-int serve(const Argv& argv) {
-  const std::vector<cli::Flag> flags = {
-      {"host", "ADDR", "address to bind (127.0.0.1: this machine only; see the README for an SSH tunnel)", "127.0.0.1"},
-      {"port", "N", "TCP port", "8080"},
-      {"scenario", "FILE", "play this scenario file (seed and timed events) from the start", ""},
-      {"seed", "N", "episode seed", "1"},
-      {"estimator", "NAME", "estimator that drives the policy at start", "truth"},
-      {"estimators", "LIST",
-       "estimators the session runs beside the driver, comma-separated (bare set, set-tf, mlp: their all variant); all = every variant with weights",
-       "truth,none,kf,set,set-tf,mlp"},
-      {"speed", "X", "sim speed factor, 0.1 to 2", "1"},
-      {"width", "PX", "video width", "640"},
-      {"height", "PX", "video height", "480"},
-      {"fps", "N", "most video frames per second", "30"},
-      {"shadows", "", "render shadows (about 2x the software-rendering cost: ~35 vs ~17 ms a frame at 640x480)", ""},
-      {"max-viewers", "N", "stream clients of each kind (video, telemetry); 503 beyond", "16"},
-      {"recordings", "DIR", "folder for the record button's MP4s (default: a temporary folder removed at exit)", ""},
-      {"save-nice", "N", "CPU niceness added to \"save the last 20 s\" (its render thread and ffmpeg), 0 to 19",
-       std::to_string(video::LastSecondsOptions{}.nice)},
-      {"reports", "DIR",
-       "the dashboard's report tab: the folder `eval --suite paper --out DIR` wrote, or a folder of such folders "
-       "(the newest report.md is shown)",
-       ""},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage("serve",
-                            "Start the web inspector: the robot runs live in real time; open the printed URL for\n"
-                            "video, estimated-vs-true plots and controls. Stops on Ctrl-C or SIGTERM.",
-                            flags);
-    return 0;
-  }
+namespace {
+
+int run_serve(const cli::Args& args) {
   web::ServerOptions server_options;
   server_options.host = args.str("host");
-  server_options.port = static_cast<int>(args.integer("port", 1, 65535));
-  server_options.max_stream_clients = static_cast<int>(args.integer("max-viewers", 1, 256));
+  args.read("port", server_options.port, 1, 65535);
+  args.read("max-viewers", server_options.max_stream_clients, 1, 256);
   server_options.static_dir = default_root() / "web" / "static";
   server_options.uplot_dir = default_root() / "node_modules" / "uplot" / "dist";
   if (args.has("recordings") && !args.str("recordings").empty()) server_options.recording_dir = args.str("recordings");
-  server_options.save_nice = static_cast<int>(args.integer("save-nice", 0, 19));
+  args.read("save-nice", server_options.save_nice, 0, 19);
   if (args.has("reports") && !args.str("reports").empty())
     server_options.reports_dir = std::filesystem::absolute(args.str("reports"));
   render::RenderOptions render_options;
-  render_options.width = static_cast<int>(args.integer("width", 16, 1920));
-  render_options.height = static_cast<int>(args.integer("height", 16, 1080));
+  args.read("width", render_options.width, 16, 1920);
+  args.read("height", render_options.height, 16, 1080);
   if (render_options.width % 2 || render_options.height % 2) throw cli::UsageError("--width and --height must be even");
   double fps = args.number("fps", 1, 60);
   render_options.shadows = args.on("shadows");
   session::SessionOptions session_options;
-  session_options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 53));
+  args.read("seed", session_options.seed, 0, 1LL << 53);
   session_options.driver = resolve_estimator_name(args.str("estimator"), default_root());
-  session_options.speed = args.number("speed", Limits::kSpeedMin, Limits::kSpeedMax);
+  args.read("speed", session_options.speed, Limits::kSpeedMin, Limits::kSpeedMax);
   nlohmann::json scenario;
   if (args.has("scenario") && !args.str("scenario").empty()) {
     const auto file = resolve_scenario(args.str("scenario"), default_root());
@@ -137,8 +108,8 @@ int serve(const Argv& argv) {
   EngineConfig engine = load_engine_config(default_root());
   std::vector<std::string> estimator_notes;
   session::Session live(engine, policy_config_for(engine),
-                        wanted_estimators(default_root(), args.str("estimators"), session_options.driver), session_options,
-                        learned_estimators(default_root(), estimator_notes));
+                        wanted_estimators(default_root(), args.str("estimators"), session_options.driver),
+                        session_options, learned_estimators(default_root(), estimator_notes));
   if (!scenario.is_null()) live.load_scenario(scenario);  // throws with the key at fault
   render::RenderLoop video(live, render_options, fps);
   web::Server server(live, &video, server_options);
@@ -176,6 +147,44 @@ int serve(const Argv& argv) {
   std::printf("serve: stopped in %.0f ms\n",
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   return 0;
+}
+
+}  // namespace
+
+cli::Command serve_command() {
+  return {
+      "serve",
+      "Start the web inspector: live sim, video, plots, controls.",
+      "Start the web inspector: the robot runs live in real time; open the printed URL for\n"
+      "video, estimated-vs-true plots and controls. Stops on Ctrl-C or SIGTERM.",
+      {
+          {"host", "ADDR", "address to bind (127.0.0.1: this machine only; see the README for an SSH tunnel)",
+           "127.0.0.1"},
+          {"port", "N", "TCP port", "8080"},
+          {"scenario", "FILE", "play this scenario file (seed and timed events) from the start", ""},
+          cli::seed_flag("episode seed", "1"),
+          {"estimator", "NAME", "estimator that drives the policy at start", "truth"},
+          {"estimators", "LIST",
+           "estimators the session runs beside the driver, comma-separated (bare set, set-tf, mlp: their all variant); "
+           "all = every variant with weights",
+           "truth,none,kf,set,set-tf,mlp"},
+          {"speed", "X", "sim speed factor, 0.1 to 2", "1"},
+          {"width", "PX", "video width", "640"},
+          {"height", "PX", "video height", "480"},
+          {"fps", "N", "most video frames per second", "30"},
+          {"shadows", "", "render shadows (about 2x the software-rendering cost: ~35 vs ~17 ms a frame at 640x480)",
+           ""},
+          {"max-viewers", "N", "stream clients of each kind (video, telemetry); 503 beyond", "16"},
+          {"recordings", "DIR", "folder for the record button's MP4s (default: a temporary folder removed at exit)",
+           ""},
+          {"save-nice", "N", "CPU niceness added to \"save the last 20 s\" (its render thread and ffmpeg), 0 to 19",
+           std::to_string(video::LastSecondsOptions{}.nice)},
+          {"reports", "DIR",
+           "the dashboard's report tab: the folder `eval --suite paper --out DIR` wrote, or a folder of such folders "
+           "(the newest report.md is shown)",
+           ""},
+      },
+      run_serve};
 }
 
 }  // namespace set::app

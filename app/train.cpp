@@ -21,7 +21,8 @@ namespace {
 void check_writable(const fs::path& out) {
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw cli::UsageError("--out " + out.string() + ": directory " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw cli::UsageError("--out " + out.string() + ": directory " + dir.string() + " does not exist");
   fs::path probe = out;
   probe += ".write-test";
   std::FILE* f = std::fopen(probe.c_str(), "wb");
@@ -32,26 +33,9 @@ void check_writable(const fs::path& out) {
 
 }  // namespace
 
-int train(const Argv& argv) {
-  const std::vector<cli::Flag> flags = {
-      {"model", "NAME", "set (SET with feedback noise), set-tf (teacher-forced, paper-faithful), mlp; kf needs no training", ""},
-      {"data", "DIR[,DIR2...]", "dataset directories (from collect), concatenated", ""},
-      {"out", "FILE", "weight file to write (.safetensors); the loss curve goes beside it as .loss.csv", ""},
-      {"config", "FILE", "training config (default configs/training/<model>.json)", ""},
-      {"threads", "N", "worker threads (the weights are the same for any count; default: the config's)", ""},
-      {"steps", "N", "optimizer steps (default: the config's; warm-up and validation interval scale with it)", ""},
-      {"seed", "S", "initialization and sampling seed (default: the config's)", ""},
-      {"quiet", "", "no progress bar", ""},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage("train",
-                            "Train an estimator on datasets. Keeps the best validation checkpoint, writes the loss\n"
-                            "curve as CSV and reports the test-split RMSE per target, teacher-forced and\n"
-                            "autoregressive (feeding back its own outputs).",
-                            flags);
-    return 0;
-  }
+namespace {
+
+int run_train(const cli::Args& args) {
   const std::string model = args.str("model");
   if (model == "kf") {
     std::cout << "kf needs no training: the Kalman filter is configured by configs/estimators/kf.json (noise "
@@ -68,22 +52,25 @@ int train(const Argv& argv) {
   check_writable(out);
 
   const fs::path root = default_root();
-  const fs::path config_file = args.has("config") ? fs::path(args.str("config")) : root / "configs" / "training" / (model + ".json");
+  const fs::path config_file =
+      args.has("config") ? fs::path(args.str("config")) : root / "configs" / "training" / (model + ".json");
   TrainConfig config = read_train_config(config_file);
   const std::string family = model == "mlp" ? "mlp" : "set";
   if (config.model != family)
-    throw cli::UsageError(config_file.string() + ": model is '" + config.model + "', --model " + model + " needs '" + family + "'");
+    throw cli::UsageError(config_file.string() + ": model is '" + config.model + "', --model " + model + " needs '" +
+                          family + "'");
   if (model == "set-tf" && config.feedback_noise_std != 0)
     std::cerr << "note: " << config_file.string() << " has feedback_noise_std " << config.feedback_noise_std
               << "; set-tf is meant to be purely teacher-forced (0)\n";
   if (args.has("steps")) {
     const int steps = static_cast<int>(args.integer("steps", 1, 10'000'000));
-    config.warmup_steps = static_cast<int>(std::lround(static_cast<double>(config.warmup_steps) * steps / config.steps));
+    config.warmup_steps =
+        static_cast<int>(std::lround(static_cast<double>(config.warmup_steps) * steps / config.steps));
     config.eval_every = std::max(1, std::min(config.eval_every, steps / 8));
     config.steps = steps;
   }
-  if (args.has("threads")) config.threads = static_cast<int>(args.integer("threads", 1, 64));
-  if (args.has("seed")) config.seed = static_cast<uint64_t>(args.integer("seed", 0, 2'000'000'000));
+  if (args.has("threads")) args.read("threads", config.threads, 1, 64);
+  if (args.has("seed")) args.read("seed", config.seed, 0, 2'000'000'000);
 
   TrainRunOptions run;
   run.model = model;
@@ -100,7 +87,8 @@ int train(const Argv& argv) {
     if (quiet) return;
     if (!bar) bar = std::make_unique<ProgressBar>(true, "train " + model, p.total_steps);
     char extra[160];
-    std::snprintf(extra, sizeof extra, "loss %.4f  best val %.4f  lr %.2e", p.train_loss, p.best_val_loss, p.learning_rate);
+    std::snprintf(extra, sizeof extra, "loss %.4f  best val %.4f  lr %.2e", p.train_loss, p.best_val_loss,
+                  p.learning_rate);
     if (p.val_loss >= 0) {
       const bool tty = stderr_is_terminal();  // in a terminal, the line replaces the bar, which is redrawn below it
       std::fprintf(stderr, "%sstep %d/%d  train %.5f  val %.5f  best %.5f  lr %.2e  %s%s\n", tty ? "\r" : "", p.step,
@@ -118,9 +106,10 @@ int train(const Argv& argv) {
   std::printf("wrote %s (%.1f MB) and %s; trained on %d episodes, %lld rows\n", out.string().c_str(),
               static_cast<double>(fs::file_size(out)) / 1e6, r.loss_curve.string().c_str(), r.episodes,
               static_cast<long long>(r.rows));
-  std::printf("best validation loss %.5f at step %d (normalized MSE; start %.5f, mean predictor %.5f); %.0f sequences/s\n",
-              result.best_val_loss, result.best_step, result.initial_val_loss, result.mean_predictor_val_loss,
-              result.sequences_per_second);
+  std::printf(
+      "best validation loss %.5f at step %d (normalized MSE; start %.5f, mean predictor %.5f); %.0f sequences/s\n",
+      result.best_val_loss, result.best_step, result.initial_val_loss, result.mean_predictor_val_loss,
+      result.sequences_per_second);
   if (!r.has_test) {
     std::printf("no test split (test_fraction 0 or too few episodes): no test RMSE\n");
   } else {
@@ -130,6 +119,29 @@ int train(const Argv& argv) {
                 model == "mlp" ? "  (the MLP feeds nothing back: the same)" : "");
   }
   return 0;
+}
+
+}  // namespace
+
+cli::Command train_command() {
+  return {
+      "train",
+      "Train an estimator (set, set-tf, mlp) on datasets and write weights.",
+      "Train an estimator on datasets. Keeps the best validation checkpoint, writes the loss\n"
+      "curve as CSV and reports the test-split RMSE per target, teacher-forced and\n"
+      "autoregressive (feeding back its own outputs).",
+      {
+          {"model", "NAME",
+           "set (SET with feedback noise), set-tf (teacher-forced, paper-faithful), mlp; kf needs no training", ""},
+          {"data", "DIR[,DIR2...]", "dataset directories (from collect), concatenated", ""},
+          {"out", "FILE", "weight file to write (.safetensors); the loss curve goes beside it as .loss.csv", ""},
+          {"config", "FILE", "training config (default configs/training/<model>.json)", ""},
+          cli::threads_flag("worker threads (the weights are the same for any count; default: the config's)", ""),
+          {"steps", "N", "optimizer steps (default: the config's; warm-up and validation interval scale with it)", ""},
+          cli::seed_flag("initialization and sampling seed (default: the config's)", ""),
+          cli::quiet_flag(),
+      },
+      run_train};
 }
 
 }  // namespace set::app

@@ -8,11 +8,11 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
-#include "engine/robot/episode.h"
 #include "engine/lab/tuning/cem.h"
 #include "engine/lab/tuning/flip_objective.h"
 #include "engine/lab/tuning/kf_objective.h"
 #include "engine/lab/tuning/recover_objective.h"
+#include "engine/robot/episode.h"
 
 namespace set::app {
 
@@ -36,16 +36,19 @@ int tune_flip(const std::string& name, const CemOptions& options, int trials, co
     stddev.push_back(0.08 * (bounds[i][1] - bounds[i][0]));
   }
   FlipScore baseline = score_flip(setup, skill, start, trials, options.seed);
-  std::printf("tune %s: start plan (%s) succeeds %.0f%% (score %.3f); %d iterations x %d candidates x %d trials, %.0f N·m\n",
-              name.c_str(), from.c_str(), 100 * baseline.success_rate, baseline.score, options.iterations,
-              options.population, trials, setup.engine.robot.torque_limit);
+  std::printf(
+      "tune %s: start plan (%s) succeeds %.0f%% (score %.3f); %d iterations x %d candidates x %d trials, %.0f N·m\n",
+      name.c_str(), from.c_str(), 100 * baseline.success_rate, baseline.score, options.iterations, options.population,
+      trials, setup.engine.robot.torque_limit);
   std::fflush(stdout);
   auto plan = [&](const std::vector<double>& x) {
     FlipConfig c = start;
     set_flip_plan_vector(c, x);
     return c;
   };
-  auto objective = [&](const std::vector<double>& x, int) { return score_flip(setup, skill, plan(x), trials, options.seed).score; };
+  auto objective = [&](const std::vector<double>& x, int) {
+    return score_flip(setup, skill, plan(x), trials, options.seed).score;
+  };
   auto result = cem_maximize(x0, stddev, bounds, objective, options, [](const CemIteration& it) {
     std::printf("  iteration %3d: best %.3f, elite mean %.3f, best so far %.3f\n", it.iteration + 1, it.best,
                 it.elite_mean, it.best_so_far);
@@ -100,8 +103,9 @@ int tune_kf(const std::string& data, const CemOptions& options, const std::files
   report("tuned", tuned);
   save_kf_config(best, out,
                  "Linear KF baseline (MIT Cheetah-Software LinearKFPositionVelocityEstimator), tuned by `set-inspector "
-                 "tune --estimator kf --data " + data + " --iterations " + std::to_string(options.iterations) +
-                     " --population " + std::to_string(options.population) + " --seed " + std::to_string(options.seed) +
+                 "tune --estimator kf --data " +
+                     data + " --iterations " + std::to_string(options.iterations) + " --population " +
+                     std::to_string(options.population) + " --seed " + std::to_string(options.seed) +
                      "` on the validation episodes (cost " + std::to_string(baseline.cost) + " -> " +
                      std::to_string(tuned.cost) + ").");
   std::printf("tune kf: wrote %s\n", out.c_str());
@@ -110,39 +114,23 @@ int tune_kf(const std::string& data, const CemOptions& options, const std::files
 
 }  // namespace
 
-int tune(const Argv& argv) {
-  const std::vector<cli::Flag> flags = {
-      {"skill", "NAME", "recover | backflip | sideflip", "recover"},
-      {"iterations", "N", "CEM iterations", "12"},
-      {"population", "N", "candidates per iteration", "24"},
-      {"elites", "N", "candidates kept to refit the search distribution", "6"},
-      {"trials", "N", "episodes per candidate (recover: side, back and a pushed fall in turn; flips: running trials)", "9"},
-      {"seed", "S", "tuning seed: candidates and episodes derive from it", "1"},
-      {"threads", "N", "worker threads", "2"},
-      {"falls-only", "", "score candidates on pushed falls only", ""},
-      {"estimator", "NAME", "kf: tune the Kalman filter's noise on the validation episodes of --data instead of a skill", ""},
-      {"data", "DIR[,DIR...]", "truth-driven datasets for --estimator kf", ""},
-      {"out", "FILE", "where to write the tuned config (default: configs/skills/NAME.json; kf: configs/estimators/kf.json)", ""},
-  };
-  cli::Args args(flags, argv);
-  if (args.help()) {
-    std::cout << cli::usage("tune", "Tune a skill's keyframes offline with the cross-entropy method, truth driving\n"
-                                    "with sensor noise and randomization on; or, with --estimator kf, the Kalman\n"
-                                    "filter's noise settings on the validation episodes of datasets. Deterministic for a seed.", flags);
-    return 0;
-  }
+namespace {
+
+int run_tune(const cli::Args& args) {
   CemOptions options;
-  options.iterations = static_cast<int>(args.integer("iterations", 1, 1000));
-  options.population = static_cast<int>(args.integer("population", 2, 1000));
+  args.read("iterations", options.iterations, 1, 1000);
+  args.read("population", options.population, 2, 1000);
   options.elites = std::min(options.population, static_cast<int>(args.integer("elites", 1, 1000)));
-  options.threads = static_cast<int>(args.integer("threads", 1, 64));
-  options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
+  args.read("threads", options.threads, 1, 64);
+  args.read("seed", options.seed, 0, 1LL << 62);
   const std::string estimator = args.str("estimator");
   if (!estimator.empty()) {
     if (estimator != "kf")
-      throw cli::UsageError("--estimator '" + estimator + "': only kf is tuned here (set and mlp are trained: set-inspector train)");
+      throw cli::UsageError("--estimator '" + estimator +
+                            "': only kf is tuned here (set and mlp are trained: set-inspector train)");
     return tune_kf(args.str("data"), options,
-                   args.str("out").empty() ? default_root() / "configs/estimators/kf.json" : std::filesystem::path(args.str("out")));
+                   args.str("out").empty() ? default_root() / "configs/estimators/kf.json"
+                                           : std::filesystem::path(args.str("out")));
   }
   std::string skill = args.str("skill");
   if (skill == "jump") {
@@ -155,7 +143,7 @@ int tune(const Argv& argv) {
   const int trials = static_cast<int>(args.integer("trials", 1, 1000));
   const bool falls_only = args.on("falls-only");
   std::filesystem::path out = args.str("out").empty() ? default_root() / ("configs/skills/" + skill + ".json")
-                                                     : std::filesystem::path(args.str("out"));
+                                                      : std::filesystem::path(args.str("out"));
   if (skill != "recover") return tune_flip(skill, options, trials, out);
 
   TrialSetup setup;
@@ -189,6 +177,34 @@ int tune(const Argv& argv) {
   std::printf("tune recover: best succeeds %.0f%% in %.2f s on average (score %.3f); wrote %s\n",
               100 * final_score.success_rate, final_score.mean_time, final_score.score, out.c_str());
   return 0;
+}
+
+}  // namespace
+
+cli::Command tune_command() {
+  return {
+      "tune",
+      "Tune a skill's keyframes offline (cross-entropy method).",
+      "Tune a skill's keyframes offline with the cross-entropy method, truth driving\n"
+      "with sensor noise and randomization on; or, with --estimator kf, the Kalman\n"
+      "filter's noise settings on the validation episodes of datasets. Deterministic for a seed.",
+      {
+          {"skill", "NAME", "recover | backflip | sideflip", "recover"},
+          {"iterations", "N", "CEM iterations", "12"},
+          {"population", "N", "candidates per iteration", "24"},
+          {"elites", "N", "candidates kept to refit the search distribution", "6"},
+          {"trials", "N",
+           "episodes per candidate (recover: side, back and a pushed fall in turn; flips: running trials)", "9"},
+          cli::seed_flag("tuning seed: candidates and episodes derive from it", "1"),
+          cli::threads_flag("worker threads", "2"),
+          {"falls-only", "", "score candidates on pushed falls only", ""},
+          {"estimator", "NAME",
+           "kf: tune the Kalman filter's noise on the validation episodes of --data instead of a skill", ""},
+          {"data", "DIR[,DIR...]", "truth-driven datasets for --estimator kf", ""},
+          {"out", "FILE",
+           "where to write the tuned config (default: configs/skills/NAME.json; kf: configs/estimators/kf.json)", ""},
+      },
+      run_tune};
 }
 
 }  // namespace set::app

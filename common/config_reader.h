@@ -2,6 +2,7 @@
 // Reads JSON configs with errors that name the file, the key and the allowed range.
 // Every key must be read: unknown keys are an error (ConfigReader::finish).
 #include <array>
+#include <concepts>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -49,6 +50,21 @@ class ConfigReader {
   std::vector<std::vector<double>> number_rows(const std::string& key, double lo, double hi, size_t count);
   // [a, b] with lo <= a <= b <= hi: a range to draw from.
   std::array<double, 2> interval(const std::string& key, double lo, double hi);
+  // read(key, field, ...): the reader of the field's type, so that a loader says each key once per line.
+  void read(const std::string& key, double& out, double lo, double hi) { out = number(key, lo, hi); }
+  template <std::integral Int>
+  void read(const std::string& key, Int& out, int lo, int hi) {
+    out = static_cast<Int>(integer(key, lo, hi));
+  }
+  template <size_t N>
+  void read(const std::string& key, std::array<double, N>& out, double lo, double hi) {
+    out = numbers<N>(key, lo, hi);
+  }
+  void read(const std::string& key, std::vector<double>& out, double lo, double hi) { out = number_list(key, lo, hi); }
+  void read(const std::string& key, bool& out) { out = boolean(key); }
+  void read(const std::string& key, std::string& out, const std::vector<std::string>& allowed = {}) {
+    out = string(key, allowed);
+  }
   bool has(const std::string& key) const;
   ConfigReader child(const std::string& key);
   // Reads the object under key with read(ConfigReader&) and refuses its unknown keys.

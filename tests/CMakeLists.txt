@@ -56,6 +56,7 @@ set_test_suite(scenario set_lab)
 set_test_suite(live set_live)
 set_test_suite(lab set_lab)
 set_test_suite(web set_web)
+set_test_suite(app set_app)
 
 add_subdirectory(bench)
 

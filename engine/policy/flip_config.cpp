@@ -13,9 +13,9 @@ constexpr double kPi = 3.14159265358979;
 
 FlipGroup load_group(ConfigReader r) {
   FlipGroup g;
-  g.crouch = r.numbers<3>("crouch", -kPi, kPi);
-  g.tuck = r.numbers<3>("tuck", -kPi, kPi);
-  g.land = r.numbers<3>("land", -kPi, kPi);
+  r.read("crouch", g.crouch, -kPi, kPi);
+  r.read("tuck", g.tuck, -kPi, kPi);
+  r.read("land", g.land, -kPi, kPi);
   const std::vector<double> flat = r.number_list("torque", -100, 100);
   if (flat.size() < 6 || flat.size() % 3 != 0)
     throw ConfigError(r.file() + ": torque: needs at least two knots of (abad, hip, knee), got " +
@@ -44,28 +44,28 @@ bool tunes_abad(const FlipConfig& c) { return c.axis == 0; }
 FlipConfig load_flip_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
   FlipConfig c;
-  c.axis = r.integer("axis", 0, 1);
+  r.read("axis", c.axis, 0, 1);
   c.direction = r.number("direction", -1, 1) < 0 ? -1.0 : 1.0;
-  c.height_range = r.numbers<2>("height_range", 0.2, 1.0);
-  c.approach_speed = r.number("approach_speed", 0.0, 2.0);
-  c.step_time = r.number("step_time", 0.0, 0.5);
-  c.crouch_time = r.number("crouch_time", 0.0, 1.0);
-  c.push_time = r.number("push_time", 0.05, 1.0);
+  r.read("height_range", c.height_range, 0.2, 1.0);
+  r.read("approach_speed", c.approach_speed, 0.0, 2.0);
+  r.read("step_time", c.step_time, 0.0, 0.5);
+  r.read("crouch_time", c.crouch_time, 0.0, 1.0);
+  r.read("push_time", c.push_time, 0.05, 1.0);
   c.lead = load_group(r.child("lead"));
   c.pivot = load_group(r.child("pivot"));
   if (c.lead.torque.size() != c.pivot.torque.size())
     throw ConfigError(file.string() + ": lead.torque and pivot.torque need the same number of knots");
-  c.open_turn = r.number("open_turn", 0.0, 7.0);
-  c.open_lead_time = r.number("open_lead_time", 0.0, 1.0);
-  c.pose_kp = r.number("pose_kp", 0, 500);
-  c.pose_kd = r.number("pose_kd", 0, 50);
-  c.tuck_kp = r.number("tuck_kp", 0, 500);
-  c.tuck_kd = r.number("tuck_kd", 0, 50);
-  c.land_kp = r.number("land_kp", 0, 500);
-  c.land_kd = r.number("land_kd", 0, 50);
-  c.touchdown_height = r.number("touchdown_height", 0.05, 0.6);
-  c.max_flight_time = r.number("max_flight_time", 0.1, 3.0);
-  c.landing_time = r.number("landing_time", 0.0, 3.0);
+  r.read("open_turn", c.open_turn, 0.0, 7.0);
+  r.read("open_lead_time", c.open_lead_time, 0.0, 1.0);
+  r.read("pose_kp", c.pose_kp, 0, 500);
+  r.read("pose_kd", c.pose_kd, 0, 50);
+  r.read("tuck_kp", c.tuck_kp, 0, 500);
+  r.read("tuck_kd", c.tuck_kd, 0, 50);
+  r.read("land_kp", c.land_kp, 0, 500);
+  r.read("land_kd", c.land_kd, 0, 50);
+  r.read("touchdown_height", c.touchdown_height, 0.05, 0.6);
+  r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
+  r.read("landing_time", c.landing_time, 0.0, 3.0);
   r.finish();
   return c;
 }

@@ -13,20 +13,20 @@ namespace set {
 JumpConfig load_jump_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
   JumpConfig c;
-  c.height_range = r.numbers<2>("height_range", 0.2, 1.0);
-  c.crouch_height = r.number("crouch_height", 0.1, 0.3);
-  c.crouch_time = r.number("crouch_time", 0.0, 1.0);
-  c.push_velocity_gain = r.number("push_velocity_gain", 0.0, 500);
-  c.push_accel_max = r.number("push_accel_max", 0.0, 100);
-  c.push_timeout = r.number("push_timeout", 0.01, 2.0);
-  c.leg_extension_limit = r.number("leg_extension_limit", 0.1, 0.32);
-  c.landing_foot_height = r.number("landing_foot_height", 0.1, 0.31);
-  c.tuck_foot_height = r.number("tuck_foot_height", 0.1, 0.31);
-  c.flight_kp = r.numbers<3>("flight_kp", 0.0, 500);
-  c.flight_kd = r.numbers<3>("flight_kd", 0.0, 50);
-  c.touchdown_compression = r.number("touchdown_compression", 0.0, 0.1);
-  c.max_flight_time = r.number("max_flight_time", 0.1, 3.0);
-  c.landing_time = r.number("landing_time", 0.0, 3.0);
+  r.read("height_range", c.height_range, 0.2, 1.0);
+  r.read("crouch_height", c.crouch_height, 0.1, 0.3);
+  r.read("crouch_time", c.crouch_time, 0.0, 1.0);
+  r.read("push_velocity_gain", c.push_velocity_gain, 0.0, 500);
+  r.read("push_accel_max", c.push_accel_max, 0.0, 100);
+  r.read("push_timeout", c.push_timeout, 0.01, 2.0);
+  r.read("leg_extension_limit", c.leg_extension_limit, 0.1, 0.32);
+  r.read("landing_foot_height", c.landing_foot_height, 0.1, 0.31);
+  r.read("tuck_foot_height", c.tuck_foot_height, 0.1, 0.31);
+  r.read("flight_kp", c.flight_kp, 0.0, 500);
+  r.read("flight_kd", c.flight_kd, 0.0, 50);
+  r.read("touchdown_compression", c.touchdown_compression, 0.0, 0.1);
+  r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
+  r.read("landing_time", c.landing_time, 0.0, 3.0);
   r.finish();
   return c;
 }

@@ -15,15 +15,15 @@ std::array<double, 2> range(ConfigReader& r, const std::string& key, double lo, 
 RobotConfig load_robot_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
   RobotConfig c;
-  c.model = r.string("model");
-  c.torque_limit = r.number("torque_limit", 0.1, 100.0);
-  c.speed_full_torque = r.number("speed_full_torque", 0.0, 200.0);
-  c.speed_zero_torque = r.number("speed_zero_torque", 0.0, 200.0);
+  r.read("model", c.model);
+  r.read("torque_limit", c.torque_limit, 0.1, 100.0);
+  r.read("speed_full_torque", c.speed_full_torque, 0.0, 200.0);
+  r.read("speed_zero_torque", c.speed_zero_torque, 0.0, 200.0);
   if (c.speed_zero_torque <= c.speed_full_torque)
     r.fail("speed_zero_torque", "must exceed speed_full_torque");
-  c.stand_pose = r.numbers<3>("stand_pose", -3.2, 3.2);
-  c.default_kp = r.numbers<3>("default_kp", 0.0, 500.0);
-  c.default_kd = r.numbers<3>("default_kd", 0.0, 50.0);
+  r.read("stand_pose", c.stand_pose, -3.2, 3.2);
+  r.read("default_kp", c.default_kp, 0.0, 500.0);
+  r.read("default_kd", c.default_kd, 0.0, 50.0);
   r.finish();
   return c;
 }
@@ -31,10 +31,10 @@ RobotConfig load_robot_config(const std::filesystem::path& file) {
 SimConfig load_sim_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
   SimConfig c;
-  c.physics_hz = r.integer("physics_hz", 500, 10000);
-  c.policy_hz = r.integer("policy_hz", 10, 10000);
-  c.estimator_hz = r.integer("estimator_hz", 10, 1000);
-  c.divergence_speed = r.number("divergence_speed", 1.0, 1e6);
+  r.read("physics_hz", c.physics_hz, 500, 10000);
+  r.read("policy_hz", c.policy_hz, 10, 10000);
+  r.read("estimator_hz", c.estimator_hz, 10, 1000);
+  r.read("divergence_speed", c.divergence_speed, 1.0, 1e6);
   if (c.physics_hz % c.policy_hz) r.fail("policy_hz", "must divide physics_hz");
   if (c.policy_hz % c.estimator_hz) r.fail("estimator_hz", "must divide policy_hz");
   if (c.physics_hz / c.estimator_hz > 64) r.fail("estimator_hz", "at most 64 physics steps per estimator tick");
@@ -45,14 +45,14 @@ SimConfig load_sim_config(const std::filesystem::path& file) {
 SensorConfig load_sensor_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
   SensorConfig c;
-  c.enabled = r.boolean("enabled");
-  c.omega = r.number("omega", 0.0, 10.0);
-  c.gravity = r.number("gravity", 0.0, 1.0);
-  c.q = r.number("q", 0.0, 1.0);
-  c.qd = r.number("qd", 0.0, 50.0);
-  c.accel = r.number("accel", 0.0, 50.0);
-  c.gyro_bias_walk = r.number("gyro_bias_walk", 0.0, 1.0);
-  c.accel_bias_walk = r.number("accel_bias_walk", 0.0, 10.0);
+  r.read("enabled", c.enabled);
+  r.read("omega", c.omega, 0.0, 10.0);
+  r.read("gravity", c.gravity, 0.0, 1.0);
+  r.read("q", c.q, 0.0, 1.0);
+  r.read("qd", c.qd, 0.0, 50.0);
+  r.read("accel", c.accel, 0.0, 50.0);
+  r.read("gyro_bias_walk", c.gyro_bias_walk, 0.0, 1.0);
+  r.read("accel_bias_walk", c.accel_bias_walk, 0.0, 10.0);
   r.finish();
   return c;
 }
@@ -60,14 +60,14 @@ SensorConfig load_sensor_config(const std::filesystem::path& file) {
 RandomizationConfig load_randomization_config(const std::filesystem::path& file) {
   auto r = ConfigReader::from_file(file);
   RandomizationConfig c;
-  c.enabled = r.boolean("enabled");
+  r.read("enabled", c.enabled);
   c.friction = range(r, "friction", 0.05, 3.0);
   c.payload_mass = range(r, "payload_mass", 0.0, 5.0);
-  c.payload_com_shift = r.number("payload_com_shift", 0.0, 0.1);
+  r.read("payload_com_shift", c.payload_com_shift, 0.0, 0.1);
   c.motor_strength = range(r, "motor_strength", 0.1, 2.0);
   c.pd_gain_scale = range(r, "pd_gain_scale", 0.1, 2.0);
-  c.gyro_bias = r.number("gyro_bias", 0.0, 1.0);
-  c.accel_bias = r.number("accel_bias", 0.0, 5.0);
+  r.read("gyro_bias", c.gyro_bias, 0.0, 1.0);
+  r.read("accel_bias", c.accel_bias, 0.0, 5.0);
   r.finish();
   return c;
 }

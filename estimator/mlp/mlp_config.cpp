@@ -38,10 +38,10 @@ MlpConfig MlpConfig::from_json(const nlohmann::json& j, const std::string& where
 
 MlpConfig MlpConfig::from_reader(ConfigReader& r) {
   MlpConfig c;
-  c.history = r.integer("history", 1, 256);
-  c.width = r.integer("width", 1, 8192);
-  c.layers = r.integer("layers", 1, 16);
-  c.dropout = r.number("dropout", 0.0, 0.95);
+  r.read("history", c.history, 1, 256);
+  r.read("width", c.width, 1, 8192);
+  r.read("layers", c.layers, 1, 16);
+  r.read("dropout", c.dropout, 0.0, 0.95);
   return c;
 }
 

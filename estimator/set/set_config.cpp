@@ -42,11 +42,11 @@ SetConfig SetConfig::from_json(const nlohmann::json& j, const std::string& where
 
 SetConfig SetConfig::from_reader(ConfigReader& r) {
   SetConfig c;
-  c.d_model = r.integer("d_model", 1, 4096);
-  c.heads = r.integer("heads", 1, 4096);
-  c.blocks = r.integer("blocks", 1, 64);
-  c.context = r.integer("context", 1, 1024);
-  c.dropout = r.number("dropout", 0.0, 0.95);
+  r.read("d_model", c.d_model, 1, 4096);
+  r.read("heads", c.heads, 1, 4096);
+  r.read("blocks", c.blocks, 1, 64);
+  r.read("context", c.context, 1, 1024);
+  r.read("dropout", c.dropout, 0.0, 0.95);
   if (c.d_model % c.heads != 0) r.fail("heads", "must divide d_model (" + std::to_string(c.d_model) + ")");
   return c;
 }

@@ -11,7 +11,7 @@ class RecordCli : public ::testing::Test {
  protected:
   void SetUp() override {
     binary_ = inspector_binary();
-    if (!fs::exists(binary_)) GTEST_SKIP() << binary_ << " is not built (cmake --build builds it with the tests)";
+    ASSERT_TRUE(fs::exists(binary_)) << binary_ << " is not built (cmake --build builds it with the tests)";
     scenario_ = dir_.write("s.json", short_scenario(1.0));
   }
   ProcessResult record(const std::string& args) { return run(quoted(binary_.string()) + " record " + args); }

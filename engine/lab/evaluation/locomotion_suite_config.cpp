@@ -28,9 +28,9 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
     LocomotionSuiteConfig c;
     c.tracking = r.section("tracking", [](ConfigReader& t) {
       LocomotionSuiteConfig::Tracking x;
-      x.seconds = t.number("seconds", 0.1, 600);
-      x.settle = t.number("settle", 0, 600);
-      x.trials_per_seed = t.integer("trials_per_seed", 1, 100000);
+      t.read("seconds", x.seconds, 0.1, 600);
+      t.read("settle", x.settle, 0, 600);
+      t.read("trials_per_seed", x.trials_per_seed, 1, 100000);
       x.vx = commands(t, "vx");
       x.vy = commands(t, "vy");
       x.fast = command_of(t.numbers<3>("fast", -5, 5));
@@ -39,9 +39,9 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
     });
     c.episodes = r.section("episodes", [](ConfigReader& e) {
       LocomotionSuiteConfig::Episodes x;
-      x.seconds = e.number("seconds", 0.1, 3600);
+      e.read("seconds", x.seconds, 0.1, 3600);
       x.hold_seconds = e.interval("hold_seconds", 0.01, 600);
-      x.settle = e.number("settle", 0, 600);
+      e.read("settle", x.settle, 0, 600);
       return x;
     });
     c.pushes = r.section("pushes", [](ConfigReader& p) {
@@ -51,8 +51,8 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       x.vy = p.interval("vy", -5, 5);
       x.yaw_rate = p.interval("yaw_rate", -5, 5);
       x.at = p.interval("at", 0, 600);
-      x.duration = p.number("duration", 0.001, 10);
-      x.survive = p.number("survive", 0, 600);
+      p.read("duration", x.duration, 0.001, 10);
+      p.read("survive", x.survive, 0, 600);
       return x;
     });
     c.falls = r.section("falls", [](ConfigReader& f) {
@@ -61,21 +61,21 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       x.at = f.interval("at", 0, 600);
       x.dv = f.interval("dv", 0, 20);
       x.roll_torque = f.interval("roll_torque", 0, 500);
-      x.duration = f.number("duration", 0.001, 10);
-      x.watch = f.number("watch", 0, 600);
-      x.stand_within = f.number("stand_within", 0, 600);
+      f.read("duration", x.duration, 0.001, 10);
+      f.read("watch", x.watch, 0, 600);
+      f.read("stand_within", x.stand_within, 0, 600);
       return x;
     });
     c.bars = r.section("bars", [](ConfigReader& b) {
       LocomotionSuiteConfig::Bars x;
-      x.vx_rmse = b.number("vx_rmse", 0, 10);
-      x.vy_rmse = b.number("vy_rmse", 0, 10);
-      x.yaw_rate_rmse = b.number("yaw_rate_rmse", 0, 10);
-      x.tracking_falls = b.integer("tracking_falls", 0, 100000);
-      x.episode_falls = b.integer("episode_falls", 0, 100000);
-      x.pushes_survived = b.number("pushes_survived", 0, 1);
-      x.stood_after_falls = b.number("stood_after_falls", 0, 1);
-      x.false_resets = b.integer("false_resets", 0, 100000);
+      b.read("vx_rmse", x.vx_rmse, 0, 10);
+      b.read("vy_rmse", x.vy_rmse, 0, 10);
+      b.read("yaw_rate_rmse", x.yaw_rate_rmse, 0, 10);
+      b.read("tracking_falls", x.tracking_falls, 0, 100000);
+      b.read("episode_falls", x.episode_falls, 0, 100000);
+      b.read("pushes_survived", x.pushes_survived, 0, 1);
+      b.read("stood_after_falls", x.stood_after_falls, 0, 1);
+      b.read("false_resets", x.false_resets, 0, 100000);
       return x;
     });
     return c;

@@ -17,9 +17,9 @@ namespace fs = std::filesystem;
 PaperConfig load_paper_config(const fs::path& file) {
   ConfigReader r = ConfigReader::from_file(file);
   PaperConfig c;
-  c.trials = r.integer("trials", 1, 100000);
+  r.read("trials", c.trials, 1, 100000);
   ConfigReader s = r.child("stress");
-  c.noise_scale = s.number("noise_scale", 0, 10);
+  s.read("noise_scale", c.noise_scale, 0, 10);
   c.friction = s.interval("friction", 0.05, 3);
   c.payload_mass = s.interval("payload_mass", 0, 5);
   c.motor_strength = s.interval("motor_strength", 0.3, 1.5);

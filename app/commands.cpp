@@ -1,0 +1,10 @@
+#include "app/commands.h"
+
+namespace set::app {
+
+std::vector<cli::Command> all_commands() {
+  return {serve_command(), demo_command(),   collect_command(), train_command(),
+          eval_command(),  record_command(), tune_command()};
+}
+
+}  // namespace set::app

@@ -1,0 +1,101 @@
+// The command line: every subcommand's --help names each of its flags, and flag parsing refuses
+// what it cannot read with a message naming the flag.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <set>
+
+#include "app/cli.h"
+#include "app/commands.h"
+
+namespace set::cli {
+namespace {
+
+Command command_named(const std::string& name) {
+  for (const auto& c : app::all_commands())
+    if (c.name == name) return c;
+  throw std::runtime_error("no subcommand " + name);
+}
+
+std::string usage_error(const Command& c, const std::vector<std::string>& argv) {
+  try {
+    Args args(c.flags, argv);
+    double x = 0;
+    if (args.has("seconds")) args.read("seconds", x, 0.01, 3600);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Cli, EverySubcommandHasAUniqueNameAndAHelpTextListingEachFlag) {
+  std::set<std::string> names;
+  for (const auto& c : app::all_commands()) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name << " twice";
+    EXPECT_NE(c.run, nullptr) << c.name;
+    EXPECT_FALSE(c.summary.empty()) << c.name;
+    const std::string text = usage(c);
+    EXPECT_EQ(text.find("usage: set-inspector " + c.name), 0u) << text;
+    std::set<std::string> flags;
+    for (const auto& f : c.flags) {
+      EXPECT_TRUE(flags.insert(f.name).second) << c.name << " --" << f.name << " twice";
+      EXPECT_NE(text.find("--" + f.name), std::string::npos) << c.name << " --" << f.name;
+    }
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"serve", "demo", "collect", "train", "eval", "record", "tune"}));
+}
+
+TEST(Cli, SharedFlagsAreSpelledAlikeInEverySubcommand) {
+  for (const auto& c : app::all_commands())
+    for (const auto& f : c.flags) {
+      if (f.name == "seed") {
+        EXPECT_EQ(f.value_name, "S") << c.name;
+      } else if (f.name == "threads") {
+        EXPECT_EQ(f.value_name, "N") << c.name;
+      } else if (f.name == "quiet") {
+        EXPECT_EQ(f.help, "no progress bar") << c.name;
+      }
+    }
+}
+
+TEST(Cli, DefaultsInlineValuesAndSwitchesAreRead) {
+  const Command demo = command_named("demo");
+  Args defaults(demo.flags, {});
+  EXPECT_EQ(defaults.str("seconds"), "12");
+  Args given(demo.flags, {"--seconds=2.5", "--seed", "9"});
+  double seconds = 0;
+  uint64_t seed = 0;
+  given.read("seconds", seconds, 0.01, 3600);
+  given.read("seed", seed, 0, 1LL << 62);
+  EXPECT_EQ(seconds, 2.5);
+  EXPECT_EQ(seed, 9u);
+  EXPECT_TRUE(Args(demo.flags, {"--help"}).help());
+  Args quiet(command_named("collect").flags, {"--quiet"});
+  EXPECT_TRUE(quiet.on("quiet"));
+  EXPECT_FALSE(quiet.on("force"));
+}
+
+TEST(Cli, BadFlagsAreRefusedNamingTheFlag) {
+  const Command demo = command_named("demo");
+  EXPECT_NE(usage_error(demo, {"--bogus"}).find("unknown flag --bogus"), std::string::npos);
+  EXPECT_NE(usage_error(demo, {"--seconds"}).find("--seconds needs a value"), std::string::npos);
+  EXPECT_NE(usage_error(demo, {"--seconds", "abc"}).find("--seconds expects a number, got 'abc'"), std::string::npos);
+  EXPECT_NE(usage_error(demo, {"--seconds", "1e9"}).find("outside [0.01, 3600]"), std::string::npos);
+  EXPECT_NE(usage_error(demo, {"--seconds", "nan"}).find("expects a number"), std::string::npos);
+  EXPECT_NE(usage_error(demo, {"stray"}).find("unexpected argument 'stray'"), std::string::npos);
+  const Command collect = command_named("collect");
+  EXPECT_NE(usage_error(collect, {"--quiet=1"}).find("--quiet takes no value"), std::string::npos);
+  Args seed(demo.flags, {"--seed", "1.5"});
+  uint64_t s = 0;
+  EXPECT_THROW(seed.read("seed", s, 0, 10), UsageError);
+  EXPECT_EQ(usage_error(demo, {"--seconds", "3"}), "");
+}
+
+TEST(Cli, ListFlagsRefuseEmptyItems) {
+  EXPECT_EQ(split_list("set,kf", "--estimators"), (std::vector<std::string>{"set", "kf"}));
+  EXPECT_THROW(split_list("set,,kf", "--estimators"), UsageError);
+  EXPECT_THROW(split_list("", "--estimators"), UsageError);
+}
+
+}  // namespace
+}  // namespace set::cli
