@@ -75,11 +75,27 @@ class ConfigReader {
     c.finish();
     return value;
   }
+  // Reads the object under key into out with read(ConfigReader&, T&) and refuses its unknown keys.
+  template <typename T, typename Read>
+  void read_section(const std::string& key, T& out, Read read) {
+    ConfigReader c = child(key);
+    read(c, out);
+    c.finish();
+  }
   // Reads a whole file with read(ConfigReader&) and refuses its unknown keys.
   template <typename Read>
   static auto load(const std::filesystem::path& file, Read read) {
     ConfigReader r = from_file(file);
     auto value = read(r);
+    r.finish();
+    return value;
+  }
+  // Reads a whole file into a T with read(ConfigReader&, T&) and refuses its unknown keys.
+  template <typename T, typename Read>
+  static T load_into(const std::filesystem::path& file, Read read) {
+    ConfigReader r = from_file(file);
+    T value{};
+    read(r, value);
     r.finish();
     return value;
   }

@@ -42,39 +42,37 @@ bool tunes_abad(const FlipConfig& c) { return c.axis == 0; }
 }  // namespace
 
 FlipConfig load_flip_config(const std::filesystem::path& file) {
-  auto r = ConfigReader::from_file(file);
-  FlipConfig c;
-  r.read("axis", c.axis, 0, 1);
-  c.direction = r.number("direction", -1, 1) < 0 ? -1.0 : 1.0;
-  r.read("height_range", c.height_range, 0.2, 1.0);
-  r.read("approach_speed", c.approach_speed, 0.0, 2.0);
-  r.read("step_time", c.step_time, 0.0, 0.5);
-  r.read("crouch_time", c.crouch_time, 0.0, 1.0);
-  r.read("push_time", c.push_time, 0.05, 1.0);
-  c.lead = load_group(r.child("lead"));
-  c.pivot = load_group(r.child("pivot"));
-  if (c.lead.torque.size() != c.pivot.torque.size())
-    throw ConfigError(file.string() + ": lead.torque and pivot.torque need the same number of knots");
-  r.read("open_turn", c.open_turn, 0.0, 7.0);
-  r.read("open_lead_time", c.open_lead_time, 0.0, 1.0);
-  r.read("pose_kp", c.pose_kp, 0, 500);
-  r.read("pose_kd", c.pose_kd, 0, 50);
-  r.read("tuck_kp", c.tuck_kp, 0, 500);
-  r.read("tuck_kd", c.tuck_kd, 0, 50);
-  r.read("land_kp", c.land_kp, 0, 500);
-  r.read("land_kd", c.land_kd, 0, 50);
-  r.read("touchdown_height", c.touchdown_height, 0.05, 0.6);
-  r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
-  r.read("landing_time", c.landing_time, 0.0, 3.0);
-  r.finish();
-  return c;
+  return ConfigReader::load_into<FlipConfig>(file, [](ConfigReader& r, FlipConfig& c) {
+    r.read("axis", c.axis, 0, 1);
+    c.direction = r.number("direction", -1, 1) < 0 ? -1.0 : 1.0;
+    r.read("height_range", c.height_range, 0.2, 1.0);
+    r.read("approach_speed", c.approach_speed, 0.0, 2.0);
+    r.read("step_time", c.step_time, 0.0, 0.5);
+    r.read("crouch_time", c.crouch_time, 0.0, 1.0);
+    r.read("push_time", c.push_time, 0.05, 1.0);
+    c.lead = load_group(r.child("lead"));
+    c.pivot = load_group(r.child("pivot"));
+    if (c.lead.torque.size() != c.pivot.torque.size())
+      r.fail("pivot", "pivot.torque needs as many knots as lead.torque");
+    r.read("open_turn", c.open_turn, 0.0, 7.0);
+    r.read("open_lead_time", c.open_lead_time, 0.0, 1.0);
+    r.read("pose_kp", c.pose_kp, 0, 500);
+    r.read("pose_kd", c.pose_kd, 0, 50);
+    r.read("tuck_kp", c.tuck_kp, 0, 500);
+    r.read("tuck_kd", c.tuck_kd, 0, 50);
+    r.read("land_kp", c.land_kp, 0, 500);
+    r.read("land_kd", c.land_kd, 0, 50);
+    r.read("touchdown_height", c.touchdown_height, 0.05, 0.6);
+    r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
+    r.read("landing_time", c.landing_time, 0.0, 3.0);
+  });
 }
 
 void save_flip_config(const FlipConfig& c, const std::filesystem::path& file) {
   nlohmann::ordered_json j;
-  j["_comment"] =
-      "Running flip plan; tuned by: set-inspector tune --skill " + std::string(c.axis == 1 ? "backflip" : "sideflip") +
-      " (README). Legs: (abad outward +, hip, knee), rad or N·m; lead = legs that rise with the turn.";
+  j["_comment"] = "Running flip plan; tuned by: set-inspector tune --skill " +
+                  std::string(c.axis == 1 ? "backflip" : "sideflip") +
+                  " (README). Legs: (abad outward +, hip, knee), rad or N·m; lead = legs that rise with the turn.";
   j["axis"] = c.axis;
   j["direction"] = c.direction;
   j["height_range"] = c.height_range;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "common/config_reader.h"
@@ -12,7 +11,8 @@ namespace set {
 
 std::vector<double> RecoverConfig::to_vector() const {
   std::vector<double> v;
-  for (const auto* pose : {&push_reach, &push_snap, &other_reach, &other_snap}) v.insert(v.end(), pose->begin(), pose->end());
+  for (const auto* pose : {&push_reach, &push_snap, &other_reach, &other_snap})
+    v.insert(v.end(), pose->begin(), pose->end());
   v.insert(v.end(), {reach_time, snap_ramp, snap_hold, push_low_side ? 1.0 : -1.0});
   return v;
 }
@@ -37,37 +37,37 @@ std::vector<std::array<double, 2>> RecoverConfig::bounds() {
 }
 
 RecoverConfig load_recover_config(const std::filesystem::path& file) {
-  auto r = ConfigReader::from_file(file);
-  RecoverConfig c;
-  r.read("fold_pose", c.fold_pose, -3.2, 3.2);
-  r.read("fold_time", c.fold_time, 0.05, 5);
-  r.read("still_rate", c.still_rate, 0, 50);
-  r.read("still_time", c.still_time, 0, 5);
-  r.read("hold_max", c.hold_max, 0, 5);
-  r.read("push_reach", c.push_reach, -3.2, 3.2);
-  r.read("push_snap", c.push_snap, -3.2, 3.2);
-  r.read("other_reach", c.other_reach, -3.2, 3.2);
-  r.read("other_snap", c.other_snap, -3.2, 3.2);
-  r.read("reach_time", c.reach_time, 0.01, 5);
-  r.read("snap_ramp", c.snap_ramp, 0.01, 5);
-  r.read("snap_hold", c.snap_hold, 0.01, 5);
-  r.read("settle_time", c.settle_time, 0.01, 5);
-  r.read("push_low_side", c.push_low_side);
-  r.read("stuck_roll", c.stuck_roll, 0, 3.2);
-  r.read("catch_overshoot", c.catch_overshoot);
-  r.read("catch_roll", c.catch_roll, 0, 3.2);
-  r.read("catch_rate", c.catch_rate, 0, 50);
-  r.read("catch_pose", c.catch_pose, -3.2, 3.2);
-  r.read("stand_up_cos", c.stand_up_cos, -1, 1);
-  r.read("kp", c.kp, 0, 500);
-  r.read("kd", c.kd, 0, 50);
-  r.finish();
-  return c;
+  return ConfigReader::load_into<RecoverConfig>(file, [](ConfigReader& r, RecoverConfig& c) {
+    r.read("fold_pose", c.fold_pose, -3.2, 3.2);
+    r.read("fold_time", c.fold_time, 0.05, 5);
+    r.read("still_rate", c.still_rate, 0, 50);
+    r.read("still_time", c.still_time, 0, 5);
+    r.read("hold_max", c.hold_max, 0, 5);
+    r.read("push_reach", c.push_reach, -3.2, 3.2);
+    r.read("push_snap", c.push_snap, -3.2, 3.2);
+    r.read("other_reach", c.other_reach, -3.2, 3.2);
+    r.read("other_snap", c.other_snap, -3.2, 3.2);
+    r.read("reach_time", c.reach_time, 0.01, 5);
+    r.read("snap_ramp", c.snap_ramp, 0.01, 5);
+    r.read("snap_hold", c.snap_hold, 0.01, 5);
+    r.read("settle_time", c.settle_time, 0.01, 5);
+    r.read("push_low_side", c.push_low_side);
+    r.read("stuck_roll", c.stuck_roll, 0, 3.2);
+    r.read("catch_overshoot", c.catch_overshoot);
+    r.read("catch_roll", c.catch_roll, 0, 3.2);
+    r.read("catch_rate", c.catch_rate, 0, 50);
+    r.read("catch_pose", c.catch_pose, -3.2, 3.2);
+    r.read("stand_up_cos", c.stand_up_cos, -1, 1);
+    r.read("kp", c.kp, 0, 500);
+    r.read("kd", c.kd, 0, 50);
+  });
 }
 
 void save_recover_config(const RecoverConfig& c, const std::filesystem::path& file) {
   nlohmann::ordered_json j;
-  j["_comment"] = "Reset-policy keyframes; tuned by: set-inspector tune --skill recover (README). Poses: abad (outward +), hip, knee in rad.";
+  j["_comment"] =
+      "Reset-policy keyframes; tuned by: set-inspector tune --skill recover (README). Poses: abad (outward +), hip, "
+      "knee in rad.";
   j["fold_pose"] = c.fold_pose;
   j["fold_time"] = c.fold_time;
   j["still_rate"] = c.still_rate;

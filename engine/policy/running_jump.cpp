@@ -5,30 +5,28 @@
 
 #include "common/config_reader.h"
 #include "common/gravity.h"
-#include "estimator/kinematics.h"
 #include "engine/policy/stance_targets.h"
+#include "estimator/kinematics.h"
 
 namespace set {
 
 JumpConfig load_jump_config(const std::filesystem::path& file) {
-  auto r = ConfigReader::from_file(file);
-  JumpConfig c;
-  r.read("height_range", c.height_range, 0.2, 1.0);
-  r.read("crouch_height", c.crouch_height, 0.1, 0.3);
-  r.read("crouch_time", c.crouch_time, 0.0, 1.0);
-  r.read("push_velocity_gain", c.push_velocity_gain, 0.0, 500);
-  r.read("push_accel_max", c.push_accel_max, 0.0, 100);
-  r.read("push_timeout", c.push_timeout, 0.01, 2.0);
-  r.read("leg_extension_limit", c.leg_extension_limit, 0.1, 0.32);
-  r.read("landing_foot_height", c.landing_foot_height, 0.1, 0.31);
-  r.read("tuck_foot_height", c.tuck_foot_height, 0.1, 0.31);
-  r.read("flight_kp", c.flight_kp, 0.0, 500);
-  r.read("flight_kd", c.flight_kd, 0.0, 50);
-  r.read("touchdown_compression", c.touchdown_compression, 0.0, 0.1);
-  r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
-  r.read("landing_time", c.landing_time, 0.0, 3.0);
-  r.finish();
-  return c;
+  return ConfigReader::load_into<JumpConfig>(file, [](ConfigReader& r, JumpConfig& c) {
+    r.read("height_range", c.height_range, 0.2, 1.0);
+    r.read("crouch_height", c.crouch_height, 0.1, 0.3);
+    r.read("crouch_time", c.crouch_time, 0.0, 1.0);
+    r.read("push_velocity_gain", c.push_velocity_gain, 0.0, 500);
+    r.read("push_accel_max", c.push_accel_max, 0.0, 100);
+    r.read("push_timeout", c.push_timeout, 0.01, 2.0);
+    r.read("leg_extension_limit", c.leg_extension_limit, 0.1, 0.32);
+    r.read("landing_foot_height", c.landing_foot_height, 0.1, 0.31);
+    r.read("tuck_foot_height", c.tuck_foot_height, 0.1, 0.31);
+    r.read("flight_kp", c.flight_kp, 0.0, 500);
+    r.read("flight_kd", c.flight_kd, 0.0, 50);
+    r.read("touchdown_compression", c.touchdown_compression, 0.0, 0.1);
+    r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
+    r.read("landing_time", c.landing_time, 0.0, 3.0);
+  });
 }
 
 RunningJump::RunningJump(const PolicyConfig& policy, const JumpConfig& config)
@@ -36,11 +34,16 @@ RunningJump::RunningJump(const PolicyConfig& policy, const JumpConfig& config)
 
 const char* RunningJump::phase_name() const {
   switch (phase_) {
-    case Phase::Crouch: return "crouch";
-    case Phase::Push: return "push";
-    case Phase::Flight: return "flight";
-    case Phase::Land: return "land";
-    case Phase::Done: return "done";
+    case Phase::Crouch:
+      return "crouch";
+    case Phase::Push:
+      return "push";
+    case Phase::Flight:
+      return "flight";
+    case Phase::Land:
+      return "land";
+    case Phase::Done:
+      return "done";
   }
   return "?";
 }
@@ -101,8 +104,8 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
         predicted_flight_ = (vz + std::sqrt(vz * vz + 2 * kGravityAcceleration * drop)) / kGravityAcceleration;
         begin(Phase::Flight, now_);
       }
-      target.vertical_accel = std::clamp(config_.push_velocity_gain * (needed - view.vertical_velocity), 0.0,
-                                         config_.push_accel_max);
+      target.vertical_accel =
+          std::clamp(config_.push_velocity_gain * (needed - view.vertical_velocity), 0.0, config_.push_accel_max);
       return stance(view, target, push_legs_);
     }
     case Phase::Flight: {
@@ -114,8 +117,8 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
       // touchdown, so they meet the ground at rest.
       // The sweep takes the last sweep_time of the flight; before it the feet wait ahead.
       const double remaining = std::max(0.0, predicted_flight_ - t), sweep_time = 0.06;
-      const Eigen::Vector3d sweep = remaining > 0 ? Eigen::Vector3d(-run_velocity_.x(), -run_velocity_.y(), 0)
-                                                  : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d sweep =
+          remaining > 0 ? Eigen::Vector3d(-run_velocity_.x(), -run_velocity_.y(), 0) : Eigen::Vector3d::Zero();
       for (int leg = 0; leg < kNumLegs; ++leg) {
         Eigen::Vector3d foot = landing_foot(leg);
         foot.head<2>() -= sweep.head<2>() * std::min(remaining, sweep_time);

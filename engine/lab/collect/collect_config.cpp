@@ -5,8 +5,7 @@
 namespace set {
 
 CollectConfig load_collect_config(const std::filesystem::path& file) {
-  return ConfigReader::load(file, [](ConfigReader& r) {
-    CollectConfig c;
+  return ConfigReader::load_into<CollectConfig>(file, [](ConfigReader& r, CollectConfig& c) {
     r.section("defaults", [&c](ConfigReader& d) {
       d.read("seconds", c.default_seconds, 0.1, 3600);
       c.default_stand_up = d.string("start", {"stand_up", "locomotion"}) == "stand_up";
@@ -36,7 +35,6 @@ CollectConfig load_collect_config(const std::filesystem::path& file) {
       f.read("min_seconds", c.flip_segment_min, 0, 600);
       return 0;
     });
-    return c;
   });
 }
 

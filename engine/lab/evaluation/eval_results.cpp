@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "common/provenance.h"
-#include "engine/robot/estimator_factory.h"
 #include "engine/lab/evaluation/wilson.h"
+#include "engine/robot/estimator_factory.h"
 #include "estimator/io/safetensors.h"
 
 namespace set {

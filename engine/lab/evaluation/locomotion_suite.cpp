@@ -126,7 +126,8 @@ std::string format_locomotion_table(const LocomotionSuiteConfig& config,
   const std::string vx_row = text("vx tracking RMSE, |v| ≤ %.1f (median / worst command)", vx_max),
                     fast_row = text("vx tracking RMSE at vx = %.1f", config.tracking.fast.vx),
                     episodes_row = text("falls in randomized %g s episodes", config.episodes.seconds),
-                    pushes_row = text("pushes survived (%.1f m/s fwd/back, %.1f m/s sideways)", push_forward, push_sideways),
+                    pushes_row =
+                        text("pushes survived (%.1f m/s fwd/back, %.1f m/s sideways)", push_forward, push_sideways),
                     stood_row = text("of those: reset triggered / stood within %g s", config.falls.stand_within);
   const std::string tracking_falls_bar = std::to_string(bars.tracking_falls),
                     episode_falls_bar = std::to_string(bars.episode_falls),
@@ -173,9 +174,8 @@ std::string format_locomotion_table(const LocomotionSuiteConfig& config,
   row(stood_row, stood_bar, [&](const LocomotionSuiteResult& r) {
     return std::to_string(r.resets_triggered) + " / " + std::to_string(r.stood_within_8s);
   });
-  row("false reset triggers in the randomized episodes", false_resets_bar, [&](const LocomotionSuiteResult& r) {
-    return std::to_string(r.false_resets);
-  });
+  row("false reset triggers in the randomized episodes", false_resets_bar,
+      [&](const LocomotionSuiteResult& r) { return std::to_string(r.false_resets); });
   return out.str();
 }
 

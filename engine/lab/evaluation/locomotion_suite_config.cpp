@@ -24,10 +24,8 @@ std::vector<Command> commands(ConfigReader& r, const std::string& key) {
 }  // namespace
 
 LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& file) {
-  return ConfigReader::load(file, [](ConfigReader& r) {
-    LocomotionSuiteConfig c;
-    c.tracking = r.section("tracking", [](ConfigReader& t) {
-      LocomotionSuiteConfig::Tracking x;
+  return ConfigReader::load_into<LocomotionSuiteConfig>(file, [](ConfigReader& r, LocomotionSuiteConfig& c) {
+    r.read_section("tracking", c.tracking, [](ConfigReader& t, LocomotionSuiteConfig::Tracking& x) {
       t.read("seconds", x.seconds, 0.1, 600);
       t.read("settle", x.settle, 0, 600);
       t.read("trials_per_seed", x.trials_per_seed, 1, 100000);
@@ -35,17 +33,13 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       x.vy = commands(t, "vy");
       x.fast = command_of(t.numbers<3>("fast", -5, 5));
       x.yaw_rate = commands(t, "yaw_rate");
-      return x;
     });
-    c.episodes = r.section("episodes", [](ConfigReader& e) {
-      LocomotionSuiteConfig::Episodes x;
+    r.read_section("episodes", c.episodes, [](ConfigReader& e, LocomotionSuiteConfig::Episodes& x) {
       e.read("seconds", x.seconds, 0.1, 3600);
       x.hold_seconds = e.interval("hold_seconds", 0.01, 600);
       e.read("settle", x.settle, 0, 600);
-      return x;
     });
-    c.pushes = r.section("pushes", [](ConfigReader& p) {
-      LocomotionSuiteConfig::Pushes x;
+    r.read_section("pushes", c.pushes, [](ConfigReader& p, LocomotionSuiteConfig::Pushes& x) {
       x.dv = p.number_rows<3>("dv", -10, 10);
       x.vx = p.interval("vx", -5, 5);
       x.vy = p.interval("vy", -5, 5);
@@ -53,10 +47,8 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       x.at = p.interval("at", 0, 600);
       p.read("duration", x.duration, 0.001, 10);
       p.read("survive", x.survive, 0, 600);
-      return x;
     });
-    c.falls = r.section("falls", [](ConfigReader& f) {
-      LocomotionSuiteConfig::Falls x;
+    r.read_section("falls", c.falls, [](ConfigReader& f, LocomotionSuiteConfig::Falls& x) {
       x.vx = f.interval("vx", -5, 5);
       x.at = f.interval("at", 0, 600);
       x.dv = f.interval("dv", 0, 20);
@@ -64,10 +56,8 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       f.read("duration", x.duration, 0.001, 10);
       f.read("watch", x.watch, 0, 600);
       f.read("stand_within", x.stand_within, 0, 600);
-      return x;
     });
-    c.bars = r.section("bars", [](ConfigReader& b) {
-      LocomotionSuiteConfig::Bars x;
+    r.read_section("bars", c.bars, [](ConfigReader& b, LocomotionSuiteConfig::Bars& x) {
       b.read("vx_rmse", x.vx_rmse, 0, 10);
       b.read("vy_rmse", x.vy_rmse, 0, 10);
       b.read("yaw_rate_rmse", x.yaw_rate_rmse, 0, 10);
@@ -76,9 +66,7 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       b.read("pushes_survived", x.pushes_survived, 0, 1);
       b.read("stood_after_falls", x.stood_after_falls, 0, 1);
       b.read("false_resets", x.false_resets, 0, 100000);
-      return x;
     });
-    return c;
   });
 }
 

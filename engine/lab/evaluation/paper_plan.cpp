@@ -9,11 +9,8 @@ namespace set {
 namespace fs = std::filesystem;
 
 const std::vector<DriverRow>& paper_drivers() {
-  static const std::vector<DriverRow> rows = {{"SET (ours)", "set"},
-                                              {"MLP", "mlp"},
-                                              {"KF", "kf"},
-                                              {"w/o Estimator", "none"},
-                                              {"Ground-true", "truth"}};
+  static const std::vector<DriverRow> rows = {
+      {"SET (ours)", "set"}, {"MLP", "mlp"}, {"KF", "kf"}, {"w/o Estimator", "none"}, {"Ground-true", "truth"}};
   return rows;
 }
 

@@ -66,7 +66,9 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       << " s. Every number below is computed from `trials.jsonl` (one record per trial); `results.json` holds the "
          "same runs. RMSE: h in m, velocities in m/s; ticks after a fall are left out and the fall counted.\n\n";
   out << "Estimators: SET = `" << resolved(plan, "set") << "`, MLP = `" << resolved(plan, "mlp") << "`, set-tf = `"
-      << resolved(plan, "set-tf") << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune --estimator kf`).\n\n";
+      << resolved(plan, "set-tf")
+      << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune "
+         "--estimator kf`).\n\n";
   if (!plan.notes.empty()) {
     out << "Notes:\n\n";
     for (const auto& note : plan.notes) out << "- " << note << "\n";
@@ -81,8 +83,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   for (const auto& d : paper_drivers()) {
     const std::string name = resolved(plan, d.kind);
     if (const RunResult* run = find_run(result, "walk", "nominal", name))
-      out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls), format_v(run->tracking_rmse[0]),
-                  format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2])});
+      out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls),
+                  format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2])});
     else
       out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", ""});
   }
@@ -103,8 +105,10 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
     }
   }
   const std::vector<std::array<std::string, 3>> ablation_rows = {
-      {"SET-1e4", "set:walk-1e4", "no weights: train `set` on a tenth of the walk data into assets/weights/set-walk-1e4.safetensors"},
-      {"SET-H1", "set:walk-h1", "no weights: train `set` with context H = 1 into assets/weights/set-walk-h1.safetensors"}};
+      {"SET-1e4", "set:walk-1e4",
+       "no weights: train `set` on a tenth of the walk data into assets/weights/set-walk-1e4.safetensors"},
+      {"SET-H1", "set:walk-h1",
+       "no weights: train `set` with context H = 1 into assets/weights/set-walk-h1.safetensors"}};
   for (const auto& [label, name, why] : ablation_rows) {
     if (walk_truth && walk_truth->shadow_rmse.count(name)) {
       auto t = targets_of(walk_truth->shadow_rmse.at(name));
@@ -145,19 +149,19 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   // Fig. 4.
   out << "\n## Fig. 4: cross-transfer (shadow RMSE, truth driving)\n\n";
   out << "Estimators trained on a task (rows) applied to a task (columns). The paper's grid is trained on jump, "
-         "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra row.\n\n";
-  out << header({"trained on", "applied to", "SET h", "SET vx", "SET vy", "SET vz", "MLP h", "MLP vx", "MLP vy", "MLP vz",
-                 "SET better"});
+         "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra "
+         "row.\n\n";
+  out << header({"trained on", "applied to", "SET h", "SET vx", "SET vy", "SET vz", "MLP h", "MLP vx", "MLP vy",
+                 "MLP vz", "SET better"});
   for (size_t r = 0; r < cross.trained_on.size(); ++r)
     for (size_t a = 0; a < cross.applied_to.size(); ++a) {
       const CrossCell& cl = cross.cells[r][a];
       if (!cl.set_ok || !cl.mlp_ok) {
-        std::string why = cl.why == "no weights"
-                              ? "no weights (train `set` and `mlp` with `set-inspector train --data <" +
-                                    cross.trained_on[r] + " dataset>`)"
-                              : cl.why == "skill not built" ? "not available: the policy has no " +
-                                                                    cross.applied_to[a] + " skill yet"
-                                                            : cl.why;
+        std::string why =
+            cl.why == "no weights" ? "no weights (train `set` and `mlp` with `set-inspector train --data <" +
+                                         cross.trained_on[r] + " dataset>`)"
+            : cl.why == "skill not built" ? "not available: the policy has no " + cross.applied_to[a] + " skill yet"
+                                          : cl.why;
         out << row({cross.trained_on[r], cross.applied_to[a], why});
         continue;
       }
@@ -200,7 +204,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       }
       measured.push_back({d.label, run});
       out << row({task, d.label, name, std::to_string(run->trials),
-                  std::to_string(run->successes) + " / " + std::to_string(run->attempts), fmt("%.2f", run->success_rate),
+                  std::to_string(run->successes) + " / " + std::to_string(run->attempts),
+                  fmt("%.2f", run->success_rate),
                   "[" + fmt("%.2f", run->success_ci[0]) + ", " + fmt("%.2f", run->success_ci[1]) + "]",
                   std::to_string(run->falls)});
     }
@@ -210,10 +215,11 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
           separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first);
   }
   out << "\nReset (`configs/scenarios/reset.json`: running, then a shove that knocks the robot over): missed "
-         "triggers = falls without a reset-policy trigger within 2 s; false triggers = triggers with the true trunk CoM "
+         "triggers = falls without a reset-policy trigger within 2 s; false triggers = triggers with the true trunk "
+         "CoM "
          "above h*_walk; stand-ups = back in Locomotion, upright, within 8 s of the fall.\n\n";
-  out << header({"driver", "estimator", "trials", "falls", "stand-ups", "reset success", "missed triggers",
-                 "false triggers"});
+  out << header(
+      {"driver", "estimator", "trials", "falls", "stand-ups", "reset success", "missed triggers", "false triggers"});
   for (const auto& d : paper_drivers()) {
     const std::string name = resolved(plan, d.kind);
     const RunResult* run = find_run(result, "reset", "stress", name);
@@ -225,8 +231,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                 run->reset_success_rate ? fmt("%.2f", *run->reset_success_rate) : "no falls",
                 std::to_string(run->missed_resets), std::to_string(run->false_resets)});
   }
-  out << "\nDifferences claimed (intervals separate): "
-      << (separations.empty() ? std::string("none at this N.") : "") << "\n";
+  out << "\nDifferences claimed (intervals separate): " << (separations.empty() ? std::string("none at this N.") : "")
+      << "\n";
   for (const auto& s : separations) out << "- " << s << "\n";
 
   // Leak check.
@@ -234,7 +240,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "The jump bit (cmd[4] of o) clears when ĥ reaches the target, so it carries information about h. The check "
          "compares SET's skill-window h error with a SET trained without the cmd inputs.\n\n";
   out << "Both are trained on the same jump data with the same recipe (`set:jump` and `set:jump-nocmd`, the latter "
-         "with `drop_command_inputs`: o's 5 cmd inputs are 0 for the model); shadow RMSE on the truth-driven running-jump "
+         "with `drop_command_inputs`: o's 5 cmd inputs are 0 for the model); shadow RMSE on the truth-driven "
+         "running-jump "
          "run, the task they were trained for.\n\n";
   out << header({"task", "SET", "window h (full inputs)", "SET without cmd", "window h (without cmd inputs)",
                  "whole h (full)", "whole h (without cmd)"});
@@ -247,8 +254,9 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
     auto window_h = [&](const std::string& name, const std::string& missing) {
       return window.count(name) ? format_h(window.at(name)[0]) : missing;
     };
-    std::vector<std::string> cells = {"jump", full, window_h(full, "no weights"), blind,
-                                      window_h(blind, "no weights (train with a config holding \"drop_command_inputs\": true)")};
+    std::vector<std::string> cells = {
+        "jump", full, window_h(full, "no weights"), blind,
+        window_h(blind, "no weights (train with a config holding \"drop_command_inputs\": true)")};
     if (window.count(full) && window.count(blind))
       for (const auto& name : {full, blind}) cells.push_back(format_h(jump_truth->shadow_rmse.at(name)[0]));
     out << row(cells);

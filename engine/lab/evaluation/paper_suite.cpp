@@ -4,11 +4,11 @@
 #include <fstream>
 
 #include "common/config_reader.h"
-#include "engine/robot/estimator_factory.h"
 #include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/paper_report.h"
 #include "engine/lab/evaluation/plots.h"
 #include "engine/lab/evaluation/trials.h"
+#include "engine/robot/estimator_factory.h"
 
 namespace set {
 
@@ -117,19 +117,20 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
   nlohmann::json unavailable = nlohmann::json::array();
   for (const auto& p : plan.runs)
     if (!p.unavailable.empty())
-      unavailable.push_back({{"task", p.spec.task}, {"driver", p.spec.driver}, {"condition", p.spec.condition},
-                             {"why", p.unavailable}});
+      unavailable.push_back(
+          {{"task", p.spec.task}, {"driver", p.spec.driver}, {"condition", p.spec.condition}, {"why", p.unavailable}});
   nlohmann::json results = {{"format", "set-inspector results 1"},
                             {"suite", "paper"},
                             {"seed", options.seed},
                             {"trials", result.trials},
                             {"threads", options.threads},
                             {"wall_seconds", result.seconds},
-                            {"stress", {{"noise_scale", paper.noise_scale},
-                                        {"friction", paper.friction},
-                                        {"payload_mass", paper.payload_mass},
-                                        {"motor_strength", paper.motor_strength},
-                                        {"pd_gain_scale", paper.pd_gain_scale}}},
+                            {"stress",
+                             {{"noise_scale", paper.noise_scale},
+                              {"friction", paper.friction},
+                              {"payload_mass", paper.payload_mass},
+                              {"motor_strength", paper.motor_strength},
+                              {"pd_gain_scale", paper.pd_gain_scale}}},
                             {"estimators", result.resolved},
                             {"notes", result.notes},
                             {"unavailable", unavailable},

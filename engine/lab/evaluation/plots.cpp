@@ -21,7 +21,7 @@ struct Colour {
   double r, g, b;
 };
 Colour palette(size_t i) {
-  static const Colour colours[] = {{0.12, 0.47, 0.71}, {1.0, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
+  static const Colour colours[] = {{0.12, 0.47, 0.71}, {1.0, 0.50, 0.05},  {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
                                    {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
                                    {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
   return colours[i % (sizeof colours / sizeof colours[0])];
@@ -70,8 +70,8 @@ std::string number(double v) {
 
 // A plot area with data ranges; maps data to pixels and draws its frame and end labels.
 struct Panel {
-  double x, y, w, h;           // pixels
-  double x0, x1, y0, y1;       // data
+  double x, y, w, h;      // pixels
+  double x0, x1, y0, y1;  // data
   double px(double v) const { return x + (v - x0) / (x1 - x0) * w; }
   double py(double v) const { return y + h - (v - y0) / (y1 - y0) * h; }
   void frame(Canvas& c, const std::string& label) const {
@@ -183,17 +183,24 @@ void plot_trace(const fs::path& file, const Trace& trace, const std::string& tit
     return;
   }
   for (int k = 0; k < 4; ++k) {
-    Panel p{70, top + k * (panel_h + gap) + 8.0, width - 90.0, static_cast<double>(panel_h), trace.time.front(),
-            std::max(trace.time.back(), trace.time.front() + 1e-3), 1e9, -1e9};
+    Panel p{70,
+            top + k * (panel_h + gap) + 8.0,
+            width - 90.0,
+            static_cast<double>(panel_h),
+            trace.time.front(),
+            std::max(trace.time.back(), trace.time.front() + 1e-3),
+            1e9,
+            -1e9};
     for (size_t i = 0; i < trace.time.size(); ++i) {
       p.y0 = std::min(p.y0, trace.truth[i][k]), p.y1 = std::max(p.y1, trace.truth[i][k]);
-      for (size_t e : shown) p.y0 = std::min(p.y0, trace.estimates[i][e][k]), p.y1 = std::max(p.y1, trace.estimates[i][e][k]);
+      for (size_t e : shown)
+        p.y0 = std::min(p.y0, trace.estimates[i][e][k]), p.y1 = std::max(p.y1, trace.estimates[i][e][k]);
     }
     widen(p.y0, p.y1);
     for (size_t i = 0; i + 1 < trace.time.size(); ++i)
       if (trace.in_window[i] || trace.fallen[i]) {
-        cairo_set_source_rgba(c.cr(), trace.fallen[i] ? 0.9 : 1.0, trace.fallen[i] ? 0.9 : 0.93, trace.fallen[i] ? 0.9 : 0.7,
-                              1);
+        cairo_set_source_rgba(c.cr(), trace.fallen[i] ? 0.9 : 1.0, trace.fallen[i] ? 0.9 : 0.93,
+                              trace.fallen[i] ? 0.9 : 0.7, 1);
         cairo_rectangle(c.cr(), p.px(trace.time[i]), p.y, p.px(trace.time[i + 1]) - p.px(trace.time[i]) + 0.5, p.h);
         cairo_fill(c.cr());
       }
@@ -241,14 +248,21 @@ void plot_error_histograms(const fs::path& file, const std::vector<TrialLog>& lo
   legend(c, 20, top - 12, entries);
   for (int k = 0; k < 4; ++k) {
     const double limit = names.empty() ? 1 : sums[names[0]][k].limit;
-    Panel p{70.0 + (k % 2) * (panel_w + 30), top + (k / 2) * (panel_h + 40.0), static_cast<double>(panel_w),
-            static_cast<double>(panel_h), -limit, limit, 0, 1e-9};
+    Panel p{70.0 + (k % 2) * (panel_w + 30),
+            top + (k / 2) * (panel_h + 40.0),
+            static_cast<double>(panel_w),
+            static_cast<double>(panel_h),
+            -limit,
+            limit,
+            0,
+            1e-9};
     std::vector<std::array<double, ErrorHistogram::kBins>> fractions;
     for (const auto& n : names) {
       std::array<double, ErrorHistogram::kBins> f{};
       int64_t total = 0;
       for (auto v : sums[n][k].counts) total += v;
-      for (int b = 0; b < ErrorHistogram::kBins; ++b) f[b] = total ? static_cast<double>(sums[n][k].counts[b]) / total : 0;
+      for (int b = 0; b < ErrorHistogram::kBins; ++b)
+        f[b] = total ? static_cast<double>(sums[n][k].counts[b]) / total : 0;
       for (double v : f) p.y1 = std::max(p.y1, v * 1.05);
       fractions.push_back(f);
     }
@@ -324,9 +338,10 @@ void plot_cross_transfer(const fs::path& file, const CrossTransfer& cross) {
     }
   }
   char text[200];
-  std::snprintf(text, sizeof text,
-                "SET beats MLP in %d of %d compared paper cells (paper: 32 of 48); walk row: %d of %d. Red: SET better.",
-                cross.set_beats_mlp, cross.paper_cells_compared, cross.walk_set_beats_mlp, cross.walk_cells_compared);
+  std::snprintf(
+      text, sizeof text,
+      "SET beats MLP in %d of %d compared paper cells (paper: 32 of 48); walk row: %d of %d. Red: SET better.",
+      cross.set_beats_mlp, cross.paper_cells_compared, cross.walk_set_beats_mlp, cross.walk_cells_compared);
   c.text(20, top + rows * cell + 40, text, 12);
   c.save(file);
 }

@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "common/random.h"
-#include "engine/robot/estimator_factory.h"
-#include "engine/scenario/scenario_template.h"
 #include "engine/lab/evaluation/skill_trials.h"
 #include "engine/lab/evaluation/teacher_forced.h"
 #include "engine/lab/evaluation/tracking_meter.h"
 #include "engine/lab/evaluation/trials.h"
+#include "engine/robot/estimator_factory.h"
+#include "engine/scenario/scenario_template.h"
 
 namespace set {
 
@@ -49,8 +49,9 @@ std::vector<Scenario> trial_scenarios(const ScenarioRunSpec& spec) {
     scripts.push_back(trial_scenario(spec.scenario, spec.source, spec.policy.command_range, spec.seed, i));
     check_skills(scripts.back(), [&policy](Skill s) { return policy.skill_available(s); });
     if (!scripts.back().event_estimators().empty())
-        throw ScenarioError(spec.source + ": estimator events have no place in an evaluation (each run has "
-                                                 "one driver, from --estimators)");
+      throw ScenarioError(spec.source +
+                          ": estimator events have no place in an evaluation (each run has "
+                          "one driver, from --estimators)");
   }
   return scripts;
 }
@@ -134,16 +135,17 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
     const bool in_skill = state == StateId::Skill;
     bool in_window = false;
     for (auto& w : watches) {
-      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows.window_if_no_touchdown) w.started = true;
+      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows.window_if_no_touchdown)
+        w.started = true;
       w.turn.update(sim, w.started && in_skill && !w.decided);  // through the landing too
-      if (w.started && w.landed_at < 0 &&
-          (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
+      if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
         w.landed_at = t;
       in_window |= w.open(t, windows);
       if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + windows.success_hold) {
         w.decided = true;
-        log.skill_successes += !log.fell && skill_succeeded(rules.skill_success, w.skill, state == StateId::Locomotion,
-                                                            w.turn.rotation(), wrap_angle(trunk_yaw(sim) - w.yaw_before));
+        log.skill_successes +=
+            !log.fell && skill_succeeded(rules.skill_success, w.skill, state == StateId::Locomotion, w.turn.rotation(),
+                                         wrap_angle(trunk_yaw(sim) - w.yaw_before));
       }
     }
     // A fall is lying on the ground (FallRule, as in the fall-recovery trials): a flip or a

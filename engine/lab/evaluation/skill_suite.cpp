@@ -25,10 +25,12 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
   std::vector<FailedFlipResult> failed(skill == Skill::Jump ? 0 : trials);
   done = 0;
   parallel_for(static_cast<int>(failed.size()), threads, [&](int i) {
-    failed[i] = run_failed_flip_trial(setup, skill, derive_seed(std::string("eval-failed-") + skill_name(skill), seed, i));
+    failed[i] =
+        run_failed_flip_trial(setup, skill, derive_seed(std::string("eval-failed-") + skill_name(skill), seed, i));
     std::lock_guard<std::mutex> lock(mutex);
     if (progress)
-      std::fprintf(stderr, "\r%s failed on purpose (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done, trials);
+      std::fprintf(stderr, "\r%s failed on purpose (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done,
+                   trials);
   });
   if (progress && !failed.empty()) std::fprintf(stderr, "\n");
   const SkillSuiteConfig& config = skill_suite_config(setup.engine.root);
@@ -75,11 +77,12 @@ std::string format_skill_table(const SkillSuiteConfig& config, const std::vector
   bool any_flip = false;
   for (const auto& r : results) any_flip = any_flip || r.failed_trials > 0;
   if (!any_flip) return out.str();
-  std::snprintf(line, sizeof line,
-                "\nDeliberately failed flips (a torque against the turn early in flight):\n\n"
-                "| skill | driver | pushed flips that fell | stood within %g s | Wilson 95 %% | reset triggers in the air |\n"
-                "| --- | --- | --- | --- | --- | --- |\n",
-                config.failed_flip.stand_within);
+  std::snprintf(
+      line, sizeof line,
+      "\nDeliberately failed flips (a torque against the turn early in flight):\n\n"
+      "| skill | driver | pushed flips that fell | stood within %g s | Wilson 95 %% | reset triggers in the air |\n"
+      "| --- | --- | --- | --- | --- | --- |\n",
+      config.failed_flip.stand_within);
   out << line;
   for (const auto& r : results) {
     if (r.failed_trials == 0) continue;

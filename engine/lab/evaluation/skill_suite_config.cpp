@@ -6,24 +6,20 @@
 namespace set {
 
 SkillSuiteConfig load_skill_suite_config(const std::filesystem::path& file) {
-  return ConfigReader::load(file, [](ConfigReader& r) {
-    SkillSuiteConfig c;
+  return ConfigReader::load_into<SkillSuiteConfig>(file, [](ConfigReader& r, SkillSuiteConfig& c) {
     c.run_speed = r.interval("run_speed", -5, 5);
     c.request_at = r.interval("request_at", 0, 600);
     r.read("watch", c.watch, 0, 600);
     r.read("after_landing", c.after_landing, 0, 600);
-    c.failed_flip = r.section("failed_flip", [](ConfigReader& f) {
-      SkillSuiteConfig::FailedFlip x;
+    r.read_section("failed_flip", c.failed_flip, [](ConfigReader& f, SkillSuiteConfig::FailedFlip& x) {
       x.push_delay = f.interval("push_delay", 0, 10);
       f.read("duration", x.duration, 0.001, 10);
       x.counter_torque = f.interval("counter_torque", 0, 500);
       x.side_force = f.interval("side_force", 0, 5000);
       f.read("watch", x.watch, 0, 600);
       f.read("stand_within", x.stand_within, 0, 600);
-      return x;
     });
     c.apex_error_bar = r.section("bars", [](ConfigReader& b) { return b.number("apex_error", 0, 1); });
-    return c;
   });
 }
 

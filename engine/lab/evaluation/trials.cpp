@@ -21,7 +21,8 @@ std::unique_ptr<Episode> make_episode(const TrialSetup& setup) {
 }
 
 int stride_window(const TrialSetup& setup) {
-  return std::max(1, static_cast<int>(std::lround(setup.policy.locomotion.gait_period * setup.engine.sim.estimator_hz)));
+  return std::max(1,
+                  static_cast<int>(std::lround(setup.policy.locomotion.gait_period * setup.engine.sim.estimator_hz)));
 }
 
 }  // namespace
