@@ -16,14 +16,12 @@ namespace set::app {
 namespace {
 
 int run_collect(const cli::Args& args) {
-  CollectSetup setup;
-  setup.root = default_root();
-  CollectOptions options = collect_options(setup.root);  // the design and the defaults of configs/collect.json
+  const std::filesystem::path root = default_root();
+  CollectOptions options = collect_options(root);  // the design and the defaults of configs/collect.json
   options.task = args.str("task");
   if (!is_task_name(options.task))
     throw cli::UsageError("unknown --task '" + options.task + "' (" + join(task_names()) + ")");
-  setup.engine = load_engine_config(setup.root);
-  setup.policy = policy_config_for(setup.engine);
+  const CollectSetup setup = load_collect_setup(root);
   TaskSelection tasks;
   try {
     tasks = select_tasks(options.task, policy_skills(setup.policy));

@@ -146,9 +146,7 @@ int run_eval(const cli::Args& args) {
       cli::split_list(args.has("estimators") ? args.str("estimators") : "truth,none", "--estimators");
   for (const auto& name : names)
     if (name != "truth" && name != "none") throw cli::UsageError("unknown estimator '" + name + "' (truth, none)");
-  TrialSetup setup;
-  setup.engine = load_engine_config(root);
-  setup.policy = policy_config_for(setup.engine);
+  TrialSetup setup = load_trial_setup(root);
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;
     const Policy policy(setup.policy);  // which skills the configs give it

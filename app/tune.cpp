@@ -21,9 +21,7 @@ namespace {
 // A flip's plan, tuned from the shipped file (or, where none exists yet, the file --out names).
 int tune_flip(const std::string& name, const CemOptions& options, int trials, const std::filesystem::path& out) {
   const Skill skill = name == "backflip" ? Skill::Backflip : Skill::Sideflip;
-  TrialSetup setup;
-  setup.engine = load_engine_config(default_root());
-  setup.policy = policy_config_for(setup.engine);
+  const TrialSetup setup = load_trial_setup(default_root());
   const std::filesystem::path shipped = default_root() / ("configs/skills/" + name + ".json");
   const std::filesystem::path from = std::filesystem::exists(shipped) ? shipped : out;
   if (!std::filesystem::exists(from))
@@ -146,9 +144,7 @@ int run_tune(const cli::Args& args) {
                                                       : std::filesystem::path(args.str("out"));
   if (skill != "recover") return tune_flip(skill, options, trials, out);
 
-  TrialSetup setup;
-  setup.engine = load_engine_config(default_root());
-  setup.policy = policy_config_for(setup.engine);
+  const TrialSetup setup = load_trial_setup(default_root());
   RecoverConfig start = setup.policy.recover;
   auto bounds = RecoverConfig::bounds();
   std::vector<double> stddev;

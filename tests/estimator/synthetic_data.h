@@ -5,6 +5,7 @@
 
 #include "common/random.h"
 #include "estimator/dataset.h"
+#include "estimator/train/train_config.h"
 
 namespace set::test {
 
@@ -27,6 +28,32 @@ inline Dataset synthetic_dataset(int episodes, int length, uint64_t seed) {
     }
   }
   return d;
+}
+
+// A model and a run small enough for a unit test: SET of 2 blocks, d_model 16, 2 heads, context 4;
+// an MLP of 2 layers of 32 over 3 observations; 5 steps of 16 windows on one thread.
+inline TrainConfig tiny_train_config(const std::string& model) {
+  TrainConfig c;
+  c.model = model;
+  c.set.d_model = 16;
+  c.set.heads = 2;
+  c.set.blocks = 2;
+  c.set.context = 4;
+  c.mlp.history = 3;
+  c.mlp.width = 32;
+  c.mlp.layers = 2;
+  c.steps = 5;
+  c.batch_size = 16;
+  c.chunk_size = 8;
+  c.threads = 1;
+  c.learning_rate = 3e-3;
+  c.min_learning_rate = 3e-4;
+  c.warmup_steps = 2;
+  c.eval_every = 1;
+  c.val_windows = 50;
+  c.val_fraction = 0.2;
+  c.test_fraction = 0.1;
+  return c;
 }
 
 }  // namespace set::test

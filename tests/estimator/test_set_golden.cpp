@@ -101,28 +101,9 @@ std::vector<Observation> synthetic_ticks(int ticks, uint64_t seed) {
 void add_privileged(Golden& g, const Privileged& p) { g.add_all(p.as_array()); }
 
 TrainConfig tiny_training(const std::string& model) {
-  TrainConfig c;
-  c.model = model;
-  c.set.d_model = 16;
-  c.set.heads = 2;
-  c.set.blocks = 2;
-  c.set.context = 4;
+  TrainConfig c = test::tiny_train_config(model);
   c.set.dropout = 0.1;
-  c.mlp.history = 3;
-  c.mlp.width = 32;
-  c.mlp.layers = 2;
   c.mlp.dropout = 0.1;
-  c.steps = 5;
-  c.batch_size = 16;
-  c.chunk_size = 8;
-  c.threads = 1;
-  c.learning_rate = 3e-3;
-  c.min_learning_rate = 3e-4;
-  c.warmup_steps = 2;
-  c.eval_every = 1;
-  c.val_windows = 50;
-  c.val_fraction = 0.2;
-  c.test_fraction = 0.1;
   c.feedback_noise_std = 0.1;
   return c;
 }

@@ -16,25 +16,15 @@ using namespace set;
 namespace {
 
 TrainConfig tiny_set_config() {
-  TrainConfig c;
-  c.model = "set";
-  c.set.d_model = 16;
-  c.set.heads = 2;
-  c.set.blocks = 2;
-  c.set.context = 4;
+  TrainConfig c = test::tiny_train_config("set");
   c.set.dropout = 0.0;
   c.steps = 1000;
   c.batch_size = 32;
-  c.chunk_size = 8;
   c.threads = 2;
-  c.learning_rate = 3e-3;
-  c.min_learning_rate = 3e-4;
   c.warmup_steps = 30;
   c.adamw.weight_decay = 0.01;
   c.eval_every = 50;
   c.val_windows = 400;
-  c.val_fraction = 0.2;
-  c.test_fraction = 0.1;
   return c;
 }
 

@@ -16,6 +16,7 @@
 #include "engine/lab/collect/train_run.h"
 #include "engine/lab/collect/training_data.h"
 #include "estimator/io/npy.h"
+#include "tests/estimator/synthetic_data.h"
 #include "estimator/io/safetensors.h"
 #include "estimator/mlp/mlp_inference.h"
 #include "estimator/set/set_inference.h"
@@ -27,11 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 CollectSetup default_setup() {
-  CollectSetup s;
-  s.root = project_root();
-  s.engine = load_engine_config(s.root);  // noise and randomization on, as collect uses them
-  s.policy = policy_config_for(s.engine);
-  return s;
+  return load_collect_setup(project_root());
 }
 
 CollectOptions tiny_options(int episodes = 3, double seconds = 2.0) {
@@ -521,19 +518,12 @@ TEST(TrainRun, WritesScoredWeightsWithProvenanceAndALossCurve) {
     o.data = {dir};
     o.out = out;
     o.root = project_root();
-    o.config.model = model;
-    o.config.set.d_model = 16;
-    o.config.set.heads = 2;
+    o.config = test::tiny_train_config(model);
     o.config.set.blocks = 1;
-    o.config.set.context = 4;
-    o.config.mlp.history = 2;
-    o.config.mlp.width = 16;
     o.config.steps = 3;
     o.config.batch_size = 8;
     o.config.chunk_size = 4;
-    o.config.threads = 1;
     o.config.warmup_steps = 1;
-    o.config.eval_every = 1;
     o.config.val_windows = 16;
     std::vector<std::string> warnings;
     o.warn = [&](const std::string& w) { warnings.push_back(w); };

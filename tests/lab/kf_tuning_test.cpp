@@ -19,10 +19,7 @@ namespace fs = std::filesystem;
 
 const KfTuningData& walk_data() {
   static const KfTuningData* data = [] {
-    CollectSetup s;
-    s.root = project_root();
-    s.engine = load_engine_config(s.root);
-    s.policy = policy_config_for(s.engine);
+    const CollectSetup s = load_collect_setup(project_root());
     CollectOptions o = collect_options(s.root);
     o.episodes = 6;
     o.seconds = 3.0;

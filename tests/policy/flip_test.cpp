@@ -21,10 +21,7 @@ namespace set {
 namespace {
 
 TrialSetup shipped_setup() {
-  TrialSetup setup;
-  setup.engine = load_engine_config(project_root());
-  setup.policy = policy_config_for(setup.engine);
-  return setup;
+  return load_trial_setup(project_root());
 }
 
 // The phases a flip goes through from a run, in order of first appearance.

@@ -10,10 +10,7 @@ namespace set {
 
 namespace {
 TrialSetup truth_setup() {
-  TrialSetup s;
-  s.engine = load_engine_config(project_root());
-  s.policy = policy_config_for(s.engine);
-  return s;
+  return load_trial_setup(project_root());
 }
 }  // namespace
 

@@ -10,11 +10,7 @@ namespace set {
 
 namespace {
 TrialSetup setup(const std::string& estimator = "truth") {
-  TrialSetup s;
-  s.engine = load_engine_config(project_root());
-  s.policy = policy_config_for(s.engine);
-  s.estimator = estimator;
-  return s;
+  return load_trial_setup(project_root(), estimator);
 }
 Command command(double vx, double vy, double yaw_rate) {
   Command c;

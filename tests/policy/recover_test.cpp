@@ -17,10 +17,7 @@ namespace set {
 namespace {
 
 TrialSetup setup() {
-  TrialSetup s;
-  s.engine = load_engine_config(project_root());
-  s.policy = policy_config_for(s.engine);
-  return s;
+  return load_trial_setup(project_root());
 }
 
 // A robot lying still, rolled by roll (rad, + = right side down), legs folded.

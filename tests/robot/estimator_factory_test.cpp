@@ -218,11 +218,7 @@ TEST_F(FactoryTest, AddEstimatorsWiresBuiltinsAndLearnedOnesInOrder) {
 namespace {
 
 CollectSetup shipped_setup() {
-  CollectSetup setup;
-  setup.root = project_root();
-  setup.engine = load_engine_config(setup.root);
-  setup.policy = policy_config_for(setup.engine);
-  return setup;
+  return load_collect_setup(project_root());
 }
 
 }  // namespace

@@ -17,6 +17,14 @@
 
 namespace set {
 
+CollectSetup load_collect_setup(const std::filesystem::path& root) {
+  CollectSetup setup;
+  setup.root = root;
+  setup.engine = load_engine_config(root);
+  setup.policy = policy_config_for(setup.engine);
+  return setup;
+}
+
 namespace fs = std::filesystem;
 
 namespace {

@@ -81,6 +81,8 @@ struct CollectSetup {
   PolicyConfig policy;
   std::filesystem::path root;  // for the estimator factory (weights of a learned driver)
 };
+// The shipped configs under root (noise and randomization on, as collect uses them).
+CollectSetup load_collect_setup(const std::filesystem::path& root);
 
 // Called once per episode after the estimators are added and before the reset: tests add
 // shadow estimators here to see what the estimators see.

@@ -11,6 +11,14 @@
 
 namespace set {
 
+TrialSetup load_trial_setup(const std::filesystem::path& root, const std::string& estimator) {
+  TrialSetup setup;
+  setup.engine = load_engine_config(root);
+  setup.policy = policy_config_for(setup.engine);
+  setup.estimator = estimator;
+  return setup;
+}
+
 namespace {
 
 std::unique_ptr<Episode> make_episode(const TrialSetup& setup) {

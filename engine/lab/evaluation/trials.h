@@ -2,6 +2,7 @@
 // Policy I acceptance trials (issue "Policy I"): velocity and yaw tracking, randomized episodes,
 // pushes, falls and the reset policy. Truth is read here for metrics only, never by the policy.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ struct TrialSetup {
   PolicyConfig policy;
   std::string estimator = "truth";  // the driver: truth | none
 };
+// The shipped configs under root (noise and randomization as configured), with estimator driving.
+TrialSetup load_trial_setup(const std::filesystem::path& root, const std::string& estimator = "truth");
 
 struct TrackingResult {
   double rmse_vx = 0, rmse_vy = 0, rmse_yaw = 0;  // stride-averaged, after the first second
