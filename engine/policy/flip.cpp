@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "common/gravity.h"
-#include "estimator/kinematics.h"
 #include "engine/policy/stance_targets.h"
+#include "estimator/kinematics.h"
 
 namespace set {
 
@@ -15,18 +15,11 @@ double outward(int leg) { return is_left(leg) ? 1.0 : -1.0; }
 }  // namespace
 
 Flip::Flip(const PolicyConfig& policy, const FlipConfig& config)
-    : policy_(policy), config_(config), balance_(policy.locomotion, policy.mass) {}
+    : SkillState(0.45), policy_(policy), config_(config), balance_(policy.locomotion, policy.mass) {}
 
 const char* Flip::phase_name() const {
-  switch (phase_) {
-    case Phase::Step: return "step";
-    case Phase::Crouch: return "crouch";
-    case Phase::Push: return "push";
-    case Phase::Flight: return "flight";
-    case Phase::Land: return "land";
-    case Phase::Done: return "done";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"step", "crouch", "push", "flight", "land", "done"};  // in Phase order
+  return kNames[static_cast<int>(phase_)];
 }
 
 void Flip::begin(Phase phase, double now) {
@@ -35,10 +28,9 @@ void Flip::begin(Phase phase, double now) {
 }
 
 void Flip::enter(const RobotView& view) {
-  run_velocity_ = {view.velocity.x(), view.velocity.y(), 0};
-  jump_signal_ = true;
+  start(view);
   opened_ = false;
-  heading_change_ = turned_ = 0;
+  turned_ = 0;
   begin(Phase::Step, 0);
 }
 
@@ -86,14 +78,15 @@ JointTargets Flip::step(const RobotView& view, double progress) const {
   target.height = view.height;
   std::array<Eigen::Vector3d, kNumLegs> held = view.foot;
   const auto& loco = policy_.locomotion;
-  JointTargets t = stance_targets(balance_, view, target, planted_, held, loco.stance_kd, loco.swing_kp, loco.swing_kd);
+  JointTargets t =
+      stance_targets(balance_, view, target, push_legs_, held, loco.stance_kd, loco.swing_kp, loco.swing_kd);
   double ground = 0;
   int planted = 0;
   for (int leg = 0; leg < kNumLegs; ++leg)
-    if (planted_[leg]) ground += view.foot[leg].z(), ++planted;
+    if (push_legs_[leg]) ground += view.foot[leg].z(), ++planted;
   ground = planted > 0 ? ground / planted : -policy_.stand.h_walk;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    if (planted_[leg]) continue;
+    if (push_legs_[leg]) continue;
     const Eigen::Vector3d hip = hip_position(leg);
     const double lift = progress < 0.6 ? 0.05 : -0.01;
     Eigen::Vector3d foot(hip.x() + run_velocity_.x() * config_.step_time,
@@ -156,7 +149,7 @@ std::optional<StateId> Flip::next(const PolicyTick&) const {
 std::array<double, kNumLegs> Flip::stance_phase() const {
   std::array<double, kNumLegs> p{};
   for (int leg = 0; leg < kNumLegs; ++leg)
-    p[leg] = phase_ == Phase::Flight || (phase_ == Phase::Step && !planted_[leg]) ? -1.0 : 0.5;
+    p[leg] = phase_ == Phase::Flight || (phase_ == Phase::Step && !push_legs_[leg]) ? -1.0 : 0.5;
   return p;
 }
 

@@ -21,14 +21,10 @@ class Flip : public SkillState {
   std::optional<StateId> next(const PolicyTick& tick) const override;
   std::array<double, kNumLegs> stance_phase() const override;
 
-  void set_target_height(double h) override { target_height_ = h; }
   std::array<double, 2> height_range() const override { return config_.height_range; }
-  bool jump_signal() const override { return jump_signal_; }
   bool masks_reset_trigger() const override { return phase_ < Phase::Flight; }
   std::optional<double> approach_speed() const override { return config_.approach_speed; }
-  void set_push_legs(const std::array<bool, kNumLegs>& legs) override { planted_ = legs; }
   const char* phase_name() const override;
-  double heading_change() const override { return heading_change_; }
   double turned() const { return turned_; }  // rad about the flip axis, from the gyro
 
  private:
@@ -45,11 +41,9 @@ class Flip : public SkillState {
   FlipConfig config_;
   BalanceController balance_;
   Phase phase_ = Phase::Crouch;
-  double phase_start_ = 0, target_height_ = 0.45;
-  bool jump_signal_ = false, opened_ = false;
-  double heading_change_ = 0, turned_ = 0;
-  std::array<bool, kNumLegs> planted_{true, true, true, true};  // the trot pair that touched down
-  Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();
+  double phase_start_ = 0;
+  bool opened_ = false;
+  double turned_ = 0;
 };
 
 }  // namespace set

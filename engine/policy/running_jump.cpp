@@ -30,22 +30,11 @@ JumpConfig load_jump_config(const std::filesystem::path& file) {
 }
 
 RunningJump::RunningJump(const PolicyConfig& policy, const JumpConfig& config)
-    : policy_(policy), config_(config), balance_(policy.locomotion, policy.mass) {}
+    : SkillState(0.4), policy_(policy), config_(config), balance_(policy.locomotion, policy.mass) {}
 
 const char* RunningJump::phase_name() const {
-  switch (phase_) {
-    case Phase::Crouch:
-      return "crouch";
-    case Phase::Push:
-      return "push";
-    case Phase::Flight:
-      return "flight";
-    case Phase::Land:
-      return "land";
-    case Phase::Done:
-      return "done";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"crouch", "push", "flight", "land", "done"};  // in Phase order
+  return kNames[static_cast<int>(phase_)];
 }
 
 void RunningJump::begin(Phase phase, double now) {
@@ -54,9 +43,7 @@ void RunningJump::begin(Phase phase, double now) {
 }
 
 void RunningJump::enter(const RobotView& view) {
-  run_velocity_ = {view.velocity.x(), view.velocity.y(), 0};
-  jump_signal_ = true;
-  heading_change_ = 0;
+  start(view);
   begin(Phase::Crouch, 0);
 }
 

@@ -8,7 +8,6 @@
 
 namespace set {
 
-
 class RunningJump : public SkillState {
  public:
   RunningJump(const PolicyConfig& policy, const JumpConfig& config);
@@ -17,15 +16,10 @@ class RunningJump : public SkillState {
   std::optional<StateId> next(const PolicyTick& tick) const override;
   std::array<double, kNumLegs> stance_phase() const override;
 
-  void set_target_height(double h) override { target_height_ = h; }
   std::array<double, 2> height_range() const override { return config_.height_range; }
-  // The trot pair that has just touched down pushes; the other pair swings to the landing pose.
-  void set_push_legs(const std::array<bool, kNumLegs>& legs) override { push_legs_ = legs; }
-  bool jump_signal() const override { return jump_signal_; }
   bool masks_reset_trigger() const override { return phase_ == Phase::Crouch || phase_ == Phase::Push; }
   const char* phase_name() const override;
   bool landed() const { return phase_ == Phase::Land || phase_ == Phase::Done; }
-  double heading_change() const override { return heading_change_; }
 
  private:
   enum class Phase { Crouch, Push, Flight, Land, Done };
@@ -37,12 +31,8 @@ class RunningJump : public SkillState {
   JumpConfig config_;
   BalanceController balance_;
   Phase phase_ = Phase::Crouch;
-  double phase_start_ = 0, target_height_ = 0.4, now_ = 0;
-  bool jump_signal_ = false;
-  double heading_change_ = 0;
+  double phase_start_ = 0, now_ = 0;
   double predicted_flight_ = 0;  // s, from take-off to touchdown, from the estimates
-  std::array<bool, kNumLegs> push_legs_{true, true, true, true};
-  Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();  // kept through the jump
 };
 
 }  // namespace set

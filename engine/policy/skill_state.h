@@ -12,19 +12,34 @@ class SkillState : public FsmState {
  public:
   StateId id() const override { return StateId::Skill; }
   // The requested trunk-CoM apex (m), checked against height_range() before.
-  virtual void set_target_height(double h) = 0;
+  void set_target_height(double h) { target_height_ = h; }
   virtual std::array<double, 2> height_range() const = 0;
   // The trot pair that has just touched down (some skills push with it alone).
-  virtual void set_push_legs(const std::array<bool, kNumLegs>& legs) { (void)legs; }
+  void set_push_legs(const std::array<bool, kNumLegs>& legs) { push_legs_ = legs; }
   // cmd[4] of o while the skill runs (DESIGN.md: cleared at ĥ ≥ target, touchdown or 1 s).
-  virtual bool jump_signal() const = 0;
+  bool jump_signal() const { return jump_signal_; }
   // While pushing off the ground the trunk tilts on purpose: the reset trigger is held off.
   virtual bool masks_reset_trigger() const = 0;
   virtual const char* phase_name() const = 0;
   // Locomotion slows to this speed (m/s) before the skill starts; nullopt: starts at any speed.
   virtual std::optional<double> approach_speed() const { return std::nullopt; }
   // Yaw turned since the request, from the gyro: Locomotion turns it back after landing.
-  virtual double heading_change() const = 0;
+  double heading_change() const { return heading_change_; }
+
+ protected:
+  explicit SkillState(double target_height) : target_height_(target_height) {}
+  // On entering: the run's velocity is kept, the jump signal raised, the heading count zeroed.
+  void start(const RobotView& view) {
+    run_velocity_ = {view.velocity.x(), view.velocity.y(), 0};
+    jump_signal_ = true;
+    heading_change_ = 0;
+  }
+
+  double target_height_;  // m
+  bool jump_signal_ = false;
+  double heading_change_ = 0;  // rad
+  std::array<bool, kNumLegs> push_legs_{true, true, true, true};
+  Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();  // m/s, at entry, kept through the skill
 };
 
 }  // namespace set
