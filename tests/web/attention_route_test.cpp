@@ -46,9 +46,9 @@ TEST(AttentionRoute, GivesEachBlockAndHeadADistributionOverTheContextWindow) {
   httplib::Client c("127.0.0.1", live.port);
   c.set_read_timeout(10, 0);
   nlohmann::json j;
-  for (auto give_up = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < give_up;
-       std::this_thread::sleep_for(50ms)) {
-    auto r = c.Get("/api/attention");
+  const auto give_up = std::chrono::steady_clock::now() + 30s;
+  for (uint64_t seq = 0; std::chrono::steady_clock::now() < give_up; seq = live.session->wait_samples(seq, 100ms)) {
+    auto r = c.Get("/api/attention");  // after each telemetry row the sim writes
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 200) << r->body;
     j = nlohmann::json::parse(r->body);

@@ -11,12 +11,46 @@
 #include <httplib.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <functional>
+#include <mutex>
 #include <thread>
 
 namespace set::web::test {
 
 using namespace std::chrono_literals;
+
+// A count that threads raise and a test waits on, without polling.
+class CountLatch {
+ public:
+  void add() {
+    {
+      std::lock_guard lock(mutex_);
+      ++count_;
+    }
+    changed_.notify_all();
+  }
+  // True once the count reaches n; false after limit.
+  bool wait_for(int n, std::chrono::milliseconds limit) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, limit, [&] { return count_ >= n; });
+  }
+  int count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  int count_ = 0;
+};
+
+// An HTTP answer with a JSON body (a null body when the request failed).
+struct Answer {
+  int status = 0;
+  nlohmann::json body;
+};
 
 struct Live {
   std::unique_ptr<session::Session> session;
@@ -61,15 +95,38 @@ struct Live {
     c.set_connection_timeout(5, 0);
     return c;
   }
-  nlohmann::json wait_state() const {
-    auto c = client();
-    for (auto give_up = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < give_up;
-         std::this_thread::sleep_for(20ms)) {
-      auto r = c.Get("/api/state");
-      if (r && r->status == 200) return nlohmann::json::parse(r->body);
+  // Checks done() after each telemetry row the sim writes (Session::wait_samples): true once it
+  // holds, false when limit passes first.
+  bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds limit) const {
+    const auto give_up = std::chrono::steady_clock::now() + limit;
+    for (uint64_t seq = 0; !done();) {
+      if (std::chrono::steady_clock::now() >= give_up) return false;
+      seq = session->wait_samples(seq, 100ms);
     }
-    ADD_FAILURE() << "/api/state never answered 200";
-    return {};
+    return true;
+  }
+  bool wait_scenario_time(double t, std::chrono::milliseconds limit = 60s) const {
+    return wait_for([&] { return session->status().scenario_time >= t; }, limit);
+  }
+  Answer post(const std::string& path, const std::string& body) const {
+    auto c = client();
+    auto r = c.Post(path.c_str(), body, "application/json");
+    if (!r) return {};
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << path;
+    return {r->status, nlohmann::json::parse(r->body, nullptr, false)};
+  }
+  // GET path's JSON body when it answers 200, else null.
+  nlohmann::json get_json(const std::string& path) const {
+    auto c = client();
+    auto r = c.Get(path.c_str());
+    return r && r->status == 200 ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json{};
+  }
+  // /api/state once it answers 200 (from the sim's first telemetry row on).
+  nlohmann::json wait_state() const {
+    nlohmann::json state;
+    if (!wait_for([&] { return !(state = get_json("/api/state")).is_null(); }, 30s))
+      ADD_FAILURE() << "/api/state never answered 200";
+    return state;
   }
 };
 

@@ -10,41 +10,18 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
+using test::Answer;
 using test::Live;
 using video::test::TempDir;
 
-struct Answer {
-  int status = 0;
-  json body;
-};
+json state(const Live& live) { return live.get_json("/api/state"); }
 
-Answer post(const Live& live, const std::string& path, const std::string& body) {
-  auto c = live.client();
-  auto r = c.Post(path.c_str(), body, "application/json");
-  if (!r) return {};
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << path;
-  return {r->status, json::parse(r->body, nullptr, false)};
-}
-
-json state(const Live& live) {
-  auto c = live.client();
-  auto r = c.Get("/api/state");
-  return r && r->status == 200 ? json::parse(r->body) : json{};
-}
-
-void wait_scenario_time(const Live& live, double t) {
-  for (auto give_up = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < give_up;
-       std::this_thread::sleep_for(20ms))
-    if (live.session->status().scenario_time >= t) return;
-  ADD_FAILURE() << "the sim did not reach t = " << t;
-}
+Answer post(const Live& live, const std::string& path, const std::string& body) { return live.post(path, body); }
 
 // Under load the encoder may start after the sim has moved on: wait for recorded frames too.
 void wait_recorded(const Live& live, double seconds) {
-  for (auto give_up = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < give_up;
-       std::this_thread::sleep_for(20ms))
-    if (state(live)["recording"].value("duration", 0.0) >= seconds) return;
-  ADD_FAILURE() << "the recording did not reach " << seconds << " s";
+  if (!live.wait_for([&] { return state(live)["recording"].value("duration", 0.0) >= seconds; }, 30s))
+    ADD_FAILURE() << "the recording did not reach " << seconds << " s";
 }
 
 TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
@@ -65,7 +42,7 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   EXPECT_EQ(again.status, 409);
   EXPECT_NE(again.body["error"].get<std::string>().find("already recording"), std::string::npos);
 
-  wait_scenario_time(live, t_start + 1.5);  // nobody watches the stream: the recording alone keeps frames coming
+  EXPECT_TRUE(live.wait_scenario_time(t_start + 1.5));  // nobody watches the stream: the recording alone keeps frames coming
   double t_stop = live.session->status().scenario_time;
   Answer stopped = post(live, "/api/record", R"({"action": "stop"})");
   ASSERT_EQ(stopped.status, 200) << stopped.body.dump();
@@ -103,7 +80,7 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
 
   // A second recording: a new number, served from now on; the folder given keeps both.
   ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
-  wait_scenario_time(live, t_stop + 0.6);
+  EXPECT_TRUE(live.wait_scenario_time(t_stop + 0.6));
   wait_recorded(live, 0.1);
   Answer second = post(live, "/api/record", R"({"action": "stop"})");
   ASSERT_EQ(second.status, 200) << second.body.dump();
@@ -124,7 +101,7 @@ TEST(RecordRoute, TheTemporaryFolderKeepsOnlyTheLastRecordingAndGoesWithTheServe
     for (int k = 0; k < 2; ++k) {
       double t0 = live.session->status().scenario_time;
       ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
-      wait_scenario_time(live, t0 + 0.4);
+      EXPECT_TRUE(live.wait_scenario_time(t0 + 0.4));
       wait_recorded(live, 0.1);
       ASSERT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 200);
     }
@@ -185,7 +162,7 @@ TEST(RecordRoute, AnEncoderThatDiesMidwayMakesStopAnswer500AndKeepsNothing) {
   live.wait_state();
   double t0 = live.session->status().scenario_time;
   ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
-  wait_scenario_time(live, t0 + 1.0);  // 30 frames of 230 kB: the fake is gone after two
+  EXPECT_TRUE(live.wait_scenario_time(t0 + 1.0));  // 30 frames of 230 kB: the fake is gone after two
   Answer a = post(live, "/api/record", R"({"action": "stop"})");
   EXPECT_EQ(a.status, 500);
   EXPECT_NE(a.body["error"].get<std::string>().find("recording failed"), std::string::npos) << a.body;

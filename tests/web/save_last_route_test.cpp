@@ -11,44 +11,20 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
+using test::Answer;
 using test::Live;
 using video::test::TempDir;
 
-struct Answer {
-  int status = 0;
-  json body;
-};
+json save_state(const Live& live) { return live.get_json("/api/state")["save_last"]; }
 
-Answer post(const Live& live, const std::string& body) {
-  auto c = live.client();
-  auto r = c.Post("/api/save_last", body, "application/json");
-  if (!r) return {};
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
-  return {r->status, json::parse(r->body, nullptr, false)};
-}
+Answer post(const Live& live, const std::string& body) { return live.post("/api/save_last", body); }
 
-json save_state(const Live& live) {
-  auto c = live.client();
-  auto r = c.Get("/api/state");
-  return r && r->status == 200 ? json::parse(r->body)["save_last"] : json{};
-}
-
-void wait_scenario_time(const Live& live, double t) {
-  for (auto give_up = std::chrono::steady_clock::now() + 60s; std::chrono::steady_clock::now() < give_up;
-       std::this_thread::sleep_for(20ms))
-    if (live.session->status().scenario_time >= t) return;
-  ADD_FAILURE() << "the sim did not reach t = " << t;
-}
-
-// Polls /api/state until no clip is being made (generous: a loaded 2-core machine renders slowly).
+// /api/state's save_last once no clip is being made (generous: a loaded 2-core machine renders slowly).
 json wait_saved(const Live& live) {
-  for (auto give_up = std::chrono::steady_clock::now() + 300s; std::chrono::steady_clock::now() < give_up;
-       std::this_thread::sleep_for(50ms)) {
-    json s = save_state(live);
-    if (s.is_object() && !s.value("busy", true)) return s;
-  }
-  ADD_FAILURE() << "the clip was never finished";
-  return {};
+  json s;
+  if (!live.wait_for([&] { return (s = save_state(live)).is_object() && !s.value("busy", true); }, 300s))
+    ADD_FAILURE() << "the clip was never finished";
+  return s;
 }
 
 json probe_download(const Live& live, const std::string& url, const fs::path& file, size_t expected_bytes) {
@@ -79,7 +55,7 @@ TEST(SaveLastRoute, MakesAnMp4OfTheLastSecondsAtTheAskedSizeForDownload) {
   EXPECT_FALSE(idle["busy"].get<bool>());
   EXPECT_DOUBLE_EQ(idle["max_seconds"].get<double>(), 20.0);
 
-  wait_scenario_time(live, 1.5);
+  ASSERT_TRUE(live.wait_scenario_time(1.5));
   Answer a = post(live, R"({"seconds": 1, "width": 160, "height": 120, "camera": "side"})");
   ASSERT_EQ(a.status, 202) << a.body.dump();
   EXPECT_EQ(a.body["frames"].get<long>(), 30);  // 1 s of the 1.5 s buffered, at 30 fps
@@ -158,7 +134,7 @@ TEST(SaveLastRoute, BadBodiesGet400NamingTheField) {
 TEST(SaveLastRoute, WithoutFfmpegAnswers503NamingTheProgram) {
   Live live(true, 16, [](ServerOptions& o) { o.ffmpeg = "set-inspector-no-such-ffmpeg"; });
   live.wait_state();
-  wait_scenario_time(live, 0.2);
+  ASSERT_TRUE(live.wait_scenario_time(0.2));
   Answer a = post(live, R"({"seconds": 1})");
   EXPECT_EQ(a.status, 503);
   EXPECT_NE(a.body.value("error", "").find("set-inspector-no-such-ffmpeg"), std::string::npos) << a.body;
@@ -188,7 +164,7 @@ TEST(SaveLastRoute, WhileOneIsBeingMadeASecondAnswers409AndTheSimRunsOn) {
     o.recording_dir = dir.path / "clips";
   });
   live.wait_state();
-  wait_scenario_time(live, 2.0);
+  ASSERT_TRUE(live.wait_scenario_time(2.0));
   Answer first = post(live, R"({"seconds": 20, "width": 320, "height": 240})");
   ASSERT_EQ(first.status, 202) << first.body.dump();
   Answer second = post(live, R"({"seconds": 5})");
@@ -205,7 +181,7 @@ TEST(SaveLastRoute, WhileOneIsBeingMadeASecondAnswers409AndTheSimRunsOn) {
 
   // The clip re-renders from the buffer: the sim keeps stepping while it is stuck on its encoder.
   const double t0 = live.session->status().scenario_time;
-  wait_scenario_time(live, t0 + 1.0);
+  EXPECT_TRUE(live.wait_scenario_time(t0 + 1.0));
   EXPECT_TRUE(save_state(live)["busy"].get<bool>());
 
   std::ofstream(gate) << "open";
@@ -224,7 +200,7 @@ TEST(SaveLastRoute, TheTemporaryFolderKeepsOnlyTheLastClipAndGoesWithTheServer) 
   {
     Live live;
     live.wait_state();
-    wait_scenario_time(live, 0.5);
+    ASSERT_TRUE(live.wait_scenario_time(0.5));
     for (int k = 0; k < 2; ++k) {
       ASSERT_EQ(post(live, R"({"seconds": 0.2, "width": 64, "height": 48})").status, 202);
       json done = wait_saved(live);

@@ -392,21 +392,26 @@ TEST(ServerLimits, TheViewerPastTheCapGets503AndTheSimKeepsRunning) {
   const int cap = 16;
   Live live(true, cap);
   live.wait_state();
-  std::atomic<bool> release{false};
-  std::atomic<int> open{0};
+  test::CountLatch open, release;
   std::vector<std::thread> viewers;
+  struct Release {  // the viewers are let go whatever happens below
+    test::CountLatch& latch;
+    std::vector<std::thread>& viewers;
+    ~Release() {
+      latch.add();
+      for (auto& v : viewers) v.join();
+    }
+  } let_go{release, viewers};
   for (int i = 0; i < cap; ++i) {
     viewers.emplace_back([&] {
-      bool counted = false;
       read_stream(live, "/video.mjpg", 60.0, [&](const char*, size_t) {
-        if (!counted) counted = true, ++open;
-        while (!release) std::this_thread::sleep_for(10ms);
+        open.add();
+        release.wait_for(1, 60s);  // holds its slot until the test is done
         return false;
       });
     });
   }
-  for (auto give_up = Clock::now() + 30s; open < cap && Clock::now() < give_up;) std::this_thread::sleep_for(20ms);
-  ASSERT_EQ(open.load(), cap);
+  ASSERT_TRUE(open.wait_for(cap, 30s)) << open.count() << " of " << cap << " viewers got a frame";
   auto c = live.client();
   auto r = c.Get("/video.mjpg");
   ASSERT_TRUE(r);
@@ -420,26 +425,27 @@ TEST(ServerLimits, TheViewerPastTheCapGets503AndTheSimKeepsRunning) {
   double t0 = json::parse(s->body)["time"].get<double>();
   for (int k = 0; k < 20; ++k) live.session->wait_pose(live.session->status().pose_seq, 10s);  // the sim moves on
   EXPECT_GT(json::parse(c.Get("/api/state")->body)["time"].get<double>(), t0);
-  release = true;
-  for (auto& v : viewers) v.join();
 }
 
 TEST(ServerStop, StopsPromptlyWithStreamsOpen) {
   auto live = std::make_unique<Live>();
   live->wait_state();
-  std::atomic<int> open{0};
+  test::CountLatch open;
   std::vector<std::thread> clients;
   for (const char* path : {"/events", "/video.mjpg", "/events", "/video.mjpg"}) {
     clients.emplace_back([&, path] {
       bool counted = false;
       read_stream(*live, path, 60.0, [&](const char*, size_t) {
-        if (!counted) counted = true, ++open;
+        if (!counted) counted = true, open.add();
         return true;
       });
     });
   }
-  for (auto give_up = Clock::now() + 30s; open < 4 && Clock::now() < give_up;) std::this_thread::sleep_for(20ms);
-  ASSERT_EQ(open.load(), 4);
+  if (!open.wait_for(4, 30s)) {
+    live->server->stop();  // ends the streams so that the clients can be joined
+    for (auto& c : clients) c.join();
+    FAIL() << open.count() << " of 4 streams opened";
+  }
   auto t0 = Clock::now();
   live->server->stop();
   double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
