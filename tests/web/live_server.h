@@ -2,6 +2,7 @@
 // A live server for the web tests: a session, a small render loop and the HTTP server on an
 // ephemeral loopback port, all stopped when it goes.
 #include "common/paths.h"
+#include "tests/live/video_support.h"
 #include "engine/live/render/render_loop.h"
 #include "engine/live/session/session.h"
 #include "web/server.h"
@@ -115,11 +116,16 @@ struct Live {
     EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << path;
     return {r->status, nlohmann::json::parse(r->body, nullptr, false)};
   }
-  // GET path's JSON body when it answers 200, else null.
-  nlohmann::json get_json(const std::string& path) const {
+  Answer get(const std::string& path) const {
     auto c = client();
     auto r = c.Get(path.c_str());
-    return r && r->status == 200 ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json{};
+    if (!r) return {};
+    return {r->status, nlohmann::json::parse(r->body, nullptr, false)};
+  }
+  // GET path's JSON body when it answers 200, else null.
+  nlohmann::json get_json(const std::string& path) const {
+    Answer a = get(path);
+    return a.status == 200 ? a.body : nlohmann::json{};
   }
   // /api/state once it answers 200 (from the sim's first telemetry row on).
   nlohmann::json wait_state() const {
@@ -129,5 +135,36 @@ struct Live {
     return state;
   }
 };
+
+// Downloads url (an MP4 the server hands out as an attachment) into file and probes it.
+inline nlohmann::json probe_download(const Live& live, const std::string& url, const std::filesystem::path& file,
+                                     size_t expected_bytes) {
+  auto c = live.client();
+  auto mp4 = c.Get(url.c_str());
+  if (!mp4 || mp4->status != 200) {
+    ADD_FAILURE() << url << " answered " << (mp4 ? mp4->status : 0);
+    return {};
+  }
+  EXPECT_EQ(mp4->get_header_value("Content-Type"), "video/mp4");
+  EXPECT_NE(mp4->get_header_value("Content-Disposition").find("attachment"), std::string::npos);
+  EXPECT_EQ(mp4->body.size(), expected_bytes);
+  std::ofstream(file, std::ios::binary) << mp4->body;
+  return set::video::test::probe(file);
+}
+
+// An H.264 yuv420p MP4 of width x height and frames frames, its index before its data
+// (+faststart: it plays while it downloads).
+inline void expect_playable_mp4(const nlohmann::json& probe, const std::filesystem::path& file, int width, int height,
+                                long frames) {
+  ASSERT_FALSE(probe.contains("error")) << probe.dump();
+  EXPECT_EQ(probe["streams"][0]["codec_name"], "h264");
+  EXPECT_EQ(probe["streams"][0]["pix_fmt"], "yuv420p");
+  EXPECT_EQ(probe["streams"][0]["width"], width);
+  EXPECT_EQ(probe["streams"][0]["height"], height);
+  EXPECT_EQ(std::stol(probe["streams"][0]["nb_read_frames"].get<std::string>()), frames);
+  auto boxes = set::video::test::mp4_boxes(file);
+  auto at = [&](const char* b) { return std::find(boxes.begin(), boxes.end(), b) - boxes.begin(); };
+  EXPECT_LT(at("moov"), at("mdat"));
+}
 
 }  // namespace set::web::test

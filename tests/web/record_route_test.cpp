@@ -28,11 +28,9 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   TempDir dir;
   Live live(true, 16, [&](ServerOptions& o) { o.recording_dir = dir.path / "recordings"; });
   live.wait_state();
-  auto c = live.client();
-  auto none = c.Get("/api/recording.mp4");
-  ASSERT_TRUE(none);
-  EXPECT_EQ(none->status, 404);
-  EXPECT_TRUE(json::parse(none->body).contains("error"));
+  const Answer none = live.get("/api/recording.mp4");  // nothing made yet
+  EXPECT_EQ(none.status, 404);
+  EXPECT_TRUE(none.body.contains("error"));
 
   Answer started = post(live, "/api/record", R"({"action": "start"})");
   ASSERT_EQ(started.status, 200) << started.body.dump();
@@ -58,25 +56,9 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   json rec = state(live)["recording"];
   EXPECT_FALSE(rec["recording"].get<bool>());
   ASSERT_TRUE(rec.contains("last"));
-  std::string url = rec["last"]["url"];
-  auto mp4 = c.Get(url.c_str());
-  ASSERT_TRUE(mp4);
-  ASSERT_EQ(mp4->status, 200);
-  EXPECT_EQ(mp4->get_header_value("Content-Type"), "video/mp4");
-  EXPECT_NE(mp4->get_header_value("Content-Disposition").find("attachment"), std::string::npos);
-  EXPECT_EQ(mp4->body.size(), rec["last"]["bytes"].get<size_t>());
-  fs::path file = dir.path / "download.mp4";
-  std::ofstream(file, std::ios::binary) << mp4->body;
-  json p = video::test::probe(file);
-  ASSERT_FALSE(p.contains("error")) << p.dump();
-  EXPECT_EQ(p["streams"][0]["codec_name"], "h264");
-  EXPECT_EQ(p["streams"][0]["pix_fmt"], "yuv420p");
-  EXPECT_EQ(p["streams"][0]["width"], 320);
-  EXPECT_EQ(p["streams"][0]["height"], 240);
-  EXPECT_EQ(std::stol(p["streams"][0]["nb_read_frames"].get<std::string>()), frames);
-  auto boxes = video::test::mp4_boxes(file);
-  auto at = [&](const char* b) { return std::find(boxes.begin(), boxes.end(), b) - boxes.begin(); };
-  EXPECT_LT(at("moov"), at("mdat"));  // +faststart: plays while it downloads
+  const fs::path file = dir.path / "download.mp4";
+  json p = test::probe_download(live, rec["last"]["url"], file, rec["last"]["bytes"].get<size_t>());
+  test::expect_playable_mp4(p, file, 320, 240, frames);
 
   // A second recording: a new number, served from now on; the folder given keeps both.
   ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
@@ -85,7 +67,7 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   Answer second = post(live, "/api/record", R"({"action": "stop"})");
   ASSERT_EQ(second.status, 200) << second.body.dump();
   EXPECT_EQ(second.body["number"].get<int>(), stopped.body["number"].get<int>() + 1);
-  auto newer = c.Get("/api/recording.mp4");
+  auto newer = live.client().Get("/api/recording.mp4");
   ASSERT_TRUE(newer);
   EXPECT_EQ(newer->body.size(), second.body["bytes"].get<size_t>());
   size_t mp4s = 0;

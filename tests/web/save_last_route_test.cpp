@@ -12,6 +12,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
 using test::Answer;
+using test::probe_download;
 using test::Live;
 using video::test::TempDir;
 
@@ -27,29 +28,13 @@ json wait_saved(const Live& live) {
   return s;
 }
 
-json probe_download(const Live& live, const std::string& url, const fs::path& file, size_t expected_bytes) {
-  auto c = live.client();
-  auto mp4 = c.Get(url.c_str());
-  if (!mp4 || mp4->status != 200) {
-    ADD_FAILURE() << url << " answered " << (mp4 ? mp4->status : 0);
-    return {};
-  }
-  EXPECT_EQ(mp4->get_header_value("Content-Type"), "video/mp4");
-  EXPECT_NE(mp4->get_header_value("Content-Disposition").find("attachment"), std::string::npos);
-  EXPECT_EQ(mp4->body.size(), expected_bytes);
-  std::ofstream(file, std::ios::binary) << mp4->body;
-  return video::test::probe(file);
-}
-
 TEST(SaveLastRoute, MakesAnMp4OfTheLastSecondsAtTheAskedSizeForDownload) {
   TempDir dir;
   Live live(true, 16, [&](ServerOptions& o) { o.recording_dir = dir.path / "clips"; });
   live.wait_state();
-  auto c = live.client();
-  auto none = c.Get("/api/last.mp4");
-  ASSERT_TRUE(none);
-  EXPECT_EQ(none->status, 404);
-  EXPECT_TRUE(json::parse(none->body).contains("error"));
+  const Answer none = live.get("/api/last.mp4");  // nothing made yet
+  EXPECT_EQ(none.status, 404);
+  EXPECT_TRUE(none.body.contains("error"));
   json idle = save_state(live);
   EXPECT_TRUE(idle["available"].get<bool>());
   EXPECT_FALSE(idle["busy"].get<bool>());
@@ -70,15 +55,7 @@ TEST(SaveLastRoute, MakesAnMp4OfTheLastSecondsAtTheAskedSizeForDownload) {
   EXPECT_EQ(last["width"], 160);
   EXPECT_EQ(last["camera"], "side");
   json p = probe_download(live, last["url"], dir.path / "one.mp4", last["bytes"].get<size_t>());
-  ASSERT_FALSE(p.contains("error")) << p.dump();
-  EXPECT_EQ(p["streams"][0]["codec_name"], "h264");
-  EXPECT_EQ(p["streams"][0]["pix_fmt"], "yuv420p");
-  EXPECT_EQ(p["streams"][0]["width"], 160);
-  EXPECT_EQ(p["streams"][0]["height"], 120);
-  EXPECT_EQ(std::stol(p["streams"][0]["nb_read_frames"].get<std::string>()), 30);
-  auto boxes = video::test::mp4_boxes(dir.path / "one.mp4");
-  auto at = [&](const char* b) { return std::find(boxes.begin(), boxes.end(), b) - boxes.begin(); };
-  EXPECT_LT(at("moov"), at("mdat"));  // +faststart
+  test::expect_playable_mp4(p, dir.path / "one.mp4", 160, 120, 30);
 
   // More than is buffered: all of it, 30 frames per second of sim time since the session began.
   const double t_before = live.session->status().scenario_time;
