@@ -5,6 +5,7 @@
 
 #include "common/random.h"
 #include "estimator/set/set_model.h"
+#include "tests/estimator/test_normalization.h"
 
 namespace set::test {
 
@@ -21,10 +22,7 @@ inline SetModelFile random_set_model(int d, int heads, int blocks, int H, uint64
       bool gain = t.name.find("ln") != std::string::npos && t.name.ends_with(".weight");
       m.params.push_back(static_cast<float>((gain ? 1.0 : 0.0) + spread * rng.normal()));
     }
-  m.normalization.obs_mean.assign(kObsDim, 0.f);
-  m.normalization.obs_std.assign(kObsDim, 1.f);
-  m.normalization.priv_mean.assign(kPrivDim, 0.f);
-  m.normalization.priv_std.assign(kPrivDim, 1.f);
+  m.normalization = test_normalization(0, 1, {0, 0, 0, 0}, {1, 1, 1, 1});
   return m;
 }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "tests/estimator/test_normalization.h"
 #include "estimator/mlp/mlp_inference.h"
 #include "estimator/train/train_mlp.h"
 #include "malloc_counter.h"
@@ -18,10 +19,7 @@ MlpModelFile random_mlp(int history, int width, uint64_t seed) {
   m.config.history = history;
   m.config.width = width;
   m.params = init_mlp_params(m.config, seed);
-  m.normalization.obs_mean.assign(kObsDim, 0.f);
-  m.normalization.obs_std.assign(kObsDim, 1.f);
-  m.normalization.priv_mean = {0.25f, 0.f, 0.f, 0.f};
-  m.normalization.priv_std = {0.1f, 1.f, 1.f, 1.f};
+  m.normalization = test::test_normalization(0, 1, {0.25f, 0, 0, 0}, {0.1f, 1, 1, 1});
   return m;
 }
 

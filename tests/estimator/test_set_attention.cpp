@@ -75,19 +75,7 @@ TEST(SetAttention, EachHeadSumsToOneMasksTheFutureAndEqualsTheTrainingSoftmax) {
 
 TEST(SetAttention, FilledPerTickWithoutAllocationAndClearedByReset) {
   SetEstimator est(small_model(64, 4, 6, 20, 3));
-  Observation o;
-  ImuExtension imu;
-  Rng rng(4);
-  size_t allocations = 0;
-  {
-    test::MallocCounter counter;
-    for (int t = 0; t < 25; ++t) {
-      for (double& v : o.values) v = rng.normal();
-      est.update(o, imu);
-    }
-    allocations = counter.count();
-  }
-  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(test::allocations_over_updates(est, 25, 4), 0u);
   EXPECT_EQ(est.last_attention().tokens, 39);
   est.reset();
   EXPECT_EQ(est.last_attention().tokens, 0);

@@ -15,10 +15,7 @@ namespace {
 
 SetModelFile random_model(int d, int heads, int blocks, int H, uint64_t seed) {
   SetModelFile m = test::random_set_model(d, heads, blocks, H, seed, 0.2);
-  m.normalization.obs_mean.assign(kObsDim, 0.1f);
-  m.normalization.obs_std.assign(kObsDim, 2.f);
-  m.normalization.priv_mean = {0.25f, 0.5f, 0.f, 0.f};
-  m.normalization.priv_std = {0.05f, 0.5f, 0.3f, 0.2f};
+  m.normalization = test::test_normalization(0.1f, 2, {0.25f, 0.5f, 0, 0}, {0.05f, 0.5f, 0.3f, 0.2f});
   return m;
 }
 
@@ -56,19 +53,8 @@ TEST(SetInference, AllocatesNothingPerTickAndBuffersKeepTheirCapacity) {
   for (int d : {64, 128}) {
     SetEstimator est(random_model(d, 4, 6, 20, 1));
     const size_t capacity = est.buffer_capacity();
-    Observation o;
-    ImuExtension imu;
-    Rng rng(2);
-    size_t allocations = 0;
-    {
-      test::MallocCounter counter;
-      for (int t = 0; t < 45; ++t) {
-        for (double& v : o.values) v = rng.normal();
-        Privileged p = est.update(o, imu);
-        ASSERT_TRUE(std::isfinite(p.h));
-      }
-      allocations = counter.count();
-    }
+    const size_t allocations =
+        test::allocations_over_updates(est, 45, 2, [](const Privileged& p) { EXPECT_TRUE(std::isfinite(p.h)); });
     EXPECT_EQ(allocations, 0u) << "d = " << d;
     EXPECT_EQ(est.buffer_capacity(), capacity);
     // The counter itself works: a vector allocates.

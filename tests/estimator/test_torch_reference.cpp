@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "tests/estimator/test_normalization.h"
 #include "common/paths.h"
 #include "common/random.h"
 #include "estimator/io/npy.h"
@@ -101,10 +102,7 @@ TEST(TorchReference, SmallModelWithAShorterWindowMatchesPyTorch) {
   m.params = init_set_params(m.config, 5);
   Rng rng(9);
   for (float& p : m.params) p += static_cast<float>(0.05 * rng.normal());  // not the init's zeros and ones
-  m.normalization.obs_mean.assign(kObsDim, 0.f);
-  m.normalization.obs_std.assign(kObsDim, 1.f);
-  m.normalization.priv_mean.assign(kPrivDim, 0.f);
-  m.normalization.priv_std.assign(kPrivDim, 1.f);
+  m.normalization = test::test_normalization(0, 1, {0, 0, 0, 0}, {1, 1, 1, 1});
   const fs::path weights = fs::temp_directory_path() / ("torch_ref_small_" + std::to_string(::getpid()) + ".safetensors");
   save_set_model(weights, m);
   const Compared r = compare_with_torch(weights, 3, 5, 2);  // 5 < H = 8 steps

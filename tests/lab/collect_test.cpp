@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include "tests/estimator/test_normalization.h"
 #include "common/paths.h"
 #include "common/random.h"
 #include "engine/lab/collect/collector.h"
@@ -399,14 +400,7 @@ class ConstantEstimator : public Estimator {
   int resets = 0;
 };
 
-Normalization unit_normalization() {
-  Normalization n;
-  n.obs_mean.assign(kObsDim, 0.f);
-  n.obs_std.assign(kObsDim, 1.f);
-  n.priv_mean = {0.25f, 0.f, 0.f, 0.f};
-  n.priv_std = {0.01f, 0.5f, 0.5f, 0.5f};
-  return n;
-}
+using test::unit_normalization;
 
 }  // namespace
 
