@@ -111,20 +111,20 @@ TEST(MlpInference, AllocatesNothingPerTickAndRoundTripsThroughItsWeightFile) {
 
 TEST(TrainMlp, LearnsTheSyntheticTaskAndBeatsTheMean) {
   Dataset data = test::synthetic_dataset(100, 100, 1);  // 94 inputs: the MLP needs more rows than SET's test
-  TrainConfig c;
-  c.model = "mlp";
+  TrainConfig c = test::tiny_train_config("mlp");  // then a longer run of a wider MLP
   c.mlp.history = 2;
   c.mlp.width = 64;
   c.mlp.layers = 3;
   c.steps = 1000;
   c.batch_size = 64;
   c.chunk_size = 16;
+  c.threads = TrainConfig{}.threads;
   c.learning_rate = 1e-3;
   c.adamw.weight_decay = 0.0;
   c.min_learning_rate = 2e-4;
   c.warmup_steps = 20;
   c.eval_every = 50;
-  c.val_fraction = 0.2;
+  c.val_windows = TrainConfig{}.val_windows;
   auto out = std::filesystem::temp_directory_path() / ("set_est_mlp_" + std::to_string(::getpid())) / "t.safetensors";
   std::filesystem::create_directories(out.parent_path());
   TrainResult r = train_mlp(data, c, out.string());

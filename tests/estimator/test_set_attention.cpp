@@ -34,8 +34,6 @@ TEST(SetAttention, EachHeadSumsToOneMasksTheFutureAndEqualsTheTrainingSoftmax) {
   const int H = 5, blocks = 3, heads = 4;
   SetModelFile m = small_model(32, heads, blocks, H, 7);
   SetEstimator est(m);
-  SetLayout L = make_set_layout(m.config);
-  std::vector<double> params(m.params.begin(), m.params.end());
   Rng rng(11);
   std::vector<std::vector<float>> obs, out;
   const float* data = est.last_attention().weights.data();
@@ -49,13 +47,7 @@ TEST(SetAttention, EachHeadSumsToOneMasksTheFutureAndEqualsTheTrainingSoftmax) {
     const int n = std::min(t + 1, H);
     ASSERT_EQ(a.tokens, 2 * n - 1);
     // The training forward pass on the same window keeps every softmax row: (heads * 2n, 2n).
-    std::vector<double> wo, wp;
-    for (int s = t - n + 1; s <= t; ++s) {
-      wo.insert(wo.end(), obs[s].begin(), obs[s].end());
-      wp.insert(wp.end(), out[s].begin(), out[s].end());
-    }
-    SetCache<double> cache;
-    set_forward<double>(m.config, L, params.data(), {1, n, wo.data(), wp.data(), nullptr}, 0.0, 0, cache);
+    const SetCache<double> cache = test::forward_on_window(m, obs, out, t, n);
     const int T2 = 2 * n, query = 2 * n - 2;  // the o_n token
     for (int l = 0; l < blocks; ++l)
       for (int h = 0; h < heads; ++h) {

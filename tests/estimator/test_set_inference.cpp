@@ -25,8 +25,6 @@ TEST(SetInference, EqualsTrainingForwardOnTheSameWindowWhileFillingAndSliding) {
   const int H = 5;
   SetModelFile m = random_model(32, 4, 3, H, 3);
   SetEstimator est(m);
-  SetLayout L = make_set_layout(m.config);
-  std::vector<double> params(m.params.begin(), m.params.end());
   Rng rng(5);
   std::vector<std::vector<float>> obs, out;
   for (int t = 0; t < 2 * H + 3; ++t) {
@@ -37,13 +35,7 @@ TEST(SetInference, EqualsTrainingForwardOnTheSameWindowWhileFillingAndSliding) {
     const int n = std::min(t + 1, H);
     EXPECT_EQ(est.window_steps(), n);
     // The same window through the training forward pass: o tokens, and its own outputs as o' tokens.
-    std::vector<double> wo, wp;
-    for (int s = t - n + 1; s <= t; ++s) {
-      wo.insert(wo.end(), obs[s].begin(), obs[s].end());
-      wp.insert(wp.end(), out[s].begin(), out[s].end());
-    }
-    SetCache<double> cache;
-    set_forward<double>(m.config, L, params.data(), {1, n, wo.data(), wp.data(), nullptr}, 0.0, 0, cache);
+    const SetCache<double> cache = test::forward_on_window(m, obs, out, t, n);
     for (int k = 0; k < kPrivDim; ++k)
       EXPECT_NEAR(out[t][k], cache.pred(n - 1, k), 1e-5) << "tick " << t << " dim " << k;
   }
