@@ -43,6 +43,14 @@ CollectOptions tiny_options(int episodes = 3, double seconds = 2.0) {
   return o;
 }
 
+// One episode of task, seconds long, from the dataset seed.
+Collection collect_one(const std::string& task, double seconds, uint64_t seed = 7) {
+  CollectOptions o = tiny_options(1, seconds);
+  o.task = task;
+  o.seed = seed;
+  return collect(default_setup(), o);
+}
+
 fs::path scratch(const std::string& name) {
   fs::path p = fs::temp_directory_path() / ("collect_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
@@ -266,11 +274,8 @@ TEST(Collect, EpisodesStandUpFirstUnlessAskedToStartWalking) {
 }
 
 TEST(Collect, JumpEpisodesRequestTheSkillAndItsSignalReachesTheObservation) {
-  const CollectSetup setup = default_setup();
-  ASSERT_TRUE(policy_skills(setup.policy)(Skill::Jump)) << "the policy has no running jump";
-  CollectOptions o = tiny_options(1, 8.0);
-  o.task = "jump";
-  Collection c = collect(setup, o);
+  ASSERT_TRUE(policy_skills(default_setup().policy)(Skill::Jump)) << "the policy has no running jump";
+  const Collection c = collect_one("jump", 8.0);
   EXPECT_GE(c.summary.skill_requests, 2);
   EXPECT_GE(c.summary.skills_accepted, 1);
   int signal_rows = 0, skill_rows = 0;
@@ -289,10 +294,7 @@ TEST(Collect, JumpEpisodesRequestTheSkillAndItsSignalReachesTheObservation) {
 TEST(Collect, FlipEpisodesRunStraightAtTheFlipsHeightsAndAFlipIsNotAFall) {
   const CollectSetup setup = default_setup();
   ASSERT_TRUE(policy_skills(setup.policy)(Skill::Backflip)) << "the policy has no backflip";
-  CollectOptions o = tiny_options(1, 7.0);
-  o.task = "backflip";
-  o.seed = 3;
-  Collection c = collect(setup, o);
+  const Collection c = collect_one("backflip", 7.0, 3);
   ASSERT_GE(c.summary.skill_requests, 1);
   EXPECT_EQ(c.summary.skills_accepted, c.summary.skill_requests) << "heights drawn from backflip.json's range";
   const auto range = setup.policy.backflip->height_range;

@@ -90,15 +90,19 @@ struct Plots {
     overlay.state = "locomotion";
     overlay.command.vx = 1.0;
   }
+  // Paints this overlay on rgb (w x h) and gives the layout it used.
+  PanelLayout paint(std::vector<unsigned char>& rgb, int w, int h) const {
+    CpuOverlayPainter painter(w, h);
+    painter.paint(rgb, overlay, plots);
+    return panel_layout(w, h, overlay, plots);
+  }
 };
 
 TEST(CpuOverlay, PlotsPutTruthAndEstimatePixelsWhereTheDataSay) {
   const int w = 640, h = 480;
   Plots p;
   auto rgb = grey_frame(w, h);
-  CpuOverlayPainter painter(w, h);
-  painter.paint(rgb, p.overlay, p.plots);
-  const PanelLayout l = panel_layout(w, h, p.overlay, p.plots);
+  const PanelLayout l = p.paint(rgb, w, h);
   ASSERT_TRUE(l.plots);
   EXPECT_FALSE(l.compact);
   EXPECT_DOUBLE_EQ(l.h.y_lo, 0.0) << "data inside the fixed range leave it as it is";
@@ -158,15 +162,13 @@ TEST(CpuOverlay, SmallPanelsStillShowBothPlots) {
   const int w = 320, h = 360;  // one of two side-by-side panels
   Plots p;
   auto rgb = grey_frame(w, h);
-  CpuOverlayPainter painter(w, h);
-  painter.paint(rgb, p.overlay, p.plots);
-  const PanelLayout l = panel_layout(w, h, p.overlay, p.plots);
+  const PanelLayout l = p.paint(rgb, w, h);
   EXPECT_TRUE(l.compact);
   ASSERT_TRUE(l.plots);
   const int x = l.vx.pane.x + l.vx.pane.width / 2;
   EXPECT_TRUE(near_row(rgb, w, h, x, l.vx.y_pixel(1.0), 1, is_truth_green));
   std::vector<unsigned char> wrong_size(10);
-  EXPECT_THROW(painter.paint(wrong_size, p.overlay, p.plots), std::invalid_argument);
+  EXPECT_THROW(p.paint(wrong_size, w, h), std::invalid_argument);
 }
 
 }  // namespace

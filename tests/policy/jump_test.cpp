@@ -12,6 +12,18 @@ namespace {
 TrialSetup truth_setup() {
   return load_trial_setup(project_root());
 }
+
+// An episode one tick in, truth driving, with a skill height of h asked.
+std::unique_ptr<Episode> episode_asking_height(const TrialSetup& setup, double h) {
+  auto episode = std::make_unique<Episode>(setup.engine, setup.policy);
+  episode->add_builtin_estimator("truth");
+  episode->reset(5);
+  episode->tick();
+  Command c;
+  c.jump_height = h;
+  episode->set_command(c);
+  return episode;
+}
 }  // namespace
 
 TEST(RunningJump, LandsBackInLocomotionNearTheTargetApexWithHeadingKept) {
@@ -51,13 +63,8 @@ TEST(RunningJump, SkillsThePolicyLacksAreRefusedNamingTheirConfigFile) {
   auto setup = truth_setup();
   setup.policy.backflip.reset();
   setup.policy.sideflip.reset();
-  Episode episode(setup.engine, setup.policy);
-  episode.add_builtin_estimator("truth");
-  episode.reset(5);
-  episode.tick();
-  Command c;
-  c.jump_height = 0.35;
-  episode.set_command(c);
+  auto episode_ptr = episode_asking_height(setup, 0.35);
+  Episode& episode = *episode_ptr;
   EXPECT_EQ(episode.request_skill(Skill::Backflip),
             "skill 'backflip' is not available: this policy has no configs/skills/backflip.json");
   EXPECT_EQ(episode.request_skill(Skill::Sideflip),
@@ -68,13 +75,8 @@ TEST(RunningJump, SkillsThePolicyLacksAreRefusedNamingTheirConfigFile) {
 TEST(RunningJump, TheShippedBackflipIsAcceptedFromLocomotion) {
   auto setup = truth_setup();
   ASSERT_TRUE(setup.policy.backflip.has_value()) << "configs/skills/backflip.json ships";
-  Episode episode(setup.engine, setup.policy);
-  episode.add_builtin_estimator("truth");
-  episode.reset(5);
-  episode.tick();
-  Command c;
-  c.jump_height = 0.45;
-  episode.set_command(c);
+  auto episode_ptr = episode_asking_height(setup, 0.45);
+  Episode& episode = *episode_ptr;
   EXPECT_EQ(episode.request_skill(Skill::Backflip), "");
 }
 
