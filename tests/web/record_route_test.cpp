@@ -4,14 +4,11 @@
 #include "tests/live/video_support.h"
 #include "tests/web/live_server.h"
 
-namespace set::web {
+namespace set::web::test {
 namespace {
 
 namespace fs = std::filesystem;
-using namespace std::chrono_literals;
 using nlohmann::json;
-using test::Answer;
-using test::Live;
 using video::test::TempDir;
 
 json state(const Live& live) { return live.get_json("/api/state"); }
@@ -57,8 +54,8 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   EXPECT_FALSE(rec["recording"].get<bool>());
   ASSERT_TRUE(rec.contains("last"));
   const fs::path file = dir.path / "download.mp4";
-  json p = test::probe_download(live, rec["last"]["url"], file, rec["last"]["bytes"].get<size_t>());
-  test::expect_playable_mp4(p, file, 320, 240, frames);
+  json p = probe_download(live, rec["last"]["url"], file, rec["last"]["bytes"].get<size_t>());
+  expect_playable_mp4(p, file, 320, 240, frames);
 
   // A second recording: a new number, served from now on; the folder given keeps both.
   ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
@@ -161,4 +158,4 @@ TEST(RecordRoute, AnEncoderThatDiesMidwayMakesStopAnswer500AndKeepsNothing) {
 }
 
 }  // namespace
-}  // namespace set::web
+}  // namespace set::web::test

@@ -5,15 +5,11 @@
 #include "tests/live/video_support.h"
 #include "tests/web/live_server.h"
 
-namespace set::web {
+namespace set::web::test {
 namespace {
 
 namespace fs = std::filesystem;
-using namespace std::chrono_literals;
 using nlohmann::json;
-using test::Answer;
-using test::probe_download;
-using test::Live;
 using video::test::TempDir;
 
 json save_state(const Live& live) { return live.get_json("/api/state")["save_last"]; }
@@ -55,7 +51,7 @@ TEST(SaveLastRoute, MakesAnMp4OfTheLastSecondsAtTheAskedSizeForDownload) {
   EXPECT_EQ(last["width"], 160);
   EXPECT_EQ(last["camera"], "side");
   json p = probe_download(live, last["url"], dir.path / "one.mp4", last["bytes"].get<size_t>());
-  test::expect_playable_mp4(p, dir.path / "one.mp4", 160, 120, 30);
+  expect_playable_mp4(p, dir.path / "one.mp4", 160, 120, 30);
 
   // More than is buffered: all of it, 30 frames per second of sim time since the session began.
   const double t_before = live.session->status().scenario_time;
@@ -193,4 +189,4 @@ TEST(SaveLastRoute, TheTemporaryFolderKeepsOnlyTheLastClipAndGoesWithTheServer) 
 }
 
 }  // namespace
-}  // namespace set::web
+}  // namespace set::web::test

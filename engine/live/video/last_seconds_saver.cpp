@@ -59,12 +59,7 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
     if (session_.history().last(request.seconds, *frames) == 0)
       throw RecorderBusy("nothing to save yet: no sim time has passed");
     try {
-      char stamp[32];
-      std::time_t now = std::time(nullptr);
-      std::tm local{};
-      localtime_r(&now, &local);
-      std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
-      file = folder_.path() / ("last-" + std::string(stamp) + "-" + std::to_string(count_ + 1) + ".mp4");
+      file = folder_.stamped_mp4("last", count_ + 1);
     } catch (const VideoError& e) {
       error_ = e.what();
       throw;

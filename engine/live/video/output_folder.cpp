@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <ctime>
 
 #include "engine/live/video/mp4_writer.h"
 
@@ -33,6 +34,15 @@ const std::filesystem::path& OutputFolder::path() {
     throw VideoError(label_ + " " + dir.string() + " cannot be created: " + (ec ? ec.message() : "it exists already"));
   owned_ = true;
   return path_ = dir;
+}
+
+std::filesystem::path OutputFolder::stamped_mp4(const std::string& prefix, uint64_t number) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  return path() / (prefix + "-" + stamp + "-" + std::to_string(number) + ".mp4");
 }
 
 }  // namespace set::video

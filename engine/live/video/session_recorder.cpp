@@ -23,14 +23,7 @@ void SessionRecorder::start(int width, int height) {
   if (active_) throw RecorderBusy("already recording: stop the current recording first");
   if (finishing_) throw RecorderBusy("the previous recording is still being finished: try again in a moment");
   try {
-    // Named by the wall-clock start: a folder given by the user collects recordings across runs.
-    char stamp[32];
-    std::time_t now = std::time(nullptr);
-    std::tm local{};
-    localtime_r(&now, &local);
-    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
-    std::filesystem::path file =
-        folder_.path() / ("recording-" + std::string(stamp) + "-" + std::to_string(count_ + 1) + ".mp4");
+    const std::filesystem::path file = folder_.stamped_mp4("recording", count_ + 1);  // named by the start
     active_ = std::make_shared<LiveRecording>(file, width, height, options_.live);  // starts ffmpeg
     error_.clear();
   } catch (const VideoError& e) {
