@@ -51,13 +51,7 @@ class MlpTrainable : public TrainableModel {
 
 TrainResult train_mlp(const Dataset& data, const TrainConfig& config, const std::string& out_path,
                       const ProgressCallback& progress) {
-  if (config.model != "mlp") throw std::invalid_argument("train_mlp: config.model is '" + config.model + "', not 'mlp'");
-  MlpConfig c = config.mlp;
-  c.obs_dim = data.obs_dim;
-  c.priv_dim = data.priv_dim;
-  c.validate("train_mlp");
-  MlpTrainable model(c);
-  return train_model(model, data, config, out_path, progress);
+  return train_model_of<MlpTrainable>("mlp", config.mlp, data, config, out_path, progress);
 }
 
 }  // namespace set

@@ -41,13 +41,7 @@ class SetTrainable : public TrainableModel {
 
 TrainResult train_set(const Dataset& data, const TrainConfig& config, const std::string& out_path,
                       const ProgressCallback& progress) {
-  if (config.model != "set") throw std::invalid_argument("train_set: config.model is '" + config.model + "', not 'set'");
-  SetConfig c = config.set;
-  c.obs_dim = data.obs_dim;
-  c.priv_dim = data.priv_dim;
-  c.validate("train_set");
-  SetTrainable model(c);
-  return train_model(model, data, config, out_path, progress);
+  return train_model_of<SetTrainable>("set", config.set, data, config, out_path, progress);
 }
 
 }  // namespace set

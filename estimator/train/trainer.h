@@ -6,6 +6,7 @@
 // chunk order, so a seed gives the same weights for any thread count.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,21 @@ struct TrainResult {
 // Throws FormatError / std::invalid_argument with context when the data cannot make a window.
 TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& config,
                         const std::string& out_path, const ProgressCallback& progress);
+
+// Trains a Model (a TrainableModel made from its config) named model_name in config.model, its
+// config given the dataset's dimensions and checked first.
+template <typename Model, typename ModelConfig>
+TrainResult train_model_of(const std::string& model_name, ModelConfig model_config, const Dataset& data,
+                           const TrainConfig& config, const std::string& out_path, const ProgressCallback& progress) {
+  const std::string who = "train_" + model_name;
+  if (config.model != model_name)
+    throw std::invalid_argument(who + ": config.model is '" + config.model + "', not '" + model_name + "'");
+  model_config.obs_dim = data.obs_dim;
+  model_config.priv_dim = data.priv_dim;
+  model_config.validate(who);
+  Model model(model_config);
+  return train_model(model, data, config, out_path, progress);
+}
 
 // step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds (val empty when not run).
 void write_loss_curve_csv(const std::string& path, const TrainResult& result);

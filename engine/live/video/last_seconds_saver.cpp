@@ -76,13 +76,8 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
     cancel_ = false;
   }
 
-  Mp4Options mp4;
-  mp4.width = request.width;
-  mp4.height = request.height;
-  mp4.fps = static_cast<int>(std::lround(fps));
-  mp4.ffmpeg = options_.ffmpeg;
-  mp4.preset = options_.preset;
-  mp4.crf = options_.crf;
+  const Mp4Options mp4{.width = request.width, .height = request.height, .fps = static_cast<int>(std::lround(fps)),
+                       .ffmpeg = options_.ffmpeg, .preset = options_.preset, .crf = options_.crf};
   HistoryRenderOptions ro;
   ro.camera = request.camera;
   ro.overlay = request.overlay;

@@ -9,13 +9,8 @@ LiveRecording::LiveRecording(const std::filesystem::path& out, int width, int he
     : options_(std::move(options)), width_(width), height_(height) {
   if (options_.max_seconds <= 0 || options_.max_gap < 0 || options_.queue_frames < 1)
     throw VideoError("live recording: max_seconds must be > 0, max_gap >= 0, queue_frames >= 1");
-  Mp4Options mp4;
-  mp4.width = width;
-  mp4.height = height;
-  mp4.fps = options_.fps;
-  mp4.ffmpeg = options_.ffmpeg;
-  mp4.preset = options_.preset;
-  mp4.crf = options_.crf;
+  const Mp4Options mp4{.width = width, .height = height, .fps = options_.fps,
+                       .ffmpeg = options_.ffmpeg, .preset = options_.preset, .crf = options_.crf};
   writer_ = std::make_unique<Mp4Writer>(out, mp4);  // checks size, fps and path; starts ffmpeg
   worker_ = std::thread([this] { run(); });
 }

@@ -223,13 +223,8 @@ RecordResult record_scenario(const RecordOptions& options) {
     contexts.push_back(GlContextRef::current());
   }
 
-  Mp4Options mp4;
-  mp4.width = options.width;
-  mp4.height = options.height;
-  mp4.fps = options.fps;
-  mp4.ffmpeg = options.ffmpeg;
-  mp4.preset = options.preset;
-  mp4.crf = options.crf;
+  const Mp4Options mp4{.width = options.width, .height = options.height, .fps = options.fps,
+                       .ffmpeg = options.ffmpeg, .preset = options.preset, .crf = options.crf};
   Mp4Writer writer(options.out, mp4);  // the temporary file exists from here on
 
   // Three stages, each on its own thread: the sim steps every panel to each frame's time in
