@@ -29,6 +29,7 @@ Applied apply(Episode& episode, const Request& request, const std::vector<std::s
   if (auto* r = std::get_if<CommandRequest>(&request)) {
     Command c = episode.command();
     c.vx = r->command.vx, c.vy = r->command.vy, c.yaw_rate = r->command.yaw_rate;
+    if (r->jump_height) c.jump_height = *r->jump_height;
     a.reason = episode.set_command(c);
     if (!a.reason.empty()) a.outcome = Outcome::Clamped;
     std::snprintf(text, sizeof text, "command vx %.2f vy %.2f yaw %.2f", c.vx, c.vy, c.yaw_rate);

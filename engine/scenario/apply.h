@@ -1,6 +1,6 @@
 #pragma once
-// The one place a request changes an episode: the live session, `record`, `eval --scenario` and
-// the paper suite all apply requests through this function, so each reports the same outcome
+// The one place a request changes an episode: the live session, `record`, `eval --scenario`, the
+// paper suite and `collect` all apply requests through this function, so each reports the same outcome
 // (applied, clamped or refused, with the policy's reason) for the same request.
 #include <string>
 #include <vector>

@@ -110,9 +110,14 @@ Request request_from_json(const nlohmann::json& event, const CommandRange& range
     throw std::invalid_argument(where + "type: missing or not a string");
   const std::string type = *type_it;
   if (type == "command") {
-    allow_only(event, {"t", "type", "vx", "vy", "yaw_rate"}, where);
+    allow_only(event, {"t", "type", "vx", "vy", "yaw_rate", "height"}, where);
     auto opt = [&](const char* k) { return event.contains(k) ? number_at(event, k, where) : 0.0; };
-    return make_command_request(opt("vx"), opt("vy"), opt("yaw_rate"), range, where);
+    CommandRequest r = make_command_request(opt("vx"), opt("vy"), opt("yaw_rate"), range, where);
+    if (event.contains("height")) {
+      r.jump_height = number_at(event, "height", where);
+      check_range(*r.jump_height, Limits::kJumpHeightMin, Limits::kJumpHeightMax, where + "height", "m");
+    }
+    return r;
   }
   if (type == "jump") {
     allow_only(event, {"t", "type", "skill", "height"}, where);
@@ -134,8 +139,12 @@ Request request_from_json(const nlohmann::json& event, const CommandRange& range
 }
 
 nlohmann::json to_json(const Request& request) {
-  if (auto* r = std::get_if<CommandRequest>(&request))
-    return {{"type", "command"}, {"vx", r->command.vx}, {"vy", r->command.vy}, {"yaw_rate", r->command.yaw_rate}};
+  if (auto* r = std::get_if<CommandRequest>(&request)) {
+    nlohmann::json j = {
+        {"type", "command"}, {"vx", r->command.vx}, {"vy", r->command.vy}, {"yaw_rate", r->command.yaw_rate}};
+    if (r->jump_height) j["height"] = *r->jump_height;
+    return j;
+  }
   if (auto* r = std::get_if<SkillRequest>(&request)) {
     nlohmann::json j = {{"type", "jump"}, {"skill", skill_name(r->skill)}};
     if (r->height >= 0) j["height"] = r->height;

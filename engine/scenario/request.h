@@ -34,7 +34,8 @@ struct Limits {
 };
 
 struct CommandRequest {
-  Command command;  // vx, vy, yaw_rate; the jump height is left as the episode has it
+  Command command;                    // vx, vy, yaw_rate
+  std::optional<double> jump_height;  // m, the height later skills aim at; nullopt: as the episode has it
 };
 
 struct SkillRequest {

@@ -88,6 +88,32 @@ TEST(Scenario, ToJsonReadsBackToTheSameScenario) {
   EXPECT_EQ(written["estimator"], "kf");
 }
 
+TEST(Scenario, ACommandMayCarryTheHeightLaterSkillsAimAt) {
+  const Scenario s = parse(R"({"seed": 1, "duration": 2, "initial": {"state": "locomotion"},
+    "events": [{"t": 0.1, "type": "command", "vx": 0.5, "height": 0.5},
+               {"t": 0.2, "type": "command", "vx": 0.6}]})");
+  const auto& with = std::get<CommandRequest>(s.events[0].request);
+  ASSERT_TRUE(with.jump_height.has_value());
+  EXPECT_EQ(*with.jump_height, 0.5);
+  EXPECT_FALSE(std::get<CommandRequest>(s.events[1].request).jump_height.has_value());
+  const nlohmann::json written = to_json(s);
+  EXPECT_EQ(written["events"][0]["height"], 0.5);
+  EXPECT_FALSE(written["events"][1].contains("height"));
+  EXPECT_THROW(parse(R"({"seed": 1, "duration": 1,
+    "events": [{"t": 0.1, "type": "command", "height": 9}]})"),
+               ScenarioError);
+
+  EngineConfig engine = load_engine_config(project_root());
+  Episode episode(engine, policy_config_for(engine));
+  add_estimators(episode, {"truth"}, project_root());
+  episode.reset(1, InitialPose::Stand, StateId::Locomotion);
+  EXPECT_EQ(apply(episode, s.events[0].request, {"truth"}).outcome, Outcome::Applied);
+  EXPECT_EQ(episode.command().jump_height, 0.5);
+  apply(episode, s.events[1].request, {"truth"});
+  EXPECT_EQ(episode.command().vx, 0.6);
+  EXPECT_EQ(episode.command().jump_height, 0.5) << "a command without a height keeps the one asked before";
+}
+
 TEST(Scenario, PlayerAppliesEventsAtTheirTimesOnTickBoundaries) {
   auto script = parse((R"({
     "seed": 2, "duration": 2, "randomization": false, "initial": {"state": "locomotion"},
