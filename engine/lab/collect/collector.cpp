@@ -1,9 +1,9 @@
 #include "engine/lab/collect/collector.h"
 
 #include <cmath>
+#include <numbers>
 #include <deque>
 #include <exception>
-#include <numbers>
 #include <stdexcept>
 
 #include "common/parallel_for.h"
@@ -11,9 +11,9 @@
 #include "common/provenance.h"
 #include "common/random.h"
 #include "engine/lab/evaluation/trials.h"
+#include "engine/scenario/apply.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/robot/tasks.h"
-#include "engine/scenario/apply.h"
 #include "estimator/io/npy.h"
 
 namespace set {
@@ -82,9 +82,7 @@ nlohmann::json observation_layout() {
       {{"name", "q"}, {"offset", Observation::kQ}, {"size", 12}, {"unit", "rad"}},
       {{"name", "qd"}, {"offset", Observation::kQd}, {"size", 12}, {"unit", "rad/s"}},
       {{"name", "feet"}, {"offset", Observation::kFeet}, {"size", 12}, {"unit", "m"}},
-      {{"name", "cmd"},
-       {"offset", Observation::kCmd},
-       {"size", 5},
+      {{"name", "cmd"}, {"offset", Observation::kCmd}, {"size", 5},
        {"unit", "vx m/s, vy m/s, yaw rate rad/s, jump height m, jump signal"}},
   });
 }
@@ -142,8 +140,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   const double h_walk = setup.policy.stand.h_walk;
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
-  const double walks_at =
-      options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
+  const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
   double next_change = walks_at, changed_at = walks_at, skill_at = -1;
   const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;
   const CollectConfig& design = options.design;
@@ -196,9 +193,9 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       }
     }
     if (push_at >= 0 && t >= push_at) {
-      const PushRequest& push = pending_push;
-      apply(episode, push, {});
-      const std::array<double, 3> dv{push.magnitude * push.direction[0], push.magnitude * push.direction[1], 0.0};
+      apply(episode, pending_push, {});
+      const double speed = pending_push.magnitude;
+      const std::array<double, 3> dv{speed * pending_push.direction[0], speed * pending_push.direction[1], 0.0};
       rec.pushes.push_back({{"time", t}, {"dv", dv}});
       push_at = -1;
     }
@@ -206,8 +203,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       const std::string refused = apply(episode, SkillRequest{skill, -1}, {}).reason;
       ++rec.skill_requests;
       rec.skills_accepted += refused.empty();
-      rec.skills.push_back(
-          {{"time", t}, {"height", episode.command().jump_height}, {"accepted", refused.empty()}, {"reason", refused}});
+      rec.skills.push_back({{"time", t}, {"height", episode.command().jump_height}, {"accepted", refused.empty()},
+                            {"reason", refused}});
       skill_at = -1;
     }
     const bool row = episode.tick();
@@ -260,8 +257,7 @@ void validate_collect_options(const CollectOptions& o, const SkillAvailable& ava
     throw std::invalid_argument("command hold range must be positive and increasing");
 }
 
-Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook,
-                   std::string* note) {
+Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook, std::string* note) {
   const SkillAvailable available = policy_skills(setup.policy);
   validate_collect_options(options, available);
   const TaskSelection selection = select_tasks(options.task, available);
@@ -345,8 +341,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
   nlohmann::json policy_files = nlohmann::json::array();
   for (const auto& f : policy_config_files(setup.root)) policy_files.push_back(f.generic_string());
   std::vector<std::string> state_names;
-  for (int id = 0; id <= static_cast<int>(StateId::Skill); ++id)
-    state_names.push_back(state_name(static_cast<StateId>(id)));
+  for (int id = 0; id <= static_cast<int>(StateId::Skill); ++id) state_names.push_back(state_name(static_cast<StateId>(id)));
   d.meta = {
       {"format", "set-inspector dataset 1"},
       {"task", options.task},
@@ -357,26 +352,16 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
       {"episode_seeds", seeds},
       {"seconds_per_episode", options.seconds},
       {"start", options.stand_up ? "stand_up" : "locomotion"},
-      {"rates",
-       {{"physics_hz", e.sim.physics_hz}, {"policy_hz", e.sim.policy_hz}, {"estimator_hz", e.sim.estimator_hz}}},
+      {"rates", {{"physics_hz", e.sim.physics_hz}, {"policy_hz", e.sim.policy_hz}, {"estimator_hz", e.sim.estimator_hz}}},
       {"noise",
-       {{"enabled", e.sensors.enabled},
-        {"omega", e.sensors.omega},
-        {"gravity", e.sensors.gravity},
-        {"q", e.sensors.q},
-        {"qd", e.sensors.qd},
-        {"accel", e.sensors.accel},
-        {"gyro_bias_walk", e.sensors.gyro_bias_walk},
+       {{"enabled", e.sensors.enabled}, {"omega", e.sensors.omega}, {"gravity", e.sensors.gravity}, {"q", e.sensors.q},
+        {"qd", e.sensors.qd}, {"accel", e.sensors.accel}, {"gyro_bias_walk", e.sensors.gyro_bias_walk},
         {"accel_bias_walk", e.sensors.accel_bias_walk}}},
       {"randomization",
-       {{"enabled", e.randomization.enabled},
-        {"friction", e.randomization.friction},
-        {"payload_mass", e.randomization.payload_mass},
-        {"payload_com_shift", e.randomization.payload_com_shift},
-        {"motor_strength", e.randomization.motor_strength},
-        {"pd_gain_scale", e.randomization.pd_gain_scale},
-        {"gyro_bias", e.randomization.gyro_bias},
-        {"accel_bias", e.randomization.accel_bias}}},
+       {{"enabled", e.randomization.enabled}, {"friction", e.randomization.friction},
+        {"payload_mass", e.randomization.payload_mass}, {"payload_com_shift", e.randomization.payload_com_shift},
+        {"motor_strength", e.randomization.motor_strength}, {"pd_gain_scale", e.randomization.pd_gain_scale},
+        {"gyro_bias", e.randomization.gyro_bias}, {"accel_bias", e.randomization.accel_bias}}},
       {"commands",
        {{"vx", {setup.policy.command_range.vx_lo, setup.policy.command_range.vx_hi}},
         {"vy", {-setup.policy.command_range.vy, setup.policy.command_range.vy}},
@@ -384,41 +369,26 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
         {"hold_seconds", options.design.hold_seconds},
         {"zero_command_probability", options.design.zero_command_probability}}},
       {"pushes",
-       {{"probability_per_segment", options.design.push_probability},
-        {"speed", options.design.push_speed},
-        {"duration", options.design.push_duration},
-        {"at", options.design.push_at},
-        {"episodes", "walk only"}}},
+       {{"probability_per_segment", options.design.push_probability}, {"speed", options.design.push_speed},
+        {"duration", options.design.push_duration}, {"at", options.design.push_at}, {"episodes", "walk only"}}},
       {"skill_segments",
        {{"run_speed", options.design.skill_run_speed},
         {"vy", {-options.design.skill_vy, options.design.skill_vy}},
         {"yaw_rate", {-options.design.skill_yaw_rate, options.design.skill_yaw_rate}},
-        {"height_range", skill_height_ranges(setup.policy)},
-        {"request_after", options.design.skill_request_after},
-        {"request_margin", options.design.skill_request_margin},
-        {"min_seconds", options.design.skill_segment_min},
-        {"flips",
-         {{"vy", 0},
-          {"yaw_rate", 0},
-          {"request_after", options.design.flip_request_after},
-          {"min_seconds", options.design.flip_segment_min}}}}},
+        {"height_range", skill_height_ranges(setup.policy)}, {"request_after", options.design.skill_request_after},
+        {"request_margin", options.design.skill_request_margin}, {"min_seconds", options.design.skill_segment_min},
+        {"flips", {{"vy", 0}, {"yaw_rate", 0}, {"request_after", options.design.flip_request_after},
+                   {"min_seconds", options.design.flip_segment_min}}}}},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
       {"policy_config_hash", policy_config_hash(setup.root)},
       {"policy_config_files", policy_files},
       {"config_file_hashes", config_file_hashes(setup.root)},
       {"counts",
-       {{"episodes", s.episodes},
-        {"rows", s.rows},
-        {"falls", s.falls},
-        {"diverged", s.diverged},
-        {"rows_cut_after_fall", s.rows_cut},
-        {"empty_episodes_dropped", s.empty_dropped},
-        {"pushes", s.pushes},
-        {"skill_requests", s.skill_requests},
-        {"skills_accepted", s.skills_accepted},
-        {"reset_triggers", s.reset_triggers},
-        {"false_resets", s.false_resets}}},
+       {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged},
+        {"rows_cut_after_fall", s.rows_cut}, {"empty_episodes_dropped", s.empty_dropped}, {"pushes", s.pushes},
+        {"skill_requests", s.skill_requests}, {"skills_accepted", s.skills_accepted},
+        {"reset_triggers", s.reset_triggers}, {"false_resets", s.false_resets}}},
       {"episodes", episode_info},
       {"obs_layout", observation_layout()},
       {"priv_names", {"h", "vx", "vy", "vz"}},
@@ -432,17 +402,16 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
         {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
         {"state", "rows int64: the policy FSM state (state_names)"},
         {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"},
-        {"imu",
-         "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
-         "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
+        {"imu", "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
+                "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
         {"stance_phase", "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)"}}},
       {"imu_samples_per_row", c.imu.samples_per_row},
       {"imu_dt", c.imu.dt},
   };
   if (options.driver != "truth") {
     d.meta["arrays"]["estimate"] = "rows x 4 float32: the driver's estimate of o'";
-    d.meta["driver_estimate_rmse"] = {
-        {"h", s.estimate_rmse[0]}, {"vx", s.estimate_rmse[1]}, {"vy", s.estimate_rmse[2]}, {"vz", s.estimate_rmse[3]}};
+    d.meta["driver_estimate_rmse"] = {{"h", s.estimate_rmse[0]}, {"vx", s.estimate_rmse[1]},
+                                      {"vy", s.estimate_rmse[2]}, {"vz", s.estimate_rmse[3]}};
   } else {
     c.estimate.clear();
   }
