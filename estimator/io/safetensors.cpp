@@ -1,6 +1,7 @@
 #include "estimator/io/safetensors.h"
 
 #include <algorithm>
+#include <cmath>
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -174,10 +175,26 @@ TensorFile read_safetensors(const std::filesystem::path& file) {
     throw fail(std::string("bad header: ") + e.what());
   }
   std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.begin < b.begin; });
+  // The tensors tile the data section exactly (as the format requires): no gap, no overlap, and
+  // no byte after the last one (a file with bytes inserted or appended is refused).
+  size_t covered = 0;
+  for (const auto& e : entries) {
+    if (e.begin != covered)
+      throw fail("bad data: tensor '" + e.name + "' starts at byte " + std::to_string(e.begin) + " of the data, not " +
+                 std::to_string(covered) + " (a gap or an overlap)");
+    covered = e.end;
+  }
+  if (covered != data_size)
+    throw fail("bad data: " + std::to_string(data_size - covered) + " bytes after the last tensor (the header says " +
+               std::to_string(covered) + " bytes of data, the file has " + std::to_string(data_size) + ")");
   std::vector<float> tmp;
   for (const auto& e : entries) {
     tmp.resize((e.end - e.begin) / sizeof(float));
     if (!tmp.empty()) std::memcpy(tmp.data(), bytes.data() + data_begin + e.begin, e.end - e.begin);
+    for (size_t i = 0; i < tmp.size(); ++i)
+      if (!std::isfinite(tmp[i]))
+        throw fail("tensor '" + e.name + "' has a non-finite value (" + std::to_string(tmp[i]) + ") at element " +
+                   std::to_string(i));
     out.add(e.name, e.shape, tmp.data());
   }
   return out;

@@ -1,6 +1,8 @@
 // safetensors and .npy: round trips, and every corruption is a clear FormatError naming the file.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +102,35 @@ TEST(Safetensors, TruncatedFileIsAClearError) {
   EXPECT_NE(error_of([&] { read_safetensors(file); }).find("header"), std::string::npos);
 }
 
+// Hardening finding 1: a weight file with bytes inserted or appended, or with a NaN weight, loaded.
+TEST(Safetensors, InsertedOrAppendedBytesAndNonFiniteWeightsAreRefusedNamingTheFileAndTensor) {
+  auto file = temp_path("grown.safetensors");
+  write_safetensors(file, sample_tensors());
+  const std::string bytes = slurp(file);
+  ASSERT_NO_THROW(read_safetensors(file));
+  spit(file, bytes + std::string(4096, 'x'));  // junk appended
+  std::string e = error_of([&] { read_safetensors(file); });
+  EXPECT_NE(e.find("grown.safetensors"), std::string::npos) << e;
+  EXPECT_NE(e.find("4096 bytes after the last tensor"), std::string::npos) << e;
+  std::string inserted = bytes;
+  inserted.insert(inserted.size() - 3, 1, '\x7f');  // one byte inside the data
+  spit(file, inserted);
+  EXPECT_NE(error_of([&] { read_safetensors(file); }).find("after the last tensor"), std::string::npos);
+
+  TensorFile nan_file;
+  const float values[3] = {1.f, std::numeric_limits<float>::quiet_NaN(), 2.f};
+  nan_file.add("block.0.weight", {3}, values);
+  write_safetensors(file, nan_file);
+  e = error_of([&] { read_safetensors(file); });
+  EXPECT_NE(e.find("tensor 'block.0.weight' has a non-finite value"), std::string::npos) << e;
+  EXPECT_NE(e.find("element 1"), std::string::npos) << e;
+  const float inf[1] = {std::numeric_limits<float>::infinity()};
+  TensorFile inf_file;
+  inf_file.add("w", {1}, inf);
+  write_safetensors(file, inf_file);
+  EXPECT_NE(error_of([&] { read_safetensors(file); }).find("non-finite"), std::string::npos);
+}
+
 TEST(Safetensors, BadHeaderAndWrongDtypeAreClearErrors) {
   auto file = temp_path("bad.safetensors");
   auto with_header = [&](const std::string& json, size_t data_bytes) {
@@ -116,6 +147,8 @@ TEST(Safetensors, BadHeaderAndWrongDtypeAreClearErrors) {
   EXPECT_NE(error_of([&] { read_safetensors(file); }).find("do not match its shape"), std::string::npos);
   with_header(R"({"w": {"dtype": "F32", "shape": [-1], "data_offsets": [0, 8]}})", 8);
   EXPECT_NE(error_of([&] { read_safetensors(file); }).find("bad dimension"), std::string::npos);
+  with_header(R"({"a": {"dtype": "F32", "shape": [1], "data_offsets": [4, 8]}})", 8);  // a gap before it
+  EXPECT_NE(error_of([&] { read_safetensors(file); }).find("a gap or an overlap"), std::string::npos);
   with_header(R"([1, 2])", 0);
   EXPECT_NE(error_of([&] { read_safetensors(file); }).find("must be an object"), std::string::npos);
   EXPECT_NE(error_of([&] { read_safetensors(temp_path("nonexistent.safetensors")); }).find("cannot open"),
