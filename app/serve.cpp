@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "common/text.h"
 #include "common/paths.h"
 #include "engine/live/render/render_loop.h"
 #include "engine/live/session/session.h"
@@ -52,12 +53,6 @@ std::vector<std::string> wanted_estimators(const std::filesystem::path& root, co
     for (const auto& n : cli::split_list(list, "--estimators")) add(resolve_estimator_name(n, root));
   add(driver);
   return names;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
 }
 
 }  // namespace
@@ -119,15 +114,15 @@ int run_serve(const cli::Args& args) {
   server.start();
 
   std::printf("serve: http://%s:%d/  (driver %s, estimators %s)\n", server_options.host.c_str(), port,
-              live.status().driver.c_str(), joined(live.estimator_names()).c_str());
+              live.status().driver.c_str(), join(live.estimator_names()).c_str());
   if (!live.missing_estimators().empty())
-    std::printf("serve: not loaded (no weights or not built yet): %s\n", joined(live.missing_estimators()).c_str());
+    std::printf("serve: not loaded (no weights or not built yet): %s\n", join(live.missing_estimators()).c_str());
   for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
   std::vector<std::string> have, lack;
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
     (live.skill_available(s) ? have : lack).push_back(skill_name(s));
-  std::printf("serve: skills: %s%s\n", have.empty() ? "none" : joined(have).c_str(),
-              lack.empty() ? "" : ("  (not in this policy; their buttons are disabled: " + joined(lack) + ")").c_str());
+  std::printf("serve: skills: %s%s\n", have.empty() ? "none" : join(have).c_str(),
+              lack.empty() ? "" : ("  (not in this policy; their buttons are disabled: " + join(lack) + ")").c_str());
   if (!server.uplot_available())
     std::printf("serve: uPlot not installed (npm ci): the dashboard falls back to simple canvas plots\n");
   for (int i = 0; i < 100 && !video.ready(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));

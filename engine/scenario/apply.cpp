@@ -9,12 +9,12 @@ namespace set {
 
 namespace {
 
+// The name of a named direction (named_push_direction's), else the vector.
 std::string direction_text(const std::array<double, 3>& d) {
-  static const std::pair<const char*, std::array<double, 3>> kNamed[] = {
-      {"forward", {1, 0, 0}}, {"back", {-1, 0, 0}}, {"left", {0, 1, 0}},
-      {"right", {0, -1, 0}},  {"up", {0, 0, 1}},    {"down", {0, 0, -1}}};
-  for (const auto& [name, v] : kNamed)
+  for (const char* name : {"forward", "back", "left", "right", "up", "down"}) {
+    const std::array<double, 3> v = *named_push_direction(name);
     if (std::abs(d[0] - v[0]) < 1e-6 && std::abs(d[1] - v[1]) < 1e-6 && std::abs(d[2] - v[2]) < 1e-6) return name;
+  }
   char buf[64];
   std::snprintf(buf, sizeof buf, "(%.2f, %.2f, %.2f)", d[0], d[1], d[2]);
   return buf;

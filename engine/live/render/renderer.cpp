@@ -62,10 +62,8 @@ Renderer::Renderer(const mjModel* model, int trunk_body, const RenderOptions& op
   // MuJoCo 2.2.2 fixes the off-screen buffer when the context is made: size and quality first.
   // Exactly the frame's size: a bigger buffer (scene.xml asks for 1920 x 1080) costs llvmpipe about
   // a tenth more per 640 x 480 frame (measured, bench_record).
-  model_->vis.global.offwidth =
-      options_.exact_buffer ? options_.width : std::max(model_->vis.global.offwidth, options_.width);
-  model_->vis.global.offheight =
-      options_.exact_buffer ? options_.height : std::max(model_->vis.global.offheight, options_.height);
+  model_->vis.global.offwidth = options_.width;
+  model_->vis.global.offheight = options_.height;
   if (options_.offsamples >= 0) model_->vis.quality.offsamples = options_.offsamples;
   if (options_.shadowsize >= 0) model_->vis.quality.shadowsize = options_.shadowsize;
   if (options_.numslices >= 3) model_->vis.quality.numslices = options_.numslices;

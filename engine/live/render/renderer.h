@@ -13,8 +13,6 @@ namespace set::render {
 
 struct RenderOptions {
   int width = 640, height = 480;  // the off-screen buffer is made this big
-  // false: at least the model's offwidth x offheight (scene.xml: 1920 x 1080), as it used to be.
-  bool exact_buffer = true;
   int offsamples = -1;            // MSAA samples; -1 keeps the model's (scene.xml: 0)
   int shadowsize = -1;            // shadow map size; -1 keeps the model's (scene.xml: 1024)
   int jpeg_quality = 80;

@@ -399,7 +399,7 @@ void Session::tick_once() {
       attention_.time = s.time;
       attention_.snapshot = *watched->second->attention();
     }
-    status_.last_sample = telemetry_.push(std::move(s));
+    telemetry_.push(std::move(s));
   }
   publish_status();
   pose_cv_.notify_all();
@@ -448,8 +448,6 @@ void Session::publish_status() {
     s.applied_request = applied_id_;
   }
   std::lock_guard lock(out_mutex_);
-  s.last_notice = last_notice_;
-  s.notices = notices_;
   s.episode = episode_count_;
   s.last_sample = telemetry_.last_seq();
   s.pose_seq = pose_seq_;
@@ -460,7 +458,10 @@ void Session::publish_status() {
 
 SessionStatus Session::status() const {
   std::lock_guard lock(out_mutex_);
-  return status_;
+  SessionStatus s = status_;
+  s.last_notice = last_notice_;  // here, not at each tick's publish: the text is copied only when read
+  s.notices = notices_;
+  return s;
 }
 
 std::vector<TelemetrySample> Session::samples_after(uint64_t after_seq, size_t max) const {

@@ -17,21 +17,8 @@ StateHistory::StateHistory(int nq, double fps, double seconds) : nq_(nq), fps_(f
 
 void StateHistory::record(const HistoryFrame& frame) {
   std::lock_guard lock(mutex_);
-  HistoryFrame& slot = ring_[next_];
-  // Field by field, qpos copied into the slot's own storage: nothing is allocated here.
-  std::copy_n(frame.qpos.begin(), std::min(frame.qpos.size(), slot.qpos.size()), slot.qpos.begin());
-  slot.time = frame.time;
-  slot.episode = frame.episode;
-  slot.row_time = frame.row_time;
-  slot.truth = frame.truth;
-  slot.estimate = frame.estimate;
-  slot.driver = frame.driver;
-  slot.state = frame.state;
-  slot.skill_phase = frame.skill_phase;
-  slot.command = frame.command;
-  slot.reset_triggers = frame.reset_triggers;
-  slot.event = frame.event;
-  slot.event_time = frame.event_time;
+  // Vector assignment reuses the slot's storage of nq values: nothing is allocated here.
+  ring_[next_] = frame;
   next_ = (next_ + 1) % ring_.size();
   count_ = std::min(count_ + 1, ring_.size());
 }

@@ -5,6 +5,7 @@
 
 #include "engine/live/render/renderer.h"
 #include "engine/live/video/cpu_overlay.h"
+#include "engine/live/video/video_render.h"
 
 namespace set::video {
 
@@ -37,13 +38,7 @@ HistoryRenderResult render_history(const mjModel* model, int trunk_body,
   try {
     if (frames.empty()) throw VideoError("no states to render");
     if (!render::is_camera(options.camera)) throw VideoError("unknown camera '" + options.camera + "'");
-    render::RenderOptions ro;
-    ro.width = width;
-    ro.height = height;
-    ro.shadows = options.shadows;
-    ro.numslices = options.numslices;
-    ro.numstacks = options.numstacks;
-    render::Renderer renderer(model, trunk_body, ro);
+    render::Renderer renderer(model, trunk_body, video_render_options(width, height, options.shadows));
     std::unique_ptr<CpuOverlayPainter> painter;
     if (options.overlay) painter = std::make_unique<CpuOverlayPainter>(width, height);
 
@@ -60,7 +55,7 @@ HistoryRenderResult render_history(const mjModel* model, int trunk_body,
         last_row = -1;
       }
       if (i == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
-        for (int w = 0; w < options.camera_warmup; ++w) renderer.render(f.qpos.data(), options.camera, "", false);
+        for (int w = 0; w < kCameraWarmupRenders; ++w) renderer.render(f.qpos.data(), options.camera, "", false);
       renderer.render(f.qpos.data(), options.camera, "", true);
       if (!painter) {
         writer.write_frame(renderer.rgb().data());

@@ -20,8 +20,6 @@ struct HistoryRenderOptions {
   std::string camera = "track";  // engine/render camera_names()
   bool overlay = true;
   bool shadows = false;  // as record: about 2x the software-rendering cost
-  int numslices = 16, numstacks = 8;
-  int camera_warmup = 20;                    // renders of the first pose so the tracking camera has settled at frame 0
   std::vector<std::string> estimator_names;  // HistoryFrame::driver indexes these (the overlay's label)
   std::function<void(long done, long total)> progress;  // after each frame written
   const std::atomic<bool>* cancel = nullptr;            // set: stop and throw VideoError

@@ -9,12 +9,14 @@
 #include <mutex>
 #include <thread>
 
+#include "common/text.h"
 #include "common/bounded_queue.h"
 #include "engine/live/render/renderer.h"
 #include "engine/live/video/cpu_overlay.h"
 #include "engine/live/video/gl_context.h"
 #include "engine/live/video/mp4_writer.h"
 #include "engine/live/video/overlay.h"
+#include "engine/live/video/video_render.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/scenario/player.h"
 
@@ -76,25 +78,12 @@ PanelFrame snapshot(Panel& p, std::vector<TelemetryRow>&& rows) {
   return f;
 }
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 }  // namespace
 
 std::vector<std::string> split_estimators(const std::string& list) {
-  std::vector<std::string> names;
-  size_t at = 0;
-  while (true) {
-    size_t comma = list.find(',', at);
-    std::string name = list.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+  const std::vector<std::string> names = split(list);
+  for (const auto& name : names)
     if (name.empty()) throw RecordError("--estimator: empty name in '" + list + "' (e.g. set or set,mlp)");
-    names.push_back(name);
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
   if (names.size() > 2) throw RecordError("--estimator: at most two estimators side by side, got '" + list + "'");
   return names;
 }
@@ -118,7 +107,7 @@ void check_record_options(const RecordOptions& o) {
   }
   if (o.estimators.size() == 2 && (o.width / 2) < 16) throw RecordError("--size: too narrow for two panels");
   if (!render::is_camera(o.camera))
-    throw RecordError("--camera: unknown camera '" + o.camera + "' (" + joined(render::camera_names()) + ")");
+    throw RecordError("--camera: unknown camera '" + o.camera + "' (" + join(render::camera_names()) + ")");
   if (o.estimators.size() > 2) throw RecordError("--estimator: at most two estimators side by side");
   for (const auto& name : o.estimators) {
     try {
@@ -139,9 +128,10 @@ RecordResult record_scenario(const RecordOptions& options) {
   const auto wall_start = Clock::now();
   check_record_options(options);
   EngineConfig engine = load_engine_config(options.root);
+  const PolicyConfig policy = policy_config_for(engine);  // the randomization switch below does not change it
   Scenario script;
   try {
-    script = read_scenario(resolve_scenario(options.scenario, options.root), policy_config_for(engine).command_range);
+    script = read_scenario(resolve_scenario(options.scenario, options.root), policy.command_range);
   } catch (const ScenarioError& e) {
     throw RecordError(std::string("--scenario: ") + e.what());
   }
@@ -155,7 +145,6 @@ RecordResult record_scenario(const RecordOptions& options) {
                       "driver per panel: record it with a single estimator");
 
   if (script.randomization) engine.randomization.enabled = *script.randomization;
-  const PolicyConfig policy = policy_config_for(engine);
 
   RecordResult result;
   std::vector<Panel> panels(drivers.size());
@@ -192,13 +181,7 @@ RecordResult record_scenario(const RecordOptions& options) {
   // tracking camera's lookat a fifth of the way per render). Each Renderer leaves its context
   // current when built: remember it.
   const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
-  render::RenderOptions ro;
-  ro.width = panel_w;
-  ro.height = options.height;
-  ro.shadows = options.shadows;
-  ro.numslices = options.numslices;
-  ro.numstacks = options.numstacks;
-  ro.exact_buffer = options.exact_render_buffer;
+  const render::RenderOptions ro = video_render_options(panel_w, options.height, options.shadows);
   std::vector<std::unique_ptr<render::Renderer>> renderers;
   std::vector<GlContextRef> contexts;
   // A copy for all the GL work: the sim's own model changes if an episode diverges and is reset.
@@ -312,7 +295,8 @@ RecordResult record_scenario(const RecordOptions& options) {
       auto t0 = Clock::now();
       contexts[i].make_current();
       if (f.index == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
-        for (int w = 0; w < options.camera_warmup; ++w) renderers[i]->render(f.panels[i].qpos.data(), options.camera);
+        for (int w = 0; w < kCameraWarmupRenders; ++w)
+          renderers[i]->render(f.panels[i].qpos.data(), options.camera, "", false);
       renderers[i]->render(f.panels[i].qpos.data(), options.camera);
       render_ms += ms_since(t0);
       out.rgb.push_back(renderers[i]->rgb());

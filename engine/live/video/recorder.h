@@ -40,12 +40,6 @@ struct RecordOptions {
   int crf = 18;
   std::string preset = "veryfast";
   std::string ffmpeg = "ffmpeg";
-  // Speed knobs (the defaults are what `record` uses; bench_record compares them). Tessellation
-  // of the robot's round geoms (-1: the model's 28 × 16). exact_render_buffer false: the
-  // renderer's off-screen buffer as big as the model's.
-  int numslices = 16, numstacks = 8;
-  bool exact_render_buffer = true;  // render::RenderOptions::exact_buffer
-  int camera_warmup = 20;  // renders of the first pose so the tracking camera has settled at frame 0
   // Called after each frame is written (frame count so far, total).
   std::function<void(long done, long total)> progress;
   // Tests: sees each frame as it goes to the encoder (index, width × height × 3 RGB, bottom row first).
