@@ -264,21 +264,14 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
   if (note) *note = selection.note;
 
   std::vector<EpisodeRecording> recordings(options.episodes);
-  std::vector<std::exception_ptr> errors(options.episodes);
   {
     ProgressBar bar(options.progress, "collect " + options.task, options.episodes);
     parallel_for(options.episodes, options.threads, [&](int i) {
-      try {
-        const std::string& task = selection.tasks[i % selection.tasks.size()];
-        recordings[i] = record_episode(setup, options, task, collect_episode_seed(options.task, options.seed, i), hook);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
+      const std::string& task = selection.tasks[i % selection.tasks.size()];
+      recordings[i] = record_episode(setup, options, task, collect_episode_seed(options.task, options.seed, i), hook);
       bar.advance(1, recordings[i].fell ? "(a fall)" : "");
     });
   }
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
 
   Collection c;
   Dataset& d = c.dataset;
