@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/text.h"
+
 namespace set::cli {
 
 Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv) {
@@ -102,15 +104,10 @@ std::string usage(const Command& command) {
 }
 
 std::vector<std::string> split_list(const std::string& text, const std::string& flag) {
-  std::vector<std::string> items;
-  for (size_t start = 0;;) {
-    const size_t comma = text.find(',', start);
-    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  std::vector<std::string> items = split(text);
+  for (const auto& item : items)
     if (item.empty()) throw UsageError(flag + ": empty item in '" + text + "'");
-    items.push_back(std::move(item));
-    if (comma == std::string::npos) return items;
-    start = comma + 1;
-  }
+  return items;
 }
 
 }  // namespace set::cli

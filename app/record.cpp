@@ -9,6 +9,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "common/text.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
 #include "engine/live/render/renderer.h"
@@ -88,8 +89,7 @@ int run_record(const cli::Args& args) {
     throw cli::UsageError(e.what());
   }
   bar.reset();
-  std::string drivers;
-  for (const auto& d : r.drivers) drivers += (drivers.empty() ? "" : " | ") + d;
+  const std::string drivers = join(r.drivers, " | ");
   std::printf("record: wrote %s: %ld frames, %dx%d at %d fps, %.2f s; driver %s\n", options.out.c_str(), r.frames,
               r.width, r.height, r.fps, r.duration, drivers.c_str());
   std::printf(
@@ -103,8 +103,7 @@ int run_record(const cli::Args& args) {
 }  // namespace
 
 cli::Command record_command() {
-  std::string cameras;
-  for (const auto& c : render::camera_names()) cameras += (cameras.empty() ? "" : "|") + c;
+  const std::string cameras = join(render::camera_names(), "|");
   return {"record",
           "Render a scenario headless to an MP4 video.",
           "Render a scenario headless to an MP4 video. The run is deterministic and paced by sim time:\n"

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/text.h"
+
 namespace set {
 
 namespace {
@@ -41,18 +43,12 @@ const nlohmann::json& ConfigReader::at(const std::string& key) {
   return json_.at(key);
 }
 
-const nlohmann::json& ConfigReader::raw(const std::string& key) { return at(key); }
-
 double ConfigReader::number(const std::string& key, double lo, double hi) {
   const auto& v = at(key);
   if (!v.is_number()) fail(key, "expected a number in " + range_text(lo, hi) + ", got " + v.dump());
   double x = v.get<double>();
   if (!(x >= lo && x <= hi)) fail(key, "value " + v.dump() + " is outside " + range_text(lo, hi));
   return x;
-}
-
-double ConfigReader::number_or(const std::string& key, double fallback, double lo, double hi) {
-  return has(key) ? number(key, lo, hi) : fallback;
 }
 
 int ConfigReader::integer(const std::string& key, int lo, int hi) {
@@ -76,9 +72,7 @@ std::string ConfigReader::string(const std::string& key, const std::vector<std::
   if (allowed.empty()) return s;
   for (const auto& a : allowed)
     if (a == s) return s;
-  std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-  fail(key, "value \"" + s + "\" is not one of: " + list);
+  fail(key, "value \"" + s + "\" is not one of: " + join(allowed));
 }
 
 std::vector<double> ConfigReader::number_list(const std::string& key, double lo, double hi, size_t count) {

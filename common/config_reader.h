@@ -24,7 +24,6 @@ class ConfigReader {
   ConfigReader(nlohmann::json json, std::string file, std::string prefix = "");
 
   double number(const std::string& key, double lo, double hi);
-  double number_or(const std::string& key, double fallback, double lo, double hi);
   int integer(const std::string& key, int lo, int hi);
   bool boolean(const std::string& key);
   std::string string(const std::string& key, const std::vector<std::string>& allowed = {});
@@ -82,14 +81,6 @@ class ConfigReader {
     read(c, out);
     c.finish();
   }
-  // Reads a whole file with read(ConfigReader&) and refuses its unknown keys.
-  template <typename Read>
-  static auto load(const std::filesystem::path& file, Read read) {
-    ConfigReader r = from_file(file);
-    auto value = read(r);
-    r.finish();
-    return value;
-  }
   // Reads a whole file into a T with read(ConfigReader&, T&) and refuses its unknown keys.
   template <typename T, typename Read>
   static T load_into(const std::filesystem::path& file, Read read) {
@@ -99,7 +90,6 @@ class ConfigReader {
     r.finish();
     return value;
   }
-  const nlohmann::json& raw(const std::string& key);
 
   // Throws if any key of this object was never read (typos are errors, not silent defaults).
   void finish() const;
