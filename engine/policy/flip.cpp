@@ -111,7 +111,7 @@ JointTargets Flip::run(const PolicyTick& tick) {
   const double t = now - phase_start_;
   turned_ += config_.direction * view.omega[config_.axis] * tick.dt;
   heading_change_ += view.omega.dot(-view.gravity) * tick.dt;  // about the world vertical
-  if (view.height >= target_height_ || now >= 1.0) jump_signal_ = false;
+  clear_jump_signal_when_due(view.height, now);
   switch (phase_) {
     case Phase::Step:
       if (t >= config_.step_time) begin(Phase::Crouch, now);

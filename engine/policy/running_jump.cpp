@@ -69,8 +69,7 @@ JointTargets RunningJump::run(const PolicyTick& tick) {
   now_ = tick.time_in_state;
   heading_change_ += view.omega.z() * tick.dt;
   const double t = now_ - phase_start_;
-  // The jump signal clears when ĥ reaches the target, at touchdown, or 1 s after the request.
-  if (view.height >= target_height_ || now_ >= 1.0) jump_signal_ = false;
+  clear_jump_signal_when_due(view.height, now_);
   BodyTarget target;
   target.velocity = run_velocity_;
   switch (phase_) {

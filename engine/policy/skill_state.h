@@ -28,6 +28,11 @@ class SkillState : public FsmState {
 
  protected:
   explicit SkillState(double target_height) : target_height_(target_height) {}
+  // DESIGN.md's rule: the jump signal clears when ĥ reaches the target or 1 s after the request
+  // (and at touchdown, which each skill detects itself).
+  void clear_jump_signal_when_due(double estimated_height, double time_in_state) {
+    if (estimated_height >= target_height_ || time_in_state >= 1.0) jump_signal_ = false;
+  }
   // On entering: the run's velocity is kept, the jump signal raised, the heading count zeroed.
   void start(const RobotView& view) {
     run_velocity_ = {view.velocity.x(), view.velocity.y(), 0};

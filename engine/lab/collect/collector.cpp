@@ -10,6 +10,7 @@
 #include "common/progress_bar.h"
 #include "common/provenance.h"
 #include "common/random.h"
+#include "engine/lab/evaluation/tracking_meter.h"
 #include "engine/lab/evaluation/trials.h"
 #include "engine/scenario/apply.h"
 #include "engine/robot/estimator_factory.h"
@@ -139,7 +140,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   const FallRule& fall = trial_rules(setup.root).fall;
   const double h_walk = setup.policy.stand.h_walk;
   const int gyro_z = episode.sim().index().gyro_adr + 2;
-  TrackingAverager tracking(static_cast<int>(std::lround(setup.policy.locomotion.gait_period * estimator_hz)));
+  TrackingAverager tracking(stride_ticks(setup.policy.locomotion, estimator_hz));
   const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
   double next_change = walks_at, changed_at = walks_at, skill_at = -1;
   const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;

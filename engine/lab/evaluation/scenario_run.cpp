@@ -97,7 +97,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   const TrialRules& rules = trial_rules(engine.root);
   const ScenarioTrialWindows& windows = rules.scenario;
   const double h_walk = spec.policy.stand.h_walk, dt = episode.policy().dt();
-  TrackingMeter meter(static_cast<int>(std::lround(spec.policy.locomotion.gait_period * engine.sim.estimator_hz)));
+  TrackingMeter meter(stride_ticks(spec.policy.locomotion, engine.sim.estimator_hz));
   auto requests = script.skill_requests();
   log.skill_requests = static_cast<int>(requests.size());
   std::vector<SkillWatch> watches;

@@ -8,8 +8,14 @@
 
 #include "engine/robot/sim.h"
 #include "engine/policy/command.h"
+#include "engine/policy/policy_config.h"
 
 namespace set {
+
+// Estimator ticks in one gait period: the window every tracking average is taken over.
+inline int stride_ticks(const LocomotionConfig& locomotion, int estimator_hz) {
+  return std::max(1, static_cast<int>(std::lround(locomotion.gait_period * estimator_hz)));
+}
 
 inline double true_yaw_rate(const Sim& sim) {  // body-frame ω_z from the noise-free gyro
   return sim.data()->sensordata[sim.index().gyro_adr + 2];

@@ -1,9 +1,6 @@
 #include "engine/lab/evaluation/trials.h"
 
-#include <atomic>
 #include <cmath>
-#include <deque>
-#include <thread>
 
 #include "common/random.h"
 #include "engine/lab/evaluation/locomotion_suite_config.h"
@@ -26,11 +23,6 @@ std::unique_ptr<Episode> make_episode(const TrialSetup& setup) {
   episode->add_builtin_estimator(setup.estimator);
   episode->set_driver(0);
   return episode;
-}
-
-int stride_window(const TrialSetup& setup) {
-  return std::max(1,
-                  static_cast<int>(std::lround(setup.policy.locomotion.gait_period * setup.engine.sim.estimator_hz)));
 }
 
 }  // namespace
@@ -59,7 +51,7 @@ TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& comman
   auto episode = make_episode(setup);
   episode->reset(seed);
   episode->set_command(command);
-  TrackingMeter meter(stride_window(setup));
+  TrackingMeter meter(stride_ticks(setup.policy.locomotion, setup.engine.sim.estimator_hz));
   TrackingResult result;
   while (episode->sim().time() < tracking.seconds) {
     if (episode->tick()) meter.add(episode->sim(), episode->command(), episode->sim().time() >= tracking.settle);
@@ -79,7 +71,7 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed) {
   episode->reset(seed);
   Rng rng(derive_seed("random-commands", seed, 0));
   const auto& range = setup.policy.command_range;
-  TrackingMeter meter(stride_window(setup));
+  TrackingMeter meter(stride_ticks(setup.policy.locomotion, setup.engine.sim.estimator_hz));
   EpisodeResult result;
   double next_change = 0, changed_at = 0;
   const double h_walk = setup.policy.stand.h_walk;

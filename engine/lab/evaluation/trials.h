@@ -3,7 +3,6 @@
 // pushes, falls and the reset policy. Truth is read here for metrics only, never by the policy.
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
