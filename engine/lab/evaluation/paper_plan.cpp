@@ -1,6 +1,7 @@
 #include "engine/lab/evaluation/paper_plan.h"
 
 #include <algorithm>
+#include <map>
 
 #include "engine/robot/estimator_factory.h"
 
@@ -70,11 +71,11 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
   };
   Policy probe(policy);
   for (const auto& task : jump_tasks()) {
-    const Skill skill = task == "jump" ? Skill::Jump : task == "backflip" ? Skill::Backflip : Skill::Sideflip;
     plan.skill_missing[task] =
-        probe.skill_available(skill) ? "" : "not available: the policy has no " + task + " skill yet";
+        probe.skill_available(*skill_from_name(task)) ? "" : "not available: the policy has no " + task + " skill yet";
   }
 
+  std::map<std::string, nlohmann::json> scenario_files;  // each task's file, read once
   auto spec_for = [&](const std::string& task, const std::string& condition) {
     ScenarioRunSpec s;
     s.engine = condition == "stress" ? stress : nominal;
@@ -83,7 +84,9 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
     s.condition = condition;
     const fs::path file = root / "configs" / "scenarios" / (task + ".json");
     s.source = file.string();
-    s.scenario = read_scenario_json(file);
+    auto [it, fresh] = scenario_files.try_emplace(task);
+    if (fresh) it->second = read_scenario_json(file);
+    s.scenario = it->second;
     s.trials = trials;
     s.seed = seed;
     return s;
@@ -132,7 +135,6 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
     for (const std::string kind : {"set:all", "mlp:all"}) {
       ScenarioRunSpec s = spec_for(task, "stress");
       s.task = "distillation-" + task;
-      s.scenario = spec_for(task, "stress").scenario;
       s.driver = kind;
       s.estimators = {kind};
       std::string why = plan.skill_missing[task];
