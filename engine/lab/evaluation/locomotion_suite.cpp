@@ -13,19 +13,6 @@ namespace set {
 
 namespace {
 
-// Trial i of n on the suite's threads with a progress bar; results in index order, the same for
-// any thread count.
-template <class Result, class Trial>
-std::vector<Result> run_trials(const LocomotionSuiteOptions& options, const std::string& label, int n, Trial trial) {
-  std::vector<Result> results(n);
-  ProgressBar bar(options.progress, label, n);
-  parallel_for(n, options.threads, [&](int i) {
-    results[i] = trial(i);
-    bar.advance();
-  });
-  return results;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -54,9 +41,10 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   cases.push_back({config.tracking.fast, Row::Fast});
   for (const Command& c : config.tracking.yaw_rate) cases.push_back({c, Row::YawRate});
   const int n_tracking = static_cast<int>(cases.size()) * per_command;
-  const auto tracking = run_trials<TrackingResult>(options, "tracking" + tag, n_tracking, [&](int i) {
-    return run_tracking_trial(setup, cases[i / per_command].command, derive_seed("eval-tracking", options.seed, i));
-  });
+  const auto tracking =
+      run_trials<TrackingResult>(n_tracking, options.threads, options.progress, "tracking" + tag, [&](int i) {
+        return run_tracking_trial(setup, cases[i / per_command].command, derive_seed("eval-tracking", options.seed, i));
+      });
   std::vector<double> vx_rmse, vy_rmse, yaw_rmse, vx2;
   for (int i = 0; i < n_tracking; ++i) {
     const Case& c = cases[i / per_command];
@@ -74,9 +62,9 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   r.rmse_yaw = median(yaw_rmse);
 
   // Randomized episodes.
-  const auto episodes = run_trials<EpisodeResult>(options, "random episodes" + tag, options.trials, [&](int i) {
-    return run_random_episode(setup, derive_seed("eval-episode", options.seed, i));
-  });
+  const auto episodes = run_trials<EpisodeResult>(
+      options.trials, options.threads, options.progress, "random episodes" + tag,
+      [&](int i) { return run_random_episode(setup, derive_seed("eval-episode", options.seed, i)); });
   r.episodes = options.trials;
   for (const auto& e : episodes) {
     r.episode_falls += e.fell;
@@ -85,16 +73,17 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
 
   // Pushes at the bar's magnitudes (forward, back, left, right), in turn.
   const auto& pushes = config.pushes.dv;
-  const auto push_results = run_trials<PushResult>(options, "pushes" + tag, options.trials, [&](int i) {
-    return run_push_trial(setup, pushes[i % pushes.size()], derive_seed("eval-push", options.seed, i));
-  });
+  const auto push_results =
+      run_trials<PushResult>(options.trials, options.threads, options.progress, "pushes" + tag, [&](int i) {
+        return run_push_trial(setup, pushes[i % pushes.size()], derive_seed("eval-push", options.seed, i));
+      });
   r.push_trials = options.trials;
   for (const auto& p : push_results) r.pushes_survived += p.survived;
 
   // Falls from strong pushes, caught by the reset policy.
-  const auto falls = run_trials<RecoveryResult>(options, "falls and resets" + tag, options.trials, [&](int i) {
-    return run_fall_recovery_trial(setup, derive_seed("eval-fall", options.seed, i));
-  });
+  const auto falls = run_trials<RecoveryResult>(
+      options.trials, options.threads, options.progress, "falls and resets" + tag,
+      [&](int i) { return run_fall_recovery_trial(setup, derive_seed("eval-fall", options.seed, i)); });
   r.fall_trials = options.trials;
   for (const auto& f : falls) {
     r.falls_induced += f.fell;

@@ -1,8 +1,6 @@
 #include "engine/lab/evaluation/skill_suite.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <mutex>
 #include <sstream>
 
 #include "common/random.h"
@@ -13,26 +11,14 @@ namespace set {
 
 SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,
                                  bool progress) {
-  std::vector<SkillTrialResult> results(trials);
-  std::mutex mutex;
-  int done = 0;
-  parallel_for(trials, threads, [&](int i) {
-    results[i] = run_skill_trial(setup, skill, derive_seed(std::string("eval-") + skill_name(skill), seed, i));
-    std::lock_guard<std::mutex> lock(mutex);
-    if (progress) std::fprintf(stderr, "\r%s (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done, trials);
+  const std::string name = skill_name(skill), tag = " (" + setup.estimator + ")";
+  const auto results = run_trials<SkillTrialResult>(trials, threads, progress, name + tag, [&](int i) {
+    return run_skill_trial(setup, skill, derive_seed("eval-" + name, seed, i));
   });
-  if (progress) std::fprintf(stderr, "\n");
-  std::vector<FailedFlipResult> failed(skill == Skill::Jump ? 0 : trials);
-  done = 0;
-  parallel_for(static_cast<int>(failed.size()), threads, [&](int i) {
-    failed[i] =
-        run_failed_flip_trial(setup, skill, derive_seed(std::string("eval-failed-") + skill_name(skill), seed, i));
-    std::lock_guard<std::mutex> lock(mutex);
-    if (progress)
-      std::fprintf(stderr, "\r%s failed on purpose (%s): %d/%d", skill_name(skill), setup.estimator.c_str(), ++done,
-                   trials);
-  });
-  if (progress && !failed.empty()) std::fprintf(stderr, "\n");
+  const int failed_trials = skill == Skill::Jump ? 0 : trials;  // flips made to fail: the reset policy's turn
+  const auto failed = run_trials<FailedFlipResult>(
+      failed_trials, threads, progress, name + " failed on purpose" + tag,
+      [&](int i) { return run_failed_flip_trial(setup, skill, derive_seed("eval-failed-" + name, seed, i)); });
   const SkillSuiteConfig& config = skill_suite_config(setup.engine.root);
   SkillSuiteResult r;
   r.failed_trials = static_cast<int>(failed.size());

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/parallel_for.h"
+#include "common/progress_bar.h"
 #include "engine/lab/evaluation/trial_rules.h"
 #include "engine/robot/episode.h"
 
@@ -17,6 +18,20 @@ struct TrialSetup {
   PolicyConfig policy;
   std::string estimator = "truth";  // the driver: truth | none
 };
+// Trial i of n (i = 0 … n − 1) on `threads` threads behind a progress bar labelled label (none
+// when !progress): results in index order, the same for any thread count.
+template <class Result, class Trial>
+std::vector<Result> run_trials(int n, int threads, bool progress, const std::string& label, Trial trial) {
+  std::vector<Result> results(n);
+  if (n == 0) return results;
+  ProgressBar bar(progress, label, n);
+  parallel_for(n, threads, [&](int i) {
+    results[i] = trial(i);
+    bar.advance();
+  });
+  return results;
+}
+
 // The shipped configs under root (noise and randomization as configured), with estimator driving.
 TrialSetup load_trial_setup(const std::filesystem::path& root, const std::string& estimator = "truth");
 
