@@ -54,8 +54,9 @@ void layer_norm_backward(const RowMat<T>& dy, const LayerNormCache<T>& c, const 
   Eigen::Map<Vec<T>>(dg, d) += (dy.array() * c.xhat.array()).colwise().sum().matrix().transpose();
   Eigen::Map<Vec<T>>(db, d) += dy.colwise().sum().transpose();
   dx.resize(n, d);
+  Eigen::Array<T, 1, Eigen::Dynamic> dxhat(d);  // one row's, reused
   for (int i = 0; i < n; ++i) {
-    auto dxhat = (dy.row(i).array() * gain.transpose().array()).eval();
+    dxhat = dy.row(i).array() * gain.transpose().array();
     T mean_dxhat = dxhat.mean();
     T mean_dxhat_xhat = (dxhat * c.xhat.row(i).array()).mean();
     dx.row(i) = c.rstd(i) * (dxhat - mean_dxhat - c.xhat.row(i).array() * mean_dxhat_xhat);

@@ -6,6 +6,14 @@ namespace set {
 
 namespace {
 
+// Matrices every block's backward pass fills again: made at the first block, reused by the rest.
+template <typename T>
+struct BackwardScratch {
+  RowMat<T> masked, d_act, d_m, d_ln;  // (B 2n, d), (B 2n, 4d), (B 2n, d), (B 2n, d)
+  RowMat<T> d_y, d_qkv, d_a;           // (B 2n, d), (B 2n, 3d), (B 2n, d)
+  RowMat<T> dp, pd, ds;                // (2n, 2n) of one window and head
+};
+
 template <typename T>
 struct Backward {
   const SetConfig& c;
@@ -14,7 +22,16 @@ struct Backward {
   T* G;        // their gradient, accumulated
   const SetCache<T>& cache;
   int B, n, tokens, N, d, hd;
+  BackwardScratch<T>& s;
 };
+
+// dx, or dx times the dropout mask into scratch when dropout was on.
+template <typename T>
+const RowMat<T>& through_dropout(const Backward<T>& g, const RowMat<T>& dx, const RowMat<T>& mask, RowMat<T>& scratch) {
+  if (!g.cache.dropout) return dx;
+  scratch = (dx.array() * mask.array()).matrix();
+  return scratch;
+}
 
 // Head: dpred (B n, priv_dim) -> dx (B 2n, d), nonzero only at the o tokens that are read out.
 template <typename T>
@@ -31,13 +48,13 @@ void head_backward(const Backward<T>& g, const RowMat<T>& dpred, RowMat<T>& dx) 
 // share of d(x_mid).
 template <typename T>
 void mlp_backward(const Backward<T>& g, const SetLayout::Block& k, const SetBlockCache<T>& bc, RowMat<T>& dx) {
-  RowMat<T> dout = g.cache.dropout ? RowMat<T>(dx.array() * bc.mlp_mask.array()) : dx;  // (B 2n, d)
-  RowMat<T> dact, dm, dln;  // (B 2n, 4d), (B 2n, d), (B 2n, d)
-  linear_backward(dout, bc.act, g.P + k.mproj_w, g.G + k.mproj_w, g.G + k.mproj_b, &dact);
-  gelu_backward(bc.fc, bc.th, dact);
-  linear_backward(dact, bc.m, g.P + k.fc_w, g.G + k.fc_w, g.G + k.fc_b, &dm);
-  layer_norm_backward(dm, bc.ln2, g.P + k.ln2_g, g.G + k.ln2_g, g.G + k.ln2_b, dln);
-  dx += dln;
+  BackwardScratch<T>& s = g.s;
+  const RowMat<T>& dout = through_dropout(g, dx, bc.mlp_mask, s.masked);                       // (B 2n, d)
+  linear_backward(dout, bc.act, g.P + k.mproj_w, g.G + k.mproj_w, g.G + k.mproj_b, &s.d_act);  // (B 2n, 4d)
+  gelu_backward(bc.fc, bc.th, s.d_act);
+  linear_backward(s.d_act, bc.m, g.P + k.fc_w, g.G + k.fc_w, g.G + k.fc_b, &s.d_m);
+  layer_norm_backward(s.d_m, bc.ln2, g.P + k.ln2_g, g.G + k.ln2_g, g.G + k.ln2_b, s.d_ln);
+  dx += s.d_ln;
 }
 
 // Causal self-attention: x_mid = x_in + dropout(W_proj Attn(LN_1(x_in)) + b_proj). dx (B 2n, d)
@@ -46,11 +63,13 @@ template <typename T>
 void attention_backward(const Backward<T>& g, const SetLayout::Block& k, const SetBlockCache<T>& bc, RowMat<T>& dx) {
   const int d = g.d, hd = g.hd, H = g.c.heads, T2 = g.tokens;
   const T scale = T(1) / std::sqrt(T(hd));
-  RowMat<T> dproj = g.cache.dropout ? RowMat<T>(dx.array() * bc.proj_mask.array()) : dx;  // (B 2n, d)
-  RowMat<T> dy, da, dln;  // (B 2n, d) each
+  BackwardScratch<T>& s = g.s;
+  const RowMat<T>& dproj = through_dropout(g, dx, bc.proj_mask, s.masked);  // (B 2n, d)
+  RowMat<T>&dy = s.d_y, &dqkv = s.d_qkv, &dp = s.dp, &pd = s.pd, &ds = s.ds;
   linear_backward(dproj, bc.y, g.P + k.proj_w, g.G + k.proj_w, g.G + k.proj_b, &dy);
-  RowMat<T> dqkv = RowMat<T>::Zero(g.N, 3 * d);  // (B 2n, 3d)
-  RowMat<T> dp(T2, T2), pd(T2, T2);              // (2n, 2n) of one window and head
+  dqkv.setZero(g.N, 3 * d);  // (B 2n, 3d)
+  dp.resize(T2, T2);         // (2n, 2n) of one window and head
+  pd.resize(T2, T2);
   for (int b = 0; b < g.B; ++b)
     for (int h = 0; h < H; ++h) {
       auto q = bc.qkv.block(b * T2, h * hd, T2, hd);  // (2n, hd) each
@@ -58,18 +77,21 @@ void attention_backward(const Backward<T>& g, const SetLayout::Block& k, const S
       auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
       auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);
       auto dyh = dy.block(b * T2, h * hd, T2, hd);
-      if (g.cache.dropout) pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-      else pd = p;
+      if (g.cache.dropout)
+        pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
+      else
+        pd = p;
       dqkv.block(b * T2, 2 * d + h * hd, T2, hd).noalias() = pd.transpose() * dyh;  // dV
       dp.noalias() = dyh * v.transpose();
       if (g.cache.dropout) dp.array() *= bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-      const RowMat<T> ds = softmax_backward<T>(p, dp) * scale;                    // d(q k^T)
-      dqkv.block(b * T2, h * hd, T2, hd).noalias() = ds * kk;                      // dQ
-      dqkv.block(b * T2, d + h * hd, T2, hd).noalias() = ds.transpose() * q;       // dK
+      softmax_backward<T>(p, dp, ds);  // d(q k^T)
+      ds *= scale;
+      dqkv.block(b * T2, h * hd, T2, hd).noalias() = ds * kk;                 // dQ
+      dqkv.block(b * T2, d + h * hd, T2, hd).noalias() = ds.transpose() * q;  // dK
     }
-  linear_backward(dqkv, bc.a, g.P + k.qkv_w, g.G + k.qkv_w, g.G + k.qkv_b, &da);
-  layer_norm_backward(da, bc.ln1, g.P + k.ln1_g, g.G + k.ln1_g, g.G + k.ln1_b, dln);
-  dx += dln;
+  linear_backward(dqkv, bc.a, g.P + k.qkv_w, g.G + k.qkv_w, g.G + k.qkv_b, &s.d_a);
+  layer_norm_backward(s.d_a, bc.ln1, g.P + k.ln1_g, g.G + k.ln1_g, g.G + k.ln1_b, s.d_ln);
+  dx += s.d_ln;
 }
 
 // Embedding: x = dropout(LN_e(x0)), x0 the interleaved token embeddings plus E_step.
@@ -95,7 +117,8 @@ template <typename T>
 void set_backward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch<T>& batch,
                   const SetCache<T>& cache, T loss_scale, T* G) {
   const int B = batch.sequences, n = batch.steps;
-  const Backward<T> g{c, L, P, G, cache, B, n, 2 * n, B * 2 * n, c.d_model, c.head_dim()};
+  BackwardScratch<T> scratch;
+  const Backward<T> g{c, L, P, G, cache, B, n, 2 * n, B * 2 * n, c.d_model, c.head_dim(), scratch};
   // Loss: loss_scale * sum (pred - target)^2.   (B n, priv_dim)
   Eigen::Map<const RowMat<T>> target(batch.target, B * n, c.priv_dim);
   RowMat<T> dpred = T(2) * loss_scale * (cache.pred - target);

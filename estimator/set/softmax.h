@@ -20,10 +20,11 @@ inline void softmax(T* s, int n) {
 }
 
 // dS_ij = P_ij (dP_ij - sum_k P_ik dP_ik), P the softmax rows (2n, 2n); a masked P_ij = 0 gives 0.
+// ds is the caller's, so that a loop over windows and heads reuses its storage.
 template <typename T, typename P, typename D>
-RowMat<T> softmax_backward(const Eigen::MatrixBase<P>& p, const Eigen::MatrixBase<D>& dp) {
+void softmax_backward(const Eigen::MatrixBase<P>& p, const Eigen::MatrixBase<D>& dp, RowMat<T>& ds) {
   const Vec<T> row_dot = (p.array() * dp.array()).rowwise().sum();
-  return (p.array() * (dp.array().colwise() - row_dot.array())).matrix();
+  ds = (p.array() * (dp.array().colwise() - row_dot.array())).matrix();
 }
 
 }  // namespace set
