@@ -79,5 +79,6 @@ set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE 
 add_executable(test_serve_load web/load/serve_load_test.cpp)
 target_link_libraries(test_serve_load PRIVATE set_web)
 add_dependencies(test_serve_load set-inspector)
+add_dependencies(test_live_integration set-inspector)  # RecordCli runs the binary
 add_test(NAME Web.ServeLoad COMMAND test_serve_load $<TARGET_FILE:set-inspector> ${CMAKE_BINARY_DIR})
 set_tests_properties(Web.ServeLoad PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS e2e)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/paths.h"
+#include "tests/common/temp_dir.h"
 
 namespace set {
 namespace {
@@ -82,15 +83,14 @@ TEST(Architecture, EveryIncludeFollowsTheLayerOrder) {
 }
 
 TEST(Architecture, AnUpwardIncludeIsReportedWithItsFileAndLine) {
-  const fs::path root = fs::temp_directory_path() / ("set-layers-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  fs::remove_all(root);
+  const test::TempDir tree;
+  const fs::path& root = tree.path;
   write_file(root / "engine/robot/sim.h", "#pragma once\n#include \"estimator/estimator.h\"\n");
   write_file(root / "engine/robot/episode.cpp",
              "#include \"engine/robot/sim.h\"\n\n#include \"engine/live/session/session.h\"\n");
   write_file(root / "engine/lab/collect/collector.cpp", "#include \"engine/live/render/renderer.h\"\n");
   write_file(root / "engine/live/session/session.h", "#pragma once\n#include \"engine/scenario/scenario.h\"\n");
   const auto violations = layer_violations(root);
-  fs::remove_all(root);
   ASSERT_EQ(violations.size(), 2u);
   const std::string all = violations[0] + "\n" + violations[1];
   EXPECT_NE(all.find("engine/robot/episode.cpp:3: includes \"engine/live/session/session.h\" "

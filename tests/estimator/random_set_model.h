@@ -24,7 +24,7 @@ inline SetModelFile random_set_model(int d, int heads, int blocks, int H, uint64
       bool gain = t.name.find("ln") != std::string::npos && t.name.ends_with(".weight");
       m.params.push_back(static_cast<float>((gain ? 1.0 : 0.0) + spread * rng.normal()));
     }
-  m.normalization = test_normalization(0, 1, {0, 0, 0, 0}, {1, 1, 1, 1});
+  m.normalization = identity_normalization();
   return m;
 }
 

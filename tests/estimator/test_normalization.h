@@ -18,6 +18,9 @@ inline Normalization test_normalization(float obs_mean, float obs_std, const std
   return n;
 }
 
+// Observations and o' as they are.
+inline Normalization identity_normalization() { return test_normalization(0, 1, {0, 0, 0, 0}, {1, 1, 1, 1}); }
+
 // Observations as they are; o' around a standing trunk (h 0.25 m).
 inline Normalization unit_normalization() { return test_normalization(0, 1, {0.25f, 0, 0, 0}, {0.01f, 0.5f, 0.5f, 0.5f}); }
 

@@ -102,7 +102,7 @@ TEST(TorchReference, SmallModelWithAShorterWindowMatchesPyTorch) {
   m.params = init_set_params(m.config, 5);
   Rng rng(9);
   for (float& p : m.params) p += static_cast<float>(0.05 * rng.normal());  // not the init's zeros and ones
-  m.normalization = test::test_normalization(0, 1, {0, 0, 0, 0}, {1, 1, 1, 1});
+  m.normalization = test::identity_normalization();
   const fs::path weights = fs::temp_directory_path() / ("torch_ref_small_" + std::to_string(::getpid()) + ".safetensors");
   save_set_model(weights, m);
   const Compared r = compare_with_torch(weights, 3, 5, 2);  // 5 < H = 8 steps

@@ -1,36 +1,20 @@
 #pragma once
 // Helpers for the evaluation tests: a temporary folder, the shipped templates, the project's configs.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
 #include "common/paths.h"
 #include "engine/lab/evaluation/paper_suite.h"
+#include "tests/common/temp_dir.h"
 
 namespace set::eval_test {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("set-eval-test-" + std::to_string(getpid()) + "-" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return path / name;
-  }
-};
+using set::test::TempDir;
 
 inline fs::path scenario_file(const std::string& task) { return project_root() / "configs" / "scenarios" / (task + ".json"); }
 

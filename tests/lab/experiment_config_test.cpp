@@ -6,7 +6,6 @@
 #include <cmath>
 #include <fstream>
 
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +15,7 @@
 #include "engine/lab/evaluation/locomotion_suite_config.h"
 #include "engine/lab/evaluation/skill_suite_config.h"
 #include "engine/lab/evaluation/trial_rules.h"
+#include "tests/common/temp_dir.h"
 
 namespace set {
 
@@ -32,10 +32,8 @@ fs::path changed(const std::string& name, const std::vector<std::string>& path, 
   nlohmann::json* at = &j;
   for (const auto& key : path) at = &(*at)[key];
   *at = value;
-  const fs::path out = fs::temp_directory_path() /
-                       ("experiment_config_test_" + std::to_string(::getpid()) + "_" + fs::path(name).filename().string());
-  std::ofstream(out) << j.dump(2);
-  return out;
+  static const test::TempDir scratch;  // removed when the tests end
+  return scratch.write(fs::path(name).filename().string(), j.dump(2));
 }
 
 // Loading throws a ConfigError that names the file and the key.

@@ -46,20 +46,12 @@ TEST(Mp4Writer, WritesH264Yuv420pFaststartWithTheFramesAskedFor) {
   ASSERT_TRUE(fs::exists(out));
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"clip.mp4"}) << "no temporary file left";
   nlohmann::json p = probe(out);
-  ASSERT_FALSE(p.contains("error")) << p.dump();
+  expect_h264_yuv420p(p, 64, 48);
   const auto& s = p["streams"][0];
-  EXPECT_EQ(s["codec_name"], "h264");
-  EXPECT_EQ(s["pix_fmt"], "yuv420p");
-  EXPECT_EQ(s["width"], 64);
-  EXPECT_EQ(s["height"], 48);
   EXPECT_EQ(s["r_frame_rate"], "10/1");
   EXPECT_EQ(std::stol(s["nb_read_frames"].get<std::string>()), 25);
   EXPECT_NEAR(std::stod(p["format"]["duration"].get<std::string>()), 2.5, 0.1 + 1e-9);
-  auto boxes = mp4_boxes(out);
-  auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
-  ASSERT_NE(moov, boxes.end());
-  ASSERT_NE(mdat, boxes.end());
-  EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "+faststart puts the index before the data";
+  expect_index_before_data(out);
 
   // Rows arrive bottom first: the decoded picture has red on top, blue below, and the square at frame 10.
   auto rgb = decode_frame(out, 10, 64, 48);

@@ -29,22 +29,14 @@ RecordOptions small_options(const TempDir& dir, const fs::path& scenario) {
 
 void expect_playable_mp4(const fs::path& file, int width, int height, int fps, double duration) {
   nlohmann::json p = probe(file);
-  ASSERT_FALSE(p.contains("error")) << p.dump();
+  expect_h264_yuv420p(p, width, height);
   const auto& s = p["streams"][0];
-  EXPECT_EQ(s["codec_name"], "h264");
-  EXPECT_EQ(s["pix_fmt"], "yuv420p");
-  EXPECT_EQ(s["width"], width);
-  EXPECT_EQ(s["height"], height);
   EXPECT_EQ(s["r_frame_rate"], std::to_string(fps) + "/1");
   const long frames = std::stol(s["nb_read_frames"].get<std::string>());
   EXPECT_NEAR(frames, fps * duration, 1.0);
   const double d = std::stod(p["format"]["duration"].get<std::string>());
   EXPECT_NEAR(d, duration, 1.0 / fps + 1e-6) << "the video lasts the scenario's duration";
-  auto boxes = mp4_boxes(file);
-  auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
-  ASSERT_NE(moov, boxes.end());
-  ASSERT_NE(mdat, boxes.end());
-  EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "moov must come before mdat (+faststart)";
+  expect_index_before_data(file);
 }
 
 TEST(Record, ShortScenarioGivesAnH264Yuv420pFaststartMp4OfExactlyItsDuration) {

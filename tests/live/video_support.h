@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -15,33 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/temp_dir.h"
+
 namespace set::video::test {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temp dir, removed at the end.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("set-video-test-" + std::to_string(getpid()) + "-" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  // Every entry in the folder (names), to prove nothing was left behind.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path)) names.push_back(e.path().filename().string());
-    return names;
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return path / name;
-  }
-};
+using set::test::TempDir;
 
 struct ProcessResult {
   int status = -1;
@@ -103,6 +84,25 @@ inline std::vector<std::string> mp4_boxes(const fs::path& file) {
     at += size;
   }
   return types;
+}
+
+// The first stream of ffprobe's answer is H.264 in yuv420p at width x height.
+inline void expect_h264_yuv420p(const nlohmann::json& probe, int width, int height) {
+  ASSERT_FALSE(probe.contains("error")) << probe.dump();
+  const auto& s = probe["streams"][0];
+  EXPECT_EQ(s["codec_name"], "h264");
+  EXPECT_EQ(s["pix_fmt"], "yuv420p");
+  EXPECT_EQ(s["width"], width);
+  EXPECT_EQ(s["height"], height);
+}
+
+// +faststart: the index (moov) comes before the data (mdat), so that it plays while it downloads.
+inline void expect_index_before_data(const fs::path& file) {
+  auto boxes = mp4_boxes(file);
+  auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+  ASSERT_NE(moov, boxes.end());
+  ASSERT_NE(mdat, boxes.end());
+  EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "moov must come before mdat (+faststart)";
 }
 
 // Frame `index` of the video decoded to RGB, top row first (as a picture is stored).

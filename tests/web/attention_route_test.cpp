@@ -46,14 +46,15 @@ TEST(AttentionRoute, GivesEachBlockAndHeadADistributionOverTheContextWindow) {
   httplib::Client c("127.0.0.1", live.port);
   c.set_read_timeout(10, 0);
   nlohmann::json j;
-  const auto give_up = std::chrono::steady_clock::now() + 30s;
-  for (uint64_t seq = 0; std::chrono::steady_clock::now() < give_up; seq = live.session->wait_samples(seq, 100ms)) {
-    auto r = c.Get("/api/attention");  // after each telemetry row the sim writes
-    ASSERT_TRUE(r);
-    ASSERT_EQ(r->status, 200) << r->body;
+  int status = 200;
+  test::wait_for(*live.session, [&] {
+    auto r = c.Get("/api/attention");
+    status = r ? r->status : 0;
+    if (status != 200) return true;
     j = nlohmann::json::parse(r->body);
-    if (j["available"] && j["tokens"].get<int>() == 2 * j["context"].get<int>() - 1) break;  // the window is full
-  }
+    return j["available"] && j["tokens"].get<int>() == 2 * j["context"].get<int>() - 1;  // the window is full
+  }, 30s);
+  ASSERT_EQ(status, 200) << j.dump();
   ASSERT_TRUE(j["available"].get<bool>()) << j.dump();
   EXPECT_EQ(j["estimator"], "set:walk");
   const int blocks = j["blocks"], heads = j["heads"], tokens = j["tokens"], H = j["context"];

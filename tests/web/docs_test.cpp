@@ -45,6 +45,17 @@ TEST(Docs, HttpApiPageListsEveryRouteAndNoOther) {
   for (const auto& r : in_docs) EXPECT_TRUE(in_code.count(r)) << r << " is in docs/http-api.md but not served";
 }
 
+TEST(Docs, NoLinkLeavesTheRepository) {
+  const std::regex link(R"(\]\(([^)]*)\))");
+  int links = 0;
+  for (const auto& file : doc_files()) {
+    const std::string text = read_text(file);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it, ++links)
+      EXPECT_EQ((*it)[1].str().find("://"), std::string::npos) << file << " links outside: " << (*it)[1];
+  }
+  EXPECT_GT(links, 10) << "the docs link to each other";
+}
+
 TEST(Docs, ReadmeIsAtMost15KB) { EXPECT_LE(fs::file_size(project_root() / "README.md"), 15000u); }
 
 TEST(Docs, EveryRepositoryPathTheDocsNameExists) {

@@ -53,6 +53,18 @@ struct Answer {
   nlohmann::json body;
 };
 
+// Checks done() after each telemetry row the session's sim writes (Session::wait_samples): true
+// once it holds, false when limit passes first.
+inline bool wait_for(const session::Session& session, const std::function<bool()>& done,
+                     std::chrono::milliseconds limit) {
+  const auto give_up = std::chrono::steady_clock::now() + limit;
+  for (uint64_t seq = 0; !done();) {
+    if (std::chrono::steady_clock::now() >= give_up) return false;
+    seq = session.wait_samples(seq, 100ms);
+  }
+  return true;
+}
+
 struct Live {
   std::unique_ptr<session::Session> session;
   std::unique_ptr<render::RenderLoop> video;
@@ -96,15 +108,8 @@ struct Live {
     c.set_connection_timeout(5, 0);
     return c;
   }
-  // Checks done() after each telemetry row the sim writes (Session::wait_samples): true once it
-  // holds, false when limit passes first.
   bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds limit) const {
-    const auto give_up = std::chrono::steady_clock::now() + limit;
-    for (uint64_t seq = 0; !done();) {
-      if (std::chrono::steady_clock::now() >= give_up) return false;
-      seq = session->wait_samples(seq, 100ms);
-    }
-    return true;
+    return test::wait_for(*session, done, limit);
   }
   bool wait_scenario_time(double t, std::chrono::milliseconds limit = 60s) const {
     return wait_for([&] { return session->status().scenario_time >= t; }, limit);
@@ -156,15 +161,9 @@ inline nlohmann::json probe_download(const Live& live, const std::string& url, c
 // (+faststart: it plays while it downloads).
 inline void expect_playable_mp4(const nlohmann::json& probe, const std::filesystem::path& file, int width, int height,
                                 long frames) {
-  ASSERT_FALSE(probe.contains("error")) << probe.dump();
-  EXPECT_EQ(probe["streams"][0]["codec_name"], "h264");
-  EXPECT_EQ(probe["streams"][0]["pix_fmt"], "yuv420p");
-  EXPECT_EQ(probe["streams"][0]["width"], width);
-  EXPECT_EQ(probe["streams"][0]["height"], height);
+  set::video::test::expect_h264_yuv420p(probe, width, height);
   EXPECT_EQ(std::stol(probe["streams"][0]["nb_read_frames"].get<std::string>()), frames);
-  auto boxes = set::video::test::mp4_boxes(file);
-  auto at = [&](const char* b) { return std::find(boxes.begin(), boxes.end(), b) - boxes.begin(); };
-  EXPECT_LT(at("moov"), at("mdat"));
+  set::video::test::expect_index_before_data(file);
 }
 
 }  // namespace set::web::test

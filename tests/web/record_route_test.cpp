@@ -11,13 +11,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using video::test::TempDir;
 
-json state(const Live& live) { return live.get_json("/api/state"); }
-
-Answer post(const Live& live, const std::string& path, const std::string& body) { return live.post(path, body); }
-
 // Under load the encoder may start after the sim has moved on: wait for recorded frames too.
 void wait_recorded(const Live& live, double seconds) {
-  if (!live.wait_for([&] { return state(live)["recording"].value("duration", 0.0) >= seconds; }, 30s))
+  if (!live.wait_for([&] { return live.get_json("/api/state")["recording"].value("duration", 0.0) >= seconds; }, 30s))
     ADD_FAILURE() << "the recording did not reach " << seconds << " s";
 }
 
@@ -29,17 +25,17 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   EXPECT_EQ(none.status, 404);
   EXPECT_TRUE(none.body.contains("error"));
 
-  Answer started = post(live, "/api/record", R"({"action": "start"})");
+  Answer started = live.post("/api/record", R"({"action": "start"})");
   ASSERT_EQ(started.status, 200) << started.body.dump();
   double t_start = started.body["time"].get<double>();
-  EXPECT_TRUE(state(live)["recording"]["recording"].get<bool>());
-  Answer again = post(live, "/api/record", R"({"action": "start"})");
+  EXPECT_TRUE(live.get_json("/api/state")["recording"]["recording"].get<bool>());
+  Answer again = live.post("/api/record", R"({"action": "start"})");
   EXPECT_EQ(again.status, 409);
   EXPECT_NE(again.body["error"].get<std::string>().find("already recording"), std::string::npos);
 
   EXPECT_TRUE(live.wait_scenario_time(t_start + 1.5));  // nobody watches the stream: the recording alone keeps frames coming
   double t_stop = live.session->status().scenario_time;
-  Answer stopped = post(live, "/api/record", R"({"action": "stop"})");
+  Answer stopped = live.post("/api/record", R"({"action": "stop"})");
   ASSERT_EQ(stopped.status, 200) << stopped.body.dump();
   double span = t_stop - t_start;
   long frames = stopped.body["frames"].get<long>();
@@ -48,9 +44,9 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   EXPECT_GE(frames, std::lround(30 * (span - 0.25)));
   EXPECT_LE(frames, std::lround(30 * (span + 0.5)));
   EXPECT_DOUBLE_EQ(stopped.body["duration"].get<double>(), frames / 30.0);
-  EXPECT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 409);  // nothing records now
+  EXPECT_EQ(live.post("/api/record", R"({"action": "stop"})").status, 409);  // nothing records now
 
-  json rec = state(live)["recording"];
+  json rec = live.get_json("/api/state")["recording"];
   EXPECT_FALSE(rec["recording"].get<bool>());
   ASSERT_TRUE(rec.contains("last"));
   const fs::path file = dir.path / "download.mp4";
@@ -58,10 +54,10 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   expect_playable_mp4(p, file, 320, 240, frames);
 
   // A second recording: a new number, served from now on; the folder given keeps both.
-  ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
+  ASSERT_EQ(live.post("/api/record", R"({"action": "start"})").status, 200);
   EXPECT_TRUE(live.wait_scenario_time(t_stop + 0.6));
   wait_recorded(live, 0.1);
-  Answer second = post(live, "/api/record", R"({"action": "stop"})");
+  Answer second = live.post("/api/record", R"({"action": "stop"})");
   ASSERT_EQ(second.status, 200) << second.body.dump();
   EXPECT_EQ(second.body["number"].get<int>(), stopped.body["number"].get<int>() + 1);
   auto newer = live.client().Get("/api/recording.mp4");
@@ -79,10 +75,10 @@ TEST(RecordRoute, TheTemporaryFolderKeepsOnlyTheLastRecordingAndGoesWithTheServe
     live.wait_state();
     for (int k = 0; k < 2; ++k) {
       double t0 = live.session->status().scenario_time;
-      ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
+      ASSERT_EQ(live.post("/api/record", R"({"action": "start"})").status, 200);
       EXPECT_TRUE(live.wait_scenario_time(t0 + 0.4));
       wait_recorded(live, 0.1);
-      ASSERT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 200);
+      ASSERT_EQ(live.post("/api/record", R"({"action": "stop"})").status, 200);
     }
     folder = live.server->recorder_folder();
     ASSERT_FALSE(folder.empty());
@@ -96,25 +92,25 @@ TEST(RecordRoute, TheTemporaryFolderKeepsOnlyTheLastRecordingAndGoesWithTheServe
 TEST(RecordRoute, BadBodiesGet400NamingTheField) {
   Live live;
   live.wait_state();
-  EXPECT_EQ(post(live, "/api/record", R"({"action": "rewind"})").body["field"], "action");
-  EXPECT_EQ(post(live, "/api/record", R"({})").body["field"], "action");
-  Answer extra = post(live, "/api/record", R"({"action": "start", "fps": 60})");
+  EXPECT_EQ(live.post("/api/record", R"({"action": "rewind"})").body["field"], "action");
+  EXPECT_EQ(live.post("/api/record", R"({})").body["field"], "action");
+  Answer extra = live.post("/api/record", R"({"action": "start", "fps": 60})");
   EXPECT_EQ(extra.status, 400);
   EXPECT_EQ(extra.body["field"], "fps");
-  EXPECT_EQ(post(live, "/api/record", R"({"action": )").status, 400);
-  EXPECT_FALSE(state(live)["recording"]["recording"].get<bool>());
+  EXPECT_EQ(live.post("/api/record", R"({"action": )").status, 400);
+  EXPECT_FALSE(live.get_json("/api/state")["recording"]["recording"].get<bool>());
 }
 
 TEST(RecordRoute, WithoutFfmpegStartAnswers503NamingTheProgram) {
   Live live(true, 16, [](ServerOptions& o) { o.ffmpeg = "set-inspector-no-such-ffmpeg"; });
   live.wait_state();
-  Answer a = post(live, "/api/record", R"({"action": "start"})");
+  Answer a = live.post("/api/record", R"({"action": "start"})");
   EXPECT_EQ(a.status, 503);
   EXPECT_NE(a.body["error"].get<std::string>().find("set-inspector-no-such-ffmpeg"), std::string::npos) << a.body;
-  json rec = state(live)["recording"];
+  json rec = live.get_json("/api/state")["recording"];
   EXPECT_FALSE(rec["recording"].get<bool>());
   EXPECT_NE(rec["error"].get<std::string>().find("no-such-ffmpeg"), std::string::npos);
-  EXPECT_EQ(post(live, "/api/record", R"({"action": "stop"})").status, 409);
+  EXPECT_EQ(live.post("/api/record", R"({"action": "stop"})").status, 409);
   EXPECT_TRUE(live.session->running());
 }
 
@@ -123,7 +119,7 @@ TEST(RecordRoute, AnUnwritableFolderAnswers503NamingIt) {
   fs::path blocked = dir.write("not-a-folder", "x");  // a file where the folder should be
   Live live(true, 16, [&](ServerOptions& o) { o.recording_dir = blocked / "recordings"; });
   live.wait_state();
-  Answer a = post(live, "/api/record", R"({"action": "start"})");
+  Answer a = live.post("/api/record", R"({"action": "start"})");
   EXPECT_EQ(a.status, 503);
   EXPECT_NE(a.body["error"].get<std::string>().find("not-a-folder"), std::string::npos) << a.body;
 }
@@ -140,12 +136,12 @@ TEST(RecordRoute, AnEncoderThatDiesMidwayMakesStopAnswer500AndKeepsNothing) {
   });
   live.wait_state();
   double t0 = live.session->status().scenario_time;
-  ASSERT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);
+  ASSERT_EQ(live.post("/api/record", R"({"action": "start"})").status, 200);
   EXPECT_TRUE(live.wait_scenario_time(t0 + 1.0));  // 30 frames of 230 kB: the fake is gone after two
-  Answer a = post(live, "/api/record", R"({"action": "stop"})");
+  Answer a = live.post("/api/record", R"({"action": "stop"})");
   EXPECT_EQ(a.status, 500);
   EXPECT_NE(a.body["error"].get<std::string>().find("recording failed"), std::string::npos) << a.body;
-  json rec = state(live)["recording"];
+  json rec = live.get_json("/api/state")["recording"];
   EXPECT_FALSE(rec["recording"].get<bool>());
   EXPECT_FALSE(rec.contains("last"));
   EXPECT_FALSE(rec.value("error", "").empty());
@@ -154,7 +150,7 @@ TEST(RecordRoute, AnEncoderThatDiesMidwayMakesStopAnswer500AndKeepsNothing) {
   auto r = c.Get("/api/recording.mp4");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 404);
-  EXPECT_EQ(post(live, "/api/record", R"({"action": "start"})").status, 200);  // it can try again
+  EXPECT_EQ(live.post("/api/record", R"({"action": "start"})").status, 200);  // it can try again
 }
 
 }  // namespace
