@@ -228,8 +228,11 @@ TEST(Session, SkillsFromThePolicyAreExactlyThoseThePolicyHas) {
 }
 
 TEST(Session, ASkillThePolicyRefusesIsReportedWithItsReason) {
-  // Still standing up: the policy takes skills only from locomotion, and the session says why.
-  auto s = make_session();
+  // Still standing up: the policy takes skills only from locomotion, and the session says why. The
+  // clock never moves, so the sim stays at the start of the stand-up whatever the machine's load.
+  SessionOptions options;
+  options.clock = std::make_shared<test::ManualClock>();
+  auto s = make_session(options);
   s->start();
   EXPECT_EQ(s->status().notices, 0);
   ASSERT_TRUE(s->wait_applied(s->request_skill(Skill::Jump, 0.5), 10s));
