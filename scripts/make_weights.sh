@@ -42,10 +42,12 @@ collect() {
 }
 
 # --- The truth-driven datasets (the paper's stage-2 data) -----------------------------------------
-collect --task walk     --episodes 150 --seconds 20 --seed 1 --out datasets/walk-s1      # ~1-2 min
-collect --task jump     --episodes 100 --seconds 20 --seed 1 --out datasets/jump-s1      # ~1 min
-collect --task backflip --episodes 100 --seconds 20 --seed 1 --out datasets/backflip-s1  # ~1 min
-collect --task sideflip --episodes 100 --seconds 20 --seed 1 --out datasets/sideflip-s1  # ~1 min
+# The s1 and s2 datasets behind the shipped weights were collected walking from the first tick
+# (--start locomotion); the s3 rounds stand up first (configs/collect.json's default).
+collect --task walk     --episodes 150 --seconds 20 --seed 1 --start locomotion --out datasets/walk-s1      # ~1-2 min
+collect --task jump     --episodes 100 --seconds 20 --seed 1 --start locomotion --out datasets/jump-s1      # ~1 min
+collect --task backflip --episodes 100 --seconds 20 --seed 1 --start locomotion --out datasets/backflip-s1  # ~1 min
+collect --task sideflip --episodes 100 --seconds 20 --seed 1 --start locomotion --out datasets/sideflip-s1  # ~1 min
 
 # --- Per task: set-<task>.safetensors and mlp-<task>.safetensors ----------------------------------
 # Round 0 SET on the truth-driven data, a DAgger round driven by it (s2), round 1 SET, a second
@@ -54,7 +56,7 @@ collect --task sideflip --episodes 100 --seconds 20 --seed 1 --out datasets/side
 for t in walk jump backflip sideflip; do
   n=40; [ $t = walk ] && n=150
   run train --model set --data datasets/$t-s1 --out assets/weights/set-$t.safetensors --steps 1500          # round 0, ~5-6 min
-  collect --task $t --driver set:$t --episodes $n --seconds 20 --seed 2 --out datasets/$t-setdriven-s2      # ~0.5-3.5 min
+  collect --task $t --driver set:$t --episodes $n --seconds 20 --seed 2 --start locomotion --out datasets/$t-setdriven-s2      # ~0.5-3.5 min
   run train --model set --data datasets/$t-s1,datasets/$t-setdriven-s2 --out assets/weights/set-$t.safetensors --steps 3500  # round 1, ~12 min
   collect --task $t --driver set:$t --episodes $n --seconds 20 --seed 3 --out datasets/$t-setdriven-s3      # stands up first, ~1-3.5 min
   D=datasets/$t-s1,datasets/$t-setdriven-s2,datasets/$t-setdriven-s3
@@ -65,7 +67,7 @@ done
 # --- set-all.safetensors and mlp-all.safetensors (every task; the default `set` and `mlp`) --------
 ALL=datasets/walk-s1,datasets/jump-s1,datasets/backflip-s1,datasets/sideflip-s1
 run train --model set --data $ALL --out assets/weights/set-all.safetensors --steps 2000                     # round 0, ~7 min
-collect --task all --driver set:all --episodes 40 --seconds 20 --seed 2 --out datasets/all-setdriven-s2     # task i mod 4, ~1 min
+collect --task all --driver set:all --episodes 40 --seconds 20 --seed 2 --start locomotion --out datasets/all-setdriven-s2     # task i mod 4, ~1 min
 run train --model set --data $ALL,datasets/all-setdriven-s2 --out assets/weights/set-all.safetensors --steps 5000   # shipped set-all, ~17 min
 run train --model mlp --data $ALL,datasets/all-setdriven-s2 --out assets/weights/mlp-all.safetensors --steps 4000   # shipped mlp-all, ~3 min
 
@@ -77,7 +79,7 @@ run train --model set-tf --data datasets/jump-s1 --out assets/weights/set-tf-jum
 
 # --- The ablations (the paper's Table I) and the leak check ---------------------------------------
 # set-walk-1e4.safetensors: SET on a tenth of the walk data (= the first 15 episodes of walk-s1)
-collect --task walk --episodes 15 --seconds 20 --seed 1 --out datasets/walk-tenth-s1                        # ~10 s
+collect --task walk --episodes 15 --seconds 20 --seed 1 --start locomotion --out datasets/walk-tenth-s1                        # ~10 s
 run train --model set --data datasets/walk-tenth-s1 --out assets/weights/set-walk-1e4.safetensors --steps 2500   # ~9 min
 # set-walk-h1.safetensors: context H = 1 (config shipped beside the weights)
 run train --model set --config assets/weights/set-walk-h1.config.json --data datasets/walk-s1 \
