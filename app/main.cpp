@@ -1,5 +1,4 @@
 // set-inspector: one binary, one subcommand per job (app/<name>.cpp).
-#include <cstring>
 #include <iostream>
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 // A config read once per file and kept for the process: for code that needs the same config in
-// every trial or at every tick (the fall rule), where reading the file each time would be waste.
+// every trial (the fall rule, the suites' plans), where reading the file each time would be waste.
 // A file that fails to load throws each time it is asked for (ConfigError naming file and key).
 #include <filesystem>
 #include <map>

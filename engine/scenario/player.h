@@ -34,7 +34,6 @@ class ScenarioPlayer {
   double last_event_time() const { return last_event_time_; }
   // Requests clamped or refused, with their times ("t 3.00 s: jump: a skill is already running").
   const std::vector<std::string>& refusals() const { return refusals_; }
-  const std::vector<std::string>& estimator_names() const { return names_; }
 
  private:
   Episode& episode_;

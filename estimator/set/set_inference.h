@@ -9,7 +9,6 @@
 // window (0 = oldest), as in training.
 #include <filesystem>
 #include <memory>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -38,7 +37,6 @@ class SetEstimator : public Estimator {
   // Sum of the capacities of all working buffers, in floats (constant after construction).
   size_t buffer_capacity() const;
   // The last o_t query's attention, filled by every update() (no second pass, no allocation).
-  const AttentionSnapshot& last_attention() const { return attention_; }
   const AttentionSnapshot* attention() const override { return &attention_; }
 
  private:

@@ -1,4 +1,4 @@
-// SetEstimator::last_attention(): the last o_t query's attention weights, per block and head, as
+// SetEstimator::attention(): the last o_t query's attention weights, per block and head, as
 // the tick's own forward pass computed them (equal to the training forward's softmax), allocated
 // once.
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ SetModelFile small_model(int d, int heads, int blocks, int H, uint64_t seed) {
 
 TEST(SetAttention, SnapshotIsAllocatedOnceWithBlocksHeadsAndTwoHColumns) {
   SetEstimator est(small_model(16, 2, 3, 5, 1));
-  const AttentionSnapshot& a = est.last_attention();
+  const AttentionSnapshot& a = (*est.attention());
   EXPECT_EQ(a.blocks, 3);
   EXPECT_EQ(a.heads, 2);
   EXPECT_EQ(a.capacity, 10);
@@ -36,13 +36,13 @@ TEST(SetAttention, EachHeadSumsToOneMasksTheFutureAndEqualsTheTrainingSoftmax) {
   SetEstimator est(m);
   Rng rng(11);
   std::vector<std::vector<float>> obs, out;
-  const float* data = est.last_attention().weights.data();
+  const float* data = (*est.attention()).weights.data();
   for (int t = 0; t < 2 * H + 2; ++t) {  // while the window fills, then while it slides
     obs.emplace_back(kObsDim);
     for (float& v : obs.back()) v = static_cast<float>(rng.normal());
     out.emplace_back(kPrivDim);
     est.update_normalized(obs.back().data(), out.back().data());
-    const AttentionSnapshot& a = est.last_attention();
+    const AttentionSnapshot& a = (*est.attention());
     ASSERT_EQ(a.weights.data(), data) << "the buffer moved";
     const int n = std::min(t + 1, H);
     ASSERT_EQ(a.tokens, 2 * n - 1);
@@ -68,8 +68,8 @@ TEST(SetAttention, EachHeadSumsToOneMasksTheFutureAndEqualsTheTrainingSoftmax) {
 TEST(SetAttention, FilledPerTickWithoutAllocationAndClearedByReset) {
   SetEstimator est(small_model(64, 4, 6, 20, 3));
   EXPECT_EQ(test::allocations_over_updates(est, 25, 4), 0u);
-  EXPECT_EQ(est.last_attention().tokens, 39);
+  EXPECT_EQ((*est.attention()).tokens, 39);
   est.reset();
-  EXPECT_EQ(est.last_attention().tokens, 0);
-  for (float w : est.last_attention().weights) EXPECT_EQ(w, 0.f);
+  EXPECT_EQ((*est.attention()).tokens, 0);
+  for (float w : (*est.attention()).weights) EXPECT_EQ(w, 0.f);
 }

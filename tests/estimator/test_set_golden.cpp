@@ -140,7 +140,7 @@ TEST(SetGolden, ShippedSetWeightsOn200Ticks) {
   auto est = SetEstimator::load(project_root() / "assets/weights/set-walk.safetensors");
   const Golden g = run_200_ticks(*est, 11, [&](int t, Golden& out) {
     if (t % 7 == 3) est->replace_last_feedback(Privileged::from_array({0.27, 0.1 * t / 200.0, -0.05, 0.01}));
-    if (t % 50 == 49) out.add_all(est->last_attention().weights);
+    if (t % 50 == 49) out.add_all((*est->attention()).weights);
   });
   check("set-walk", g, 0x1a690e325bef2c9full);
 }

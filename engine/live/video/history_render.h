@@ -28,7 +28,6 @@ struct HistoryRenderOptions {
 struct HistoryRenderResult {
   long frames = 0;
   double render_seconds = 0;  // wall time, GL context and encoder flush included
-  std::vector<std::string> notes;
 };
 
 // Renders every frame (oldest first) at the writer's size and writes it; finishes the writer.

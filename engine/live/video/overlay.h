@@ -16,7 +16,7 @@ namespace set::video {
 // Estimator-tick samples for the plots: the last window_s seconds.
 class PlotHistory {
  public:
-  static constexpr size_t kMaxSamples = 1000;  // a plot's most points (MuJoCo's mjMAXLINEPNT)
+  static constexpr size_t kMaxSamples = 1000;  // a plot's most points
   explicit PlotHistory(double window_s = 4.0) : window_(window_s) {}
   void add(double t, const Privileged& truth, const Privileged& estimate);
   void clear() { samples_.clear(); }
@@ -41,8 +41,8 @@ struct PanelOverlay {
   int reset_triggers = 0;
 };
 
-// The text block of a panel, two columns (labels, values), as mjr_overlay draws it; compact: three
-// short lines for a small panel.
+// The text block of a panel, two columns (labels, values); compact: three short lines for a small
+// panel.
 void overlay_text(const PanelOverlay& overlay, std::string& labels, std::string& values, bool compact = false);
 
 }  // namespace set::video
