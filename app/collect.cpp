@@ -50,7 +50,7 @@ int run_collect(const cli::Args& args) {
 
   if (options.driver != "truth") {  // fail now, not in the first episode, on missing weights
     if (!is_builtin_estimator(options.driver))
-      for (const auto& note : make_estimator(options.driver, setup.root).notes) std::cerr << "note: " << note << "\n";
+      for (const auto& note : make_estimator(options.driver, setup.engine.root).notes) std::cerr << "note: " << note << "\n";
   }
   DatasetWriter writer(args.str("out"), args.on("force"));  // a bad --out fails here, before any work
 

@@ -169,7 +169,7 @@ TEST(Collect, EpisodeSeedsComeFromTheCollectPurposeAndIndex) {
   }
   EXPECT_EQ(c.dataset.meta.at("seed_purpose"), "collect-walk");
   EXPECT_NE(collect_episode_seed("all", 7, 0), collect_episode_seed("walk", 7, 0));
-  EXPECT_EQ(c.dataset.meta.at("policy_config_hash"), policy_config_hash(setup.root));
+  EXPECT_EQ(c.dataset.meta.at("policy_config_hash"), policy_config_hash(setup.engine.root));
   EXPECT_EQ(c.dataset.meta.at("rates").at("estimator_hz"), 50);
   EXPECT_EQ(c.dataset.meta.at("noise").at("qd"), setup.engine.sensors.qd);
 }

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 const KfTuningData& walk_data() {
   static const KfTuningData* data = [] {
     const CollectSetup s = load_collect_setup(project_root());
-    CollectOptions o = collect_options(s.root);
+    CollectOptions o = collect_options(s.engine.root);
     o.episodes = 6;
     o.seconds = 3.0;
     o.seed = 11;

@@ -233,7 +233,7 @@ TEST(ShippedWeights, WalkEstimatorsFollowTheTruthInShadow) {
     d.episode_start = {0};
     d.episode_tasks = {"walk"};
     for (const std::string name : {"set:walk", "mlp:walk", "set-tf:walk"}) {
-      MadeEstimator made = make_estimator(name, setup.root);
+      MadeEstimator made = make_estimator(name, setup.engine.root);
       const bool tf = name == "set-tf:walk";
       const TargetRmse r =
           offline_rmse(*made.estimator, d, {0}, tf ? FeedbackMode::TeacherForced : FeedbackMode::Autoregressive);

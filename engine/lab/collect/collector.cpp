@@ -21,7 +21,6 @@ namespace set {
 
 CollectSetup load_collect_setup(const std::filesystem::path& root) {
   CollectSetup setup;
-  setup.root = root;
   setup.engine = load_engine_config(root);
   setup.policy = policy_config_for(setup.engine);
   return setup;
@@ -72,7 +71,7 @@ class ImuRecorder : public Estimator {
 };
 
 void add_driver(Episode& episode, const CollectSetup& setup, const std::string& driver) {
-  add_estimators(episode, {driver}, setup.root);
+  add_estimators(episode, {driver}, setup.engine.root);
   episode.set_driver(0);
 }
 
@@ -137,7 +136,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   Rng commands(derive_seed("collect-commands", episode_seed, 0));
   Rng pushes(derive_seed("collect-pushes", episode_seed, 0));
   const CommandRange& range = setup.policy.command_range;
-  const FallRule& fall = trial_rules(setup.root).fall;
+  const FallRule& fall = trial_rules(setup.engine.root).fall;
   const double h_walk = setup.policy.stand.h_walk;
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(stride_ticks(setup.policy.locomotion, estimator_hz));
@@ -331,9 +330,9 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
   if (d.episode_start.empty()) throw std::runtime_error("collect: every episode was empty (a fall at the first tick)");
 
   const EngineConfig& e = setup.engine;
-  const GitRevision git = git_revision(setup.root);
+  const GitRevision git = git_revision(setup.engine.root);
   nlohmann::json policy_files = nlohmann::json::array();
-  for (const auto& f : policy_config_files(setup.root)) policy_files.push_back(f.generic_string());
+  for (const auto& f : policy_config_files(setup.engine.root)) policy_files.push_back(f.generic_string());
   std::vector<std::string> state_names;
   for (int id = 0; id <= static_cast<int>(StateId::Skill); ++id) state_names.push_back(state_name(static_cast<StateId>(id)));
   d.meta = {
@@ -375,9 +374,9 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
                    {"min_seconds", options.design.flip_segment_min}}}}},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
-      {"policy_config_hash", policy_config_hash(setup.root)},
+      {"policy_config_hash", policy_config_hash(setup.engine.root)},
       {"policy_config_files", policy_files},
-      {"config_file_hashes", config_file_hashes(setup.root)},
+      {"config_file_hashes", config_file_hashes(setup.engine.root)},
       {"counts",
        {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged},
         {"rows_cut_after_fall", s.rows_cut}, {"empty_episodes_dropped", s.empty_dropped}, {"pushes", s.pushes},

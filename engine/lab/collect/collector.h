@@ -79,7 +79,6 @@ struct EpisodeRecording {
 struct CollectSetup {
   EngineConfig engine;
   PolicyConfig policy;
-  std::filesystem::path root;  // for the estimator factory (weights of a learned driver)
 };
 // The shipped configs under root (noise and randomization on, as collect uses them).
 CollectSetup load_collect_setup(const std::filesystem::path& root);
