@@ -167,7 +167,7 @@ int run_eval(const cli::Args& args) {
     const SkillSuiteConfig& config = skill_suite_config(root);
     std::cout << "Policy II table: seed " << options.seed << ", " << options.trials << " trials per skill, running at "
               << config.run_speed[0] << "-" << config.run_speed[1] << " m/s, noise and randomization as configured\n\n"
-              << format_skill_table(config, skill_results);
+              << format_skill_table(config, trial_rules(root), skill_results);
     return 0;
   }
   std::vector<LocomotionSuiteResult> results;
@@ -177,7 +177,7 @@ int run_eval(const cli::Args& args) {
   }
   std::cout << "Policy I table: seed " << options.seed << ", " << options.trials
             << " trials per row, sensor noise and randomization as configured\n\n"
-            << format_locomotion_table(locomotion_suite_config(root), results);
+            << format_locomotion_table(locomotion_suite_config(root), trial_rules(root), results);
   return 0;
 }
 

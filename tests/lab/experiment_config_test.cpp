@@ -84,7 +84,8 @@ TEST(TrialRules, ShippedFileLoads) {
   EXPECT_EQ(t.skill_success.turn_tolerance, M_PI / 6);
   EXPECT_EQ(t.skill_success.heading_tolerance, 20.0 * M_PI / 180.0);
   EXPECT_EQ(t.scenario.window_after_touchdown, 0.5);
-  EXPECT_EQ(t.scenario.stand_within, 8.0);
+  EXPECT_EQ(t.fall.stand_within, 8.0);
+  EXPECT_EQ(t.skill_success.verdict_after_landing, 2.0);
   EXPECT_EQ(&trial_rules(project_root()), &trial_rules(project_root()));  // read once
 }
 

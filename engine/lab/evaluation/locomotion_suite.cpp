@@ -93,7 +93,7 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   return r;
 }
 
-std::string format_locomotion_table(const LocomotionSuiteConfig& config,
+std::string format_locomotion_table(const LocomotionSuiteConfig& config, const TrialRules& rules,
                                     const std::vector<LocomotionSuiteResult>& results) {
   std::ostringstream out;
   char line[512];
@@ -117,7 +117,7 @@ std::string format_locomotion_table(const LocomotionSuiteConfig& config,
                     episodes_row = text("falls in randomized %g s episodes", config.episodes.seconds),
                     pushes_row =
                         text("pushes survived (%.1f m/s fwd/back, %.1f m/s sideways)", push_forward, push_sideways),
-                    stood_row = text("of those: reset triggered / stood within %g s", config.falls.stand_within);
+                    stood_row = text("of those: reset triggered / stood within %g s", rules.fall.stand_within);
   const std::string tracking_falls_bar = std::to_string(bars.tracking_falls),
                     episode_falls_bar = std::to_string(bars.episode_falls),
                     false_resets_bar = std::to_string(bars.false_resets);

@@ -28,8 +28,9 @@ struct LocomotionSuiteResult {
 };
 
 LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const LocomotionSuiteOptions& options);
-// The table, its bars and row names from the suite's config (configs/evaluation/locomotion.json).
-std::string format_locomotion_table(const LocomotionSuiteConfig& config,
+// The table, its bars and row names from the suite's config (configs/evaluation/locomotion.json)
+// and the trial rules (the stand-up window).
+std::string format_locomotion_table(const LocomotionSuiteConfig& config, const TrialRules& rules,
                                     const std::vector<LocomotionSuiteResult>& results);
 
 }  // namespace set

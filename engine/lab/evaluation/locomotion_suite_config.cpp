@@ -55,7 +55,6 @@ LocomotionSuiteConfig load_locomotion_suite_config(const std::filesystem::path& 
       x.roll_torque = f.interval("roll_torque", 0, 500);
       f.read("duration", x.duration, 0.001, 10);
       f.read("watch", x.watch, 0, 600);
-      f.read("stand_within", x.stand_within, 0, 600);
     });
     r.read_section("bars", c.bars, [](ConfigReader& b, LocomotionSuiteConfig::Bars& x) {
       b.read("vx_rmse", x.vx_rmse, 0, 10);

@@ -35,11 +35,11 @@ struct LocomotionSuiteConfig {
     double duration = 0, survive = 0;  // s
   } pushes;
   // Induced falls: walking at vx, a sideways shove of dv (m/s) and a roll torque (N·m) over
-  // `duration` at a time drawn from `at`; followed for `watch` s; stood = standing within
-  // stand_within s of the fall.
+  // `duration` at a time drawn from `at`; followed for `watch` s; stood: the trial rules'
+  // (FallRule::stand_within).
   struct Falls {
     std::array<double, 2> vx{}, at{}, dv{}, roll_torque{};
-    double duration = 0, watch = 0, stand_within = 0;  // s
+    double duration = 0, watch = 0;  // s
   } falls;
   // The pass bars printed in the table.
   struct Bars {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
 
 #include "engine/robot/estimator_factory.h"
@@ -53,11 +54,13 @@ std::vector<std::string> targets_of(const std::array<double, 4>& r) {
 
 }  // namespace
 
+double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
 std::string format_h(double m) { return fmt("%.4f", m); }
 std::string format_v(double v) { return fmt("%.3f", v); }
 
-std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const PaperPlan& plan,
-                         const CrossTransfer& cross, const std::vector<std::string>& figures) {
+std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const TrialRules& rules,
+                         const PaperPlan& plan, const CrossTransfer& cross, const std::vector<std::string>& figures) {
   std::ostringstream out;
   const int n = result.trials;
   out << "# Evaluation report (`set-inspector eval --suite paper`)\n\n";
@@ -185,8 +188,10 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                 paper.motor_strength[0], paper.motor_strength[1], paper.pd_gain_scale[0], paper.pd_gain_scale[1]);
   out << "\n## Table III analogue: success rates under stronger noise and randomization\n\n";
   out << "The stand-in for the real world: " << stress
-      << ". A skill succeeds when it lands and is back in Locomotion with no fall 2 s later, heading within 20° "
-         "(flips: 360° ± 30° turned). Wilson 95 % intervals.\n\n";
+      << ". A skill succeeds when it lands and is back in Locomotion with no fall "
+      << fmt("%g", rules.skill_success.verdict_after_landing) << " s later, heading within "
+      << fmt("%.0f", degrees(rules.skill_success.heading_tolerance)) << "° (flips: 360° ± "
+      << fmt("%.0f", degrees(rules.skill_success.turn_tolerance)) << "° turned). Wilson 95 % intervals.\n\n";
   out << header({"task", "driver", "estimator", "trials", "successes", "rate", "Wilson 95 %", "falls"});
   std::vector<std::string> tasks = jump_tasks();
   for (const auto& task : jump_tasks()) tasks.push_back("distillation-" + task);
@@ -215,9 +220,11 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
           separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first);
   }
   out << "\nReset (`configs/scenarios/reset.json`: running, then a shove that knocks the robot over): missed "
-         "triggers = falls without a reset-policy trigger within 2 s; false triggers = triggers with the true trunk "
-         "CoM "
-         "above h*_walk; stand-ups = back in Locomotion, upright, within 8 s of the fall.\n\n";
+         "triggers = falls without a reset-policy trigger within "
+      << fmt("%g", rules.scenario.reset_within)
+      << " s; false triggers = triggers with the true trunk CoM above h*_walk; stand-ups = back in Locomotion, "
+         "upright, within "
+      << fmt("%g", rules.fall.stand_within) << " s of the fall.\n\n";
   out << header(
       {"driver", "estimator", "trials", "falls", "stand-ups", "reset success", "missed triggers", "false triggers"});
   for (const auto& d : paper_drivers()) {

@@ -6,11 +6,12 @@
 #include <vector>
 
 #include "engine/lab/evaluation/paper_plan.h"
+#include "engine/lab/evaluation/trial_rules.h"
 
 namespace set {
 
-std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const PaperPlan& plan,
-                         const CrossTransfer& cross, const std::vector<std::string>& figures);
+std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const TrialRules& rules,
+                         const PaperPlan& plan, const CrossTransfer& cross, const std::vector<std::string>& figures);
 
 // Number formats of the report (the test reads them back): h in m to 0.1 mm, velocities to 1 mm/s.
 std::string format_h(double metres);

@@ -138,7 +138,7 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
   results.update(result.provenance);
   std::ofstream(options.out / "results.json") << results.dump(2) << "\n";
   std::ofstream report(options.out / "report.md");
-  report << paper_report(result, paper, plan, cross, figures);
+  report << paper_report(result, paper, trial_rules(options.root), plan, cross, figures);
   if (!report) throw std::runtime_error("cannot write " + (options.out / "report.md").string());
   return result;
 }

@@ -141,7 +141,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
         w.landed_at = t;
       in_window |= w.open(t, windows);
-      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + windows.success_hold) {
+      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules.skill_success.verdict_after_landing) {
         w.decided = true;
         log.skill_successes +=
             !log.fell && skill_succeeded(rules.skill_success, w.skill, state == StateId::Locomotion, w.turn.rotation(),
@@ -192,7 +192,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
         trace->fallen.push_back(log.fell);
       }
     }
-    if (log.fell && !log.stood_up && t - log.fell_at <= windows.stand_within && is_back_on_feet(episode, rules.fall))
+    if (log.fell && !log.stood_up && t - log.fell_at <= rules.fall.stand_within && is_back_on_feet(episode, rules.fall))
       log.stood_up = true;
   }
   for (const auto& w : watches) log.skill_started += w.started;

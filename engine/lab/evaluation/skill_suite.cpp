@@ -46,7 +46,8 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
   return r;
 }
 
-std::string format_skill_table(const SkillSuiteConfig& config, const std::vector<SkillSuiteResult>& results) {
+std::string format_skill_table(const SkillSuiteConfig& config, const TrialRules& rules,
+                               const std::vector<SkillSuiteResult>& results) {
   std::ostringstream out;
   char line[512];
   std::snprintf(line, sizeof line,
@@ -68,7 +69,7 @@ std::string format_skill_table(const SkillSuiteConfig& config, const std::vector
       "\nDeliberately failed flips (a torque against the turn early in flight):\n\n"
       "| skill | driver | pushed flips that fell | stood within %g s | Wilson 95 %% | reset triggers in the air |\n"
       "| --- | --- | --- | --- | --- | --- |\n",
-      config.failed_flip.stand_within);
+      rules.fall.stand_within);
   out << line;
   for (const auto& r : results) {
     if (r.failed_trials == 0) continue;

@@ -23,7 +23,9 @@ struct SkillSuiteResult {
 
 SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trials, uint64_t seed, int threads,
                                  bool progress);
-// The table, its apex bar and stand window from the suite's config (configs/evaluation/skills.json).
-std::string format_skill_table(const SkillSuiteConfig& config, const std::vector<SkillSuiteResult>& results);
+// The table, its apex bar from the suite's config (configs/evaluation/skills.json) and the stand-up
+// window from the trial rules.
+std::string format_skill_table(const SkillSuiteConfig& config, const TrialRules& rules,
+                               const std::vector<SkillSuiteResult>& results);
 
 }  // namespace set

@@ -10,14 +10,12 @@ SkillSuiteConfig load_skill_suite_config(const std::filesystem::path& file) {
     c.run_speed = r.interval("run_speed", -5, 5);
     c.request_at = r.interval("request_at", 0, 600);
     r.read("watch", c.watch, 0, 600);
-    r.read("after_landing", c.after_landing, 0, 600);
     r.read_section("failed_flip", c.failed_flip, [](ConfigReader& f, SkillSuiteConfig::FailedFlip& x) {
       x.push_delay = f.interval("push_delay", 0, 10);
       f.read("duration", x.duration, 0.001, 10);
       x.counter_torque = f.interval("counter_torque", 0, 500);
       x.side_force = f.interval("side_force", 0, 5000);
       f.read("watch", x.watch, 0, 600);
-      f.read("stand_within", x.stand_within, 0, 600);
     });
     c.apex_error_bar = r.section("bars", [](ConfigReader& b) { return b.number("apex_error", 0, 1); });
   });

@@ -10,17 +10,16 @@ namespace set {
 struct SkillSuiteConfig {
   std::array<double, 2> run_speed{};   // m/s: the running command is drawn from here
   std::array<double, 2> request_at{};  // s: the skill is requested at a time drawn from here
-  double watch = 0;          // s after the request: the trial ends by then
-  double after_landing = 0;  // s: the verdict this long after the landing
+  double watch = 0;  // s after the request: the trial ends by then (the verdict: the trial rules')
   // A flip made to fail: early in the flight (after a delay drawn from push_delay), a torque
   // against the turn and a sideways force, over `duration`; followed for `watch` s after the
-  // request; stood = standing within stand_within s of the fall.
+  // request; stood: the trial rules' (FallRule::stand_within).
   struct FailedFlip {
     std::array<double, 2> push_delay{};      // s
     double duration = 0;                     // s
     std::array<double, 2> counter_torque{};  // N·m
     std::array<double, 2> side_force{};      // N, either side
-    double watch = 0, stand_within = 0;      // s
+    double watch = 0;                        // s
   } failed_flip;
   double apex_error_bar = 0;  // m: an apex within ± this of the target counts in the table
 };

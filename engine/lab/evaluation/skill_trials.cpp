@@ -82,7 +82,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
     r.upright_after = sim.data()->xmat[9 * sim.index().trunk_body + 8];
     if (has_fallen_outside_skill(episode, rules.fall)) return r;
-    if (landed_at >= 0 && sim.time() >= landed_at + suite.after_landing) break;
+    if (landed_at >= 0 && sim.time() >= landed_at + rules.skill_success.verdict_after_landing) break;
   }
   r.landed = landed_at >= 0;
   r.heading_change = std::abs(wrap_angle(trunk_yaw(sim) - yaw_before));
@@ -131,10 +131,10 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
       fell_at = lying.since;
     }
     if (r.fell && r.triggered && is_back_on_feet(episode, fall)) {
-      r.stood = t - fell_at <= plan.stand_within;
+      r.stood = t - fell_at <= fall.stand_within;
       break;
     }
-    if (r.fell && t - fell_at > plan.stand_within) break;
+    if (r.fell && t - fell_at > fall.stand_within) break;
   }
   return r;
 }

@@ -12,18 +12,18 @@ TrialRules load_trial_rules(const std::filesystem::path& file) {
       f.read("min_upright", rule.min_upright, -1, 1);
       f.read("lying_height", rule.lying_height, 0, 1);
       f.read("lying_seconds", rule.lying_seconds, 0, 10);
+      f.read("stand_within", rule.stand_within, 0, 600);
     });
     r.read_section("skill_success", t.skill_success, [](ConfigReader& s, SkillSuccessRule& rule) {
       s.read("turn_tolerance", rule.turn_tolerance, 0, 3.15);
       s.read("heading_tolerance", rule.heading_tolerance, 0, 3.15);
+      s.read("verdict_after_landing", rule.verdict_after_landing, 0, 60);
     });
     r.read_section("scenario_trial", t.scenario, [](ConfigReader& w, ScenarioTrialWindows& windows) {
       w.read("window_after_touchdown", windows.window_after_touchdown, 0, 60);
       w.read("window_if_no_touchdown", windows.window_if_no_touchdown, 0, 60);
-      w.read("success_hold", windows.success_hold, 0, 60);
       w.read("trigger_before_fall", windows.trigger_before_fall, 0, 60);
       w.read("reset_within", windows.reset_within, 0, 60);
-      w.read("stand_within", windows.stand_within, 0, 600);
     });
   });
 }

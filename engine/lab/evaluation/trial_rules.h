@@ -8,29 +8,31 @@ namespace set {
 // A fall, for metrics: the trunk CoM below min_height or tilted past 60° (the trunk's z axis has
 // a world-z component below min_upright = cos 60°). Lying: fallen with the trunk CoM below
 // lying_height; back on its feet: walking, not fallen, above it. A fall that counts is lying for
-// lying_seconds (a roll or a flip that lands on the feet is not one).
+// lying_seconds (a roll or a flip that lands on the feet is not one). Stood up: back on its feet
+// within stand_within of the fall.
 struct FallRule {
   double min_height = 0;     // m
   double min_upright = 0;    // cos(tilt)
   double lying_height = 0;   // m
   double lying_seconds = 0;  // s
+  double stand_within = 0;   // s
 };
 
-// A landed skill succeeded when, back in Locomotion, a flip has turned 360° within turn_tolerance
-// and the heading has changed by at most heading_tolerance.
+// A landed skill succeeded when, verdict_after_landing after touchdown, it is back in Locomotion
+// with no fall, a flip has turned 360° within turn_tolerance and the heading has changed by at
+// most heading_tolerance.
 struct SkillSuccessRule {
-  double turn_tolerance = 0;     // rad (30°)
-  double heading_tolerance = 0;  // rad (20°)
+  double turn_tolerance = 0;         // rad (30°)
+  double heading_tolerance = 0;      // rad (20°)
+  double verdict_after_landing = 0;  // s
 };
 
 // The scenario trials' windows, all in s.
 struct ScenarioTrialWindows {
   double window_after_touchdown = 0;  // the skill window ends this long after touchdown (DESIGN.md)
   double window_if_no_touchdown = 0;  // ... or this long after the request when it never lands
-  double success_hold = 0;            // after touchdown, in Locomotion with no fall: the verdict
   double trigger_before_fall = 0;     // a reset trigger this long before the fall still answers it
   double reset_within = 0;            // from a fall to the reset policy's trigger
-  double stand_within = 0;            // from a fall to standing in Locomotion
 };
 
 struct TrialRules {

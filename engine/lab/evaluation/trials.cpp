@@ -153,10 +153,10 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
     if (row && episode->last_row().reset_triggered) result.triggered = true;
     if (result.fell && result.triggered && is_back_on_feet(*episode, fall)) {
       result.time_to_stand = t - fell_at;
-      result.stood = result.time_to_stand <= plan.stand_within;
+      result.stood = result.time_to_stand <= fall.stand_within;
       break;
     }
-    if (result.fell && t - fell_at > plan.stand_within) break;
+    if (result.fell && t - fell_at > fall.stand_within) break;
   }
   return result;
 }
