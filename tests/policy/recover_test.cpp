@@ -145,7 +145,7 @@ TEST(ResetPolicy, StandsUpFromLyingOnTheBackWithin8s) {
   }
 }
 
-// Eval seed 1, fall trials 50, 68, 71, 77, 83 and 93: the shipped reset policy of session 1
+// Eval seed 1, fall trials 50, 68, 71, 77, 83 and 93: an earlier tuning of the reset policy
 // rocked these between side and back past 8 s.
 TEST(ResetPolicy, StandsUpAfterTheFallsThatRockedItBetweenSideAndBack) {
   auto s = setup();

@@ -35,8 +35,8 @@ struct CollectOptions {
   std::string driver = "truth";   // the estimator driving the policy (truth: the paper's stage-2 data)
   // Each episode starts as every scenario and the dashboard do: standing up from the stand pose
   // (stand_up, then stand: configs/policy/stand.json), its first command segment once the policy
-  // walks. false: in locomotion from the first tick, as every dataset before session 6 did, whose
-  // estimators never saw a stand-up and erred most there. (--start; configs/collect.json's default)
+  // walks. false: in locomotion from the first tick (the shipped weights' s1 and s2 datasets: their
+  // estimators never saw a stand-up). collect_options() sets it from configs/collect.json; --start.
   bool stand_up = true;
   CollectConfig design;  // the segments, pushes and skill segments (configs/collect.json)
 };

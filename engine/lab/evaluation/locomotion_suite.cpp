@@ -58,7 +58,7 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   r.rmse_vx = median(vx_rmse);
   r.rmse_vx_max = vx_rmse.empty() ? 0 : *std::max_element(vx_rmse.begin(), vx_rmse.end());
   r.rmse_vy = median(vy_rmse);
-  r.rmse_vx_at_2 = median(vx2);
+  r.rmse_vx_fast = median(vx2);
   r.rmse_yaw = median(yaw_rmse);
 
   // Randomized episodes.
@@ -88,7 +88,7 @@ LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const Locomo
   for (const auto& f : falls) {
     r.falls_induced += f.fell;
     r.resets_triggered += f.fell && f.triggered;
-    r.stood_within_8s += f.fell && f.stood;
+    r.stood_up += f.fell && f.stood;
   }
   return r;
 }
@@ -140,7 +140,7 @@ std::string format_locomotion_table(const LocomotionSuiteConfig& config, const T
     return std::string(line);
   });
   row(fast_row, "report", [&](const LocomotionSuiteResult& r) {
-    std::snprintf(line, sizeof line, "%.3f", r.rmse_vx_at_2);
+    std::snprintf(line, sizeof line, "%.3f", r.rmse_vx_fast);
     return std::string(line);
   });
   row("yaw-rate tracking RMSE", at_most_yaw, [&](const LocomotionSuiteResult& r) {
@@ -161,7 +161,7 @@ std::string format_locomotion_table(const LocomotionSuiteConfig& config, const T
     return std::to_string(r.falls_induced) + " / " + std::to_string(r.fall_trials);
   });
   row(stood_row, stood_bar, [&](const LocomotionSuiteResult& r) {
-    return std::to_string(r.resets_triggered) + " / " + std::to_string(r.stood_within_8s);
+    return std::to_string(r.resets_triggered) + " / " + std::to_string(r.stood_up);
   });
   row("false reset triggers in the randomized episodes", false_resets_bar,
       [&](const LocomotionSuiteResult& r) { return std::to_string(r.false_resets); });

@@ -19,12 +19,12 @@ struct LocomotionSuiteResult {
   int tracking_trials = 0, episodes = 0, push_trials = 0, fall_trials = 0;
   double rmse_vx = 0, rmse_vy = 0;    // |v| ≤ 1.5 m/s commands, median over trials of each command's RMSE
   double rmse_vx_max = 0;             // the worst command at |v| ≤ 1.5
-  double rmse_vx_at_2 = 0;            // vx = 2.0 m/s
+  double rmse_vx_fast = 0;            // at tracking.fast (configs/evaluation/locomotion.json)
   double rmse_yaw = 0;
   int tracking_falls = 0;
   int episode_falls = 0, false_resets = 0;
   int pushes_survived = 0;
-  int falls_induced = 0, resets_triggered = 0, stood_within_8s = 0;
+  int falls_induced = 0, resets_triggered = 0, stood_up = 0;  // stood up within the trial rules' window
 };
 
 LocomotionSuiteResult run_locomotion_suite(const TrialSetup& setup, const LocomotionSuiteOptions& options);
