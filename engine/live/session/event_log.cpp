@@ -1,5 +1,6 @@
 #include "engine/live/session/event_log.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace set::session {
@@ -36,7 +37,10 @@ void EventLog::record(double t, const Request& request) {
 nlohmann::json EventLog::to_json(double duration) const {
   std::lock_guard lock(mutex_);
   Scenario scenario = log_;
-  scenario.duration = std::round(duration * 1e3) / 1e3;
+  // A file that loads and replays every event: at least 1 ms (a scenario lasts a positive time,
+  // also when saved right after a reset) and at least until the last event.
+  scenario.duration = std::max(std::round(duration * 1e3) / 1e3, 1e-3);
+  if (!scenario.events.empty()) scenario.duration = std::max(scenario.duration, scenario.events.back().t);
   return set::to_json(scenario);
 }
 

@@ -19,7 +19,8 @@ class EventLog {
   // A request applied at scenario time t (s). A command within 20 ms of the previous command
   // replaces it: a joystick's 100 commands/s replay as the same motion without growing the log.
   void record(double t, const Request& request);
-  // The episode so far as a scenario file, `duration` s long.
+  // The episode so far as a scenario file, `duration` s long (at least 1 ms, and at least until the
+  // last event: what it writes always loads).
   nlohmann::json to_json(double duration) const;
 
  private:
