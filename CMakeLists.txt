@@ -11,6 +11,15 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra)
 
+# -DSET_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh builds it into
+# build-sanitize/ and runs the unit and integration labels there). Any report fails the test.
+option(SET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SET_SANITIZE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The binary finds assets/, configs/ and web/static/ here unless --root says otherwise.
 add_compile_definitions(SET_SOURCE_ROOT="${CMAKE_SOURCE_DIR}")
 
