@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/json_text.h"
 #include "common/text.h"
 
 namespace set {
@@ -20,7 +21,7 @@ ConfigReader ConfigReader::from_file(const std::filesystem::path& file) {
   if (!in) throw ConfigError(file.string() + ": cannot open the file");
   nlohmann::json json;
   try {
-    json = nlohmann::json::parse(in);
+    json = parse_json(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw ConfigError(file.string() + ": not valid JSON: " + e.what());
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "common/json_text.h"
 #include "common/random.h"
 #include "estimator/io/npy.h"
 
@@ -33,7 +34,7 @@ Dataset load_dataset(const std::filesystem::path& dir) {
   std::ifstream in(meta_file);
   if (!in) throw FormatError(meta_file.string() + ": missing (every dataset has a meta.json)");
   try {
-    d.meta = nlohmann::json::parse(in);
+    d.meta = parse_json(in);
     if (!d.meta.is_object()) throw FormatError(meta_file.string() + ": must be a JSON object");
     for (const char* key : {"obs_dim", "priv_dim", "rows", "episode_tasks"})
       if (!d.meta.contains(key)) throw FormatError(meta_file.string() + ": key \"" + key + "\" is missing");

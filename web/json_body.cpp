@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/json_text.h"
+
 namespace set::web {
 
 JsonBody::JsonBody(const std::string& body, std::initializer_list<const char*> allowed) {
@@ -12,7 +14,7 @@ JsonBody::JsonBody(const std::string& body, std::initializer_list<const char*> a
     return;
   }
   try {
-    json_ = nlohmann::json::parse(body);
+    json_ = parse_json(body);
   } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of double's range
     throw HttpError(400, "", std::string("malformed JSON: ") + e.what());
   }

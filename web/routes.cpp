@@ -2,6 +2,7 @@
 // and answer JSON; the wrapper in server.cpp turns thrown errors into 4xx JSON answers.
 #include <chrono>
 
+#include "common/json_text.h"
 #include "engine/live/render/renderer.h"
 #include "web/json_body.h"
 #include "web/server_context.h"
@@ -225,7 +226,7 @@ void post_camera(ServerContext& ctx, const httplib::Request& req, httplib::Respo
 void post_scenario(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   nlohmann::json scenario;
   try {
-    scenario = nlohmann::json::parse(req.body);
+    scenario = parse_json(req.body);
   } catch (const nlohmann::json::exception& e) {
     throw HttpError(400, "", std::string("malformed JSON: ") + e.what());
   }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "common/json_text.h"
 #include "engine/scenario/scenario_template.h"
 
 namespace set {
@@ -157,7 +158,7 @@ nlohmann::json read_scenario_json(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ScenarioError("cannot read scenario '" + file.string() + "'");
   try {
-    return nlohmann::json::parse(in);
+    return parse_json(in);
   } catch (const std::exception& e) {
     throw ScenarioError(file.string() + ": not valid JSON: " + e.what());
   }

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.h"
+
 namespace set {
 
 static_assert(std::endian::native == std::endian::little, "weight files are little-endian");
@@ -115,7 +117,7 @@ TensorFile read_safetensors(const std::filesystem::path& file) {
 
   nlohmann::json header;
   try {
-    header = nlohmann::json::parse(bytes.begin() + 8, bytes.begin() + static_cast<std::ptrdiff_t>(data_begin));
+    header = parse_json(std::string_view(bytes).substr(8, data_begin - 8));
   } catch (const nlohmann::json::exception& e) {
     throw fail(std::string("bad header: not valid JSON: ") + e.what());
   }

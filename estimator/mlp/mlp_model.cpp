@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/json_text.h"
+
 namespace set {
 
 MlpLayout make_mlp_layout(const MlpConfig& c) {
@@ -90,7 +92,7 @@ MlpModelFile load_mlp_model(const std::filesystem::path& file) {
   TensorFile f = read_safetensors(file);
   auto parse = [&](const std::string& key) {
     try {
-      return nlohmann::json::parse(f.meta(key));
+      return parse_json(f.meta(key));
     } catch (const nlohmann::json::exception& e) {
       throw FormatError(f.source + ": metadata '" + key + "' is not valid JSON: " + e.what());
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/json_text.h"
 #include "common/random.h"
 
 namespace set {
@@ -73,7 +74,7 @@ SetModelFile load_set_model(const std::filesystem::path& file) {
   SetModelFile m;
   auto parse = [&](const std::string& key) {
     try {
-      return nlohmann::json::parse(f.meta(key));
+      return parse_json(f.meta(key));
     } catch (const nlohmann::json::exception& e) {
       throw FormatError(f.source + ": metadata '" + key + "' is not valid JSON: " + e.what());
     }

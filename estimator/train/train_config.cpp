@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "common/config_reader.h"
+#include "common/json_text.h"
 
 namespace set {
 
@@ -66,7 +67,7 @@ TrainConfig parse_train_config(const nlohmann::json& json, const std::string& fi
 TrainConfig read_train_config(const std::filesystem::path& file) {
   ConfigReader probe = ConfigReader::from_file(file);  // opens and parses, with file-named errors
   std::ifstream in(file);
-  return parse_train_config(nlohmann::json::parse(in), file.string());
+  return parse_train_config(parse_json(in), file.string());
 }
 
 }  // namespace set

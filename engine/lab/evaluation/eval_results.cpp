@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "common/json_text.h"
 #include "common/provenance.h"
 #include "engine/lab/evaluation/wilson.h"
 #include "engine/robot/estimator_factory.h"
@@ -109,7 +110,7 @@ nlohmann::json provenance_of(const std::vector<std::string>& estimators, const s
       TensorFile tensors = read_safetensors(made.file);
       auto it = tensors.metadata.find("data");
       if (it == tensors.metadata.end()) continue;
-      for (const auto& d : nlohmann::json::parse(it->second))
+      for (const auto& d : parse_json(it->second))
         if (d.contains("dir") && d.contains("hash")) datasets[d["dir"].get<std::string>()] = d["hash"];
     } catch (const std::exception&) {
       // make_estimator read the file: only metadata of another shape lands here, and is left out.
@@ -136,7 +137,7 @@ std::vector<TrialLog> read_trials_jsonl(const std::filesystem::path& file) {
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     try {
-      logs.push_back(trial_log_from_json(nlohmann::json::parse(line)));
+      logs.push_back(trial_log_from_json(parse_json(line)));
     } catch (const std::exception& e) {
       throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": " + e.what());
     }
