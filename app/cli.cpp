@@ -28,6 +28,7 @@ Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv)
     }
     auto it = flags_.find(name);
     if (it == flags_.end()) throw UsageError("unknown flag --" + name + " (see --help)");
+    if (!given_.insert(name).second) throw UsageError("flag --" + name + " is given twice");
     if (it->second.value_name.empty()) {
       if (inline_value) throw UsageError("flag --" + name + " takes no value");
       values_[name] = "1";
@@ -42,6 +43,11 @@ Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv)
 }
 
 bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+void Args::refuse_given(const std::vector<std::string>& names, const std::string& why) const {
+  for (const auto& name : names)
+    if (given(name)) throw UsageError("--" + name + " has no effect " + why);
+}
 
 std::string Args::str(const std::string& name) const {
   auto it = values_.find(name);
@@ -101,6 +107,23 @@ std::string usage(const Command& command) {
   }
   out << "  --help                    this text\n";
   return out.str();
+}
+
+std::optional<std::string> take_root_flag(std::vector<std::string>& argv) {
+  std::optional<std::string> root;
+  while (!argv.empty() && (argv[0] == "--root" || argv[0].rfind("--root=", 0) == 0)) {
+    if (root) throw UsageError("--root is given twice");
+    if (argv[0] == "--root") {
+      if (argv.size() < 2) throw UsageError("--root needs a value DIR");
+      root = argv[1];
+      argv.erase(argv.begin(), argv.begin() + 2);
+    } else {
+      root = argv[0].substr(7);
+      argv.erase(argv.begin());
+    }
+    if (root->empty()) throw UsageError("--root needs a value DIR");
+  }
+  return root;
 }
 
 std::vector<std::string> split_list(const std::string& text, const std::string& flag) {

@@ -3,6 +3,7 @@
 #include <concepts>
 #include <map>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ class Args {
   double number(const std::string& name, double lo, double hi) const;
   long long integer(const std::string& name, long long lo, long long hi) const;
   bool on(const std::string& name) const { return has(name); }
+  bool given(const std::string& name) const { return given_.count(name) > 0; }  // on the command line
+  // A flag that this use of the subcommand does not read is refused, not silently ignored:
+  // throws UsageError "--NAME has no effect WHY" for the first of names given.
+  void refuse_given(const std::vector<std::string>& names, const std::string& why) const;
   // read(name, field, lo, hi): number() or integer() by the field's type.
   void read(const std::string& name, double& out, double lo, double hi) const { out = number(name, lo, hi); }
   template <std::integral Int>
@@ -40,6 +45,7 @@ class Args {
  private:
   std::map<std::string, std::string> values_;
   std::map<std::string, Flag> flags_;
+  std::set<std::string> given_;
   bool help_ = false;
 };
 
@@ -58,6 +64,10 @@ struct Command {
 };
 
 std::string usage(const Command& command);
+
+// Takes the global "--root DIR" (or --root=DIR) from the front of argv; throws UsageError when it
+// lacks its value or is given twice.
+std::optional<std::string> take_root_flag(std::vector<std::string>& argv);
 
 // "a,b,c" -> {"a", "b", "c"}, for list flags; an empty item is a UsageError naming the flag.
 std::vector<std::string> split_list(const std::string& text, const std::string& flag);

@@ -64,8 +64,10 @@ int run_collect(const cli::Args& args) {
               s.episodes - s.empty_dropped, options.task.c_str(), static_cast<long long>(s.rows),
               format_duration(seconds).c_str(), options.threads, options.threads == 1 ? "" : "s");
   std::printf(
-      "driver %s; falls %d (rows cut after them: %lld, diverged %d); pushes %d; reset triggers %d (false: %d)\n",
-      options.driver.c_str(), s.falls, static_cast<long long>(s.rows_cut), s.diverged, s.pushes, s.reset_triggers,
+      "driver %s; falls %d (rows cut after them: %lld, diverged %d, driver estimate not finite %d); pushes %d; reset "
+      "triggers %d (false: %d)\n",
+      options.driver.c_str(), s.falls, static_cast<long long>(s.rows_cut), s.diverged, s.estimator_faults, s.pushes,
+      s.reset_triggers,
       s.false_resets);
   if (s.skill_requests > 0) std::printf("skill requests %d, accepted %d\n", s.skill_requests, s.skills_accepted);
   std::printf(

@@ -8,6 +8,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
 #include "engine/lab/evaluation/eval_results.h"
@@ -21,6 +22,11 @@
 namespace set::app {
 
 namespace {
+
+// results.json's per-trial logs: results.trials.jsonl beside it.
+std::filesystem::path trials_log_beside(std::filesystem::path results) {
+  return results.replace_extension(".trials.jsonl");
+}
 
 std::string rmse_cells(const std::array<double, 4>& r) {
   char text[96];
@@ -57,6 +63,15 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     }
   }
   const int threads = static_cast<int>(args.integer("threads", 1, 64));
+  const std::filesystem::path json_out = args.has("json") ? args.str("json") : "";
+  if (!json_out.empty()) {
+    try {
+      check_output_file(json_out);
+      check_output_file(trials_log_beside(json_out));
+    } catch (const OutputPathError& e) {
+      throw cli::UsageError(std::string("--json: ") + e.what());
+    }
+  }
   try {
     trial_scenarios(spec);  // a bad template or a skill the policy lacks fails before anything runs
   } catch (const ScenarioError& e) {
@@ -84,8 +99,8 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
                   rmse_cells(r.rmse).c_str(), r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
     std::cout << text;
   }
-  if (args.has("json")) {
-    const std::filesystem::path out = args.str("json");
+  if (!json_out.empty()) {
+    const std::filesystem::path& out = json_out;
     nlohmann::json runs_json = nlohmann::json::array();
     for (const auto& r : runs) runs_json.push_back(to_json(r));
     nlohmann::json results = {{"format", "set-inspector results 1"},
@@ -98,8 +113,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     std::ofstream json(out);
     json << results.dump(2) << "\n";
     if (!json) throw std::runtime_error("--json: cannot write " + out.string());
-    std::filesystem::path trials = out;
-    trials.replace_extension(".trials.jsonl");
+    const std::filesystem::path trials = trials_log_beside(out);
     write_trials_jsonl(trials, logs);
     std::cerr << "wrote " << out.string() << " and " << trials.string() << "\n";
   }
@@ -130,13 +144,20 @@ int run_eval(const cli::Args& args) {
   const std::filesystem::path root = default_root();
   if (args.has("scenario") && args.has("suite")) throw cli::UsageError("give --suite or --scenario, not both");
   if (args.has("scenario")) {
+    args.refuse_given({"skills", "out"}, "with --scenario");
     if (!args.has("trials")) throw cli::UsageError("--scenario needs --trials N");
     return eval_scenario(args, root);
   }
   const std::string suite = args.has("suite") ? args.str("suite") : "locomotion";
-  if (suite == "paper") return eval_paper(args, root);
-  if (suite != "locomotion" && suite != "skills")
+  if (suite != "locomotion" && suite != "skills" && suite != "paper")
     throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, paper)");
+  args.refuse_given({"json", "teacher-forced"}, "with --suite " + suite + " (they are for --scenario)");
+  if (suite == "paper") {
+    args.refuse_given({"estimators", "skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
+    return eval_paper(args, root);
+  }
+  args.refuse_given({"out"}, "with --suite " + suite + " (it is for --suite paper)");
+  if (suite == "locomotion") args.refuse_given({"skills"}, "with --suite locomotion");
   LocomotionSuiteOptions options;
   options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 100;
   args.read("seed", options.seed, 0, 1LL << 62);

@@ -24,10 +24,7 @@ void print_overview(const std::vector<set::cli::Command>& commands) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    if (args.size() >= 2 && args[0] == "--root") {
-      set::set_default_root(args[1]);
-      args.erase(args.begin(), args.begin() + 2);
-    }
+    if (auto root = set::cli::take_root_flag(args)) set::set_default_root(*root);
   } catch (const std::exception& e) {
     std::cerr << "set-inspector: " << e.what() << "\n";
     return 2;

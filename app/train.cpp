@@ -6,6 +6,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
 #include "engine/lab/collect/train_run.h"
@@ -19,16 +20,11 @@ namespace fs = std::filesystem;
 namespace {
 
 void check_writable(const fs::path& out) {
-  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw cli::UsageError("--out " + out.string() + ": directory " + dir.string() + " does not exist");
-  fs::path probe = out;
-  probe += ".write-test";
-  std::FILE* f = std::fopen(probe.c_str(), "wb");
-  if (!f) throw cli::UsageError("--out " + out.string() + ": cannot write in " + dir.string());
-  std::fclose(f);
-  fs::remove(probe, ec);
+  try {
+    check_output_file(out);
+  } catch (const OutputPathError& e) {
+    throw cli::UsageError(std::string("--out: ") + e.what());
+  }
 }
 
 }  // namespace

@@ -118,7 +118,7 @@ int run_tune(const cli::Args& args) {
   CemOptions options;
   args.read("iterations", options.iterations, 1, 1000);
   args.read("population", options.population, 2, 1000);
-  options.elites = std::min(options.population, static_cast<int>(args.integer("elites", 1, 1000)));
+  args.read("elites", options.elites, 1, options.population);  // at most the population it is chosen from
   args.read("threads", options.threads, 1, 64);
   args.read("seed", options.seed, 0, 1LL << 62);
   const std::string estimator = args.str("estimator");

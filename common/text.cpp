@@ -1,5 +1,7 @@
 #include "common/text.h"
 
+#include <cstdio>
+
 namespace set {
 
 std::string join(const std::vector<std::string>& items, const std::string& separator) {
@@ -18,6 +20,12 @@ std::vector<std::string> split(const std::string& text, char separator) {
     start = end + 1;
   }
   return items;
+}
+
+std::string seconds_text(double seconds) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.2f s", seconds);
+  return text;
 }
 
 }  // namespace set

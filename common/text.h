@@ -1,5 +1,5 @@
 #pragma once
-// Lists as text: joining for messages, splitting comma-separated flags and config values.
+// Text for messages and flags: joining and splitting lists, times in seconds.
 #include <string>
 #include <vector>
 
@@ -10,5 +10,7 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 // "a,b,c" -> {"a", "b", "c"}: split at each separator, items as they are. Empty items are kept
 // as "" so a caller can refuse them by name.
 std::vector<std::string> split(const std::string& text, char separator = ',');
+// "12.34 s": a time for messages, to the centisecond.
+std::string seconds_text(double seconds);
 
 }  // namespace set

@@ -1,6 +1,7 @@
 #pragma once
 // The paper's observations, as DESIGN.md fixes them. Plain arrays; SI units.
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 namespace set {
@@ -35,6 +36,7 @@ struct Privileged {
   double h = 0, vx = 0, vy = 0, vz = 0;
   std::array<double, kPrivDim> as_array() const { return {h, vx, vy, vz}; }
   static Privileged from_array(const std::array<double, kPrivDim>& a) { return {a[0], a[1], a[2], a[3]}; }
+  bool finite() const { return std::isfinite(h) && std::isfinite(vx) && std::isfinite(vy) && std::isfinite(vz); }
 };
 
 // Not part of o: physics-rate IMU samples since the last estimator tick, and the policy's plan.

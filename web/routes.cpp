@@ -107,6 +107,7 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                    {"notice", {{"time", st.last_notice.time}, {"text", st.last_notice.text}}},
                    {"notices", st.notices},
                    {"divergences", st.divergences},
+                   {"estimator_faults", st.faulted_estimators},
                    {"last_sample", st.last_sample},
                    {"applied_request", st.applied_request},
                    {"estimators", ctx.session.estimator_names()},
@@ -129,6 +130,7 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                     {{"speed", {Limits::kSpeedMin, Limits::kSpeedMax}},
                      {"push_dv", Limits::kPushDvMax},
                      {"push_force", Limits::kPushForceMax},
+                     {"push_impulse", Limits::kPushImpulseMax},
                      {"push_duration", {Limits::kPushDurationMin, Limits::kPushDurationMax}},
                      {"jump_height", {Limits::kJumpHeightMin, Limits::kJumpHeightMax}}}}});
 }

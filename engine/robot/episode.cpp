@@ -20,7 +20,11 @@ Episode::Episode(const EngineConfig& engine, const PolicyConfig& policy) : sim_(
   policy_.set_dt(1.0 / engine.sim.policy_hz);
 }
 
-void Episode::add_estimator(std::unique_ptr<Estimator> estimator) { estimators_.push_back(std::move(estimator)); }
+void Episode::add_estimator(std::unique_ptr<Estimator> estimator) {
+  estimators_.push_back(std::move(estimator));
+  faulted_.push_back(false);
+  last_finite_.push_back(Privileged{policy_.config().stand.h_walk, 0, 0, 0});
+}
 
 std::unique_ptr<Estimator> Episode::make_builtin_estimator(const std::string& name) const {
   if (name == "truth") return std::make_unique<TruthEstimator>(sim_);
@@ -45,9 +49,12 @@ void Episode::reset(uint64_t seed, InitialPose pose, StateId start) {
   set_driver(driver_);
   command_ = Command{};
   tick_index_ = 0;
-  diverged_ = false;
+  diverged_at_ = -1;
   trigger_since_row_ = false;
   estimate_ = Privileged{policy_.config().stand.h_walk, 0, 0, 0};
+  faults_.clear();
+  faulted_.assign(estimators_.size(), false);
+  last_finite_.assign(estimators_.size(), estimate_);
   row_ = TelemetryRow{};
   row_.estimates.resize(estimators_.size());
 }
@@ -73,7 +80,15 @@ bool Episode::tick() {
     imu.stance_phase = policy_.stance_phase();
     row_.time = sim_.time();
     row_.truth = sim_.truth();
-    for (size_t i = 0; i < estimators_.size(); ++i) row_.estimates[i] = estimators_[i]->update(o, imu);
+    for (size_t i = 0; i < estimators_.size(); ++i) {
+      Privileged estimate = estimators_[i]->update(o, imu);
+      if (!faulted_[i] && !estimate.finite()) {
+        faulted_[i] = true;
+        faults_.push_back(EstimatorFault{static_cast<int>(i), std::string(estimators_[i]->name()), row_.time});
+      }
+      if (!faulted_[i]) last_finite_[i] = estimate;
+      row_.estimates[i] = last_finite_[i];
+    }
     estimate_ = row_.estimates[driver_];
     row_.command = command_;
     row_.contacts = sim_.foot_contacts();
@@ -86,7 +101,7 @@ bool Episode::tick() {
   trigger_since_row_ |= policy_.reset_triggered_this_tick();
   row_.state = policy_.state();
   if (sim_.step(targets).diverged) {
-    diverged_ = true;
+    if (diverged_at_ < 0) diverged_at_ = sim_.time();
     policy_.reset(StateId::Locomotion);
     for (auto& e : estimators_) e->reset();
   }

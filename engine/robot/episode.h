@@ -24,6 +24,15 @@ struct TelemetryRow {
   Observation observation;
 };
 
+// An estimator whose estimate was not finite at an estimator tick. It stays faulted until the
+// episode is reset, its output held at its last finite estimate: nothing non-finite reaches the
+// policy or the telemetry.
+struct EstimatorFault {
+  int estimator = 0;  // index in the episode's estimators
+  std::string name;
+  double time = 0;    // s of sim time at the tick
+};
+
 class Episode {
  public:
   // Builds the sim and the policy from the configs under engine.root; estimators are added next.
@@ -53,7 +62,13 @@ class Episode {
   Policy& policy() { return policy_; }
   const Policy& policy() const { return policy_; }
   const Privileged& driver_estimate() const { return estimate_; }
-  bool diverged() const { return diverged_; }
+  // The simulation blew up since the last reset: the robot was put back at rest, standing, in
+  // Locomotion (the clock went on). diverged_at: sim time of the first divergence, else -1.
+  bool diverged() const { return diverged_at_ >= 0; }
+  double diverged_at() const { return diverged_at_; }
+  const std::vector<EstimatorFault>& estimator_faults() const { return faults_; }  // since reset
+  bool faulted(int estimator) const { return faulted_[estimator]; }
+  bool driver_faulted() const { return faulted_[driver_]; }
 
  private:
   Sim sim_;
@@ -64,7 +79,10 @@ class Episode {
   Privileged estimate_;
   TelemetryRow row_;
   long tick_index_ = 0;
-  bool diverged_ = false;
+  double diverged_at_ = -1;
+  std::vector<EstimatorFault> faults_;
+  std::vector<bool> faulted_;
+  std::vector<Privileged> last_finite_;  // per estimator
   bool trigger_since_row_ = false;  // reset-policy triggers since the last row
 };
 

@@ -102,6 +102,15 @@ void Sim::apply_pushes() {
   std::erase_if(pushes_, [t](const Push& p) { return t >= p.start + p.duration; });
 }
 
+double Sim::pending_push_impulse() const {
+  double total = 0;
+  for (const auto& p : pushes_) {
+    const double left = std::min(p.duration, p.start + p.duration - data_->time);
+    if (left > 0) total += std::hypot(p.force[0], p.force[1], p.force[2]) * left;
+  }
+  return total;
+}
+
 bool Sim::state_is_bad() const {
   if (warning_total(data_.get()) != warnings_seen_) return true;
   for (int i = 0; i < model_->nv; ++i)
@@ -140,7 +149,9 @@ StepStatus Sim::step(const JointTargets& targets) {
 
 StepStatus Sim::diverge() {
   ++divergences_;
+  const double t = data_->time;
   reset(seed_);
+  data_->time = t;  // the clock goes on: a loop that runs to a sim time always ends
   return {true};
 }
 

@@ -17,7 +17,7 @@ namespace set {
 enum class InitialPose { Stand, Side, Back };
 
 struct StepStatus {
-  bool diverged = false;  // the state blew up: the episode was marked diverged and reset
+  bool diverged = false;  // the state blew up: the robot was put back at rest, the clock kept going
 };
 
 class Sim {
@@ -36,6 +36,8 @@ class Sim {
   void clear_imu() { imu_.count = 0; }
 
   void push(const Push& p) { pushes_.push_back(p); }
+  // N·s still to be delivered by the pushes not yet over (|force| × time left of each).
+  double pending_push_impulse() const;
   std::array<bool, kNumLegs> foot_contacts() const;  // truth, for metrics only
 
   double time() const { return data_->time; }
@@ -56,7 +58,7 @@ class Sim {
   void place(InitialPose pose);
   void apply_pushes();
   bool state_is_bad() const;
-  StepStatus diverge();  // marks the episode diverged and resets it
+  StepStatus diverge();  // counts it and resets the robot, keeping the time
 
   EngineConfig config_;
   ModelPtr base_model_, model_;

@@ -47,9 +47,20 @@ Applied apply(Episode& episode, const Request& request, const std::vector<std::s
     }
   } else if (auto* p = std::get_if<PushRequest>(&request)) {
     Sim& sim = episode.sim();
-    sim.push(to_engine_push(*p, sim));
-    std::snprintf(text, sizeof text, "push %.1f %s %s", p->magnitude,
-                  p->kind == PushKind::VelocityChange ? "m/s" : "N", direction_text(p->direction).c_str());
+    const Push push = to_engine_push(*p, sim);
+    const double under_way = sim.pending_push_impulse();  // N·s
+    const double asked = std::hypot(push.force[0], push.force[1], push.force[2]) * push.duration;
+    if (under_way + asked > Limits::kPushImpulseMax * (1 + 1e-9)) {
+      a.outcome = Outcome::Refused;
+      std::snprintf(text, sizeof text, "pushes under way and this one: %.1f N·s, above %.0f N·s at once",
+                    under_way + asked, Limits::kPushImpulseMax);
+      a.reason = text;
+      std::snprintf(text, sizeof text, "push refused: %.1f N·s under way", under_way);
+    } else {
+      sim.push(push);
+      std::snprintf(text, sizeof text, "push %.1f %s %s", p->magnitude,
+                    p->kind == PushKind::VelocityChange ? "m/s" : "N", direction_text(p->direction).c_str());
+    }
   } else if (auto* r = std::get_if<EstimatorRequest>(&request)) {
     const int index = index_of_estimator(estimator_names, r->name);
     if (index < 0) {

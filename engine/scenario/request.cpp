@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "engine/robot/sim.h"
@@ -87,6 +88,12 @@ PushRequest validated_push(PushRequest push, const std::string& where) {
   else
     check_range(push.magnitude, 0, Limits::kPushForceMax, where + "force", "N");
   check_range(push.duration, Limits::kPushDurationMin, Limits::kPushDurationMax, where + "duration", "s");
+  if (push.kind == PushKind::Force && push.magnitude * push.duration > Limits::kPushImpulseMax) {
+    char text[200];
+    std::snprintf(text, sizeof text, "force × duration = %.4g N·s is above %.4g N·s", push.magnitude * push.duration,
+                  Limits::kPushImpulseMax);
+    throw std::invalid_argument(where + "force: " + text);
+  }
   double n = 0;
   for (double d : push.direction) {
     if (!std::isfinite(d)) throw std::invalid_argument(where + "direction: entries must be finite numbers");

@@ -29,6 +29,10 @@ struct Limits {
   static constexpr double kPushDvMax = 3.0;                                 // m/s
   static constexpr double kPushForceMax = 400.0;                            // N
   static constexpr double kPushDurationMin = 0.01, kPushDurationMax = 1.0;  // s
+  // The impulse (|force| × duration) of one push, and of all the pushes under way at once when one
+  // is applied: about 7 m/s on the 8.5 kg robot, room for the shoves that knock it over (250 N for
+  // 0.2 s) but not for a throw (400 N for 1 s sends it some 90 m).
+  static constexpr double kPushImpulseMax = 60.0;  // N·s
   static constexpr double kJumpHeightMin = 0.2, kJumpHeightMax = 1.0;       // m, trunk-CoM apex
   static constexpr int kStepTicksMax = 5000;
 };

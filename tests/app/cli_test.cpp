@@ -91,6 +91,51 @@ TEST(Cli, BadFlagsAreRefusedNamingTheFlag) {
   EXPECT_EQ(usage_error(demo, {"--seconds", "3"}), "");
 }
 
+TEST(Cli, AFlagGivenTwiceAndAFlagAModeDoesNotReadAreRefused) {
+  const Command demo = command_named("demo");
+  EXPECT_NE(usage_error(demo, {"--seed", "1", "--seed=2"}).find("flag --seed is given twice"), std::string::npos);
+  const Command eval = command_named("eval");
+  const auto refused = [&](std::vector<std::string> argv) {
+    try {
+      eval.run(Args(eval.flags, argv));
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refused({"--scenario", "walk", "--trials", "1", "--skills", "jump"}),
+            "--skills has no effect with --scenario");
+  EXPECT_EQ(refused({"--suite", "paper", "--out", "x", "--estimators", "truth"}),
+            "--estimators has no effect with --suite paper (configs/evaluation/paper.json names them)");
+  EXPECT_EQ(refused({"--suite", "skills", "--json", "x.json"}),
+            "--json has no effect with --suite skills (they are for --scenario)");
+  EXPECT_EQ(refused({"--suite", "locomotion", "--out", "x"}),
+            "--out has no effect with --suite locomotion (it is for --suite paper)");
+  const Command tune = command_named("tune");
+  const std::string elites = [&] {
+    try {
+      tune.run(Args(tune.flags, {"--population", "4", "--elites", "5"}));
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  }();
+  EXPECT_EQ(elites, "--elites = 5 is outside [1, 4]");
+}
+
+TEST(Cli, TheRootFlagIsTakenOnceFromTheFront) {
+  std::vector<std::string> argv = {"--root", "/data", "eval", "--root", "x"};
+  EXPECT_EQ(take_root_flag(argv), "/data");
+  EXPECT_EQ(argv, (std::vector<std::string>{"eval", "--root", "x"}));
+  argv = {"--root=/data", "demo"};
+  EXPECT_EQ(take_root_flag(argv), "/data");
+  argv = {"demo"};
+  EXPECT_EQ(take_root_flag(argv), std::nullopt);
+  for (std::vector<std::string> bad : {std::vector<std::string>{"--root", "a", "--root", "b", "demo"},
+                                       std::vector<std::string>{"--root"}, std::vector<std::string>{"--root=", "x"}})
+    EXPECT_THROW(take_root_flag(bad), UsageError) << bad[0];
+}
+
 TEST(Cli, ListFlagsRefuseEmptyItems) {
   EXPECT_EQ(split_list("set,kf", "--estimators"), (std::vector<std::string>{"set", "kf"}));
   EXPECT_THROW(split_list("set,,kf", "--estimators"), UsageError);

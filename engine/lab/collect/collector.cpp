@@ -6,6 +6,7 @@
 #include <exception>
 #include <stdexcept>
 
+#include "common/output_path.h"
 #include "common/parallel_for.h"
 #include "common/progress_bar.h"
 #include "common/provenance.h"
@@ -208,8 +209,10 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       skill_at = -1;
     }
     const bool row = episode.tick();
-    if (episode.diverged()) {
-      rec.diverged = rec.fell = true;
+    if (episode.diverged() || episode.driver_faulted()) {  // the episode ends there, like a fall
+      rec.diverged = episode.diverged();
+      rec.estimator_fault = episode.driver_faulted();
+      rec.fell = true;
       rec.fell_at = t;
       break;
     }
@@ -281,6 +284,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
     ++s.episodes;
     s.falls += r.fell;
     s.diverged += r.diverged;
+    s.estimator_faults += r.estimator_fault;
     s.pushes += static_cast<int>(r.pushes.size());
     s.skill_requests += r.skill_requests;
     s.skills_accepted += r.skills_accepted;
@@ -311,6 +315,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
                             {"fell", r.fell},
                             {"fell_at", r.fell ? nlohmann::json(r.fell_at) : nlohmann::json(nullptr)},
                             {"diverged", r.diverged},
+                            {"estimator_fault", r.estimator_fault},
                             {"rows_cut_after_fall", r.rows_cut()},
                             {"reset_triggers", r.reset_triggers},
                             {"pushes", r.pushes},
@@ -378,7 +383,7 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
       {"policy_config_files", policy_files},
       {"config_file_hashes", config_file_hashes(setup.engine.root)},
       {"counts",
-       {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged},
+       {{"episodes", s.episodes}, {"rows", s.rows}, {"falls", s.falls}, {"diverged", s.diverged}, {"estimator_faults", s.estimator_faults},
         {"rows_cut_after_fall", s.rows_cut}, {"empty_episodes_dropped", s.empty_dropped}, {"pushes", s.pushes},
         {"skill_requests", s.skill_requests}, {"skills_accepted", s.skills_accepted},
         {"reset_triggers", s.reset_triggers}, {"false_resets", s.false_resets}}},
@@ -421,8 +426,9 @@ DatasetWriter::DatasetWriter(const fs::path& out, bool replace) : out_(out), rep
     throw std::runtime_error(out.string() + ": already exists (choose another --out, or --force to replace it)");
   if (fs::exists(out, ec) && !fs::is_directory(out, ec))
     throw std::runtime_error(out.string() + ": exists and is not a directory");
+  check_output_folder(out);  // its parent must exist: a typo in --out creates no tree of folders
   fs::remove_all(tmp_, ec);  // a stale one from an interrupted run
-  if (!fs::create_directories(tmp_, ec) || ec)
+  if (!fs::create_directory(tmp_, ec) || ec)
     throw std::runtime_error(tmp_.string() + ": cannot create the output directory" + (ec ? ": " + ec.message() : ""));
   const fs::path probe = tmp_ / ".write-test";
   {

@@ -62,6 +62,7 @@ struct EpisodeRecording {
   bool fell = false;
   double fell_at = -1;          // s
   bool diverged = false;        // the simulation blew up (also counted as a fall)
+  bool estimator_fault = false;  // the driver's estimate went non-finite (also counted as a fall)
   int reset_triggers = 0, false_resets = 0;
   nlohmann::json pushes = nlohmann::json::array();  // [{time, dv}]
   nlohmann::json skills = nlohmann::json::array();  // [{time, height, accepted, reason}]
@@ -93,7 +94,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
                                 uint64_t episode_seed, const EpisodeHook& hook = nullptr);
 
 struct CollectSummary {
-  int episodes = 0, falls = 0, diverged = 0, empty_dropped = 0, pushes = 0;
+  int episodes = 0, falls = 0, diverged = 0, estimator_faults = 0, empty_dropped = 0, pushes = 0;
   int skill_requests = 0, skills_accepted = 0;
   int reset_triggers = 0, false_resets = 0;
   int64_t rows = 0, rows_cut = 0;

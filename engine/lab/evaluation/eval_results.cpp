@@ -42,12 +42,15 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
       for (int k = 0; k < 4; ++k) w.sum[k] += e.whole.sum[k], s.sum[k] += e.window.sum[k];
       w.ticks += e.whole.ticks;
       s.ticks += e.window.ticks;
+      r.estimator_faults[e.name] += e.faulted_at >= 0;
     }
     for (int k = 0; k < 3; ++k) tracking[k] += log.tracking_sum[k];
     r.tracking_ticks += log.tracking_ticks;
     requests += log.skill_requests;
     skill_successes += log.skill_successes;
-    clean_trials += !log.fell;
+    clean_trials += !log.fell && log.failure.empty();
+    r.diverged += log.diverged;
+    r.failures += !log.failure.empty();
     r.falls += log.fell;
     r.stand_ups += log.stood_up;
     r.missed_resets += log.missed_reset;
@@ -96,7 +99,10 @@ nlohmann::json to_json(const RunResult& r) {
           {"stand_ups", r.stand_ups},
           {"reset_success_rate", r.reset_success_rate ? nlohmann::json(*r.reset_success_rate) : nlohmann::json()},
           {"missed_resets", r.missed_resets},
-          {"false_resets", r.false_resets}};
+          {"false_resets", r.false_resets},
+          {"diverged", r.diverged},
+          {"failures", r.failures},
+          {"estimator_faults", r.estimator_faults}};
 }
 
 nlohmann::json provenance_of(const std::vector<std::string>& estimators, const std::filesystem::path& root) {

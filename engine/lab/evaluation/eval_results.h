@@ -29,10 +29,14 @@ struct RunResult {
   std::array<double, 2> success_ci{0, 1};  // Wilson 95 %
   int falls = 0, stand_ups = 0, missed_resets = 0, false_resets = 0;
   std::optional<double> reset_success_rate;  // stand-ups / falls; none without falls
+  int diverged = 0;   // trials whose simulation blew up (ended there, failed)
+  int failures = 0;   // trials failed without a fall (TrialLog::failure), the diverged among them
+  std::map<std::string, int> estimator_faults;  // per estimator: trials where its estimate went non-finite
 };
 
 // Aggregates a run's logs: RMSE = sqrt(Σ squared error / Σ ticks) over all trials; success over
-// skill requests when the scenario has skills, else over trials (a trial succeeds with no fall).
+// skill requests when the scenario has skills, else over trials (a trial succeeds with no fall
+// and no failure).
 RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& driver, const std::string& task,
                         uint64_t seed, const std::string& condition = "nominal");
 

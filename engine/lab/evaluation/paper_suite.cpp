@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "common/config_reader.h"
+#include "common/output_path.h"
 #include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/paper_report.h"
 #include "engine/lab/evaluation/plots.h"
@@ -42,6 +43,7 @@ EngineConfig stressed(EngineConfig engine, const PaperConfig& paper) {
 }
 
 PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
+  check_output_folder(options.out);  // before hours of trials, not after
   const PaperConfig paper = load_paper_config(options.root / "configs" / "evaluation" / "paper.json");
   PaperSuiteResult result;
   result.trials = options.trials > 0 ? options.trials : paper.trials;
@@ -84,7 +86,7 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
   }
 
   std::error_code ec;
-  fs::create_directories(options.out, ec);
+  fs::create_directory(options.out, ec);
   if (ec) throw std::runtime_error(options.out.string() + ": cannot create the output directory: " + ec.message());
   write_trials_jsonl(options.out / "trials.jsonl", result.logs);
 

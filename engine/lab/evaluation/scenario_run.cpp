@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/random.h"
+#include "common/text.h"
 #include "engine/lab/evaluation/skill_trials.h"
 #include "engine/lab/evaluation/teacher_forced.h"
 #include "engine/lab/evaluation/tracking_meter.h"
@@ -107,10 +108,12 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   double last_trigger = -1;
   LyingClock lying(rules.fall);
   struct HeldRow {
+    double time;
     std::vector<Privileged> estimates;
     std::array<double, 4> truth;
     bool in_window;
   };
+  double last_contact = 0;  // scenario time a foot last touched the ground
   std::vector<HeldRow> held;
   while (player.scenario_time() < script.duration - 0.5 * dt) {
     player.apply_due();
@@ -131,6 +134,19 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       meter.restart();
     }
     const bool row = episode.tick();
+    if (episode.diverged()) {
+      log.diverged = true;
+      log.failure = "the simulation diverged at " + seconds_text(episode.diverged_at() - player.start_time());
+      break;
+    }
+    for (const auto& fault : episode.estimator_faults())
+      if (log.estimators[fault.estimator].faulted_at < 0)
+        log.estimators[fault.estimator].faulted_at = fault.time - player.start_time();
+    if (episode.driver_faulted()) {
+      log.failure = "the driver " + spec.driver + " gave a non-finite estimate at " +
+                    seconds_text(log.estimators[driver].faulted_at);
+      break;
+    }
     const StateId state = episode.policy().state();
     const bool in_skill = state == StateId::Skill;
     bool in_window = false;
@@ -168,12 +184,13 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       // Ticks while lying are held back: scored if the robot gets up in time, dropped if
       // that turns out to be the fall (the fall began when it started lying).
       if (!log.fell) {
-        held.push_back({r.estimates, truth, in_window});
+        held.push_back({t, r.estimates, truth, in_window});
         if (lying.since < 0) {
           for (const auto& h : held)
             for (size_t i = 0; i < names.size(); ++i) {
-              const auto estimate = h.estimates[i].as_array();
               auto& e = log.estimators[i];
+              if (e.faulted_at >= 0 && h.time >= e.faulted_at) continue;  // a held output is no estimate
+              const auto estimate = h.estimates[i].as_array();
               e.whole.add(estimate, h.truth);
               if (h.in_window) e.window.add(estimate, h.truth);
               for (int k = 0; k < 4; ++k) e.histogram[k].add(estimate[k] - h.truth[k]);
@@ -181,6 +198,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
           held.clear();
         }
       }
+      for (bool contact : r.contacts) last_contact = contact ? t : last_contact;
       meter.add(sim, c, !log.fell && state == StateId::Locomotion && !in_window && t - changed_at >= 1.0);
       if (trace) {
         trace->time.push_back(t);
@@ -196,6 +214,9 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       log.stood_up = true;
   }
   for (const auto& w : watches) log.skill_started += w.started;
+  if (!log.fell && log.failure.empty() && player.scenario_time() - last_contact > windows.airborne_at_end)
+    log.failure = "off the ground for the last " + seconds_text(player.scenario_time() - last_contact) +
+                  " of the scenario";
   log.missed_reset = log.fell && !triggered_after_fall && player.scenario_time() - log.fell_at >= windows.reset_within;
   log.tracking_sum = meter.squared_sums();
   log.tracking_ticks = meter.count();

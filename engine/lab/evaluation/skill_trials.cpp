@@ -60,7 +60,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
   const Sim& sim = episode.sim();
   while (sim.time() < request_time) {
     episode.tick();
-    if (has_fallen(sim, rules.fall)) return r;
+    if (has_fallen(sim, rules.fall) || episode.diverged()) return r;
   }
   const double yaw_before = trunk_yaw(sim);
   r.accepted = episode.request_skill(skill).empty();
@@ -81,7 +81,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     if (started && landed_at < 0 && episode.policy().state() != StateId::Skill) landed_at = sim.time();
     if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
     r.upright_after = sim.data()->xmat[9 * sim.index().trunk_body + 8];
-    if (has_fallen_outside_skill(episode, rules.fall)) return r;
+    if (has_fallen_outside_skill(episode, rules.fall) || episode.diverged()) return r;
     if (landed_at >= 0 && sim.time() >= landed_at + rules.skill_success.verdict_after_landing) break;
   }
   r.landed = landed_at >= 0;
@@ -110,6 +110,7 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
   LyingClock lying(fall);
   while (sim.time() < request_time + plan.watch) {
     const bool row = episode.tick();
+    if (episode.diverged()) break;  // put back on its feet by the reset, not by the policy: not stood up
     const double t = sim.time();
     if (!r.pushed && episode.policy().state() == StateId::Skill &&
         std::string(episode.policy().skill_phase()) == "flight") {

@@ -48,7 +48,8 @@ nlohmann::json to_json(const TrialLog& log) {
     estimators.push_back({{"name", e.name},
                           {"whole", squared_json(e.whole)},
                           {"window", squared_json(e.window)},
-                          {"histogram", histogram}});
+                          {"histogram", histogram},
+                          {"faulted_at", e.faulted_at}});
   }
   return {{"task", log.task},
           {"driver", log.driver},
@@ -66,7 +67,9 @@ nlohmann::json to_json(const TrialLog& log) {
           {"reset_triggers", log.reset_triggers},
           {"false_resets", log.false_resets},
           {"missed_reset", log.missed_reset},
-          {"stood_up", log.stood_up}};
+          {"stood_up", log.stood_up},
+          {"diverged", log.diverged},
+          {"failure", log.failure}};
 }
 
 TrialLog trial_log_from_json(const nlohmann::json& j) {
@@ -87,6 +90,7 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
         errors.histogram[k].limit = histogram[k].at("limit");
         errors.histogram[k].counts = histogram[k].at("counts").get<std::array<int64_t, ErrorHistogram::kBins>>();
       }
+      errors.faulted_at = e.value("faulted_at", -1.0);
       log.estimators.push_back(errors);
     }
     log.tracking_sum = j.at("tracking_sum").get<std::array<double, 3>>();
@@ -100,6 +104,8 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
     log.false_resets = j.at("false_resets");
     log.missed_reset = j.at("missed_reset");
     log.stood_up = j.at("stood_up");
+    log.diverged = j.value("diverged", false);  // absent from records written before they existed
+    log.failure = j.value("failure", "");
     return log;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("bad trial record: ") + e.what());

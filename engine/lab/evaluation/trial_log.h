@@ -31,6 +31,7 @@ struct EstimatorErrors {
   std::string name;            // as listed ("set", "kf") or a teacher-forced twin ("set/tf")
   SquaredErrors whole, window;  // whole episode, skill windows (both up to the first fall)
   std::array<ErrorHistogram, 4> histogram;  // whole episode
+  double faulted_at = -1;  // s of scenario time of its first non-finite estimate (scored up to it), else -1
 };
 
 struct TrialLog {
@@ -50,6 +51,10 @@ struct TrialLog {
   int false_resets = 0;     // reset-policy triggers with the true trunk CoM above h*_walk
   bool missed_reset = false;  // fell and the reset policy did not trigger within 2 s
   bool stood_up = false;      // fell and was back in Locomotion, upright, within 8 s
+  bool diverged = false;      // the simulation blew up: the trial ended there
+  // Why the trial failed without a fall, "" if it did not: the simulation diverged, the driver's
+  // estimate was not finite (the trial ended there), or the robot was off the ground at the end.
+  std::string failure;
 
   const EstimatorErrors* find(const std::string& name) const;
 };

@@ -24,6 +24,7 @@ TrialRules load_trial_rules(const std::filesystem::path& file) {
       w.read("window_if_no_touchdown", windows.window_if_no_touchdown, 0, 60);
       w.read("trigger_before_fall", windows.trigger_before_fall, 0, 60);
       w.read("reset_within", windows.reset_within, 0, 60);
+      w.read("airborne_at_end", windows.airborne_at_end, 0.05, 60);
     });
   });
 }

@@ -33,6 +33,7 @@ struct ScenarioTrialWindows {
   double window_if_no_touchdown = 0;  // ... or this long after the request when it never lands
   double trigger_before_fall = 0;     // a reset trigger this long before the fall still answers it
   double reset_within = 0;            // from a fall to the reset policy's trigger
+  double airborne_at_end = 0;         // no foot on the ground this long at the end: the trial failed
 };
 
 struct TrialRules {

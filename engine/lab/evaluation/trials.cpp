@@ -55,7 +55,7 @@ TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& comman
   TrackingResult result;
   while (episode->sim().time() < tracking.seconds) {
     if (episode->tick()) meter.add(episode->sim(), episode->command(), episode->sim().time() >= tracking.settle);
-    if (has_fallen(episode->sim(), fall)) {
+    if (has_fallen(episode->sim(), fall) || episode->diverged()) {  // a blown-up sim fails the trial too
       result.fell = true;
       break;
     }
@@ -94,7 +94,7 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed) {
         if (episode->last_row().truth.h > h_walk) ++result.false_resets;
       }
     }
-    if (has_fallen(episode->sim(), fall)) {
+    if (has_fallen(episode->sim(), fall) || episode->diverged()) {  // a blown-up sim fails the trial too
       result.fell = true;
       break;
     }
@@ -118,7 +118,7 @@ PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& 
   episode->sim().push(push_for_velocity_change(dv, episode->sim().total_mass(), push_time, plan.duration));
   while (episode->sim().time() < push_time + plan.survive) {
     episode->tick();
-    if (has_fallen(episode->sim(), fall)) return {false};
+    if (has_fallen(episode->sim(), fall) || episode->diverged()) return {false};
   }
   return {true};
 }
@@ -144,6 +144,7 @@ RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
   LyingClock lying(fall);
   while (episode->sim().time() < push_time + plan.watch) {
     bool row = episode->tick();
+    if (episode->diverged()) break;  // put back on its feet by the reset, not by the policy: not stood up
     double t = episode->sim().time();
     // A fall is lying on the ground (FallRule): a barrel roll that lands on the feet is not one.
     if (lying.update(is_lying(episode->sim(), fall), t) && !result.fell) {

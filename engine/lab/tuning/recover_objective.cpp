@@ -18,6 +18,7 @@ RecoverTrial recover_trial(const TrialSetup& setup, const RecoverConfig& config,
   const FallRule& fall = trial_rules(setup.engine.root).fall;  // once, not every tick
   while (sim.time() < time_limit) {
     episode.tick();
+    if (episode.diverged()) break;  // put back on its feet by the reset, not by the policy
     trial.best_upright = std::max(trial.best_upright, sim.data()->xmat[9 * sim.index().trunk_body + 8]);
     if (is_back_on_feet(episode, fall)) {
       trial.time_to_stand = sim.time();

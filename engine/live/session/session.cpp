@@ -326,6 +326,7 @@ void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
   row_in_episode_ = false;
   last_event_[0] = '\0';
   last_event_time_ = -1;
+  faults_noticed_ = 0;
   {
     std::lock_guard lock(out_mutex_);
     if (status_.last_sample > 0 || pose_seq_ > 0) ++episode_count_;
@@ -354,8 +355,31 @@ void Session::tick_pose_only() {
   pose_.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
 }
 
+bool Session::report_divergence_and_faults() {
+  if (episode_->diverged()) {
+    const std::string text = "the simulation diverged at " +
+                             seconds_text(episode_->diverged_at() - episode_start_time_) + "; a new episode began";
+    reset_episode(seed_, initial_pose_, start_state_);
+    std::lock_guard lock(out_mutex_);
+    last_notice_ = {0, text};
+    ++notices_;
+    return true;
+  }
+  const auto& faults = episode_->estimator_faults();
+  for (; faults_noticed_ < faults.size(); ++faults_noticed_) {
+    const EstimatorFault& f = faults[faults_noticed_];
+    std::lock_guard lock(out_mutex_);
+    last_notice_ = {f.time - episode_start_time_,
+                    "estimator " + f.name + " failed: its estimate is not finite (held at its last finite value)" +
+                        (f.estimator == episode_->driver() ? "; choose another driver" : "")};
+    ++notices_;
+  }
+  return false;
+}
+
 void Session::tick_once() {
   bool new_row = episode_->tick();
+  if (report_divergence_and_faults()) return;
   const Sim& sim = episode_->sim();
   auto now = clock_->now();
   double window = seconds_between(rtf_wall_, now);
@@ -443,6 +467,7 @@ void Session::publish_status() {
   s.command = episode_->command();
   s.reset_triggers = episode_->policy().reset_triggers();
   s.divergences = sim.divergences();
+  for (const auto& f : episode_->estimator_faults()) s.faulted_estimators.push_back(f.name);
   {
     std::lock_guard lock(queue_mutex_);
     s.applied_request = applied_id_;

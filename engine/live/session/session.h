@@ -60,6 +60,8 @@ struct SessionStatus {
   double scenario_time = 0;  // s since the episode began (the scenario's clock)
   RequestNotice last_notice;  // the latest clamped or refused request of this episode (time < 0: none)
   int notices = 0;            // clamped or refused requests in this episode
+  // Estimators whose estimate went non-finite in this episode (held at their last finite value).
+  std::vector<std::string> faulted_estimators;
 };
 
 // An attending estimator's attention (SET: its last o_t query, per block and head) at its latest tick.
@@ -164,6 +166,9 @@ class Session {
   void apply_request(const Request& request);  // through engine/scenario/apply.h, logged as an event
   void apply_due_scenario_events();
   void tick_once();
+  // After a tick: a divergence starts a new episode (the sim was put back at rest), a new
+  // estimator fault becomes the notice. True when the episode was restarted.
+  bool report_divergence_and_faults();
   void tick_pose_only();  // publishes the pose without stepping (after a reset)
   void publish_status();
   void reset_episode(uint64_t seed, InitialPose pose, StateId start);
@@ -222,6 +227,7 @@ class Session {
   AttentionReading attention_;  // copied at each estimator tick into buffers sized once
   RequestNotice last_notice_;
   int notices_ = 0;
+  size_t faults_noticed_ = 0;  // of the episode's estimator_faults()
 
   TelemetryRing telemetry_;
   EventLog events_;  // this episode so far: its start, its driver and its requests

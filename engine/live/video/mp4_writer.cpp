@@ -14,6 +14,8 @@
 #include <mutex>
 #include <vector>
 
+#include "common/output_path.h"
+
 extern char** environ;
 
 namespace set::video {
@@ -128,17 +130,11 @@ void check_video_format(int width, int height, int fps) {
 }
 
 void check_output_path(const std::filesystem::path& out) {
-  namespace fs = std::filesystem;
-  if (out.empty() || out.filename().empty() || out.filename() == "." || out.filename() == "..")
-    throw VideoError("output '" + out.string() + "' does not name a file");
-  std::error_code ec;
-  if (fs::is_directory(out, ec)) throw VideoError("output '" + out.string() + "' is a folder, not a file");
-  fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  if (!fs::is_directory(dir, ec)) throw VideoError("cannot write '" + out.string() + "': folder '" + dir.string() + "' does not exist");
-  if (access(dir.c_str(), W_OK | X_OK) != 0)
-    throw VideoError("cannot write '" + out.string() + "': folder '" + dir.string() + "': " + errno_text(errno));
-  if (fs::exists(out, ec) && access(out.c_str(), W_OK) != 0)
-    throw VideoError("cannot write '" + out.string() + "': " + errno_text(errno));
+  try {
+    check_output_file(out);
+  } catch (const OutputPathError& e) {
+    throw VideoError(e.what());
+  }
 }
 
 std::string ffmpeg_version(const std::string& program) {

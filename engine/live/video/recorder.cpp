@@ -319,6 +319,11 @@ RecordResult record_scenario(const RecordOptions& options) {
     if (panels[i].episode->sim().divergences() > 0)
       result.notes.push_back(result.drivers[i] + ": the simulation diverged " +
                              std::to_string(panels[i].episode->sim().divergences()) + " time(s) and was reset");
+    const Episode& episode = *panels[i].episode;
+    for (const auto& f : episode.estimator_faults())
+      result.notes.push_back(result.drivers[i] + ": estimator " + f.name + " failed at " +
+                             seconds_text(f.time - panels[i].player->start_time()) +
+                             ": its estimate was not finite (held at its last finite value from then on)");
   }
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   result.speed = result.duration / result.wall_seconds;
