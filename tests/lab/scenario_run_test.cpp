@@ -2,7 +2,10 @@
 // falls excluded, the same trials for every driver, deterministic per seed.
 #include "engine/lab/evaluation/scenario_run.h"
 
+#include <cmath>
+
 #include "engine/lab/evaluation/eval_results.h"
+#include "estimator/io/safetensors.h"
 #include "tests/lab/eval_support.h"
 
 namespace set {
@@ -87,6 +90,73 @@ TEST(ScenarioRun, ResultsAreTheSameForAnyThreadCount) {
   auto one = run_scenario_trials(spec, 1), two = run_scenario_trials(spec, 2);
   ASSERT_EQ(one.size(), 2u);
   for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(to_json(one[i]), to_json(two[i]));
+}
+
+TEST(ScenarioRun, ADivergedSimulationFailsTheTrialWithItsReasonAndEndsIt) {
+  ScenarioRunSpec spec = spec_for("walk", {"truth", "kf"}, "truth");
+  spec.engine.sim.divergence_speed = 3.0;  // rad/s: the trot's first brisk swing counts as a blow-up
+  auto scripts = trial_scenarios(spec);
+  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
+  EXPECT_TRUE(log.diverged);
+  EXPECT_FALSE(log.fell);
+  EXPECT_NE(log.failure.find("the simulation diverged at "), std::string::npos) << log.failure;
+  EXPECT_LT(log.estimators[0].whole.ticks, 6.0 * spec.engine.sim.estimator_hz) << "the trial ended at the divergence";
+  const RunResult run = summarize_run({log}, "truth", "walk", spec.seed);
+  EXPECT_EQ(run.successes, 0) << "a diverged trial is no success";
+  EXPECT_EQ(run.diverged, 1);
+  EXPECT_EQ(run.failures, 1);
+  const TrialLog back = trial_log_from_json(to_json(log));
+  EXPECT_EQ(back.diverged, log.diverged);
+  EXPECT_EQ(back.failure, log.failure);
+}
+
+// A root whose set:walk weights load (finite, the right shapes) but overflow in the forward pass.
+struct OverflowingWeightsRoot {
+  TempDir dir;
+  OverflowingWeightsRoot() {
+    fs::create_directories(dir.path / "assets" / "weights");
+    fs::create_directory_symlink(project_root() / "configs", dir.path / "configs");
+    for (const char* f : {"cyberdog2.xml", "scene.xml"})
+      fs::create_symlink(project_root() / "assets" / f, dir.path / "assets" / f);
+    TensorFile shipped = read_safetensors(project_root() / "assets" / "weights" / "set-walk.safetensors");
+    TensorFile scaled;
+    scaled.metadata = shipped.metadata;
+    for (const auto& t : shipped.tensors()) {
+      std::vector<float> values(shipped.buffer().begin() + t.offset, shipped.buffer().begin() + t.offset + t.count);
+      for (float& v : values) v *= 1e30f;
+      scaled.add(t.name, t.shape, values.data());
+    }
+    write_safetensors(dir.path / "assets" / "weights" / "set-walk.safetensors", scaled);
+  }
+};
+
+TEST(ScenarioRun, ANonFiniteEstimateFailsTheTrialItDrivesAndEndsItsScoresInShadow) {
+  OverflowingWeightsRoot bad;
+  ScenarioRunSpec spec = spec_for("walk", {"truth", "set:walk"}, "set:walk");
+  spec.engine.root = bad.dir.path;
+  auto scripts = trial_scenarios(spec);
+  TrialLog driven = run_scenario_trial(spec, scripts[0], 0);
+  EXPECT_NE(driven.failure.find("the driver set:walk gave a non-finite estimate at "), std::string::npos)
+      << driven.failure;
+  EXPECT_GE(driven.estimators[1].faulted_at, 0);
+  EXPECT_LT(driven.estimators[0].whole.ticks, 2.0 * spec.engine.sim.estimator_hz) << "the trial ended at the fault";
+  const RunResult driven_run = summarize_run({driven}, "set:walk", "walk", spec.seed);
+  EXPECT_EQ(driven_run.successes, 0);
+  EXPECT_EQ(driven_run.estimator_faults.at("set:walk"), 1);
+
+  spec.driver = "truth";  // in shadow: the truth-driven trial runs on, set:walk scored up to its fault
+  TrialLog shadow = run_scenario_trial(spec, scripts[0], 0);
+  EXPECT_EQ(shadow.failure, "");
+  EXPECT_NEAR(shadow.estimators[0].whole.ticks, 12.0 * spec.engine.sim.estimator_hz, 2);
+  const EstimatorErrors& set = shadow.estimators[1];
+  EXPECT_GE(set.faulted_at, 0);
+  EXPECT_LT(set.whole.ticks, 2.0 * spec.engine.sim.estimator_hz);
+  for (double sum : set.whole.sum) EXPECT_TRUE(std::isfinite(sum));
+  const RunResult run = summarize_run({shadow}, "truth", "walk", spec.seed);
+  EXPECT_EQ(run.successes, 1);
+  EXPECT_EQ(run.estimator_faults.at("set:walk"), 1);
+  EXPECT_EQ(run.estimator_faults.at("truth"), 0);
+  EXPECT_EQ(trial_log_from_json(to_json(shadow)).estimators[1].faulted_at, set.faulted_at);
 }
 
 }  // namespace

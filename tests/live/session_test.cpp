@@ -10,6 +10,7 @@
 
 #include "common/paths.h"
 #include "tests/live/manual_clock.h"
+#include "tests/robot/non_finite_estimator.h"
 
 namespace set::session {
 namespace {
@@ -123,6 +124,45 @@ TEST(Session, StepAdvancesExactlyOnePolicyTick) {
   EXPECT_TRUE(after.paused);
   ASSERT_TRUE(s->wait_applied(s->step(25), 10s));
   EXPECT_NEAR(s->status().time - after.time, 25 * s->policy_dt(), 1e-9);
+}
+
+TEST(Session, AnEstimatorGoneNonFiniteIsShownFailedAndTheSimRunsOn) {
+  EngineConfig engine = load_engine_config(project_root());
+  const PolicyConfig policy = policy_config_for(engine);
+  SessionOptions options;
+  options.driver = "bad";
+  Session s(engine, policy, {"truth", "bad"}, options, [&](const std::string& name, const Episode&) {
+    return std::make_unique<set::test::NonFiniteEstimator>(name, 10, policy.stand.h_walk);
+  });
+  s.start();
+  ASSERT_TRUE(s.wait_applied(s.pause(), 10s));
+  const double before = s.status().time;
+  ASSERT_TRUE(s.wait_applied(s.step(1000), 10s));  // 10 good estimator ticks, then NaN
+  const SessionStatus after = s.status();
+  EXPECT_NEAR(after.time - before, 1000 * s.policy_dt(), 1e-9) << "the sim went on";
+  EXPECT_EQ(after.faulted_estimators, std::vector<std::string>{"bad"});
+  EXPECT_NE(after.last_notice.text.find("estimator bad failed: its estimate is not finite"), std::string::npos)
+      << after.last_notice.text;
+  EXPECT_NE(after.last_notice.text.find("choose another driver"), std::string::npos) << "it was the driver";
+  for (const auto& row : s.samples_after(0))
+    for (const auto& e : row.estimates) ASSERT_TRUE(e.finite());
+  ASSERT_TRUE(s.wait_applied(s.reset(), 10s));
+  EXPECT_TRUE(s.status().faulted_estimators.empty());
+}
+
+TEST(Session, ADivergenceStartsANewEpisodeAndSaysSo) {
+  EngineConfig engine = load_engine_config(project_root());
+  engine.sim.divergence_speed = 3.0;  // rad/s: standing up swings the legs faster than that
+  Session s(engine, policy_config_for(engine), {"truth"}, SessionOptions{});
+  s.start();
+  ASSERT_TRUE(s.wait_applied(s.pause(), 10s));
+  const uint64_t episode = s.status().episode;
+  for (int i = 0; i < 50 && s.status().episode == episode; ++i) ASSERT_TRUE(s.wait_applied(s.step(20), 10s));
+  const SessionStatus after = s.status();
+  EXPECT_GT(after.episode, episode);
+  EXPECT_NE(after.last_notice.text.find("the simulation diverged at "), std::string::npos) << after.last_notice.text;
+  EXPECT_NE(after.last_notice.text.find("a new episode began"), std::string::npos);
+  for (const auto& row : s.samples_after(0)) EXPECT_EQ(row.episode, after.episode) << "telemetry of the new episode only";
 }
 
 TEST(Session, StepWhileRunningPausesFirst) {

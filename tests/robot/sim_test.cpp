@@ -68,17 +68,21 @@ TEST(Sim, RandomizationChangesFrictionAndMassWithinTheirRanges) {
   EXPECT_TRUE(any_heavier);
 }
 
-TEST(Sim, NanTargetsMarkTheEpisodeDivergedAndResetInsteadOfCrashing) {
+TEST(Sim, NanTargetsDivergeAndPutTheRobotBackAtRestKeepingTheClock) {
   Sim sim(test::nominal_config());
   sim.reset(2);
-  JointTargets bad = test::stand_targets(sim.config().robot);
+  const JointTargets good = test::stand_targets(sim.config().robot);
+  for (int i = 0; i < 10; ++i) ASSERT_FALSE(sim.step(good).diverged);
+  const double before = sim.time();
+  JointTargets bad = good;
   bad.tau_ff[4] = std::nan("");
   StepStatus status;
   for (int i = 0; i < 20 && !status.diverged; ++i) status = sim.step(bad);
   EXPECT_TRUE(status.diverged);
   EXPECT_EQ(sim.divergences(), 1);
-  EXPECT_EQ(sim.time(), 0.0);  // back at the episode start
+  EXPECT_NEAR(sim.time(), before, 1e-9) << "a loop that runs to a sim time must still end";
   EXPECT_TRUE(std::isfinite(sim.truth().h));
+  EXPECT_FALSE(sim.step(good).diverged);
 }
 
 TEST(Sim, ImuExtensionCollectsOnePhysicsRateSamplePerStep) {
