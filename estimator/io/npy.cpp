@@ -1,6 +1,7 @@
 #include "estimator/io/npy.h"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -111,9 +112,9 @@ size_t element_size(const std::string& descr) {
 void check_size(const std::filesystem::path& file, const Parsed& p, size_t count) {
   size_t need = count * element_size(p.descr);
   size_t have = p.bytes.size() - p.data_begin;
-  if (have < need)
-    throw FormatError(file.string() + ": truncated .npy data: " + std::to_string(need) + " bytes expected, " +
-                      std::to_string(have) + " present");
+  if (have != need)
+    throw FormatError(file.string() + ": " + (have < need ? "truncated" : "trailing bytes after the") + " .npy data: " +
+                      std::to_string(need) + " bytes expected from the shape, " + std::to_string(have) + " present");
 }
 
 }  // namespace
@@ -154,6 +155,10 @@ NpyMatrix read_npy_matrix(const std::filesystem::path& file, int64_t expected_co
       m.values[i] = static_cast<float>(v);
     }
   }
+  for (size_t i = 0; i < count; ++i)
+    if (!std::isfinite(m.values[i]))
+      throw FormatError(file.string() + ": row " + std::to_string(i / m.cols) + ", column " + std::to_string(i % m.cols) +
+                        " is not finite (" + std::to_string(m.values[i]) + ")");
   return m;
 }
 

@@ -20,7 +20,8 @@ void write_npy(const std::filesystem::path& file, const float* values, int64_t r
 void write_npy(const std::filesystem::path& file, const std::vector<int64_t>& values);
 
 // expected_cols < 0 accepts any width. Throws FormatError naming the file for a missing file,
-// a bad magic or header, a wrong dtype or rank, a wrong width, or truncated data.
+// a bad magic or header, a wrong dtype or rank, a wrong width, data shorter or longer than the
+// shape says, or a value that is not finite (naming its row and column).
 NpyMatrix read_npy_matrix(const std::filesystem::path& file, int64_t expected_cols = -1);
 std::vector<int64_t> read_npy_int64(const std::filesystem::path& file);
 
