@@ -11,6 +11,7 @@
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
+#include "common/text.h"
 #include "engine/lab/evaluation/eval_results.h"
 #include "engine/lab/evaluation/locomotion_suite.h"
 #include "engine/lab/evaluation/paper_suite.h"
@@ -90,15 +91,25 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     }
   }
   std::cout << "eval --scenario " << file.string() << ": " << spec.trials << " trials per driver, seed " << spec.seed
-            << "\n\n| driver | falls | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
-               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+            << "\n\n| driver | falls | failed | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
+               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : runs) {
     char text[256];
-    std::snprintf(text, sizeof text, "| %s | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n",
-                  r.estimator.c_str(), r.falls, r.successes, r.attempts, r.success_ci[0], r.success_ci[1],
+    std::snprintf(text, sizeof text, "| %s | %d | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n",
+                  r.estimator.c_str(), r.falls, r.failures, r.successes, r.attempts, r.success_ci[0], r.success_ci[1],
                   rmse_cells(r.rmse).c_str(), r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
     std::cout << text;
   }
+  // Why trials failed without a fall, and estimators that went non-finite in shadow.
+  for (const auto& log : logs) {
+    if (!log.failure.empty())
+      std::cout << "\nfailed: driver " << log.driver << ", trial " << log.index << ": " << log.failure;
+    for (const auto& e : log.estimators)
+      if (e.faulted_at >= 0 && e.name != log.driver)
+        std::cout << "\nestimator fault: " << e.name << " gave a non-finite estimate at " << seconds_text(e.faulted_at)
+                  << " (driver " << log.driver << ", trial " << log.index << "); scored up to then";
+  }
+  std::cout << "\n";
   if (!json_out.empty()) {
     const std::filesystem::path& out = json_out;
     nlohmann::json runs_json = nlohmann::json::array();

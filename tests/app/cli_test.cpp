@@ -5,8 +5,14 @@
 #include <cstdint>
 #include <set>
 
+#include <filesystem>
+#include <fstream>
+
 #include "app/cli.h"
 #include "app/commands.h"
+#include "estimator/dataset.h"
+#include "tests/common/temp_dir.h"
+#include "tests/estimator/synthetic_data.h"
 
 namespace set::cli {
 namespace {
@@ -134,6 +140,60 @@ TEST(Cli, TheRootFlagIsTakenOnceFromTheFront) {
   for (std::vector<std::string> bad : {std::vector<std::string>{"--root", "a", "--root", "b", "demo"},
                                        std::vector<std::string>{"--root"}, std::vector<std::string>{"--root=", "x"}})
     EXPECT_THROW(take_root_flag(bad), UsageError) << bad[0];
+}
+
+// What a subcommand answers to argv: "ok", or the error it threw (the type named when it is not
+// a UsageError, which main() answers with exit code 1 instead of 2).
+std::string answer_of(const std::string& command, const std::vector<std::string>& argv) {
+  const Command c = command_named(command);
+  try {
+    c.run(Args(c.flags, argv));
+  } catch (const UsageError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("error: ") + e.what();
+  }
+  return "ok";
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(CliInputs, BadScenariosAreRefusedCleanlyByEval) {
+  test::TempDir dir;
+  const std::string unknown = (dir.path / "unknown-key.json").string(), deep = (dir.path / "deep.json").string();
+  std::ofstream(unknown) << R"({"format":"set-inspector scenario 1","seed":1,"duration":1,"foo":1})";
+  std::ofstream(deep) << R"({"format":"set-inspector scenario 1","seed":1,"duration":1,"events":)"
+                      << std::string(30000, '[') << std::string(30000, ']') << "}";
+  const std::string a = answer_of("eval", {"--scenario", unknown, "--estimators", "truth", "--trials", "1", "--quiet"});
+  EXPECT_TRUE(contains(a, "foo: unknown field")) << a;
+  const std::string b = answer_of("eval", {"--scenario", deep, "--estimators", "truth", "--trials", "1", "--quiet"});
+  EXPECT_TRUE(contains(b, "nested deeper than 256 levels")) << b;
+}
+
+TEST(CliInputs, OutputsAreCheckedBeforeAnyWorkAndMissingParentsAreNeverCreated) {
+  test::TempDir dir;
+  const std::string missing = (dir.path / "no" / "such" / "folder").string();
+  // Each would run for hours if its output were checked only at the end.
+  const std::string json = answer_of("eval", {"--scenario", "walk", "--estimators", "truth", "--trials", "100000",
+                                              "--quiet", "--json", missing + "/results.json"});
+  EXPECT_TRUE(contains(json, "--json: cannot write")) << json;
+  const std::string paper =
+      answer_of("eval", {"--suite", "paper", "--trials", "100000", "--quiet", "--out", missing + "/report"});
+  EXPECT_TRUE(contains(paper, "does not exist")) << paper;
+  const std::string collect = answer_of("collect", {"--episodes", "100000", "--quiet", "--out", missing + "/data"});
+  EXPECT_TRUE(contains(collect, "does not exist")) << collect;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "no")) << "no parent folder was created";
+}
+
+TEST(CliInputs, ANonFiniteValueInADatasetIsNamedByItsFileRowAndColumn) {
+  test::TempDir dir;
+  Dataset data = test::synthetic_dataset(3, 40, 1);
+  data.obs[5 * data.obs_dim + 7] = std::nanf("");
+  save_dataset(dir.path / "data", data);
+  const std::string a = answer_of("train", {"--model", "mlp", "--data", (dir.path / "data").string(), "--out",
+                                            (dir.path / "mlp.safetensors").string(), "--steps", "2", "--quiet"});
+  EXPECT_TRUE(contains(a, "obs.npy: row 5, column 7 is not finite")) << a;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "mlp.safetensors"));
 }
 
 TEST(Cli, ListFlagsRefuseEmptyItems) {

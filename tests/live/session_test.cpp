@@ -150,6 +150,35 @@ TEST(Session, AnEstimatorGoneNonFiniteIsShownFailedAndTheSimRunsOn) {
   EXPECT_TRUE(s.status().faulted_estimators.empty());
 }
 
+// An estimator that throws at its 11th update after each reset.
+class ThrowingEstimator : public Estimator {
+ public:
+  void reset() override { updates_ = 0; }
+  Privileged update(const Observation&, const ImuExtension&) override {
+    if (++updates_ > 10) throw std::runtime_error("estimator exploded");
+    return {0.3, 0, 0, 0};
+  }
+  std::string_view name() const override { return "throws"; }
+
+ private:
+  int updates_ = 0;
+};
+
+TEST(Session, AnErrorInTheSimThreadStartsANewEpisodeAndTheSessionRunsOn) {
+  EngineConfig engine = load_engine_config(project_root());
+  Session s(engine, policy_config_for(engine), {"truth", "throws"}, SessionOptions{},
+            [](const std::string&, const Episode&) { return std::make_unique<ThrowingEstimator>(); });
+  s.start();
+  ASSERT_TRUE(s.wait_applied(s.pause(), 10s));
+  const uint64_t episode = s.status().episode;
+  ASSERT_TRUE(s.wait_applied(s.step(1000), 10s));
+  const SessionStatus after = s.status();
+  EXPECT_GT(after.episode, episode);
+  EXPECT_NE(after.last_notice.text.find("the simulation stopped on an error (estimator exploded)"), std::string::npos)
+      << after.last_notice.text;
+  ASSERT_TRUE(s.wait_applied(s.set_command(0.2, 0, 0), 10s)) << "it still takes requests";
+}
+
 TEST(Session, ADivergenceStartsANewEpisodeAndSaysSo) {
   EngineConfig engine = load_engine_config(project_root());
   engine.sim.divergence_speed = 3.0;  // rad/s: standing up swings the legs faster than that

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/text.h"
 #include "engine/robot/estimator_factory.h"
 
 namespace set {
@@ -268,6 +269,21 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       for (const auto& name : {full, blind}) cells.push_back(format_h(jump_truth->shadow_rmse.at(name)[0]));
     out << row(cells);
   }
+
+  out << "\n## Trials that failed without a fall\n\n";
+  int failed_runs = 0;
+  for (const auto& run : result.runs) {
+    std::vector<std::string> faults;
+    for (const auto& [name, count] : run.estimator_faults)
+      if (count > 0) faults.push_back(name + " in " + std::to_string(count));
+    if (run.failures == 0 && faults.empty()) continue;
+    ++failed_runs;
+    out << "- " << run.task << " (" << run.condition << ") driven by " << run.estimator << ": " << run.failures
+        << " failed (" << run.diverged << " diverged)" << (faults.empty() ? "" : "; non-finite estimates: " + join(faults))
+        << "\n";
+  }
+  if (failed_runs == 0)
+    out << "None: no simulation diverged, no estimate went non-finite, no trial ended off the ground.\n";
 
   out << "\n## Not available, and why\n\n";
   for (const auto& p : plan.runs)

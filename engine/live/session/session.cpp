@@ -203,6 +203,21 @@ void Session::run() {
   rtf_wall_ = anchor_wall_;
   rtf_sim_ = anchor_sim_;
   while (!stopping_) {
+    try {
+      run_until_stopped();
+    } catch (const std::exception& e) {
+      // Nothing a client sends should get here; if something does, the server runs on.
+      const std::string text = std::string("the simulation stopped on an error (") + e.what() + "); a new episode began";
+      reset_episode(seed_, initial_pose_, start_state_);
+      std::lock_guard lock(out_mutex_);
+      last_notice_ = {0, text};
+      ++notices_;
+    }
+  }
+}
+
+void Session::run_until_stopped() {
+  while (!stopping_) {
     drain_requests();
     apply_due_scenario_events();
     if (paused_) {

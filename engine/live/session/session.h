@@ -159,7 +159,8 @@ class Session {
   };
 
   uint64_t submit(Control request);
-  void run();
+  void run();                // the sim thread: run_until_stopped, and a new episode after an error
+  void run_until_stopped();  // requests, pacing and ticks until stop()
   // Applies queued requests; stops early after a step request (the ticks come first).
   void drain_requests();
   void apply(const Control& control);
