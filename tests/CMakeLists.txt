@@ -39,6 +39,9 @@ function(set_test_suite name lib)
         set(target test_${name}_integration)
         set(limit 600)
       endif()
+      if(SET_SANITIZE)
+        math(EXPR limit "${limit} * 4")  # instrumented code runs some 2-4x slower
+      endif()
       add_executable(${target} ${${kind}_sources} ${support_sources})
       target_link_libraries(${target} PRIVATE ${lib} GTest::gtest_main)
       gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${kind} TIMEOUT ${limit})
@@ -58,7 +61,9 @@ set_test_suite(lab set_lab)
 set_test_suite(web set_web)
 set_test_suite(app set_app)
 
-add_subdirectory(bench)
+if(NOT SET_SANITIZE)
+  add_subdirectory(bench)
+endif()
 
 # The MJCF loads unchanged in Debian's MuJoCo sample tools (compile, save, reload, compare).
 find_program(MUJOCO_TESTXML mujoco-testxml REQUIRED)
@@ -67,6 +72,12 @@ add_test(NAME Model.RobotLoadsInMujocoTestxml COMMAND ${MUJOCO_TESTXML} ${CMAKE_
 set_tests_properties(Model.SceneLoadsInMujocoTestxml Model.RobotLoadsInMujocoTestxml PROPERTIES
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PASS_REGULAR_EXPRESSION "Max difference : [0-9.e+-]+"
   FAIL_REGULAR_EXPRESSION "[Ee]rror" LABELS unit)
+
+# The sanitizer build runs the unit and integration labels only: no benchmarks, no e2e tests.
+add_dependencies(test_live_integration set-inspector)  # RecordCli runs the binary
+if(SET_SANITIZE)
+  return()
+endif()
 
 # The web inspector end to end, against a real `set-inspector serve` on a free loopback port. Both
 # run alone (RUN_SERIAL): they load the machine and would skew the timing checks of other tests.
@@ -79,6 +90,5 @@ set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE 
 add_executable(test_serve_load web/load/serve_load_test.cpp)
 target_link_libraries(test_serve_load PRIVATE set_web)
 add_dependencies(test_serve_load set-inspector)
-add_dependencies(test_live_integration set-inspector)  # RecordCli runs the binary
 add_test(NAME Web.ServeLoad COMMAND test_serve_load $<TARGET_FILE:set-inspector> ${CMAKE_BINARY_DIR})
 set_tests_properties(Web.ServeLoad PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS e2e)
