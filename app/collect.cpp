@@ -5,6 +5,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
 #include "engine/lab/collect/collector.h"
@@ -52,7 +53,12 @@ int run_collect(const cli::Args& args) {
     if (!is_builtin_estimator(options.driver))
       for (const auto& note : make_estimator(options.driver, setup.engine.root).notes) std::cerr << "note: " << note << "\n";
   }
-  DatasetWriter writer(args.str("out"), args.on("force"));  // a bad --out fails here, before any work
+  try {
+    check_output_folder(args.str("out"));  // a bad --out fails here, before any work
+  } catch (const OutputPathError& e) {
+    throw cli::UsageError(std::string("--out: ") + e.what());
+  }
+  DatasetWriter writer(args.str("out"), args.on("force"));
 
   if (!tasks.note.empty()) std::cerr << "note: " << tasks.note << "\n";
   const auto start = std::chrono::steady_clock::now();

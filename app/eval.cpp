@@ -140,6 +140,11 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   args.read("seed", options.seed, 0, 1LL << 62);
   args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
+  try {
+    check_output_folder(options.out);  // run_paper_suite checks it too; here it is a usage error
+  } catch (const OutputPathError& e) {
+    throw cli::UsageError(std::string("--out: ") + e.what());
+  }
   PaperSuiteResult r = run_paper_suite(options);
   std::cout << "eval --suite paper: " << r.logs.size() << " trials (N = " << r.trials << " per cell) in "
             << format_duration(r.seconds) << "; wrote " << (options.out / "report.md").string() << ", results.json, "

@@ -179,9 +179,9 @@ TEST(CliInputs, OutputsAreCheckedBeforeAnyWorkAndMissingParentsAreNeverCreated) 
   EXPECT_TRUE(contains(json, "--json: cannot write")) << json;
   const std::string paper =
       answer_of("eval", {"--suite", "paper", "--trials", "100000", "--quiet", "--out", missing + "/report"});
-  EXPECT_TRUE(contains(paper, "does not exist")) << paper;
+  EXPECT_TRUE(contains(paper, "--out: cannot write") && contains(paper, "does not exist")) << paper;
   const std::string collect = answer_of("collect", {"--episodes", "100000", "--quiet", "--out", missing + "/data"});
-  EXPECT_TRUE(contains(collect, "does not exist")) << collect;
+  EXPECT_TRUE(contains(collect, "--out: cannot write") && contains(collect, "does not exist")) << collect;
   EXPECT_FALSE(std::filesystem::exists(dir.path / "no")) << "no parent folder was created";
 }
 
