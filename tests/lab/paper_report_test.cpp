@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/lab/evaluation/paper_plan.h"
+#include "engine/lab/evaluation/paper_report.h"
 #include "tests/lab/eval_support.h"
 
 namespace set {
@@ -68,6 +69,23 @@ Recomputed rmse_of(const std::vector<const TrialLog*>& logs, const std::string& 
       }
   for (int k = 0; k < 4; ++k) r.rmse[k] = r.ticks ? std::sqrt(sum[k] / r.ticks) : 0.0;
   return r;
+}
+
+// The eval seed of a run, as results.json records it (the seed of its bootstrap).
+uint64_t run_seed(const std::string& task, const std::string& condition, const std::string& driver) {
+  for (const auto& run : suite().results["runs"])
+    if (run["task"] == task && run["condition"] == condition && run["estimator"] == driver) return run["seed"];
+  ADD_FAILURE() << "no run " << task << " " << condition << " " << driver;
+  return 0;
+}
+
+// Each trial's errors of one estimator, in trial order (the bootstrap's unit).
+std::vector<SquaredErrors> per_trial(const std::vector<const TrialLog*>& logs, const std::string& name, bool window) {
+  std::vector<SquaredErrors> out;
+  for (const auto* l : logs)
+    for (const auto& e : l->estimators)
+      if (e.name == name) out.push_back(window ? e.window : e.whole);
+  return out;
 }
 
 std::array<double, 2> wilson(int k, int n) {
@@ -240,7 +258,7 @@ void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
 
 void FigureFourCellsAndCountsAreRecomputedFromTheLogs() {
   const std::vector<std::string> trained = {"jump", "backflip", "sideflip", "all", "walk"};
-  int paper_compared = 0, paper_beats = 0, walk_compared = 0, walk_beats = 0;
+  VerdictCounts paper, walk;
   for (const auto& applied : jump_tasks()) {
     auto logs = logs_of(applied, "nominal", "truth");
     for (const auto& t : trained) {
@@ -251,22 +269,21 @@ void FigureFourCellsAndCountsAreRecomputedFromTheLogs() {
             << cells[2];
         continue;
       }
-      int better = 0;
+      const PairedDifference d = paired_rmse_difference(per_trial(logs, "set:" + t, false),
+                                                        per_trial(logs, "mlp:" + t, false), run_bootstrap(run_seed(applied, "nominal", "truth")));
+      VerdictCounts cell;
       for (int k = 0; k < 4; ++k) {
         expect_printed(cells[2 + k], set.rmse[k]);
         expect_printed(cells[6 + k], mlp.rmse[k]);
-        better += set.rmse[k] < mlp.rmse[k];
+        cell.add(d.verdict[k]);
+        (t == "walk" ? walk : paper).add(d.verdict[k]);
       }
-      EXPECT_EQ(cells[10], std::to_string(better) + " / 4");
-      (t == "walk" ? walk_compared : paper_compared) += 4;
-      (t == "walk" ? walk_beats : paper_beats) += better;
+      EXPECT_EQ(cells[10], verdict_counts_text(cell));
     }
   }
-  EXPECT_NE(suite().report.find("SET beats MLP in " + std::to_string(paper_beats) + " of " +
-                                std::to_string(paper_compared) + " compared cells"),
+  EXPECT_NE(suite().report.find("SET against MLP over the paper's 48 cells: " + verdict_counts_text(paper)),
             std::string::npos);
-  EXPECT_NE(suite().report.find("Walk row: " + std::to_string(walk_beats) + " of " + std::to_string(walk_compared)),
-            std::string::npos);
+  EXPECT_NE(suite().report.find("Walk row: " + verdict_counts_text(walk)), std::string::npos);
 }
 
 void TableThreeSuccessRatesAndResetCountsAreRecomputedFromTheLogs() {
@@ -326,7 +343,20 @@ void ResultsJsonRunsAreRecomputedFromTheLogs() {
     auto ci = wilson(run["successes"].get<int>(), run["attempts"].get<int>());
     EXPECT_DOUBLE_EQ(run["success_ci"][0].get<double>(), ci[0]);
     EXPECT_DOUBLE_EQ(run["success_ci"][1].get<double>(), ci[1]);
-    for (const char* key : {"estimator", "task", "trials", "seed", "rmse", "shadow_rmse", "window_rmse", "tracking_rmse",
+    for (auto it = run["shadow_rmse_ci"].begin(); it != run["shadow_rmse_ci"].end(); ++it) {
+      const auto whole = rmse_intervals(per_trial(logs, it.key(), false), run_bootstrap(run["seed"].get<uint64_t>()));
+      const auto window = rmse_intervals(per_trial(logs, it.key(), true), run_bootstrap(run["seed"].get<uint64_t>()));
+      int k = 0;
+      for (const char* target : {"h", "vx", "vy", "vz"}) {
+        EXPECT_DOUBLE_EQ(it.value()[target][0].get<double>(), whole[k].lo) << it.key() << " " << target;
+        EXPECT_DOUBLE_EQ(it.value()[target][1].get<double>(), whole[k].hi);
+        EXPECT_DOUBLE_EQ(run["window_rmse_ci"][it.key()][target][1].get<double>(), window[k].hi);
+        EXPECT_LE(whole[k].lo, run["shadow_rmse"][it.key()][target].get<double>() + 1e-12);
+        ++k;
+      }
+    }
+    for (const char* key : {"estimator", "task", "trials", "seed", "rmse", "rmse_ci", "shadow_rmse", "shadow_rmse_ci",
+                            "window_rmse", "window_rmse_ci", "diverged", "failures", "estimator_faults", "tracking_rmse",
                             "success_rate", "success_ci", "falls", "reset_success_rate", "missed_resets", "false_resets"})
       EXPECT_TRUE(run.contains(key)) << key;
   }

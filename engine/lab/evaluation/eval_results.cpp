@@ -20,7 +20,18 @@ nlohmann::json targets(const std::array<double, 4>& r) {
   return {{"h", r[0]}, {"vx", r[1]}, {"vy", r[2]}, {"vz", r[3]}};
 }
 
+nlohmann::json intervals(const std::array<Interval, 4>& r) {
+  const auto pair = [](const Interval& i) { return nlohmann::json::array({i.lo, i.hi}); };
+  return {{"h", pair(r[0])}, {"vx", pair(r[1])}, {"vy", pair(r[2])}, {"vz", pair(r[3])}};
+}
+
 }  // namespace
+
+BootstrapOptions run_bootstrap(uint64_t seed) {
+  BootstrapOptions o;
+  o.seed = seed;
+  return o;
+}
 
 RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& driver, const std::string& task,
                         uint64_t seed, const std::string& condition) {
@@ -31,6 +42,7 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
   r.seed = seed;
   r.trials = static_cast<int>(logs.size());
   std::map<std::string, SquaredErrors> whole, window;
+  std::map<std::string, std::vector<SquaredErrors>> window_per_trial;
   std::vector<std::string> order;
   std::array<double, 3> tracking{};
   int requests = 0, skill_successes = 0, clean_trials = 0;
@@ -43,6 +55,8 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
       w.ticks += e.whole.ticks;
       s.ticks += e.window.ticks;
       r.estimator_faults[e.name] += e.faulted_at >= 0;
+      r.shadow_per_trial[e.name].push_back(e.whole);
+      window_per_trial[e.name].push_back(e.window);
     }
     for (int k = 0; k < 3; ++k) tracking[k] += log.tracking_sum[k];
     r.tracking_ticks += log.tracking_ticks;
@@ -61,8 +75,10 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
     r.window_rmse[name] = rmse_of(window[name]);
     r.shadow_ticks[name] = whole[name].ticks;
     r.window_ticks[name] = window[name].ticks;
+    r.shadow_rmse_ci[name] = rmse_intervals(r.shadow_per_trial[name], run_bootstrap(seed));
+    r.window_rmse_ci[name] = rmse_intervals(window_per_trial[name], run_bootstrap(seed));
   }
-  if (r.shadow_rmse.count(driver)) r.rmse = r.shadow_rmse[driver];
+  if (r.shadow_rmse.count(driver)) r.rmse = r.shadow_rmse[driver], r.rmse_ci = r.shadow_rmse_ci[driver];
   for (int k = 0; k < 3; ++k) r.tracking_rmse[k] = r.tracking_ticks ? std::sqrt(tracking[k] / r.tracking_ticks) : 0.0;
   r.attempts = requests > 0 ? requests : r.trials;
   r.successes = requests > 0 ? skill_successes : clean_trials;
@@ -79,14 +95,20 @@ nlohmann::json to_json(const RunResult& r) {
   for (const auto& [name, v] : r.window_rmse) window[name] = targets(v);
   for (const auto& [name, v] : r.shadow_ticks) shadow_ticks[name] = v;
   for (const auto& [name, v] : r.window_ticks) window_ticks[name] = v;
+  nlohmann::json shadow_ci = nlohmann::json::object(), window_ci = nlohmann::json::object();
+  for (const auto& [name, v] : r.shadow_rmse_ci) shadow_ci[name] = intervals(v);
+  for (const auto& [name, v] : r.window_rmse_ci) window_ci[name] = intervals(v);
   return {{"estimator", r.estimator},
           {"task", r.task},
           {"condition", r.condition},
           {"trials", r.trials},
           {"seed", r.seed},
           {"rmse", targets(r.rmse)},
+          {"rmse_ci", intervals(r.rmse_ci)},
           {"shadow_rmse", shadow},
+          {"shadow_rmse_ci", shadow_ci},
           {"window_rmse", window},
+          {"window_rmse_ci", window_ci},
           {"shadow_ticks", shadow_ticks},
           {"window_ticks", window_ticks},
           {"tracking_rmse", {{"vx", r.tracking_rmse[0]}, {"vy", r.tracking_rmse[1]}, {"yaw", r.tracking_rmse[2]}}},

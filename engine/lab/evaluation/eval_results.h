@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/lab/evaluation/bootstrap.h"
 #include "engine/lab/evaluation/trial_log.h"
 
 namespace set {
@@ -22,6 +23,11 @@ struct RunResult {
   std::array<double, 4> rmse{};  // the driver's own, in the loop: h, vx, vy, vz
   std::map<std::string, std::array<double, 4>> shadow_rmse, window_rmse;  // every estimator scored
   std::map<std::string, int64_t> shadow_ticks, window_ticks;
+  // 95 % bootstrap intervals over trials (seeded by the run's seed) of rmse, shadow_rmse, window_rmse.
+  std::array<Interval, 4> rmse_ci{};
+  std::map<std::string, std::array<Interval, 4>> shadow_rmse_ci, window_rmse_ci;
+  // Each estimator's whole-episode errors per trial, in trial order, for paired comparisons (not in JSON).
+  std::map<std::string, std::vector<SquaredErrors>> shadow_per_trial;
   std::array<double, 3> tracking_rmse{};  // vx, vy, yaw rate
   int64_t tracking_ticks = 0;
   int attempts = 0, successes = 0;  // skill requests (or, with none, trials) and their successes
@@ -33,6 +39,9 @@ struct RunResult {
   int failures = 0;   // trials failed without a fall (TrialLog::failure), the diverged among them
   std::map<std::string, int> estimator_faults;  // per estimator: trials where its estimate went non-finite
 };
+
+// The bootstrap every run's intervals use: 2000 resamples, seeded by the run's seed.
+BootstrapOptions run_bootstrap(uint64_t seed);
 
 // Aggregates a run's logs: RMSE = sqrt(Σ squared error / Σ ticks) over all trials; success over
 // skill requests when the scenario has skills, else over trials (a trial succeeds with no fall

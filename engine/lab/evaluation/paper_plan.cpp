@@ -170,16 +170,10 @@ CrossTransfer cross_transfer(const std::vector<RunResult>& runs, const PaperPlan
         cell.why = "no weights";
         continue;
       }
-      for (int k = 0; k < 4; ++k) {
-        const bool beats = cell.set[k] < cell.mlp[k];
-        if (c.trained_on[row] == "walk") {
-          ++c.walk_cells_compared;
-          c.walk_set_beats_mlp += beats;
-        } else {
-          ++c.paper_cells_compared;
-          c.set_beats_mlp += beats;
-        }
-      }
+      const PairedDifference d =
+          paired_rmse_difference(run->shadow_per_trial.at(set), run->shadow_per_trial.at(mlp), run_bootstrap(run->seed));
+      cell.set_vs_mlp = d.verdict;
+      for (int k = 0; k < 4; ++k) (c.trained_on[row] == "walk" ? c.walk : c.paper).add(d.verdict[k]);
     }
   }
   return c;

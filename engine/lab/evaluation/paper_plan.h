@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/lab/evaluation/bootstrap.h"
 #include "engine/lab/evaluation/paper_suite.h"
 
 namespace set {
@@ -34,17 +35,27 @@ struct PaperPlan {
 PaperPlan plan_paper_suite(const std::filesystem::path& root, const PaperConfig& paper, int trials, uint64_t seed);
 
 // Fig. 4: estimators trained on a task (rows) applied to a task (columns), shadow RMSE per target.
+// SET against MLP per target: the paired bootstrap of their RMSE difference over the same trials.
 struct CrossCell {
   bool set_ok = false, mlp_ok = false;
   std::array<double, 4> set{}, mlp{};
+  std::array<Verdict, 4> set_vs_mlp{};  // when both are there
   std::string why;  // when either is missing
+};
+// Comparisons counted by verdict.
+struct VerdictCounts {
+  int compared = 0, better = 0, worse = 0, no_difference = 0;
+  void add(Verdict v) {
+    ++compared;
+    (v == Verdict::Better ? better : v == Verdict::Worse ? worse : no_difference) += 1;
+  }
 };
 struct CrossTransfer {
   std::vector<std::string> trained_on = {"jump", "backflip", "sideflip", "all", "walk"};
   std::vector<std::string> applied_to = {"jump", "backflip", "sideflip"};
   std::vector<std::vector<CrossCell>> cells;  // [row][column]
-  int paper_cells_compared = 0, set_beats_mlp = 0;  // over the paper's 48 (rows jump..all × 3 × 4)
-  int walk_cells_compared = 0, walk_set_beats_mlp = 0;
+  VerdictCounts paper;  // over the paper's 48 (rows jump..all × 3 × 4)
+  VerdictCounts walk;   // the walk row
 };
 CrossTransfer cross_transfer(const std::vector<RunResult>& runs, const PaperPlan& plan);
 

@@ -60,6 +60,11 @@ double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 std::string format_h(double m) { return fmt("%.4f", m); }
 std::string format_v(double v) { return fmt("%.3f", v); }
 
+std::string verdict_counts_text(const VerdictCounts& c) {
+  return "better in " + std::to_string(c.better) + ", worse in " + std::to_string(c.worse) + ", no difference in " +
+         std::to_string(c.no_difference) + " of " + std::to_string(c.compared);
+}
+
 std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const TrialRules& rules,
                          const PaperPlan& plan, const CrossTransfer& cross, const std::vector<std::string>& figures) {
   std::ostringstream out;
@@ -155,8 +160,10 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "Estimators trained on a task (rows) applied to a task (columns). The paper's grid is trained on jump, "
          "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra "
          "row.\n\n";
+  out << "SET against MLP per target: the 95 % interval of their paired RMSE difference over the same trials "
+         "(bootstrap over whole trials) says better, worse or no difference.\n\n";
   out << header({"trained on", "applied to", "SET h", "SET vx", "SET vy", "SET vz", "MLP h", "MLP vx", "MLP vy",
-                 "MLP vz", "SET better"});
+                 "MLP vz", "SET vs MLP"});
   for (size_t r = 0; r < cross.trained_on.size(); ++r)
     for (size_t a = 0; a < cross.applied_to.size(); ++a) {
       const CrossCell& cl = cross.cells[r][a];
@@ -170,15 +177,15 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
         continue;
       }
       auto s = targets_of(cl.set), m = targets_of(cl.mlp);
-      int better = 0;
-      for (int k = 0; k < 4; ++k) better += cl.set[k] < cl.mlp[k];
+      VerdictCounts cell;
+      for (Verdict v : cl.set_vs_mlp) cell.add(v);
       out << row({cross.trained_on[r], cross.applied_to[a], s[0], s[1], s[2], s[3], m[0], m[1], m[2], m[3],
-                  std::to_string(better) + " / 4"});
+                  verdict_counts_text(cell)});
     }
-  out << "\nSET beats MLP in " << cross.set_beats_mlp << " of " << cross.paper_cells_compared
-      << " compared cells of the paper's 48 (the paper: 32 of 48); " << 48 - cross.paper_cells_compared
-      << " cells have no weights or no skill. Walk row: " << cross.walk_set_beats_mlp << " of "
-      << cross.walk_cells_compared << ". Heatmap: `fig4-cross-transfer.png`.\n";
+  out << "\nSET against MLP over the paper's 48 cells: " << verdict_counts_text(cross.paper) << " ("
+      << 48 - cross.paper.compared
+      << " cells have no weights or no skill; the paper: SET lower in 32 of 48, on point values). Walk row: "
+      << verdict_counts_text(cross.walk) << ". Heatmap: `fig4-cross-transfer.png`.\n";
 
   // Table III.
   char stress[300];

@@ -16,5 +16,7 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
 // Number formats of the report (the test reads them back): h in m to 0.1 mm, velocities to 1 mm/s.
 std::string format_h(double metres);
 std::string format_v(double metres_per_second);
+// "better in 14, worse in 3, no difference in 31 of 48".
+std::string verdict_counts_text(const VerdictCounts& counts);
 
 }  // namespace set

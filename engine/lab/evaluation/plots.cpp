@@ -9,6 +9,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "engine/lab/evaluation/paper_report.h"
+
 namespace set {
 
 namespace {
@@ -320,8 +322,11 @@ void plot_cross_transfer(const fs::path& file, const CrossTransfer& cross) {
         }
         cairo_rectangle(c.cr(), x + 1, y + 1, cell - 2, cell - 2);
         cairo_fill(c.cr());
-        if (m == 0 && cl.set_ok && cl.mlp_ok && cl.set[k] < cl.mlp[k]) {
-          cairo_set_source_rgb(c.cr(), 0.85, 0, 0);
+        if (m == 0 && cl.set_ok && cl.mlp_ok && cl.set_vs_mlp[k] != Verdict::NoDifference) {
+          if (cl.set_vs_mlp[k] == Verdict::Better)
+            cairo_set_source_rgb(c.cr(), 0.85, 0, 0);
+          else
+            cairo_set_source_rgb(c.cr(), 0, 0.2, 0.9);
           cairo_set_line_width(c.cr(), 2.5);
           cairo_rectangle(c.cr(), x + 2, y + 2, cell - 4, cell - 4);
           cairo_stroke(c.cr());
@@ -337,11 +342,8 @@ void plot_cross_transfer(const fs::path& file, const CrossTransfer& cross) {
       }
     }
   }
-  char text[200];
-  std::snprintf(
-      text, sizeof text,
-      "SET beats MLP in %d of %d compared paper cells (paper: 32 of 48); walk row: %d of %d. Red: SET better.",
-      cross.set_beats_mlp, cross.paper_cells_compared, cross.walk_set_beats_mlp, cross.walk_cells_compared);
+  const std::string text = "SET vs MLP (paired 95 %): " + verdict_counts_text(cross.paper) + " paper cells; walk row " +
+                           verdict_counts_text(cross.walk) + ". Red: SET better, blue: worse.";
   c.text(20, top + rows * cell + 40, text, 12);
   c.save(file);
 }
