@@ -287,7 +287,8 @@ void FigureFourCellsAndCountsAreRecomputedFromTheLogs() {
 }
 
 void TableThreeSuccessRatesAndResetCountsAreRecomputedFromTheLogs() {
-  for (const auto& task : jump_tasks())
+  for (const auto& task : jump_tasks()) {
+    std::vector<std::pair<std::string, std::array<int, 2>>> rates;  // label, {successes, attempts}
     for (const auto& d : paper_drivers()) {
       const std::string name = resolved(d.kind);
       auto logs = logs_of(task, "stress", name);
@@ -298,6 +299,7 @@ void TableThreeSuccessRatesAndResetCountsAreRecomputedFromTheLogs() {
       }
       int attempts = 0, successes = 0, falls = 0;
       for (const auto* l : logs) attempts += l->skill_requests, successes += l->skill_successes, falls += l->fell;
+      rates.push_back({d.label, {successes, attempts}});
       EXPECT_EQ(cells[4], std::to_string(successes) + " / " + std::to_string(attempts));
       expect_printed(cells[5], static_cast<double>(successes) / attempts);
       auto ci = wilson(successes, attempts);
@@ -306,6 +308,13 @@ void TableThreeSuccessRatesAndResetCountsAreRecomputedFromTheLogs() {
       EXPECT_EQ(cells[6], text);
       EXPECT_EQ(cells[7], std::to_string(falls));
     }
+    for (const auto& [a, ra] : rates)  // a difference is claimed exactly when its interval excludes 0
+      for (const auto& [b, rb] : rates) {
+        const Interval d = newcombe_difference(ra[0], ra[1], rb[0], rb[1]);
+        const std::string claim = "- " + task + ": " + a + " above " + b + " by ";
+        EXPECT_EQ(suite().report.find(claim) != std::string::npos, d.lo > 0) << claim;
+      }
+  }
   for (const auto& d : paper_drivers()) {
     const std::string name = resolved(d.kind);
     auto logs = logs_of("reset", "stress", name);

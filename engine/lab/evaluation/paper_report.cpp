@@ -223,9 +223,15 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                   std::to_string(run->falls)});
     }
     for (size_t i = 0; i < measured.size(); ++i)
-      for (size_t j = 0; j < measured.size(); ++j)
-        if (measured[i].second->success_ci[0] > measured[j].second->success_ci[1])
-          separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first);
+      for (size_t j = 0; j < measured.size(); ++j) {
+        const RunResult &a = *measured[i].second, &b = *measured[j].second;
+        const Interval d = newcombe_difference(a.successes, a.attempts, b.successes, b.attempts);
+        if (d.lo > 0)
+          separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first + " by " +
+                                fmt("%.2f", static_cast<double>(a.successes) / a.attempts -
+                                                static_cast<double>(b.successes) / b.attempts) +
+                                " [" + fmt("%.2f", d.lo) + ", " + fmt("%.2f", d.hi) + "]");
+      }
   }
   out << "\nReset (`configs/scenarios/reset.json`: running, then a shove that knocks the robot over): missed "
          "triggers = falls without a reset-policy trigger within "
@@ -246,7 +252,7 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                 run->reset_success_rate ? fmt("%.2f", *run->reset_success_rate) : "no falls",
                 std::to_string(run->missed_resets), std::to_string(run->false_resets)});
   }
-  out << "\nDifferences claimed (intervals separate): " << (separations.empty() ? std::string("none at this N.") : "")
+  out << "\nDifferences claimed (the 95 % Newcombe interval of the difference in success rate excludes 0): " << (separations.empty() ? std::string("none at this N.") : "")
       << "\n";
   for (const auto& s : separations) out << "- " << s << "\n";
 
