@@ -7,7 +7,7 @@
 
 namespace set::cli {
 
-Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv) {
+Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv, const std::string& positional) {
   for (const auto& f : flags) {
     flags_[f.name] = f;
     if (!f.default_value.empty()) values_[f.name] = f.default_value;
@@ -18,7 +18,11 @@ Args::Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv)
       help_ = true;
       continue;
     }
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    if (a.rfind("--", 0) != 0) {
+      if (positional.empty()) throw UsageError("unexpected argument '" + a + "'");
+      positionals_.push_back(a);
+      continue;
+    }
     std::string name = a.substr(2), value;
     auto eq = name.find('=');
     bool inline_value = eq != std::string::npos;
@@ -98,7 +102,8 @@ Flag quiet_flag() { return {"quiet", "", "no progress bar", ""}; }
 
 std::string usage(const Command& command) {
   std::ostringstream out;
-  out << "usage: set-inspector " << command.name << " [flags]\n\n" << command.description << "\n\nflags:\n";
+  out << "usage: set-inspector " << command.name << " [flags]" << (command.positional.empty() ? "" : " " + command.positional)
+      << "\n\n" << command.description << "\n\nflags:\n";
   for (const auto& f : command.flags) {
     std::string left = "  --" + f.name + (f.value_name.empty() ? "" : " " + f.value_name);
     out << left << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << f.help;

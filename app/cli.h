@@ -23,8 +23,10 @@ struct Flag {
 
 class Args {
  public:
-  // Throws UsageError on an unknown flag or a missing value. "--help" sets help().
-  Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv);
+  // Throws UsageError on an unknown flag or a missing value. "--help" sets help(). Arguments that
+  // are not flags are refused, or kept in positionals() when the command names them (positional).
+  Args(const std::vector<Flag>& flags, const std::vector<std::string>& argv, const std::string& positional = "");
+  const std::vector<std::string>& positionals() const { return positionals_; }
   bool help() const { return help_; }
   bool has(const std::string& name) const;
   std::string str(const std::string& name) const;
@@ -46,6 +48,7 @@ class Args {
   std::map<std::string, std::string> values_;
   std::map<std::string, Flag> flags_;
   std::set<std::string> given_;
+  std::vector<std::string> positionals_;
   bool help_ = false;
 };
 
@@ -61,6 +64,7 @@ struct Command {
   std::string description;
   std::vector<Flag> flags;
   int (*run)(const Args&);
+  std::string positional = "";  // what its arguments after the flags are ("PART..."), "" if none
 };
 
 std::string usage(const Command& command);

@@ -13,6 +13,7 @@ cli::Command train_command();
 cli::Command eval_command();
 cli::Command record_command();
 cli::Command tune_command();
+cli::Command merge_command();
 
 // Every subcommand, in the order the overview lists them.
 std::vector<cli::Command> all_commands();

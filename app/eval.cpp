@@ -15,6 +15,7 @@
 #include "engine/lab/evaluation/eval_results.h"
 #include "engine/lab/evaluation/locomotion_suite.h"
 #include "engine/lab/evaluation/paper_suite.h"
+#include "engine/lab/evaluation/result_parts.h"
 #include "engine/lab/evaluation/scenario_run.h"
 #include "engine/lab/evaluation/skill_suite.h"
 #include "engine/robot/estimator_factory.h"
@@ -23,11 +24,6 @@
 namespace set::app {
 
 namespace {
-
-// results.json's per-trial logs: results.trials.jsonl beside it.
-std::filesystem::path trials_log_beside(std::filesystem::path results) {
-  return results.replace_extension(".trials.jsonl");
-}
 
 std::string rmse_cells(const std::array<double, 4>& r) {
   char text[96];
@@ -64,6 +60,14 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     }
   }
   const int threads = static_cast<int>(args.integer("threads", 1, 64));
+  if (args.has("shard")) {
+    try {
+      spec.shard = parse_shard(args.str("shard"));
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError(std::string("--shard: ") + e.what());
+    }
+    if (!args.has("json")) throw cli::UsageError("--shard needs --json PART.json (the part that merge reads)");
+  }
   const std::filesystem::path json_out = args.has("json") ? args.str("json") : "";
   if (!json_out.empty()) {
     try {
@@ -78,18 +82,24 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
-  std::vector<RunResult> runs;
   std::vector<TrialLog> logs;
   {
-    ProgressBar bar(!args.on("quiet"), "eval " + spec.task,
-                    static_cast<long>(spec.trials) * static_cast<long>(spec.estimators.size()));
+    int mine = 0;
+    for (int i = 0; i < spec.trials; ++i) mine += spec.shard.has(i);
+    ProgressBar bar(!args.on("quiet"), "eval " + spec.task, static_cast<long>(mine) * static_cast<long>(spec.estimators.size()));
     for (const auto& driver : spec.estimators) {
       spec.driver = driver;
       auto run_logs = run_scenario_trials(spec, threads, &bar);
-      runs.push_back(summarize_run(run_logs, driver, spec.task, spec.seed));
       logs.insert(logs.end(), run_logs.begin(), run_logs.end());
     }
   }
+  if (!spec.shard.whole()) {
+    write_part(json_out, scenario_part_manifest(spec, file.string(), root), logs);
+    std::cerr << "wrote part " << spec.shard.text() << " (" << logs.size() << " trials) to " << json_out.string()
+              << " and " << trials_log_beside(json_out).string() << "; join the parts with set-inspector merge\n";
+    return 0;
+  }
+  const std::vector<RunResult> runs = scenario_runs(logs, spec.estimators, spec.task, spec.seed, spec.trials);
   std::cout << "eval --scenario " << file.string() << ": " << spec.trials << " trials per driver, seed " << spec.seed
             << "\n\n| driver | falls | failed | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
                "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
@@ -111,22 +121,8 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   }
   std::cout << "\n";
   if (!json_out.empty()) {
-    const std::filesystem::path& out = json_out;
-    nlohmann::json runs_json = nlohmann::json::array();
-    for (const auto& r : runs) runs_json.push_back(to_json(r));
-    nlohmann::json results = {{"format", "set-inspector results 1"},
-                              {"scenario", file.string()},
-                              {"seed", spec.seed},
-                              {"trials", spec.trials},
-                              {"estimators", spec.estimators},
-                              {"runs", runs_json}};
-    results.update(provenance_of(spec.estimators, root));
-    std::ofstream json(out);
-    json << results.dump(2) << "\n";
-    if (!json) throw std::runtime_error("--json: cannot write " + out.string());
-    const std::filesystem::path trials = trials_log_beside(out);
-    write_trials_jsonl(trials, logs);
-    std::cerr << "wrote " << out.string() << " and " << trials.string() << "\n";
+    write_results(json_out, scenario_results(file.string(), spec.seed, spec.trials, spec.estimators, runs, root), logs);
+    std::cerr << "wrote " << json_out.string() << " and " << trials_log_beside(json_out).string() << "\n";
   }
   return 0;
 }
@@ -167,7 +163,7 @@ int run_eval(const cli::Args& args) {
   const std::string suite = args.has("suite") ? args.str("suite") : "locomotion";
   if (suite != "locomotion" && suite != "skills" && suite != "paper")
     throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, paper)");
-  args.refuse_given({"json", "teacher-forced"}, "with --suite " + suite + " (they are for --scenario)");
+  args.refuse_given({"json", "teacher-forced", "shard"}, "with --suite " + suite + " (they are for --scenario)");
   if (suite == "paper") {
     args.refuse_given({"estimators", "skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
     return eval_paper(args, root);
@@ -250,6 +246,10 @@ cli::Command eval_command() {
           {"json", "OUT", "--scenario: write results.json there (and the per-trial logs beside it, .trials.jsonl)", ""},
           {"out", "DIR", "--suite paper: the report directory", ""},
           {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
+          {"shard", "I/N",
+           "--scenario: run only trials i with i mod N = I (each with its unsharded seed) and write them as a part "
+           "to --json; set-inspector merge joins the parts into the unsharded results",
+           ""},
           cli::quiet_flag(),
       },
       run_eval};

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   for (const auto& c : commands) {
     if (args[0] != c.name) continue;
     try {
-      const set::cli::Args parsed(c.flags, std::vector<std::string>(args.begin() + 1, args.end()));
+      const set::cli::Args parsed(c.flags, std::vector<std::string>(args.begin() + 1, args.end()), c.positional);
       if (parsed.help()) {
         std::cout << set::cli::usage(c);
         return 0;

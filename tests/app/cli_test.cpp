@@ -48,7 +48,7 @@ TEST(Cli, EverySubcommandHasAUniqueNameAndAHelpTextListingEachFlag) {
       EXPECT_NE(text.find("--" + f.name), std::string::npos) << c.name << " --" << f.name;
     }
   }
-  EXPECT_EQ(names, (std::set<std::string>{"serve", "demo", "collect", "train", "eval", "record", "tune"}));
+  EXPECT_EQ(names, (std::set<std::string>{"serve", "demo", "collect", "train", "eval", "merge", "record", "tune"}));
 }
 
 TEST(Cli, SharedFlagsAreSpelledAlikeInEverySubcommand) {

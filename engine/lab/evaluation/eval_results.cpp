@@ -1,5 +1,6 @@
 #include "engine/lab/evaluation/eval_results.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -125,6 +126,41 @@ nlohmann::json to_json(const RunResult& r) {
           {"diverged", r.diverged},
           {"failures", r.failures},
           {"estimator_faults", r.estimator_faults}};
+}
+
+std::vector<RunResult> scenario_runs(const std::vector<TrialLog>& logs, const std::vector<std::string>& drivers,
+                                     const std::string& task, uint64_t seed, int trials) {
+  std::vector<RunResult> runs;
+  for (const auto& driver : drivers) {
+    std::vector<TrialLog> mine;
+    for (const auto& log : logs)
+      if (log.driver == driver) mine.push_back(log);
+    std::sort(mine.begin(), mine.end(), [](const TrialLog& a, const TrialLog& b) { return a.index < b.index; });
+    for (int i = 0; i < static_cast<int>(mine.size()); ++i)
+      if (mine[i].index != i)
+        throw std::invalid_argument("driver " + driver + ": trial " + std::to_string(i) +
+                                    (mine[i].index > i ? " is missing" : " is there twice"));
+    if (static_cast<int>(mine.size()) != trials)
+      throw std::invalid_argument("driver " + driver + ": " + std::to_string(mine.size()) + " trials, expected " +
+                                  std::to_string(trials));
+    runs.push_back(summarize_run(mine, driver, task, seed));
+  }
+  return runs;
+}
+
+nlohmann::json scenario_results(const std::string& scenario, uint64_t seed, int trials,
+                                const std::vector<std::string>& estimators, const std::vector<RunResult>& runs,
+                                const std::filesystem::path& root) {
+  nlohmann::json runs_json = nlohmann::json::array();
+  for (const auto& r : runs) runs_json.push_back(to_json(r));
+  nlohmann::json results = {{"format", "set-inspector results 1"},
+                            {"scenario", scenario},
+                            {"seed", seed},
+                            {"trials", trials},
+                            {"estimators", estimators},
+                            {"runs", runs_json}};
+  results.update(provenance_of(estimators, root));
+  return results;
 }
 
 nlohmann::json provenance_of(const std::vector<std::string>& estimators, const std::filesystem::path& root) {

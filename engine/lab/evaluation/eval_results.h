@@ -51,6 +51,16 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
 
 nlohmann::json to_json(const RunResult& run);
 
+// The runs of eval --scenario: one per driver, in the order given, from the logs of its trials
+// (logs in any order; each driver's sorted by trial index). Throws std::invalid_argument when a
+// driver does not have exactly `trials` logs, one per index.
+std::vector<RunResult> scenario_runs(const std::vector<TrialLog>& logs, const std::vector<std::string>& drivers,
+                                     const std::string& task, uint64_t seed, int trials);
+// results.json of eval --scenario (README "Evaluation results").
+nlohmann::json scenario_results(const std::string& scenario, uint64_t seed, int trials,
+                                const std::vector<std::string>& estimators, const std::vector<RunResult>& runs,
+                                const std::filesystem::path& root);
+
 // The hashes of the weight files the estimators load, and the datasets their metadata names.
 nlohmann::json provenance_of(const std::vector<std::string>& estimators, const std::filesystem::path& root);
 

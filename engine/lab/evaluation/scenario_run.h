@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/progress_bar.h"
+#include "common/shard.h"
 #include "engine/robot/episode.h"
 #include "engine/lab/evaluation/trial_log.h"
 #include "engine/scenario/player.h"
@@ -30,6 +31,7 @@ struct ScenarioRunSpec {
   bool teacher_forced = false;          // also score a teacher-forced twin ("NAME/tf") of each SET
   int trials = 1;
   uint64_t seed = 1;
+  Shard shard;  // the trials this process runs (all by default)
 };
 
 // Trial index of a run: values drawn from derive_seed("eval-scenario-values", seed, index), the
@@ -53,7 +55,7 @@ struct Trace {
 
 TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script, int index,
                             Trace* trace = nullptr);
-// Every trial of the run on threads (results in index order, the same for any thread count).
+// Every trial of the run's shard on threads (results in index order, the same for any thread count).
 std::vector<TrialLog> run_scenario_trials(const ScenarioRunSpec& spec, int threads, ProgressBar* progress = nullptr);
 
 }  // namespace set

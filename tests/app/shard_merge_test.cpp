@@ -1,0 +1,98 @@
+// Sharded evaluations: four shards of eval --scenario merged give the unsharded results.json and
+// trial log byte for byte; a missing, doubled or foreign part is refused naming it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "tests/common/temp_dir.h"
+
+namespace set::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+Command command_named(const std::string& name) {
+  for (const auto& c : app::all_commands())
+    if (c.name == name) return c;
+  throw std::runtime_error("no subcommand " + name);
+}
+
+// "ok" or the usage error the command threw.
+std::string run(const std::string& command, const std::vector<std::string>& argv) {
+  const Command c = command_named(command);
+  try {
+    Args args(c.flags, argv, c.positional);
+    c.run(args);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "ok";
+}
+
+std::string read_all(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class ShardMerge : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario_ = (dir_.path / "short.json").string();
+    std::ofstream(scenario_) << R"({"format": "set-inspector scenario 1", "name": "short", "seed": 4, "duration": 2.5,
+      "events": [{"t": 0.5, "type": "command", "vx": {"uniform": [0.2, 0.6]}},
+                 {"t": 1.5, "type": "push", "dv": {"uniform": [0.2, 0.5]}, "direction": "left"}]})";
+  }
+  std::vector<std::string> eval_args(const std::string& json, const std::string& shard = "",
+                                     const std::string& seed = "9") const {
+    std::vector<std::string> a = {"--scenario", scenario_, "--estimators", "truth,kf", "--trials", "6",
+                                  "--seed",     seed,      "--quiet",      "--json", json};
+    if (!shard.empty()) a.insert(a.end(), {"--shard", shard});
+    return a;
+  }
+  std::string part(int i) const { return (dir_.path / ("part-" + std::to_string(i) + ".json")).string(); }
+  test::TempDir dir_;
+  std::string scenario_;
+};
+
+TEST_F(ShardMerge, FourMergedShardsAreByteIdenticalToTheUnshardedRun) {
+  const fs::path whole = dir_.path / "whole.json", merged = dir_.path / "merged.json";
+  ASSERT_EQ(run("eval", eval_args(whole.string())), "ok");
+  for (int i = 0; i < 4; ++i) ASSERT_EQ(run("eval", eval_args(part(i), std::to_string(i) + "/4")), "ok");
+  ASSERT_EQ(run("merge", {"--out", merged.string(), part(2), part(0), part(3), part(1)}), "ok");
+  EXPECT_EQ(read_all(merged), read_all(whole));
+  EXPECT_EQ(read_all(dir_.path / "merged.trials.jsonl"), read_all(dir_.path / "whole.trials.jsonl"));
+  EXPECT_GT(read_all(whole).size(), 1000u);
+
+  // A missing, a doubled and a foreign part are refused, naming them.
+  const std::string out = (dir_.path / "bad.json").string();
+  EXPECT_EQ(run("merge", {"--out", out, part(0), part(1), part(3)}),
+            "shards missing: 2/4 (of " + part(0) + "'s run)");
+  EXPECT_EQ(run("merge", {"--out", out, part(0), part(1), part(1), part(2), part(3)}),
+            part(1) + ": shard 1/4 is there twice (also " + part(1) + ")");
+  const std::string foreign = (dir_.path / "foreign.json").string();
+  ASSERT_EQ(run("eval", eval_args(foreign, "3/4", "10")), "ok");
+  EXPECT_EQ(run("merge", {"--out", out, part(0), part(1), part(2), foreign}),
+            foreign + ": from another run than " + part(0) + " (its seed differs)");
+  std::ofstream(dir_.path / "junk.json") << "{}";
+  const std::string junk = run("merge", {"--out", out, part(0), (dir_.path / "junk.json").string()});
+  EXPECT_NE(junk.find("junk.json: not a part"), std::string::npos) << junk;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(ShardMerge, BadShardFlagsAreRefused) {
+  EXPECT_EQ(run("eval", eval_args(part(0), "4/4")), "--shard: shard '4/4': I must be below N (shards count from 0)");
+  std::vector<std::string> no_json = {"--scenario", scenario_, "--trials", "2", "--shard", "0/2"};
+  EXPECT_EQ(run("eval", no_json), "--shard needs --json PART.json (the part that merge reads)");
+  EXPECT_EQ(run("eval", {"--suite", "skills", "--shard", "0/2"}),
+            "--shard has no effect with --suite skills (they are for --scenario)");
+  EXPECT_EQ(run("merge", {"--out", part(9)}), "give the parts to merge (PART.json ...)");
+}
+
+}  // namespace
+}  // namespace set::cli
