@@ -2,13 +2,24 @@
 
 #include <cstdlib>
 
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_memalign(size_t, size_t);
-
 namespace {
 thread_local bool g_counting = false;
 thread_local size_t g_count = 0;
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer owns malloc: count through its allocation hook instead of replacing malloc.
+#include <sanitizer/allocator_interface.h>
+
+namespace {
+void count_allocation(const volatile void*, size_t) {
+  if (g_counting) ++g_count;
+}
+const int g_hooked = __sanitizer_install_malloc_and_free_hooks(count_allocation, nullptr);
+}  // namespace
+#else
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_memalign(size_t, size_t);
 
 // The executable's definitions win over glibc's for every caller in the process.
 extern "C" void* malloc(size_t n) {
@@ -24,6 +35,7 @@ extern "C" void* aligned_alloc(size_t alignment, size_t n) {
   if (g_counting) ++g_count;
   return __libc_memalign(alignment, n);
 }
+#endif
 
 namespace set::test {
 MallocCounter::MallocCounter() {
