@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -33,13 +32,6 @@ std::string run(const std::string& command, const std::vector<std::string>& argv
   return "ok";
 }
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class ShardMerge : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -65,9 +57,9 @@ TEST_F(ShardMerge, FourMergedShardsAreByteIdenticalToTheUnshardedRun) {
   ASSERT_EQ(run("eval", eval_args(whole.string())), "ok");
   for (int i = 0; i < 4; ++i) ASSERT_EQ(run("eval", eval_args(part(i), std::to_string(i) + "/4")), "ok");
   ASSERT_EQ(run("merge", {"--out", merged.string(), part(2), part(0), part(3), part(1)}), "ok");
-  EXPECT_EQ(read_all(merged), read_all(whole));
-  EXPECT_EQ(read_all(dir_.path / "merged.trials.jsonl"), read_all(dir_.path / "whole.trials.jsonl"));
-  EXPECT_GT(read_all(whole).size(), 1000u);
+  EXPECT_EQ(test::read_bytes(merged), test::read_bytes(whole));
+  EXPECT_EQ(test::read_bytes(dir_.path / "merged.trials.jsonl"), test::read_bytes(dir_.path / "whole.trials.jsonl"));
+  EXPECT_GT(test::read_bytes(whole).size(), 1000u);
 
   // A missing, a doubled and a foreign part are refused, naming them.
   const std::string out = (dir_.path / "bad.json").string();

@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "common/paths.h"
 #include "estimator/io/npy.h"
@@ -18,23 +16,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_all(const fs::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
-}
-
 // Runs `cases` mutations of `original` through `reader` on `file`; failures list the case numbers.
 void fuzz_file(const fs::path& file, const std::string& original, int cases, uint64_t seed, size_t span,
                const std::function<void()>& reader) {
   test::Mutator mutate(seed);
   for (int i = 0; i < cases; ++i) {
-    write_all(file, mutate.bytes(original, span));
+    test::write_bytes(file, mutate.bytes(original, span));
     const std::string outcome = test::run_case(
         reader, test::names(file.filename().string()));
     EXPECT_EQ(outcome, "") << "case " << i << " of seed " << seed;
@@ -44,7 +31,7 @@ void fuzz_file(const fs::path& file, const std::string& original, int cases, uin
 TEST(FuzzReaders, MutatedWeightFilesAreRefusedCleanlyOrLoad) {
   test::TempDir dir;
   const fs::path shipped = project_root() / "assets" / "weights" / "set-walk.safetensors";
-  const std::string original = read_all(shipped);
+  const std::string original = test::read_bytes(shipped);
   const fs::path file = dir.path / "set-walk.safetensors";
   fuzz_file(file, original, 300, 20261217, 4096, [&] { load_set_model(file); });  // the header and first tensors
   fuzz_file(file, original, 100, 20261218, SIZE_MAX, [&] { load_set_model(file); });  // anywhere
@@ -56,10 +43,10 @@ TEST(FuzzReaders, MutatedNpyArraysAreRefusedCleanlyOrRead) {
   std::vector<float> values(64 * 47);
   for (size_t i = 0; i < values.size(); ++i) values[i] = 0.01f * static_cast<float>(i % 97);
   write_npy(file, values.data(), 64, 47);
-  const std::string matrix = read_all(file);
+  const std::string matrix = test::read_bytes(file);
   fuzz_file(file, matrix, 300, 7, SIZE_MAX, [&] { read_npy_matrix(file, 47); });
   write_npy(file, std::vector<int64_t>{0, 120, 240, 360});
-  const std::string starts = read_all(file);
+  const std::string starts = test::read_bytes(file);
   fuzz_file(file, starts, 150, 8, SIZE_MAX, [&] { read_npy_int64(file); });
 }
 

@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "common/paths.h"
 #include "engine/lab/collect/collect_config.h"
@@ -25,20 +24,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // cases mutations of the file at `shipped` (half as bytes, half as JSON values) written to a file
 // of the same name in a temporary folder, each read by reader(file).
 void fuzz_json_file(const fs::path& shipped, int cases, uint64_t seed,
                     const std::function<void(const fs::path&)>& reader) {
   test::TempDir dir;
   const fs::path file = dir.path / shipped.filename();
-  const std::string text = read_all(shipped);
+  const std::string text = test::read_bytes(shipped);
   const nlohmann::json json = nlohmann::json::parse(text);
   test::Mutator mutate(seed);
   for (int i = 0; i < cases; ++i) {
