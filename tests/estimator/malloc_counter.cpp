@@ -8,8 +8,10 @@ thread_local size_t g_count = 0;
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-// AddressSanitizer owns malloc: count through its allocation hook instead of replacing malloc.
-#include <sanitizer/allocator_interface.h>
+// AddressSanitizer owns malloc: count through its allocation hook instead of replacing malloc
+// (the runtime exports the hook's installer; GCC ships no header declaring it).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*on_malloc)(const volatile void*, size_t),
+                                                         void (*on_free)(const volatile void*));
 
 namespace {
 void count_allocation(const volatile void*, size_t) {
