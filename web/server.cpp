@@ -87,7 +87,8 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     fcntl(sock, F_SETFD, FD_CLOEXEC);
   });
-  http.set_payload_max_length(ctx.options.max_body_bytes);
+  // Request bodies are read by read_body (web/request_body.cpp), which holds chunked ones to
+  // max_body_bytes too; the library's payload limit is left unset.
   http.set_keep_alive_max_count(10);
   http.set_keep_alive_timeout(2);
   // Short timeouts: a stalled client must not hold a worker (or stop()) for long.
@@ -95,16 +96,11 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   http.set_write_timeout(2, 0);
   http.set_tcp_nodelay(true);
 
-  // 404, 413, 400 from the library, and our own codes: always a JSON body.
-  std::weak_ptr<ServerContext> weak = context_;
+  // The library's own errors (404, 400) and 5xx: always a JSON body.
   http.set_error_handler(
-      httplib::Server::HandlerWithResponse([weak](const httplib::Request& req, httplib::Response& res) {
-        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        if (auto ctx = weak.lock(); ctx && req.method == "POST")
-          ++(res.status >= 500 ? ctx->posts_failed : ctx->posts_refused);
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty() || res.content_provider_) return httplib::Server::HandlerResponse::Unhandled;
         std::string message = res.status == 404   ? "no such resource: " + req.path
-                              : res.status == 413 ? "request body too large"
-                              : res.status == 405 ? "method not allowed"
                               : res.status >= 500 ? "server error"
                                                   : "bad request";
         json_error(res, res.status, message);
@@ -120,44 +116,59 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     }
     json_error(res, 500, what);
   });
+  // Every answer passes here just before it is written: POSTs are counted, whoever answered them.
+  std::weak_ptr<ServerContext> weak = context_;
+  http.set_post_routing_handler([weak](const httplib::Request& req, httplib::Response& res) {
+    if (res.get_header_value("Connection") == "close") res.headers.erase("Keep-Alive");
+    auto ctx = weak.lock();
+    if (!ctx || req.method != "POST") return;
+    if (res.status >= 500)
+      ++ctx->posts_failed;
+    else if (res.status >= 400)
+      ++ctx->posts_refused;
+    else
+      ++(res.get_header_value("X-Request-Applied") == "0" ? ctx->posts_pending : ctx->posts_applied);
+  });
 
-  auto bind_handler = [weak](Handler h) {
-    return [weak, h](const httplib::Request& req, httplib::Response& res) {
+  auto run = [](ServerContext& ctx, Handler h, const httplib::Request& req, httplib::Response& res) {
+    try {
+      h(ctx, req, res);
+    } catch (const HttpError& e) {
+      json_error(res, e.status, e.what(), e.field);
+    } catch (const Unavailable& e) {
+      json_error(res, 409, e.what());
+    } catch (const std::invalid_argument& e) {
+      // The session's checks start with the field's name: "vx: 5 is outside [-1, 2] m/s".
+      std::string what = e.what();
+      auto colon = what.find(':');
+      std::string field = colon != std::string::npos && what.find(' ') > colon ? what.substr(0, colon) : "";
+      json_error(res, 400, what, field);
+    } catch (const std::exception& e) {
+      json_error(res, 500, std::string("internal error: ") + e.what());
+    }
+  };
+  auto get = [weak, run](Handler h) {
+    return [weak, run, h](const httplib::Request& req, httplib::Response& res) {
+      if (auto ctx = weak.lock()) run(*ctx, h, req, res);
+    };
+  };
+  auto post = [weak, run](Handler h) {
+    return [weak, run, h](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
       auto ctx = weak.lock();
       if (!ctx) return;
-      try {
-        h(*ctx, req, res);
-      } catch (const HttpError& e) {
-        json_error(res, e.status, e.what(), e.field);
-      } catch (const Unavailable& e) {
-        json_error(res, 409, e.what());
-      } catch (const std::invalid_argument& e) {
-        // The session's checks start with the field's name: "vx: 5 is outside [-1, 2] m/s".
-        std::string what = e.what();
-        auto colon = what.find(':');
-        std::string field = colon != std::string::npos && what.find(' ') > colon ? what.substr(0, colon) : "";
-        json_error(res, 400, what, field);
-      } catch (const std::exception& e) {
-        json_error(res, 500, std::string("internal error: ") + e.what());
-      }
-      if (req.method != "POST") return;
-      if (res.status >= 500)
-        ++ctx->posts_failed;
-      else if (res.status >= 400)
-        ++ctx->posts_refused;
-      else
-        ++(res.get_header_value("X-Request-Applied") == "0" ? ctx->posts_pending : ctx->posts_applied);
+      httplib::Request with_body = req;
+      if (read_body(req, reader, ctx->options.max_body_bytes, with_body.body, res)) run(*ctx, h, with_body, res);
     };
   };
   // Streams and REST first (the library matches in registration order), static files last.
-  http.Get("/events", bind_handler(&stream_events));
-  http.Get("/video.mjpg", bind_handler(&stream_video));
+  http.Get("/events", get(&stream_events));
+  http.Get("/video.mjpg", get(&stream_video));
   for (const Route& r : routes()) {
     std::string method = r.method;
     if (method == "GET") {
-      http.Get(r.path, bind_handler(r.handler));
+      http.Get(r.path, get(r.handler));
     } else {
-      http.Post(r.path, bind_handler(r.handler));
+      http.Post(r.path, post(r.handler));
       std::string allowed = r.method;
       http.Get(r.path, [allowed](const httplib::Request& req, httplib::Response& res) {
         res.set_header("Allow", allowed);
@@ -165,7 +176,7 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
       });
     }
   }
-  http.Get(R"(/(.*))", bind_handler(&serve_static));
+  http.Get(R"(/(.*))", get(&serve_static));
 }
 
 Server::~Server() {

@@ -53,6 +53,16 @@ void stream_events(ServerContext& ctx, const httplib::Request& req, httplib::Res
 void stream_video(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void serve_static(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 
+// Request bodies (web/request_body.cpp). True when the request announces one (Content-Length > 0 or chunked).
+bool has_body(const httplib::Request& req);
+// Reads the body into `body` up to max_bytes. False when refused (res then holds the answer: 413
+// over the limit, 400 cut off) and the rest is left unread.
+bool read_body(const httplib::Request& req, const httplib::ContentReader& reader, size_t max_bytes, std::string& body,
+               httplib::Response& res);
+// Ends the connection once res (an answer with its body set) is written: for answers given while
+// part of the request is still unread.
+void close_after(httplib::Response& res);
+
 // A JSON answer: {"error": message, "status": code, "field"?: name}.
 void json_error(httplib::Response& res, int status, const std::string& message, const std::string& field = "");
 void json_reply(httplib::Response& res, const nlohmann::json& body, int status = 200);

@@ -1,0 +1,170 @@
+// The server's HTTP rules, over a session that never runs (no sim thread, no renderer): request
+// bodies held to the limit however they are sent.
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "common/paths.h"
+#include "engine/live/session/session.h"
+#include "web/server_context.h"
+
+// After the engine headers (see web/server_context.h).
+#include <gtest/gtest.h>
+
+namespace set::web {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+constexpr size_t kMaxBody = 4096;
+// The server's read and keep-alive timeouts are 2 s: an answer well within that did not wait for
+// the rest of the request.
+constexpr double kPromptly = 1.5;
+
+// A server on an ephemeral loopback port over a session that is never started.
+struct IdleServer {
+  std::unique_ptr<session::Session> session;
+  std::unique_ptr<Server> server;
+  int port = 0;
+
+  explicit IdleServer(const std::vector<std::string>& estimators = {"truth", "none"},
+                      session::Session::EstimatorFactory factory = {}) {
+    EngineConfig engine = load_engine_config(project_root());
+    session = std::make_unique<session::Session>(engine, policy_config_for(engine), estimators,
+                                                 session::SessionOptions{}, std::move(factory));
+    ServerOptions so;
+    so.port = 0;
+    so.max_body_bytes = kMaxBody;
+    so.static_dir = project_root() / "web" / "static";
+    server = std::make_unique<Server>(*session, nullptr, so);
+    port = server->bind();
+    server->start();
+  }
+  ~IdleServer() { server->stop(); }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(10, 0);
+    return c;
+  }
+};
+
+// What came back on one raw connection: the bytes, whether the server closed it, and when.
+struct RawAnswer {
+  std::string text;
+  bool closed = false;
+  double seconds = 0;
+
+  int status() const { return text.size() > 12 ? std::atoi(text.c_str() + 9) : 0; }
+  std::string header(const std::string& name) const {
+    const std::string key = "\r\n" + name + ": ";
+    const size_t k = text.find(key);
+    if (k == std::string::npos || k > text.find("\r\n\r\n")) return "";
+    return text.substr(k + key.size(), text.find("\r\n", k + key.size()) - k - key.size());
+  }
+  json body() const {
+    const size_t start = text.find("\r\n\r\n");
+    return start == std::string::npos ? json() : json::parse(text.substr(start + 4), nullptr, false);
+  }
+};
+
+// Sends `request` on a new connection, then reads until the server closes it or `limit` passes.
+RawAnswer send_raw(int port, const std::string& request, std::chrono::milliseconds limit = 5s) {
+  RawAnswer answer;
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd < 0 || connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ADD_FAILURE() << "cannot connect to port " << port;
+    if (fd >= 0) close(fd);
+    return answer;
+  }
+  const auto t0 = Clock::now();
+  for (size_t sent = 0; sent < request.size();) {
+    ssize_t n = send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;  // the server may close before all is sent
+    sent += static_cast<size_t>(n);
+  }
+  const auto give_up = t0 + limit;
+  char buf[4096];
+  while (!answer.closed) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - Clock::now()).count();
+    pollfd p{fd, POLLIN, 0};
+    if (left <= 0 || poll(&p, 1, static_cast<int>(left)) != 1) break;
+    ssize_t n = recv(fd, buf, sizeof buf, 0);
+    if (n <= 0)
+      answer.closed = true;  // 0: closed; < 0: reset (the server left part of the request unread)
+    else
+      answer.text.append(buf, static_cast<size_t>(n));
+  }
+  answer.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  close(fd);
+  return answer;
+}
+
+std::string chunk(const std::string& data) {
+  char size[32];
+  std::snprintf(size, sizeof size, "%zx\r\n", data.size());
+  return size + data + "\r\n";
+}
+
+void expect_json_error(const RawAnswer& a, int status) {
+  EXPECT_EQ(a.status(), status) << a.text.substr(0, 300);
+  EXPECT_EQ(a.header("Content-Type"), "application/json") << a.text.substr(0, 300);
+  json j = a.body();
+  EXPECT_TRUE(j.is_object() && j.contains("error")) << a.text.substr(0, 300);
+  EXPECT_EQ(j.value("status", 0), status);
+}
+
+TEST(RequestBodies, AChunkedBodyOverTheLimitIs413AsSoonAsItCrossesTheLimit) {
+  IdleServer idle;
+  // 8 kB of a body that never ends: the answer cannot wait for the rest.
+  std::string request =
+      "POST /api/command HTTP/1.1\r\nHost: test\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n";
+  for (int k = 0; k < 8; ++k) request += chunk(std::string(1024, ' '));
+  RawAnswer a = send_raw(idle.port, request);
+  expect_json_error(a, 413);
+  EXPECT_NE(a.body().value("error", "").find("too large"), std::string::npos) << a.text;
+  EXPECT_TRUE(a.closed) << "the rest of the body is left unread: the connection ends";
+  EXPECT_LT(a.seconds, kPromptly);
+  auto c = idle.client();
+  auto api = c.Get("/api");
+  ASSERT_TRUE(api);
+  EXPECT_EQ(api->status, 200) << "the server keeps serving";
+}
+
+TEST(RequestBodies, AContentLengthOverTheLimitIs413BeforeAByteOfTheBodyIsRead) {
+  IdleServer idle;
+  RawAnswer a = send_raw(idle.port,
+                         "POST /api/command HTTP/1.1\r\nHost: test\r\nContent-Type: application/json\r\n"
+                         "Content-Length: 200000000\r\n\r\n{\"vx\": ");
+  expect_json_error(a, 413);
+  EXPECT_TRUE(a.closed);
+  EXPECT_LT(a.seconds, kPromptly) << "answered without waiting for the 200 MB";
+}
+
+TEST(RequestBodies, BodiesWithinTheLimitAreReadHoweverTheyAreSent) {
+  IdleServer idle;
+  RawAnswer a = send_raw(idle.port,
+                         "POST /api/command HTTP/1.1\r\nHost: test\r\nContent-Type: application/json\r\n"
+                         "Transfer-Encoding: chunked\r\nConnection: close\r\n\r\n" +
+                             chunk(R"({"vx": )") + chunk("0.1}") + "0\r\n\r\n");
+  EXPECT_EQ(a.status(), 200) << a.text;
+  EXPECT_TRUE(a.body().value("ok", false)) << a.text;
+  // Neither Content-Length nor chunked: no body (RFC 9112 6.3), answered at once.
+  a = send_raw(idle.port, "POST /api/reset HTTP/1.1\r\nHost: test\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(a.status(), 200) << a.text;
+  EXPECT_LT(a.seconds, kPromptly);
+  auto c = idle.client();
+  auto r = c.Post("/api/command", R"({"vx": 0.1, "pad": ")" + std::string(kMaxBody - 40, 'x') + "\"}",
+                  "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << "read whole (an unknown field), not refused for its size: " << r->body;
+}
+
+}  // namespace
+}  // namespace set::web
