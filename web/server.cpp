@@ -96,10 +96,19 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   http.set_write_timeout(2, 0);
   http.set_tcp_nodelay(true);
 
-  // The library's own errors (404, 400) and 5xx: always a JSON body.
+  // Every request the library has read passes here before its body is read.
+  auto methods = std::make_shared<RouteMethods>();
+  http.set_pre_routing_handler([methods](const httplib::Request& req, httplib::Response& res) {
+    return check_method(*methods, req, res);
+  });
+  // The library's own errors (404, 400, a request it could not read) and 5xx: always a JSON body.
   http.set_error_handler(
       httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty() || res.content_provider_) return httplib::Server::HandlerResponse::Unhandled;
+        if (!request_was_read(req)) {
+          refuse_unread_request(req, res);
+          return httplib::Server::HandlerResponse::Handled;
+        }
         std::string message = res.status == 404   ? "no such resource: " + req.path
                               : res.status >= 500 ? "server error"
                                                   : "bad request";
@@ -161,20 +170,15 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     };
   };
   // Streams and REST first (the library matches in registration order), static files last.
-  http.Get("/events", get(&stream_events));
-  http.Get("/video.mjpg", get(&stream_video));
-  for (const Route& r : routes()) {
-    std::string method = r.method;
-    if (method == "GET") {
+  std::vector<Route> served = {{"GET", "/events", &stream_events, "SSE telemetry"},
+                               {"GET", "/video.mjpg", &stream_video, "MJPEG video"}};
+  served.insert(served.end(), routes().begin(), routes().end());
+  for (const Route& r : served) {
+    if (std::string(r.method) == "GET")
       http.Get(r.path, get(r.handler));
-    } else {
+    else
       http.Post(r.path, post(r.handler));
-      std::string allowed = r.method;
-      http.Get(r.path, [allowed](const httplib::Request& req, httplib::Response& res) {
-        res.set_header("Allow", allowed);
-        json_error(res, 405, req.path + " takes " + allowed);
-      });
-    }
+    methods->add(r);
   }
   http.Get(R"(/(.*))", get(&serve_static));
 }

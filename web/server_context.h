@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <memory>
+#include <regex>
 
 namespace set::web {
 
@@ -52,6 +53,25 @@ nlohmann::json save_last_json(ServerContext& ctx);  // GET /api/state "save_last
 void stream_events(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void stream_video(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void serve_static(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
+
+// The methods each served path takes, from the routes' patterns (web/method_check.cpp).
+class RouteMethods {
+ public:
+  void add(const Route& route);
+  // Those of every route whose pattern matches path (HEAD with GET), in order; none: no route serves it.
+  std::vector<std::string> allowed(const std::string& path) const;
+
+ private:
+  std::vector<std::pair<std::regex, std::string>> routes_;
+};
+// The pre-routing check: 405 (with Allow) for a method the path's routes do not take, 404 for a
+// method other than GET or HEAD on a path no route serves; Unhandled when the method is taken.
+httplib::Server::HandlerResponse check_method(const RouteMethods& routes, const httplib::Request& req,
+                                              httplib::Response& res);
+// False when the library could not read the request line or headers (an unknown method, say):
+// refuse_unread_request then answers 501 or the library's 4xx and ends the connection.
+bool request_was_read(const httplib::Request& req);
+void refuse_unread_request(const httplib::Request& req, httplib::Response& res);
 
 // Request bodies (web/request_body.cpp). True when the request announces one (Content-Length > 0 or chunked).
 bool has_body(const httplib::Request& req);

@@ -1,5 +1,5 @@
 // The server's HTTP rules, over a session that never runs (no sim thread, no renderer): request
-// bodies held to the limit however they are sent.
+// bodies held to the limit however they are sent, and the methods each route takes.
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -164,6 +164,60 @@ TEST(RequestBodies, BodiesWithinTheLimitAreReadHoweverTheyAreSent) {
                   "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 400) << "read whole (an unknown field), not refused for its size: " << r->body;
+}
+
+TEST(Methods, AMethodTheRouteDoesNotTakeIs405WithAllowAndAJsonBody) {
+  IdleServer idle;
+  auto c = idle.client();
+  auto check = [](const httplib::Result& r, const std::string& allow, const char* what) {
+    ASSERT_TRUE(r) << what;
+    EXPECT_EQ(r->status, 405) << what << ": " << r->body;
+    EXPECT_EQ(r->get_header_value("Allow"), allow) << what;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << what;
+    json j = json::parse(r->body, nullptr, false);
+    EXPECT_TRUE(j.is_object() && j.contains("error")) << what << ": " << r->body;
+  };
+  check(c.Put("/api/state", "{}", "application/json"), "GET, HEAD", "PUT /api/state");
+  check(c.Post("/api/state", "{}", "application/json"), "GET, HEAD", "POST /api/state");
+  check(c.Delete("/api/command"), "POST", "DELETE /api/command");
+  check(c.Get("/api/command"), "POST", "GET /api/command");
+  check(c.Patch("/api/scenario", "{}", "application/json"), "GET, HEAD, POST", "PATCH /api/scenario");
+  check(c.Options("/api"), "GET, HEAD", "OPTIONS /api");
+  check(c.Put("/events", "{}", "application/json"), "GET, HEAD", "PUT /events");
+  check(c.Delete("/api/report/fig.png"), "GET, HEAD", "DELETE /api/report/<name>.png");
+  auto r = c.Put("/api/nothing", "{}", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_TRUE(json::parse(r->body, nullptr, false).contains("error")) << r->body;
+  r = c.Get("/");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << "static files still take GET";
+}
+
+TEST(Methods, A405OrUnknownMethodIsAnsweredAtOnceWithoutWaitingForTheBody) {
+  IdleServer idle;
+  // PUT without Content-Length: the library would read a body until its read timeout.
+  RawAnswer a = send_raw(idle.port, "PUT /api/state HTTP/1.1\r\nHost: test\r\nConnection: close\r\n\r\n");
+  expect_json_error(a, 405);
+  EXPECT_EQ(a.header("Allow"), "GET, HEAD");
+  EXPECT_TRUE(a.closed);
+  EXPECT_LT(a.seconds, kPromptly);
+  // A body the route will not take is left unread: the connection ends after the answer.
+  a = send_raw(idle.port, "DELETE /api/command HTTP/1.1\r\nHost: test\r\nContent-Length: 100000\r\n\r\n{}");
+  expect_json_error(a, 405);
+  EXPECT_TRUE(a.closed);
+  EXPECT_LT(a.seconds, kPromptly);
+  // A method HTTP does not define: the library cannot read the request (its headers stay unread).
+  a = send_raw(idle.port, "FOO /api/state HTTP/1.1\r\nHost: test\r\nConnection: close\r\n\r\n");
+  expect_json_error(a, 501);
+  EXPECT_NE(a.body().value("error", "").find("FOO"), std::string::npos) << a.text;
+  EXPECT_EQ(a.header("Connection"), "close");
+  EXPECT_TRUE(a.closed);
+  EXPECT_LT(a.seconds, kPromptly) << "not only at the keep-alive timeout";
+  a = send_raw(idle.port, "GET /api/state HTTP/9\r\nHost: test\r\n\r\n");
+  expect_json_error(a, 400);
+  EXPECT_TRUE(a.closed);
+  EXPECT_LT(a.seconds, kPromptly);
 }
 
 }  // namespace
