@@ -261,10 +261,10 @@ void post_record(ServerContext& ctx, const httplib::Request& req, httplib::Respo
 }
 
 // The last finished recording, streamed from its file (opened now: a newer one may replace it).
-void get_recording(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+void get_recording(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   auto last = ctx.recorder ? ctx.recorder->last() : std::nullopt;
   if (!last) throw HttpError(404, "", "no finished recording yet: POST /api/record {\"action\": \"start\"}, then stop");
-  if (!send_attachment(res, last->file, "set-inspector-recording-" + std::to_string(last->number) + ".mp4",
+  if (!send_attachment(req, res, last->file, "set-inspector-recording-" + std::to_string(last->number) + ".mp4",
                        "video/mp4"))
     throw HttpError(404, "", "the recording's file is gone: " + last->file.string());
 }

@@ -66,7 +66,7 @@ void post_save_last(ServerContext& ctx, const httplib::Request& req, httplib::Re
   }
 }
 
-void get_last_mp4(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+void get_last_mp4(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   auto last = ctx.saver->last();
   if (!last) {
     bool busy = ctx.saver->status().busy;
@@ -74,7 +74,7 @@ void get_last_mp4(ServerContext& ctx, const httplib::Request&, httplib::Response
                     busy ? "the first clip is still being made: see GET /api/state \"save_last\""
                          : "no clip yet: POST /api/save_last {\"seconds\": 20}");
   }
-  if (!send_attachment(res, last->file, "set-inspector-last-" + std::to_string(last->number) + ".mp4", "video/mp4"))
+  if (!send_attachment(req, res, last->file, "set-inspector-last-" + std::to_string(last->number) + ".mp4", "video/mp4"))
     throw HttpError(404, "", "the clip's file is gone: " + last->file.string());
 }
 

@@ -99,17 +99,20 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   // Every request the library has read passes here before its body is read.
   auto methods = std::make_shared<RouteMethods>();
   http.set_pre_routing_handler([methods](const httplib::Request& req, httplib::Response& res) {
+    drop_library_ranges(req);
     return check_method(*methods, req, res);
   });
-  // The library's own errors (404, 400, a request it could not read) and 5xx: always a JSON body.
+  // The library's own errors (404, 416, a request it could not read) and 5xx: always a JSON body.
   http.set_error_handler(
       httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        drop_library_ranges(req);
         if (!res.body.empty() || res.content_provider_) return httplib::Server::HandlerResponse::Unhandled;
         if (!request_was_read(req)) {
           refuse_unread_request(req, res);
           return httplib::Server::HandlerResponse::Handled;
         }
         std::string message = res.status == 404   ? "no such resource: " + req.path
+                              : res.status == 416 ? "range not satisfiable: " + req.get_header_value("Range")
                               : res.status >= 500 ? "server error"
                                                   : "bad request";
         json_error(res, res.status, message);

@@ -87,8 +87,13 @@ void close_after(httplib::Response& res);
 void json_error(httplib::Response& res, int status, const std::string& message, const std::string& field = "");
 void json_reply(httplib::Response& res, const nlohmann::json& body, int status = 200);
 // Streams a file as a download (web/file_download.cpp), opened now: a newer file may replace it
-// by name while it streams. False (res untouched) if it cannot be opened.
-bool send_attachment(httplib::Response& res, const std::filesystem::path& file, const std::string& download_name,
-                     const char* content_type);
+// by name while it streams. A single byte range (the request's Range header) answers 206, one past
+// the end 416. False (res untouched) if the file cannot be opened.
+bool send_attachment(const httplib::Request& req, httplib::Response& res, const std::filesystem::path& file,
+                     const std::string& download_name, const char* content_type);
+// cpp-httplib 0.11.4 cuts every answer to the request's ranges, JSON errors included, and
+// miscomputes a range past the end of streamed content: the server drops the library's ranges from
+// each request, and send_attachment alone serves ranges, from the Range header.
+void drop_library_ranges(const httplib::Request& req);
 
 }  // namespace set::web

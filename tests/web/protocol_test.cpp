@@ -1,9 +1,12 @@
 // The server's HTTP rules, over a session that never runs (no sim thread, no renderer): request
-// bodies held to the limit however they are sent, and the methods each route takes.
+// bodies held to the limit however they are sent, the methods each route takes, and Range on the
+// downloads only.
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+
+#include <fstream>
 
 #include "common/paths.h"
 #include "engine/live/session/session.h"
@@ -218,6 +221,86 @@ TEST(Methods, A405OrUnknownMethodIsAnsweredAtOnceWithoutWaitingForTheBody) {
   expect_json_error(a, 400);
   EXPECT_TRUE(a.closed);
   EXPECT_LT(a.seconds, kPromptly);
+}
+
+TEST(Ranges, EveryErrorAnswerIsItsWholeJsonBodyWhateverRangeIsAsked) {
+  IdleServer idle;
+  auto c = idle.client();
+  for (const char* range : {"bytes=5-10", "bytes=500-", "bytes=0-1,5-2", "bytes=5-2", "bytes=abc", "bytes=-3"}) {
+    for (const char* path : {"/api/nothing", "/api/recording.mp4", "/api/command"}) {
+      auto r = c.Get(path, {{"Range", range}});
+      ASSERT_TRUE(r) << path << " " << range;
+      EXPECT_GE(r->status, 400) << path << " " << range;
+      EXPECT_FALSE(r->has_header("Content-Range")) << path << " " << range;
+      json j = json::parse(r->body, nullptr, false);
+      EXPECT_TRUE(j.is_object() && j.value("status", 0) == r->status) << path << " " << range << ": " << r->body;
+    }
+  }
+  auto r = c.Get("/api", {{"Range", "bytes=0-3"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_TRUE(json::parse(r->body, nullptr, false).contains("routes")) << "not cut to 4 bytes: " << r->body;
+}
+
+// A download's answer for `range`, its body read from the content provider.
+struct Download {
+  httplib::Response res;
+  std::string body;
+};
+
+Download download(const std::filesystem::path& file, const std::string& range) {
+  httplib::Request req;
+  if (!range.empty()) req.set_header("Range", range);
+  Download d;
+  EXPECT_TRUE(send_attachment(req, d.res, file, "clip.mp4", "video/mp4"));
+  if (d.res.content_provider_) {
+    httplib::DataSink sink;
+    sink.write = [&](const char* data, size_t n) {
+      d.body.append(data, n);
+      return true;
+    };
+    while (d.body.size() < d.res.content_length_)
+      if (!d.res.content_provider_(d.body.size(), d.res.content_length_ - d.body.size(), sink)) break;
+  }
+  return d;
+}
+
+TEST(Downloads, OneRangeIs206CutToTheFileAndOnePastTheEndIs416WithAJsonBody) {
+  const auto file = std::filesystem::temp_directory_path() / ("set-download-test-" + std::to_string(getpid()));
+  std::string data(1000, '\0');
+  for (size_t k = 0; k < data.size(); ++k) data[k] = static_cast<char>('a' + k % 26);
+  std::ofstream(file, std::ios::binary) << data;
+
+  Download whole = download(file, "");
+  EXPECT_EQ(whole.res.status, -1) << "the library's 200";
+  EXPECT_EQ(whole.body, data);
+  EXPECT_EQ(whole.res.get_header_value("Accept-Ranges"), "bytes");
+
+  Download part = download(file, "bytes=900-2000");
+  EXPECT_EQ(part.res.status, 206);
+  EXPECT_EQ(part.res.get_header_value("Content-Range"), "bytes 900-999/1000");
+  EXPECT_EQ(part.body, data.substr(900));
+
+  Download tail = download(file, "bytes=-10");
+  EXPECT_EQ(tail.res.status, 206);
+  EXPECT_EQ(tail.res.get_header_value("Content-Range"), "bytes 990-999/1000");
+  EXPECT_EQ(tail.body, data.substr(990));
+
+  Download middle = download(file, "bytes=10-19");
+  EXPECT_EQ(middle.body, data.substr(10, 10));
+
+  EXPECT_EQ(download(file, "bytes=0-1,5-9").body, data) << "several ranges: the whole file";
+
+  for (const char* past : {"bytes=1000-", "bytes=5000-6000", "bytes=-0"}) {
+    Download d = download(file, past);
+    EXPECT_EQ(d.res.status, 416) << past;
+    EXPECT_EQ(d.res.get_header_value("Content-Range"), "bytes */1000") << past;
+    EXPECT_EQ(d.res.get_header_value("Content-Type"), "application/json") << past;
+    json j = json::parse(d.res.body, nullptr, false);
+    EXPECT_EQ(j.value("status", 0), 416) << d.res.body;
+    EXPECT_NE(j.value("error", "").find("range not satisfiable"), std::string::npos) << d.res.body;
+  }
+  std::filesystem::remove(file);
 }
 
 }  // namespace

@@ -52,6 +52,23 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   const fs::path file = dir.path / "download.mp4";
   json p = probe_download(live, rec["last"]["url"], file, rec["last"]["bytes"].get<size_t>());
   expect_playable_mp4(p, file, 320, 240, frames);
+  // One byte range: 206 with that part (its end cut to the file's); one past the end: 416 in JSON.
+  const size_t bytes = rec["last"]["bytes"].get<size_t>();
+  std::ifstream in(file, std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto c = live.client();
+  const std::string url = rec["last"]["url"];
+  auto part = c.Get(url.c_str(), {{"Range", "bytes=" + std::to_string(bytes - 100) + "-" + std::to_string(bytes + 5000)}});
+  ASSERT_TRUE(part);
+  EXPECT_EQ(part->status, 206);
+  EXPECT_EQ(part->get_header_value("Content-Range"),
+            "bytes " + std::to_string(bytes - 100) + "-" + std::to_string(bytes - 1) + "/" + std::to_string(bytes));
+  EXPECT_EQ(part->body, whole.substr(bytes - 100));
+  auto past = c.Get(url.c_str(), {{"Range", "bytes=" + std::to_string(bytes) + "-"}});
+  ASSERT_TRUE(past);
+  EXPECT_EQ(past->status, 416);
+  EXPECT_EQ(past->get_header_value("Content-Range"), "bytes */" + std::to_string(bytes));
+  EXPECT_EQ(json::parse(past->body, nullptr, false).value("status", 0), 416) << past->body;
 
   // A second recording: a new number, served from now on; the folder given keeps both.
   ASSERT_EQ(live.post("/api/record", R"({"action": "start"})").status, 200);
