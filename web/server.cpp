@@ -199,14 +199,25 @@ int Server::bind() {
   if (ctx.options.port > 0 && port_answers(ctx.options.host, ctx.options.port))
     throw std::runtime_error("port " + std::to_string(ctx.options.port) + " on " + ctx.options.host +
                              " already answers: another server runs there (choose one with --port)");
+  const std::string where = ctx.options.host + ":" + std::to_string(ctx.options.port);
+  addrinfo hints{}, *found = nullptr;
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  if (int rc = getaddrinfo(ctx.options.host.c_str(), nullptr, &hints, &found); rc != 0)
+    throw std::runtime_error("cannot bind " + where + ": '" + ctx.options.host +
+                             "' is not an IP address or a known host name (" + gai_strerror(rc) + ")");
+  freeaddrinfo(found);
+  errno = 0;
   if (ctx.options.port == 0) {
     port_ = ctx.http.bind_to_any_port(ctx.options.host);
   } else {
     port_ = ctx.http.bind_to_port(ctx.options.host, ctx.options.port) ? ctx.options.port : -1;
   }
-  if (port_ <= 0)
-    throw std::runtime_error("could not bind " + ctx.options.host + ":" + std::to_string(ctx.options.port) + ": " +
-                             std::strerror(errno));
+  if (port_ <= 0) {
+    const int err = errno;  // bind()'s, e.g. "Cannot assign requested address" for an address not on this machine
+    throw std::runtime_error("cannot bind " + where + (err ? std::string(": ") + std::strerror(err) : ""));
+  }
   return port_;
 }
 

@@ -46,7 +46,8 @@ class Server {
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
 
-  // Binds; throws std::runtime_error if the port answers already or cannot be bound. Returns the port.
+  // Binds; throws std::runtime_error if the port answers already or cannot be bound (the message
+  // says whether the host is no address, or gives bind()'s reason). Returns the port.
   int bind();
   void listen();  // blocks until stop()
   void start();   // bind() if needed, then listen() on a thread of its own

@@ -1,6 +1,6 @@
 // The server's HTTP rules, over a session that never runs (no sim thread, no renderer): request
-// bodies held to the limit however they are sent, the methods each route takes, and Range on the
-// downloads only.
+// bodies held to the limit however they are sent, the methods each route takes, Range on the
+// downloads only, and a clear message for an address that cannot be bound.
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -301,6 +301,24 @@ TEST(Downloads, OneRangeIs206CutToTheFileAndOnePastTheEndIs416WithAJsonBody) {
     EXPECT_NE(j.value("error", "").find("range not satisfiable"), std::string::npos) << d.res.body;
   }
   std::filesystem::remove(file);
+}
+
+TEST(ServerBind, AHostThatIsNotAnAddressIsRefusedSayingSo) {
+  EngineConfig engine = load_engine_config(project_root());
+  session::Session session(engine, policy_config_for(engine), {"truth"}, session::SessionOptions{});
+  ServerOptions so;
+  so.host = "999.1.1.1";
+  so.port = 0;
+  Server server(session, nullptr, so);
+  try {
+    server.bind();
+    FAIL() << "999.1.1.1 was bound";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cannot bind 999.1.1.1"), std::string::npos) << what;
+    EXPECT_NE(what.find("not an IP address"), std::string::npos) << what;
+    EXPECT_EQ(what.find("Success"), std::string::npos) << what;
+  }
 }
 
 }  // namespace
