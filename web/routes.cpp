@@ -4,6 +4,7 @@
 
 #include "common/json_text.h"
 #include "engine/live/render/renderer.h"
+#include "engine/robot/estimator_factory.h"
 #include "web/json_body.h"
 #include "web/server_context.h"
 #include "web/telemetry_format.h"
@@ -194,7 +195,9 @@ void post_push(ServerContext& ctx, const httplib::Request& req, httplib::Respons
 void post_estimator(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   JsonBody body(req.body, {"name"});
   std::string name = body.string("name");
-  accepted(ctx, res, ctx.session.set_estimator(name), {{"driver", name}});
+  uint64_t id = ctx.session.set_estimator(name);  // "set" drives with "set:all" (index_of_estimator)
+  const std::vector<std::string>& loaded = ctx.session.estimator_names();
+  accepted(ctx, res, id, {{"driver", loaded[index_of_estimator(loaded, name)]}});
 }
 
 void post_sim(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {

@@ -1,6 +1,7 @@
 // The server's HTTP rules, over a session that never runs (no sim thread, no renderer): request
 // bodies held to the limit however they are sent, the methods each route takes, Range on the
-// downloads only, and a clear message for an address that cannot be bound.
+// downloads only, a clear message for an address that cannot be bound, and a bare estimator name
+// answered as the loaded variant it drives with.
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -10,6 +11,7 @@
 
 #include "common/paths.h"
 #include "engine/live/session/session.h"
+#include "engine/robot/estimator_factory.h"
 #include "web/server_context.h"
 
 // After the engine headers (see web/server_context.h).
@@ -319,6 +321,22 @@ TEST(ServerBind, AHostThatIsNotAnAddressIsRefusedSayingSo) {
     EXPECT_NE(what.find("not an IP address"), std::string::npos) << what;
     EXPECT_EQ(what.find("Success"), std::string::npos) << what;
   }
+}
+
+TEST(EstimatorRoute, ABareKindDrivesWithItsAllVariantAndTheAnswerNamesIt) {
+  auto factory = [](const std::string& name, const Episode&) { return make_estimator(name, project_root()).estimator; };
+  IdleServer idle({"truth", "set:all", "set-tf:all", "mlp:all"}, factory);
+  auto c = idle.client();
+  for (const auto& [given, drives] : std::vector<std::pair<std::string, std::string>>{
+           {"set", "set:all"}, {"set-tf", "set-tf:all"}, {"mlp", "mlp:all"}, {"mlp:all", "mlp:all"}, {"truth", "truth"}}) {
+    auto r = c.Post("/api/estimator", json{{"name", given}}.dump(), "application/json");
+    ASSERT_TRUE(r) << given;
+    EXPECT_EQ(r->status, 200) << given << ": " << r->body;
+    EXPECT_EQ(json::parse(r->body, nullptr, false).value("driver", ""), drives) << given << ": " << r->body;
+  }
+  auto r = c.Post("/api/estimator", R"({"name": "set:walk"})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409) << "known, not loaded: " << r->body;
 }
 
 }  // namespace
