@@ -263,6 +263,22 @@ TEST_F(ServerTest, ErrorsAreJsonFor404And405And413) {
   EXPECT_TRUE(json::parse(r->body).contains("error"));
 }
 
+// JSON bodies are parsed with their nesting bounded (common/json_text.h): no body can exhaust the
+// stack of a handler, and the sim runs on.
+TEST(ServerBodies, A100000DeepJsonBodyIs400AndTheServerKeepsServing) {
+  Live live(true, 16, [](ServerOptions& so) { so.max_body_bytes = 1 << 20; });
+  const double t0 = live.wait_state()["time"].get<double>();
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  for (const char* path : {"/api/command", "/api/scenario", "/api/push"}) {
+    test::Answer a = live.post(path, deep);
+    EXPECT_EQ(a.status, 400) << path;
+    EXPECT_NE(a.body.value("error", "").find("nested deeper than 256 levels"), std::string::npos) << path << ": " << a.body.dump();
+  }
+  EXPECT_EQ(live.post("/api/command", R"({"vx": 0.2})").status, 200);
+  EXPECT_TRUE(live.wait_for([&] { return live.get_json("/api/state").value("time", 0.0) > t0 + 0.2; }, 30s))
+      << "the sim runs on and /api/state answers";
+}
+
 TEST_F(ServerTest, StaticFilesComeFromWebStaticOnlyWithoutTraversal) {
   auto c = live_->client();
   auto r = c.Get("/");
