@@ -156,7 +156,10 @@ cli::Command serve_command() {
           {"host", "ADDR", "address to bind (127.0.0.1: this machine only; see the README for an SSH tunnel)",
            "127.0.0.1"},
           {"port", "N", "TCP port", "8080"},
-          {"scenario", "FILE", "play this scenario file (seed and timed events) from the start", ""},
+          {"scenario", "FILE",
+           "play this scenario file (seed and timed events) from the start; a bare name such as walk means "
+           "configs/scenarios/walk.json",
+           ""},
           cli::seed_flag("episode seed", "1"),
           {"estimator", "NAME", "estimator that drives the policy at start", "truth"},
           {"estimators", "LIST",
