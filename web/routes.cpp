@@ -4,6 +4,7 @@
 
 #include "common/json_text.h"
 #include "engine/live/render/renderer.h"
+#include "engine/robot/estimator_factory.h"
 #include "web/json_body.h"
 #include "web/server_context.h"
 #include "web/telemetry_format.h"
@@ -196,7 +197,9 @@ void post_push(ServerContext& ctx, const httplib::Request& req, httplib::Respons
 void post_estimator(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   JsonBody body(req.body, {"name"});
   std::string name = body.string("name");
-  accepted(ctx, res, ctx.session.set_estimator(name), {{"driver", name}});
+  uint64_t id = ctx.session.set_estimator(name);  // "set" drives with "set:all" (index_of_estimator)
+  const std::vector<std::string>& loaded = ctx.session.estimator_names();
+  accepted(ctx, res, id, {{"driver", loaded[index_of_estimator(loaded, name)]}});
 }
 
 void post_sim(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
@@ -263,10 +266,10 @@ void post_record(ServerContext& ctx, const httplib::Request& req, httplib::Respo
 }
 
 // The last finished recording, streamed from its file (opened now: a newer one may replace it).
-void get_recording(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
+void get_recording(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   auto last = ctx.recorder ? ctx.recorder->last() : std::nullopt;
   if (!last) throw HttpError(404, "", "no finished recording yet: POST /api/record {\"action\": \"start\"}, then stop");
-  if (!send_attachment(res, last->file, "set-inspector-recording-" + std::to_string(last->number) + ".mp4",
+  if (!send_attachment(req, res, last->file, "set-inspector-recording-" + std::to_string(last->number) + ".mp4",
                        "video/mp4"))
     throw HttpError(404, "", "the recording's file is gone: " + last->file.string());
 }

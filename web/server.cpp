@@ -87,7 +87,8 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     fcntl(sock, F_SETFD, FD_CLOEXEC);
   });
-  http.set_payload_max_length(ctx.options.max_body_bytes);
+  // Request bodies are read by read_body (web/request_body.cpp), which holds chunked ones to
+  // max_body_bytes too; the library's payload limit is left unset.
   http.set_keep_alive_max_count(10);
   http.set_keep_alive_timeout(2);
   // Short timeouts: a stalled client must not hold a worker (or stop()) for long.
@@ -95,16 +96,23 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   http.set_write_timeout(2, 0);
   http.set_tcp_nodelay(true);
 
-  // 404, 413, 400 from the library, and our own codes: always a JSON body.
-  std::weak_ptr<ServerContext> weak = context_;
+  // Every request the library has read passes here before its body is read.
+  auto methods = std::make_shared<RouteMethods>();
+  http.set_pre_routing_handler([methods](const httplib::Request& req, httplib::Response& res) {
+    drop_library_ranges(req);
+    return check_method(*methods, req, res);
+  });
+  // The library's own errors (404, 416, a request it could not read) and 5xx: always a JSON body.
   http.set_error_handler(
-      httplib::Server::HandlerWithResponse([weak](const httplib::Request& req, httplib::Response& res) {
-        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        if (auto ctx = weak.lock(); ctx && req.method == "POST")
-          ++(res.status >= 500 ? ctx->posts_failed : ctx->posts_refused);
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        drop_library_ranges(req);
+        if (!res.body.empty() || res.content_provider_) return httplib::Server::HandlerResponse::Unhandled;
+        if (!request_was_read(req)) {
+          refuse_unread_request(req, res);
+          return httplib::Server::HandlerResponse::Handled;
+        }
         std::string message = res.status == 404   ? "no such resource: " + req.path
-                              : res.status == 413 ? "request body too large"
-                              : res.status == 405 ? "method not allowed"
+                              : res.status == 416 ? "range not satisfiable: " + req.get_header_value("Range")
                               : res.status >= 500 ? "server error"
                                                   : "bad request";
         json_error(res, res.status, message);
@@ -120,52 +128,62 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
     }
     json_error(res, 500, what);
   });
+  // Every answer passes here just before it is written: POSTs are counted, whoever answered them.
+  std::weak_ptr<ServerContext> weak = context_;
+  http.set_post_routing_handler([weak](const httplib::Request& req, httplib::Response& res) {
+    if (res.get_header_value("Connection") == "close") res.headers.erase("Keep-Alive");
+    auto ctx = weak.lock();
+    if (!ctx || req.method != "POST") return;
+    if (res.status >= 500)
+      ++ctx->posts_failed;
+    else if (res.status >= 400)
+      ++ctx->posts_refused;
+    else
+      ++(res.get_header_value("X-Request-Applied") == "0" ? ctx->posts_pending : ctx->posts_applied);
+  });
 
-  auto bind_handler = [weak](Handler h) {
-    return [weak, h](const httplib::Request& req, httplib::Response& res) {
+  auto run = [](ServerContext& ctx, Handler h, const httplib::Request& req, httplib::Response& res) {
+    try {
+      h(ctx, req, res);
+    } catch (const HttpError& e) {
+      json_error(res, e.status, e.what(), e.field);
+    } catch (const Unavailable& e) {
+      json_error(res, 409, e.what());
+    } catch (const std::invalid_argument& e) {
+      // The session's checks start with the field's name: "vx: 5 is outside [-1, 2] m/s".
+      std::string what = e.what();
+      auto colon = what.find(':');
+      std::string field = colon != std::string::npos && what.find(' ') > colon ? what.substr(0, colon) : "";
+      json_error(res, 400, what, field);
+    } catch (const std::exception& e) {
+      json_error(res, 500, std::string("internal error: ") + e.what());
+    }
+  };
+  auto get = [weak, run](Handler h) {
+    return [weak, run, h](const httplib::Request& req, httplib::Response& res) {
+      if (auto ctx = weak.lock()) run(*ctx, h, req, res);
+    };
+  };
+  auto post = [weak, run](Handler h) {
+    return [weak, run, h](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
       auto ctx = weak.lock();
       if (!ctx) return;
-      try {
-        h(*ctx, req, res);
-      } catch (const HttpError& e) {
-        json_error(res, e.status, e.what(), e.field);
-      } catch (const Unavailable& e) {
-        json_error(res, 409, e.what());
-      } catch (const std::invalid_argument& e) {
-        // The session's checks start with the field's name: "vx: 5 is outside [-1, 2] m/s".
-        std::string what = e.what();
-        auto colon = what.find(':');
-        std::string field = colon != std::string::npos && what.find(' ') > colon ? what.substr(0, colon) : "";
-        json_error(res, 400, what, field);
-      } catch (const std::exception& e) {
-        json_error(res, 500, std::string("internal error: ") + e.what());
-      }
-      if (req.method != "POST") return;
-      if (res.status >= 500)
-        ++ctx->posts_failed;
-      else if (res.status >= 400)
-        ++ctx->posts_refused;
-      else
-        ++(res.get_header_value("X-Request-Applied") == "0" ? ctx->posts_pending : ctx->posts_applied);
+      httplib::Request with_body = req;
+      if (read_body(req, reader, ctx->options.max_body_bytes, with_body.body, res)) run(*ctx, h, with_body, res);
     };
   };
   // Streams and REST first (the library matches in registration order), static files last.
-  http.Get("/events", bind_handler(&stream_events));
-  http.Get("/video.mjpg", bind_handler(&stream_video));
-  for (const Route& r : routes()) {
-    std::string method = r.method;
-    if (method == "GET") {
-      http.Get(r.path, bind_handler(r.handler));
-    } else {
-      http.Post(r.path, bind_handler(r.handler));
-      std::string allowed = r.method;
-      http.Get(r.path, [allowed](const httplib::Request& req, httplib::Response& res) {
-        res.set_header("Allow", allowed);
-        json_error(res, 405, req.path + " takes " + allowed);
-      });
-    }
+  std::vector<Route> served = {{"GET", "/events", &stream_events, "SSE telemetry"},
+                               {"GET", "/video.mjpg", &stream_video, "MJPEG video"}};
+  served.insert(served.end(), routes().begin(), routes().end());
+  for (const Route& r : served) {
+    if (std::string(r.method) == "GET")
+      http.Get(r.path, get(r.handler));
+    else
+      http.Post(r.path, post(r.handler));
+    methods->add(r);
   }
-  http.Get(R"(/(.*))", bind_handler(&serve_static));
+  http.Get(R"(/(.*))", get(&serve_static));
 }
 
 Server::~Server() {
@@ -181,14 +199,25 @@ int Server::bind() {
   if (ctx.options.port > 0 && port_answers(ctx.options.host, ctx.options.port))
     throw std::runtime_error("port " + std::to_string(ctx.options.port) + " on " + ctx.options.host +
                              " already answers: another server runs there (choose one with --port)");
+  const std::string where = ctx.options.host + ":" + std::to_string(ctx.options.port);
+  addrinfo hints{}, *found = nullptr;
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  if (int rc = getaddrinfo(ctx.options.host.c_str(), nullptr, &hints, &found); rc != 0)
+    throw std::runtime_error("cannot bind " + where + ": '" + ctx.options.host +
+                             "' is not an IP address or a known host name (" + gai_strerror(rc) + ")");
+  freeaddrinfo(found);
+  errno = 0;
   if (ctx.options.port == 0) {
     port_ = ctx.http.bind_to_any_port(ctx.options.host);
   } else {
     port_ = ctx.http.bind_to_port(ctx.options.host, ctx.options.port) ? ctx.options.port : -1;
   }
-  if (port_ <= 0)
-    throw std::runtime_error("could not bind " + ctx.options.host + ":" + std::to_string(ctx.options.port) + ": " +
-                             std::strerror(errno));
+  if (port_ <= 0) {
+    const int err = errno;  // bind()'s, e.g. "Cannot assign requested address" for an address not on this machine
+    throw std::runtime_error("cannot bind " + where + (err ? std::string(": ") + std::strerror(err) : ""));
+  }
   return port_;
 }
 

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <memory>
+#include <regex>
 
 namespace set::web {
 
@@ -53,12 +54,46 @@ void stream_events(ServerContext& ctx, const httplib::Request& req, httplib::Res
 void stream_video(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void serve_static(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 
+// The methods each served path takes, from the routes' patterns (web/method_check.cpp).
+class RouteMethods {
+ public:
+  void add(const Route& route);
+  // Those of every route whose pattern matches path (HEAD with GET), in order; none: no route serves it.
+  std::vector<std::string> allowed(const std::string& path) const;
+
+ private:
+  std::vector<std::pair<std::regex, std::string>> routes_;
+};
+// The pre-routing check: 405 (with Allow) for a method the path's routes do not take, 404 for a
+// method other than GET or HEAD on a path no route serves; Unhandled when the method is taken.
+httplib::Server::HandlerResponse check_method(const RouteMethods& routes, const httplib::Request& req,
+                                              httplib::Response& res);
+// False when the library could not read the request line or headers (an unknown method, say):
+// refuse_unread_request then answers 501 or the library's 4xx and ends the connection.
+bool request_was_read(const httplib::Request& req);
+void refuse_unread_request(const httplib::Request& req, httplib::Response& res);
+
+// Request bodies (web/request_body.cpp). True when the request announces one (Content-Length > 0 or chunked).
+bool has_body(const httplib::Request& req);
+// Reads the body into `body` up to max_bytes. False when refused (res then holds the answer: 413
+// over the limit, 400 cut off) and the rest is left unread.
+bool read_body(const httplib::Request& req, const httplib::ContentReader& reader, size_t max_bytes, std::string& body,
+               httplib::Response& res);
+// Ends the connection once res (an answer with its body set) is written: for answers given while
+// part of the request is still unread.
+void close_after(httplib::Response& res);
+
 // A JSON answer: {"error": message, "status": code, "field"?: name}.
 void json_error(httplib::Response& res, int status, const std::string& message, const std::string& field = "");
 void json_reply(httplib::Response& res, const nlohmann::json& body, int status = 200);
 // Streams a file as a download (web/file_download.cpp), opened now: a newer file may replace it
-// by name while it streams. False (res untouched) if it cannot be opened.
-bool send_attachment(httplib::Response& res, const std::filesystem::path& file, const std::string& download_name,
-                     const char* content_type);
+// by name while it streams. A single byte range (the request's Range header) answers 206, one past
+// the end 416. False (res untouched) if the file cannot be opened.
+bool send_attachment(const httplib::Request& req, httplib::Response& res, const std::filesystem::path& file,
+                     const std::string& download_name, const char* content_type);
+// cpp-httplib 0.11.4 cuts every answer to the request's ranges, JSON errors included, and
+// miscomputes a range past the end of streamed content: the server drops the library's ranges from
+// each request, and send_attachment alone serves ranges, from the Range header.
+void drop_library_ranges(const httplib::Request& req);
 
 }  // namespace set::web
