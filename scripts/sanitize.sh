@@ -16,4 +16,6 @@ export LSAN_OPTIONS="suppressions=$ROOT/tests/sanitize/lsan.supp:print_suppressi
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DSET_SANITIZE=ON >/dev/null
 cmake --build "$BUILD" -j"$JOBS"
 cd "$BUILD"
-ctest --output-on-failure -j"$JOBS" -L 'unit|integration'
+# SetGolden.* pin the exact output bits of the release build; instrumented code lays out memory
+# differently and Eigen's alignment-dependent loops round differently, so those run in build/ only.
+ctest --output-on-failure -j"$JOBS" -L 'unit|integration' -E '^SetGolden[.]'

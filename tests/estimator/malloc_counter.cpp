@@ -17,7 +17,9 @@ namespace {
 void count_allocation(const volatile void*, size_t) {
   if (g_counting) ++g_count;
 }
-const int g_hooked = __sanitizer_install_malloc_and_free_hooks(count_allocation, nullptr);
+void ignore_free(const volatile void*) {}
+// The runtime takes the hooks in pairs (a null one is refused).
+const int g_hooked = __sanitizer_install_malloc_and_free_hooks(count_allocation, ignore_free);
 }  // namespace
 #else
 extern "C" void* __libc_malloc(size_t);
