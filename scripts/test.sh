@@ -5,3 +5,6 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/scripts/setup.sh"
 cd "$BUILD_DIR"
 ctest --output-on-failure -j"$(nproc 2>/dev/null || echo 2)" "$@"
+# The whole run (no ctest flags given, as in CI) also runs the unit and integration labels under
+# AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh, build-sanitize/).
+if [ $# -eq 0 ]; then bash "$ROOT/scripts/sanitize.sh"; fi

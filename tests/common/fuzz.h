@@ -21,6 +21,16 @@
 
 namespace set::test {
 
+// Cases per run: all of them in the release build; a quarter in the sanitizer build, where each
+// forked case costs some 20x more and the point is memory errors, not coverage.
+inline int fuzz_cases(int cases) {
+#if defined(__SANITIZE_ADDRESS__)
+  return cases / 4;
+#else
+  return cases;
+#endif
+}
+
 class Mutator {
  public:
   explicit Mutator(uint64_t seed) : rng_(seed) {}

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 void fuzz_file(const fs::path& file, const std::string& original, int cases, uint64_t seed, size_t span,
                const std::function<void()>& reader) {
   test::Mutator mutate(seed);
-  for (int i = 0; i < cases; ++i) {
+  for (int i = 0; i < test::fuzz_cases(cases); ++i) {
     test::write_bytes(file, mutate.bytes(original, span));
     const std::string outcome = test::run_case(
         reader, test::names(file.filename().string()));

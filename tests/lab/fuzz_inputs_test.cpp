@@ -33,7 +33,7 @@ void fuzz_json_file(const fs::path& shipped, int cases, uint64_t seed,
   const std::string text = test::read_bytes(shipped);
   const nlohmann::json json = nlohmann::json::parse(text);
   test::Mutator mutate(seed);
-  for (int i = 0; i < cases; ++i) {
+  for (int i = 0; i < test::fuzz_cases(cases); ++i) {
     std::ofstream(file, std::ios::trunc) << (i % 2 ? mutate.value(json).dump() : mutate.bytes(text));
     EXPECT_EQ(test::run_case([&] { reader(file); }, test::names(file.filename().string())), "")
         << shipped.filename() << " case " << i << " of seed " << seed;

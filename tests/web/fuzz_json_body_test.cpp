@@ -51,12 +51,12 @@ TEST(FuzzJsonBodies, MutatedBodiesAreRefusedAs4xxOrRead) {
   int cases = 0;
   for (const auto& route : routes) {
     const nlohmann::json json = nlohmann::json::parse(route.body);
-    for (int i = 0; i < 200; ++i, ++cases) {
+    for (int i = 0; i < test::fuzz_cases(200); ++i, ++cases) {
       const std::string body = i % 2 ? mutate.value(json).dump() : mutate.bytes(route.body);
       EXPECT_EQ(test::run_case([&] { route.read(body); }, refusal_check), "") << "body: " << body;
     }
   }
-  EXPECT_EQ(cases, 1000);
+  EXPECT_EQ(cases, 5 * test::fuzz_cases(200));
 }
 
 }  // namespace
