@@ -109,7 +109,8 @@ inline std::string run_case(const std::function<void()>& reader, const std::func
                                        : std::string("crashed: ") + strsignal(WTERMSIG(status));
   if (WEXITSTATUS(status) == 3) return "an unclear error (see stderr)";
   if (WEXITSTATUS(status) == 4) return "threw something that is not a std::exception";
-  if (WEXITSTATUS(status) != 0) return "exited with " + std::to_string(WEXITSTATUS(status));
+  if (WEXITSTATUS(status) != 0)  // a sanitizer's report ends the process this way
+    return "crashed or stopped by a sanitizer (exit code " + std::to_string(WEXITSTATUS(status)) + ")";
   return "";
 }
 
