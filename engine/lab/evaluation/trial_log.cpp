@@ -104,7 +104,7 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
     log.false_resets = j.at("false_resets");
     log.missed_reset = j.at("missed_reset");
     log.stood_up = j.at("stood_up");
-    log.diverged = j.value("diverged", false);  // absent from records written before they existed
+    log.diverged = j.value("diverged", false);  // optional: a record without them had neither
     log.failure = j.value("failure", "");
     return log;
   } catch (const nlohmann::json::exception& e) {
