@@ -71,8 +71,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   const std::filesystem::path json_out = args.has("json") ? args.str("json") : "";
   if (!json_out.empty()) {
     try {
-      check_output_file(json_out);
-      check_output_file(trials_log_beside(json_out));
+      check_results_output(json_out);
     } catch (const OutputPathError& e) {
       throw cli::UsageError(std::string("--json: ") + e.what());
     }

@@ -11,13 +11,17 @@ namespace set {
 
 namespace {
 
-std::array<double, 4> rmse_of(const std::vector<const SquaredErrors*>& trials) {
+// The RMSE over the trials at indices (a trial drawn twice counts twice).
+std::array<double, 4> rmse_of(const std::vector<SquaredErrors>& trials, const std::vector<size_t>& indices) {
   SquaredErrors total;
-  for (const SquaredErrors* t : trials) {
-    for (int k = 0; k < 4; ++k) total.sum[k] += t->sum[k];
-    total.ticks += t->ticks;
-  }
+  for (size_t i : indices) total.add(trials[i]);
   return total.rmse();
+}
+
+std::vector<size_t> all(size_t n) {
+  std::vector<size_t> indices(n);
+  for (size_t i = 0; i < n; ++i) indices[i] = i;
+  return indices;
 }
 
 // The percentile interval of samples (sorted in place).
@@ -51,19 +55,13 @@ void resample(size_t n, const BootstrapOptions& o, Draw draw) {
 
 }  // namespace
 
-const char* verdict_name(Verdict verdict) {
-  return verdict == Verdict::Better ? "better" : verdict == Verdict::Worse ? "worse" : "no difference";
-}
-
 std::array<Interval, 4> rmse_intervals(const std::vector<SquaredErrors>& trials, const BootstrapOptions& options) {
   check(options);
   std::array<Interval, 4> out{};
   if (trials.empty()) return out;
   std::array<std::vector<double>, 4> samples;
-  std::vector<const SquaredErrors*> drawn(trials.size());
   resample(trials.size(), options, [&](const std::vector<size_t>& indices) {
-    for (size_t i = 0; i < indices.size(); ++i) drawn[i] = &trials[indices[i]];
-    const auto r = rmse_of(drawn);
+    const auto r = rmse_of(trials, indices);
     for (int k = 0; k < 4; ++k) samples[k].push_back(r[k]);
   });
   for (int k = 0; k < 4; ++k) out[k] = percentiles(samples[k], options.level);
@@ -79,18 +77,11 @@ PairedDifference paired_rmse_difference(const std::vector<SquaredErrors>& a, con
     d.verdict.fill(Verdict::NoDifference);
     return d;
   }
-  const auto rmse_all = [](const std::vector<SquaredErrors>& v) {
-    std::vector<const SquaredErrors*> all;
-    for (const auto& t : v) all.push_back(&t);
-    return rmse_of(all);
-  };
-  const auto ra = rmse_all(a), rb = rmse_all(b);
+  const auto ra = rmse_of(a, all(a.size())), rb = rmse_of(b, all(b.size()));
   for (int k = 0; k < 4; ++k) d.difference[k] = ra[k] - rb[k];
   std::array<std::vector<double>, 4> samples;
-  std::vector<const SquaredErrors*> da(a.size()), db(b.size());
   resample(a.size(), options, [&](const std::vector<size_t>& indices) {
-    for (size_t i = 0; i < indices.size(); ++i) da[i] = &a[indices[i]], db[i] = &b[indices[i]];
-    const auto x = rmse_of(da), y = rmse_of(db);
+    const auto x = rmse_of(a, indices), y = rmse_of(b, indices);
     for (int k = 0; k < 4; ++k) samples[k].push_back(x[k] - y[k]);
   });
   for (int k = 0; k < 4; ++k) {

@@ -15,8 +15,6 @@ namespace set {
 
 namespace {
 
-std::array<double, 4> rmse_of(const SquaredErrors& s) { return s.rmse(); }
-
 nlohmann::json targets(const std::array<double, 4>& r) {
   return {{"h", r[0]}, {"vx", r[1]}, {"vy", r[2]}, {"vz", r[3]}};
 }
@@ -42,19 +40,13 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
   r.task = task;
   r.seed = seed;
   r.trials = static_cast<int>(logs.size());
-  std::map<std::string, SquaredErrors> whole, window;
   std::map<std::string, std::vector<SquaredErrors>> window_per_trial;
   std::vector<std::string> order;
   std::array<double, 3> tracking{};
   int requests = 0, skill_successes = 0, clean_trials = 0;
   for (const auto& log : logs) {
     for (const auto& e : log.estimators) {
-      if (!whole.count(e.name)) order.push_back(e.name);
-      auto& w = whole[e.name];
-      auto& s = window[e.name];
-      for (int k = 0; k < 4; ++k) w.sum[k] += e.whole.sum[k], s.sum[k] += e.window.sum[k];
-      w.ticks += e.whole.ticks;
-      s.ticks += e.window.ticks;
+      if (!r.shadow_per_trial.count(e.name)) order.push_back(e.name);
       r.estimator_faults[e.name] += e.faulted_at >= 0;
       r.shadow_per_trial[e.name].push_back(e.whole);
       window_per_trial[e.name].push_back(e.window);
@@ -72,10 +64,13 @@ RunResult summarize_run(const std::vector<TrialLog>& logs, const std::string& dr
     r.false_resets += log.false_resets;
   }
   for (const auto& name : order) {
-    r.shadow_rmse[name] = rmse_of(whole[name]);
-    r.window_rmse[name] = rmse_of(window[name]);
-    r.shadow_ticks[name] = whole[name].ticks;
-    r.window_ticks[name] = window[name].ticks;
+    SquaredErrors whole, window;
+    for (const auto& t : r.shadow_per_trial[name]) whole.add(t);
+    for (const auto& t : window_per_trial[name]) window.add(t);
+    r.shadow_rmse[name] = whole.rmse();
+    r.window_rmse[name] = window.rmse();
+    r.shadow_ticks[name] = whole.ticks;
+    r.window_ticks[name] = window.ticks;
     r.shadow_rmse_ci[name] = rmse_intervals(r.shadow_per_trial[name], run_bootstrap(seed));
     r.window_rmse_ci[name] = rmse_intervals(window_per_trial[name], run_bootstrap(seed));
   }

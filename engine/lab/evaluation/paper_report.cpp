@@ -228,8 +228,7 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
         const Interval d = newcombe_difference(a.successes, a.attempts, b.successes, b.attempts);
         if (d.lo > 0)
           separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first + " by " +
-                                fmt("%.2f", static_cast<double>(a.successes) / a.attempts -
-                                                static_cast<double>(b.successes) / b.attempts) +
+                                fmt("%.2f", a.success_rate - b.success_rate) +
                                 " [" + fmt("%.2f", d.lo) + ", " + fmt("%.2f", d.hi) + "]");
       }
   }

@@ -37,6 +37,11 @@ nlohmann::json read_part(const fs::path& part) {
 
 fs::path trials_log_beside(fs::path results) { return results.replace_extension(".trials.jsonl"); }
 
+void check_results_output(const fs::path& out) {
+  check_output_file(out);
+  check_output_file(trials_log_beside(out));
+}
+
 void write_results(const fs::path& out, const nlohmann::json& results, const std::vector<TrialLog>& logs) {
   std::ofstream json(out);
   json << results.dump(2) << "\n";
@@ -66,8 +71,7 @@ void write_part(const fs::path& out, const nlohmann::json& manifest, const std::
 
 void merge_scenario_parts(const std::vector<fs::path>& parts, const fs::path& out, const fs::path& root) {
   if (parts.empty()) throw PartError("no parts to merge");
-  check_output_file(out);
-  check_output_file(trials_log_beside(out));
+  check_results_output(out);
   nlohmann::json common;
   std::map<int, fs::path> by_index;
   int count = 0;

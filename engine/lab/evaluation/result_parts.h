@@ -19,6 +19,8 @@ struct PartError : std::runtime_error {
 
 // results.json's per-trial logs: results.trials.jsonl beside it.
 std::filesystem::path trials_log_beside(std::filesystem::path results);
+// Checks, before any trial runs, that results.json and its trial log can be written there.
+void check_results_output(const std::filesystem::path& out);
 // Writes results (indented JSON) and the logs beside it; throws std::runtime_error naming a file
 // that cannot be written.
 void write_results(const std::filesystem::path& out, const nlohmann::json& results, const std::vector<TrialLog>& logs);

@@ -16,6 +16,11 @@ void SquaredErrors::add(const std::array<double, 4>& estimate, const std::array<
   ++ticks;
 }
 
+void SquaredErrors::add(const SquaredErrors& other) {
+  for (int k = 0; k < 4; ++k) sum[k] += other.sum[k];
+  ticks += other.ticks;
+}
+
 std::array<double, 4> SquaredErrors::rmse() const {
   std::array<double, 4> r{};
   for (int k = 0; k < 4; ++k) r[k] = ticks ? std::sqrt(sum[k] / ticks) : 0.0;

@@ -24,6 +24,7 @@ struct SquaredErrors {
   std::array<double, 4> sum{};
   int64_t ticks = 0;
   void add(const std::array<double, 4>& estimate, const std::array<double, 4>& truth);
+  void add(const SquaredErrors& other);  // another trial's sums and ticks
   std::array<double, 4> rmse() const;
 };
 
