@@ -106,7 +106,7 @@ double Sim::pending_push_impulse() const {
   double total = 0;
   for (const auto& p : pushes_) {
     const double left = std::min(p.duration, p.start + p.duration - data_->time);
-    if (left > 0) total += std::hypot(p.force[0], p.force[1], p.force[2]) * left;
+    if (left > 0) total += force_magnitude(p) * left;
   }
   return total;
 }

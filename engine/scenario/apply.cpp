@@ -49,7 +49,7 @@ Applied apply(Episode& episode, const Request& request, const std::vector<std::s
     Sim& sim = episode.sim();
     const Push push = to_engine_push(*p, sim);
     const double under_way = sim.pending_push_impulse();  // N·s
-    const double asked = std::hypot(push.force[0], push.force[1], push.force[2]) * push.duration;
+    const double asked = force_magnitude(push) * push.duration;
     if (under_way + asked > Limits::kPushImpulseMax * (1 + 1e-9)) {
       a.outcome = Outcome::Refused;
       std::snprintf(text, sizeof text, "pushes under way and this one: %.1f N·s, above %.0f N·s at once",

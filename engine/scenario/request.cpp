@@ -60,6 +60,12 @@ PushRequest push_from_json(const nlohmann::json& event, const std::string& where
   return validated_push(p, where);
 }
 
+// A jump-height target within the limits (none: keep the episode's current target).
+std::optional<double> check_jump_height(std::optional<double> height, const std::string& where) {
+  if (height) check_range(*height, Limits::kJumpHeightMin, Limits::kJumpHeightMax, where + "height", "m");
+  return height;
+}
+
 }  // namespace
 
 std::optional<std::array<double, 3>> named_push_direction(const std::string& name) {
@@ -106,7 +112,7 @@ PushRequest validated_push(PushRequest push, const std::string& where) {
 }
 
 SkillRequest make_skill_request(Skill skill, std::optional<double> height, const std::string& where) {
-  if (height) check_range(*height, Limits::kJumpHeightMin, Limits::kJumpHeightMax, where + "height", "m");
+  check_jump_height(height, where);
   return SkillRequest{skill, height.value_or(-1)};
 }
 
@@ -120,10 +126,7 @@ Request request_from_json(const nlohmann::json& event, const CommandRange& range
     allow_only(event, {"t", "type", "vx", "vy", "yaw_rate", "height"}, where);
     auto opt = [&](const char* k) { return event.contains(k) ? number_at(event, k, where) : 0.0; };
     CommandRequest r = make_command_request(opt("vx"), opt("vy"), opt("yaw_rate"), range, where);
-    if (event.contains("height")) {
-      r.jump_height = number_at(event, "height", where);
-      check_range(*r.jump_height, Limits::kJumpHeightMin, Limits::kJumpHeightMax, where + "height", "m");
-    }
+    if (event.contains("height")) r.jump_height = check_jump_height(number_at(event, "height", where), where);
     return r;
   }
   if (type == "jump") {

@@ -19,6 +19,7 @@
 #include "engine/robot/sim.h"
 #include "engine/live/video/cpu_overlay.h"
 #include "engine/live/video/recorder.h"
+#include "engine/live/video/video_render.h"
 
 namespace {
 
@@ -106,8 +107,7 @@ int main(int argc, char** argv) {
     set::Sim sim(set::load_engine_config(set::project_root()));
     sim.reset(1);
     auto [w, h] = set::video::parse_size(size);
-    set::render::RenderOptions ro;
-    ro.width = w, ro.height = h, ro.shadows = false, ro.numslices = 16, ro.numstacks = 8;
+    const set::render::RenderOptions ro = set::video::video_render_options(w, h, false);
     set::render::Renderer renderer(sim.model(), sim.index().trunk_body, ro);
     set::video::CpuOverlayPainter cpu_painter(w, h);
     set::video::PlotHistory plots;

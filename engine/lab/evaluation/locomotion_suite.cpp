@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <sstream>
 
-#include "common/progress_bar.h"
 #include "common/random.h"
 #include "engine/lab/evaluation/locomotion_suite_config.h"
 

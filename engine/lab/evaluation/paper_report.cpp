@@ -53,9 +53,9 @@ std::vector<std::string> targets_of(const std::array<double, 4>& r) {
   return {format_h(r[0]), format_v(r[1]), format_v(r[2]), format_v(r[3])};
 }
 
-}  // namespace
-
 double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+}  // namespace
 
 std::string format_h(double m) { return fmt("%.4f", m); }
 std::string format_v(double v) { return fmt("%.3f", v); }

@@ -1,6 +1,7 @@
 #include "engine/lab/evaluation/skill_suite.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 #include "common/random.h"

@@ -209,9 +209,7 @@ void Session::run() {
       // Nothing a client sends should get here; if something does, the server runs on.
       const std::string text = std::string("the simulation stopped on an error (") + e.what() + "); a new episode began";
       reset_episode(seed_, initial_pose_, start_state_);
-      std::lock_guard lock(out_mutex_);
-      last_notice_ = {0, text};
-      ++notices_;
+      post_notice(0, text);
     }
   }
 }
@@ -287,11 +285,14 @@ void Session::apply_request(const Request& request) {
   record_event(a.effective);
   last_event_time_ = episode_->sim().time() - episode_start_time_;
   std::snprintf(last_event_.data(), last_event_.size(), "%s", a.text.c_str());
-  if (a.outcome != Outcome::Applied) {
-    std::lock_guard lock(out_mutex_);
-    last_notice_ = {last_event_time_, a.outcome == Outcome::Clamped ? "command: " + a.reason : a.text};
-    ++notices_;
-  }
+  if (a.outcome != Outcome::Applied)
+    post_notice(last_event_time_, a.outcome == Outcome::Clamped ? "command: " + a.reason : a.text);
+}
+
+void Session::post_notice(double time, std::string text) {
+  std::lock_guard lock(out_mutex_);
+  last_notice_ = {time, std::move(text)};
+  ++notices_;
 }
 
 void Session::apply(const Control& control) {
@@ -375,19 +376,15 @@ bool Session::report_divergence_and_faults() {
     const std::string text = "the simulation diverged at " +
                              seconds_text(episode_->diverged_at() - episode_start_time_) + "; a new episode began";
     reset_episode(seed_, initial_pose_, start_state_);
-    std::lock_guard lock(out_mutex_);
-    last_notice_ = {0, text};
-    ++notices_;
+    post_notice(0, text);
     return true;
   }
   const auto& faults = episode_->estimator_faults();
   for (; faults_noticed_ < faults.size(); ++faults_noticed_) {
     const EstimatorFault& f = faults[faults_noticed_];
-    std::lock_guard lock(out_mutex_);
-    last_notice_ = {f.time - episode_start_time_,
-                    "estimator " + f.name + " failed: its estimate is not finite (held at its last finite value)" +
-                        (f.estimator == episode_->driver() ? "; choose another driver" : "")};
-    ++notices_;
+    post_notice(f.time - episode_start_time_,
+                "estimator " + f.name + " failed: its estimate is not finite (held at its last finite value)" +
+                    (f.estimator == episode_->driver() ? "; choose another driver" : ""));
   }
   return false;
 }

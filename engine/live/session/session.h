@@ -165,6 +165,7 @@ class Session {
   void drain_requests();
   void apply(const Control& control);
   void apply_request(const Request& request);  // through engine/scenario/apply.h, logged as an event
+  void post_notice(double time, std::string text);  // the dashboard's latest notice (scenario time)
   void apply_due_scenario_events();
   void tick_once();
   // After a tick: a divergence starts a new episode (the sim was put back at rest), a new

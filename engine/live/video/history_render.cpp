@@ -54,8 +54,7 @@ HistoryRenderResult render_history(const mjModel* model, int trunk_body,
         episode = f.episode;
         last_row = -1;
       }
-      if (i == 0 && options.camera != "fixed")  // let the tracking camera's smoothing settle
-        for (int w = 0; w < kCameraWarmupRenders; ++w) renderer.render(f.qpos.data(), options.camera, "", false);
+      if (i == 0) settle_camera(renderer, f.qpos.data(), options.camera);
       renderer.render(f.qpos.data(), options.camera, "", true);
       if (!painter) {
         writer.write_frame(renderer.rgb().data());

@@ -20,4 +20,10 @@ inline render::RenderOptions video_render_options(int width, int height, bool sh
 // moves the look-at a fifth of the way per render, has settled at frame 0.
 constexpr int kCameraWarmupRenders = 20;
 
+// Before frame 0: the warm-up renders of its pose (none for the fixed camera, which does not move).
+inline void settle_camera(render::Renderer& renderer, const double* qpos, const std::string& camera) {
+  if (camera == "fixed") return;
+  for (int w = 0; w < kCameraWarmupRenders; ++w) renderer.render(qpos, camera, "", false);
+}
+
 }  // namespace set::video
