@@ -2,6 +2,7 @@
 // --suite paper (the paper's tables and figures, into a report directory), and --scenario FILE for
 // custom runs: each listed estimator drives N trials drawn from the scenario template, every
 // listed estimator scored in shadow on each run.
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -29,6 +30,20 @@ std::string rmse_cells(const std::array<double, 4>& r) {
   char text[96];
   std::snprintf(text, sizeof text, "%.4f | %.3f | %.3f | %.3f", r[0], r[1], r[2], r[3]);
   return text;
+}
+
+std::string hours(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", seconds / 3600);
+  return text;
+}
+
+Shard shard_flag(const cli::Args& args) {
+  try {
+    return parse_shard(args.str("shard"));
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(std::string("--shard: ") + e.what());
+  }
 }
 
 int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
@@ -61,11 +76,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   }
   const int threads = static_cast<int>(args.integer("threads", 1, 64));
   if (args.has("shard")) {
-    try {
-      spec.shard = parse_shard(args.str("shard"));
-    } catch (const std::invalid_argument& e) {
-      throw cli::UsageError(std::string("--shard: ") + e.what());
-    }
+    spec.shard = shard_flag(args);
     if (!args.has("json")) throw cli::UsageError("--shard needs --json PART.json (the part that merge reads)");
   }
   const std::filesystem::path json_out = args.has("json") ? args.str("json") : "";
@@ -81,10 +92,28 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
+  int mine = 0;
+  for (int i = 0; i < spec.trials; ++i) mine += spec.shard.has(i);
+  if (args.on("plan")) {  // one trial of the first driver timed: every driver scores the same estimators
+    spec.driver = spec.estimators[0];
+    const Scenario first = trial_scenarios(spec)[0];
+    run_scenario_trial(spec, first, 0);  // loads the weights: untimed
+    const auto start = std::chrono::steady_clock::now();
+    run_scenario_trial(spec, first, 0);
+    const double per_trial = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double all = per_trial * spec.trials * static_cast<double>(spec.estimators.size());
+    std::cout << "eval --scenario --plan: " << spec.trials << " trials x " << spec.estimators.size() << " drivers, "
+              << format_duration(per_trial) << " per trial timed here on 1 thread: " << hours(all)
+              << " CPU-hours, about " << format_duration(all / threads) << " here with " << threads << " thread"
+              << (threads == 1 ? "" : "s") << ".\n";
+    if (!spec.shard.whole())
+      std::cout << "Shard " << spec.shard.text() << ": " << mine * spec.estimators.size() << " trials, about "
+                << format_duration(per_trial * mine * static_cast<double>(spec.estimators.size()) / threads)
+                << ".\n";
+    return 0;
+  }
   std::vector<TrialLog> logs;
   {
-    int mine = 0;
-    for (int i = 0; i < spec.trials; ++i) mine += spec.shard.has(i);
     ProgressBar bar(!args.on("quiet"), "eval " + spec.task, static_cast<long>(mine) * static_cast<long>(spec.estimators.size()));
     for (const auto& driver : spec.estimators) {
       spec.driver = driver;
@@ -93,7 +122,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     }
   }
   if (!spec.shard.whole()) {
-    write_part(json_out, scenario_part_manifest(spec, file.string(), root), logs);
+    write_scenario_part(json_out, spec, file.string(), root, logs);
     std::cerr << "wrote part " << spec.shard.text() << " (" << logs.size() << " trials) to " << json_out.string()
               << " and " << trials_log_beside(json_out).string() << "; join the parts with set-inspector merge\n";
     return 0;
@@ -126,9 +155,32 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   return 0;
 }
 
+void print_paper_cost(const PaperCost& cost, const PaperSuiteOptions& options) {
+  int trials = 0, mine = 0;
+  for (const auto& t : cost.tasks) trials += t.trials, mine += t.mine;
+  std::cout << "eval --suite paper --plan: N = " << cost.trials_per_cell << " trials per cell, " << cost.runs
+            << " runs, " << trials << " trials; trial 0 of each run timed here:\n\n"
+            << "| task | trials | s per trial | CPU-hours |\n| --- | --- | --- | --- |\n";
+  for (const auto& t : cost.tasks) {
+    char line[160];
+    std::snprintf(line, sizeof line, "| %s | %d | %.2f | %s |\n", t.name.c_str(), t.trials,
+                  t.cpu_seconds / std::max(1, t.trials), hours(t.cpu_seconds).c_str());
+    std::cout << line;
+  }
+  std::cout << "\nIn all " << hours(cost.cpu_seconds()) << " CPU-hours: about "
+            << format_duration(cost.cpu_seconds() / options.threads) << " here with " << options.threads
+            << " thread" << (options.threads == 1 ? "" : "s") << ".\n";
+  if (!options.shard.whole())
+    std::cout << "Shard " << options.shard.text() << ": " << mine << " trials, about "
+              << format_duration(cost.mine_cpu_seconds() / options.threads) << " with " << options.threads
+              << " thread" << (options.threads == 1 ? "" : "s")
+              << " (each shard about the same); the merge replays one trial per task and draws the figures.\n";
+}
+
 int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   if (!args.has("out")) throw cli::UsageError("--suite paper needs --out DIR (report.md, results.json, figures)");
   PaperSuiteOptions options;
+  if (args.has("shard")) options.shard = shard_flag(args);
   options.root = root;
   options.out = args.str("out");
   options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 0;
@@ -140,7 +192,17 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const OutputPathError& e) {
     throw cli::UsageError(std::string("--out: ") + e.what());
   }
+  if (args.on("plan")) {
+    print_paper_cost(measure_paper_cost(options), options);
+    return 0;
+  }
   PaperSuiteResult r = run_paper_suite(options);
+  if (!options.shard.whole()) {
+    std::cout << "eval --suite paper, shard " << options.shard.text() << ": " << r.logs.size() << " trials (N = "
+              << r.trials << " per cell) in " << format_duration(r.seconds) << "; wrote the part to "
+              << options.out.string() << " (part.json, trials.jsonl); join the parts with set-inspector merge\n";
+    return 0;
+  }
   std::cout << "eval --suite paper: " << r.logs.size() << " trials (N = " << r.trials << " per cell) in "
             << format_duration(r.seconds) << "; wrote " << (options.out / "report.md").string() << ", results.json, "
             << "trials.jsonl and the figures\n";
@@ -162,12 +224,14 @@ int run_eval(const cli::Args& args) {
   const std::string suite = args.has("suite") ? args.str("suite") : "locomotion";
   if (suite != "locomotion" && suite != "skills" && suite != "paper")
     throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, paper)");
-  args.refuse_given({"json", "teacher-forced", "shard"}, "with --suite " + suite + " (they are for --scenario)");
   if (suite == "paper") {
+    args.refuse_given({"json", "teacher-forced"}, "with --suite paper (they are for --scenario)");
     args.refuse_given({"estimators", "skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
     return eval_paper(args, root);
   }
+  args.refuse_given({"json", "teacher-forced"}, "with --suite " + suite + " (they are for --scenario)");
   args.refuse_given({"out"}, "with --suite " + suite + " (it is for --suite paper)");
+  args.refuse_given({"shard", "plan"}, "with --suite " + suite + " (for --suite paper and --scenario)");
   if (suite == "locomotion") args.refuse_given({"skills"}, "with --suite locomotion");
   LocomotionSuiteOptions options;
   options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 100;
@@ -246,8 +310,13 @@ cli::Command eval_command() {
           {"out", "DIR", "--suite paper: the report directory", ""},
           {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
           {"shard", "I/N",
-           "--scenario: run only trials i with i mod N = I (each with its unsharded seed) and write them as a part "
-           "to --json; set-inspector merge joins the parts into the unsharded results",
+           "--scenario, --suite paper: run only every N-th trial from the I-th (each with its unsharded seed) and "
+           "write them as a part to --json FILE or --out DIR; set-inspector merge joins the parts into the unsharded "
+           "output",
+           ""},
+          {"plan", "",
+           "--suite paper, --scenario: print what the run (or the shard) costs, from one trial per task timed here, "
+           "and stop",
            ""},
           cli::quiet_flag(),
       },

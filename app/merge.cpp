@@ -1,11 +1,12 @@
-// set-inspector merge: joins the parts of a sharded evaluation into what the unsharded command
-// writes (engine/lab/evaluation/result_parts.h).
+// set-inspector merge: joins the parts of a sharded run into what the unsharded command writes
+// (common/shard_parts.h; the commands' merges in engine/lab/).
 #include <iostream>
 
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/output_path.h"
 #include "common/paths.h"
+#include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/result_parts.h"
 
 namespace set::app {
@@ -13,19 +14,29 @@ namespace set::app {
 namespace {
 
 int run_merge(const cli::Args& args) {
-  if (!args.has("out")) throw cli::UsageError("--out FILE: the results.json to write");
-  if (args.positionals().empty()) throw cli::UsageError("give the parts to merge (PART.json ...)");
-  std::vector<std::filesystem::path> parts(args.positionals().begin(), args.positionals().end());
+  if (!args.has("out")) throw cli::UsageError("--out PATH: what the unsharded command writes (its --json or --out)");
+  if (args.positionals().empty()) throw cli::UsageError("give the parts to merge (PART ...)");
+  std::vector<std::filesystem::path> paths(args.positionals().begin(), args.positionals().end());
   const std::filesystem::path out = args.str("out");
+  std::string wrote;
   try {
-    merge_scenario_parts(parts, out, default_root());
+    const Parts parts = read_parts(paths);
+    const std::string command = parts.command();
+    if (command == "eval --scenario") {
+      merge_scenario_parts(parts, out, default_root());
+      wrote = out.string() + " and " + trials_log_beside(out).string();
+    } else if (command == "eval --suite paper") {
+      merge_paper_parts(parts, out, default_root());
+      wrote = (out / "report.md").string() + ", results.json, trials.jsonl and the figures";
+    } else {
+      throw cli::UsageError(paths[0].string() + ": a part of '" + command + "', which merge does not know");
+    }
   } catch (const OutputPathError& e) {
     throw cli::UsageError(std::string("--out: ") + e.what());
   } catch (const PartError& e) {
     throw cli::UsageError(e.what());
   }
-  std::cerr << "merged " << parts.size() << " parts into " << out.string() << " and "
-            << trials_log_beside(out).string() << "\n";
+  std::cerr << "merged " << paths.size() << " parts into " << wrote << "\n";
   return 0;
 }
 
@@ -33,15 +44,17 @@ int run_merge(const cli::Args& args) {
 
 cli::Command merge_command() {
   return {"merge",
-          "Join the parts of a sharded evaluation into the unsharded results.",
-          "Join the parts that eval --scenario ... --shard I/N --json PART.json wrote (each with its\n"
-          "PART.trials.jsonl) into the results.json and trial log the unsharded command writes, byte for\n"
-          "byte. The parts must come from one command (the same arguments, scenario and source revision)\n"
-          "and hold every shard 0..N-1 once; otherwise the foreign, doubled or missing part is named.\n"
+          "Join the parts of a sharded run into the unsharded command's output.",
+          "Join the parts that shards (--shard I/N) wrote into exactly what the unsharded command writes:\n"
+          "  eval --scenario ... --json PART.json (with PART.trials.jsonl)  ->  --out FILE (results.json)\n"
+          "  eval --suite paper --out PARTDIR                               ->  --out DIR (the report)\n"
+          "The parts must come from one command (the same arguments, configs, weights and source revision)\n"
+          "and hold every shard 0..N-1 once; otherwise the foreign, doubled or missing part is named. Only\n"
+          "the lines that state wall time or the shard layout differ from the unsharded run.\n"
           "example: set-inspector merge --out jump.json part-0.json part-1.json part-2.json part-3.json",
-          {{"out", "FILE", "the results.json to write (its trial log goes beside it, .trials.jsonl)", ""}},
+          {{"out", "PATH", "what to write: the unsharded command's --json FILE or --out DIR", ""}},
           run_merge,
-          "PART.json..."};
+          "PART..."};
 }
 
 }  // namespace set::app

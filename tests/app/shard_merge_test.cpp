@@ -1,5 +1,6 @@
 // Sharded evaluations: four shards of eval --scenario merged give the unsharded results.json and
-// trial log byte for byte; a missing, doubled or foreign part is refused naming it.
+// trial log byte for byte; a missing, doubled or foreign part is refused naming it. (The paper
+// suite's shards are merged and compared through a real Slurm cluster: tests/lab/slurm_e2e.sh.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -82,8 +83,10 @@ TEST_F(ShardMerge, BadShardFlagsAreRefused) {
   std::vector<std::string> no_json = {"--scenario", scenario_, "--trials", "2", "--shard", "0/2"};
   EXPECT_EQ(run("eval", no_json), "--shard needs --json PART.json (the part that merge reads)");
   EXPECT_EQ(run("eval", {"--suite", "skills", "--shard", "0/2"}),
-            "--shard has no effect with --suite skills (they are for --scenario)");
-  EXPECT_EQ(run("merge", {"--out", part(9)}), "give the parts to merge (PART.json ...)");
+            "--shard has no effect with --suite skills (for --suite paper and --scenario)");
+  EXPECT_EQ(run("eval", {"--suite", "paper", "--shard", "2/2", "--out", (dir_.path / "p").string()}),
+            "--shard: shard '2/2': I must be below N (shards count from 0)");
+  EXPECT_EQ(run("merge", {"--out", part(9)}), "give the parts to merge (PART ...)");
 }
 
 }  // namespace

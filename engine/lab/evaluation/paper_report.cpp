@@ -55,6 +55,17 @@ std::vector<std::string> targets_of(const std::array<double, 4>& r) {
 
 double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
+// The one line that differs between a run in one go and the same run sharded and merged.
+std::string wall_time_line(const PaperSuiteResult& result) {
+  if (result.shards.empty())
+    return "Wall time: " + fmt("%.0f", result.seconds) + " s with " + std::to_string(result.threads) + " thread" +
+           (result.threads == 1 ? "" : "s") + ".";
+  double longest = 0;
+  for (const auto& shard : result.shards) longest = std::max(longest, shard.value("wall_seconds", 0.0));
+  return "Wall time: " + std::to_string(result.shards.size()) + " shards merged by `set-inspector merge`, " +
+         fmt("%.0f", result.seconds) + " s in all, the longest " + fmt("%.0f", longest) + " s.";
+}
+
 }  // namespace
 
 std::string format_h(double m) { return fmt("%.4f", m); }
@@ -71,9 +82,11 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   const int n = result.trials;
   out << "# Evaluation report (`set-inspector eval --suite paper`)\n\n";
   out << "N = " << n << " trials per cell (the paper: 2048), seed " << (result.runs.empty() ? 0 : result.runs[0].seed)
-      << ", " << result.logs.size() << " trials in all, wall time " << fmt("%.0f", result.seconds)
-      << " s. Every number below is computed from `trials.jsonl` (one record per trial); `results.json` holds the "
-         "same runs. RMSE: h in m, velocities in m/s; ticks after a fall are left out and the fall counted.\n\n";
+      << ", " << result.logs.size()
+      << " trials in all. Every number below is computed from `trials.jsonl` (one record per trial); `results.json` "
+         "holds the same runs. RMSE: h in m, velocities in m/s; ticks after a fall are left out and the fall "
+         "counted.\n\n";
+  out << wall_time_line(result) << "\n\n";
   out << "Estimators: SET = `" << resolved(plan, "set") << "`, MLP = `" << resolved(plan, "mlp") << "`, set-tf = `"
       << resolved(plan, "set-tf")
       << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune "

@@ -1,10 +1,13 @@
 #include "engine/lab/evaluation/paper_suite.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <map>
 
 #include "common/config_reader.h"
 #include "common/output_path.h"
+#include "common/provenance.h"
 #include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/paper_report.h"
 #include "engine/lab/evaluation/plots.h"
@@ -42,76 +45,88 @@ EngineConfig stressed(EngineConfig engine, const PaperConfig& paper) {
   return engine;
 }
 
-PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
-  check_output_folder(options.out);  // before hours of trials, not after
-  const PaperConfig paper = load_paper_config(options.root / "configs" / "evaluation" / "paper.json");
-  PaperSuiteResult result;
-  result.trials = options.trials > 0 ? options.trials : paper.trials;
-  PaperPlan plan = plan_paper_suite(options.root, paper, result.trials, options.seed);
-  result.plan = plan.runs;
-  result.notes = plan.notes;
-  result.resolved = plan.resolved;
-  result.provenance = provenance_of(plan.all_estimators, options.root);
+namespace {
 
-  // Every trial of every run is one job, so both cores stay busy to the end.
-  struct Job {
-    int run, trial;
-  };
-  std::vector<std::vector<Scenario>> scripts;
-  std::vector<int> run_of_plan;
-  std::vector<Job> jobs;
-  for (size_t p = 0; p < plan.runs.size(); ++p) {
-    if (!plan.runs[p].unavailable.empty()) continue;
-    run_of_plan.push_back(static_cast<int>(p));
-    scripts.push_back(trial_scenarios(plan.runs[p].spec));
-    for (int i = 0; i < plan.runs[p].spec.trials; ++i) jobs.push_back({static_cast<int>(scripts.size()) - 1, i});
+// The suite as planned: its config, its plan, and every available run's trial scenarios.
+struct Suite {
+  PaperConfig paper;
+  PaperPlan plan;
+  std::vector<int> run_of_plan;                // the plan entry of each available run
+  std::vector<std::vector<Scenario>> scripts;  // each available run's trials
+  const ScenarioRunSpec& spec(size_t run) const { return plan.runs[run_of_plan[run]].spec; }
+};
+
+Suite plan_suite(const fs::path& root, int trials, uint64_t seed, PaperSuiteResult& result) {
+  Suite suite;
+  suite.paper = load_paper_config(root / "configs" / "evaluation" / "paper.json");
+  result.trials = trials > 0 ? trials : suite.paper.trials;
+  suite.plan = plan_paper_suite(root, suite.paper, result.trials, seed);
+  result.plan = suite.plan.runs;
+  result.notes = suite.plan.notes;
+  result.resolved = suite.plan.resolved;
+  result.provenance = provenance_of(suite.plan.all_estimators, root);
+  for (size_t p = 0; p < suite.plan.runs.size(); ++p) {
+    if (!suite.plan.runs[p].unavailable.empty()) continue;
+    suite.run_of_plan.push_back(static_cast<int>(p));
+    suite.scripts.push_back(trial_scenarios(suite.plan.runs[p].spec));
   }
-  std::vector<std::vector<TrialLog>> logs(scripts.size());
-  for (size_t r = 0; r < scripts.size(); ++r) logs[r].resize(scripts[r].size());
-  const auto start = std::chrono::steady_clock::now();
-  {
-    ProgressBar bar(options.progress, "eval paper", static_cast<long>(jobs.size()));
-    parallel_for(static_cast<int>(jobs.size()), options.threads, [&](int j) {
-      const Job& job = jobs[j];
-      const auto& spec = plan.runs[run_of_plan[job.run]].spec;
-      logs[job.run][job.trial] = run_scenario_trial(spec, scripts[job.run][job.trial], job.trial);
-      bar.advance(1, spec.task + " / " + spec.driver);
-    });
-  }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return suite;
+}
+
+// What a part of this suite ran: the arguments, the configs, the weights and the plan.
+nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result, uint64_t seed, const fs::path& root) {
+  nlohmann::json plan = nlohmann::json::array();
+  for (const auto& p : suite.plan.runs)
+    plan.push_back(p.spec.task + " / " + p.spec.driver + " / " + p.spec.condition +
+                   (p.unavailable.empty() ? "" : " (not run: " + p.unavailable + ")"));
+  nlohmann::json manifest = {{"command", "eval --suite paper"},
+                             {"seed", seed},
+                             {"trials", result.trials},
+                             {"configs", config_file_hashes(root)},
+                             {"paper_config", fnv1a_hex(hash_file(root / "configs" / "evaluation" / "paper.json"))},
+                             {"plan", plan}};
+  manifest.update(result.provenance);
+  return manifest;
+}
+
+// Writes DIR's trial log, traces, figures, results.json and report.md; logs[r] holds every trial of
+// available run r, in index order.
+void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector<std::vector<TrialLog>>& logs,
+                 uint64_t seed, const fs::path& out, const fs::path& root) {
+  const PaperPlan& plan = suite.plan;
+  const PaperConfig& paper = suite.paper;
   for (size_t r = 0; r < logs.size(); ++r) {
-    const auto& spec = plan.runs[run_of_plan[r]].spec;
+    const auto& spec = suite.spec(r);
     result.runs.push_back(summarize_run(logs[r], spec.driver, spec.task, spec.seed, spec.condition));
     result.logs.insert(result.logs.end(), logs[r].begin(), logs[r].end());
   }
-
   std::error_code ec;
-  fs::create_directory(options.out, ec);
-  if (ec) throw std::runtime_error(options.out.string() + ": cannot create the output directory: " + ec.message());
-  write_trials_jsonl(options.out / "trials.jsonl", result.logs);
+  fs::create_directory(out, ec);
+  if (ec) throw std::runtime_error(out.string() + ": cannot create the output directory: " + ec.message());
+  write_trials_jsonl(out / "trials.jsonl", result.logs);
 
   // Traces: trial 0 of each truth-driven nominal run, replayed with the trace on.
   std::vector<std::string> figures;
   for (size_t r = 0; r < logs.size(); ++r) {
-    const auto& spec = plan.runs[run_of_plan[r]].spec;
+    const auto& spec = suite.spec(r);
     if (spec.driver != "truth" || spec.condition != "nominal") continue;
     Trace trace;
-    run_scenario_trial(spec, scripts[r][0], 0, &trace);
+    run_scenario_trial(spec, suite.scripts[r][0], 0, &trace);
     const std::string name = "trace-" + spec.task + ".png";
-    write_trace_csv(options.out / ("trace-" + spec.task + ".csv"), trace);
+    write_trace_csv(out / ("trace-" + spec.task + ".csv"), trace);
     // The headline estimators and the task's own: a dozen variants in one panel hide each other.
     std::vector<std::string> shown = {"kf", "set:" + spec.task, "mlp:" + spec.task};
     for (const std::string kind : {"set", "mlp"})
       if (plan.resolved.count(kind)) shown.push_back(plan.resolved.at(kind));
-    plot_trace(options.out / name, trace, spec.task + ": estimated vs true o' (trial 0, truth driving)", shown);
+    plot_trace(out / name, trace, spec.task + ": estimated vs true o' (trial 0, truth driving)", shown);
     figures.push_back(name);
     const std::string histogram = "errors-" + spec.task + ".png";
-    plot_error_histograms(options.out / histogram, logs[r],
+    plot_error_histograms(out / histogram, logs[r],
                           spec.task + ": per-tick error histograms (truth driving, shadow, all trials)");
     figures.push_back(histogram);
   }
   const CrossTransfer cross = cross_transfer(result.runs, plan);
-  plot_cross_transfer(options.out / "fig4-cross-transfer.png", cross);
+  plot_cross_transfer(out / "fig4-cross-transfer.png", cross);
   figures.push_back("fig4-cross-transfer.png");
 
   nlohmann::json runs = nlohmann::json::array();
@@ -123,10 +138,8 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
           {{"task", p.spec.task}, {"driver", p.spec.driver}, {"condition", p.spec.condition}, {"why", p.unavailable}});
   nlohmann::json results = {{"format", "set-inspector results 1"},
                             {"suite", "paper"},
-                            {"seed", options.seed},
+                            {"seed", seed},
                             {"trials", result.trials},
-                            {"threads", options.threads},
-                            {"wall_seconds", result.seconds},
                             {"stress",
                              {{"noise_scale", paper.noise_scale},
                               {"friction", paper.friction},
@@ -137,11 +150,160 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
                             {"notes", result.notes},
                             {"unavailable", unavailable},
                             {"runs", runs}};
+  // How it ran: threads and wall time in one go, or each shard's.
+  if (result.shards.empty()) {
+    results["threads"] = result.threads;
+    results["wall_seconds"] = result.seconds;
+  } else {
+    results["shards"] = result.shards;
+  }
   results.update(result.provenance);
-  std::ofstream(options.out / "results.json") << results.dump(2) << "\n";
-  std::ofstream report(options.out / "report.md");
-  report << paper_report(result, paper, trial_rules(options.root), plan, cross, figures);
-  if (!report) throw std::runtime_error("cannot write " + (options.out / "report.md").string());
+  std::ofstream(out / "results.json") << results.dump(2) << "\n";
+  std::ofstream report(out / "report.md");
+  report << paper_report(result, paper, trial_rules(root), plan, cross, figures);
+  if (!report) throw std::runtime_error("cannot write " + (out / "report.md").string());
+}
+
+}  // namespace
+
+PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
+  check_output_folder(options.out);  // before hours of trials, not after
+  PaperSuiteResult result;
+  result.threads = options.threads;
+  const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
+
+  // Every trial of every run is one job, so both cores stay busy to the end; a shard takes every
+  // N-th job.
+  struct Job {
+    int run, trial;
+  };
+  std::vector<Job> jobs;
+  int index = 0;
+  for (size_t r = 0; r < suite.scripts.size(); ++r)
+    for (int i = 0; i < suite.spec(r).trials; ++i, ++index)
+      if (options.shard.has(index)) jobs.push_back({static_cast<int>(r), i});
+  std::vector<std::vector<TrialLog>> logs(suite.scripts.size());
+  for (size_t r = 0; r < suite.scripts.size(); ++r) logs[r].resize(suite.scripts[r].size());
+  const auto start = std::chrono::steady_clock::now();
+  {
+    ProgressBar bar(options.progress, "eval paper", static_cast<long>(jobs.size()));
+    parallel_for(static_cast<int>(jobs.size()), options.threads, [&](int j) {
+      const Job& job = jobs[j];
+      const auto& spec = suite.spec(job.run);
+      logs[job.run][job.trial] = run_scenario_trial(spec, suite.scripts[job.run][job.trial], job.trial);
+      bar.advance(1, spec.task + " / " + spec.driver);
+    });
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.shard.whole()) {
+    write_suite(suite, result, logs, options.seed, options.out, options.root);
+    return result;
+  }
+  for (const Job& job : jobs) result.logs.push_back(logs[job.run][job.trial]);
+  std::error_code ec;
+  fs::create_directory(options.out, ec);
+  if (ec) throw std::runtime_error(options.out.string() + ": cannot create the output directory: " + ec.message());
+  write_trials_jsonl(options.out / "trials.jsonl", result.logs);
+  write_part_manifest(options.out / "part.json", suite_manifest(suite, result, options.seed, options.root),
+                      options.shard, options.root, {{"threads", options.threads}, {"wall_seconds", result.seconds}});
+  return result;
+}
+
+double PaperCost::cpu_seconds() const {
+  double total = 0;
+  for (const auto& t : tasks) total += t.cpu_seconds;
+  return total;
+}
+
+double PaperCost::mine_cpu_seconds() const {
+  double total = 0;
+  for (const auto& t : tasks) total += t.mine_cpu_seconds;
+  return total;
+}
+
+PaperCost measure_paper_cost(const PaperSuiteOptions& options) {
+  PaperSuiteResult result;
+  const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
+  PaperCost cost;
+  cost.runs = static_cast<int>(suite.scripts.size());
+  cost.trials_per_cell = result.trials;
+  // Trial 0 of every run, timed one at a time on each thread (the first trial of the process loads
+  // what every later one reuses, so it runs once untimed).
+  std::vector<double> seconds(suite.scripts.size());
+  if (!suite.scripts.empty()) run_scenario_trial(suite.spec(0), suite.scripts[0][0], 0);
+  {
+    ProgressBar bar(options.progress, "timing one trial per run", static_cast<long>(seconds.size()));
+    parallel_for(static_cast<int>(seconds.size()), options.threads, [&](int r) {
+      const auto start = std::chrono::steady_clock::now();
+      run_scenario_trial(suite.spec(r), suite.scripts[r][0], 0);
+      seconds[r] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      bar.advance(1, suite.spec(r).task + " / " + suite.spec(r).driver);
+    });
+  }
+  std::map<std::string, size_t> task_of;
+  int index = 0;
+  for (size_t r = 0; r < suite.scripts.size(); ++r) {
+    const auto& spec = suite.spec(r);
+    if (!task_of.count(spec.task)) {
+      task_of[spec.task] = cost.tasks.size();
+      cost.tasks.push_back({spec.task});
+    }
+    PaperCost::Task& task = cost.tasks[task_of[spec.task]];
+    for (int i = 0; i < spec.trials; ++i, ++index) {
+      task.cpu_seconds += seconds[r];
+      task.mine_cpu_seconds += options.shard.has(index) ? seconds[r] : 0;
+      ++task.trials;
+      task.mine += options.shard.has(index);
+    }
+  }
+  return cost;
+}
+
+PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, const fs::path& root) {
+  check_output_folder(out);
+  const nlohmann::json& manifest = parts.manifest;
+  const auto number = [&](const char* key) {
+    if (!manifest.contains(key) || !manifest[key].is_number_unsigned())
+      throw PartError(parts.paths[0].string() + ": its manifest has no " + key);
+    return manifest[key].get<uint64_t>();
+  };
+  const uint64_t seed = number("seed");
+  PaperSuiteResult result;
+  const Suite suite = plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, result);
+  check_parts_made_here(parts, suite_manifest(suite, result, seed, root), root);
+  result.shards = parts.layouts;
+
+  // Each trial to its run and index; every one must be there once.
+  std::map<std::string, size_t> run_of;
+  for (size_t r = 0; r < suite.scripts.size(); ++r) {
+    const auto& spec = suite.spec(r);
+    run_of[spec.task + " / " + spec.driver + " / " + spec.condition] = r;
+  }
+  std::vector<std::vector<TrialLog>> logs(suite.scripts.size());
+  std::vector<std::vector<bool>> have(suite.scripts.size());
+  for (size_t r = 0; r < logs.size(); ++r) {
+    logs[r].resize(suite.scripts[r].size());
+    have[r].assign(suite.scripts[r].size(), false);
+  }
+  for (const auto& part : parts.paths) {
+    for (auto& log : read_trials_jsonl(part / "trials.jsonl")) {
+      const std::string key = log.task + " / " + log.driver + " / " + log.condition;
+      const auto it = run_of.find(key);
+      if (it == run_of.end() || log.index < 0 || log.index >= static_cast<int>(logs[it->second].size()))
+        throw PartError(part.string() + ": trial " + std::to_string(log.index) + " of " + key + " is not in the plan");
+      if (have[it->second][log.index])
+        throw PartError(part.string() + ": trial " + std::to_string(log.index) + " of " + key + " is there twice");
+      have[it->second][log.index] = true;
+      logs[it->second][log.index] = std::move(log);
+    }
+  }
+  for (size_t r = 0; r < logs.size(); ++r)
+    for (size_t i = 0; i < have[r].size(); ++i)
+      if (!have[r][i])
+        throw PartError("trial " + std::to_string(i) + " of " + suite.spec(r).task + " / " + suite.spec(r).driver +
+                        " / " + suite.spec(r).condition + " is in none of the parts");
+  for (const auto& layout : parts.layouts) result.seconds += layout.value("wall_seconds", 0.0);
+  write_suite(suite, result, logs, seed, out, root);
   return result;
 }
 

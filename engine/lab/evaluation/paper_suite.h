@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/shard_parts.h"
 #include "engine/lab/evaluation/eval_results.h"
 #include "engine/lab/evaluation/scenario_run.h"
 
@@ -29,6 +30,9 @@ struct PaperSuiteOptions {
   uint64_t seed = 1;
   int threads = 2;
   bool progress = true;
+  // --shard I/N: only the suite's trials j with j mod N = I (counted over every run's trials in plan
+  // order), written to DIR as a part (part.json, trials.jsonl) for merge_paper_parts.
+  Shard shard;
 };
 
 // One planned run, or a cell that cannot run and why.
@@ -46,9 +50,35 @@ struct PaperSuiteResult {
   std::map<std::string, std::string> resolved;  // "set" -> "set:walk"
   int trials = 0;
   double seconds = 0;  // wall time of the runs
+  int threads = 0;
+  // A merged run: each shard's {threads, wall_seconds}, in shard order (empty for a run in one go).
+  std::vector<nlohmann::json> shards;
 };
 
-// Runs the suite and writes DIR/{report.md, results.json, trials.jsonl, traces-*.csv, *.png}.
+// Runs the suite and writes DIR/{report.md, results.json, trials.jsonl, traces-*.csv, *.png}; a
+// shard writes its part to DIR instead, and its result holds only its own trials.
 PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options);
+
+// What a run of the suite costs (eval --suite paper --plan), measured on this machine: trial 0 of
+// every run timed (a run's trials cost about the same: the same task, estimators and length), times
+// the run's trials, summed per task.
+struct PaperCost {
+  struct Task {
+    std::string name;
+    int trials = 0, mine = 0;  // in the suite, in this shard
+    double cpu_seconds = 0, mine_cpu_seconds = 0;
+  };
+  std::vector<Task> tasks;
+  int runs = 0, trials_per_cell = 0;
+  double cpu_seconds() const;       // the whole suite's, on one thread
+  double mine_cpu_seconds() const;  // this shard's
+};
+PaperCost measure_paper_cost(const PaperSuiteOptions& options);
+
+// Writes at out what the unsharded suite writes, from the parts' trials (read_parts checked that
+// they make one run). The plan is made again here and must match the parts' (the same weights,
+// configs and source revision); otherwise PartError names what differs.
+PaperSuiteResult merge_paper_parts(const Parts& parts, const std::filesystem::path& out,
+                                   const std::filesystem::path& root);
 
 }  // namespace set

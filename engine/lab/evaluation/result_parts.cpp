@@ -4,7 +4,6 @@
 #include <fstream>
 #include <map>
 
-#include "common/json_text.h"
 #include "common/output_path.h"
 #include "common/provenance.h"
 #include "common/text.h"
@@ -13,27 +12,6 @@
 namespace set {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-constexpr const char* kPartFormat = "set-inspector results part 1";
-
-nlohmann::json read_part(const fs::path& part) {
-  std::ifstream in(part);
-  if (!in) throw PartError(part.string() + ": cannot read the part");
-  nlohmann::json j;
-  try {
-    j = parse_json(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw PartError(part.string() + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != kPartFormat || !j.contains("manifest") ||
-      !j["manifest"].is_object() || !j["manifest"].contains("shard"))
-    throw PartError(part.string() + ": not a part (written by eval --scenario ... --shard I/N --json PART.json)");
-  return j["manifest"];
-}
-
-}  // namespace
 
 fs::path trials_log_beside(fs::path results) { return results.replace_extension(".trials.jsonl"); }
 
@@ -49,59 +27,26 @@ void write_results(const fs::path& out, const nlohmann::json& results, const std
   write_trials_jsonl(trials_log_beside(out), logs);
 }
 
-nlohmann::json scenario_part_manifest(const ScenarioRunSpec& spec, const std::string& scenario, const fs::path& root) {
+void write_scenario_part(const fs::path& out, const ScenarioRunSpec& spec, const std::string& scenario,
+                         const fs::path& root, const std::vector<TrialLog>& logs) {
   const std::string text = spec.scenario.dump();
-  const GitRevision revision = git_revision(root);
-  return {{"command", "eval --scenario"},
-          {"scenario", scenario},
-          {"scenario_hash", fnv1a_hex(fnv1a(text.data(), text.size()))},
-          {"task", spec.task},
-          {"seed", spec.seed},
-          {"trials", spec.trials},
-          {"estimators", spec.estimators},
-          {"teacher_forced", spec.teacher_forced},
-          {"commit", revision.commit},
-          {"dirty", revision.dirty},
-          {"shard", {{"index", spec.shard.index}, {"count", spec.shard.count}}}};
+  const nlohmann::json manifest = {{"command", "eval --scenario"},
+                                   {"scenario", scenario},
+                                   {"scenario_hash", fnv1a_hex(fnv1a(text.data(), text.size()))},
+                                   {"task", spec.task},
+                                   {"seed", spec.seed},
+                                   {"trials", spec.trials},
+                                   {"estimators", spec.estimators},
+                                   {"teacher_forced", spec.teacher_forced}};
+  write_part_manifest(out, manifest, spec.shard, root);
+  write_trials_jsonl(trials_log_beside(out), logs);
 }
 
-void write_part(const fs::path& out, const nlohmann::json& manifest, const std::vector<TrialLog>& logs) {
-  write_results(out, {{"format", kPartFormat}, {"manifest", manifest}}, logs);
-}
-
-void merge_scenario_parts(const std::vector<fs::path>& parts, const fs::path& out, const fs::path& root) {
-  if (parts.empty()) throw PartError("no parts to merge");
+void merge_scenario_parts(const Parts& parts, const fs::path& out, const fs::path& root) {
   check_results_output(out);
-  nlohmann::json common;
-  std::map<int, fs::path> by_index;
-  int count = 0;
-  for (const auto& part : parts) {
-    nlohmann::json manifest = read_part(part);
-    const nlohmann::json shard = manifest["shard"];
-    manifest.erase("shard");
-    if (common.is_null()) {
-      common = manifest;
-      count = shard.value("count", 0);
-    } else if (manifest != common || shard.value("count", 0) != count) {
-      std::string key = "shard count";
-      for (auto it = common.begin(); it != common.end(); ++it)
-        if (!manifest.contains(it.key()) || manifest[it.key()] != it.value()) key = it.key();
-      throw PartError(part.string() + ": from another run than " + parts[0].string() + " (its " + key + " differs)");
-    }
-    const int index = shard.value("index", -1);
-    if (index < 0 || index >= count) throw PartError(part.string() + ": shard index out of range");
-    if (by_index.count(index))
-      throw PartError(part.string() + ": shard " + std::to_string(index) + "/" + std::to_string(count) +
-                      " is there twice (also " + by_index[index].string() + ")");
-    by_index[index] = part;
-  }
-  std::vector<std::string> missing;
-  for (int i = 0; i < count; ++i)
-    if (!by_index.count(i)) missing.push_back(std::to_string(i) + "/" + std::to_string(count));
-  if (!missing.empty()) throw PartError("shards missing: " + join(missing) + " (of " + parts[0].string() + "'s run)");
-
+  const nlohmann::json& common = parts.manifest;
   std::vector<TrialLog> logs;
-  for (const auto& [index, part] : by_index) {
+  for (const auto& part : parts.paths) {
     const auto shard_logs = read_trials_jsonl(trials_log_beside(part));
     logs.insert(logs.end(), shard_logs.begin(), shard_logs.end());
   }

@@ -1,21 +1,16 @@
 #pragma once
-// Sharded evaluations: each shard (eval --scenario ... --shard I/N --json PART.json) writes a part
-// (a manifest and its trials' logs beside it); merge checks that the parts belong together and
-// writes what the unsharded command would have written, byte for byte.
+// eval --scenario's results.json and its trial log, and its shards: each shard (eval --scenario ...
+// --shard I/N --json PART.json) writes a part (a manifest and its trials' logs beside it), which
+// merge joins into what the unsharded command would have written, byte for byte.
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <vector>
 
+#include "common/shard_parts.h"
 #include "engine/lab/evaluation/scenario_run.h"
 #include "engine/lab/evaluation/trial_log.h"
 
 namespace set {
-
-// A part that does not belong with the others, or a part missing: the message names the file.
-struct PartError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // results.json's per-trial logs: results.trials.jsonl beside it.
 std::filesystem::path trials_log_beside(std::filesystem::path results);
@@ -25,17 +20,13 @@ void check_results_output(const std::filesystem::path& out);
 // that cannot be written.
 void write_results(const std::filesystem::path& out, const nlohmann::json& results, const std::vector<TrialLog>& logs);
 
-// What a shard of eval --scenario ran: the command's arguments, the scenario's content hash, the
-// source revision, and the shard. Two parts belong together when all but the shard agree.
-nlohmann::json scenario_part_manifest(const ScenarioRunSpec& spec, const std::string& scenario,
-                                      const std::filesystem::path& root);
-void write_part(const std::filesystem::path& out, const nlohmann::json& manifest, const std::vector<TrialLog>& logs);
+// Writes a shard of eval --scenario as PART.json (its manifest: the command's arguments, the
+// scenario's content hash, the source revision and the shard) and PART.trials.jsonl (its trials).
+void write_scenario_part(const std::filesystem::path& out, const ScenarioRunSpec& spec, const std::string& scenario,
+                         const std::filesystem::path& root, const std::vector<TrialLog>& logs);
 
-// Reads the parts (each PART.json and PART.trials.jsonl), checks that they come from one command
-// (everything but the shard equal), that every shard 0..N-1 is there exactly once, and writes at
-// out the unsharded command's results.json and trial log. Throws PartError naming the foreign,
-// doubled or missing part.
-void merge_scenario_parts(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& out,
-                          const std::filesystem::path& root);
+// Writes at out, from the parts' trials (read_parts checked that they make one run), the unsharded
+// command's results.json and trial log. Throws PartError when the trial logs do not make the run.
+void merge_scenario_parts(const Parts& parts, const std::filesystem::path& out, const std::filesystem::path& root);
 
 }  // namespace set
