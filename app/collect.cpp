@@ -8,6 +8,7 @@
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
+#include "engine/lab/collect/collect_parts.h"
 #include "engine/lab/collect/collector.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/robot/tasks.h"
@@ -57,6 +58,36 @@ int run_collect(const cli::Args& args) {
     check_output_folder(args.str("out"));  // a bad --out fails here, before any work
   } catch (const OutputPathError& e) {
     throw cli::UsageError(std::string("--out: ") + e.what());
+  }
+  if (args.has("shard")) {
+    try {
+      options.shard = parse_shard(args.str("shard"));
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError(std::string("--shard: ") + e.what());
+    }
+    if (args.on("force")) throw cli::UsageError("--force has no effect with --shard (a part is never replaced)");
+    if (std::filesystem::exists(args.str("out")))
+      throw cli::UsageError("--out: " + args.str("out") + " exists already (a part is never replaced)");
+  }
+  if (args.on("check")) {
+    std::cout << "collect --check: " << options.episodes << " episodes";
+    if (!options.shard.whole()) {
+      int mine = 0;
+      for (int i = 0; i < options.episodes; ++i) mine += options.shard.has(i);
+      std::cout << "; shard " << options.shard.text() << ": " << mine;
+    }
+    std::cout << ". The flags, configs, weights and output are fine.\n";
+    return 0;
+  }
+  if (!options.shard.whole()) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto recordings = record_episodes(setup, options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_collect_part(args.str("out"), options, recordings, seconds, root);
+    std::printf("wrote part %s of collect: %zu episode%s to %s in %s; join the parts with set-inspector merge\n",
+                options.shard.text().c_str(), recordings.size(), recordings.size() == 1 ? "" : "s",
+                args.str("out").c_str(), format_duration(seconds).c_str());
+    return 0;
   }
   DatasetWriter writer(args.str("out"), args.on("force"));
 
@@ -109,6 +140,11 @@ cli::Command collect_command() {
                "or locomotion (walking from the first tick); default: configs/collect.json",
                ""},
               {"force", "", "replace DIR if it exists", ""},
+              {"shard", "I/N",
+               "record only episodes i with i mod N = I (each with its unsharded seed) and write them as a part to "
+               "--out DIR; set-inspector merge joins the parts into the unsharded dataset",
+               ""},
+              {"check", "", "check the flags, configs, weights and output, print the episode count, and stop", ""},
               cli::quiet_flag(),
           },
           run_collect};

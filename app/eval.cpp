@@ -94,6 +94,12 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   }
   int mine = 0;
   for (int i = 0; i < spec.trials; ++i) mine += spec.shard.has(i);
+  if (args.on("check")) {
+    std::cout << "eval --scenario --check: " << spec.trials << " trials x " << spec.estimators.size() << " drivers";
+    if (!spec.shard.whole()) std::cout << "; shard " << spec.shard.text() << ": " << mine << " x " << spec.estimators.size();
+    std::cout << ". The flags, scenario, weights and output are fine.\n";
+    return 0;
+  }
   if (args.on("plan")) {  // one trial of the first driver timed: every driver scores the same estimators
     spec.driver = spec.estimators[0];
     const Scenario first = trial_scenarios(spec)[0];
@@ -155,9 +161,16 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   return 0;
 }
 
-void print_paper_cost(const PaperCost& cost, const PaperSuiteOptions& options) {
+void print_paper_cost(const PaperCost& cost, const PaperSuiteOptions& options, bool timed) {
   int trials = 0, mine = 0;
   for (const auto& t : cost.tasks) trials += t.trials, mine += t.mine;
+  if (!timed) {
+    std::cout << "eval --suite paper --check: N = " << cost.trials_per_cell << " trials per cell, " << cost.runs
+              << " runs, " << trials << " trials";
+    if (!options.shard.whole()) std::cout << "; shard " << options.shard.text() << ": " << mine << " trials";
+    std::cout << ". The flags, configs, weights and output are fine.\n";
+    return;
+  }
   std::cout << "eval --suite paper --plan: N = " << cost.trials_per_cell << " trials per cell, " << cost.runs
             << " runs, " << trials << " trials; trial 0 of each run timed here:\n\n"
             << "| task | trials | s per trial | CPU-hours |\n| --- | --- | --- | --- |\n";
@@ -192,8 +205,8 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const OutputPathError& e) {
     throw cli::UsageError(std::string("--out: ") + e.what());
   }
-  if (args.on("plan")) {
-    print_paper_cost(measure_paper_cost(options), options);
+  if (args.on("plan") || args.on("check")) {
+    print_paper_cost(measure_paper_cost(options, args.on("plan")), options, args.on("plan"));
     return 0;
   }
   PaperSuiteResult r = run_paper_suite(options);
@@ -216,6 +229,7 @@ namespace {
 int run_eval(const cli::Args& args) {
   const std::filesystem::path root = default_root();
   if (args.has("scenario") && args.has("suite")) throw cli::UsageError("give --suite or --scenario, not both");
+  if (args.on("plan") && args.on("check")) throw cli::UsageError("give --plan or --check, not both");
   if (args.has("scenario")) {
     args.refuse_given({"skills", "out"}, "with --scenario");
     if (!args.has("trials")) throw cli::UsageError("--scenario needs --trials N");
@@ -231,7 +245,7 @@ int run_eval(const cli::Args& args) {
   }
   args.refuse_given({"json", "teacher-forced"}, "with --suite " + suite + " (they are for --scenario)");
   args.refuse_given({"out"}, "with --suite " + suite + " (it is for --suite paper)");
-  args.refuse_given({"shard", "plan"}, "with --suite " + suite + " (for --suite paper and --scenario)");
+  args.refuse_given({"shard", "plan", "check"}, "with --suite " + suite + " (for --suite paper and --scenario)");
   if (suite == "locomotion") args.refuse_given({"skills"}, "with --suite locomotion");
   LocomotionSuiteOptions options;
   options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 100;
@@ -315,8 +329,11 @@ cli::Command eval_command() {
            "output",
            ""},
           {"plan", "",
-           "--suite paper, --scenario: print what the run (or the shard) costs, from one trial per task timed here, "
+           "--suite paper, --scenario: print what the run (or the shard) costs, from trial 0 of each run timed here, "
            "and stop",
+           ""},
+          {"check", "",
+           "--suite paper, --scenario: check the flags, configs, weights and output, print the trial counts, and stop",
            ""},
           cli::quiet_flag(),
       },

@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "common/output_path.h"
 #include "common/paths.h"
+#include "engine/lab/collect/collect_parts.h"
 #include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/result_parts.h"
 
@@ -28,6 +29,12 @@ int run_merge(const cli::Args& args) {
     } else if (command == "eval --suite paper") {
       merge_paper_parts(parts, out, default_root());
       wrote = (out / "report.md").string() + ", results.json, trials.jsonl and the figures";
+    } else if (command == "collect") {
+      const CollectOptions options = collect_options_of(parts, default_root());
+      DatasetWriter writer(out, false);
+      const CollectSetup setup = load_collect_setup(default_root());
+      writer.commit(assemble_collection(setup, options, read_collect_parts(parts, options)));
+      wrote = out.string() + " (the dataset)";
     } else {
       throw cli::UsageError(paths[0].string() + ": a part of '" + command + "', which merge does not know");
     }
@@ -48,6 +55,7 @@ cli::Command merge_command() {
           "Join the parts that shards (--shard I/N) wrote into exactly what the unsharded command writes:\n"
           "  eval --scenario ... --json PART.json (with PART.trials.jsonl)  ->  --out FILE (results.json)\n"
           "  eval --suite paper --out PARTDIR                               ->  --out DIR (the report)\n"
+          "  collect ... --out PARTDIR                                      ->  --out DIR (the dataset)\n"
           "The parts must come from one command (the same arguments, configs, weights and source revision)\n"
           "and hold every shard 0..N-1 once; otherwise the foreign, doubled or missing part is named. Only\n"
           "the lines that state wall time or the shard layout differ from the unsharded run.\n"

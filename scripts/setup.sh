@@ -16,6 +16,8 @@ PACKAGES=(
   python3-torch
   chromium
 )
+# scripts/test.sh adds the test-only packages (TEST_PACKAGES: the Slurm cluster its e2e test starts).
+PACKAGES+=(${TEST_PACKAGES[@]+"${TEST_PACKAGES[@]}"})
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"

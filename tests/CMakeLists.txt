@@ -96,6 +96,12 @@ add_test(NAME Web.BrowserEndToEnd
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/browser-e2e)
 set_tests_properties(Web.BrowserEndToEnd PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS e2e)
+# The paper suite as 4 shards and a merge job on a real Slurm cluster (munged, slurmctld, slurmd
+# started by the test for this host), compared with a local run of the same suite.
+add_test(NAME Lab.SlurmEndToEnd
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab/slurm_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/slurm-e2e)
+set_tests_properties(Lab.SlurmEndToEnd PROPERTIES TIMEOUT 900 LABELS e2e COST 50)
 # Load: 8 viewers (MJPEG + SSE) and 100 commands/s for SET_LOAD_SECONDS (default 60) s.
 add_executable(test_serve_load web/load/serve_load_test.cpp)
 target_link_libraries(test_serve_load PRIVATE set_web)

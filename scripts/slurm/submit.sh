@@ -5,7 +5,12 @@
 # every node sees.
 #
 #   scripts/slurm/submit.sh --shards 64 --out report [--partition P] [--cpus-per-task 1] \
-#       [--time 02:00:00] [--binary build/bin/set-inspector] [--wait] -- eval --suite paper --trials 2048
+#       [--time 02:00:00] [--binary build/bin/set-inspector] [--plan] [--wait] \
+#       -- eval --suite paper --trials 2048
+#
+# Before submitting, the command's own --check refuses bad flags, configs, weights or outputs;
+# --plan prints what each shard costs instead (it times one trial of each run here). --wait returns
+# when the merge job ends, with its exit status.
 #
 # The command after -- is eval --suite paper, eval --scenario or collect, without --shard, --out,
 # --json or --threads: this script gives each shard its own part and as many threads as CPUs.
@@ -14,7 +19,7 @@ set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(cd "$HERE/../.." && pwd)"
 usage() {
-  sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 fail() {
@@ -22,7 +27,7 @@ fail() {
   exit 2
 }
 
-SHARDS="" OUT="" PARTITION="" CPUS=1 TIME="01:00:00" BINARY="$ROOT/build/bin/set-inspector" WAIT=""
+SHARDS="" OUT="" PARTITION="" CPUS=1 TIME="01:00:00" BINARY="$ROOT/build/bin/set-inspector" WAIT="" CHECK="--check"
 while [ $# -gt 0 ]; do
   case "$1" in
     --shards) SHARDS="${2:-}"; shift 2 ;;
@@ -32,6 +37,7 @@ while [ $# -gt 0 ]; do
     --time) TIME="${2:-}"; shift 2 ;;
     --binary) BINARY="${2:-}"; shift 2 ;;
     --wait) WAIT="--wait"; shift ;;
+    --plan) CHECK="--plan"; shift ;;
     -h|--help) usage ;;
     --) shift; break ;;
     *) fail "unknown flag '$1' (see --help)" ;;
@@ -48,7 +54,7 @@ command -v sbatch >/dev/null || fail "sbatch not found: run this on a Slurm subm
 PART_FLAG="--out" PART_SUFFIX=""
 for arg in "$@"; do
   case "$arg" in
-    --shard|--out|--json|--threads) fail "leave $arg out of the command: each shard gets its own" ;;
+    --shard|--out|--json|--threads|--plan|--check) fail "leave $arg out of the command: each shard gets its own" ;;
     --scenario) PART_FLAG="--json" PART_SUFFIX=".json" ;;
   esac
 done
@@ -63,10 +69,9 @@ PARTS="$OUT.parts"
 [ -d "$(dirname "$OUT")" ] || fail "--out: $(dirname "$OUT") does not exist"
 [ ! -e "$OUT" ] || fail "--out: $OUT exists already"
 [ ! -e "$PARTS" ] || fail "$PARTS exists already (the parts of an earlier submission?)"
-# The command is checked by its own parser with shard 0's arguments, and --plan prints what the
-# run costs, without running it.
+# The command checks itself with shard 0's arguments (or times its trials: --plan), running nothing.
 mkdir "$PARTS"
-if ! "$BINARY" "$@" --shard "0/$SHARDS" --threads "$CPUS" "$PART_FLAG" "$PARTS/part-0$PART_SUFFIX" --plan; then
+if ! "$BINARY" "$@" --shard "0/$SHARDS" --threads "$CPUS" "$PART_FLAG" "$PARTS/part-0$PART_SUFFIX" "$CHECK"; then
   rmdir "$PARTS"
   fail "the command was refused (above); nothing submitted"
 fi

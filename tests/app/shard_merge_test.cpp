@@ -89,5 +89,43 @@ TEST_F(ShardMerge, BadShardFlagsAreRefused) {
   EXPECT_EQ(run("merge", {"--out", part(9)}), "give the parts to merge (PART ...)");
 }
 
+// collect: four shards merged are the unsharded dataset, file for file; a driver's estimate too.
+TEST_F(ShardMerge, FourMergedCollectShardsAreTheUnshardedDataset) {
+  const auto collect_args = [&](const fs::path& out, const std::string& shard = "", const std::string& seed = "5") {
+    std::vector<std::string> a = {"--task", "walk", "--episodes", "7", "--seconds", "2", "--seed", seed,
+                                  "--driver", "kf", "--quiet", "--out", out.string()};
+    if (!shard.empty()) a.insert(a.end(), {"--shard", shard});
+    return a;
+  };
+  const fs::path whole = dir_.path / "whole", merged = dir_.path / "merged";
+  ASSERT_EQ(run("collect", collect_args(whole)), "ok");
+  std::vector<std::string> merge_args = {"--out", merged.string()};
+  for (int i = 3; i >= 0; --i) {
+    const fs::path p = dir_.path / ("cpart-" + std::to_string(i));
+    ASSERT_EQ(run("collect", collect_args(p, std::to_string(i) + "/4")), "ok");
+    merge_args.push_back(p.string());
+  }
+  ASSERT_EQ(run("merge", merge_args), "ok");
+  int files = 0;
+  for (const auto& f : fs::directory_iterator(whole)) {
+    EXPECT_EQ(test::read_bytes(merged / f.path().filename()), test::read_bytes(f.path())) << f.path().filename();
+    ++files;
+  }
+  EXPECT_GE(files, 11) << "obs, priv, episode_start, meta.json, estimate and the extras";
+  EXPECT_NE(test::read_bytes(whole / "meta.json").find("\"estimator_faults\""), std::string::npos);
+
+  // A foreign part, and a part whose files do not agree, are refused naming them.
+  const auto cpart = [&](int i) { return (dir_.path / ("cpart-" + std::to_string(i))).string(); };
+  const fs::path foreign = dir_.path / "cforeign";
+  ASSERT_EQ(run("collect", collect_args(foreign, "3/4", "6")), "ok");
+  const std::string out = (dir_.path / "merged2").string();
+  EXPECT_EQ(run("merge", {"--out", out, cpart(0), cpart(1), cpart(2), foreign.string()}),
+            foreign.string() + ": from another run than " + cpart(0) + " (its seed differs)");
+  std::ofstream(fs::path(cpart(2)) / "episodes.json") << R"([{"index": 2}])";
+  const std::string broken = run("merge", {"--out", out, cpart(0), cpart(1), cpart(2), cpart(3)});
+  EXPECT_EQ(broken.find(cpart(2) + ": episodes.json: "), 0u) << broken;
+  EXPECT_FALSE(fs::exists(dir_.path / "merged2"));
+}
+
 }  // namespace
 }  // namespace set::cli

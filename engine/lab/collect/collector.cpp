@@ -260,22 +260,35 @@ void validate_collect_options(const CollectOptions& o, const SkillAvailable& ava
     throw std::invalid_argument("command hold range must be positive and increasing");
 }
 
-Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook, std::string* note) {
+std::vector<EpisodeRecording> record_episodes(const CollectSetup& setup, const CollectOptions& options,
+                                              const EpisodeHook& hook, std::string* note) {
   const SkillAvailable available = policy_skills(setup.policy);
   validate_collect_options(options, available);
   const TaskSelection selection = select_tasks(options.task, available);
   if (note) *note = selection.note;
+  std::vector<int> mine;
+  for (int i = 0; i < options.episodes; ++i)
+    if (options.shard.has(i)) mine.push_back(i);
+  std::vector<EpisodeRecording> recordings(mine.size());
+  ProgressBar bar(options.progress, "collect " + options.task, static_cast<long>(mine.size()));
+  parallel_for(static_cast<int>(mine.size()), options.threads, [&](int j) {
+    const int i = mine[j];
+    const std::string& task = selection.tasks[i % selection.tasks.size()];
+    recordings[j] = record_episode(setup, options, task, collect_episode_seed(options.task, options.seed, i), hook);
+    recordings[j].index = i;
+    bar.advance(1, recordings[j].fell ? "(a fall)" : "");
+  });
+  return recordings;
+}
 
-  std::vector<EpisodeRecording> recordings(options.episodes);
-  {
-    ProgressBar bar(options.progress, "collect " + options.task, options.episodes);
-    parallel_for(options.episodes, options.threads, [&](int i) {
-      const std::string& task = selection.tasks[i % selection.tasks.size()];
-      recordings[i] = record_episode(setup, options, task, collect_episode_seed(options.task, options.seed, i), hook);
-      bar.advance(1, recordings[i].fell ? "(a fall)" : "");
-    });
-  }
+Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook, std::string* note) {
+  if (!options.shard.whole()) throw std::invalid_argument("collect: a shard is recorded with record_episodes");
+  return assemble_collection(setup, options, record_episodes(setup, options, hook, note));
+}
 
+Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
+                               const std::vector<EpisodeRecording>& recordings) {
+  const TaskSelection selection = select_tasks(options.task, policy_skills(setup.policy));
   Collection c;
   Dataset& d = c.dataset;
   CollectSummary& s = c.summary;

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/shard.h"
 #include "engine/lab/collect/collect_config.h"
 #include "engine/lab/collect/offline_eval.h"
 #include "engine/robot/tasks.h"
@@ -39,6 +40,8 @@ struct CollectOptions {
   // estimators never saw a stand-up). collect_options() sets it from configs/collect.json; --start.
   bool stand_up = true;
   CollectConfig design;  // the segments, pushes and skill segments (configs/collect.json)
+  // --shard I/N: record_episodes records only episodes i with i mod N = I (each with its seed).
+  Shard shard;
 };
 
 // The options of configs/collect.json under root: its design, and its defaults for seconds and
@@ -47,6 +50,7 @@ CollectOptions collect_options(const std::filesystem::path& root);
 
 // One episode's rows and what happened in it.
 struct EpisodeRecording {
+  int index = 0;  // in the collection
   std::string task;
   uint64_t seed = 0;
   int64_t rows = 0;
@@ -119,6 +123,12 @@ void validate_collect_options(const CollectOptions& options, const SkillAvailabl
 // Runs every episode and concatenates them; `note` receives what "all" leaves out.
 Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook = nullptr,
                    std::string* note = nullptr);
+// The two halves of collect: the episodes of options.shard, recorded in index order; and the
+// collection made from every episode's recording, in index order.
+std::vector<EpisodeRecording> record_episodes(const CollectSetup& setup, const CollectOptions& options,
+                                              const EpisodeHook& hook = nullptr, std::string* note = nullptr);
+Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
+                               const std::vector<EpisodeRecording>& recordings);
 
 // Writes out/ as DESIGN.md's dataset plus the extra arrays (time, command, state, contacts, imu,
 // stance_phase, and estimate when a learned estimator drove). Everything goes to "<out>.tmp" first and is renamed

@@ -221,7 +221,7 @@ double PaperCost::mine_cpu_seconds() const {
   return total;
 }
 
-PaperCost measure_paper_cost(const PaperSuiteOptions& options) {
+PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed) {
   PaperSuiteResult result;
   const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
   PaperCost cost;
@@ -230,8 +230,8 @@ PaperCost measure_paper_cost(const PaperSuiteOptions& options) {
   // Trial 0 of every run, timed one at a time on each thread (the first trial of the process loads
   // what every later one reuses, so it runs once untimed).
   std::vector<double> seconds(suite.scripts.size());
-  if (!suite.scripts.empty()) run_scenario_trial(suite.spec(0), suite.scripts[0][0], 0);
-  {
+  if (timed && !suite.scripts.empty()) run_scenario_trial(suite.spec(0), suite.scripts[0][0], 0);
+  if (timed) {
     ProgressBar bar(options.progress, "timing one trial per run", static_cast<long>(seconds.size()));
     parallel_for(static_cast<int>(seconds.size()), options.threads, [&](int r) {
       const auto start = std::chrono::steady_clock::now();

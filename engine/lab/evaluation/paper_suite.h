@@ -61,7 +61,8 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options);
 
 // What a run of the suite costs (eval --suite paper --plan), measured on this machine: trial 0 of
 // every run timed (a run's trials cost about the same: the same task, estimators and length), times
-// the run's trials, summed per task.
+// the run's trials, summed per task. Untimed (eval --suite paper --check): the counts only, the
+// plan made and its weights loaded.
 struct PaperCost {
   struct Task {
     std::string name;
@@ -73,7 +74,7 @@ struct PaperCost {
   double cpu_seconds() const;       // the whole suite's, on one thread
   double mine_cpu_seconds() const;  // this shard's
 };
-PaperCost measure_paper_cost(const PaperSuiteOptions& options);
+PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed);
 
 // Writes at out what the unsharded suite writes, from the parts' trials (read_parts checked that
 // they make one run). The plan is made again here and must match the parts' (the same weights,
