@@ -52,6 +52,20 @@ TEST(Bootstrap, AConstantOffsetIsWorseWithAnIntervalThatExcludesZero) {
   }
 }
 
+TEST(Bootstrap, TooFewTrialsGiveNoVerdictHoweverLargeTheDifference) {
+  // One trial resamples to itself: its "interval" is a point. Below min_trials_for_verdict the
+  // verdict is no difference; at it the 3 cm offset is found again.
+  for (int n : {1, 2, 4}) {
+    const PairedDifference d = paired_rmse_difference(trials_of(n, 0.0, 3), trials_of(n, 0.03, 3), {});
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_EQ(d.verdict[k], Verdict::NoDifference) << n << " trials, target " << k;
+      EXPECT_LT(d.difference[k], 0.0) << "the point difference is still reported";
+    }
+  }
+  const PairedDifference five = paired_rmse_difference(trials_of(5, 0.0, 3), trials_of(5, 0.03, 3), {});
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(five.verdict[k], Verdict::Better) << k;
+}
+
 TEST(Bootstrap, TwoDrawsOfTheSameEstimatorDifferAboutOneTimeInTwenty) {
   int different = 0, pairs = 100;
   BootstrapOptions fast;

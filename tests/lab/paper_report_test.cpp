@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/text.h"
 #include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/paper_report.h"
 #include "tests/lab/eval_support.h"
@@ -156,6 +157,8 @@ void StatesNAndWallTimeAndWritesTheRawLogs() {
   EXPECT_EQ(s.results["runs"].size(), planned);
   EXPECT_TRUE(s.results.contains("weights"));
   EXPECT_GT(s.results["wall_seconds"].get<double>(), 0.0);
+  EXPECT_EQ(s.results["threads"], 2);
+  EXPECT_NE(s.report.find("\nWall time: "), std::string::npos) << "on a line of its own";
 }
 
 void TableOneTrackingIsRecomputedFromTheLogs() {
@@ -178,6 +181,23 @@ void TableOneTrackingIsRecomputedFromTheLogs() {
     }
     EXPECT_EQ(cells[3], std::to_string(falls));
     for (int k = 0; k < 3; ++k) expect_printed(cells[4 + k], std::sqrt(sum[k] / ticks));
+    // Against the truth-driven run, trial by trial (the same episodes).
+    const auto tracking = [](const std::vector<const TrialLog*>& of) {
+      std::vector<SquaredErrors> out;
+      for (const auto* l : of) {
+        SquaredErrors e;
+        for (int k = 0; k < 3; ++k) e.sum[k] = l->tracking_sum[k];
+        e.ticks = l->tracking_ticks;
+        out.push_back(e);
+      }
+      return out;
+    };
+    const std::string paired =
+        d.kind == "truth" ? "—"
+                          : verdicts_text(paired_rmse_difference(tracking(logs), tracking(logs_of("walk", "nominal", "truth")),
+                                                                 run_bootstrap(run_seed("walk", "nominal", name))),
+                                          {"vx", "vy", "yaw"});
+    EXPECT_EQ(cells[7], paired) << d.label;
   }
   EXPECT_NE(row(kTable1, {"Implicit"})[4].find("learned policy"), std::string::npos);
 }
@@ -196,6 +216,13 @@ void TableOneEstimationErrorsAreRecomputedFromTheLogs() {
     for (int k = 0; k < 4; ++k) expect_printed(cells[2 + k], shadow.rmse[k]);
     expect_printed(cells[6], loop.rmse[1]);
     expect_printed(cells[7], loop.rmse[2]);
+    const std::string set = resolved("set");
+    EXPECT_EQ(cells[8], d.kind == "set" ? "—"
+                                        : verdicts_text(paired_rmse_difference(per_trial(truth_logs, set, false),
+                                                                               per_trial(truth_logs, name, false),
+                                                                               run_bootstrap(run_seed("walk", "nominal", "truth"))),
+                                                        {"h", "vx", "vy", "vz"}))
+        << d.label;
   }
 }
 
@@ -254,6 +281,21 @@ void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
       }
   }
   EXPECT_GE(rows_checked, 3) << "at least the KF, the MLP and a SET on the running jump";
+  // SET against MLP and KF on each task's trials, paired.
+  for (const auto& task : jump_tasks()) {
+    auto logs = logs_of(task, "nominal", "truth");
+    const std::string set = resolved("set");
+    if (logs.empty() || per_trial(logs, set, false).empty()) continue;
+    std::vector<std::string> against;
+    for (const std::string other : {resolved("mlp"), std::string("kf")})
+      if (!per_trial(logs, other, false).empty())
+        against.push_back("against " + other + ": " +
+                          verdicts_text(paired_rmse_difference(per_trial(logs, set, false), per_trial(logs, other, false),
+                                                               run_bootstrap(run_seed(task, "nominal", "truth"))),
+                                        {"h", "vx", "vy", "vz"}));
+    const std::string line = "- " + task + ": " + join(against, "; ") + "\n";
+    EXPECT_NE(suite().report.find(line), std::string::npos) << line;
+  }
 }
 
 void FigureFourCellsAndCountsAreRecomputedFromTheLogs() {

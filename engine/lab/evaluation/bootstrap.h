@@ -18,6 +18,9 @@ struct BootstrapOptions {
   int resamples = 2000;
   uint64_t seed = 1;     // the same seed and trials give the same intervals
   double level = 0.95;
+  // A paired verdict needs this many trials: below it a percentile bootstrap has too few distinct
+  // resamples to mean anything (one trial gives a point), so the verdict is "no difference".
+  int min_trials_for_verdict = 5;
 };
 
 // Each target's RMSE (sqrt of Σ squared error over Σ ticks of the trials drawn), 95 % interval.

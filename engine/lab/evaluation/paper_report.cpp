@@ -76,6 +76,32 @@ std::string verdict_counts_text(const VerdictCounts& c) {
          std::to_string(c.no_difference) + " of " + std::to_string(c.compared);
 }
 
+std::string verdicts_text(const PairedDifference& d, const std::vector<std::string>& targets) {
+  std::vector<std::string> parts;
+  for (size_t k = 0; k < targets.size() && k < 4; ++k)
+    parts.push_back(targets[k] + " " +
+                    (d.verdict[k] == Verdict::Better  ? "better"
+                     : d.verdict[k] == Verdict::Worse ? "worse"
+                                                      : "no difference"));
+  return join(parts, " · ");
+}
+
+std::vector<SquaredErrors> tracking_per_trial(const std::vector<TrialLog>& logs, const std::string& task,
+                                              const std::string& condition, const std::string& driver) {
+  std::vector<const TrialLog*> mine;
+  for (const auto& l : logs)
+    if (l.task == task && l.condition == condition && l.driver == driver) mine.push_back(&l);
+  std::sort(mine.begin(), mine.end(), [](const TrialLog* a, const TrialLog* b) { return a->index < b->index; });
+  std::vector<SquaredErrors> out;
+  for (const auto* l : mine) {
+    SquaredErrors e;
+    for (int k = 0; k < 3; ++k) e.sum[k] = l->tracking_sum[k];
+    e.ticks = l->tracking_ticks;
+    out.push_back(e);
+  }
+  return out;
+}
+
 std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const TrialRules& rules,
                          const PaperPlan& plan, const CrossTransfer& cross, const std::vector<std::string>& figures) {
   std::ostringstream out;
@@ -101,27 +127,49 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "## Table I: walking (`configs/scenarios/walk.json`, configured noise and randomization)\n\n";
   out << "Tracking error: RMSE of the stride-averaged true body velocity against the command (m/s; yaw rate "
          "rad/s), in Locomotion from 1 s after each command change, with each driver in the loop.\n\n";
-  out << header({"driver", "estimator", "trials", "falls", "tracking vx", "tracking vy", "tracking yaw"});
+  out << "Against Ground-true: each driver's tracking error minus the truth-driven run's, paired over the same "
+         "trials (the same episodes and commands), by the 95 % interval of a bootstrap over whole trials: better "
+         "(lower), worse or no difference.\n\n";
+  out << header({"driver", "estimator", "trials", "falls", "tracking vx", "tracking vy", "tracking yaw",
+                 "vs Ground-true (paired)"});
+  const auto truth_tracking = tracking_per_trial(result.logs, "walk", "nominal", "truth");
   for (const auto& d : paper_drivers()) {
     const std::string name = resolved(plan, d.kind);
-    if (const RunResult* run = find_run(result, "walk", "nominal", name))
+    if (const RunResult* run = find_run(result, "walk", "nominal", name)) {
+      const auto own = tracking_per_trial(result.logs, "walk", "nominal", name);
+      const std::string paired =
+          name == "truth" || own.size() != truth_tracking.size() || truth_tracking.empty()
+              ? "—"
+              : verdicts_text(paired_rmse_difference(own, truth_tracking, run_bootstrap(run->seed)),
+                              {"vx", "vy", "yaw"});
       out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls),
-                  format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2])});
-    else
+                  format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2]),
+                  paired});
+    } else
       out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", ""});
   }
   out << row({"Implicit", "—", "—", "—", "not measurable: needs a learned policy (ours is model-based)", "", ""});
   out << "\nEstimation error: shadow = on the truth-driven trajectories (every estimator sees the same data); "
          "in-loop = the estimator's own driving run.\n\n";
-  out << header({"estimator", "model", "shadow h", "shadow vx", "shadow vy", "shadow vz", "in-loop vx", "in-loop vy"});
+  out << "SET against each other estimator: the paired difference of their shadow RMSE over the same trials.\n\n";
+  out << header({"estimator", "model", "shadow h", "shadow vx", "shadow vy", "shadow vz", "in-loop vx", "in-loop vy",
+                 "SET against it (shadow, paired)"});
   const RunResult* walk_truth = find_run(result, "walk", "nominal", "truth");
+  const std::string set_name = resolved(plan, "set");
   for (const auto& d : paper_drivers()) {
     if (d.kind == "truth" || d.kind == "none") continue;
     const std::string name = resolved(plan, d.kind);
     const RunResult* own = find_run(result, "walk", "nominal", name);
     if (walk_truth && walk_truth->shadow_rmse.count(name) && own) {
       auto t = targets_of(walk_truth->shadow_rmse.at(name));
-      out << row({d.label, name, t[0], t[1], t[2], t[3], format_v(own->rmse[1]), format_v(own->rmse[2])});
+      const std::string paired =
+          d.kind == "set" || !walk_truth->shadow_per_trial.count(set_name)
+              ? "—"
+              : verdicts_text(paired_rmse_difference(walk_truth->shadow_per_trial.at(set_name),
+                                                     walk_truth->shadow_per_trial.at(name),
+                                                     run_bootstrap(walk_truth->seed)),
+                              {"h", "vx", "vy", "vz"});
+      out << row({d.label, name, t[0], t[1], t[2], t[3], format_v(own->rmse[1]), format_v(own->rmse[2]), paired});
     } else {
       out << row({d.label, name, plan.why_missing(d.kind).empty() ? "not run" : plan.why_missing(d.kind)});
     }
@@ -167,6 +215,22 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                     std::to_string(run->window_ticks.at(key)), s[0], s[1], s[2], s[3]});
       }
   }
+  out << "\nSET (`" << set_name
+      << "`) against MLP and KF, shadow over whole episodes, paired over the same trials (95 % bootstrap interval "
+         "of the RMSE difference):\n\n";
+  for (const auto& task : jump_tasks()) {
+    const RunResult* run = find_run(result, task, "nominal", "truth");
+    if (!run || !run->shadow_per_trial.count(set_name)) continue;
+    std::vector<std::string> against;
+    for (const auto& other : {resolved(plan, "mlp"), std::string("kf")})
+      if (run->shadow_per_trial.count(other))
+        against.push_back(
+            "against " + other + ": " +
+            verdicts_text(paired_rmse_difference(run->shadow_per_trial.at(set_name), run->shadow_per_trial.at(other),
+                                                 run_bootstrap(run->seed)),
+                          {"h", "vx", "vy", "vz"}));
+    out << "- " << task << ": " << join(against, "; ") << "\n";
+  }
 
   // Fig. 4.
   out << "\n## Fig. 4: cross-transfer (shadow RMSE, truth driving)\n\n";
@@ -174,7 +238,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
          "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra "
          "row.\n\n";
   out << "SET against MLP per target: the 95 % interval of their paired RMSE difference over the same trials "
-         "(bootstrap over whole trials) says better, worse or no difference.\n\n";
+         "(bootstrap over whole trials) says better, worse or no difference (with fewer than "
+      << BootstrapOptions{}.min_trials_for_verdict << " trials it cannot tell: no difference).\n\n";
   out << header({"trained on", "applied to", "SET h", "SET vx", "SET vy", "SET vz", "MLP h", "MLP vx", "MLP vy",
                  "MLP vz", "SET vs MLP"});
   for (size_t r = 0; r < cross.trained_on.size(); ++r)

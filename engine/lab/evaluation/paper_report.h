@@ -18,5 +18,12 @@ std::string format_h(double metres);
 std::string format_v(double metres_per_second);
 // "better in 14, worse in 3, no difference in 31 of 48".
 std::string verdict_counts_text(const VerdictCounts& counts);
+// Each target's verdict of a paired difference, e.g. "vx worse · vy no difference · yaw worse"
+// (the first targets.size() of the four).
+std::string verdicts_text(const PairedDifference& d, const std::vector<std::string>& targets);
+// Each trial's tracking errors (vx, vy, yaw rate; the fourth target 0) of one run, in trial order:
+// the unit of the paired comparison of two drivers on the same trials.
+std::vector<SquaredErrors> tracking_per_trial(const std::vector<TrialLog>& logs, const std::string& task,
+                                              const std::string& condition, const std::string& driver);
 
 }  // namespace set
