@@ -66,9 +66,10 @@ int run_collect(const cli::Args& args) {
       throw cli::UsageError(std::string("--shard: ") + e.what());
     }
     if (args.on("force")) throw cli::UsageError("--force has no effect with --shard (a part is never replaced)");
-    if (std::filesystem::exists(args.str("out")))
-      throw cli::UsageError("--out: " + args.str("out") + " exists already (a part is never replaced)");
   }
+  if (std::filesystem::exists(args.str("out")) && !args.on("force"))
+    throw cli::UsageError("--out: " + args.str("out") + " exists already (choose another, or --force to replace it" +
+                          (args.has("shard") ? "; a part is never replaced)" : ")"));
   if (args.on("check")) {
     std::cout << "collect --check: " << options.episodes << " episodes";
     if (!options.shard.whole()) {

@@ -32,6 +32,9 @@ std::string rmse_cells(const std::array<double, 4>& r) {
   return text;
 }
 
+// " 1 thread", " 2 threads"
+std::string threads_text(int threads) { return " " + std::to_string(threads) + (threads == 1 ? " thread" : " threads"); }
+
 std::string hours(double seconds) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", seconds / 3600);
@@ -110,8 +113,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     const double all = per_trial * spec.trials * static_cast<double>(spec.estimators.size());
     std::cout << "eval --scenario --plan: " << spec.trials << " trials x " << spec.estimators.size() << " drivers, "
               << format_duration(per_trial) << " per trial timed here on 1 thread: " << hours(all)
-              << " CPU-hours, about " << format_duration(all / threads) << " here with " << threads << " thread"
-              << (threads == 1 ? "" : "s") << ".\n";
+              << " CPU-hours, about " << format_duration(all / threads) << " here with" << threads_text(threads) << ".\n";
     if (!spec.shard.whole())
       std::cout << "Shard " << spec.shard.text() << ": " << mine * spec.estimators.size() << " trials, about "
                 << format_duration(per_trial * mine * static_cast<double>(spec.estimators.size()) / threads)
@@ -181,12 +183,11 @@ void print_paper_cost(const PaperCost& cost, const PaperSuiteOptions& options, b
     std::cout << line;
   }
   std::cout << "\nIn all " << hours(cost.cpu_seconds()) << " CPU-hours: about "
-            << format_duration(cost.cpu_seconds() / options.threads) << " here with " << options.threads
-            << " thread" << (options.threads == 1 ? "" : "s") << ".\n";
+            << format_duration(cost.cpu_seconds() / options.threads) << " here with" << threads_text(options.threads)
+            << ".\n";
   if (!options.shard.whole())
     std::cout << "Shard " << options.shard.text() << ": " << mine << " trials, about "
-              << format_duration(cost.mine_cpu_seconds() / options.threads) << " with " << options.threads
-              << " thread" << (options.threads == 1 ? "" : "s")
+              << format_duration(cost.mine_cpu_seconds() / options.threads) << " with" << threads_text(options.threads)
               << " (each shard about the same); the merge replays one trial per task and draws the figures.\n";
 }
 

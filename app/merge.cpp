@@ -7,6 +7,7 @@
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "engine/lab/collect/collect_parts.h"
+#include "engine/lab/collect/collector.h"
 #include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/result_parts.h"
 
@@ -30,6 +31,7 @@ int run_merge(const cli::Args& args) {
       merge_paper_parts(parts, out, default_root());
       wrote = (out / "report.md").string() + ", results.json, trials.jsonl and the figures";
     } else if (command == "collect") {
+      if (std::filesystem::exists(out)) throw cli::UsageError("--out: " + out.string() + " exists already");
       const CollectOptions options = collect_options_of(parts, default_root());
       DatasetWriter writer(out, false);
       const CollectSetup setup = load_collect_setup(default_root());

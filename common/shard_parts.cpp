@@ -1,5 +1,6 @@
 #include "common/shard_parts.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 
@@ -29,9 +30,10 @@ PartFile read_part(const fs::path& part) {
   } catch (const nlohmann::json::exception& e) {
     throw PartError(part.string() + ": not valid JSON: " + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != kPartFormat || !j.contains("manifest") ||
+  if (!j.is_object() || !j.contains("format") || j["format"] != kPartFormat || !j.contains("manifest") ||
       !j["manifest"].is_object() || !j["manifest"].contains("shard") || !j["manifest"]["shard"].is_object() ||
-      !j["manifest"].contains("command") || !j["manifest"]["command"].is_string())
+      !j["manifest"].contains("command") || !j["manifest"]["command"].is_string() ||
+      (j.contains("layout") && !j["layout"].is_object()))
     throw PartError(part.string() + ": not a part (written by a command given --shard I/N)");
   return {j["manifest"], j.contains("layout") ? j["layout"] : nlohmann::json::object()};
 }
@@ -51,9 +53,12 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
   return "";
 }
 
+// A shard's index or count as written (0..100000, like --shard), or -1.
 int shard_field(const nlohmann::json& shard, const char* key) {
   const auto it = shard.find(key);
-  return it != shard.end() && it->is_number_integer() ? it->get<int>() : -1;
+  if (it == shard.end() || !it->is_number_integer()) return -1;
+  const int64_t value = it->get<int64_t>();
+  return value >= 0 && value <= 100000 ? static_cast<int>(value) : -1;
 }
 
 }  // namespace
@@ -100,6 +105,11 @@ Parts read_parts(const std::vector<fs::path>& paths) {
   std::vector<std::string> missing;
   for (int i = 0; i < count; ++i)
     if (!by_index.count(i)) missing.push_back(std::to_string(i) + "/" + std::to_string(count));
+  if (missing.size() > 8) {
+    const size_t more = missing.size() - 8;
+    missing.resize(8);
+    missing.push_back("and " + std::to_string(more) + " more");
+  }
   if (!missing.empty()) throw PartError("shards missing: " + join(missing) + " (of " + paths[0].string() + "'s run)");
   for (auto& [index, part] : by_index) {
     parts.paths.push_back(part.first);
@@ -108,9 +118,26 @@ Parts read_parts(const std::vector<fs::path>& paths) {
   return parts;
 }
 
+nlohmann::json configs_hash(const fs::path& root) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(root / "configs", ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec)) files.push_back(fs::relative(it->path(), root));
+  std::sort(files.begin(), files.end());
+  uint64_t hash = fnv1a("", 0);
+  for (const auto& f : files) {
+    const std::string name = f.generic_string();
+    hash = fnv1a(name.data(), name.size() + 1, hash);  // the name and its terminating 0
+    hash = hash_file(root / f, hash);
+  }
+  return "fnv1a64:" + fnv1a_hex(hash);
+}
+
 void check_parts_made_here(const Parts& parts, nlohmann::json expected, const fs::path& root) {
   add_revision(expected, root);
-  const std::string key = first_difference(parts.manifest, expected);
+  std::string key;
+  for (auto it = expected.begin(); it != expected.end() && key.empty(); ++it)
+    if (!parts.manifest.contains(it.key()) || parts.manifest[it.key()] != it.value()) key = it.key();
   if (!key.empty())
     throw PartError(parts.paths[0].string() + " and its parts were made from other inputs than this merge has (the manifests differ in '" +
                     key + "': merge where the shards ran, with the same build, configs and weights)");

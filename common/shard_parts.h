@@ -38,9 +38,13 @@ struct Parts {
 // PartError naming the unreadable, foreign, doubled or missing part.
 Parts read_parts(const std::vector<std::filesystem::path>& parts);
 
-// For a merge that makes the run's plan again: checks that the parts' manifest is the one this
-// source tree (root, with its revision) gives, `expected`; otherwise PartError names the first key
-// that differs.
+// Checks that the parts were made from the inputs this source tree (root, with its revision) has:
+// every key of `expected` (and commit, dirty) must have the same value in the parts' manifest;
+// otherwise PartError names the first key that differs.
 void check_parts_made_here(const Parts& parts, nlohmann::json expected, const std::filesystem::path& root);
+
+// One hash of every file under root/configs, names and bytes in name order ("fnv1a64:<hex>"): a
+// manifest's "configs", so that parts made with other configs are told apart.
+nlohmann::json configs_hash(const std::filesystem::path& root);
 
 }  // namespace set

@@ -9,8 +9,8 @@ case "$1" in
     shift 6
     I="${SLURM_ARRAY_TASK_ID:?not inside a Slurm job array}"
     echo "shard $I/$N on $(hostname) with ${SLURM_CPUS_PER_TASK:-1} CPUs: set-inspector $*"
-    exec "$BINARY" "$@" --shard "$I/$N" --threads "${SLURM_CPUS_PER_TASK:-1}" "$PART_FLAG" "$PARTS/part-$I$PART_SUFFIX" \
-      --quiet
+    # The progress bar writes a line per tenth into the job's log.
+    exec "$BINARY" "$@" --shard "$I/$N" --threads "${SLURM_CPUS_PER_TASK:-1}" "$PART_FLAG" "$PARTS/part-$I$PART_SUFFIX"
     ;;
   merge)
     OUT="$2" BINARY="$3"

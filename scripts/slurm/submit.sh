@@ -19,7 +19,7 @@ set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(cd "$HERE/../.." && pwd)"
 usage() {
-  sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 fail() {
@@ -28,14 +28,15 @@ fail() {
 }
 
 SHARDS="" OUT="" PARTITION="" CPUS=1 TIME="01:00:00" BINARY="$ROOT/build/bin/set-inspector" WAIT="" CHECK="--check"
+value() { [ $# -ge 2 ] && [ -n "$2" ] || fail "$1 needs a value (see --help)"; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --shards) SHARDS="${2:-}"; shift 2 ;;
-    --out) OUT="${2:-}"; shift 2 ;;
-    --partition) PARTITION="${2:-}"; shift 2 ;;
-    --cpus-per-task) CPUS="${2:-}"; shift 2 ;;
-    --time) TIME="${2:-}"; shift 2 ;;
-    --binary) BINARY="${2:-}"; shift 2 ;;
+    --shards) value "$@"; SHARDS="$2"; shift 2 ;;
+    --out) value "$@"; OUT="$2"; shift 2 ;;
+    --partition) value "$@"; PARTITION="$2"; shift 2 ;;
+    --cpus-per-task) value "$@"; CPUS="$2"; shift 2 ;;
+    --time) value "$@"; TIME="$2"; shift 2 ;;
+    --binary) value "$@"; BINARY="$2"; shift 2 ;;
     --wait) WAIT="--wait"; shift ;;
     --plan) CHECK="--plan"; shift ;;
     -h|--help) usage ;;
@@ -44,7 +45,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ $# -gt 0 ] || fail "give the command after --, e.g. -- eval --suite paper --trials 2048"
-[[ "$SHARDS" =~ ^[1-9][0-9]*$ ]] && [ "$SHARDS" -le 100000 ] || fail "--shards N: a count in 1..100000"
+# Slurm's default MaxArraySize is 1001; one shard is the command itself, run without this script.
+[[ "$SHARDS" =~ ^[1-9][0-9]*$ ]] && [ "$SHARDS" -ge 2 ] && [ "$SHARDS" -le 1000 ] ||
+  fail "--shards N: a count in 2..1000 (more than Slurm's default array size needs MaxArraySize raised)"
 [[ "$CPUS" =~ ^[1-9][0-9]*$ ]] && [ "$CPUS" -le 64 ] || fail "--cpus-per-task C: a count in 1..64"
 [ -n "$OUT" ] || fail "--out PATH: where the merged output goes"
 [ -x "$BINARY" ] || fail "$BINARY: no set-inspector binary there (build it, or give --binary)"
@@ -54,23 +57,28 @@ command -v sbatch >/dev/null || fail "sbatch not found: run this on a Slurm subm
 PART_FLAG="--out" PART_SUFFIX=""
 for arg in "$@"; do
   case "$arg" in
-    --shard|--out|--json|--threads|--plan|--check) fail "leave $arg out of the command: each shard gets its own" ;;
-    --scenario) PART_FLAG="--json" PART_SUFFIX=".json" ;;
+    --shard|--shard=*|--out|--out=*|--json|--json=*|--threads|--threads=*|--plan|--check)
+      fail "leave ${arg%%=*} out of the command: each shard gets its own" ;;
+    --scenario|--scenario=*) PART_FLAG="--json" PART_SUFFIX=".json" ;;
   esac
 done
 case "$1" in
-  eval|collect) ;;
+  eval) ;;
+  collect) [ "$CHECK" = "--check" ] || fail "--plan is for eval (collect has no --plan)" ;;
   *) fail "'$1' cannot be sharded (eval --suite paper, eval --scenario or collect)" ;;
 esac
 
 # The output and the parts' folder are checked now, not after the array has run.
 OUT="$(realpath -m "$OUT")"
+case "$OUT" in *%*) fail "--out: no % in the path (Slurm expands it in log names)" ;; esac
 PARTS="$OUT.parts"
 [ -d "$(dirname "$OUT")" ] || fail "--out: $(dirname "$OUT") does not exist"
 [ ! -e "$OUT" ] || fail "--out: $OUT exists already"
 [ ! -e "$PARTS" ] || fail "$PARTS exists already (the parts of an earlier submission?)"
 # The command checks itself with shard 0's arguments (or times its trials: --plan), running nothing.
 mkdir "$PARTS"
+# Until the array is in, a failure takes the parts' folder with it, so the same command can be rerun.
+trap 'rmdir "$PARTS" 2>/dev/null' EXIT
 if ! "$BINARY" "$@" --shard "0/$SHARDS" --threads "$CPUS" "$PART_FLAG" "$PARTS/part-0$PART_SUFFIX" "$CHECK"; then
   rmdir "$PARTS"
   fail "the command was refused (above); nothing submitted"
@@ -81,6 +89,7 @@ SBATCH=(sbatch --parsable --cpus-per-task="$CPUS" --time="$TIME")
 ARRAY=$("${SBATCH[@]}" --job-name=set-shards --array="0-$((SHARDS - 1))" --output="$PARTS/slurm-%A_%a.log" \
   "$HERE/job.sh" shard "$SHARDS" "$PARTS" "$PART_FLAG" "$PART_SUFFIX" "$BINARY" "$@")
 ARRAY="${ARRAY%%;*}"
+trap - EXIT
 echo "submitted job array $ARRAY: $SHARDS shards of: set-inspector $*"
 PART_LIST=()
 for ((i = 0; i < SHARDS; i++)); do PART_LIST+=("$PARTS/part-$i$PART_SUFFIX"); done

@@ -72,6 +72,14 @@ TEST_F(ShardMerge, FourMergedShardsAreByteIdenticalToTheUnshardedRun) {
   ASSERT_EQ(run("eval", eval_args(foreign, "3/4", "10")), "ok");
   EXPECT_EQ(run("merge", {"--out", out, part(0), part(1), part(2), foreign}),
             foreign + ": from another run than " + part(0) + " (its seed differs)");
+  // A trial log with a trial of another shard in it is refused naming the log.
+  const std::string log0 = (dir_.path / "part-0.trials.jsonl").string(),
+                    log1 = (dir_.path / "part-1.trials.jsonl").string();
+  const std::string kept = test::read_bytes(log0);
+  std::ofstream(log0, std::ios::app) << test::read_bytes(log1).substr(0, test::read_bytes(log1).find('\n') + 1);
+  const std::string mixed = run("merge", {"--out", out, part(0), part(1), part(2), part(3)});
+  EXPECT_EQ(mixed.find(log0 + ": trial 1 (short, driver truth) is not one of this shard's"), 0u) << mixed;
+  std::ofstream(log0) << kept;
   std::ofstream(dir_.path / "junk.json") << "{}";
   const std::string junk = run("merge", {"--out", out, part(0), (dir_.path / "junk.json").string()});
   EXPECT_NE(junk.find("junk.json: not a part"), std::string::npos) << junk;
@@ -125,6 +133,9 @@ TEST_F(ShardMerge, FourMergedCollectShardsAreTheUnshardedDataset) {
   const std::string broken = run("merge", {"--out", out, cpart(0), cpart(1), cpart(2), cpart(3)});
   EXPECT_EQ(broken.find(cpart(2) + ": episodes.json: "), 0u) << broken;
   EXPECT_FALSE(fs::exists(dir_.path / "merged2"));
+  // --check refuses an existing --out, as the run itself would.
+  EXPECT_EQ(run("collect", collect_args(whole, "", "5")), "--out: " + whole.string() +
+                                                              " exists already (choose another, or --force to replace it)");
 }
 
 }  // namespace

@@ -75,6 +75,22 @@ TEST_F(ShardParts, WhatIsNoPartIsRefusedNamingIt) {
       "bad-index.json",
       R"({"format": "set-inspector results part 1", "manifest": {"command": "x", "shard": {"index": 5, "count": 2}}})");
   EXPECT_EQ(refusal({bad_index}), bad_index.string() + ": shard index out of range");
+  const fs::path huge_count = dir_.write(
+      "huge-count.json",
+      R"({"format": "set-inspector results part 1", "manifest": {"command": "x", "shard": {"index": 0, "count": 2147483647}}})");
+  EXPECT_EQ(refusal({huge_count}), huge_count.string() + ": shard count out of range") << "no list of 2^31 missing shards";
+  const fs::path bad_layout = dir_.write(
+      "bad-layout.json",
+      R"({"format": "set-inspector results part 1", "layout": 3, "manifest": {"command": "x", "shard": {"index": 0, "count": 1}}})");
+  EXPECT_EQ(refusal({bad_layout}), bad_layout.string() + ": not a part (written by a command given --shard I/N)");
+  const fs::path number_format = dir_.write("number-format.json", R"({"format": 1, "manifest": {}})");
+  EXPECT_EQ(refusal({number_format}), number_format.string() + ": not a part (written by a command given --shard I/N)");
+}
+
+TEST_F(ShardParts, ManyMissingShardsAreListedInShort) {
+  const fs::path a = part(0, 20);
+  EXPECT_EQ(refusal({a}), "shards missing: 1/20, 2/20, 3/20, 4/20, 5/20, 6/20, 7/20, 8/20, and 11 more (of " +
+                              a.string() + "'s run)");
 }
 
 TEST_F(ShardParts, AMergeThatPlansAgainRefusesPartsMadeFromOtherInputs) {

@@ -10,6 +10,7 @@
 # Fails (never skips) when a daemon cannot start, printing its log: scripts/test.sh installs munge,
 # slurmctld, slurmd and slurm-client. Leaves OUT_DIR/local, OUT_DIR/merged(.parts) and the logs.
 set -uo pipefail
+umask 022  # munged refuses group- or world-writable folders
 
 BIN="${1:?usage: slurm_e2e.sh SET_INSPECTOR SOURCE_ROOT OUT_DIR}"
 ROOT="${2:?usage: slurm_e2e.sh SET_INSPECTOR SOURCE_ROOT OUT_DIR}"
@@ -32,6 +33,7 @@ fail() {
 
 stop_daemons() {
   [ -n "$CLUSTER" ] || return 0
+  scancel --user="$(id -un)" 2>/dev/null  # nothing outlives the test, not even a job still running
   local pids=()
   for name in slurmd slurmctld munged; do
     local file="$CLUSTER/run/$name.pid"
@@ -73,7 +75,9 @@ import socket
 s = [socket.socket() for _ in range(2)]
 for x in s: x.bind(("127.0.0.1", 0))
 print(*[x.getsockname()[1] for x in s])') || fail "no free ports"
-HOST="$(hostname -s)"
+HOST="$(hostname -s 2>/dev/null || uname -n)"
+HOST="${HOST%%.*}"
+[ -n "$HOST" ] || fail "this machine has no host name (hostname -s and uname -n are empty)"
 USER_NAME="$(id -un)"
 export SLURM_CONF="$CLUSTER/slurm.conf"
 cat >"$SLURM_CONF" <<CONF
@@ -102,6 +106,7 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 SchedulerType=sched/backfill
 ReturnToService=2
+MinJobAge=3600
 NodeName=setnode NodeAddr=127.0.0.1 CPUs=$(nproc)
 PartitionName=e2e Nodes=setnode Default=YES MaxTime=60 State=UP
 CONF
@@ -115,7 +120,7 @@ echo "slurm_e2e: munged, slurmctld and slurmd up (ports $CTLD_PORT, $SLURMD_PORT
 # The same reduced suite, first in one go here, then as 4 shards on the cluster.
 "$BIN" eval --suite paper --trials "$TRIALS" --threads 2 --out "$OUT/local" --quiet || fail "the local run failed"
 SUBMIT_LOG="$OUT/submit.log"
-timeout 900 bash "$ROOT/scripts/slurm/submit.sh" --shards 4 --cpus-per-task 1 --time 30 --partition e2e \
+timeout 600 bash "$ROOT/scripts/slurm/submit.sh" --shards 4 --cpus-per-task 1 --time 30 --partition e2e \
   --binary "$BIN" --out "$OUT/merged" --wait -- eval --suite paper --trials "$TRIALS" >"$SUBMIT_LOG" 2>&1
 STATUS=$?
 cat "$SUBMIT_LOG"

@@ -5,6 +5,7 @@
 
 #include "common/json_text.h"
 #include "common/provenance.h"
+#include "engine/robot/estimator_factory.h"
 #include "estimator/io/npy.h"
 
 namespace set {
@@ -17,7 +18,7 @@ namespace {
 struct FloatArray {
   const char* name;
   int64_t cols;
-  std::vector<float> EpisodeRecording::*rows;
+  std::vector<float> EpisodeRecording::*values;  // nullptr: imu or stance_phase, inside ImuRows
 };
 
 std::vector<FloatArray> float_arrays(int imu_cols) {
@@ -34,7 +35,7 @@ std::vector<FloatArray> float_arrays(int imu_cols) {
 // The recording's rows of a (const for a const recording).
 template <class Recording>
 auto& array_of(Recording& r, const FloatArray& a) {
-  if (a.rows) return r.*a.rows;
+  if (a.values) return r.*a.values;
   return std::string(a.name) == "imu" ? r.imu.imu : r.imu.stance_phase;
 }
 
@@ -61,45 +62,68 @@ nlohmann::json episode_json(const EpisodeRecording& r) {
           {"imu_dt", r.imu.dt}};
 }
 
+// An integer field in [lo, hi]; throws std::out_of_range naming it.
+int64_t integer(const nlohmann::json& j, const char* key, int64_t lo, int64_t hi) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer() || v.get<int64_t>() < lo || v.get<int64_t>() > hi)
+    throw std::out_of_range(std::string(key) + " is not an integer in [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "]");
+  return v.get<int64_t>();
+}
+
 EpisodeRecording episode_from_json(const nlohmann::json& j) {
   EpisodeRecording r;
-  r.index = j.at("index");
+  r.index = static_cast<int>(integer(j, "index", 0, 1000000));
   r.task = j.at("task");
-  r.seed = j.at("seed");
-  r.rows = j.at("rows");
-  r.planned_rows = j.at("planned_rows");
+  r.seed = j.at("seed").get<uint64_t>();
+  r.rows = integer(j, "rows", 0, 100000000);
+  r.planned_rows = integer(j, "planned_rows", 0, 100000000);
   r.fell = j.at("fell");
   r.fell_at = j.at("fell_at");
   r.diverged = j.at("diverged");
   r.estimator_fault = j.at("estimator_fault");
-  r.reset_triggers = j.at("reset_triggers");
-  r.false_resets = j.at("false_resets");
+  r.reset_triggers = static_cast<int>(integer(j, "reset_triggers", 0, 1000000));
+  r.false_resets = static_cast<int>(integer(j, "false_resets", 0, 1000000));
   r.pushes = j.at("pushes");
   r.skills = j.at("skills");
-  r.skill_requests = j.at("skill_requests");
-  r.skills_accepted = j.at("skills_accepted");
+  r.skill_requests = static_cast<int>(integer(j, "skill_requests", 0, 1000000));
+  r.skills_accepted = static_cast<int>(integer(j, "skills_accepted", 0, 1000000));
   r.tracking_sq = j.at("tracking_sq");
-  r.tracking_count = j.at("tracking_count");
+  r.tracking_count = static_cast<long>(integer(j, "tracking_count", 0, 1000000000));
   r.estimate_sq = j.at("estimate_sq");
-  r.imu.samples_per_row = j.at("imu_samples_per_row");
+  r.imu.samples_per_row = static_cast<int>(integer(j, "imu_samples_per_row", 0, 1000));
   r.imu.dt = j.at("imu_dt");
-  if (r.rows < 0 || r.imu.samples_per_row < 0 || r.imu.samples_per_row > 1000)
-    throw std::out_of_range("rows or imu_samples_per_row out of range");
   return r;
+}
+
+// The IMU width every episode of a collection shares (1 + 6 samples per row); throws
+// std::invalid_argument when two episodes with rows disagree.
+int64_t imu_cols_of(const std::vector<EpisodeRecording>& recordings) {
+  const EpisodeRecording* first = nullptr;
+  for (const auto& r : recordings) {
+    if (r.rows == 0) continue;
+    if (!first) first = &r;
+    if (r.imu.samples_per_row != first->imu.samples_per_row || r.imu.dt != first->imu.dt)
+      throw std::invalid_argument("episodes " + std::to_string(first->index) + " and " + std::to_string(r.index) +
+                                  " have IMU rows of other shapes");
+  }
+  return first ? 1 + 6 * static_cast<int64_t>(first->imu.samples_per_row) : 1;
 }
 
 }  // namespace
 
 nlohmann::json collect_manifest(const CollectOptions& options, const fs::path& root) {
-  return {{"command", "collect"},
-          {"task", options.task},
-          {"episodes", options.episodes},
-          {"seed", options.seed},
-          {"seconds", options.seconds},
-          {"driver", options.driver},
-          {"start", options.stand_up ? "stand_up" : "locomotion"},
-          {"configs", config_file_hashes(root)},
-          {"collect_config", fnv1a_hex(hash_file(root / "configs" / "collect.json"))}};
+  nlohmann::json manifest = {{"command", "collect"},
+                             {"task", options.task},
+                             {"episodes", options.episodes},
+                             {"seed", options.seed},
+                             {"seconds", options.seconds},
+                             {"driver", options.driver},
+                             {"start", options.stand_up ? "stand_up" : "locomotion"},
+                             {"configs", configs_hash(root)}};
+  if (!is_builtin_estimator(options.driver) && parse_estimator_name(options.driver).kind != "kf")
+    manifest["driver_weights"] = fnv1a_hex(hash_file(make_estimator(options.driver, root).file));
+  return manifest;
 }
 
 void write_collect_part(const fs::path& dir, const CollectOptions& options,
@@ -109,12 +133,11 @@ void write_collect_part(const fs::path& dir, const CollectOptions& options,
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the part's folder: " + ec.message());
   nlohmann::json episodes = nlohmann::json::array();
   int64_t rows = 0;
-  int imu_cols = 1;
   for (const auto& r : recordings) {
     episodes.push_back(episode_json(r));
     rows += r.rows;
-    if (r.rows > 0) imu_cols = 1 + 6 * r.imu.samples_per_row;
   }
+  const int64_t imu_cols = imu_cols_of(recordings);
   for (const auto& a : float_arrays(imu_cols)) {
     std::vector<float> all;
     for (const auto& r : recordings) {
@@ -138,13 +161,18 @@ CollectOptions collect_options_of(const Parts& parts, const fs::path& root) {
   CollectOptions options = collect_options(root);
   try {
     options.task = m.at("task");
-    options.episodes = m.at("episodes");
-    options.seed = m.at("seed");
+    options.episodes = static_cast<int>(integer(m, "episodes", 1, 1000000));
+    options.seed = m.at("seed").get<uint64_t>();
     options.seconds = m.at("seconds");
     options.driver = m.at("driver");
     options.stand_up = m.at("start") == "stand_up";
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const std::exception& e) {
     throw PartError(parts.paths[0].string() + ": its manifest is not collect's: " + e.what());
+  }
+  try {
+    parse_estimator_name(options.driver);
+  } catch (const EstimatorError& e) {
+    throw PartError(parts.paths[0].string() + ": its manifest's driver: " + e.what());
   }
   check_parts_made_here(parts, collect_manifest(options, root), root);
   return options;
@@ -152,23 +180,25 @@ CollectOptions collect_options_of(const Parts& parts, const fs::path& root) {
 
 std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const CollectOptions& options) {
   std::map<int, EpisodeRecording> by_index;
-  for (const auto& dir : parts.paths) {
+  const int count = static_cast<int>(parts.paths.size());
+  for (int shard = 0; shard < count; ++shard) {
+    const fs::path& dir = parts.paths[shard];
     const auto refuse = [&](const std::string& why) { throw PartError(dir.string() + ": " + why); };
     std::vector<EpisodeRecording> recordings;
     std::ifstream in(dir / "episodes.json");
     if (!in) refuse("cannot read episodes.json");
-    int64_t rows = 0;
+    int64_t rows = 0, imu_cols = 1;
     try {
-      for (const auto& e : parse_json(in)) {
+      const nlohmann::json list = parse_json(in);
+      if (!list.is_array()) throw std::invalid_argument("not a list of episodes");
+      for (const auto& e : list) {
         recordings.push_back(episode_from_json(e));
-        rows += recordings.back().rows;
+        rows += recordings.back().rows;  // at most 10^6 episodes of 10^8 rows: no overflow
       }
+      imu_cols = imu_cols_of(recordings);
     } catch (const std::exception& e) {
       refuse(std::string("episodes.json: ") + e.what());
     }
-    int imu_cols = 1;
-    for (const auto& r : recordings)
-      if (r.rows > 0) imu_cols = 1 + 6 * r.imu.samples_per_row;
     try {
       for (const auto& a : float_arrays(imu_cols)) {
         const NpyMatrix m = read_npy_matrix(dir / (std::string(a.name) + ".npy"), a.cols);
@@ -190,8 +220,11 @@ std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const Colle
       refuse(e.what());
     }
     for (auto& r : recordings) {
-      if (r.index < 0 || r.index >= options.episodes) refuse("episode " + std::to_string(r.index) + " is not in the run");
+      if (r.index >= options.episodes || r.index % count != shard)
+        refuse("episode " + std::to_string(r.index) + " is not one of this shard's");
       if (by_index.count(r.index)) refuse("episode " + std::to_string(r.index) + " is there twice");
+      if (r.seed != collect_episode_seed(options.task, options.seed, r.index))
+        refuse("episode " + std::to_string(r.index) + " has another seed than the run gives it");
       by_index.emplace(r.index, std::move(r));
     }
   }
@@ -200,6 +233,11 @@ std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const Colle
     auto it = by_index.find(i);
     if (it == by_index.end()) throw PartError("episode " + std::to_string(i) + " is in none of the parts");
     all.push_back(std::move(it->second));
+  }
+  try {
+    imu_cols_of(all);
+  } catch (const std::invalid_argument& e) {
+    throw PartError(std::string("the parts do not make one dataset: ") + e.what());
   }
   return all;
 }

@@ -146,9 +146,9 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                   format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2]),
                   paired});
     } else
-      out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", ""});
+      out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", "", ""});
   }
-  out << row({"Implicit", "—", "—", "—", "not measurable: needs a learned policy (ours is model-based)", "", ""});
+  out << row({"Implicit", "—", "—", "—", "not measurable: needs a learned policy (ours is model-based)", "", "", ""});
   out << "\nEstimation error: shadow = on the truth-driven trajectories (every estimator sees the same data); "
          "in-loop = the estimator's own driving run.\n\n";
   out << "SET against each other estimator: the paired difference of their shadow RMSE over the same trials.\n\n";
@@ -182,7 +182,7 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   for (const auto& [label, name, why] : ablation_rows) {
     if (walk_truth && walk_truth->shadow_rmse.count(name)) {
       auto t = targets_of(walk_truth->shadow_rmse.at(name));
-      out << row({label, name, t[0], t[1], t[2], t[3], "shadow only", ""});
+      out << row({label, name, t[0], t[1], t[2], t[3], "shadow only", "", ""});
     } else {
       out << row({label, "—", why});
     }

@@ -47,14 +47,40 @@ EngineConfig stressed(EngineConfig engine, const PaperConfig& paper) {
 
 namespace {
 
+// One trial of one available run.
+struct Job {
+  int run, trial;
+};
+
 // The suite as planned: its config, its plan, and every available run's trial scenarios.
 struct Suite {
   PaperConfig paper;
   PaperPlan plan;
-  std::vector<int> run_of_plan;                // the plan entry of each available run
-  std::vector<std::vector<Scenario>> scripts;  // each available run's trials
+  std::vector<int> run_of_plan;                  // the plan entry of each available run
+  std::vector<std::vector<Scenario>> scenarios;  // each available run's trials
   const ScenarioRunSpec& spec(size_t run) const { return plan.runs[run_of_plan[run]].spec; }
+  // "jump / truth / nominal": a run's name in the manifest and in messages.
+  std::string key(size_t run) const { return run_key(spec(run).task, spec(run).driver, spec(run).condition); }
+  static std::string run_key(const std::string& task, const std::string& driver, const std::string& condition) {
+    return task + " / " + driver + " / " + condition;
+  }
+  // Every trial of every run in plan order is one job, numbered from 0; a shard takes job j when
+  // j mod N = I. Sharded or not, each keeps its trial's scenario and seed.
+  std::vector<Job> jobs(const Shard& shard) const {
+    std::vector<Job> out;
+    int index = 0;
+    for (size_t r = 0; r < scenarios.size(); ++r)
+      for (int i = 0; i < static_cast<int>(scenarios[r].size()); ++i, ++index)
+        if (shard.has(index)) out.push_back({static_cast<int>(r), i});
+    return out;
+  }
 };
+
+void create_output_folder(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directory(out, ec);
+  if (ec) throw std::runtime_error(out.string() + ": cannot create the output directory: " + ec.message());
+}
 
 Suite plan_suite(const fs::path& root, int trials, uint64_t seed, PaperSuiteResult& result) {
   Suite suite;
@@ -68,7 +94,7 @@ Suite plan_suite(const fs::path& root, int trials, uint64_t seed, PaperSuiteResu
   for (size_t p = 0; p < suite.plan.runs.size(); ++p) {
     if (!suite.plan.runs[p].unavailable.empty()) continue;
     suite.run_of_plan.push_back(static_cast<int>(p));
-    suite.scripts.push_back(trial_scenarios(suite.plan.runs[p].spec));
+    suite.scenarios.push_back(trial_scenarios(suite.plan.runs[p].spec));
   }
   return suite;
 }
@@ -77,13 +103,12 @@ Suite plan_suite(const fs::path& root, int trials, uint64_t seed, PaperSuiteResu
 nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result, uint64_t seed, const fs::path& root) {
   nlohmann::json plan = nlohmann::json::array();
   for (const auto& p : suite.plan.runs)
-    plan.push_back(p.spec.task + " / " + p.spec.driver + " / " + p.spec.condition +
+    plan.push_back(Suite::run_key(p.spec.task, p.spec.driver, p.spec.condition) +
                    (p.unavailable.empty() ? "" : " (not run: " + p.unavailable + ")"));
   nlohmann::json manifest = {{"command", "eval --suite paper"},
                              {"seed", seed},
                              {"trials", result.trials},
-                             {"configs", config_file_hashes(root)},
-                             {"paper_config", fnv1a_hex(hash_file(root / "configs" / "evaluation" / "paper.json"))},
+                             {"configs", configs_hash(root)},
                              {"plan", plan}};
   manifest.update(result.provenance);
   return manifest;
@@ -100,9 +125,7 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
     result.runs.push_back(summarize_run(logs[r], spec.driver, spec.task, spec.seed, spec.condition));
     result.logs.insert(result.logs.end(), logs[r].begin(), logs[r].end());
   }
-  std::error_code ec;
-  fs::create_directory(out, ec);
-  if (ec) throw std::runtime_error(out.string() + ": cannot create the output directory: " + ec.message());
+  create_output_folder(out);
   write_trials_jsonl(out / "trials.jsonl", result.logs);
 
   // Traces: trial 0 of each truth-driven nominal run, replayed with the trace on.
@@ -111,7 +134,7 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
     const auto& spec = suite.spec(r);
     if (spec.driver != "truth" || spec.condition != "nominal") continue;
     Trace trace;
-    run_scenario_trial(spec, suite.scripts[r][0], 0, &trace);
+    run_scenario_trial(spec, suite.scenarios[r][0], 0, &trace);
     const std::string name = "trace-" + spec.task + ".png";
     write_trace_csv(out / ("trace-" + spec.task + ".csv"), trace);
     // The headline estimators and the task's own: a dozen variants in one panel hide each other.
@@ -168,29 +191,24 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
 
 PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
   check_output_folder(options.out);  // before hours of trials, not after
+  std::error_code ec;
+  if (!options.shard.whole() && fs::exists(options.out, ec))
+    throw OutputPathError(options.out.string() + ": exists already (a part is never written over)");
   PaperSuiteResult result;
   result.threads = options.threads;
   const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
 
-  // Every trial of every run is one job, so both cores stay busy to the end; a shard takes every
-  // N-th job.
-  struct Job {
-    int run, trial;
-  };
-  std::vector<Job> jobs;
-  int index = 0;
-  for (size_t r = 0; r < suite.scripts.size(); ++r)
-    for (int i = 0; i < suite.spec(r).trials; ++i, ++index)
-      if (options.shard.has(index)) jobs.push_back({static_cast<int>(r), i});
-  std::vector<std::vector<TrialLog>> logs(suite.scripts.size());
-  for (size_t r = 0; r < suite.scripts.size(); ++r) logs[r].resize(suite.scripts[r].size());
+  // Every trial is one job, so both cores stay busy to the end.
+  const std::vector<Job> jobs = suite.jobs(options.shard);
+  std::vector<std::vector<TrialLog>> logs(suite.scenarios.size());
+  for (size_t r = 0; r < suite.scenarios.size(); ++r) logs[r].resize(suite.scenarios[r].size());
   const auto start = std::chrono::steady_clock::now();
   {
     ProgressBar bar(options.progress, "eval paper", static_cast<long>(jobs.size()));
     parallel_for(static_cast<int>(jobs.size()), options.threads, [&](int j) {
       const Job& job = jobs[j];
       const auto& spec = suite.spec(job.run);
-      logs[job.run][job.trial] = run_scenario_trial(spec, suite.scripts[job.run][job.trial], job.trial);
+      logs[job.run][job.trial] = run_scenario_trial(spec, suite.scenarios[job.run][job.trial], job.trial);
       bar.advance(1, spec.task + " / " + spec.driver);
     });
   }
@@ -200,9 +218,7 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
     return result;
   }
   for (const Job& job : jobs) result.logs.push_back(logs[job.run][job.trial]);
-  std::error_code ec;
-  fs::create_directory(options.out, ec);
-  if (ec) throw std::runtime_error(options.out.string() + ": cannot create the output directory: " + ec.message());
+  create_output_folder(options.out);
   write_trials_jsonl(options.out / "trials.jsonl", result.logs);
   write_part_manifest(options.out / "part.json", suite_manifest(suite, result, options.seed, options.root),
                       options.shard, options.root, {{"threads", options.threads}, {"wall_seconds", result.seconds}});
@@ -225,36 +241,33 @@ PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed) {
   PaperSuiteResult result;
   const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
   PaperCost cost;
-  cost.runs = static_cast<int>(suite.scripts.size());
+  cost.runs = static_cast<int>(suite.scenarios.size());
   cost.trials_per_cell = result.trials;
   // Trial 0 of every run, timed one at a time on each thread (the first trial of the process loads
   // what every later one reuses, so it runs once untimed).
-  std::vector<double> seconds(suite.scripts.size());
-  if (timed && !suite.scripts.empty()) run_scenario_trial(suite.spec(0), suite.scripts[0][0], 0);
+  std::vector<double> seconds(suite.scenarios.size());
+  if (timed && !suite.scenarios.empty()) run_scenario_trial(suite.spec(0), suite.scenarios[0][0], 0);
   if (timed) {
     ProgressBar bar(options.progress, "timing one trial per run", static_cast<long>(seconds.size()));
     parallel_for(static_cast<int>(seconds.size()), options.threads, [&](int r) {
       const auto start = std::chrono::steady_clock::now();
-      run_scenario_trial(suite.spec(r), suite.scripts[r][0], 0);
+      run_scenario_trial(suite.spec(r), suite.scenarios[r][0], 0);
       seconds[r] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       bar.advance(1, suite.spec(r).task + " / " + suite.spec(r).driver);
     });
   }
   std::map<std::string, size_t> task_of;
-  int index = 0;
-  for (size_t r = 0; r < suite.scripts.size(); ++r) {
-    const auto& spec = suite.spec(r);
-    if (!task_of.count(spec.task)) {
-      task_of[spec.task] = cost.tasks.size();
-      cost.tasks.push_back({spec.task});
-    }
-    PaperCost::Task& task = cost.tasks[task_of[spec.task]];
-    for (int i = 0; i < spec.trials; ++i, ++index) {
-      task.cpu_seconds += seconds[r];
-      task.mine_cpu_seconds += options.shard.has(index) ? seconds[r] : 0;
-      ++task.trials;
-      task.mine += options.shard.has(index);
-    }
+  for (size_t r = 0; r < suite.scenarios.size(); ++r)
+    if (task_of.emplace(suite.spec(r).task, cost.tasks.size()).second) cost.tasks.push_back({suite.spec(r).task});
+  for (const Job& job : suite.jobs(Shard{})) {
+    PaperCost::Task& task = cost.tasks[task_of[suite.spec(job.run).task]];
+    task.cpu_seconds += seconds[job.run];
+    ++task.trials;
+  }
+  for (const Job& job : suite.jobs(options.shard)) {
+    PaperCost::Task& task = cost.tasks[task_of[suite.spec(job.run).task]];
+    task.mine_cpu_seconds += seconds[job.run];
+    ++task.mine;
   }
   return cost;
 }
@@ -267,41 +280,52 @@ PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, cons
       throw PartError(parts.paths[0].string() + ": its manifest has no " + key);
     return manifest[key].get<uint64_t>();
   };
+  for (const auto& layout : parts.layouts)
+    if (!layout.value("wall_seconds", nlohmann::json(0.0)).is_number() ||
+        !layout.value("threads", nlohmann::json(1)).is_number_integer())
+      throw PartError(parts.paths[0].string() + " and its parts: a layout's threads or wall_seconds is no number");
   const uint64_t seed = number("seed");
   PaperSuiteResult result;
   const Suite suite = plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, result);
   check_parts_made_here(parts, suite_manifest(suite, result, seed, root), root);
   result.shards = parts.layouts;
 
-  // Each trial to its run and index; every one must be there once.
+  // Each trial to its run and index: it must be one of its part's shard, with its trial's seed,
+  // and every one must be there once.
   std::map<std::string, size_t> run_of;
-  for (size_t r = 0; r < suite.scripts.size(); ++r) {
-    const auto& spec = suite.spec(r);
-    run_of[spec.task + " / " + spec.driver + " / " + spec.condition] = r;
-  }
-  std::vector<std::vector<TrialLog>> logs(suite.scripts.size());
-  std::vector<std::vector<bool>> have(suite.scripts.size());
+  for (size_t r = 0; r < suite.scenarios.size(); ++r) run_of[suite.key(r)] = r;
+  std::vector<std::vector<TrialLog>> logs(suite.scenarios.size());
+  std::vector<std::vector<int>> shard_of(suite.scenarios.size());
   for (size_t r = 0; r < logs.size(); ++r) {
-    logs[r].resize(suite.scripts[r].size());
-    have[r].assign(suite.scripts[r].size(), false);
+    logs[r].resize(suite.scenarios[r].size());
+    shard_of[r].assign(suite.scenarios[r].size(), -1);
   }
-  for (const auto& part : parts.paths) {
+  const int count = static_cast<int>(parts.paths.size());
+  for (int p = 0; p < count; ++p)
+    for (const Job& job : suite.jobs(Shard{p, count})) shard_of[job.run][job.trial] = p;
+  std::vector<std::vector<bool>> have(suite.scenarios.size());
+  for (size_t r = 0; r < logs.size(); ++r) have[r].assign(logs[r].size(), false);
+  for (int p = 0; p < count; ++p) {
+    const fs::path& part = parts.paths[p];
     for (auto& log : read_trials_jsonl(part / "trials.jsonl")) {
-      const std::string key = log.task + " / " + log.driver + " / " + log.condition;
+      const std::string key = Suite::run_key(log.task, log.driver, log.condition);
       const auto it = run_of.find(key);
+      const std::string trial = "trial " + std::to_string(log.index) + " of " + key;
       if (it == run_of.end() || log.index < 0 || log.index >= static_cast<int>(logs[it->second].size()))
-        throw PartError(part.string() + ": trial " + std::to_string(log.index) + " of " + key + " is not in the plan");
-      if (have[it->second][log.index])
-        throw PartError(part.string() + ": trial " + std::to_string(log.index) + " of " + key + " is there twice");
-      have[it->second][log.index] = true;
-      logs[it->second][log.index] = std::move(log);
+        throw PartError(part.string() + ": " + trial + " is not in the plan");
+      const size_t r = it->second;
+      if (shard_of[r][log.index] != p) throw PartError(part.string() + ": " + trial + " is not one of this shard's");
+      if (log.seed != suite.scenarios[r][log.index].seed)
+        throw PartError(part.string() + ": " + trial + " has another episode seed than the plan's");
+      if (have[r][log.index]) throw PartError(part.string() + ": " + trial + " is there twice");
+      have[r][log.index] = true;
+      logs[r][log.index] = std::move(log);
     }
   }
   for (size_t r = 0; r < logs.size(); ++r)
     for (size_t i = 0; i < have[r].size(); ++i)
       if (!have[r][i])
-        throw PartError("trial " + std::to_string(i) + " of " + suite.spec(r).task + " / " + suite.spec(r).driver +
-                        " / " + suite.spec(r).condition + " is in none of the parts");
+        throw PartError("trial " + std::to_string(i) + " of " + suite.key(r) + " is in none of the parts");
   for (const auto& layout : parts.layouts) result.seconds += layout.value("wall_seconds", 0.0);
   write_suite(suite, result, logs, seed, out, root);
   return result;
