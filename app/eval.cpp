@@ -33,7 +33,9 @@ std::string rmse_cells(const std::array<double, 4>& r) {
 }
 
 // " 1 thread", " 2 threads"
-std::string threads_text(int threads) { return " " + std::to_string(threads) + (threads == 1 ? " thread" : " threads"); }
+std::string threads_text(int threads) {
+  return " " + std::to_string(threads) + (threads == 1 ? " thread" : " threads");
+}
 
 std::string hours(double seconds) {
   char text[32];
@@ -99,7 +101,8 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   for (int i = 0; i < spec.trials; ++i) mine += spec.shard.has(i);
   if (args.on("check")) {
     std::cout << "eval --scenario --check: " << spec.trials << " trials x " << spec.estimators.size() << " drivers";
-    if (!spec.shard.whole()) std::cout << "; shard " << spec.shard.text() << ": " << mine << " x " << spec.estimators.size();
+    if (!spec.shard.whole())
+      std::cout << "; shard " << spec.shard.text() << ": " << mine << " x " << spec.estimators.size();
     std::cout << ". The flags, scenario, weights and output are fine.\n";
     return 0;
   }
@@ -113,11 +116,11 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     const double all = per_trial * spec.trials * static_cast<double>(spec.estimators.size());
     std::cout << "eval --scenario --plan: " << spec.trials << " trials x " << spec.estimators.size() << " drivers, "
               << format_duration(per_trial) << " per trial timed here on 1 thread: " << hours(all)
-              << " CPU-hours, about " << format_duration(all / threads) << " here with" << threads_text(threads) << ".\n";
+              << " CPU-hours, about " << format_duration(all / threads) << " here with" << threads_text(threads)
+              << ".\n";
     if (!spec.shard.whole())
       std::cout << "Shard " << spec.shard.text() << ": " << mine * spec.estimators.size() << " trials, about "
-                << format_duration(per_trial * mine * static_cast<double>(spec.estimators.size()) / threads)
-                << ".\n";
+                << format_duration(per_trial * mine * static_cast<double>(spec.estimators.size()) / threads) << ".\n";
     return 0;
   }
   std::vector<TrialLog> logs;
@@ -212,8 +215,8 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   }
   PaperSuiteResult r = run_paper_suite(options);
   if (!options.shard.whole()) {
-    std::cout << "eval --suite paper, shard " << options.shard.text() << ": " << r.logs.size() << " trials (N = "
-              << r.trials << " per cell) in " << format_duration(r.seconds) << "; wrote the part to "
+    std::cout << "eval --suite paper, shard " << options.shard.text() << ": " << r.logs.size()
+              << " trials (N = " << r.trials << " per cell) in " << format_duration(r.seconds) << "; wrote the part to "
               << options.out.string() << " (part.json, trials.jsonl); join the parts with set-inspector merge\n";
     return 0;
   }

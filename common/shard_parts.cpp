@@ -139,8 +139,9 @@ void check_parts_made_here(const Parts& parts, nlohmann::json expected, const fs
   for (auto it = expected.begin(); it != expected.end() && key.empty(); ++it)
     if (!parts.manifest.contains(it.key()) || parts.manifest[it.key()] != it.value()) key = it.key();
   if (!key.empty())
-    throw PartError(parts.paths[0].string() + " and its parts were made from other inputs than this merge has (the manifests differ in '" +
-                    key + "': merge where the shards ran, with the same build, configs and weights)");
+    throw PartError(parts.paths[0].string() +
+                    " and its parts were made from other inputs than this merge has (the manifests differ in '" + key +
+                    "': merge where the shards ran, with the same build, configs and weights)");
 }
 
 }  // namespace set

@@ -28,7 +28,7 @@ void write_part_manifest(const std::filesystem::path& file, nlohmann::json manif
                          const std::filesystem::path& root, const nlohmann::json& layout = nlohmann::json::object());
 
 struct Parts {
-  nlohmann::json manifest;                  // what they share (the shard taken out)
+  nlohmann::json manifest;                   // what they share (the shard taken out)
   std::vector<std::filesystem::path> paths;  // as given, in shard order 0..N-1
   std::vector<nlohmann::json> layouts;       // in shard order
   std::string command() const { return manifest.value("command", ""); }

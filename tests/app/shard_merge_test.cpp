@@ -100,8 +100,8 @@ TEST_F(ShardMerge, BadShardFlagsAreRefused) {
 // collect: four shards merged are the unsharded dataset, file for file; a driver's estimate too.
 TEST_F(ShardMerge, FourMergedCollectShardsAreTheUnshardedDataset) {
   const auto collect_args = [&](const fs::path& out, const std::string& shard = "", const std::string& seed = "5") {
-    std::vector<std::string> a = {"--task", "walk", "--episodes", "7", "--seconds", "2", "--seed", seed,
-                                  "--driver", "kf", "--quiet", "--out", out.string()};
+    std::vector<std::string> a = {"--task", "walk",     "--episodes", "7",       "--seconds", "2",         "--seed",
+                                  seed,     "--driver", "kf",         "--quiet", "--out",     out.string()};
     if (!shard.empty()) a.insert(a.end(), {"--shard", shard});
     return a;
   };
@@ -134,8 +134,8 @@ TEST_F(ShardMerge, FourMergedCollectShardsAreTheUnshardedDataset) {
   EXPECT_EQ(broken.find(cpart(2) + ": episodes.json: "), 0u) << broken;
   EXPECT_FALSE(fs::exists(dir_.path / "merged2"));
   // --check refuses an existing --out, as the run itself would.
-  EXPECT_EQ(run("collect", collect_args(whole, "", "5")), "--out: " + whole.string() +
-                                                              " exists already (choose another, or --force to replace it)");
+  EXPECT_EQ(run("collect", collect_args(whole, "", "5")),
+            "--out: " + whole.string() + " exists already (choose another, or --force to replace it)");
 }
 
 }  // namespace

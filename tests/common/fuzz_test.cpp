@@ -17,7 +17,14 @@ TEST(FuzzHarness, ACrashAHangAndAnUnclearErrorAreReportedAndACleanRefusalIsNot) 
   EXPECT_EQ(test::run_case([] { throw 3; }, names_file), "threw something that is not a std::exception");
   const std::string crash = test::run_case([] { std::raise(SIGSEGV); }, names_file);
   EXPECT_EQ(crash.rfind("crashed", 0), 0u) << crash;  // by the signal, or by ASan's report of it
-  EXPECT_EQ(test::run_case([] { for (volatile int i = 0;;) { i = i + 1; } }, names_file, 1), "hung (over 1 s)");
+  EXPECT_EQ(test::run_case(
+                [] {
+                  for (volatile int i = 0;;) {
+                    i = i + 1;
+                  }
+                },
+                names_file, 1),
+            "hung (over 1 s)");
 }
 
 TEST(FuzzHarness, MutationsAreTheSameForTheSameSeedAndChangeTheInput) {

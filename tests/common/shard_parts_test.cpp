@@ -18,7 +18,8 @@ class ShardParts : public ::testing::Test {
   // A folder part (PART/part.json) for shards 0..2 of 3, or a file part (PART.json) for 3.
   fs::path part(int index, int count, nlohmann::json manifest = {{"command", "eval --suite paper"}, {"seed", 7}},
                 bool folder = true) {
-    const fs::path p = dir_.path / ("part-" + std::to_string(index) + "-" + std::to_string(next_++) + (folder ? "" : ".json"));
+    const fs::path p =
+        dir_.path / ("part-" + std::to_string(index) + "-" + std::to_string(next_++) + (folder ? "" : ".json"));
     if (folder) fs::create_directory(p);
     write_part_manifest(part_manifest_file(p), manifest, Shard{index, count}, project_root(),
                         {{"threads", 1}, {"wall_seconds", 2.5 + index}});
@@ -55,7 +56,8 @@ TEST_F(ShardParts, AMissingDoubledOrForeignPartIsNamed) {
   EXPECT_EQ(refusal({a, c}), "shards missing: 1/3 (of " + a.string() + "'s run)");
   EXPECT_EQ(refusal({a, b, b, c}), b.string() + ": shard 1/3 is there twice (also " + b.string() + ")");
   const fs::path other_seed = part(1, 3, {{"command", "eval --suite paper"}, {"seed", 8}});
-  EXPECT_EQ(refusal({a, other_seed, c}), other_seed.string() + ": from another run than " + a.string() + " (its seed differs)");
+  EXPECT_EQ(refusal({a, other_seed, c}),
+            other_seed.string() + ": from another run than " + a.string() + " (its seed differs)");
   const fs::path other_count = part(1, 4);
   EXPECT_EQ(refusal({a, other_count, c}),
             other_count.string() + ": from another run than " + a.string() + " (its shard count differs)");
@@ -78,7 +80,8 @@ TEST_F(ShardParts, WhatIsNoPartIsRefusedNamingIt) {
   const fs::path huge_count = dir_.write(
       "huge-count.json",
       R"({"format": "set-inspector results part 1", "manifest": {"command": "x", "shard": {"index": 0, "count": 2147483647}}})");
-  EXPECT_EQ(refusal({huge_count}), huge_count.string() + ": shard count out of range") << "no list of 2^31 missing shards";
+  EXPECT_EQ(refusal({huge_count}), huge_count.string() + ": shard count out of range")
+      << "no list of 2^31 missing shards";
   const fs::path bad_layout = dir_.write(
       "bad-layout.json",
       R"({"format": "set-inspector results part 1", "layout": 3, "manifest": {"command": "x", "shard": {"index": 0, "count": 1}}})");
@@ -105,7 +108,7 @@ TEST_F(ShardParts, AMergeThatPlansAgainRefusesPartsMadeFromOtherInputs) {
     ADD_FAILURE() << "other weights accepted";
   } catch (const PartError& e) {
     EXPECT_NE(std::string(e.what()).find(a.string() + " and its parts were made from other inputs than this merge has "
-                                                     "(the manifests differ in 'weights'"),
+                                                      "(the manifests differ in 'weights'"),
               std::string::npos)
         << e.what();
   }

@@ -2,12 +2,13 @@
 // every figure of report.md and
 // results.json is recomputed here from the raw per-trial logs (trials.jsonl), so the report cannot
 // drift from the data.
+#include "engine/lab/evaluation/paper_report.h"
+
 #include <cmath>
 #include <sstream>
 
 #include "common/text.h"
 #include "engine/lab/evaluation/paper_plan.h"
-#include "engine/lab/evaluation/paper_report.h"
 #include "tests/lab/eval_support.h"
 
 namespace set {
@@ -193,10 +194,11 @@ void TableOneTrackingIsRecomputedFromTheLogs() {
       return out;
     };
     const std::string paired =
-        d.kind == "truth" ? "—"
-                          : verdicts_text(paired_rmse_difference(tracking(logs), tracking(logs_of("walk", "nominal", "truth")),
-                                                                 run_bootstrap(run_seed("walk", "nominal", name))),
-                                          {"vx", "vy", "yaw"});
+        d.kind == "truth"
+            ? "—"
+            : verdicts_text(paired_rmse_difference(tracking(logs), tracking(logs_of("walk", "nominal", "truth")),
+                                                   run_bootstrap(run_seed("walk", "nominal", name))),
+                            {"vx", "vy", "yaw"});
     EXPECT_EQ(cells[7], paired) << d.label;
   }
   EXPECT_NE(row(kTable1, {"Implicit"})[4].find("learned policy"), std::string::npos);
@@ -217,11 +219,12 @@ void TableOneEstimationErrorsAreRecomputedFromTheLogs() {
     expect_printed(cells[6], loop.rmse[1]);
     expect_printed(cells[7], loop.rmse[2]);
     const std::string set = resolved("set");
-    EXPECT_EQ(cells[8], d.kind == "set" ? "—"
-                                        : verdicts_text(paired_rmse_difference(per_trial(truth_logs, set, false),
-                                                                               per_trial(truth_logs, name, false),
-                                                                               run_bootstrap(run_seed("walk", "nominal", "truth"))),
-                                                        {"h", "vx", "vy", "vz"}))
+    EXPECT_EQ(cells[8], d.kind == "set"
+                            ? "—"
+                            : verdicts_text(paired_rmse_difference(per_trial(truth_logs, set, false),
+                                                                   per_trial(truth_logs, name, false),
+                                                                   run_bootstrap(run_seed("walk", "nominal", "truth"))),
+                                            {"h", "vx", "vy", "vz"}))
         << d.label;
   }
 }
@@ -289,10 +292,11 @@ void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
     std::vector<std::string> against;
     for (const std::string other : {resolved("mlp"), std::string("kf")})
       if (!per_trial(logs, other, false).empty())
-        against.push_back("against " + other + ": " +
-                          verdicts_text(paired_rmse_difference(per_trial(logs, set, false), per_trial(logs, other, false),
-                                                               run_bootstrap(run_seed(task, "nominal", "truth"))),
-                                        {"h", "vx", "vy", "vz"}));
+        against.push_back(
+            "against " + other + ": " +
+            verdicts_text(paired_rmse_difference(per_trial(logs, set, false), per_trial(logs, other, false),
+                                                 run_bootstrap(run_seed(task, "nominal", "truth"))),
+                          {"h", "vx", "vy", "vz"}));
     const std::string line = "- " + task + ": " + join(against, "; ") + "\n";
     EXPECT_NE(suite().report.find(line), std::string::npos) << line;
   }

@@ -202,7 +202,9 @@ std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const Colle
     try {
       for (const auto& a : float_arrays(imu_cols)) {
         const NpyMatrix m = read_npy_matrix(dir / (std::string(a.name) + ".npy"), a.cols);
-        if (m.rows != rows) refuse(std::string(a.name) + ".npy has " + std::to_string(m.rows) + " rows, episodes.json " + std::to_string(rows));
+        if (m.rows != rows)
+          refuse(std::string(a.name) + ".npy has " + std::to_string(m.rows) + " rows, episodes.json " +
+                 std::to_string(rows));
         int64_t at = 0;
         for (auto& r : recordings) {
           array_of(r, a).assign(m.values.begin() + at * a.cols, m.values.begin() + (at + r.rows) * a.cols);

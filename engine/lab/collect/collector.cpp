@@ -281,7 +281,8 @@ std::vector<EpisodeRecording> record_episodes(const CollectSetup& setup, const C
   return recordings;
 }
 
-Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook, std::string* note) {
+Collection collect(const CollectSetup& setup, const CollectOptions& options, const EpisodeHook& hook,
+                   std::string* note) {
   if (!options.shard.whole()) throw std::invalid_argument("collect: a shard is recorded with record_episodes");
   return assemble_collection(setup, options, record_episodes(setup, options, hook, note));
 }

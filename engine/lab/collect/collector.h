@@ -12,16 +12,15 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/shard.h"
 #include "engine/lab/collect/collect_config.h"
 #include "engine/lab/collect/offline_eval.h"
-#include "engine/robot/tasks.h"
 #include "engine/robot/episode.h"
+#include "engine/robot/tasks.h"
 #include "estimator/dataset.h"
 
 namespace set {

@@ -87,7 +87,7 @@ PairedDifference paired_rmse_difference(const std::vector<SquaredErrors>& a, con
   for (int k = 0; k < 4; ++k) {
     d.interval[k] = percentiles(samples[k], options.level);
     const bool enough = static_cast<int>(a.size()) >= options.min_trials_for_verdict;
-    d.verdict[k] = !enough                 ? Verdict::NoDifference
+    d.verdict[k] = !enough                ? Verdict::NoDifference
                    : d.interval[k].hi < 0 ? Verdict::Better
                    : d.interval[k].lo > 0 ? Verdict::Worse
                                           : Verdict::NoDifference;

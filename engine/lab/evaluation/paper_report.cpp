@@ -162,13 +162,12 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
     const RunResult* own = find_run(result, "walk", "nominal", name);
     if (walk_truth && walk_truth->shadow_rmse.count(name) && own) {
       auto t = targets_of(walk_truth->shadow_rmse.at(name));
-      const std::string paired =
-          d.kind == "set" || !walk_truth->shadow_per_trial.count(set_name)
-              ? "—"
-              : verdicts_text(paired_rmse_difference(walk_truth->shadow_per_trial.at(set_name),
-                                                     walk_truth->shadow_per_trial.at(name),
-                                                     run_bootstrap(walk_truth->seed)),
-                              {"h", "vx", "vy", "vz"});
+      const std::string paired = d.kind == "set" || !walk_truth->shadow_per_trial.count(set_name)
+                                     ? "—"
+                                     : verdicts_text(paired_rmse_difference(walk_truth->shadow_per_trial.at(set_name),
+                                                                            walk_truth->shadow_per_trial.at(name),
+                                                                            run_bootstrap(walk_truth->seed)),
+                                                     {"h", "vx", "vy", "vz"});
       out << row({d.label, name, t[0], t[1], t[2], t[3], format_v(own->rmse[1]), format_v(own->rmse[2]), paired});
     } else {
       out << row({d.label, name, plan.why_missing(d.kind).empty() ? "not run" : plan.why_missing(d.kind)});

@@ -42,13 +42,13 @@ void write_scenario_part(const fs::path& out, const ScenarioRunSpec& spec, const
                          const fs::path& root, const std::vector<TrialLog>& logs) {
   const std::string text = spec.scenario.dump();
   nlohmann::json manifest = {{"command", "eval --scenario"},
-                                   {"scenario", scenario},
-                                   {"scenario_hash", fnv1a_hex(fnv1a(text.data(), text.size()))},
-                                   {"task", spec.task},
-                                   {"seed", spec.seed},
-                                   {"trials", spec.trials},
-                                   {"estimators", spec.estimators},
-                                   {"teacher_forced", spec.teacher_forced}};
+                             {"scenario", scenario},
+                             {"scenario_hash", fnv1a_hex(fnv1a(text.data(), text.size()))},
+                             {"task", spec.task},
+                             {"seed", spec.seed},
+                             {"trials", spec.trials},
+                             {"estimators", spec.estimators},
+                             {"teacher_forced", spec.teacher_forced}};
   manifest.update(inputs_of(spec.estimators, root));
   write_part_manifest(out, manifest, spec.shard, root);
   write_trials_jsonl(trials_log_beside(out), logs);
