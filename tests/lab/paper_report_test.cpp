@@ -290,7 +290,7 @@ void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
     const std::string set = resolved("set");
     if (logs.empty() || per_trial(logs, set, false).empty()) continue;
     std::vector<std::string> against;
-    for (const std::string other : {resolved("mlp"), std::string("kf")})
+    for (const std::string& other : {resolved("mlp"), std::string("kf")})
       if (!per_trial(logs, other, false).empty())
         against.push_back(
             "against " + other + ": " +
