@@ -28,7 +28,7 @@ int run_merge(const cli::Args& args) {
       merge_scenario_parts(parts, out, default_root());
       wrote = out.string() + " and " + trials_log_beside(out).string();
     } else if (command == "eval --suite paper") {
-      merge_paper_parts(parts, out, default_root());
+      merge_paper_parts(parts, out, default_root(), static_cast<int>(args.integer("threads", 1, 64)));
       wrote = (out / "report.md").string() + ", results.json, trials.jsonl and the figures";
     } else if (command == "collect") {
       if (std::filesystem::exists(out)) throw cli::UsageError("--out: " + out.string() + " exists already");
@@ -62,7 +62,9 @@ cli::Command merge_command() {
           "and hold every shard 0..N-1 once; otherwise the foreign, doubled or missing part is named. Only\n"
           "the lines that state wall time or the shard layout differ from the unsharded run.\n"
           "example: set-inspector merge --out jump.json part-0.json part-1.json part-2.json part-3.json",
-          {{"out", "PATH", "what to write: the unsharded command's --json FILE or --out DIR", ""}},
+          {{"out", "PATH", "what to write: the unsharded command's --json FILE or --out DIR", ""},
+           cli::threads_flag("threads for the paper suite's merge (it replays one trial per task for the traces)",
+                             "2")},
           run_merge,
           "PART..."};
 }

@@ -5,6 +5,7 @@
 #include "engine/lab/evaluation/paper_report.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "common/text.h"
@@ -284,21 +285,27 @@ void TableTwoShadowAndWindowErrorsAreRecomputedFromTheLogs() {
       }
   }
   EXPECT_GE(rows_checked, 3) << "at least the KF, the MLP and a SET on the running jump";
-  // SET against MLP and KF on each task's trials, paired.
+  // SET against MLP and KF on each task's trials, paired, and the counts over the tasks.
+  std::map<std::string, VerdictCounts> counts;
   for (const auto& task : jump_tasks()) {
     auto logs = logs_of(task, "nominal", "truth");
     const std::string set = resolved("set");
     if (logs.empty() || per_trial(logs, set, false).empty()) continue;
     std::vector<std::string> against;
     for (const std::string& other : {resolved("mlp"), std::string("kf")})
-      if (!per_trial(logs, other, false).empty())
-        against.push_back(
-            "against " + other + ": " +
-            verdicts_text(paired_rmse_difference(per_trial(logs, set, false), per_trial(logs, other, false),
-                                                 run_bootstrap(run_seed(task, "nominal", "truth"))),
-                          {"h", "vx", "vy", "vz"}));
+      if (!per_trial(logs, other, false).empty()) {
+        const PairedDifference d = paired_rmse_difference(per_trial(logs, set, false), per_trial(logs, other, false),
+                                                          run_bootstrap(run_seed(task, "nominal", "truth")));
+        for (Verdict v : d.verdict) counts[other].add(v);
+        against.push_back("against " + other + ": " + verdicts_text(d, {"h", "vx", "vy", "vz"}));
+      }
     const std::string line = "- " + task + ": " + join(against, "; ") + "\n";
     EXPECT_NE(suite().report.find(line), std::string::npos) << line;
+  }
+  if (counts.count(resolved("mlp"))) {
+    const std::string totals = "SET over Table II's tasks and targets: against " + resolved("mlp") + " " +
+                               verdict_counts_text(counts[resolved("mlp")]);
+    EXPECT_NE(suite().report.find(totals), std::string::npos) << totals;
   }
 }
 

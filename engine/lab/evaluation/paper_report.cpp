@@ -217,19 +217,25 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "\nSET (`" << set_name
       << "`) against MLP and KF, shadow over whole episodes, paired over the same trials (95 % bootstrap interval "
          "of the RMSE difference):\n\n";
+  const std::vector<std::string> others = {resolved(plan, "mlp"), "kf"};
+  std::vector<VerdictCounts> table2_counts(others.size());
   for (const auto& task : jump_tasks()) {
     const RunResult* run = find_run(result, task, "nominal", "truth");
     if (!run || !run->shadow_per_trial.count(set_name)) continue;
     std::vector<std::string> against;
-    for (const auto& other : {resolved(plan, "mlp"), std::string("kf")})
-      if (run->shadow_per_trial.count(other))
-        against.push_back(
-            "against " + other + ": " +
-            verdicts_text(paired_rmse_difference(run->shadow_per_trial.at(set_name), run->shadow_per_trial.at(other),
-                                                 run_bootstrap(run->seed)),
-                          {"h", "vx", "vy", "vz"}));
+    for (size_t o = 0; o < others.size(); ++o) {
+      if (!run->shadow_per_trial.count(others[o])) continue;
+      const PairedDifference d = paired_rmse_difference(run->shadow_per_trial.at(set_name),
+                                                        run->shadow_per_trial.at(others[o]), run_bootstrap(run->seed));
+      for (Verdict v : d.verdict) table2_counts[o].add(v);
+      against.push_back("against " + others[o] + ": " + verdicts_text(d, {"h", "vx", "vy", "vz"}));
+    }
     out << "- " << task << ": " << join(against, "; ") << "\n";
   }
+  std::vector<std::string> totals;
+  for (size_t o = 0; o < others.size(); ++o)
+    if (table2_counts[o].compared > 0) totals.push_back("against " + others[o] + " " + verdict_counts_text(table2_counts[o]));
+  if (!totals.empty()) out << "\nSET over Table II's tasks and targets: " << join(totals, "; ") << ".\n";
 
   // Fig. 4.
   out << "\n## Fig. 4: cross-transfer (shadow RMSE, truth driving)\n\n";

@@ -117,7 +117,7 @@ nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result
 // Writes DIR's trial log, traces, figures, results.json and report.md; logs[r] holds every trial of
 // available run r, in index order.
 void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector<std::vector<TrialLog>>& logs,
-                 uint64_t seed, const fs::path& out, const fs::path& root) {
+                 uint64_t seed, const fs::path& out, const fs::path& root, int threads) {
   const PaperPlan& plan = suite.plan;
   const PaperConfig& paper = suite.paper;
   for (size_t r = 0; r < logs.size(); ++r) {
@@ -128,26 +128,29 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
   create_output_folder(out);
   write_trials_jsonl(out / "trials.jsonl", result.logs);
 
-  // Traces: trial 0 of each truth-driven nominal run, replayed with the trace on.
-  std::vector<std::string> figures;
-  for (size_t r = 0; r < logs.size(); ++r) {
+  // Traces: trial 0 of each truth-driven nominal run, replayed with the trace on, each on a thread
+  // of its own (the figures' order is the runs').
+  std::vector<size_t> traced;
+  for (size_t r = 0; r < logs.size(); ++r)
+    if (suite.spec(r).driver == "truth" && suite.spec(r).condition == "nominal") traced.push_back(r);
+  parallel_for(static_cast<int>(traced.size()), threads, [&](int t) {
+    const size_t r = traced[t];
     const auto& spec = suite.spec(r);
-    if (spec.driver != "truth" || spec.condition != "nominal") continue;
     Trace trace;
     run_scenario_trial(spec, suite.scenarios[r][0], 0, &trace);
-    const std::string name = "trace-" + spec.task + ".png";
     write_trace_csv(out / ("trace-" + spec.task + ".csv"), trace);
     // The headline estimators and the task's own: a dozen variants in one panel hide each other.
     std::vector<std::string> shown = {"kf", "set:" + spec.task, "mlp:" + spec.task};
     for (const std::string kind : {"set", "mlp"})
       if (plan.resolved.count(kind)) shown.push_back(plan.resolved.at(kind));
-    plot_trace(out / name, trace, spec.task + ": estimated vs true o' (trial 0, truth driving)", shown);
-    figures.push_back(name);
-    const std::string histogram = "errors-" + spec.task + ".png";
-    plot_error_histograms(out / histogram, logs[r],
+    plot_trace(out / ("trace-" + spec.task + ".png"), trace,
+               spec.task + ": estimated vs true o' (trial 0, truth driving)", shown);
+    plot_error_histograms(out / ("errors-" + spec.task + ".png"), logs[r],
                           spec.task + ": per-tick error histograms (truth driving, shadow, all trials)");
-    figures.push_back(histogram);
-  }
+  });
+  std::vector<std::string> figures;
+  for (size_t r : traced)
+    for (const std::string kind : {"trace-", "errors-"}) figures.push_back(kind + suite.spec(r).task + ".png");
   const CrossTransfer cross = cross_transfer(result.runs, plan);
   plot_cross_transfer(out / "fig4-cross-transfer.png", cross);
   figures.push_back("fig4-cross-transfer.png");
@@ -214,7 +217,7 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.shard.whole()) {
-    write_suite(suite, result, logs, options.seed, options.out, options.root);
+    write_suite(suite, result, logs, options.seed, options.out, options.root, options.threads);
     return result;
   }
   for (const Job& job : jobs) result.logs.push_back(logs[job.run][job.trial]);
@@ -272,7 +275,7 @@ PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed) {
   return cost;
 }
 
-PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, const fs::path& root) {
+PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, const fs::path& root, int threads) {
   check_output_folder(out);
   const nlohmann::json& manifest = parts.manifest;
   const auto number = [&](const char* key) {
@@ -327,7 +330,7 @@ PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, cons
       if (!have[r][i])
         throw PartError("trial " + std::to_string(i) + " of " + suite.key(r) + " is in none of the parts");
   for (const auto& layout : parts.layouts) result.seconds += layout.value("wall_seconds", 0.0);
-  write_suite(suite, result, logs, seed, out, root);
+  write_suite(suite, result, logs, seed, out, root, threads);
   return result;
 }
 

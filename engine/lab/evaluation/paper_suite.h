@@ -77,9 +77,9 @@ struct PaperCost {
 PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed);
 
 // Writes at out what the unsharded suite writes, from the parts' trials (read_parts checked that
-// they make one run). The plan is made again here and must match the parts' (the same weights,
+// they make one run), replaying the traced trials on `threads`. The plan is made again here and must match the parts' (the same weights,
 // configs and source revision); otherwise PartError names what differs.
 PaperSuiteResult merge_paper_parts(const Parts& parts, const std::filesystem::path& out,
-                                   const std::filesystem::path& root);
+                                   const std::filesystem::path& root, int threads);
 
 }  // namespace set
