@@ -73,9 +73,7 @@ int run_collect(const cli::Args& args) {
   if (args.on("check")) {
     std::cout << "collect --check: " << options.episodes << " episodes";
     if (!options.shard.whole()) {
-      int mine = 0;
-      for (int i = 0; i < options.episodes; ++i) mine += options.shard.has(i);
-      std::cout << "; shard " << options.shard.text() << ": " << mine;
+      std::cout << "; shard " << options.shard.text() << ": " << options.shard.items(options.episodes).size();
     }
     std::cout << ". The flags, configs, weights and output are fine.\n";
     return 0;

@@ -97,8 +97,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
-  int mine = 0;
-  for (int i = 0; i < spec.trials; ++i) mine += spec.shard.has(i);
+  const int mine = static_cast<int>(spec.shard.items(spec.trials).size());
   if (args.on("check")) {
     std::cout << "eval --scenario --check: " << spec.trials << " trials x " << spec.estimators.size() << " drivers";
     if (!spec.shard.whole())

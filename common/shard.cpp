@@ -4,6 +4,12 @@
 
 namespace set {
 
+std::vector<int> Shard::items(int n) const {
+  std::vector<int> mine;
+  for (int i = index; i < n; i += count) mine.push_back(i);
+  return mine;
+}
+
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   const auto number = [&](const std::string& part) {

@@ -20,6 +20,12 @@ struct PartFile {
   nlohmann::json manifest, layout;
 };
 
+// A layout, if given, is an object whose threads (if any) is an integer and wall_seconds a number.
+bool layout_is_valid(const nlohmann::json& layout) {
+  return layout.is_object() && (!layout.contains("threads") || layout["threads"].is_number_integer()) &&
+         (!layout.contains("wall_seconds") || layout["wall_seconds"].is_number());
+}
+
 PartFile read_part(const fs::path& part) {
   const fs::path file = part_manifest_file(part);
   std::ifstream in(file);
@@ -33,7 +39,7 @@ PartFile read_part(const fs::path& part) {
   if (!j.is_object() || !j.contains("format") || j["format"] != kPartFormat || !j.contains("manifest") ||
       !j["manifest"].is_object() || !j["manifest"].contains("shard") || !j["manifest"]["shard"].is_object() ||
       !j["manifest"].contains("command") || !j["manifest"]["command"].is_string() ||
-      (j.contains("layout") && !j["layout"].is_object()))
+      (j.contains("layout") && !layout_is_valid(j["layout"])))
     throw PartError(part.string() + ": not a part (written by a command given --shard I/N)");
   return {j["manifest"], j.contains("layout") ? j["layout"] : nlohmann::json::object()};
 }
@@ -44,13 +50,17 @@ void add_revision(nlohmann::json& manifest, const fs::path& root) {
   manifest["dirty"] = revision.dirty;
 }
 
+// The first key of `keys` that `other` lacks or holds another value under, "" if none.
+std::string key_differing(const nlohmann::json& keys, const nlohmann::json& other) {
+  for (auto it = keys.begin(); it != keys.end(); ++it)
+    if (!other.contains(it.key()) || other[it.key()] != it.value()) return it.key();
+  return "";
+}
+
 // The first key whose value differs between a and b (a key only one has counts), "" if none.
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
-  for (auto it = a.begin(); it != a.end(); ++it)
-    if (!b.contains(it.key()) || b[it.key()] != it.value()) return it.key();
-  for (auto it = b.begin(); it != b.end(); ++it)
-    if (!a.contains(it.key())) return it.key();
-  return "";
+  const std::string key = key_differing(a, b);
+  return key.empty() ? key_differing(b, a) : key;
 }
 
 // A shard's index or count as written (0..100000, like --shard), or -1.
@@ -135,9 +145,7 @@ nlohmann::json configs_hash(const fs::path& root) {
 
 void check_parts_made_here(const Parts& parts, nlohmann::json expected, const fs::path& root) {
   add_revision(expected, root);
-  std::string key;
-  for (auto it = expected.begin(); it != expected.end() && key.empty(); ++it)
-    if (!parts.manifest.contains(it.key()) || parts.manifest[it.key()] != it.value()) key = it.key();
+  const std::string key = key_differing(expected, parts.manifest);
   if (!key.empty())
     throw PartError(parts.paths[0].string() +
                     " and its parts were made from other inputs than this merge has (the manifests differ in '" + key +

@@ -17,6 +17,12 @@ TEST(Shard, EveryItemFallsInExactlyOneShardAndTheSharesAreEven) {
       if (s.has(item)) ++taken[item], ++per_shard[i];
   }
   for (int t : taken) EXPECT_EQ(t, 1);
+  for (int i = 0; i < n; ++i) {  // items() lists exactly the items has() takes
+    std::vector<int> expected;
+    for (int item = 0; item < items; ++item)
+      if (Shard{i, n}.has(item)) expected.push_back(item);
+    EXPECT_EQ(Shard({i, n}).items(items), expected) << i;
+  }
   for (int c : per_shard) EXPECT_NEAR(c, items / n, 1);
   EXPECT_TRUE(parse_shard("0/1").whole());
 }

@@ -222,7 +222,7 @@ std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const Colle
       refuse(e.what());
     }
     for (auto& r : recordings) {
-      if (r.index >= options.episodes || r.index % count != shard)
+      if (r.index >= options.episodes || !Shard{shard, count}.has(r.index))
         refuse("episode " + std::to_string(r.index) + " is not one of this shard's");
       if (by_index.count(r.index)) refuse("episode " + std::to_string(r.index) + " is there twice");
       if (r.seed != collect_episode_seed(options.task, options.seed, r.index))

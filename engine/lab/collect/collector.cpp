@@ -266,9 +266,7 @@ std::vector<EpisodeRecording> record_episodes(const CollectSetup& setup, const C
   validate_collect_options(options, available);
   const TaskSelection selection = select_tasks(options.task, available);
   if (note) *note = selection.note;
-  std::vector<int> mine;
-  for (int i = 0; i < options.episodes; ++i)
-    if (options.shard.has(i)) mine.push_back(i);
+  const std::vector<int> mine = options.shard.items(options.episodes);
   std::vector<EpisodeRecording> recordings(mine.size());
   ProgressBar bar(options.progress, "collect " + options.task, static_cast<long>(mine.size()));
   parallel_for(static_cast<int>(mine.size()), options.threads, [&](int j) {

@@ -55,6 +55,10 @@ void resample(size_t n, const BootstrapOptions& o, Draw draw) {
 
 }  // namespace
 
+const char* verdict_name(Verdict verdict) {
+  return verdict == Verdict::Better ? "better" : verdict == Verdict::Worse ? "worse" : "no difference";
+}
+
 std::array<Interval, 4> rmse_intervals(const std::vector<SquaredErrors>& trials, const BootstrapOptions& options) {
   check(options);
   std::array<Interval, 4> out{};
@@ -84,9 +88,9 @@ PairedDifference paired_rmse_difference(const std::vector<SquaredErrors>& a, con
     const auto x = rmse_of(a, indices), y = rmse_of(b, indices);
     for (int k = 0; k < 4; ++k) samples[k].push_back(x[k] - y[k]);
   });
+  const bool enough = static_cast<int>(a.size()) >= options.min_trials_for_verdict;
   for (int k = 0; k < 4; ++k) {
     d.interval[k] = percentiles(samples[k], options.level);
-    const bool enough = static_cast<int>(a.size()) >= options.min_trials_for_verdict;
     d.verdict[k] = !enough                ? Verdict::NoDifference
                    : d.interval[k].hi < 0 ? Verdict::Better
                    : d.interval[k].lo > 0 ? Verdict::Worse

@@ -28,6 +28,7 @@ std::array<Interval, 4> rmse_intervals(const std::vector<SquaredErrors>& trials,
 
 // What the interval of a difference says: lower is better for an error, higher for a success rate.
 enum class Verdict { Better, Worse, NoDifference };
+const char* verdict_name(Verdict verdict);  // "better", "worse", "no difference"
 
 // RMSE(a) − RMSE(b) per target over the same trials (a[i] and b[i] are trial i), each resample
 // drawing one set of trials for both. Better: the interval lies below 0 (a's error is lower).

@@ -78,11 +78,7 @@ std::string verdict_counts_text(const VerdictCounts& c) {
 
 std::string verdicts_text(const PairedDifference& d, const std::vector<std::string>& targets) {
   std::vector<std::string> parts;
-  for (size_t k = 0; k < targets.size() && k < 4; ++k)
-    parts.push_back(targets[k] + " " +
-                    (d.verdict[k] == Verdict::Better  ? "better"
-                     : d.verdict[k] == Verdict::Worse ? "worse"
-                                                      : "no difference"));
+  for (size_t k = 0; k < targets.size() && k < 4; ++k) parts.push_back(targets[k] + " " + verdict_name(d.verdict[k]));
   return join(parts, " · ");
 }
 

@@ -283,10 +283,6 @@ PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, cons
       throw PartError(parts.paths[0].string() + ": its manifest has no " + key);
     return manifest[key].get<uint64_t>();
   };
-  for (const auto& layout : parts.layouts)
-    if (!layout.value("wall_seconds", nlohmann::json(0.0)).is_number() ||
-        !layout.value("threads", nlohmann::json(1)).is_number_integer())
-      throw PartError(parts.paths[0].string() + " and its parts: a layout's threads or wall_seconds is no number");
   const uint64_t seed = number("seed");
   PaperSuiteResult result;
   const Suite suite = plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, result);

@@ -78,7 +78,7 @@ void merge_scenario_parts(const Parts& parts, const fs::path& out, const fs::pat
     const fs::path& part = parts.paths[p];
     for (auto& log : read_trials_jsonl(trials_log_beside(part))) {
       if (std::find(estimators.begin(), estimators.end(), log.driver) == estimators.end() || log.task != task ||
-          log.index % static_cast<int>(parts.paths.size()) != static_cast<int>(p))
+          !Shard{static_cast<int>(p), static_cast<int>(parts.paths.size())}.has(log.index))
         throw PartError(trials_log_beside(part).string() + ": trial " + std::to_string(log.index) + " (" + log.task +
                         ", driver " + log.driver + ") is not one of this shard's");
       logs.push_back(std::move(log));

@@ -225,9 +225,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
 
 std::vector<TrialLog> run_scenario_trials(const ScenarioRunSpec& spec, int threads, ProgressBar* progress) {
   const auto scripts = trial_scenarios(spec);
-  std::vector<int> mine;
-  for (int i = 0; i < static_cast<int>(scripts.size()); ++i)
-    if (spec.shard.has(i)) mine.push_back(i);
+  const std::vector<int> mine = spec.shard.items(static_cast<int>(scripts.size()));
   std::vector<TrialLog> logs(mine.size());
   parallel_for(static_cast<int>(mine.size()), threads, [&](int j) {
     logs[j] = run_scenario_trial(spec, scripts[mine[j]], mine[j]);
