@@ -6,7 +6,9 @@
 // backward pass) and the portable inference kernel. The AVX2 inference kernel (kernels.cpp)
 // evaluates the same u with FMA and 0.5 x (1 + tanh(u)) as x / (1 + exp(-2u)).
 #include <cmath>
+#include <type_traits>
 
+#include "estimator/set/kernels.h"
 #include "estimator/set/tensor.h"
 
 namespace set {
@@ -30,13 +32,19 @@ inline T gelu(T x) {
   return gelu_from_tanh<T>(x, std::tanh(gelu_tanh_arg<T>(x)));
 }
 
-// act = gelu(z) over a matrix, keeping th = tanh(u) for the backward pass. Eigen's array tanh is
-// vectorized for float (the scalar std::tanh took a third of a training step); double stays exact
-// for the gradient check.   z, th, act (rows, 4d)
+// act = gelu(z) over a matrix, keeping th = tanh(u) for the backward pass: float through
+// kernels::gelu_with_tanh (vectorized; the scalar std::tanh took a third of a training step),
+// double exact for the gradient check.   z, th, act (rows, 4d)
 template <typename T>
 void gelu_forward(const RowMat<T>& z, RowMat<T>& th, RowMat<T>& act) {
-  th = gelu_tanh_arg<T>(z.array()).tanh();
-  act = gelu_from_tanh<T>(z.array(), th.array());
+  if constexpr (std::is_same_v<T, float>) {
+    th.resize(z.rows(), z.cols());
+    act.resize(z.rows(), z.cols());
+    kernels::gelu_with_tanh(z.data(), th.data(), act.data(), z.size());
+  } else {
+    th = gelu_tanh_arg<T>(z.array()).tanh();
+    act = gelu_from_tanh<T>(z.array(), th.array());
+  }
 }
 
 // d *= gelu'(z), from z and the forward pass's th.

@@ -1,13 +1,36 @@
 #pragma once
-// Small dense kernels for the per-tick inference path: plain loops over caller-owned buffers,
-// no allocation. The matrix product picks an AVX2+FMA version at run time where the CPU has it.
+// Small dense kernels of SET and the MLP, over caller-owned buffers: the matrix product of every
+// training and inference pass, and GELU. Each picks its AVX2 + FMA version (kernels_avx2.cpp) at
+// run time where the CPU has it, a portable loop elsewhere; both sum in the same order for a
+// given CPU, so results do not depend on the thread count.
 #include <vector>
 
 namespace set::kernels {
 
+// C (m, n) = A (m, k) B (k, n) + bias, or C += A B when accumulate (bias unused then).
+// A's element (i, p) is at A[i * a_row + p * a_col]: a_col = 1 reads a row-major matrix, a_row = 1
+// the transpose of one. B and C are row-major with row strides ldb and ldc; bias is (n) or null.
+// Each C element sums its k products in order p = 0..k-1 after its initial value (fused
+// multiply-adds with AVX2), so the tiling never changes a result. double (the gradient check)
+// always runs the portable loop.
+void gemm(int m, int n, int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
+          bool accumulate, float* C, long ldc);
+void gemm(int m, int n, int k, const double* A, long a_row, long a_col, const double* B, long ldb, const double* bias,
+          bool accumulate, double* C, long ldc);
+
+// The portable loop behind gemm, which the tests hold the AVX2 kernel to.
+void gemm_portable(int m, int n, int k, const float* A, long a_row, long a_col, const float* B, long ldb,
+                   const float* bias, bool accumulate, float* C, long ldc);
+
+// layer_norm.h's layer_norm_row and softmax.h's softmax for float (AVX2 where d, n allow).
+float layer_norm_row(const float* x, const float* g, const float* b, int d, float* y, float* xhat);
+void softmax(float* s, int n);
+
 // Appends W (out, in), a Linear weight as trained, transposed to (in, out) for matmul_bias, and
 // returns where it starts in wt. wt must be reserved for every append (pointers stay valid).
 const float* append_transposed(std::vector<float>& wt, const float* W, int out, int in);
+// Wt (in, out) <- W (out, in) transposed.
+void transpose(const float* W, int out, int in, float* Wt);
 
 // Y = X Wt + b for rows 0..n-1, where X is (n, in) with row stride ldx, Wt is (in, out) with row
 // stride ldw (a Linear weight stored transposed), b is (out) or null, Y is (n, out) with stride ldy.
@@ -17,6 +40,8 @@ void matmul_bias(const float* X, int n, int in, int ldx, const float* Wt, int ld
 // GELU in place (gelu.h's formula; AVX2: with FMA and exp). LayerNorm, softmax and the token
 // layout of a tick are the training pass's own: layer_norm.h, softmax.h, tokens.h.
 void gelu(float* x, int count);
+// act = gelu(z) and th = tanh(u) (gelu.h's u), for the training pass's backward step; count values.
+void gelu_with_tanh(const float* z, float* th, float* act, long count);
 
 bool using_avx2();
 

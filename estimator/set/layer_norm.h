@@ -4,7 +4,9 @@
 // One implementation, layer_norm_row, for the per-tick inference (float, no allocation) and the
 // training forward pass (float; double for the gradient check), plus the training backward pass.
 #include <cmath>
+#include <type_traits>
 
+#include "estimator/set/kernels.h"
 #include "estimator/set/tensor.h"
 
 namespace set {
@@ -12,9 +14,10 @@ namespace set {
 constexpr double kLayerNormEps = 1e-5;  // PyTorch's default
 
 // y (d) = LayerNorm(x (d)) * g + b; y may alias x. xhat (d), when given, receives the normalized
-// x, (x - mean) / sqrt(var + eps). Returns 1 / sqrt(var + eps).
+// x, (x - mean) / sqrt(var + eps). Returns 1 / sqrt(var + eps). The plain loop; layer_norm_row
+// runs it for double and where kernels.cpp has no AVX2 version.
 template <typename T>
-inline T layer_norm_row(const T* x, const T* g, const T* b, int d, T* y, T* xhat = nullptr) {
+inline T layer_norm_row_portable(const T* x, const T* g, const T* b, int d, T* y, T* xhat) {
   T mean = 0;
   for (int i = 0; i < d; ++i) mean += x[i];
   mean /= d;
@@ -28,6 +31,16 @@ inline T layer_norm_row(const T* x, const T* g, const T* b, int d, T* y, T* xhat
     y[i] = h * g[i] + b[i];
   }
   return rstd;
+}
+
+// The one LayerNorm of a row: float through kernels::layer_norm_row (AVX2 where d is a multiple
+// of 8, its sums in 8 lanes), double in the plain loop.
+template <typename T>
+inline T layer_norm_row(const T* x, const T* g, const T* b, int d, T* y, T* xhat = nullptr) {
+  if constexpr (std::is_same_v<T, float>)
+    return kernels::layer_norm_row(x, g, b, d, y, xhat);
+  else
+    return layer_norm_row_portable(x, g, b, d, y, xhat);
 }
 
 template <typename T>

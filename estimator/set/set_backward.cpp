@@ -12,6 +12,7 @@ struct BackwardScratch {
   RowMat<T> masked, d_act, d_m, d_ln;  // (B 2n, d), (B 2n, 4d), (B 2n, d), (B 2n, d)
   RowMat<T> d_y, d_qkv, d_a;           // (B 2n, d), (B 2n, 3d), (B 2n, d)
   RowMat<T> dp, pd, ds;                // (2n, 2n) of one window and head
+  RowMat<T> vt;                        // (hd, 2n) V_h^T of one window and head
 };
 
 template <typename T>
@@ -65,29 +66,38 @@ void attention_backward(const Backward<T>& g, const SetLayout::Block& k, const S
   const T scale = T(1) / std::sqrt(T(hd));
   BackwardScratch<T>& s = g.s;
   const RowMat<T>& dproj = through_dropout(g, dx, bc.proj_mask, s.masked);  // (B 2n, d)
-  RowMat<T>&dy = s.d_y, &dqkv = s.d_qkv, &dp = s.dp, &pd = s.pd, &ds = s.ds;
+  RowMat<T>&dy = s.d_y, &dqkv = s.d_qkv, &dp = s.dp, &pd = s.pd, &ds = s.ds, &vt = s.vt;
   linear_backward(dproj, bc.y, g.P + k.proj_w, g.G + k.proj_w, g.G + k.proj_b, &dy);
-  dqkv.setZero(g.N, 3 * d);  // (B 2n, 3d)
+  dqkv.resize(g.N, 3 * d);   // (B 2n, 3d), every element written below
   dp.resize(T2, T2);         // (2n, 2n) of one window and head
-  pd.resize(T2, T2);
+  vt.resize(hd, T2);         // V_h^T (hd, 2n)
+  const long d3 = 3 * d;
   for (int b = 0; b < g.B; ++b)
     for (int h = 0; h < H; ++h) {
-      auto q = bc.qkv.block(b * T2, h * hd, T2, hd);  // (2n, hd) each
-      auto kk = bc.qkv.block(b * T2, d + h * hd, T2, hd);
-      auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
-      auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);
-      auto dyh = dy.block(b * T2, h * hd, T2, hd);
-      if (g.cache.dropout)
+      const long at = static_cast<long>(b) * T2 * d3 + h * hd;
+      const T* q = bc.qkv.data() + at;  // (2n, hd) each, row stride 3d
+      const T* kk = q + d;
+      const T* v = q + 2 * d;
+      T* dq = dqkv.data() + at;
+      const auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);
+      const T* dyh = dy.data() + static_cast<long>(b) * T2 * d + h * hd;  // (2n, hd), row stride d
+      const T* weights = p.data();
+      if (g.cache.dropout) {
         pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-      else
-        pd = p;
-      dqkv.block(b * T2, 2 * d + h * hd, T2, hd).noalias() = pd.transpose() * dyh;  // dV
-      dp.noalias() = dyh * v.transpose();
+        weights = pd.data();
+      }
+      kernels::gemm(T2, hd, T2, weights, 1, T2, dyh, d, static_cast<const T*>(nullptr), false, dq + 2 * d,
+                    d3);  // dV = P^T dy
+      for (int j = 0; j < T2; ++j)
+        for (int e = 0; e < hd; ++e) vt(e, j) = v[j * d3 + e];
+      kernels::gemm(T2, T2, hd, dyh, d, 1, vt.data(), T2, static_cast<const T*>(nullptr), false, dp.data(),
+                    T2);  // dP = dy V^T
       if (g.cache.dropout) dp.array() *= bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
       softmax_backward<T>(p, dp, ds);  // d(q k^T)
       ds *= scale;
-      dqkv.block(b * T2, h * hd, T2, hd).noalias() = ds * kk;                 // dQ
-      dqkv.block(b * T2, d + h * hd, T2, hd).noalias() = ds.transpose() * q;  // dK
+      kernels::gemm(T2, hd, T2, ds.data(), T2, 1, kk, d3, static_cast<const T*>(nullptr), false, dq, d3);  // dQ = dS K
+      kernels::gemm(T2, hd, T2, ds.data(), 1, T2, q, d3, static_cast<const T*>(nullptr), false, dq + d,
+                    d3);  // dK = dS^T Q
     }
   linear_backward(dqkv, bc.a, g.P + k.qkv_w, g.G + k.qkv_w, g.G + k.qkv_b, &s.d_a);
   layer_norm_backward(s.d_a, bc.ln1, g.P + k.ln1_g, g.G + k.ln1_g, g.G + k.ln1_b, s.d_ln);

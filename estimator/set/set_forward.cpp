@@ -50,25 +50,30 @@ void causal_self_attention(const Pass<T>& f, const SetLayout::Block& k, const Ro
   bc.att.resize(f.B * H * T2, T2);
   bc.y.resize(f.N, d);
   if (f.dropout_p > 0) dropout_mask(f.B * H * T2, T2, f.dropout_p, f.rng, bc.att_mask);
-  RowMat<T> s(T2, T2);  // (2n, 2n) q k^T of one window and head
+  const long d3 = 3 * d;
+  RowMat<T> kt(hd, T2), pd;  // K_h^T (hd, 2n) of one window and head; P with dropout (2n, 2n)
   for (int b = 0; b < f.B; ++b)
     for (int h = 0; h < H; ++h) {
-      auto q = bc.qkv.block(b * T2, h * hd, T2, hd);  // (2n, hd) each
-      auto kk = bc.qkv.block(b * T2, d + h * hd, T2, hd);
-      auto v = bc.qkv.block(b * T2, 2 * d + h * hd, T2, hd);
-      s.noalias() = q * kk.transpose();
-      auto p = bc.att.block((b * H + h) * T2, 0, T2, T2);  // (2n, 2n)
+      const T* q = bc.qkv.data() + b * T2 * d3 + h * hd;  // (2n, hd) each, row stride 3d
+      const T* kk = q + d;
+      const T* v = q + 2 * d;
+      for (int j = 0; j < T2; ++j)
+        for (int e = 0; e < hd; ++e) kt(e, j) = kk[j * d3 + e];
+      T* p = bc.att.data() + static_cast<long>(b * H + h) * T2 * T2;  // (2n, 2n)
+      kernels::gemm(T2, T2, hd, q, d3, 1, kt.data(), T2, static_cast<const T*>(nullptr), false, p, T2);
       for (int i = 0; i < T2; ++i) {  // row i: keys 0..i, the future masked out
-        for (int j = 0; j <= i; ++j) p(i, j) = s(i, j) * scale;
-        softmax(&p(i, 0), i + 1);
-        for (int j = i + 1; j < T2; ++j) p(i, j) = 0;
+        T* row = p + i * T2;
+        for (int j = 0; j <= i; ++j) row[j] *= scale;
+        softmax(row, i + 1);
+        for (int j = i + 1; j < T2; ++j) row[j] = 0;
       }
+      const T* weights = p;
       if (f.dropout_p > 0) {
-        RowMat<T> pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
-        bc.y.block(b * T2, h * hd, T2, hd).noalias() = pd * v;
-      } else {
-        bc.y.block(b * T2, h * hd, T2, hd).noalias() = p * v;
+        pd = Eigen::Map<const RowMat<T>>(p, T2, T2).array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
+        weights = pd.data();
       }
+      kernels::gemm(T2, hd, T2, weights, T2, 1, v, d3, static_cast<const T*>(nullptr), false,
+                    bc.y.data() + static_cast<long>(b) * T2 * d + h * hd, d);
     }
   linear_forward(bc.y, f.P + k.proj_w, f.P + k.proj_b, d, out);
   if (f.dropout_p > 0) apply_dropout(out, f.dropout_p, f.rng, bc.proj_mask);

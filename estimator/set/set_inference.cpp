@@ -64,7 +64,8 @@ SetEstimator::SetEstimator(const SetModelFile& model, std::string name)
   y_.assign(static_cast<size_t>(T) * d, 0.f);
   tmp_.assign(static_cast<size_t>(T) * d, 0.f);
   hidden_.assign(static_cast<size_t>(T) * 4 * d, 0.f);
-  scores_.assign(T, 0.f);
+  scores_.assign(static_cast<size_t>(T) * T, 0.f);
+  keys_t_.assign(static_cast<size_t>(config_.head_dim()) * T, 0.f);
   out_.assign(pd, 0.f);
   obs_in_.assign(od, 0.f);
   attention_.blocks = config_.blocks;
@@ -92,36 +93,39 @@ void SetEstimator::reset() {
 size_t SetEstimator::buffer_capacity() const {
   size_t n = 0;
   for (const auto* v : {&obs_ring_, &priv_ring_, &obs_win_, &priv_win_, &eo_, &ep_, &x_, &a_, &qkv_, &y_, &tmp_,
-                        &hidden_, &scores_, &out_, &obs_in_, &attention_.weights})
+                        &hidden_, &scores_, &keys_t_, &out_, &obs_in_, &attention_.weights})
     n += v->capacity();
   return n;
 }
 
-// Causal attention of query token i over tokens 0..i, per head: y_h = softmax(q_h k_h^T / sqrt(hd)) v_h.
-//   qkv_ (2n - 1, 3d) -> y_row (d), heads side by side
-void SetEstimator::attention_row(int i, float* y_row, float* keep) {
-  const int d = config_.d_model, hd = config_.head_dim(), d3 = 3 * d;
+// Causal attention of query rows first..T-1, row i over rows 0..i, per head h:
+//   S = Q_h K_h^T / sqrt(hd), P = softmax of row i over 0..i (the rest 0), y_h = P V_h.
+//   qkv_ (T, 3d) -> y_ rows first..T-1 (d), heads side by side; keep (heads, 2H), when given,
+//   receives row T-1's weights
+void SetEstimator::attention(int first, int T, float* keep) {
+  const int d = config_.d_model, hd = config_.head_dim(), d3 = 3 * d, rows = T - first;
   const float scale = 1.f / std::sqrt(static_cast<float>(hd));
   for (int h = 0; h < config_.heads; ++h) {
-    const float* q = qkv_.data() + static_cast<size_t>(i) * d3 + h * hd;
-    for (int j = 0; j <= i; ++j) {
-      const float* k = qkv_.data() + static_cast<size_t>(j) * d3 + d + h * hd;
-      float s = 0;
-      for (int e = 0; e < hd; ++e) s += q[e] * k[e];
-      scores_[j] = s * scale;
+    for (int j = 0; j < T; ++j)  // K_h^T (hd, T)
+      for (int e = 0; e < hd; ++e)
+        keys_t_[static_cast<size_t>(e) * T + j] = qkv_[static_cast<size_t>(j) * d3 + d + h * hd + e];
+    kernels::gemm(rows, T, hd, &qkv_[static_cast<size_t>(first) * d3 + h * hd], d3, 1, keys_t_.data(), T, nullptr,
+                  false, scores_.data(), T);
+    for (int r = 0; r < rows; ++r) {
+      float* s = &scores_[static_cast<size_t>(r) * T];
+      const int i = first + r;
+      for (int j = 0; j <= i; ++j) s[j] *= scale;
+      softmax(s, i + 1);
+      std::fill(s + i + 1, s + T, 0.f);
     }
-    softmax(scores_.data(), i + 1);
-    float* y = y_row + h * hd;
-    std::fill(y, y + hd, 0.f);
-    for (int j = 0; j <= i; ++j) {
-      const float p = scores_[j];
-      const float* v = qkv_.data() + static_cast<size_t>(j) * d3 + 2 * d + h * hd;
-      for (int e = 0; e < hd; ++e) y[e] += p * v[e];
-      if (keep) keep[static_cast<size_t>(h) * attention_.capacity + j] = p;
+    kernels::gemm(rows, hd, T, scores_.data(), T, 1, &qkv_[2 * d + h * hd], d3, nullptr, false,
+                  &y_[static_cast<size_t>(first) * d + h * hd], d);
+    if (keep) {  // tokens after T (a window that is still filling) weigh 0
+      const float* last = &scores_[static_cast<size_t>(rows - 1) * T];
+      float* out = keep + static_cast<size_t>(h) * attention_.capacity;
+      std::copy(last, last + T, out);
+      std::fill(out + T, out + attention_.capacity, 0.f);
     }
-    if (keep)  // tokens after the query (masked, or not in a window that is still filling)
-      std::fill(keep + static_cast<size_t>(h) * attention_.capacity + i + 1,
-                keep + static_cast<size_t>(h + 1) * attention_.capacity, 0.f);
   }
 }
 
@@ -165,7 +169,7 @@ void SetEstimator::block(int l, int T) {
     kernels::matmul_bias(a_.data(), T, d, d, b.qkv.wt, 3 * d, b.qkv.b, 3 * d, qkv_.data(), 3 * d);
   }
   float* keep = attention_.weights.data() + static_cast<size_t>(l) * config_.heads * attention_.capacity;
-  for (int i = first; i < T; ++i) attention_row(i, &y_[static_cast<size_t>(i) * d], i == T - 1 ? keep : nullptr);
+  attention(first, T, keep);
   float* xr = x + static_cast<size_t>(first) * d;
   kernels::matmul_bias(&y_[static_cast<size_t>(first) * d], rows, d, d, b.proj.wt, d, b.proj.b, d, tmp_.data(), d);
   for (size_t e = 0; e < static_cast<size_t>(rows) * d; ++e) xr[e] += tmp_[e];

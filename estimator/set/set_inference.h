@@ -53,8 +53,8 @@ class SetEstimator : public Estimator {
   void gather_window(int n);
   void embedding(int n);
   void block(int l, int tokens);
-  // Causal attention of token i over tokens 0..i; keep (heads, 2H), when given, receives its weights.
-  void attention_row(int i, float* y_row, float* keep = nullptr);
+  // Causal attention of rows first..T-1; keep (heads, 2H), when given, receives row T-1's weights.
+  void attention(int first, int T, float* keep);
   void head(int steps, float* priv_out);
 
   SetConfig config_;
@@ -70,7 +70,7 @@ class SetEstimator : public Estimator {
   std::vector<float> obs_ring_, priv_ring_;
   int newest_ = -1, steps_ = 0;
   // Working buffers, sized for 2H tokens.
-  std::vector<float> obs_win_, priv_win_, eo_, ep_, x_, a_, qkv_, y_, tmp_, hidden_, scores_, out_, obs_in_;
+  std::vector<float> obs_win_, priv_win_, eo_, ep_, x_, a_, qkv_, y_, tmp_, hidden_, scores_, keys_t_, out_, obs_in_;
   AttentionSnapshot attention_;
 };
 

@@ -4,11 +4,13 @@
 // SET_GOLDEN_DIR set, the raw values are also written there (<name>.bin, doubles) so that a changed
 // hash can be looked at value by value.
 //
-// Inference (SET and MLP) and the MLP's training are bit-identical to before. SET's training pass
-// is not: its LayerNorm is now layer_norm_row, the inference's loop, where it summed mean and
-// variance with Eigen's vectorized reductions, a different rounding. Those three outputs keep the
-// values from before (golden/<name>.bin) and must stay within 1e-6 of each output's largest
-// magnitude; their hashes pin today's bits.
+// The MLP's inference is bit-identical to before. The other outputs are not: SET's training
+// LayerNorm became layer_norm_row (the inference's), and then every product of SET's and the
+// MLP's training and SET's attention went through kernels::gemm, and LayerNorm and softmax through
+// their AVX2 kernels (fused multiply-adds, sums in 8 lanes: other roundings). Those outputs keep
+// the values from before (golden/<name>.bin) and must stay within 1e-6 of each output's largest
+// magnitude; their hashes pin today's bits (on a CPU with AVX2 and FMA, as every machine that
+// runs this project's tests has).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -142,7 +144,7 @@ TEST(SetGolden, ShippedSetWeightsOn200Ticks) {
     if (t % 7 == 3) est->replace_last_feedback(Privileged::from_array({0.27, 0.1 * t / 200.0, -0.05, 0.01}));
     if (t % 50 == 49) out.add_all((*est->attention()).weights);
   });
-  check("set-walk", g, 0x1a690e325bef2c9full);
+  check_close_to_before("set-walk", g, 0x6b74e237b735e1afull, 1e-6);
 }
 
 TEST(SetGolden, ShippedMlpWeightsOn200Ticks) {
@@ -155,8 +157,8 @@ TEST(SetGolden, FiveTrainingStepsOfATinySetAndMlp) {
   Golden set_g, mlp_g;
   add_training(set_g, train_set(data, tiny_training("set"), "", nullptr));
   add_training(mlp_g, train_mlp(data, tiny_training("mlp"), "", nullptr));
-  check_close_to_before("train-set", set_g, 0xd2e309a85f189978ull, 1e-6);
-  check("train-mlp", mlp_g, 0xc1b849e3f4053805ull);
+  check_close_to_before("train-set", set_g, 0x3c817fe07682135eull, 1e-6);
+  check_close_to_before("train-mlp", mlp_g, 0xea571919d8ad4339ull, 1e-6);
 }
 
 // One forward and backward pass with dropout, in float (training) and double (the gradient check).
@@ -183,6 +185,6 @@ Golden forward_backward() {
 }
 
 TEST(SetGolden, ForwardBackwardInFloatAndDouble) {
-  check_close_to_before("fwd-bwd-float", forward_backward<float>(), 0x4dd62cb9a24e168dull, 1e-6);
-  check_close_to_before("fwd-bwd-double", forward_backward<double>(), 0xdcc37d184649fb5aull, 1e-6);
+  check_close_to_before("fwd-bwd-float", forward_backward<float>(), 0xb93fa004174b74edull, 1e-6);
+  check_close_to_before("fwd-bwd-double", forward_backward<double>(), 0x3bd790087fb09662ull, 1e-6);
 }

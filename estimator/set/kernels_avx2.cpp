@@ -1,0 +1,242 @@
+// kernels.h's AVX2 + FMA versions (kernels_avx2.h says why this file includes no library header
+// but the intrinsics). Built with -mavx2 -mfma; called only where the CPU has both.
+#include "estimator/set/kernels_avx2.h"
+
+#include <immintrin.h>
+
+namespace set::kernels::avx2 {
+
+namespace {
+
+// C rows i..i+R-1, columns j..j+8W-1 (W = 1 or 2 vectors of 8): R x W accumulators in registers
+// (at most 6 x 2, with the two B vectors and one broadcast: 15 of the 16 ymm registers).
+template <int R, int W>
+inline void tile(int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
+                 bool accumulate, float* C, long ldc) {
+  __m256 c[R][W];
+#pragma GCC unroll 6
+  for (int r = 0; r < R; ++r)
+#pragma GCC unroll 2
+    for (int w = 0; w < W; ++w)
+      c[r][w] = accumulate ? _mm256_loadu_ps(C + r * ldc + 8 * w)
+                : bias     ? _mm256_loadu_ps(bias + 8 * w)
+                           : _mm256_setzero_ps();
+  for (int p = 0; p < k; ++p) {
+    const float* b = B + p * ldb;
+    __m256 bv[W];
+#pragma GCC unroll 2
+    for (int w = 0; w < W; ++w) bv[w] = _mm256_loadu_ps(b + 8 * w);
+    const float* a = A + p * a_col;
+#pragma GCC unroll 6
+    for (int r = 0; r < R; ++r) {
+      const __m256 av = _mm256_broadcast_ss(a + r * a_row);
+#pragma GCC unroll 2
+      for (int w = 0; w < W; ++w) c[r][w] = _mm256_fmadd_ps(av, bv[w], c[r][w]);
+    }
+  }
+#pragma GCC unroll 6
+  for (int r = 0; r < R; ++r)
+#pragma GCC unroll 2
+    for (int w = 0; w < W; ++w) _mm256_storeu_ps(C + r * ldc + 8 * w, c[r][w]);
+}
+
+// The same for the last 1..7 columns: one vector, loaded and stored under a lane mask.
+template <int R>
+inline void tile_masked(int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
+                        bool accumulate, float* C, long ldc, __m256i mask) {
+  __m256 c[R];
+#pragma GCC unroll 6
+  for (int r = 0; r < R; ++r)
+    c[r] = accumulate ? _mm256_maskload_ps(C + r * ldc, mask)
+           : bias     ? _mm256_maskload_ps(bias, mask)
+                      : _mm256_setzero_ps();
+  for (int p = 0; p < k; ++p) {
+    const __m256 bv = _mm256_maskload_ps(B + p * ldb, mask);
+    const float* a = A + p * a_col;
+#pragma GCC unroll 6
+    for (int r = 0; r < R; ++r) c[r] = _mm256_fmadd_ps(_mm256_broadcast_ss(a + r * a_row), bv, c[r]);
+  }
+#pragma GCC unroll 6
+  for (int r = 0; r < R; ++r) _mm256_maskstore_ps(C + r * ldc, mask, c[r]);
+}
+
+// Tiles of R = 6 rows over one panel (W vectors of 8 columns, or 1..7 columns under a mask when
+// W = 0), then the remaining rows.
+template <int W, int R>
+inline void tile_of(int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
+                    bool accumulate, float* C, long ldc, __m256i mask) {
+  if constexpr (W == 0)
+    tile_masked<R>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc, mask);
+  else
+    tile<R, W>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
+}
+
+template <int W>
+void panel(int m, int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
+           bool accumulate, float* C, long ldc, __m256i mask = _mm256_setzero_si256()) {
+  int i = 0;
+  for (; i + 6 <= m; i += 6)
+    tile_of<W, 6>(k, A + i * a_row, a_row, a_col, B, ldb, bias, accumulate, C + i * ldc, ldc, mask);
+  const float* a = A + i * a_row;
+  float* c = C + i * ldc;
+  switch (m - i) {
+    case 5:
+      tile_of<W, 5>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
+      break;
+    case 4:
+      tile_of<W, 4>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
+      break;
+    case 3:
+      tile_of<W, 3>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
+      break;
+    case 2:
+      tile_of<W, 2>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
+      break;
+    case 1:
+      tile_of<W, 1>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
+      break;
+    default:
+      break;
+  }
+}
+
+// exp(x) for 8 floats: 2^n * p(r), r = x - n ln2, |r| <= ln2 / 2, Cephes' degree-6 polynomial
+// (relative error about 1e-7). Inputs are clamped to [-87, 87].
+inline __m256 exp8(__m256 x) {
+  x = _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(-87.f)), _mm256_set1_ps(87.f));
+  const __m256 n = _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504088896341f)),
+                                   _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m256 r = _mm256_fnmadd_ps(n, _mm256_set1_ps(0.693359375f), x);
+  r = _mm256_fnmadd_ps(n, _mm256_set1_ps(-2.12194440e-4f), r);
+  __m256 p = _mm256_set1_ps(1.9875691500e-4f);
+  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(1.3981999507e-3f));
+  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(8.3334519073e-3f));
+  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(4.1665795894e-2f));
+  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(1.6666665459e-1f));
+  p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(5.0000001201e-1f));
+  p = _mm256_fmadd_ps(p, _mm256_mul_ps(r, r), _mm256_add_ps(r, _mm256_set1_ps(1.f)));
+  const __m256i e = _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
+  return _mm256_mul_ps(p, _mm256_castsi256_ps(e));
+}
+
+// gelu.h's u = sqrt(2 / pi) (x + 0.044715 x^3), with one FMA (the constants are gelu.h's, which
+// this file may not include).
+inline __m256 gelu_arg(__m256 v) {
+  const __m256 v3 = _mm256_mul_ps(_mm256_mul_ps(v, v), v);
+  return _mm256_mul_ps(_mm256_set1_ps(0.7978845608028654f), _mm256_fmadd_ps(_mm256_set1_ps(0.044715f), v3, v));
+}
+
+// The scalar GELU of the remainders, the same formulas in plain arithmetic.
+inline float scalar_exp_tanh(float u) {  // tanh(u) through exp8, lane 0
+  const float e = _mm256_cvtss_f32(exp8(_mm256_set1_ps(-2.f * u)));
+  return (1.f - e) / (1.f + e);
+}
+
+// The sum of 8 lanes, in a fixed order.
+inline float sum8(__m256 v) {
+  const __m128 h = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  const __m128 q = _mm_add_ps(h, _mm_movehl_ps(h, h));
+  return _mm_cvtss_f32(_mm_add_ss(q, _mm_movehdup_ps(q)));
+}
+
+inline float max8(__m256 v) {
+  const __m128 h = _mm_max_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  const __m128 q = _mm_max_ps(h, _mm_movehl_ps(h, h));
+  return _mm_cvtss_f32(_mm_max_ss(q, _mm_movehdup_ps(q)));
+}
+
+}  // namespace
+
+// layer_norm.h's formula, 8 lanes at a time: mean, then the biased variance around it.
+float layer_norm_row(const float* x, const float* g, const float* b, int d, float* y, float* xhat) {
+  __m256 acc = _mm256_setzero_ps();
+  for (int i = 0; i < d; i += 8) acc = _mm256_add_ps(acc, _mm256_loadu_ps(x + i));
+  const __m256 mean = _mm256_set1_ps(sum8(acc) / static_cast<float>(d));
+  acc = _mm256_setzero_ps();
+  for (int i = 0; i < d; i += 8) {
+    const __m256 c = _mm256_sub_ps(_mm256_loadu_ps(x + i), mean);
+    acc = _mm256_fmadd_ps(c, c, acc);
+  }
+  const float rstd = 1.f / __builtin_sqrtf(sum8(acc) / static_cast<float>(d) + 1e-5f);  // layer_norm.h's eps
+  const __m256 r = _mm256_set1_ps(rstd);
+  for (int i = 0; i < d; i += 8) {
+    const __m256 h = _mm256_mul_ps(_mm256_sub_ps(_mm256_loadu_ps(x + i), mean), r);
+    if (xhat) _mm256_storeu_ps(xhat + i, h);
+    _mm256_storeu_ps(y + i, _mm256_fmadd_ps(h, _mm256_loadu_ps(g + i), _mm256_loadu_ps(b + i)));
+  }
+  return rstd;
+}
+
+// softmax.h's formula: exp(s_j - max s) / sum; the remainder of 8 through lane 0 of exp8.
+void softmax(float* s, int n) {
+  int j = 0;
+  float mx = -__builtin_inff();
+  if (n >= 8) {
+    __m256 m = _mm256_loadu_ps(s);
+    for (j = 8; j + 8 <= n; j += 8) m = _mm256_max_ps(m, _mm256_loadu_ps(s + j));
+    mx = max8(m);
+  }
+  for (; j < n; ++j) mx = s[j] > mx ? s[j] : mx;
+  const __m256 vmx = _mm256_set1_ps(mx);
+  __m256 acc = _mm256_setzero_ps();
+  for (j = 0; j + 8 <= n; j += 8) {
+    const __m256 e = exp8(_mm256_sub_ps(_mm256_loadu_ps(s + j), vmx));
+    _mm256_storeu_ps(s + j, e);
+    acc = _mm256_add_ps(acc, e);
+  }
+  float sum = sum8(acc);
+  for (; j < n; ++j) sum += (s[j] = _mm256_cvtss_f32(exp8(_mm256_set1_ps(s[j] - mx))));
+  const __m256 inv = _mm256_set1_ps(1.f / sum);
+  for (j = 0; j + 8 <= n; j += 8) _mm256_storeu_ps(s + j, _mm256_mul_ps(_mm256_loadu_ps(s + j), inv));
+  for (; j < n; ++j) s[j] *= 1.f / sum;
+}
+
+void gemm(int m, int n, int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
+          bool accumulate, float* C, long ldc) {
+  int j = 0;
+  for (; j + 16 <= n; j += 16)
+    panel<2>(m, k, A, a_row, a_col, B + j, ldb, bias ? bias + j : nullptr, accumulate, C + j, ldc);
+  if (j + 8 <= n) {
+    panel<1>(m, k, A, a_row, a_col, B + j, ldb, bias ? bias + j : nullptr, accumulate, C + j, ldc);
+    j += 8;
+  }
+  if (j < n) {  // the last 1..7 columns: lanes 0..n-j-1
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(n - j), lanes);
+    panel<0>(m, k, A, a_row, a_col, B + j, ldb, bias ? bias + j : nullptr, accumulate, C + j, ldc, mask);
+  }
+}
+
+// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)).
+void gelu(float* x, int count) {
+  int i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const __m256 v = _mm256_loadu_ps(x + i);
+    const __m256 e = exp8(_mm256_mul_ps(_mm256_set1_ps(-2.f), gelu_arg(v)));
+    _mm256_storeu_ps(x + i, _mm256_div_ps(v, _mm256_add_ps(_mm256_set1_ps(1.f), e)));
+  }
+  for (; i < count; ++i) {
+    const float e = _mm256_cvtss_f32(exp8(_mm256_set1_ps(-2.f * _mm256_cvtss_f32(gelu_arg(_mm256_set1_ps(x[i]))))));
+    x[i] = x[i] / (1.f + e);
+  }
+}
+
+// th = tanh(u) = (1 - e) / (1 + e), e = exp(-2u); act = 0.5 z (1 + th).
+void gelu_with_tanh(const float* z, float* th, float* act, long count) {
+  long i = 0;
+  const __m256 one = _mm256_set1_ps(1.f), half = _mm256_set1_ps(0.5f);
+  for (; i + 8 <= count; i += 8) {
+    const __m256 v = _mm256_loadu_ps(z + i);
+    const __m256 e = exp8(_mm256_mul_ps(_mm256_set1_ps(-2.f), gelu_arg(v)));
+    const __m256 t = _mm256_div_ps(_mm256_sub_ps(one, e), _mm256_add_ps(one, e));
+    _mm256_storeu_ps(th + i, t);
+    _mm256_storeu_ps(act + i, _mm256_mul_ps(_mm256_mul_ps(half, v), _mm256_add_ps(one, t)));
+  }
+  for (; i < count; ++i) {
+    const float t = scalar_exp_tanh(_mm256_cvtss_f32(gelu_arg(_mm256_set1_ps(z[i]))));
+    th[i] = t;
+    act[i] = 0.5f * z[i] * (1.f + t);
+  }
+}
+
+}  // namespace set::kernels::avx2
