@@ -13,7 +13,7 @@ PACKAGES=(
   libmujoco-dev libmujoco-samples libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libosmesa6-dev libcpp-httplib-dev libturbojpeg0-dev ffmpeg libcairo2-dev
-  python3-torch
+  python3-torch libopenblas0-pthread
   chromium
 )
 # scripts/test.sh adds the test-only packages (TEST_PACKAGES: the Slurm cluster its e2e test starts).

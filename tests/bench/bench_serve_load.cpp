@@ -39,8 +39,9 @@ std::string sibling(const char* name) {
 void print_phase(const Phase& p, ServerProcess& server, const LoadReport& r) {
   double sim = r.sim_end - r.sim_start;
   double rtf_min = 1e9;
+  std::vector<double> windows;  // the server's real-time factor over its 0.5 s windows
   for (const auto& s : r.samples)
-    if (s.wall > r.samples.front().wall + 1.0) rtf_min = std::min(rtf_min, s.rtf);
+    if (s.wall > r.samples.front().wall + 1.0) rtf_min = std::min(rtf_min, s.rtf), windows.push_back(s.rtf);
   double fps = 0, mps = 0;
   for (auto& v : r.video) fps += v->window_units / r.wall_s;
   for (auto& e : r.events) mps += e->window_units / r.wall_s;
@@ -52,7 +53,8 @@ void print_phase(const Phase& p, ServerProcess& server, const LoadReport& r) {
   std::printf("\n== %s: %d MJPEG + %d SSE viewer(s), %.0f commands/s, %.1f s\n", p.name, p.viewers, p.viewers, p.rate,
               r.wall_s);
   std::printf("  real-time factor      %.3f  (sim %.2f s in %.2f s wall%s)\n", sim / r.wall_s, sim, r.wall_s,
-              r.samples.empty() ? "" : (", lowest 0.5 s window " + std::to_string(rtf_min).substr(0, 4)).c_str());
+              windows.empty() ? "" : (", 0.5 s windows: median " + std::to_string(percentile(windows, 0.5)).substr(0, 5) +
+                                      ", lowest " + std::to_string(rtf_min).substr(0, 5)).c_str());
   std::printf("  server CPU            %.2f cores, RSS %.1f MB\n", (r.cpu_end - r.cpu_start) / r.wall_s,
               server.rss_kb() / 1024.0);
   if (p.viewers > 0) {

@@ -5,8 +5,10 @@
       OBS (B n, obs_dim) and PRIV (B n, priv_dim), normalized, B windows of STEPS steps each;
       writes the predictions at the o_t tokens, (B n, priv_dim), float32.
   torch_reference.py bench WEIGHTS [--repetitions R]
-      one JSON line: the median ms of one inference tick (a full window, one sequence, no grad,
-      1 thread) and training sequences/s (batch 64, forward + backward + AdamW, 2 threads).
+      one JSON line: the BLAS library loaded, the median ms of one inference tick (a full window,
+      one sequence, no grad) at 1 and 2 threads, and training sequences/s (forward + backward +
+      clipping + AdamW) at batch 64 and 256, 1 and 2 threads. OpenBLAS's own threads come from
+      OPENBLAS_NUM_THREADS, read at start-up: bench_set_torch runs this once per value.
 
 Run with Debian's /usr/bin/python3 and python3-torch. Nothing from our C++ is imported: the model
 below follows the paper's description and the tensor names in the file.
@@ -105,39 +107,53 @@ def forward(weights, obs_file, priv_file, steps, out_file):
     np.save(out_file, out.reshape(-1, out.shape[2]).numpy().astype(np.float32))
 
 
+def loaded_blas():
+    """The BLAS library this process has mapped (torch resolves it through Debian's alternatives)."""
+    with open("/proc/self/maps") as maps:
+        paths = {line.split()[-1] for line in maps if "blas" in line.lower() and "/" in line}
+    return sorted(paths)
+
+
 def bench(weights, repetitions):
     model = load_model(weights)
     config = json.loads(read_safetensors(weights)[1]["config"])
     h, od, pd = config["context"], config["obs_dim"], config["priv_dim"]
     gen = torch.Generator().manual_seed(1)
     obs, priv = torch.randn(1, h, od, generator=gen), torch.randn(1, h, pd, generator=gen)
-    torch.set_num_threads(1)
-    ticks = []
-    with torch.no_grad():
-        for _ in range(20):
-            model(obs, priv)
-        for _ in range(repetitions):
-            start = time.perf_counter()
-            for _ in range(200):
+    result = {"torch": torch.__version__, "blas": loaded_blas(), "repetitions": repetitions, "tick_ms": {}, "train": []}
+    for threads in (1, 2):
+        torch.set_num_threads(threads)
+        ticks = []
+        with torch.no_grad():
+            for _ in range(20):
                 model(obs, priv)
-            ticks.append((time.perf_counter() - start) / 200 * 1e3)
-    torch.set_num_threads(2)
+            for _ in range(repetitions):
+                start = time.perf_counter()
+                for _ in range(200):
+                    model(obs, priv)
+                ticks.append((time.perf_counter() - start) / 200 * 1e3)
+        result["tick_ms"][str(threads)] = statistics.median(ticks)
     model.train()
     optimizer = torch.optim.AdamW(model.parameters(), lr=6e-4, betas=(0.9, 0.95), weight_decay=0.1)
-    batch = (torch.randn(64, h, od, generator=gen), torch.randn(64, h, pd, generator=gen), torch.randn(64, h, pd, generator=gen))
-    rates = []
-    for r in range(repetitions + 1):
-        start = time.perf_counter()
-        for _ in range(10):
-            optimizer.zero_grad()
-            loss = ((model(batch[0], batch[1]) - batch[2]) ** 2).sum()
-            loss.backward()
-            nn.utils.clip_grad_norm_(model.parameters(), 1.0)
-            optimizer.step()
-        if r > 0:  # the first round warms up
-            rates.append(64 * 10 / (time.perf_counter() - start))
-    print(json.dumps({"torch": torch.__version__, "tick_ms_median": statistics.median(ticks),
-                      "train_sequences_per_s_median": statistics.median(rates), "repetitions": repetitions}))
+    for batch_size in (64, 256):
+        batch = tuple(torch.randn(batch_size, h, d, generator=gen) for d in (od, pd, pd))
+        steps = max(2, 2560 // batch_size)
+        for threads in (1, 2):
+            torch.set_num_threads(threads)
+            rates = []
+            for r in range(repetitions + 1):
+                start = time.perf_counter()
+                for _ in range(steps):
+                    optimizer.zero_grad()
+                    loss = ((model(batch[0], batch[1]) - batch[2]) ** 2).sum()
+                    loss.backward()
+                    nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+                    optimizer.step()
+                if r > 0:  # the first round warms up
+                    rates.append(batch_size * steps / (time.perf_counter() - start))
+            result["train"].append({"batch": batch_size, "threads": threads, "sequences_per_s": statistics.median(rates)})
+    result["blas"] = loaded_blas()  # after the products ran: the library they used is mapped
+    print(json.dumps(result))
 
 
 def main(argv):
