@@ -71,33 +71,25 @@ inline void tile_of(int k, const float* A, long a_row, long a_col, const float* 
     tile<R, W>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
 }
 
+// The last m % 6 rows: the tile of exactly R = left rows.
+template <int W, int R = 5>
+inline void last_rows(int left, int k, const float* A, long a_row, long a_col, const float* B, long ldb,
+                      const float* bias, bool accumulate, float* C, long ldc, __m256i mask) {
+  if constexpr (R > 0) {
+    if (left == R)
+      tile_of<W, R>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc, mask);
+    else
+      last_rows<W, R - 1>(left, k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc, mask);
+  }
+}
+
 template <int W>
 void panel(int m, int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
            bool accumulate, float* C, long ldc, __m256i mask = _mm256_setzero_si256()) {
   int i = 0;
   for (; i + 6 <= m; i += 6)
     tile_of<W, 6>(k, A + i * a_row, a_row, a_col, B, ldb, bias, accumulate, C + i * ldc, ldc, mask);
-  const float* a = A + i * a_row;
-  float* c = C + i * ldc;
-  switch (m - i) {
-    case 5:
-      tile_of<W, 5>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
-      break;
-    case 4:
-      tile_of<W, 4>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
-      break;
-    case 3:
-      tile_of<W, 3>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
-      break;
-    case 2:
-      tile_of<W, 2>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
-      break;
-    case 1:
-      tile_of<W, 1>(k, a, a_row, a_col, B, ldb, bias, accumulate, c, ldc, mask);
-      break;
-    default:
-      break;
-  }
+  last_rows<W>(m - i, k, A + i * a_row, a_row, a_col, B, ldb, bias, accumulate, C + i * ldc, ldc, mask);
 }
 
 // exp(x) for 8 floats: 2^n * p(r), r = x - n ln2, |r| <= ln2 / 2, Cephes' degree-6 polynomial

@@ -2,8 +2,10 @@
 //   peak:      one core's fused multiply-add peak (12 independent AVX2 FMA chains), GFLOP/s
 //   inference: one tick of a full window (H = 20 steps, 39 tokens), ms, median of repetitions;
 //              ours at one thread, PyTorch at 1 and 2 threads; ours as a fraction of the peak
+//              measured just before each repetition
 //   training:  sequences/s (forward, backward, clipping, AdamW) at batch 64 and 256, 1 and 2
 //              threads; PyTorch also with OpenBLAS's own threads at 1 and 2 (OPENBLAS_NUM_THREADS)
+// Two rounds, ours and then PyTorch's in each, so that both sample the machine's drift alike.
 // Headline: the ratio of each side's best. PyTorch runs tests/estimator/torch_reference.py bench
 // with Debian's /usr/bin/python3; the BLAS library it loaded is printed, and with the reference
 // BLAS (no libopenblas0-pthread) no ratio is printed at all: that peer would be a crippled one.
@@ -16,10 +18,10 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "common/paths.h"
 #include "common/random.h"
@@ -87,51 +89,52 @@ double train_flops_per_sequence(const set::SetConfig& c) {
   return 3 * (2 * n * (od + pd) * d + c.blocks * (T * 2 * d * 12 * d + attention) + 2 * n * d * pd);
 }
 
-double our_tick_ms(const set::SetModelFile& model, int repetitions) {
-  set::SetEstimator est(model);
-  set::Observation o;
-  set::ImuExtension imu;
-  set::Rng rng(3);
-  for (double& v : o.values) v = rng.normal();
-  for (int t = 0; t < 40; ++t) est.update(o, imu);  // a full window from here on
-  std::vector<double> ms;
-  for (int r = 0; r < repetitions; ++r) {
-    const auto t0 = Clock::now();
-    for (int i = 0; i < 200; ++i) {
-      o.values[0] += 1e-3;
-      est.update(o, imu);
-    }
-    ms.push_back(seconds_since(t0) * 1e3 / 200);
+// A tick's ms, one repetition of 500 ticks on an estimator whose window is full.
+class TickTimer {
+ public:
+  explicit TickTimer(const set::SetModelFile& model) : est_(model) {
+    set::Rng rng(3);
+    for (double& v : o_.values) v = rng.normal();
+    for (int t = 0; t < 40; ++t) est_.update(o_, imu_);  // a full window from here on
   }
-  return median(ms);
-}
+  double ms() {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < 500; ++i) {
+      o_.values[0] += 1e-3;
+      est_.update(o_, imu_);
+    }
+    return seconds_since(t0) * 1e3 / 500;
+  }
+
+ private:
+  set::SetEstimator est_;
+  set::Observation o_;
+  set::ImuExtension imu_;
+};
 
 struct TrainPoint {
   int batch, threads;
-  double ours = 0;
+  std::vector<double> ours;  // sequences/s, every repetition of every round
   double torch[2] = {0, 0};  // OpenBLAS threads 1, 2
 };
 
-double our_train_sequences_per_s(const set::Dataset& data, const set::SetConfig& architecture, int batch, int threads,
-                                 int repetitions) {
+void time_our_training(const set::Dataset& data, const set::SetConfig& architecture, TrainPoint& p, int repetitions) {
   set::TrainConfig c;
   c.model = "set";
   c.set = architecture;
   c.set.dropout = 0.0;  // the PyTorch model has none
-  c.batch_size = batch;
+  c.batch_size = p.batch;
   c.chunk_size = 8;
-  c.steps = std::max(2, 2560 / batch);
-  c.threads = threads;
+  c.steps = std::max(2, 2560 / p.batch);
+  c.threads = p.threads;
   c.warmup_steps = 1;
   c.eval_every = 1000;  // validation only at the end, on few windows
   c.val_windows = 64;
-  std::vector<double> rates;
   for (int r = 0; r <= repetitions; ++r) {
     const auto t0 = Clock::now();
     set::train_set(data, c, "", nullptr);
-    if (r > 0) rates.push_back(c.steps * batch / seconds_since(t0));  // the first round warms up
+    if (r > 0) p.ours.push_back(c.steps * p.batch / seconds_since(t0));  // the first round warms up
   }
-  return median(rates);
 }
 
 nlohmann::json run_torch(const std::string& weights, int repetitions, int blas_threads) {
@@ -170,24 +173,32 @@ int main(int argc, char** argv) {
   const set::SetModelFile model = set::load_set_model(weights);
   const set::SetConfig& a = model.config;
   std::fprintf(stderr, "bench_set_torch: peak, tick, our training grid, then PyTorch twice (a few minutes)\n");
-  std::vector<double> peaks;
-  for (int r = 0; r < repetitions; ++r) peaks.push_back(fma_peak_gflops());
-  const double peak = median(peaks);
-  const double tick = our_tick_ms(model, repetitions);
+  // Two rounds, ours then PyTorch's in each (OpenBLAS at 1 thread, then 2), so that both sides
+  // sample the machine's drift alike; in the first, the peak and the tick alternate, and each
+  // tick's share of the peak is taken against the peak measured just before it.
+  std::vector<double> peaks, ticks, shares;
+  const TickFlops flops = tick_flops(a);
+  TickTimer timer(model);
   const set::Dataset data = set::test::synthetic_dataset(40, 200, 1);
   std::vector<TrainPoint> grid;
   for (int batch : {64, 256})
-    for (int threads : {1, 2}) {
-      grid.push_back({batch, threads});
-      grid.back().ours = our_train_sequences_per_s(data, a, batch, threads, repetitions);
-    }
+    for (int threads : {1, 2}) grid.push_back({batch, threads, {}, {0, 0}});
   nlohmann::json torch[2];
-  try {
-    for (int b = 0; b < 2; ++b) torch[b] = run_torch(weights, repetitions, b + 1);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_set_torch: %s\n", e.what());
-    return 1;
+  for (int round = 0; round < 2; ++round) {
+    for (int r = 0; r < 2 * repetitions; ++r) {
+      peaks.push_back(fma_peak_gflops());
+      ticks.push_back(timer.ms());
+      shares.push_back(flops.ours / (ticks.back() * 1e-3) / 1e9 / peaks.back());
+    }
+    for (TrainPoint& p : grid) time_our_training(data, a, p, repetitions);
+    try {
+      torch[round] = run_torch(weights, repetitions, round + 1);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_set_torch: %s\n", e.what());
+      return 1;
+    }
   }
+  const double peak = median(peaks), tick = median(ticks), share = median(shares);
   for (TrainPoint& p : grid)
     for (int b = 0; b < 2; ++b)
       for (const auto& t : torch[b]["train"])
@@ -196,7 +207,6 @@ int main(int argc, char** argv) {
   std::string blas;
   for (const auto& path : torch[0]["blas"]) blas += (blas.empty() ? "" : ", ") + path.get<std::string>();
   const bool openblas = blas.find("openblas") != std::string::npos;
-  const TickFlops flops = tick_flops(a);
   std::string md;
   auto line = [&](const std::string& s) {
     md += s + "\n";
@@ -207,11 +217,18 @@ int main(int argc, char** argv) {
     std::snprintf(buf, sizeof buf, f, v...);
     return std::string(buf);
   };
-  line(fmt("SET d=%d heads=%d blocks=%d H=%d (%s); %d repetitions, medians; %s", a.d_model, a.heads, a.blocks,
-           a.context, weights.c_str(), repetitions, set::kernels::using_avx2() ? "AVX2 + FMA kernels" : "portable kernels"));
+  std::string shown = weights;  // inside the source tree: relative to it
+  const std::string root = set::project_root().string() + "/";
+  if (shown.rfind(root, 0) == 0) shown = shown.substr(root.size());
+  md += "# SET against PyTorch, each at its best\n\nWritten by `build/bin/bench_set_torch";
+  for (int i = 1; i < argc; ++i) md += std::string(" ") + argv[i];
+  md += "` on this machine (" + std::to_string(std::thread::hardware_concurrency()) + " cores).\n\n";
+  line(fmt("SET d=%d heads=%d blocks=%d H=%d (%s); 2 rounds of %d repetitions, medians; %s", a.d_model, a.heads,
+           a.blocks, a.context, shown.c_str(), repetitions,
+           set::kernels::using_avx2() ? "AVX2 + FMA kernels" : "portable kernels"));
   line(fmt("PyTorch %s, BLAS loaded: %s", torch[0]["torch"].get<std::string>().c_str(), blas.empty() ? "none found" : blas.c_str()));
   line("");
-  line(fmt("One core's FMA peak: %.1f GFLOP/s (12 AVX2 FMA chains, median of %d)", peak, repetitions));
+  line(fmt("One core's FMA peak: %.1f GFLOP/s (12 AVX2 FMA chains, median of %zu)", peak, peaks.size()));
   line("");
   line("| training (sequences/s) | ours | PyTorch, OpenBLAS 1 thread | PyTorch, OpenBLAS 2 threads |");
   line("| --- | --- | --- | --- |");
@@ -219,9 +236,9 @@ int main(int argc, char** argv) {
   const TrainPoint* torch_best = &grid[0];
   int torch_best_blas = 0;
   for (const TrainPoint& p : grid) {
-    line(fmt("| batch %d, %d thread%s | %.0f | %.0f | %.0f |", p.batch, p.threads, p.threads > 1 ? "s" : "", p.ours,
-             p.torch[0], p.torch[1]));
-    if (p.ours > ours_best->ours) ours_best = &p;
+    line(fmt("| batch %d, %d thread%s | %.0f | %.0f | %.0f |", p.batch, p.threads, p.threads > 1 ? "s" : "",
+             median(p.ours), p.torch[0], p.torch[1]));
+    if (median(p.ours) > median(ours_best->ours)) ours_best = &p;
     for (int b = 0; b < 2; ++b)
       if (p.torch[b] > torch_best->torch[torch_best_blas]) torch_best = &p, torch_best_blas = b;
   }
@@ -239,11 +256,11 @@ int main(int argc, char** argv) {
   line(fmt("| OpenBLAS 1 thread | %.3f | %.3f | %.3f |", tick, torch_tick1, torch_tick2));
   line(fmt("| OpenBLAS 2 threads | | %.3f | %.3f |", torch[1]["tick_ms"]["1"].get<double>(), torch[1]["tick_ms"]["2"].get<double>()));
   line("");
-  const double tick_gflops = flops.ours / (tick * 1e-3) / 1e9;
-  line(fmt("Tick: ours computes %.1f MFLOP (a plain pass over the whole window: %.1f MFLOP), %.1f GFLOP/s = %.0f %% of "
-           "one core's FMA peak",
-           flops.ours / 1e6, flops.whole_window / 1e6, tick_gflops, 100 * tick_gflops / peak));
-  const double train_gflops = ours_best->ours * train_flops_per_sequence(a) / 1e9;
+  line(
+      fmt("Tick: ours computes %.1f MFLOP (a plain pass over the whole window: %.1f MFLOP), %.1f GFLOP/s; "
+          "%.0f %% of one core's FMA peak (median of the %zu pairs of peak and tick)",
+          flops.ours / 1e6, flops.whole_window / 1e6, flops.ours / (tick * 1e-3) / 1e9, 100 * share, shares.size()));
+  const double train_gflops = median(ours_best->ours) * train_flops_per_sequence(a) / 1e9;
   line(fmt("Training: about %.0f MFLOP per sequence (3 x the forward pass); ours at its best %.0f GFLOP/s = %.0f %% of "
            "%d core%s' FMA peak",
            train_flops_per_sequence(a) / 1e6, train_gflops, 100 * train_gflops / (peak * ours_best->threads),
@@ -254,11 +271,12 @@ int main(int argc, char** argv) {
          "libopenblas0-pthread; `update-alternatives --display libblas.so.3-x86_64-linux-gnu` shows the one chosen.");
     return 1;
   }
-  line(fmt("Best training: ours %.0f sequences/s (batch %d, %d thread%s), PyTorch %.0f (batch %d, %d thread%s, "
-           "OpenBLAS %d thread%s): %.2fx",
-           ours_best->ours, ours_best->batch, ours_best->threads, ours_best->threads > 1 ? "s" : "",
-           torch_best->torch[torch_best_blas], torch_best->batch, torch_best->threads, torch_best->threads > 1 ? "s" : "",
-           torch_best_blas + 1, torch_best_blas ? "s" : "", ours_best->ours / torch_best->torch[torch_best_blas]));
+  line(fmt(
+      "Best training: ours %.0f sequences/s (batch %d, %d thread%s), PyTorch %.0f (batch %d, %d thread%s, "
+      "OpenBLAS %d thread%s): %.2fx",
+      median(ours_best->ours), ours_best->batch, ours_best->threads, ours_best->threads > 1 ? "s" : "",
+      torch_best->torch[torch_best_blas], torch_best->batch, torch_best->threads, torch_best->threads > 1 ? "s" : "",
+      torch_best_blas + 1, torch_best_blas ? "s" : "", median(ours_best->ours) / torch_best->torch[torch_best_blas]));
   line(fmt("Best inference tick: ours %.3f ms (1 thread), PyTorch %.3f ms (%s): %.2fx the speed", tick, torch_tick,
            torch_tick_at.c_str(), torch_tick / tick));
   if (!out_path.empty()) std::ofstream(out_path) << md;
