@@ -148,6 +148,18 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
                   rmse_cells(r.rmse).c_str(), r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
     std::cout << text;
   }
+  // What became of the skill requests, per driver (trials.jsonl has each one's turn and heading).
+  for (const auto& driver : spec.estimators) {
+    std::string line;
+    for (const char* outcome : kSkillOutcomes) {
+      int n = 0;
+      for (const auto& log : logs)
+        if (log.driver == driver)
+          for (const auto& o : log.skill_outcomes) n += o.outcome == outcome;
+      if (n > 0) line += (line.empty() ? "" : ", ") + std::string(outcome) + " " + std::to_string(n);
+    }
+    if (!line.empty()) std::cout << "\nskill requests, driver " << driver << ": " << line;
+  }
   // Why trials failed without a fall, and estimators that went non-finite in shadow.
   for (const auto& log : logs) {
     if (!log.failure.empty())

@@ -2,6 +2,7 @@
 // falls excluded, the same trials for every driver, deterministic per seed.
 #include "engine/lab/evaluation/scenario_run.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/lab/evaluation/eval_results.h"
@@ -52,6 +53,23 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
   TrialLog log = run_scenario_trial(spec, scripts[0], 0, &trace);
   EXPECT_EQ(log.skill_requests, 2);
   EXPECT_GE(log.skill_started, 1);
+  // Each request's outcome, in request order: its verdict agrees with the counts, and a record
+  // read back from JSON keeps it.
+  ASSERT_EQ(log.skill_outcomes.size(), 2u);
+  int successes = 0, started = 0;
+  for (size_t i = 0; i < log.skill_outcomes.size(); ++i) {
+    const SkillOutcome& o = log.skill_outcomes[i];
+    EXPECT_NEAR(o.requested_at, scripts[0].skill_requests()[i].first, 0.03);
+    EXPECT_NE(std::find(std::begin(kSkillOutcomes), std::end(kSkillOutcomes), o.outcome), std::end(kSkillOutcomes))
+        << o.outcome;
+    successes += o.outcome == "success";
+    started += o.outcome != "not started";
+    EXPECT_EQ(o.rotation_deg, 0) << "a jump does not turn";
+    if (o.outcome == "success") EXPECT_LE(o.heading_deg, 20.0);
+  }
+  EXPECT_EQ(successes, log.skill_successes);
+  EXPECT_EQ(started, log.skill_started);
+  EXPECT_EQ(to_json(trial_log_from_json(to_json(log))), to_json(log));
   const auto& none = *log.find("none");
   EXPECT_GT(none.window.ticks, 25) << "at least one jump's window (0.5 s after touchdown alone is 25 ticks)";
   EXPECT_LT(none.window.ticks, none.whole.ticks / 2);

@@ -22,6 +22,7 @@ struct SkillWatch {
   Skill skill = Skill::Jump;
   bool started = false, decided = false;
   double yaw_before = 0;
+  SkillOutcome outcome;
   FlipTurnMeter turn{Skill::Jump};
   bool open(double t, const ScenarioTrialWindows& windows) const {
     if (landed_at >= 0) return t <= landed_at + windows.window_after_touchdown;
@@ -159,9 +160,13 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       in_window |= w.open(t, windows);
       if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules.skill_success.verdict_after_landing) {
         w.decided = true;
-        log.skill_successes +=
-            !log.fell && skill_succeeded(rules.skill_success, w.skill, state == StateId::Locomotion, w.turn.rotation(),
-                                         wrap_angle(trunk_yaw(sim) - w.yaw_before));
+        const double heading = wrap_angle(trunk_yaw(sim) - w.yaw_before);
+        w.outcome.outcome = log.fell ? "fell"
+                                     : skill_verdict(rules.skill_success, w.skill, state == StateId::Locomotion,
+                                                     w.turn.rotation(), heading);
+        w.outcome.rotation_deg = w.skill == Skill::Jump ? 0 : w.turn.rotation() * 180 / M_PI;
+        w.outcome.heading_deg = std::abs(heading) * 180 / M_PI;
+        log.skill_successes += w.outcome.outcome == "success";
       }
     }
     // A fall is lying on the ground (FallRule, as in the fall-recovery trials): a flip or a
@@ -213,7 +218,18 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
     if (log.fell && !log.stood_up && t - log.fell_at <= rules.fall.stand_within && is_back_on_feet(episode, rules.fall))
       log.stood_up = true;
   }
-  for (const auto& w : watches) log.skill_started += w.started;
+  for (auto& w : watches) {
+    log.skill_started += w.started;
+    if (!w.decided)
+      w.outcome.outcome = !w.started        ? "not started"
+                          : w.landed_at < 0 ? "no landing"
+                          : log.fell        ? "fell"
+                                            : "no verdict";
+    w.outcome.requested_at = w.requested_at;
+    log.skill_outcomes.push_back(w.outcome);
+  }
+  for (size_t i = watches.size(); i < requests.size(); ++i)  // the trial ended before the request
+    log.skill_outcomes.push_back({requests[i].first, "not started", 0, 0});
   if (!log.fell && log.failure.empty() && player.scenario_time() - last_contact > windows.airborne_at_end)
     log.failure = "off the ground for the last " + seconds_text(player.scenario_time() - last_contact) +
                   " of the scenario";

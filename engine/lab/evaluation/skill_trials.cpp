@@ -1,6 +1,7 @@
 #include "engine/lab/evaluation/skill_trials.h"
 
 #include <cmath>
+#include <string>
 
 #include "common/random.h"
 #include "engine/lab/evaluation/skill_suite_config.h"
@@ -25,10 +26,17 @@ void FlipTurnMeter::update(const Sim& sim, bool counting) {
   last_roll_ = roll;
 }
 
+const char* skill_verdict(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
+                          double heading_change) {
+  if (!in_locomotion) return "not in locomotion";
+  if (skill != Skill::Jump && std::abs(rotation - 2 * M_PI) > rule.turn_tolerance) return "rotation";
+  if (std::abs(heading_change) > rule.heading_tolerance) return "heading";
+  return "success";
+}
+
 bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
                      double heading_change) {
-  const bool rotated = skill == Skill::Jump || std::abs(rotation - 2 * M_PI) <= rule.turn_tolerance;
-  return in_locomotion && rotated && std::abs(heading_change) <= rule.heading_tolerance;
+  return std::string(skill_verdict(rule, skill, in_locomotion, rotation, heading_change)) == "success";
 }
 
 namespace {

@@ -39,6 +39,10 @@ class FlipTurnMeter {
 // most its heading tolerance (rad).
 bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
                      double heading_change);
+// The same rule's verdict in words: "success", or the first part it breaks, in this order:
+// "not in locomotion", "rotation" (a flip's turn off 360° by more than the tolerance), "heading".
+const char* skill_verdict(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
+                          double heading_change);
 
 // Running at a speed drawn from the suite's run_speed (configs/evaluation/skills.json), the skill
 // is requested at a random time.

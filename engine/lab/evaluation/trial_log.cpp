@@ -56,6 +56,12 @@ nlohmann::json to_json(const TrialLog& log) {
                           {"histogram", histogram},
                           {"faulted_at", e.faulted_at}});
   }
+  nlohmann::json outcomes = nlohmann::json::array();
+  for (const auto& o : log.skill_outcomes)
+    outcomes.push_back({{"t", o.requested_at},
+                        {"outcome", o.outcome},
+                        {"rotation_deg", o.rotation_deg},
+                        {"heading_deg", o.heading_deg}});
   return {{"task", log.task},
           {"driver", log.driver},
           {"condition", log.condition},
@@ -74,6 +80,7 @@ nlohmann::json to_json(const TrialLog& log) {
           {"missed_reset", log.missed_reset},
           {"stood_up", log.stood_up},
           {"diverged", log.diverged},
+          {"skill_outcomes", outcomes},
           {"failure", log.failure}};
 }
 
@@ -111,6 +118,9 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
     log.stood_up = j.at("stood_up");
     log.diverged = j.value("diverged", false);  // optional: a record without them had neither
     log.failure = j.value("failure", "");
+    if (j.contains("skill_outcomes"))  // optional: records written before it have none
+      for (const auto& o : j.at("skill_outcomes"))
+        log.skill_outcomes.push_back({o.at("t"), o.at("outcome"), o.at("rotation_deg"), o.at("heading_deg")});
     return log;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("bad trial record: ") + e.what());

@@ -35,6 +35,20 @@ struct EstimatorErrors {
   double faulted_at = -1;  // s of scenario time of its first non-finite estimate (scored up to it), else -1
 };
 
+// What became of one skill request of a scenario trial: outcome is "success" or why not, the
+// first that applies of "not started" (refused, or never ran), "no landing", "no verdict" (the
+// scenario ended before it), "fell" (a fall before the verdict, this skill's or an earlier one's),
+// then skill_verdict's "not in locomotion", "rotation", "heading".
+inline constexpr const char* kSkillOutcomes[] = {"success", "not started",       "no landing", "no verdict",
+                                                 "fell",    "not in locomotion", "rotation",   "heading"};
+
+struct SkillOutcome {
+  double requested_at = 0;  // s of scenario time
+  std::string outcome;
+  double rotation_deg = 0;  // a flip's turn at the verdict (0 for a jump or without a verdict)
+  double heading_deg = 0;   // |heading change| at the verdict
+};
+
 struct TrialLog {
   std::string task, driver;  // driver: the estimator driving the policy
   std::string condition = "nominal";  // nominal: configured noise; stress: the Table III stand-in
@@ -53,6 +67,7 @@ struct TrialLog {
   bool missed_reset = false;  // fell and the reset policy did not trigger within 2 s
   bool stood_up = false;      // fell and was back in Locomotion, upright, within 8 s
   bool diverged = false;      // the simulation blew up: the trial ended there
+  std::vector<SkillOutcome> skill_outcomes;  // one per skill request, in request order
   // Why the trial failed without a fall, "" if it did not: the simulation diverged, the driver's
   // estimate was not finite (the trial ended there), or the robot was off the ground at the end.
   std::string failure;
