@@ -2,19 +2,17 @@
 // GELU, tanh approximation (GPT-2's "gelu_new"; PyTorch nn.GELU(approximate="tanh")):
 //   gelu(x) = 0.5 x (1 + tanh(u)),   u = sqrt(2 / pi) (x + 0.044715 x^3)
 // One formula, gelu_tanh_arg and gelu_from_tanh, for scalars and Eigen arrays alike: the scalar
-// gelu, the training forward pass over a matrix (Eigen's vectorized tanh, keeping tanh(u) for the
-// backward pass) and the portable inference kernel. The AVX2 inference kernel (kernels.cpp)
-// evaluates the same u with FMA and 0.5 x (1 + tanh(u)) as x / (1 + exp(-2u)).
+// gelu, the double training pass and the portable kernels. The AVX2 kernels (kernels_avx2.cpp)
+// evaluate the same u with one FMA: training's as 0.5 x (1 + tanh(u)), tanh(u) = (1 - e) / (1 + e),
+// the inference's as x / (1 + e), e = exp(-2u).
 #include <cmath>
 #include <type_traits>
 
 #include "estimator/set/kernels.h"
+#include "estimator/set/op_constants.h"
 #include "estimator/set/tensor.h"
 
 namespace set {
-
-constexpr double kGeluScale = 0.7978845608028654;  // sqrt(2 / pi)
-constexpr double kGeluCubic = 0.044715;
 
 // u = kGeluScale (x + kGeluCubic x^3), T the scalar of x (a scalar or an Eigen array).
 template <typename T, typename X>

@@ -33,18 +33,17 @@ const bool kHasAvx2 = [] {
 
 bool using_avx2() { return kHasAvx2; }
 
-void gemm(int m, int n, int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
-          bool accumulate, float* C, long ldc) {
-  if (kHasAvx2)
-    avx2::gemm(m, n, k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
-  else
-    gemm_loop(m, n, k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
-}
-
-void gemm(int m, int n, int k, const double* A, long a_row, long a_col, const double* B, long ldb, const double* bias,
-          bool accumulate, double* C, long ldc) {
+template <typename T>
+void gemm(int m, int n, int k, const T* A, long a_row, long a_col, const T* B, long ldb,
+          const std::type_identity_t<T>* bias, bool accumulate, T* C, long ldc) {
+  if constexpr (std::is_same_v<T, float>)
+    if (kHasAvx2) return avx2::gemm(m, n, k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
   gemm_loop(m, n, k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
 }
+template void gemm<float>(int, int, int, const float*, long, long, const float*, long, const float*, bool, float*,
+                          long);
+template void gemm<double>(int, int, int, const double*, long, long, const double*, long, const double*, bool, double*,
+                           long);
 
 void gemm_portable(int m, int n, int k, const float* A, long a_row, long a_col, const float* B, long ldb,
                    const float* bias, bool accumulate, float* C, long ldc) {
@@ -63,15 +62,10 @@ void softmax(float* s, int n) {
     softmax_portable(s, n);
 }
 
-void transpose(const float* W, int out, int in, float* Wt) {
-  for (int o = 0; o < out; ++o)
-    for (int i = 0; i < in; ++i) Wt[static_cast<long>(i) * out + o] = W[static_cast<long>(o) * in + i];
-}
-
 const float* append_transposed(std::vector<float>& wt, const float* W, int out, int in) {
   const size_t at = wt.size();
   wt.resize(at + static_cast<size_t>(in) * out);
-  transpose(W, out, in, wt.data() + at);
+  transpose(W, out, in, in, wt.data() + at);
   return wt.data() + at;
 }
 

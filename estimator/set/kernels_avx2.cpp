@@ -1,31 +1,40 @@
 // kernels.h's AVX2 + FMA versions (kernels_avx2.h says why this file includes no library header
-// but the intrinsics). Built with -mavx2 -mfma; called only where the CPU has both.
+// but the intrinsics; op_constants.h includes nothing). Built with -mavx2 -mfma; called only where the CPU has both.
 #include "estimator/set/kernels_avx2.h"
 
 #include <immintrin.h>
+
+#include "estimator/set/op_constants.h"
 
 namespace set::kernels::avx2 {
 
 namespace {
 
+// Lanes 0..left-1 of 8 (all 8 when left >= 8).
+inline __m256i tail_mask(long left) {
+  return _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(left < 8 ? left : 8)),
+                            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+}
+
 // C rows i..i+R-1, columns j..j+8W-1 (W = 1 or 2 vectors of 8): R x W accumulators in registers
-// (at most 6 x 2, with the two B vectors and one broadcast: 15 of the 16 ymm registers).
-template <int R, int W>
+// (at most 6 x 2, with the two B vectors and one broadcast: 15 of the 16 ymm registers). Masked:
+// one vector of the last 1..7 columns, loaded and stored under the lane mask.
+template <int R, int W, bool Masked>
 inline void tile(int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
-                 bool accumulate, float* C, long ldc) {
+                 bool accumulate, float* C, long ldc, __m256i mask) {
+  static_assert(!Masked || W == 1);
+  const auto load = [mask](const float* p) { return Masked ? _mm256_maskload_ps(p, mask) : _mm256_loadu_ps(p); };
   __m256 c[R][W];
 #pragma GCC unroll 6
   for (int r = 0; r < R; ++r)
 #pragma GCC unroll 2
     for (int w = 0; w < W; ++w)
-      c[r][w] = accumulate ? _mm256_loadu_ps(C + r * ldc + 8 * w)
-                : bias     ? _mm256_loadu_ps(bias + 8 * w)
-                           : _mm256_setzero_ps();
+      c[r][w] = accumulate ? load(C + r * ldc + 8 * w) : bias ? load(bias + 8 * w) : _mm256_setzero_ps();
   for (int p = 0; p < k; ++p) {
     const float* b = B + p * ldb;
     __m256 bv[W];
 #pragma GCC unroll 2
-    for (int w = 0; w < W; ++w) bv[w] = _mm256_loadu_ps(b + 8 * w);
+    for (int w = 0; w < W; ++w) bv[w] = load(b + 8 * w);
     const float* a = A + p * a_col;
 #pragma GCC unroll 6
     for (int r = 0; r < R; ++r) {
@@ -37,38 +46,19 @@ inline void tile(int k, const float* A, long a_row, long a_col, const float* B, 
 #pragma GCC unroll 6
   for (int r = 0; r < R; ++r)
 #pragma GCC unroll 2
-    for (int w = 0; w < W; ++w) _mm256_storeu_ps(C + r * ldc + 8 * w, c[r][w]);
+    for (int w = 0; w < W; ++w) {
+      if constexpr (Masked)
+        _mm256_maskstore_ps(C + r * ldc, mask, c[r][w]);
+      else
+        _mm256_storeu_ps(C + r * ldc + 8 * w, c[r][w]);
+    }
 }
 
-// The same for the last 1..7 columns: one vector, loaded and stored under a lane mask.
-template <int R>
-inline void tile_masked(int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
-                        bool accumulate, float* C, long ldc, __m256i mask) {
-  __m256 c[R];
-#pragma GCC unroll 6
-  for (int r = 0; r < R; ++r)
-    c[r] = accumulate ? _mm256_maskload_ps(C + r * ldc, mask)
-           : bias     ? _mm256_maskload_ps(bias, mask)
-                      : _mm256_setzero_ps();
-  for (int p = 0; p < k; ++p) {
-    const __m256 bv = _mm256_maskload_ps(B + p * ldb, mask);
-    const float* a = A + p * a_col;
-#pragma GCC unroll 6
-    for (int r = 0; r < R; ++r) c[r] = _mm256_fmadd_ps(_mm256_broadcast_ss(a + r * a_row), bv, c[r]);
-  }
-#pragma GCC unroll 6
-  for (int r = 0; r < R; ++r) _mm256_maskstore_ps(C + r * ldc, mask, c[r]);
-}
-
-// Tiles of R = 6 rows over one panel (W vectors of 8 columns, or 1..7 columns under a mask when
-// W = 0), then the remaining rows.
+// W = 0: the masked panel of the last 1..7 columns.
 template <int W, int R>
 inline void tile_of(int k, const float* A, long a_row, long a_col, const float* B, long ldb, const float* bias,
                     bool accumulate, float* C, long ldc, __m256i mask) {
-  if constexpr (W == 0)
-    tile_masked<R>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc, mask);
-  else
-    tile<R, W>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc);
+  tile<R, W == 0 ? 1 : W, W == 0>(k, A, a_row, a_col, B, ldb, bias, accumulate, C, ldc, mask);
 }
 
 // The last m % 6 rows: the tile of exactly R = left rows.
@@ -111,17 +101,15 @@ inline __m256 exp8(__m256 x) {
   return _mm256_mul_ps(p, _mm256_castsi256_ps(e));
 }
 
-// gelu.h's u = sqrt(2 / pi) (x + 0.044715 x^3), with one FMA (the constants are gelu.h's, which
-// this file may not include).
-inline __m256 gelu_arg(__m256 v) {
-  const __m256 v3 = _mm256_mul_ps(_mm256_mul_ps(v, v), v);
-  return _mm256_mul_ps(_mm256_set1_ps(0.7978845608028654f), _mm256_fmadd_ps(_mm256_set1_ps(0.044715f), v3, v));
-}
+// exp(x) of one float: exp8's lane 0, so a remainder rounds as the vectors do.
+inline float exp1(float x) { return _mm256_cvtss_f32(exp8(_mm256_set1_ps(x))); }
 
-// The scalar GELU of the remainders, the same formulas in plain arithmetic.
-inline float scalar_exp_tanh(float u) {  // tanh(u) through exp8, lane 0
-  const float e = _mm256_cvtss_f32(exp8(_mm256_set1_ps(-2.f * u)));
-  return (1.f - e) / (1.f + e);
+// e = exp(-2u), u gelu.h's sqrt(2 / pi) (x + 0.044715 x^3) with one FMA.
+inline __m256 gelu_exp(__m256 v) {
+  const __m256 v3 = _mm256_mul_ps(_mm256_mul_ps(v, v), v);
+  const __m256 u = _mm256_mul_ps(_mm256_set1_ps(static_cast<float>(kGeluScale)),
+                                 _mm256_fmadd_ps(_mm256_set1_ps(static_cast<float>(kGeluCubic)), v3, v));
+  return exp8(_mm256_mul_ps(_mm256_set1_ps(-2.f), u));
 }
 
 // The sum of 8 lanes, in a fixed order.
@@ -149,7 +137,7 @@ float layer_norm_row(const float* x, const float* g, const float* b, int d, floa
     const __m256 c = _mm256_sub_ps(_mm256_loadu_ps(x + i), mean);
     acc = _mm256_fmadd_ps(c, c, acc);
   }
-  const float rstd = 1.f / __builtin_sqrtf(sum8(acc) / static_cast<float>(d) + 1e-5f);  // layer_norm.h's eps
+  const float rstd = 1.f / __builtin_sqrtf(sum8(acc) / static_cast<float>(d) + static_cast<float>(kLayerNormEps));
   const __m256 r = _mm256_set1_ps(rstd);
   for (int i = 0; i < d; i += 8) {
     const __m256 h = _mm256_mul_ps(_mm256_sub_ps(_mm256_loadu_ps(x + i), mean), r);
@@ -159,7 +147,7 @@ float layer_norm_row(const float* x, const float* g, const float* b, int d, floa
   return rstd;
 }
 
-// softmax.h's formula: exp(s_j - max s) / sum; the remainder of 8 through lane 0 of exp8.
+// softmax.h's formula: exp(s_j - max s) / sum; the remainder of 8 through exp1.
 void softmax(float* s, int n) {
   int j = 0;
   float mx = -__builtin_inff();
@@ -177,7 +165,7 @@ void softmax(float* s, int n) {
     acc = _mm256_add_ps(acc, e);
   }
   float sum = sum8(acc);
-  for (; j < n; ++j) sum += (s[j] = _mm256_cvtss_f32(exp8(_mm256_set1_ps(s[j] - mx))));
+  for (; j < n; ++j) sum += (s[j] = exp1(s[j] - mx));
   const __m256 inv = _mm256_set1_ps(1.f / sum);
   for (j = 0; j + 8 <= n; j += 8) _mm256_storeu_ps(s + j, _mm256_mul_ps(_mm256_loadu_ps(s + j), inv));
   for (; j < n; ++j) s[j] *= 1.f / sum;
@@ -192,43 +180,41 @@ void gemm(int m, int n, int k, const float* A, long a_row, long a_col, const flo
     panel<1>(m, k, A, a_row, a_col, B + j, ldb, bias ? bias + j : nullptr, accumulate, C + j, ldc);
     j += 8;
   }
-  if (j < n) {  // the last 1..7 columns: lanes 0..n-j-1
-    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(n - j), lanes);
-    panel<0>(m, k, A, a_row, a_col, B + j, ldb, bias ? bias + j : nullptr, accumulate, C + j, ldc, mask);
-  }
+  if (j < n)  // the last 1..7 columns
+    panel<0>(m, k, A, a_row, a_col, B + j, ldb, bias ? bias + j : nullptr, accumulate, C + j, ldc, tail_mask(n - j));
 }
 
-// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)).
+// gelu(x) = 0.5 x (1 + tanh(u)) = x / (1 + exp(-2u)); the last 1..7 values under a lane mask.
 void gelu(float* x, int count) {
+  const auto gelu8 = [](__m256 v) { return _mm256_div_ps(v, _mm256_add_ps(_mm256_set1_ps(1.f), gelu_exp(v))); };
   int i = 0;
-  for (; i + 8 <= count; i += 8) {
-    const __m256 v = _mm256_loadu_ps(x + i);
-    const __m256 e = exp8(_mm256_mul_ps(_mm256_set1_ps(-2.f), gelu_arg(v)));
-    _mm256_storeu_ps(x + i, _mm256_div_ps(v, _mm256_add_ps(_mm256_set1_ps(1.f), e)));
-  }
-  for (; i < count; ++i) {
-    const float e = _mm256_cvtss_f32(exp8(_mm256_set1_ps(-2.f * _mm256_cvtss_f32(gelu_arg(_mm256_set1_ps(x[i]))))));
-    x[i] = x[i] / (1.f + e);
+  for (; i + 8 <= count; i += 8) _mm256_storeu_ps(x + i, gelu8(_mm256_loadu_ps(x + i)));
+  if (i < count) {
+    const __m256i m = tail_mask(count - i);
+    _mm256_maskstore_ps(x + i, m, gelu8(_mm256_maskload_ps(x + i, m)));
   }
 }
 
-// th = tanh(u) = (1 - e) / (1 + e), e = exp(-2u); act = 0.5 z (1 + th).
+// th = tanh(u) = (1 - e) / (1 + e), e = exp(-2u); act = 0.5 z (1 + th); the last 1..7 values under
+// a lane mask.
 void gelu_with_tanh(const float* z, float* th, float* act, long count) {
-  long i = 0;
   const __m256 one = _mm256_set1_ps(1.f), half = _mm256_set1_ps(0.5f);
-  for (; i + 8 <= count; i += 8) {
-    const __m256 v = _mm256_loadu_ps(z + i);
-    const __m256 e = exp8(_mm256_mul_ps(_mm256_set1_ps(-2.f), gelu_arg(v)));
+  const auto eight = [&](long i, __m256i m, bool masked) {
+    const __m256 v = masked ? _mm256_maskload_ps(z + i, m) : _mm256_loadu_ps(z + i);
+    const __m256 e = gelu_exp(v);
     const __m256 t = _mm256_div_ps(_mm256_sub_ps(one, e), _mm256_add_ps(one, e));
-    _mm256_storeu_ps(th + i, t);
-    _mm256_storeu_ps(act + i, _mm256_mul_ps(_mm256_mul_ps(half, v), _mm256_add_ps(one, t)));
-  }
-  for (; i < count; ++i) {
-    const float t = scalar_exp_tanh(_mm256_cvtss_f32(gelu_arg(_mm256_set1_ps(z[i]))));
-    th[i] = t;
-    act[i] = 0.5f * z[i] * (1.f + t);
-  }
+    const __m256 a = _mm256_mul_ps(_mm256_mul_ps(half, v), _mm256_add_ps(one, t));
+    if (masked) {
+      _mm256_maskstore_ps(th + i, m, t);
+      _mm256_maskstore_ps(act + i, m, a);
+    } else {
+      _mm256_storeu_ps(th + i, t);
+      _mm256_storeu_ps(act + i, a);
+    }
+  };
+  long i = 0;
+  for (; i + 8 <= count; i += 8) eight(i, tail_mask(8), false);
+  if (i < count) eight(i, tail_mask(count - i), true);
 }
 
 }  // namespace set::kernels::avx2

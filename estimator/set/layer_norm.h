@@ -7,11 +7,10 @@
 #include <type_traits>
 
 #include "estimator/set/kernels.h"
+#include "estimator/set/op_constants.h"
 #include "estimator/set/tensor.h"
 
 namespace set {
-
-constexpr double kLayerNormEps = 1e-5;  // PyTorch's default
 
 // y (d) = LayerNorm(x (d)) * g + b; y may alias x. xhat (d), when given, receives the normalized
 // x, (x - mean) / sqrt(var + eps). Returns 1 / sqrt(var + eps). The plain loop; layer_norm_row

@@ -16,8 +16,7 @@ void linear_forward(const Eigen::MatrixBase<X>& x, const T* w, const T* b, int o
   const int rows = static_cast<int>(x.rows()), in = static_cast<int>(x.cols());
   thread_local std::vector<T> wt;  // W^T (in, out): gemm reads B by rows
   wt.resize(static_cast<size_t>(in) * out);
-  for (int o = 0; o < out; ++o)
-    for (int i = 0; i < in; ++i) wt[static_cast<size_t>(i) * out + o] = w[static_cast<size_t>(o) * in + i];
+  kernels::transpose(w, out, in, in, wt.data());
   y.resize(rows, out);
   kernels::gemm(rows, out, in, x.derived().data(), x.derived().outerStride(), 1, wt.data(), out, b, false, y.data(),
                 out);
@@ -29,11 +28,10 @@ void linear_backward(const RowMat<T>& dy, const Eigen::MatrixBase<X>& x, const T
   static_assert(X::IsRowMajor, "linear_backward reads x by rows");
   const int rows = static_cast<int>(dy.rows()), out = static_cast<int>(dy.cols()), in = static_cast<int>(x.cols());
   Eigen::Map<Vec<T>>(db, out) += dy.colwise().sum().transpose();
-  kernels::gemm(out, in, rows, dy.data(), 1, out, x.derived().data(), x.derived().outerStride(),
-                static_cast<const T*>(nullptr), true, dw, in);
+  kernels::gemm(out, in, rows, dy.data(), 1, out, x.derived().data(), x.derived().outerStride(), nullptr, true, dw, in);
   if (dx) {
     dx->resize(rows, in);
-    kernels::gemm(rows, in, out, dy.data(), out, 1, w, in, static_cast<const T*>(nullptr), false, dx->data(), in);
+    kernels::gemm(rows, in, out, dy.data(), out, 1, w, in, nullptr, false, dx->data(), in);
   }
 }
 

@@ -86,18 +86,14 @@ void attention_backward(const Backward<T>& g, const SetLayout::Block& k, const S
         pd = p.array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
         weights = pd.data();
       }
-      kernels::gemm(T2, hd, T2, weights, 1, T2, dyh, d, static_cast<const T*>(nullptr), false, dq + 2 * d,
-                    d3);  // dV = P^T dy
-      for (int j = 0; j < T2; ++j)
-        for (int e = 0; e < hd; ++e) vt(e, j) = v[j * d3 + e];
-      kernels::gemm(T2, T2, hd, dyh, d, 1, vt.data(), T2, static_cast<const T*>(nullptr), false, dp.data(),
-                    T2);  // dP = dy V^T
+      kernels::gemm(T2, hd, T2, weights, 1, T2, dyh, d, nullptr, false, dq + 2 * d, d3);  // dV = P^T dy
+      kernels::transpose(v, T2, hd, d3, vt.data());
+      kernels::gemm(T2, T2, hd, dyh, d, 1, vt.data(), T2, nullptr, false, dp.data(), T2);  // dP = dy V^T
       if (g.cache.dropout) dp.array() *= bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
       softmax_backward<T>(p, dp, ds);  // d(q k^T)
       ds *= scale;
-      kernels::gemm(T2, hd, T2, ds.data(), T2, 1, kk, d3, static_cast<const T*>(nullptr), false, dq, d3);  // dQ = dS K
-      kernels::gemm(T2, hd, T2, ds.data(), 1, T2, q, d3, static_cast<const T*>(nullptr), false, dq + d,
-                    d3);  // dK = dS^T Q
+      kernels::gemm(T2, hd, T2, ds.data(), T2, 1, kk, d3, nullptr, false, dq, d3);     // dQ = dS K
+      kernels::gemm(T2, hd, T2, ds.data(), 1, T2, q, d3, nullptr, false, dq + d, d3);  // dK = dS^T Q
     }
   linear_backward(dqkv, bc.a, g.P + k.qkv_w, g.G + k.qkv_w, g.G + k.qkv_b, &s.d_a);
   layer_norm_backward(s.d_a, bc.ln1, g.P + k.ln1_g, g.G + k.ln1_g, g.G + k.ln1_b, s.d_ln);

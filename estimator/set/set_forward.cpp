@@ -44,7 +44,6 @@ template <typename T>
 void causal_self_attention(const Pass<T>& f, const SetLayout::Block& k, const RowMat<T>& x, SetBlockCache<T>& bc,
                            RowMat<T>& out) {
   const int d = f.d, hd = f.hd, H = f.c.heads, T2 = f.tokens;
-  const T scale = T(1) / std::sqrt(T(hd));
   layer_norm_forward(x, f.P + k.ln1_g, f.P + k.ln1_b, bc.ln1, bc.a);
   linear_forward(bc.a, f.P + k.qkv_w, f.P + k.qkv_b, 3 * d, bc.qkv);
   bc.att.resize(f.B * H * T2, T2);
@@ -57,22 +56,14 @@ void causal_self_attention(const Pass<T>& f, const SetLayout::Block& k, const Ro
       const T* q = bc.qkv.data() + b * T2 * d3 + h * hd;  // (2n, hd) each, row stride 3d
       const T* kk = q + d;
       const T* v = q + 2 * d;
-      for (int j = 0; j < T2; ++j)
-        for (int e = 0; e < hd; ++e) kt(e, j) = kk[j * d3 + e];
       T* p = bc.att.data() + static_cast<long>(b * H + h) * T2 * T2;  // (2n, 2n)
-      kernels::gemm(T2, T2, hd, q, d3, 1, kt.data(), T2, static_cast<const T*>(nullptr), false, p, T2);
-      for (int i = 0; i < T2; ++i) {  // row i: keys 0..i, the future masked out
-        T* row = p + i * T2;
-        for (int j = 0; j <= i; ++j) row[j] *= scale;
-        softmax(row, i + 1);
-        for (int j = i + 1; j < T2; ++j) row[j] = 0;
-      }
+      causal_attention_weights(q, kk, d3, 0, T2, hd, kt.data(), p, T2);
       const T* weights = p;
       if (f.dropout_p > 0) {
         pd = Eigen::Map<const RowMat<T>>(p, T2, T2).array() * bc.att_mask.block((b * H + h) * T2, 0, T2, T2).array();
         weights = pd.data();
       }
-      kernels::gemm(T2, hd, T2, weights, T2, 1, v, d3, static_cast<const T*>(nullptr), false,
+      kernels::gemm(T2, hd, T2, weights, T2, 1, v, d3, nullptr, false,
                     bc.y.data() + static_cast<long>(b) * T2 * d + h * hd, d);
     }
   linear_forward(bc.y, f.P + k.proj_w, f.P + k.proj_b, d, out);

@@ -104,20 +104,8 @@ size_t SetEstimator::buffer_capacity() const {
 //   receives row T-1's weights
 void SetEstimator::attention(int first, int T, float* keep) {
   const int d = config_.d_model, hd = config_.head_dim(), d3 = 3 * d, rows = T - first;
-  const float scale = 1.f / std::sqrt(static_cast<float>(hd));
   for (int h = 0; h < config_.heads; ++h) {
-    for (int j = 0; j < T; ++j)  // K_h^T (hd, T)
-      for (int e = 0; e < hd; ++e)
-        keys_t_[static_cast<size_t>(e) * T + j] = qkv_[static_cast<size_t>(j) * d3 + d + h * hd + e];
-    kernels::gemm(rows, T, hd, &qkv_[static_cast<size_t>(first) * d3 + h * hd], d3, 1, keys_t_.data(), T, nullptr,
-                  false, scores_.data(), T);
-    for (int r = 0; r < rows; ++r) {
-      float* s = &scores_[static_cast<size_t>(r) * T];
-      const int i = first + r;
-      for (int j = 0; j <= i; ++j) s[j] *= scale;
-      softmax(s, i + 1);
-      std::fill(s + i + 1, s + T, 0.f);
-    }
+    causal_attention_weights(&qkv_[h * hd], &qkv_[d + h * hd], d3, first, T, hd, keys_t_.data(), scores_.data(), T);
     kernels::gemm(rows, hd, T, scores_.data(), T, 1, &qkv_[2 * d + h * hd], d3, nullptr, false,
                   &y_[static_cast<size_t>(first) * d + h * hd], d);
     if (keep) {  // tokens after T (a window that is still filling) weigh 0

@@ -5,7 +5,8 @@
 //   linear.h      Linear forward and backward (training; inference: kernels::matmul_bias)
 //   layer_norm.h  layer_norm_row, the one LayerNorm; its training forward and backward
 //   gelu.h        the GELU formula; its training forward and backward (AVX2 kernel: kernels.cpp)
-//   softmax.h     softmax over an attention row, and its backward pass
+//   softmax.h     softmax over an attention row, the causal attention weights, the backward pass
+//   op_constants.h  LayerNorm's eps and GELU's constants, for every version of those ops
 //   dropout.h     inverted dropout masks
 //   tokens.h      the (o, o') token layout and its interleaving
 #include "estimator/set/dropout.h"

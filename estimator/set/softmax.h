@@ -1,6 +1,7 @@
 #pragma once
-// Softmax over one attention row, and its backward pass. The causal attention of query i passes
-// only the scores of keys 0..i: the future is masked out by never being looked at.
+// Softmax over one attention row, the causal attention weights built on it, and its backward
+// pass. The causal attention of query i passes only the scores of keys 0..i: the future is masked
+// out by never being looked at.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,6 +30,24 @@ inline void softmax(T* s, int n) {
     kernels::softmax(s, n);
   else
     softmax_portable(s, n);
+}
+
+// One head's causal attention weights for the query rows first..T-1 of a window of T tokens:
+// P (T - first, T), row stride ldp, row i = softmax(q_i k_j / sqrt(hd) over keys j = 0..i), 0 after.
+// q and k point at the head's columns of the (T, 3d) qkv rows (row stride ld); kt (hd, T) is
+// scratch for K^T. The training pass (every row) and the per-tick inference (the last block: the
+// last row) both take their weights from here.
+template <typename T>
+void causal_attention_weights(const T* q, const T* k, long ld, int first, int tokens, int hd, T* kt, T* p, long ldp) {
+  const T scale = T(1) / std::sqrt(T(hd));
+  kernels::transpose(k, tokens, hd, ld, kt);
+  kernels::gemm(tokens - first, tokens, hd, q + first * ld, ld, 1, kt, tokens, nullptr, false, p, ldp);
+  for (int i = first; i < tokens; ++i) {
+    T* row = p + (i - first) * ldp;
+    for (int j = 0; j <= i; ++j) row[j] *= scale;
+    softmax(row, i + 1);
+    for (int j = i + 1; j < tokens; ++j) row[j] = 0;
+  }
 }
 
 // dS_ij = P_ij (dP_ij - sum_k P_ik dP_ik), P the softmax rows (2n, 2n); a masked P_ij = 0 gives 0.

@@ -41,6 +41,11 @@ double median(std::vector<double> v) {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+std::string threads_text(int n) { return std::to_string(n) + (n == 1 ? " thread" : " threads"); }
+
+// FLOPs of one token through a block's Linear layers: qkv 3d², proj d², fc 4d², mproj 4d².
+double block_row_flops(double d) { return 2 * d * 12 * d; }
+
 // 12 independent chains of 8-wide FMAs (two FMA units of 4-cycle latency need 8 or more): the most
 // one core computes. Returns GFLOP/s (2 FLOP per lane per FMA).
 __attribute__((target("avx2,fma"))) double fma_peak_gflops() {
@@ -70,10 +75,8 @@ struct TickFlops {
 TickFlops tick_flops(const set::SetConfig& c) {
   const double d = c.d_model, od = c.obs_dim, pd = c.priv_dim, n = c.context, T = 2 * n - 1;
   const double embed = 2 * n * od * d + 2 * (n - 1) * pd * d, head = 2 * d * pd;
-  const double row = 2 * d * (3 * d + d + 4 * d + 4 * d);  // qkv, proj, fc, mproj of one token
-  double causal_keys = 0;
-  for (int i = 0; i < T; ++i) causal_keys += i + 1;
-  const double attention_causal = 2 * 2 * d * causal_keys;  // q k^T and P V, all heads
+  const double row = block_row_flops(d);
+  const double attention_causal = 2 * 2 * d * T * (T + 1) / 2;  // q k^T and P V, all heads, keys 0..i of row i
   const double attention_full = 2 * 2 * d * T * T;          // ours: whole score rows
   TickFlops f;
   f.whole_window = embed + head + c.blocks * (T * row + attention_causal);
@@ -86,7 +89,7 @@ TickFlops tick_flops(const set::SetConfig& c) {
 double train_flops_per_sequence(const set::SetConfig& c) {
   const double d = c.d_model, od = c.obs_dim, pd = c.priv_dim, n = c.context, T = 2 * n;
   const double attention = 2 * 2 * d * T * T;  // full score matrices
-  return 3 * (2 * n * (od + pd) * d + c.blocks * (T * 2 * d * 12 * d + attention) + 2 * n * d * pd);
+  return 3 * (2 * n * (od + pd) * d + c.blocks * (T * block_row_flops(d) + attention) + 2 * n * d * pd);
 }
 
 // A tick's ms, one repetition of 500 ticks on an estimator whose window is full.
@@ -174,8 +177,8 @@ int main(int argc, char** argv) {
   const set::SetConfig& a = model.config;
   std::fprintf(stderr, "bench_set_torch: peak, tick, our training grid, then PyTorch twice (a few minutes)\n");
   // Two rounds, ours then PyTorch's in each (OpenBLAS at 1 thread, then 2), so that both sides
-  // sample the machine's drift alike; in the first, the peak and the tick alternate, and each
-  // tick's share of the peak is taken against the peak measured just before it.
+  // sample the machine's drift alike; in each, the peak and the tick alternate, and each tick's
+  // share of the peak is taken against the peak measured just before it.
   std::vector<double> peaks, ticks, shares;
   const TickFlops flops = tick_flops(a);
   TickTimer timer(model);
@@ -236,20 +239,19 @@ int main(int argc, char** argv) {
   const TrainPoint* torch_best = &grid[0];
   int torch_best_blas = 0;
   for (const TrainPoint& p : grid) {
-    line(fmt("| batch %d, %d thread%s | %.0f | %.0f | %.0f |", p.batch, p.threads, p.threads > 1 ? "s" : "",
-             median(p.ours), p.torch[0], p.torch[1]));
+    line(fmt("| batch %d, %s | %.0f | %.0f | %.0f |", p.batch, threads_text(p.threads).c_str(), median(p.ours),
+             p.torch[0], p.torch[1]));
     if (median(p.ours) > median(ours_best->ours)) ours_best = &p;
     for (int b = 0; b < 2; ++b)
       if (p.torch[b] > torch_best->torch[torch_best_blas]) torch_best = &p, torch_best_blas = b;
   }
   const double torch_tick1 = torch[0]["tick_ms"]["1"], torch_tick2 = torch[0]["tick_ms"]["2"];
   double torch_tick = torch_tick1;
-  std::string torch_tick_at = "1 thread, OpenBLAS 1 thread";
+  std::string torch_tick_at = threads_text(1) + ", OpenBLAS " + threads_text(1);
   for (int b = 0; b < 2; ++b)
-    for (const char* t : {"1", "2"})
-      if (double v = torch[b]["tick_ms"][t]; v < torch_tick)
-        torch_tick = v, torch_tick_at = std::string(t) + " thread" + (t[0] == '2' ? "s" : "") + ", OpenBLAS " +
-                                        std::to_string(b + 1) + " thread" + (b ? "s" : "");
+    for (int t : {1, 2})
+      if (double v = torch[b]["tick_ms"][std::to_string(t)]; v < torch_tick)
+        torch_tick = v, torch_tick_at = threads_text(t) + ", OpenBLAS " + threads_text(b + 1);
   line("");
   line("| inference tick (ms) | ours, 1 thread | PyTorch, 1 thread | PyTorch, 2 threads |");
   line("| --- | --- | --- | --- |");
@@ -261,22 +263,21 @@ int main(int argc, char** argv) {
           "%.0f %% of one core's FMA peak (median of the %zu pairs of peak and tick)",
           flops.ours / 1e6, flops.whole_window / 1e6, flops.ours / (tick * 1e-3) / 1e9, 100 * share, shares.size()));
   const double train_gflops = median(ours_best->ours) * train_flops_per_sequence(a) / 1e9;
-  line(fmt("Training: about %.0f MFLOP per sequence (3 x the forward pass); ours at its best %.0f GFLOP/s = %.0f %% of "
-           "%d core%s' FMA peak",
-           train_flops_per_sequence(a) / 1e6, train_gflops, 100 * train_gflops / (peak * ours_best->threads),
-           ours_best->threads, ours_best->threads > 1 ? "s" : ""));
+  line(
+      fmt("Training: about %.0f MFLOP per sequence (3 x the forward pass); ours at its best %.0f GFLOP/s = %.0f %% of "
+          "%d core%s' FMA peak",
+          train_flops_per_sequence(a) / 1e6, train_gflops, 100 * train_gflops / (peak * ours_best->threads),
+          ours_best->threads, ours_best->threads == 1 ? "" : "s"));
   line("");
   if (!openblas) {
     line("No ratio: PyTorch ran on the reference BLAS, not a fair peer. scripts/setup.sh installs "
          "libopenblas0-pthread; `update-alternatives --display libblas.so.3-x86_64-linux-gnu` shows the one chosen.");
     return 1;
   }
-  line(fmt(
-      "Best training: ours %.0f sequences/s (batch %d, %d thread%s), PyTorch %.0f (batch %d, %d thread%s, "
-      "OpenBLAS %d thread%s): %.2fx",
-      median(ours_best->ours), ours_best->batch, ours_best->threads, ours_best->threads > 1 ? "s" : "",
-      torch_best->torch[torch_best_blas], torch_best->batch, torch_best->threads, torch_best->threads > 1 ? "s" : "",
-      torch_best_blas + 1, torch_best_blas ? "s" : "", median(ours_best->ours) / torch_best->torch[torch_best_blas]));
+  line(fmt("Best training: ours %.0f sequences/s (batch %d, %s), PyTorch %.0f (batch %d, %s, OpenBLAS %s): %.2fx",
+           median(ours_best->ours), ours_best->batch, threads_text(ours_best->threads).c_str(),
+           torch_best->torch[torch_best_blas], torch_best->batch, threads_text(torch_best->threads).c_str(),
+           threads_text(torch_best_blas + 1).c_str(), median(ours_best->ours) / torch_best->torch[torch_best_blas]));
   line(fmt("Best inference tick: ours %.3f ms (1 thread), PyTorch %.3f ms (%s): %.2fx the speed", tick, torch_tick,
            torch_tick_at.c_str(), torch_tick / tick));
   if (!out_path.empty()) std::ofstream(out_path) << md;

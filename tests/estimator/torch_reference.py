@@ -120,7 +120,7 @@ def bench(weights, repetitions):
     h, od, pd = config["context"], config["obs_dim"], config["priv_dim"]
     gen = torch.Generator().manual_seed(1)
     obs, priv = torch.randn(1, h, od, generator=gen), torch.randn(1, h, pd, generator=gen)
-    result = {"torch": torch.__version__, "blas": loaded_blas(), "repetitions": repetitions, "tick_ms": {}, "train": []}
+    result = {"torch": torch.__version__, "repetitions": repetitions, "tick_ms": {}, "train": []}
     for threads in (1, 2):
         torch.set_num_threads(threads)
         ticks = []
