@@ -110,7 +110,7 @@ JointTargets Flip::run(const PolicyTick& tick) {
   const double now = tick.time_in_state;
   const double t = now - phase_start_;
   turned_ += config_.direction * view.omega[config_.axis] * tick.dt;
-  heading_change_ += view.omega.dot(-view.gravity) * tick.dt;  // about the world vertical
+  track_heading(tick);
   clear_jump_signal_when_due(view.height, now);
   switch (phase_) {
     case Phase::Step:

@@ -39,12 +39,20 @@ class Policy {
   std::array<double, kNumLegs> stance_phase() const { return current_->stance_phase(); }
   int reset_triggers() const { return reset_triggers_; }  // since reset()
   bool reset_triggered_this_tick() const { return triggered_now_; }
+  // What became of the latest skill, in the policy's words ("backflip landed", "backflip failed
+  // in its land phase: ..."); seq counts the reports since reset() (0: none yet).
+  struct SkillReport {
+    int seq = 0;
+    std::string text;
+  };
+  const SkillReport& skill_report() const { return skill_report_; }
   const PolicyConfig& config() const { return config_; }
   double dt() const { return dt_; }
   void set_dt(double dt) { dt_ = dt; }
 
  private:
   void switch_to(StateId id, const RobotView& view);
+  void report(std::string text);
   FsmState& state_for(StateId id);
   SkillState* skill_state(Skill skill) const;
   SkillState& active() const { return *skill_state(active_skill_); }
@@ -59,6 +67,9 @@ class Policy {
   int reset_triggers_ = 0;
   Skill pending_skill_ = Skill::None, active_skill_ = Skill::None;
   double pending_height_ = 0.4;
+  SkillReport skill_report_;
+  Skill last_skill_ = Skill::None;  // the skill that last handed back to Locomotion
+  double since_skill_ = 1e9;        // s since then
 };
 
 }  // namespace set

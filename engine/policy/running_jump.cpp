@@ -67,7 +67,7 @@ JointTargets RunningJump::stance(const RobotView& view, const BodyTarget& target
 JointTargets RunningJump::run(const PolicyTick& tick) {
   const RobotView& view = tick.view;
   now_ = tick.time_in_state;
-  heading_change_ += view.omega.z() * tick.dt;
+  track_heading(tick);
   const double t = now_ - phase_start_;
   clear_jump_signal_when_due(view.height, now_);
   BodyTarget target;

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "engine/policy/fsm_state.h"
+#include "engine/policy/heading_meter.h"
 
 namespace set {
 
@@ -23,8 +24,8 @@ class SkillState : public FsmState {
   virtual const char* phase_name() const = 0;
   // Locomotion slows to this speed (m/s) before the skill starts; nullopt: starts at any speed.
   virtual std::optional<double> approach_speed() const { return std::nullopt; }
-  // Yaw turned since the request, from the gyro: Locomotion turns it back after landing.
-  double heading_change() const { return heading_change_; }
+  // Heading turned since the skill started, from the gyro: Locomotion turns it back after landing.
+  double heading_change() const { return heading_.change(); }
 
  protected:
   explicit SkillState(double target_height) : target_height_(target_height) {}
@@ -33,16 +34,18 @@ class SkillState : public FsmState {
   void clear_jump_signal_when_due(double estimated_height, double time_in_state) {
     if (estimated_height >= target_height_ || time_in_state >= 1.0) jump_signal_ = false;
   }
-  // On entering: the run's velocity is kept, the jump signal raised, the heading count zeroed.
+  // On entering: the run's velocity is kept, the jump signal raised, the heading meter started.
   void start(const RobotView& view) {
     run_velocity_ = {view.velocity.x(), view.velocity.y(), 0};
     jump_signal_ = true;
-    heading_change_ = 0;
+    heading_.reset(view.gravity);
   }
+  // Every tick of the skill: the gyro's turn.
+  void track_heading(const PolicyTick& tick) { heading_.update(tick.view.omega, tick.dt); }
 
   double target_height_;  // m
   bool jump_signal_ = false;
-  double heading_change_ = 0;  // rad
+  HeadingMeter heading_;
   std::array<bool, kNumLegs> push_legs_{true, true, true, true};
   Eigen::Vector3d run_velocity_ = Eigen::Vector3d::Zero();  // m/s, at entry, kept through the skill
 };

@@ -65,7 +65,9 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
     successes += o.outcome == "success";
     started += o.outcome != "not started";
     EXPECT_EQ(o.rotation_deg, 0) << "a jump does not turn";
-    if (o.outcome == "success") EXPECT_LE(o.heading_deg, 20.0);
+    if (o.outcome == "success") {
+      EXPECT_LE(o.heading_deg, 20.0);
+    }
   }
   EXPECT_EQ(successes, log.skill_successes);
   EXPECT_EQ(started, log.skill_started);
@@ -84,6 +86,27 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
       EXPECT_NEAR(trace.time[i], first_request, 0.03);
       break;
     }
+}
+
+// A skill is judged verdict_after_landing after its landing, or at the next request when that
+// comes first: a jump requested 1.6 s after the last one landed is in the air 2 s after that
+// landing, and the first jump must not be judged "not in locomotion" for it.
+TEST(ScenarioRun, ASkillIsJudgedAtTheNextRequestWhenThatComesBeforeItsVerdictTime) {
+  ScenarioRunSpec spec = spec_for("jump", {"truth"}, "truth");
+  spec.scenario["randomization"] = false;
+  spec.scenario["events"] = nlohmann::json::parse(R"([
+    {"t": 1.5, "type": "command", "vx": 0.6},
+    {"t": 2.5, "type": "command", "vx": 1.0},
+    {"t": 4.0, "type": "jump", "skill": "jump", "height": 0.33},
+    {"t": 6.05, "type": "jump", "skill": "jump", "height": 0.36},
+    {"t": 8.5, "type": "command", "vx": 0.0}
+  ])");
+  auto scripts = trial_scenarios(spec);
+  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
+  ASSERT_EQ(log.skill_outcomes.size(), 2u);
+  EXPECT_EQ(log.skill_outcomes[0].outcome, "success");
+  EXPECT_EQ(log.skill_outcomes[1].outcome, "success");
+  EXPECT_EQ(log.skill_successes, 2);
 }
 
 TEST(ScenarioRun, TicksAfterAFallAreLeftOutAndTheFallCounted) {

@@ -42,7 +42,11 @@ std::vector<std::string> flip_phases(Skill skill, uint64_t seed, int* triggers_w
   while (sim.time() < 7.0) {
     episode.tick();
     if (episode.policy().state() != StateId::Skill) {
-      if (!phases.empty()) break;
+      if (!phases.empty()) {
+        EXPECT_EQ(episode.policy().skill_report().text.rfind(std::string(skill_name(skill)) + " landed", 0), 0u)
+            << episode.policy().skill_report().text;
+        break;
+      }
       continue;
     }
     const std::string phase = episode.policy().skill_phase();
@@ -75,8 +79,8 @@ TEST(Flip, BackflipRunsItsPhasesInOrderAndNeverTriggersTheResetPolicy) {
   EXPECT_EQ(triggers, 0);
 }
 
-// Most of a handful of running flips (fixed seeds) turn a full circle, land in Locomotion with
-// the heading kept, and never trigger the reset policy. The acceptance rate over 100 trials is
+// Running flips at fixed seeds (at least `at_least` of them) turn a full circle, land in
+// Locomotion with the heading kept, and never trigger the reset policy. The acceptance rate over 100 trials is
 // measured by `eval --suite skills` (README), not here.
 void expect_most_flips_succeed(Skill skill, const std::vector<uint64_t>& seeds, int at_least) {
   const TrialSetup setup = shipped_setup();
@@ -93,11 +97,11 @@ void expect_most_flips_succeed(Skill skill, const std::vector<uint64_t>& seeds, 
   EXPECT_GE(successes, at_least) << "of " << seeds.size();
 }
 
-TEST(Flip, BackflipFromARunTurnsAFullCircleAndRunsOn) { expect_most_flips_succeed(Skill::Backflip, {11, 12, 13, 14}, 3); }
+TEST(Flip, BackflipFromARunTurnsAFullCircleAndRunsOn) { expect_most_flips_succeed(Skill::Backflip, {11, 12, 13, 14, 15, 16, 17, 18}, 8); }
 
 TEST(Flip, SideflipFromARunTurnsAFullCircleAndRunsOn) {
   ASSERT_TRUE(shipped_setup().policy.sideflip.has_value()) << "configs/skills/sideflip.json is shipped";
-  expect_most_flips_succeed(Skill::Sideflip, {21, 22, 23, 24}, 2);
+  expect_most_flips_succeed(Skill::Sideflip, {21, 22, 23, 24, 25, 26, 27, 28}, 8);
 }
 
 TEST(Flip, AFlipMadeToFailIsCaughtByTheResetPolicyOnTheGroundNotInTheAir) {
@@ -109,6 +113,7 @@ TEST(Flip, AFlipMadeToFailIsCaughtByTheResetPolicyOnTheGroundNotInTheAir) {
     EXPECT_TRUE(r.triggered) << "seed " << seed;
     EXPECT_TRUE(r.stood) << "seed " << seed;
     EXPECT_EQ(r.triggers_in_air, 0) << "seed " << seed;
+    EXPECT_EQ(r.report.rfind("backflip failed", 0), 0u) << "the policy says why: " << r.report;
   }
 }
 

@@ -116,10 +116,26 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   };
   double last_contact = 0;  // scenario time a foot last touched the ground
   std::vector<HeldRow> held;
+  // The verdict on a landed skill: verdict_after_landing after its landing, or at the next
+  // request if that comes first.
+  auto decide = [&](SkillWatch& w) {
+    w.decided = true;
+    const double heading = wrap_angle(trunk_yaw(sim) - w.yaw_before);
+    w.outcome.outcome =
+        log.fell ? "fell"
+                 : skill_verdict(rules.skill_success, w.skill, episode.policy().state() == StateId::Locomotion,
+                                 w.turn.rotation(), heading);
+    w.outcome.rotation_deg = w.skill == Skill::Jump ? 0 : w.turn.rotation() * 180 / M_PI;
+    w.outcome.heading_deg = std::abs(heading) * 180 / M_PI;
+    log.skill_successes += w.outcome.outcome == "success";
+  };
   while (player.scenario_time() < script.duration - 0.5 * dt) {
     player.apply_due();
     const double t = player.scenario_time();
     while (watches.size() < requests.size() && requests[watches.size()].first <= t + 1e-9) {
+      // A request within the last one's verdict time judges that one now, before it acts.
+      for (auto& w : watches)
+        if (!w.decided && w.landed_at >= 0) decide(w);
       SkillWatch w;
       w.requested_at = t;
       w.skill = requests[watches.size()].second;
@@ -158,16 +174,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
         w.landed_at = t;
       in_window |= w.open(t, windows);
-      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules.skill_success.verdict_after_landing) {
-        w.decided = true;
-        const double heading = wrap_angle(trunk_yaw(sim) - w.yaw_before);
-        w.outcome.outcome = log.fell ? "fell"
-                                     : skill_verdict(rules.skill_success, w.skill, state == StateId::Locomotion,
-                                                     w.turn.rotation(), heading);
-        w.outcome.rotation_deg = w.skill == Skill::Jump ? 0 : w.turn.rotation() * 180 / M_PI;
-        w.outcome.heading_deg = std::abs(heading) * 180 / M_PI;
-        log.skill_successes += w.outcome.outcome == "success";
-      }
+      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules.skill_success.verdict_after_landing) decide(w);
     }
     // A fall is lying on the ground (FallRule, as in the fall-recovery trials): a flip or a
     // roll that lands on the feet is not one.

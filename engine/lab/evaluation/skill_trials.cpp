@@ -132,6 +132,7 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
       r.pushed = true;
     }
     if (row && episode.last_row().reset_triggered) {
+      if (!r.triggered && r.pushed) r.report = episode.policy().skill_report().text;
       r.triggered = r.pushed;
       if (sim.truth().h > h_walk) ++r.triggers_in_air;
     }

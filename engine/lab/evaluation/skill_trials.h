@@ -1,5 +1,7 @@
 #pragma once
 // Policy II acceptance trials: a skill requested while running (issue "Policy II").
+#include <string>
+
 #include "engine/lab/evaluation/trials.h"
 
 namespace set {
@@ -54,6 +56,7 @@ struct FailedFlipResult {
   bool triggered = false;  // the reset policy started
   bool stood = false;      // back in Locomotion, upright, at walking height within the suite's stand_within
   int triggers_in_air = 0;  // reset triggers while the true trunk CoM was above h*_walk
+  std::string report;       // the policy's skill report at the first reset trigger
 };
 // A flip made to fail: as run_skill_trial, then early in the flight a torque against the turn
 // (and a sideways shove) stops the rotation, so the robot comes down on its back or side.

@@ -343,6 +343,7 @@ void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
   last_event_[0] = '\0';
   last_event_time_ = -1;
   faults_noticed_ = 0;
+  skill_reports_noticed_ = 0;
   {
     std::lock_guard lock(out_mutex_);
     if (status_.last_sample > 0 || pose_seq_ > 0) ++episode_count_;
@@ -385,6 +386,11 @@ bool Session::report_divergence_and_faults() {
     post_notice(f.time - episode_start_time_,
                 "estimator " + f.name + " failed: its estimate is not finite (held at its last finite value)" +
                     (f.estimator == episode_->driver() ? "; choose another driver" : ""));
+  }
+  const Policy::SkillReport& skill = episode_->policy().skill_report();
+  if (skill.seq != skill_reports_noticed_) {
+    skill_reports_noticed_ = skill.seq;
+    post_notice(episode_->sim().time() - episode_start_time_, skill.text);
   }
   return false;
 }

@@ -58,8 +58,10 @@ struct SessionStatus {
   Command command;
   int reset_triggers = 0, divergences = 0;
   double scenario_time = 0;  // s since the episode began (the scenario's clock)
-  RequestNotice last_notice;  // the latest clamped or refused request of this episode (time < 0: none)
-  int notices = 0;            // clamped or refused requests in this episode
+  // The latest notice of this episode (time < 0: none): a request clamped or refused, an
+  // estimator fault, or what became of a skill (the policy's report).
+  RequestNotice last_notice;
+  int notices = 0;  // notices in this episode
   // Estimators whose estimate went non-finite in this episode (held at their last finite value).
   std::vector<std::string> faulted_estimators;
 };
@@ -169,7 +171,8 @@ class Session {
   void apply_due_scenario_events();
   void tick_once();
   // After a tick: a divergence starts a new episode (the sim was put back at rest), a new
-  // estimator fault becomes the notice. True when the episode was restarted.
+  // estimator fault or the policy's new skill report becomes the notice. True when the episode
+  // was restarted.
   bool report_divergence_and_faults();
   void tick_pose_only();  // publishes the pose without stepping (after a reset)
   void publish_status();
@@ -230,6 +233,7 @@ class Session {
   RequestNotice last_notice_;
   int notices_ = 0;
   size_t faults_noticed_ = 0;  // of the episode's estimator_faults()
+  int skill_reports_noticed_ = 0;  // the policy's skill_report().seq already posted
 
   TelemetryRing telemetry_;
   EventLog events_;  // this episode so far: its start, its driver and its requests
