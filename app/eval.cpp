@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "common/config_reader.h"
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
@@ -16,9 +18,11 @@
 #include "engine/lab/evaluation/eval_results.h"
 #include "engine/lab/evaluation/locomotion_suite.h"
 #include "engine/lab/evaluation/paper_suite.h"
+#include "engine/lab/evaluation/plots.h"
 #include "engine/lab/evaluation/result_parts.h"
 #include "engine/lab/evaluation/scenario_run.h"
 #include "engine/lab/evaluation/skill_suite.h"
+#include "engine/lab/evaluation/speed_sweep.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/scenario/scenario.h"
 
@@ -61,6 +65,18 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
+  const std::string condition = args.has("condition") ? args.str("condition") : "nominal";
+  if (condition == "stress") {
+    const std::filesystem::path paper = root / "configs/evaluation/paper.json";
+    try {
+      spec.engine = stressed(spec.engine, load_paper_config(paper));
+    } catch (const ConfigError& e) {
+      throw cli::UsageError(std::string("--condition stress: ") + e.what());
+    }
+  } else if (condition != "nominal") {
+    throw cli::UsageError("--condition: '" + condition + "' is neither nominal nor stress");
+  }
+  spec.condition = condition;
   spec.source = file.string();
   spec.task = spec.scenario.is_object() && spec.scenario.value("name", "").size() ? spec.scenario.value("name", "")
                                                                                   : file.stem().string();
@@ -237,6 +253,63 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   return 0;
 }
 
+// --skills: the skills named, those the configs give the policy (the others skipped with a note).
+std::vector<Skill> skills_flag(const cli::Args& args, const TrialSetup& setup) {
+  std::vector<Skill> skills;
+  const Policy policy(setup.policy);
+  for (const auto& wanted : cli::split_list(args.str("skills"), "--skills")) {
+    const std::optional<Skill> skill = skill_from_name(wanted);
+    if (!skill) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
+    if (!policy.skill_available(*skill)) {
+      std::cerr << "set-inspector eval: skipping " << wanted << ": configs/skills/" << wanted
+                << ".json does not exist\n";
+      continue;
+    }
+    skills.push_back(*skill);
+  }
+  return skills;
+}
+
+// --suite speeds: each skill at each sweep speed; the table on stdout, or with --out DIR the
+// table and its figure there (skill-speeds.md, skill-speeds.png).
+int eval_speeds(const cli::Args& args, const std::filesystem::path& root, TrialSetup setup,
+                const std::vector<std::string>& names, const LocomotionSuiteOptions& options) {
+  const std::filesystem::path dir = args.has("out") ? args.str("out") : "";
+  const std::filesystem::path table = dir / "skill-speeds.md", figure = dir / "skill-speeds.png";
+  if (!dir.empty()) {
+    try {
+      check_results_output(table);
+      check_results_output(figure);
+    } catch (const OutputPathError& e) {
+      throw cli::UsageError(std::string("--out: ") + e.what());
+    }
+  }
+  const SkillSuiteConfig& config = skill_suite_config(root);
+  std::vector<SpeedSweep> sweeps;
+  for (const Skill skill : skills_flag(args, setup))
+    for (const auto& name : names) {
+      setup.estimator = name;
+      sweeps.push_back(run_speed_sweep(setup, skill, config.sweep_speeds, options.trials, options.seed, options.threads,
+                                       options.progress));
+    }
+  std::ostringstream text;
+  text << "Skill success against the running speed at the request: `set-inspector eval --suite speeds --skills "
+       << args.str("skills") << " --estimators " << join(names, ",") << " --trials " << options.trials << " --seed "
+       << options.seed << "`, " << options.trials
+       << " trials per cell (the same trial seeds at every speed), requested at " << config.request_at[0] << "-"
+       << config.request_at[1] << " s, noise and randomization as configured; successes / trials [Wilson 95 %].\n\n"
+       << format_speed_sweeps(sweeps);
+  if (dir.empty()) {
+    std::cout << text.str();
+    return 0;
+  }
+  std::ofstream(table) << "# Skills at each running speed\n\n"
+                       << text.str() << "\n![success against speed](skill-speeds.png)\n";
+  plot_speed_sweeps(figure, sweeps, config.success_bar);
+  std::cerr << "wrote " << table.string() << " and " << figure.string() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 namespace {
@@ -251,42 +324,39 @@ int run_eval(const cli::Args& args) {
     return eval_scenario(args, root);
   }
   const std::string suite = args.has("suite") ? args.str("suite") : "locomotion";
-  if (suite != "locomotion" && suite != "skills" && suite != "paper")
-    throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, paper)");
+  if (suite != "locomotion" && suite != "skills" && suite != "speeds" && suite != "paper")
+    throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, speeds, paper)");
   if (suite == "paper") {
-    args.refuse_given({"json", "teacher-forced"}, "with --suite paper (they are for --scenario)");
+    args.refuse_given({"json", "teacher-forced", "condition"}, "with --suite paper (they are for --scenario)");
     args.refuse_given({"estimators", "skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
     return eval_paper(args, root);
   }
-  args.refuse_given({"json", "teacher-forced"}, "with --suite " + suite + " (they are for --scenario)");
-  args.refuse_given({"out"}, "with --suite " + suite + " (it is for --suite paper)");
+  args.refuse_given({"json", "teacher-forced", "condition"}, "with --suite " + suite + " (they are for --scenario)");
+  if (suite != "speeds") args.refuse_given({"out"}, "with --suite " + suite + " (it is for --suite paper, speeds)");
   args.refuse_given({"shard", "plan", "check"}, "with --suite " + suite + " (for --suite paper and --scenario)");
   if (suite == "locomotion") args.refuse_given({"skills"}, "with --suite locomotion");
   LocomotionSuiteOptions options;
-  options.trials = args.has("trials") ? static_cast<int>(args.integer("trials", 1, 100000)) : 100;
+  options.trials = args.has("trials")  ? static_cast<int>(args.integer("trials", 1, 100000))
+                   : suite == "speeds" ? 50
+                                       : 100;
   args.read("seed", options.seed, 0, 1LL << 62);
   args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
-  std::vector<std::string> names =
-      cli::split_list(args.has("estimators") ? args.str("estimators") : "truth,none", "--estimators");
+  std::vector<std::string> names = cli::split_list(args.has("estimators") ? args.str("estimators")
+                                                   : suite == "speeds"    ? "truth"
+                                                                          : "truth,none",
+                                                   "--estimators");
   for (const auto& name : names)
     if (name != "truth" && name != "none") throw cli::UsageError("unknown estimator '" + name + "' (truth, none)");
   TrialSetup setup = load_trial_setup(root);
+  if (suite == "speeds") return eval_speeds(args, root, setup, names, options);
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;
-    const Policy policy(setup.policy);  // which skills the configs give it
-    for (const auto& wanted : cli::split_list(args.str("skills"), "--skills")) {
-      const std::optional<Skill> skill = skill_from_name(wanted);
-      if (!skill) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
-      if (!policy.skill_available(*skill)) {
-        std::cerr << "set-inspector eval: skipping " << wanted << ": configs/skills/" << wanted
-                  << ".json does not exist\n";
-        continue;
-      }
+    for (const Skill skill : skills_flag(args, setup)) {
       for (const auto& name : names) {
         setup.estimator = name;
         skill_results.push_back(
-            run_skill_suite(setup, *skill, options.trials, options.seed, options.threads, options.progress));
+            run_skill_suite(setup, skill, options.trials, options.seed, options.threads, options.progress));
       }
     }
     const SkillSuiteConfig& config = skill_suite_config(root);
@@ -319,25 +389,36 @@ cli::Command eval_command() {
       "--trials 20 --seed 1 --json jump.json",
       {
           {"suite", "NAME",
-           "locomotion: the Policy I table; skills: the Policy II table (jump, backflip, sideflip); paper: the paper's "
-           "tables "
-           "and figures into --out DIR",
+           "locomotion: the Policy I table; skills: the Policy II table (jump, backflip, sideflip); speeds: each "
+           "skill's "
+           "success at each running speed (configs/evaluation/skills.json sweep_speeds); paper: the paper's tables and "
+           "figures into --out DIR",
            ""},
           {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see README", ""},
           {"estimators", "LIST",
-           "comma-separated estimators, each driving one run (suites locomotion, skills: truth, none; default "
-           "truth,none. "
+           "comma-separated estimators, each driving one run (suites locomotion, skills, speeds: truth, none; default "
+           "truth,none, speeds: truth. "
            "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
            ""},
-          {"skills", "LIST", "--suite skills: the skills to measure (those without a config are skipped)",
+          {"skills", "LIST", "--suite skills, speeds: the skills to measure (those without a config are skipped)",
            "jump,backflip,sideflip"},
-          {"trials", "N", "trials per driver (suites locomotion, skills: 100; paper: configs/evaluation/paper.json)",
+          {"trials", "N",
+           "trials per driver (suites locomotion, skills: 100; speeds: 50 per speed; paper: "
+           "configs/evaluation/paper.json)",
            ""},
           cli::seed_flag("evaluation seed (episode seeds and drawn scenario values derive from it)", "1"),
           cli::threads_flag("worker threads", "2"),
           {"json", "OUT", "--scenario: write results.json there (and the per-trial logs beside it, .trials.jsonl)", ""},
-          {"out", "DIR", "--suite paper: the report directory", ""},
+          {"out", "DIR",
+           "--suite paper: the report directory; --suite speeds: where skill-speeds.md and skill-speeds.png go "
+           "(default: "
+           "the table on stdout)",
+           ""},
           {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
+          {"condition", "NAME",
+           "--scenario: nominal (the configs as they are) or stress (the paper suite's stronger noise and "
+           "randomization, configs/evaluation/paper.json \"stress\")",
+           "nominal"},
           {"shard", "I/N",
            "--scenario, --suite paper: run only every N-th trial from the I-th (each with its unsharded seed) and "
            "write them as a part to --json FILE or --out DIR; set-inspector merge joins the parts into the unsharded "

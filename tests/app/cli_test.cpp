@@ -1,14 +1,16 @@
 // The command line: every subcommand's --help names each of its flags, and flag parsing refuses
 // what it cannot read with a message naming the flag.
+#include "app/cli.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <set>
-
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
 
-#include "app/cli.h"
 #include "app/commands.h"
 #include "estimator/dataset.h"
 #include "tests/common/temp_dir.h"
@@ -116,7 +118,11 @@ TEST(Cli, AFlagGivenTwiceAndAFlagAModeDoesNotReadAreRefused) {
   EXPECT_EQ(refused({"--suite", "skills", "--json", "x.json"}),
             "--json has no effect with --suite skills (they are for --scenario)");
   EXPECT_EQ(refused({"--suite", "locomotion", "--out", "x"}),
-            "--out has no effect with --suite locomotion (it is for --suite paper)");
+            "--out has no effect with --suite locomotion (it is for --suite paper, speeds)");
+  EXPECT_EQ(refused({"--scenario", "walk", "--trials", "1", "--condition", "windy"}),
+            "--condition: 'windy' is neither nominal nor stress");
+  EXPECT_EQ(refused({"--suite", "skills", "--condition", "stress"}),
+            "--condition has no effect with --suite skills (they are for --scenario)");
   const Command tune = command_named("tune");
   const std::string elites = [&] {
     try {
@@ -180,9 +186,29 @@ TEST(CliInputs, OutputsAreCheckedBeforeAnyWorkAndMissingParentsAreNeverCreated) 
   const std::string paper =
       answer_of("eval", {"--suite", "paper", "--trials", "100000", "--quiet", "--out", missing + "/report"});
   EXPECT_TRUE(contains(paper, "--out: cannot write") && contains(paper, "does not exist")) << paper;
+  const std::string speeds =
+      answer_of("eval", {"--suite", "speeds", "--trials", "100000", "--quiet", "--out", missing});
+  EXPECT_TRUE(contains(speeds, "--out: cannot write")) << speeds;
   const std::string collect = answer_of("collect", {"--episodes", "100000", "--quiet", "--out", missing + "/data"});
   EXPECT_TRUE(contains(collect, "--out: cannot write") && contains(collect, "does not exist")) << collect;
   EXPECT_FALSE(std::filesystem::exists(dir.path / "no")) << "no parent folder was created";
+}
+
+// eval --suite speeds --out DIR: the table (a row per configured speed, the command that made it)
+// and its figure.
+TEST(CliInputs, TheSpeedSweepWritesItsTableAndFigure) {
+  test::TempDir dir;
+  ASSERT_EQ(answer_of("eval", {"--suite", "speeds", "--skills", "jump", "--trials", "1", "--quiet", "--out",
+                               dir.path.string()}),
+            "ok");
+  std::ifstream in(dir.path / "skill-speeds.md");
+  const std::string table((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(
+      contains(table, "`set-inspector eval --suite speeds --skills jump --estimators truth --trials 1 --seed 1`"))
+      << table;
+  EXPECT_TRUE(contains(table, "| jump (truth) |")) << table;
+  for (const char* row : {"| 0.00 m/s |", "| 0.75 m/s |", "| 1.50 m/s |"}) EXPECT_TRUE(contains(table, row)) << row;
+  EXPECT_GT(std::filesystem::file_size(dir.path / "skill-speeds.png"), 1000u);
 }
 
 TEST(CliInputs, ANonFiniteValueInADatasetIsNamedByItsFileRowAndColumn) {

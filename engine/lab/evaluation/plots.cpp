@@ -348,4 +348,56 @@ void plot_cross_transfer(const fs::path& file, const CrossTransfer& cross) {
   c.save(file);
 }
 
+void plot_speed_sweeps(const fs::path& file, const std::vector<SpeedSweep>& sweeps, double bar) {
+  const int width = 760, height = 460;
+  Canvas c(width, height);
+  cairo_set_source_rgb(c.cr(), 0, 0, 0);
+  c.text(20, 24, "Skill success against the running speed at the request (Wilson 95 % bars)", 15);
+  double lo = 0, hi = 1;
+  for (const auto& s : sweeps)
+    for (const auto& cell : s.cells) lo = std::min(lo, cell.speed), hi = std::max(hi, cell.speed);
+  Panel p{70, 70, width - 110.0, height - 130.0, lo - 0.05, hi + 0.05, 0, 1.02};
+  p.frame(c, "success rate");
+  draw_x_ticks(c, p);
+  cairo_set_source_rgb(c.cr(), 0, 0, 0);
+  c.text(p.x + p.w / 2, p.y + p.h + 32, "running speed at the request (m/s)", 12, true);
+  // The acceptance bar, dashed.
+  const double dash[] = {5, 4};
+  cairo_set_dash(c.cr(), dash, 2, 0);
+  cairo_set_source_rgb(c.cr(), 0.5, 0.5, 0.5);
+  cairo_move_to(c.cr(), p.x, p.py(bar));
+  cairo_line_to(c.cr(), p.x + p.w, p.py(bar));
+  cairo_stroke(c.cr());
+  cairo_set_dash(c.cr(), nullptr, 0, 0);
+  c.text(p.x + 6, p.py(bar) + 14, number(100 * bar) + " %", 10);
+  std::vector<std::pair<std::string, Colour>> entries;
+  for (size_t i = 0; i < sweeps.size(); ++i) {
+    const auto& s = sweeps[i];
+    entries.push_back({s.skill + " (" + s.estimator + ")", palette(i)});
+    c.colour(palette(i));
+    cairo_set_line_width(c.cr(), 2);
+    const double offset = (static_cast<double>(i) - (sweeps.size() - 1) / 2.0) * 0.012;  // bars side by side
+    for (size_t k = 0; k < s.cells.size(); ++k) {
+      const SpeedCell& cell = s.cells[k];
+      const double x = p.px(cell.speed + offset), y = p.py(cell.trials ? double(cell.successes) / cell.trials : 0);
+      if (k == 0)
+        cairo_move_to(c.cr(), x, y);
+      else
+        cairo_line_to(c.cr(), x, y);
+    }
+    cairo_stroke(c.cr());
+    cairo_set_line_width(c.cr(), 1.2);
+    for (const auto& cell : s.cells) {
+      const double x = p.px(cell.speed + offset);
+      cairo_move_to(c.cr(), x, p.py(cell.success_ci[0]));
+      cairo_line_to(c.cr(), x, p.py(cell.success_ci[1]));
+      cairo_stroke(c.cr());
+      cairo_arc(c.cr(), x, p.py(cell.trials ? double(cell.successes) / cell.trials : 0), 3, 0, 2 * M_PI);
+      cairo_fill(c.cr());
+    }
+  }
+  legend(c, 20, 52, entries);
+  c.save(file);
+}
+
 }  // namespace set

@@ -1,13 +1,14 @@
 #pragma once
 // PNG figures of the evaluation report, drawn with Cairo: estimated-vs-true traces, per-tick error
-// histograms and the Fig. 4 cross-transfer heatmap. Throws std::runtime_error when a file cannot
-// be written.
+// histograms, the Fig. 4 cross-transfer heatmap, and the skills' speed sweep. Throws
+// std::runtime_error when a file cannot be written.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/scenario_run.h"
+#include "engine/lab/evaluation/speed_sweep.h"
 
 namespace set {
 
@@ -26,5 +27,8 @@ void plot_error_histograms(const std::filesystem::path& file, const std::vector<
 // colour log10 RMSE per target, cells without data grey with the reason; SET cells that beat the
 // MLP outlined in red (as in the paper).
 void plot_cross_transfer(const std::filesystem::path& file, const CrossTransfer& cross);
+// Success rate against the speed at the request, a line per sweep with Wilson bars, and the
+// acceptance bar (a rate) dashed.
+void plot_speed_sweeps(const std::filesystem::path& file, const std::vector<SpeedSweep>& sweeps, double bar);
 
 }  // namespace set

@@ -17,7 +17,11 @@ SkillSuiteConfig load_skill_suite_config(const std::filesystem::path& file) {
       x.side_force = f.interval("side_force", 0, 5000);
       f.read("watch", x.watch, 0, 600);
     });
-    c.apex_error_bar = r.section("bars", [](ConfigReader& b) { return b.number("apex_error", 0, 1); });
+    r.read_section("bars", c, [](ConfigReader& b, SkillSuiteConfig& x) {
+      b.read("apex_error", x.apex_error_bar, 0, 1);
+      b.read("success", x.success_bar, 0, 1);
+    });
+    r.read("sweep_speeds", c.sweep_speeds, -5, 5);
   });
 }
 

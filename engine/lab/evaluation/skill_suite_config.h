@@ -1,9 +1,10 @@
 #pragma once
 // configs/evaluation/skills.json: what eval --suite skills (the Policy II table) runs — the
 // run-up before each skill request, how long a skill is followed, the deliberately failed flips —
-// and the apex bar.
+// the apex bar, and the speeds eval --suite speeds requests each skill at.
 #include <array>
 #include <filesystem>
+#include <vector>
 
 namespace set {
 
@@ -22,6 +23,9 @@ struct SkillSuiteConfig {
     double watch = 0;                        // s
   } failed_flip;
   double apex_error_bar = 0;  // m: an apex within ± this of the target counts in the table
+  double success_bar = 0;     // the success rate a skill is to reach (drawn in the speed sweep)
+  // eval --suite speeds: the running speeds (m/s) each skill is requested at, one row each.
+  std::vector<double> sweep_speeds;
 };
 
 // Throws ConfigError naming file and key.

@@ -41,11 +41,14 @@ bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomoti
 
 namespace {
 
-// Both trials' run-up: a running speed drawn from the suite's run_speed and an apex target from
-// the skill's range; returns the request time, drawn from the suite's request_at.
-double start_running(const SkillSuiteConfig& suite, Episode& episode, Skill skill, Rng& rng) {
+// Both trials' run-up: a running speed drawn from the suite's run_speed (or the one given: the
+// draw is made either way, so the other draws stay the same) and an apex target from the
+// skill's range; returns the request time, drawn from the suite's request_at.
+double start_running(const SkillSuiteConfig& suite, Episode& episode, Skill skill, Rng& rng,
+                     std::optional<double> speed = std::nullopt) {
   Command c;
   c.vx = rng.uniform(suite.run_speed[0], suite.run_speed[1]);
+  if (speed) c.vx = *speed;
   const auto range = episode.policy().height_range(skill);
   c.jump_height = rng.uniform(range[0], range[1]);
   episode.set_command(c);
@@ -54,7 +57,7 @@ double start_running(const SkillSuiteConfig& suite, Episode& episode, Skill skil
 
 }  // namespace
 
-SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
+SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed, std::optional<double> speed) {
   const SkillSuiteConfig& suite = skill_suite_config(setup.engine.root);
   const TrialRules& rules = trial_rules(setup.engine.root);
   Episode episode(setup.engine, setup.policy);
@@ -62,7 +65,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
   episode.reset(seed);
   Rng rng(derive_seed("skill-trial", seed, 0));
   SkillTrialResult r;
-  const double request_time = start_running(suite, episode, skill, rng);
+  const double request_time = start_running(suite, episode, skill, rng, speed);
   r.speed = episode.command().vx;
   r.target = episode.command().jump_height;
   const Sim& sim = episode.sim();

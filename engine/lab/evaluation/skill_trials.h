@@ -1,5 +1,6 @@
 #pragma once
 // Policy II acceptance trials: a skill requested while running (issue "Policy II").
+#include <optional>
 #include <string>
 
 #include "engine/lab/evaluation/trials.h"
@@ -46,9 +47,10 @@ bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomoti
 const char* skill_verdict(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
                           double heading_change);
 
-// Running at a speed drawn from the suite's run_speed (configs/evaluation/skills.json), the skill
-// is requested at a random time.
-SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed);
+// Running at a speed drawn from the suite's run_speed (configs/evaluation/skills.json), or at
+// `speed` (m/s) where given, the skill is requested at a random time.
+SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t seed,
+                                 std::optional<double> speed = std::nullopt);
 
 struct FailedFlipResult {
   bool pushed = false;     // the flip reached its flight and the push was applied
