@@ -313,6 +313,20 @@ TEST(Session, ASkillThePolicyRefusesIsReportedWithItsReason) {
   EXPECT_EQ(s->scenario()["events"][0]["skill"], "jump") << "the refused request is in the log: a replay refuses it too";
 }
 
+TEST(Session, WhatBecameOfASkillIsTheNotice) {
+  Paced p;
+  p.run_for(1.5, 1.0);  // stand up
+  ASSERT_TRUE(p.session->wait_applied(p.session->set_command(0.5, 0, 0), 10s));
+  p.run_for(1.5, 1.0);
+  const int before = p.session->status().notices;
+  ASSERT_TRUE(p.session->wait_applied(p.session->request_skill(Skill::Jump, 0.35), 10s));
+  p.run_for(2.0, 1.0);
+  const SessionStatus st = p.session->status();
+  EXPECT_EQ(st.notices, before + 1);
+  EXPECT_EQ(st.last_notice.text.rfind("jump landed; turning back ", 0), 0u) << st.last_notice.text;
+  EXPECT_GT(st.last_notice.time, 3.0);
+}
+
 TEST(Session, VelocityPushChangesTheTrunkVelocity) {
   auto s = make_session();
   s->start();

@@ -353,11 +353,15 @@ void plot_speed_sweeps(const fs::path& file, const std::vector<SpeedSweep>& swee
   Canvas c(width, height);
   cairo_set_source_rgb(c.cr(), 0, 0, 0);
   c.text(20, 24, "Skill success against the running speed at the request (Wilson 95 % bars)", 15);
-  double lo = 0, hi = 1;
+  double lo = 0, hi = 1, floor = bar;
   for (const auto& s : sweeps)
-    for (const auto& cell : s.cells) lo = std::min(lo, cell.speed), hi = std::max(hi, cell.speed);
-  Panel p{70, 70, width - 110.0, height - 130.0, lo - 0.05, hi + 0.05, 0, 1.02};
-  p.frame(c, "success rate");
+    for (const auto& cell : s.cells)
+      lo = std::min(lo, cell.speed), hi = std::max(hi, cell.speed), floor = std::min(floor, cell.success_ci[0]);
+  // The rate axis from a tenth below the lowest interval (and the bar) to 1.
+  Panel p{70, 70, width - 110.0, height - 130.0, lo - 0.1, hi + 0.1, std::floor(10 * floor - 0.5) / 10, 1.0};
+  p.frame(c, "");
+  cairo_set_source_rgb(c.cr(), 0, 0, 0);
+  c.text(p.x - 52, p.y + p.h / 2, "success", 10);
   draw_x_ticks(c, p);
   cairo_set_source_rgb(c.cr(), 0, 0, 0);
   c.text(p.x + p.w / 2, p.y + p.h + 32, "running speed at the request (m/s)", 12, true);
