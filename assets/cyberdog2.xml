@@ -4,7 +4,10 @@
      engine/actuator.cpp. Total mass 4.03 + 4 x (0.4107 + 0.5954 + 0.116) = 8.518 kg. -->
 <mujoco model="cyberdog2">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.001"/>
+  <!-- Elliptic friction cones: Coulomb friction alike in every direction. MuJoCo's default pyramid
+       is inscribed in the cone along the floor's x and y axes (0.71 mu on the diagonals), which
+       made a flip's push depend on the robot's heading in the world. -->
+  <option timestep="0.001" cone="elliptic"/>
   <default>
     <default class="robot">
       <joint damping="0.01" frictionloss="0.1" armature="0.00287"/>

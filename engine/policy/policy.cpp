@@ -155,6 +155,11 @@ std::string Policy::request_skill(Skill skill, double height) {
   return "";
 }
 
+double Policy::commanded_yaw_rate() const {
+  if (state() != StateId::Locomotion) return 0;
+  return static_cast<const Locomotion&>(*current_).smoothed_command().yaw_rate;
+}
+
 bool Policy::jump_signal() const {
   if (pending_skill_ != Skill::None) return true;
   return state() == StateId::Skill && active().jump_signal();

@@ -34,6 +34,9 @@ class Policy {
   // Estimator `none` has no height: the reset trigger then uses orientation alone.
   void set_height_available(bool available) { height_available_ = available; }
 
+  // The yaw rate Locomotion is turning at by the command (ramped; 0 outside Locomotion and
+  // while a skill is pending), without any heading correction: the turn a user asked for.
+  double commanded_yaw_rate() const;
   StateId state() const { return current_->id(); }
   const char* state_name() const { return set::state_name(state()); }
   std::array<double, kNumLegs> stance_phase() const { return current_->stance_phase(); }

@@ -109,6 +109,24 @@ TEST(ScenarioRun, ASkillIsJudgedAtTheNextRequestWhenThatComesBeforeItsVerdictTim
   EXPECT_EQ(log.skill_successes, 2);
 }
 
+// The heading a skill must keep is the one the command turns to: a jump while turning at 1 rad/s
+// is judged against the heading at the request plus the commanded turn since.
+TEST(ScenarioRun, AHeadingIsJudgedAgainstTheTurnTheCommandAskedFor) {
+  ScenarioRunSpec spec = spec_for("jump", {"truth"}, "truth");
+  spec.scenario["randomization"] = false;
+  spec.scenario["events"] = nlohmann::json::parse(R"([
+    {"t": 1.5, "type": "command", "vx": 0.6},
+    {"t": 2.5, "type": "command", "vx": 0.8, "yaw_rate": 1.0},
+    {"t": 4.0, "type": "jump", "skill": "jump", "height": 0.33},
+    {"t": 8.5, "type": "command", "vx": 0.0}
+  ])");
+  auto scripts = trial_scenarios(spec);
+  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
+  ASSERT_EQ(log.skill_outcomes.size(), 1u);
+  EXPECT_EQ(log.skill_outcomes[0].outcome, "success");
+  EXPECT_LT(log.skill_outcomes[0].heading_deg, 20.0) << "the robot turned some 140° by the command meanwhile";
+}
+
 TEST(ScenarioRun, TicksAfterAFallAreLeftOutAndTheFallCounted) {
   ScenarioRunSpec spec = spec_for("reset", {"truth"}, "truth", 1);
   auto scripts = trial_scenarios(spec);

@@ -22,6 +22,7 @@ struct SkillWatch {
   Skill skill = Skill::Jump;
   bool started = false, decided = false;
   double yaw_before = 0;
+  double commanded_turn = 0;  // rad the command turned Locomotion by since the request
   SkillOutcome outcome;
   FlipTurnMeter turn{Skill::Jump};
   bool open(double t, const ScenarioTrialWindows& windows) const {
@@ -120,7 +121,7 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   // request if that comes first.
   auto decide = [&](SkillWatch& w) {
     w.decided = true;
-    const double heading = wrap_angle(trunk_yaw(sim) - w.yaw_before);
+    const double heading = wrap_angle(trunk_yaw(sim) - w.yaw_before - w.commanded_turn);
     w.outcome.outcome =
         log.fell ? "fell"
                  : skill_verdict(rules.skill_success, w.skill, episode.policy().state() == StateId::Locomotion,
@@ -150,7 +151,10 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       changed_at = t;
       meter.restart();
     }
+    const double commanded_yaw_rate = episode.policy().commanded_yaw_rate();
     const bool row = episode.tick();
+    for (auto& w : watches)
+      if (!w.decided) w.commanded_turn += commanded_yaw_rate * dt;
     if (episode.diverged()) {
       log.diverged = true;
       log.failure = "the simulation diverged at " + seconds_text(episode.diverged_at() - player.start_time());
