@@ -88,21 +88,25 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
     }
 }
 
+// The jump scenario's first trial (seed 3) with these events in place of its own, randomization off.
+TrialLog jump_trial_with_events(const char* events) {
+  ScenarioRunSpec spec = spec_for("jump", {"truth"}, "truth");
+  spec.scenario["randomization"] = false;
+  spec.scenario["events"] = nlohmann::json::parse(events);
+  return run_scenario_trial(spec, trial_scenarios(spec)[0], 0);
+}
+
 // A skill is judged verdict_after_landing after its landing, or at the next request when that
 // comes first: a jump requested 1.6 s after the last one landed is in the air 2 s after that
 // landing, and the first jump must not be judged "not in locomotion" for it.
 TEST(ScenarioRun, ASkillIsJudgedAtTheNextRequestWhenThatComesBeforeItsVerdictTime) {
-  ScenarioRunSpec spec = spec_for("jump", {"truth"}, "truth");
-  spec.scenario["randomization"] = false;
-  spec.scenario["events"] = nlohmann::json::parse(R"([
+  const TrialLog log = jump_trial_with_events(R"([
     {"t": 1.5, "type": "command", "vx": 0.6},
     {"t": 2.5, "type": "command", "vx": 1.0},
     {"t": 4.0, "type": "jump", "skill": "jump", "height": 0.33},
     {"t": 6.05, "type": "jump", "skill": "jump", "height": 0.36},
     {"t": 8.5, "type": "command", "vx": 0.0}
   ])");
-  auto scripts = trial_scenarios(spec);
-  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
   ASSERT_EQ(log.skill_outcomes.size(), 2u);
   EXPECT_EQ(log.skill_outcomes[0].outcome, "success");
   EXPECT_EQ(log.skill_outcomes[1].outcome, "success");
@@ -112,16 +116,12 @@ TEST(ScenarioRun, ASkillIsJudgedAtTheNextRequestWhenThatComesBeforeItsVerdictTim
 // The heading a skill must keep is the one the command turns to: a jump while turning at 1 rad/s
 // is judged against the heading at the request plus the commanded turn since.
 TEST(ScenarioRun, AHeadingIsJudgedAgainstTheTurnTheCommandAskedFor) {
-  ScenarioRunSpec spec = spec_for("jump", {"truth"}, "truth");
-  spec.scenario["randomization"] = false;
-  spec.scenario["events"] = nlohmann::json::parse(R"([
+  const TrialLog log = jump_trial_with_events(R"([
     {"t": 1.5, "type": "command", "vx": 0.6},
     {"t": 2.5, "type": "command", "vx": 0.8, "yaw_rate": 1.0},
     {"t": 4.0, "type": "jump", "skill": "jump", "height": 0.33},
     {"t": 8.5, "type": "command", "vx": 0.0}
   ])");
-  auto scripts = trial_scenarios(spec);
-  TrialLog log = run_scenario_trial(spec, scripts[0], 0);
   ASSERT_EQ(log.skill_outcomes.size(), 1u);
   EXPECT_EQ(log.skill_outcomes[0].outcome, "success");
   EXPECT_LT(log.skill_outcomes[0].heading_deg, 20.0) << "the robot turned some 140° by the command meanwhile";

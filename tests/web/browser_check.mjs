@@ -147,6 +147,7 @@ try {
   }
   // Each skill the server must offer (Policy II): its button starts it from locomotion; the telemetry
   // shows the skill state, then locomotion again. Backflip first (the issue's check), then the rest.
+  let lastBack = -Infinity;  // when the previous skill handed back to locomotion
   for (const name of offered) {
     const label = name[0].toUpperCase() + name.slice(1);
     await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
@@ -163,9 +164,12 @@ try {
     const fsm = await page.evaluate(() => document.body.dataset.fsmState);
     check(fsm === 'locomotion' || fsm === 'skill', `${label}: the page's FSM state shows it (${fsm})`);
     // The robot really left the ground: the true trunk-CoM height in the telemetry CSV rises during
-    // the skill well above its height just before the button was pressed.
+    // the skill well above its height just before the button was pressed (in locomotion: not the
+    // end of the previous skill's fall, which may lie within that half second).
     const rows = await telemetryRows();
-    const before = rows.filter((r) => r.t <= tStart && r.t > tStart - 0.5).map((r) => r.h_true);
+    const since = Math.max(tStart - 0.5, lastBack);
+    const before = rows.filter((r) => r.t <= tStart && r.t >= since).map((r) => r.h_true);
+    lastBack = back ?? tStart + 5;
     const during = rows.filter((r) => r.t >= tStart && r.t <= (back ?? tStart + 5)).map((r) => r.h_true);
     const h0 = before.length ? Math.max(...before) : NaN, apex = during.length ? Math.max(...during) : NaN;
     check(apex > h0 + 0.05, `${label}: the true height rises from ${fmt(h0, 3)} m to ${fmt(apex, 3)} m`);
