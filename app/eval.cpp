@@ -67,9 +67,8 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   }
   const std::string condition = args.has("condition") ? args.str("condition") : "nominal";
   if (condition == "stress") {
-    const std::filesystem::path paper = root / "configs/evaluation/paper.json";
     try {
-      spec.engine = stressed(spec.engine, load_paper_config(paper));
+      spec.engine = stressed(spec.engine, paper_config(root));
     } catch (const ConfigError& e) {
       throw cli::UsageError(std::string("--condition stress: ") + e.what());
     }

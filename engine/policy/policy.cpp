@@ -51,8 +51,7 @@ void Policy::reset(StateId start) {
   time_in_state_ = tilted_time_ = 0;
   reset_triggers_ = 0;
   triggered_now_ = false;
-  pending_skill_ = active_skill_ = last_skill_ = Skill::None;
-  since_skill_ = 1e9;
+  pending_skill_ = active_skill_ = landed_skill_ = Skill::None;
   skill_report_ = SkillReport{};
 }
 
@@ -62,6 +61,7 @@ void Policy::report(std::string text) {
 }
 
 void Policy::switch_to(StateId id, const RobotView& view) {
+  landed_skill_ = state() == StateId::Skill && id == StateId::Locomotion ? active_skill_ : Skill::None;
   current_ = &state_for(id);
   time_in_state_ = 0;
   current_->enter(view);
@@ -81,15 +81,15 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
   tilted_time_ = (tilted && low) ? tilted_time_ + dt_ : 0;
   bool can_trigger = state() == StateId::Locomotion || state() == StateId::Stand || state() == StateId::Skill;
   if (state() == StateId::Skill && active().masks_reset_trigger()) tilted_time_ = 0;
-  since_skill_ += dt_;
   if (can_trigger && tilted_time_ >= config_.stand.reset_hold_time) {
     const char* why = "the trunk stayed tilted past the reset threshold; the reset policy stands the robot up";
     if (state() == StateId::Skill)
       report(std::string(skill_name(active_skill_)) + " failed in its " + active().phase_name() + " phase: " + why);
     else if (pending_skill_ != Skill::None)
       report(std::string(skill_name(pending_skill_)) + " dropped before it started: " + why);
-    else if (last_skill_ != Skill::None && since_skill_ < kAfterSkill)
-      report(std::string(skill_name(last_skill_)) + " failed " + seconds_text(since_skill_) + " after landing: " + why);
+    else if (landed_skill_ != Skill::None && time_in_state_ < kAfterSkill)
+      report(std::string(skill_name(landed_skill_)) + " failed " + seconds_text(time_in_state_) +
+             " after landing: " + why);
     pending_skill_ = Skill::None;
     triggered_now_ = true;
     ++reset_triggers_;
@@ -107,15 +107,13 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
   pending_time_ = pending_skill_ != Skill::None ? pending_time_ + dt_ : 0;
   PolicyTick tick{view, effective, imu, dt_, time_in_state_};
   if (auto next = current_->next(tick)) {
-    double heading_change = state() == StateId::Skill ? active().heading_change() : 0.0;
-    if (state() == StateId::Skill && *next == StateId::Locomotion) {
-      last_skill_ = active_skill_;
-      since_skill_ = 0;
+    const bool landed = state() == StateId::Skill && *next == StateId::Locomotion;
+    const double heading_change = landed ? active().heading_change() : 0.0;
+    if (landed)
       report(std::string(skill_name(active_skill_)) + " landed; turning back " +
              std::to_string(static_cast<int>(std::lround(heading_change * 180 / M_PI))) + "° to the heading before it");
-    }
     switch_to(*next, view);
-    if (*next == StateId::Locomotion) static_cast<Locomotion&>(*current_).add_heading_correction(-heading_change);
+    if (landed) static_cast<Locomotion&>(*current_).add_heading_correction(-heading_change);
     tick.time_in_state = 0;
   }
   // A requested skill starts when a trot pair has just touched down: all four feet are then

@@ -71,8 +71,9 @@ class Policy {
   Skill pending_skill_ = Skill::None, active_skill_ = Skill::None;
   double pending_height_ = 0.4;
   SkillReport skill_report_;
-  Skill last_skill_ = Skill::None;  // the skill that last handed back to Locomotion
-  double since_skill_ = 1e9;        // s since then
+  // The skill whose landing began the current Locomotion (None in any other state): a reset
+  // trigger within kAfterSkill of it (time_in_state_) is that skill's failure.
+  Skill landed_skill_ = Skill::None;
 };
 
 }  // namespace set

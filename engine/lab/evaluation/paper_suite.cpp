@@ -33,6 +33,10 @@ PaperConfig load_paper_config(const fs::path& file) {
   return c;
 }
 
+PaperConfig paper_config(const fs::path& root) {
+  return load_paper_config(root / "configs" / "evaluation" / "paper.json");
+}
+
 EngineConfig stressed(EngineConfig engine, const PaperConfig& paper) {
   auto& n = engine.sensors;
   for (double* scale : {&n.omega, &n.gravity, &n.q, &n.qd, &n.accel, &n.gyro_bias_walk, &n.accel_bias_walk})
@@ -84,7 +88,7 @@ void create_output_folder(const fs::path& out) {
 
 Suite plan_suite(const fs::path& root, int trials, uint64_t seed, PaperSuiteResult& result) {
   Suite suite;
-  suite.paper = load_paper_config(root / "configs" / "evaluation" / "paper.json");
+  suite.paper = paper_config(root);
   result.trials = trials > 0 ? trials : suite.paper.trials;
   suite.plan = plan_paper_suite(root, suite.paper, result.trials, seed);
   result.plan = suite.plan.runs;

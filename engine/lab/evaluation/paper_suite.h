@@ -21,6 +21,8 @@ struct PaperConfig {
       pd_gain_scale{0.85, 1.15};
 };
 PaperConfig load_paper_config(const std::filesystem::path& file);  // throws ConfigError naming file and key
+// root/configs/evaluation/paper.json, loaded (throws as load_paper_config).
+PaperConfig paper_config(const std::filesystem::path& root);
 // The engine config with the stress condition's noise and randomization.
 EngineConfig stressed(EngineConfig engine, const PaperConfig& paper);
 

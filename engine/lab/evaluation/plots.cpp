@@ -383,7 +383,7 @@ void plot_speed_sweeps(const fs::path& file, const std::vector<SpeedSweep>& swee
     const double offset = (static_cast<double>(i) - (sweeps.size() - 1) / 2.0) * 0.012;  // bars side by side
     for (size_t k = 0; k < s.cells.size(); ++k) {
       const SpeedCell& cell = s.cells[k];
-      const double x = p.px(cell.speed + offset), y = p.py(cell.trials ? double(cell.successes) / cell.trials : 0);
+      const double x = p.px(cell.speed + offset), y = p.py(cell.rate());
       if (k == 0)
         cairo_move_to(c.cr(), x, y);
       else
@@ -396,7 +396,7 @@ void plot_speed_sweeps(const fs::path& file, const std::vector<SpeedSweep>& swee
       cairo_move_to(c.cr(), x, p.py(cell.success_ci[0]));
       cairo_line_to(c.cr(), x, p.py(cell.success_ci[1]));
       cairo_stroke(c.cr());
-      cairo_arc(c.cr(), x, p.py(cell.trials ? double(cell.successes) / cell.trials : 0), 3, 0, 2 * M_PI);
+      cairo_arc(c.cr(), x, p.py(cell.rate()), 3, 0, 2 * M_PI);
       cairo_fill(c.cr());
     }
   }

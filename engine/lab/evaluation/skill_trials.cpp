@@ -1,7 +1,7 @@
 #include "engine/lab/evaluation/skill_trials.h"
 
 #include <cmath>
-#include <string>
+#include <string_view>
 
 #include "common/random.h"
 #include "engine/lab/evaluation/skill_suite_config.h"
@@ -36,7 +36,7 @@ const char* skill_verdict(const SkillSuccessRule& rule, Skill skill, bool in_loc
 
 bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
                      double heading_change) {
-  return std::string(skill_verdict(rule, skill, in_locomotion, rotation, heading_change)) == "success";
+  return std::string_view(skill_verdict(rule, skill, in_locomotion, rotation, heading_change)) == "success";
 }
 
 namespace {

@@ -14,6 +14,7 @@ struct SpeedCell {
   double speed = 0;  // m/s, the running command at the request
   int trials = 0, refused = 0, successes = 0;
   std::array<double, 2> success_ci{0, 1};  // Wilson 95 %
+  double rate() const { return trials ? static_cast<double>(successes) / trials : 0; }
 };
 
 struct SpeedSweep {

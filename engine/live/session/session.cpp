@@ -372,7 +372,7 @@ void Session::tick_pose_only() {
   pose_.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
 }
 
-bool Session::report_divergence_and_faults() {
+bool Session::report_after_tick() {
   if (episode_->diverged()) {
     const std::string text = "the simulation diverged at " +
                              seconds_text(episode_->diverged_at() - episode_start_time_) + "; a new episode began";
@@ -397,7 +397,7 @@ bool Session::report_divergence_and_faults() {
 
 void Session::tick_once() {
   bool new_row = episode_->tick();
-  if (report_divergence_and_faults()) return;
+  if (report_after_tick()) return;
   const Sim& sim = episode_->sim();
   auto now = clock_->now();
   double window = seconds_between(rtf_wall_, now);

@@ -173,7 +173,7 @@ class Session {
   // After a tick: a divergence starts a new episode (the sim was put back at rest), a new
   // estimator fault or the policy's new skill report becomes the notice. True when the episode
   // was restarted.
-  bool report_divergence_and_faults();
+  bool report_after_tick();
   void tick_pose_only();  // publishes the pose without stepping (after a reset)
   void publish_status();
   void reset_episode(uint64_t seed, InitialPose pose, StateId start);
