@@ -13,7 +13,7 @@ set(SET_INTEGRATION_TESTS
   locomotion_test flip_test recover_test                               # policy: whole episodes
   paper_report_test scenario_run_test                                  # lab: suites and trials
   record_test record_cli_test                                          # live: videos
-  server_test save_last_route_test record_route_test report_routes_test  # web: a live server
+  server_test save_last_route_test record_route_test report_routes_test review_route_test  # web: a live server
   shard_merge_test                                                     # app: sharded evaluations
 )
 function(set_test_suite name lib)

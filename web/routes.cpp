@@ -91,49 +91,51 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
   if (!uplot) notes.push_back("uPlot not installed (run npm ci): the dashboard draws simple canvas plots");
   for (const auto& m : ctx.session.missing_estimators()) notes.push_back("estimator " + m + " not loaded (no weights)");
   if (renderer_failed) notes.push_back("no video: " + ctx.video->failure());
-  json_reply(res, {{"time", st.scenario_time},
-                   {"paused", st.paused},
-                   {"speed", st.speed},
-                   {"real_time_factor", st.real_time_factor},
-                   {"state", st.state},
-                   {"driver", st.driver},
-                   {"seed", st.seed},
-                   {"episode", st.episode},
-                   {"command",
-                    {{"vx", st.command.vx},
-                     {"vy", st.command.vy},
-                     {"yaw_rate", st.command.yaw_rate},
-                     {"jump_height", st.command.jump_height}}},
-                   {"reset_triggers", st.reset_triggers},
-                   {"notice", {{"time", st.last_notice.time}, {"text", st.last_notice.text}}},
-                   {"notices", st.notices},
-                   {"divergences", st.divergences},
-                   {"estimator_faults", st.faulted_estimators},
-                   {"last_sample", st.last_sample},
-                   {"applied_request", st.applied_request},
-                   {"estimators", ctx.session.estimator_names()},
-                   {"missing_estimators", ctx.session.missing_estimators()},
-                   {"skills", skills},
-                   {"cameras", render::camera_names()},
-                   {"video", video_json(ctx)},
-                   {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},
-                   {"plots", uplot ? "uplot" : "canvas"},
-                   {"recording", recording_json(ctx)},
-                   {"save_last", save_last_json(ctx)},
-                   {"requests",
-                    {{"last_id", st.applied_request},
-                     {"applied", ctx.posts_applied.load()},
-                     {"late", ctx.posts_pending.load()},
-                     {"refused", ctx.posts_refused.load()},
-                     {"failed", ctx.posts_failed.load()}}},
-                   {"notes", notes},
-                   {"limits",
-                    {{"speed", {Limits::kSpeedMin, Limits::kSpeedMax}},
-                     {"push_dv", Limits::kPushDvMax},
-                     {"push_force", Limits::kPushForceMax},
-                     {"push_impulse", Limits::kPushImpulseMax},
-                     {"push_duration", {Limits::kPushDurationMin, Limits::kPushDurationMax}},
-                     {"jump_height", {Limits::kJumpHeightMin, Limits::kJumpHeightMax}}}}});
+  nlohmann::json state = {{"time", st.scenario_time},
+                          {"paused", st.paused},
+                          {"speed", st.speed},
+                          {"real_time_factor", st.real_time_factor},
+                          {"state", st.state},
+                          {"driver", st.driver},
+                          {"seed", st.seed},
+                          {"episode", st.episode},
+                          {"command",
+                           {{"vx", st.command.vx},
+                            {"vy", st.command.vy},
+                            {"yaw_rate", st.command.yaw_rate},
+                            {"jump_height", st.command.jump_height}}},
+                          {"reset_triggers", st.reset_triggers},
+                          {"notice", {{"time", st.last_notice.time}, {"text", st.last_notice.text}}},
+                          {"notices", st.notices},
+                          {"divergences", st.divergences},
+                          {"estimator_faults", st.faulted_estimators},
+                          {"last_sample", st.last_sample},
+                          {"applied_request", st.applied_request},
+                          {"estimators", ctx.session.estimator_names()},
+                          {"missing_estimators", ctx.session.missing_estimators()},
+                          {"skills", skills},
+                          {"cameras", render::camera_names()},
+                          {"video", video_json(ctx)},
+                          {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},
+                          {"plots", uplot ? "uplot" : "canvas"},
+                          {"recording", recording_json(ctx)},
+                          {"save_last", save_last_json(ctx)},
+                          {"requests",
+                           {{"last_id", st.applied_request},
+                            {"applied", ctx.posts_applied.load()},
+                            {"late", ctx.posts_pending.load()},
+                            {"refused", ctx.posts_refused.load()},
+                            {"failed", ctx.posts_failed.load()}}},
+                          {"notes", notes},
+                          {"limits",
+                           {{"speed", {Limits::kSpeedMin, Limits::kSpeedMax}},
+                            {"push_dv", Limits::kPushDvMax},
+                            {"push_force", Limits::kPushForceMax},
+                            {"push_impulse", Limits::kPushImpulseMax},
+                            {"push_duration", {Limits::kPushDurationMin, Limits::kPushDurationMax}},
+                            {"jump_height", {Limits::kJumpHeightMin, Limits::kJumpHeightMax}}}}};
+  state.update(review_state_json(ctx));
+  json_reply(res, state);
 }
 
 void get_api(ServerContext&, const httplib::Request&, httplib::Response& res) {
@@ -296,7 +298,8 @@ const std::vector<Route>& routes() {
   };
   static const std::vector<Route> table = [] {  // with the routes of their own files
     std::vector<Route> all = core;
-    for (const auto* more : {&save_last_routes(), &report_routes(), &attention_routes()}) all.insert(all.end(), more->begin(), more->end());
+    for (const auto* more : {&save_last_routes(), &report_routes(), &attention_routes(), &review_routes()})
+      all.insert(all.end(), more->begin(), more->end());
     return all;
   }();
   return table;

@@ -11,6 +11,8 @@ namespace set::web {
 
 namespace {
 
+constexpr double kDefaultSeconds = 20;  // the dashboard's button
+
 std::string clip_url(uint64_t number) { return "/api/last.mp4?n=" + std::to_string(number); }
 
 nlohmann::json clip_json(const video::SavedClip& c) {
@@ -21,13 +23,13 @@ nlohmann::json clip_json(const video::SavedClip& c) {
           {"url", clip_url(c.number)}};
 }
 
-// {"seconds": 0.1..20 (default: all that is buffered, up to 20), "width", "height" (default: the
+// {"seconds": 0.1..60 (default 20; fewer if less is buffered), "width", "height" (default: the
 // live video's), "camera" (default: the live one), "overlay": true|false (default true)}.
 void post_save_last(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   JsonBody body(req.body, {"seconds", "width", "height", "camera", "overlay"});
   const session::StateHistory& history = ctx.session.history();
   video::SaveLastRequest r;
-  r.seconds = body.number("seconds", 0.1, history.max_seconds(), "s", history.max_seconds());
+  r.seconds = body.number("seconds", 0.1, history.max_seconds(), "s", std::min(kDefaultSeconds, history.max_seconds()));
   const int live_w = ctx.video ? ctx.video->options().width : 640,
             live_h = ctx.video ? ctx.video->options().height : 480;
   r.width = static_cast<int>(body.integer("width", 16, 1920, live_w));
@@ -88,7 +90,8 @@ nlohmann::json save_last_json(ServerContext& ctx) {
                       {"busy", s.busy},
                       {"buffered", std::round(history.buffered_seconds() * 100) / 100},
                       {"max_seconds", history.max_seconds()},
-                      {"fps", history.fps()}};
+                      {"default_seconds", std::min(kDefaultSeconds, history.max_seconds())},
+                      {"fps", video::clip_fps(history.rate())}};
   if (s.busy) {
     j["number"] = s.number;
     j["frames_done"] = s.done;
@@ -102,7 +105,7 @@ nlohmann::json save_last_json(ServerContext& ctx) {
 const std::vector<Route>& save_last_routes() {
   static const std::vector<Route> table = {
       {"POST", "/api/save_last", post_save_last,
-       "{seconds?, width?, height?, camera?, overlay?}: re-render the last seconds (up to 20) into an MP4"},
+       "{seconds?, width?, height?, camera?, overlay?}: re-render the last seconds (default 20, up to 60) into an MP4"},
       {"GET", "/api/last.mp4", get_last_mp4, "the last clip POST /api/save_last made (404 until one exists)"},
   };
   return table;

@@ -49,6 +49,8 @@ const std::vector<Route>& routes();
 const std::vector<Route>& save_last_routes();       // web/save_last_routes.cpp
 const std::vector<Route>& report_routes();          // web/report_routes.cpp
 const std::vector<Route>& attention_routes();       // web/attention_routes.cpp
+const std::vector<Route>& review_routes();          // web/review_routes.cpp
+nlohmann::json review_state_json(ServerContext& ctx);  // GET /api/state "review" and "fork"
 nlohmann::json save_last_json(ServerContext& ctx);  // GET /api/state "save_last"
 void stream_events(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);
 void stream_video(ServerContext& ctx, const httplib::Request& req, httplib::Response& res);

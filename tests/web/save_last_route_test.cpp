@@ -1,6 +1,7 @@
 // "Save the last 20 s" over HTTP: POST /api/save_last re-renders the session's recent states into an
 // MP4 off the sim thread (the sim runs on meanwhile), GET /api/state "save_last" follows it, GET
-// /api/last.mp4 hands it out (H.264, yuv420p, the asked size, 30 frames per buffered second), and
+// /api/last.mp4 hands it out (H.264, yuv420p, the asked size, 25 frames per buffered second: every
+// other entry of the 50 Hz history), and
 // every way it can go wrong answers a JSON error.
 #include "tests/live/video_support.h"
 #include "tests/web/live_server.h"
@@ -34,33 +35,35 @@ TEST(SaveLastRoute, MakesAnMp4OfTheLastSecondsAtTheAskedSizeForDownload) {
   json idle = save_state(live);
   EXPECT_TRUE(idle["available"].get<bool>());
   EXPECT_FALSE(idle["busy"].get<bool>());
-  EXPECT_DOUBLE_EQ(idle["max_seconds"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(idle["max_seconds"].get<double>(), 60.0);
+  EXPECT_DOUBLE_EQ(idle["default_seconds"].get<double>(), 20.0);
+  EXPECT_EQ(idle["fps"].get<int>(), 25);
 
   ASSERT_TRUE(live.wait_scenario_time(1.5));
   Answer a = post(live, R"({"seconds": 1, "width": 160, "height": 120, "camera": "side"})");
   ASSERT_EQ(a.status, 202) << a.body.dump();
-  EXPECT_EQ(a.body["frames"].get<long>(), 30);  // 1 s of the 1.5 s buffered, at 30 fps
+  EXPECT_EQ(a.body["frames"].get<long>(), 25);  // 1 s of the 1.5 s buffered, at 25 fps
   EXPECT_DOUBLE_EQ(a.body["duration"].get<double>(), 1.0);
-  EXPECT_NEAR(a.body["to"].get<double>() - a.body["from"].get<double>(), 29.0 / 30, 0.01);
+  EXPECT_NEAR(a.body["to"].get<double>() - a.body["from"].get<double>(), 24.0 / 25, 1e-6);
   json done = wait_saved(live);
   ASSERT_TRUE(done.contains("last")) << done.dump();
   EXPECT_FALSE(done.contains("error")) << done.dump();
   json last = done["last"];
   EXPECT_EQ(last["number"], a.body["number"]);
-  EXPECT_EQ(last["frames"].get<long>(), 30);
+  EXPECT_EQ(last["frames"].get<long>(), 25);
   EXPECT_EQ(last["width"], 160);
   EXPECT_EQ(last["camera"], "side");
   json p = probe_download(live, last["url"], dir.path / "one.mp4", last["bytes"].get<size_t>());
-  expect_playable_mp4(p, dir.path / "one.mp4", 160, 120, 30);
+  expect_playable_mp4(p, dir.path / "one.mp4", 160, 120, 25);
 
-  // More than is buffered: all of it, 30 frames per second of sim time since the session began.
+  // More than is buffered: all of it, 25 frames per second of sim time since the session began.
   const double t_before = live.session->status().scenario_time;
   Answer all = post(live, R"({"seconds": 20, "width": 320, "height": 240})");
   const double t_after = live.session->status().scenario_time;
   ASSERT_EQ(all.status, 202) << all.body.dump();
   const long frames = all.body["frames"].get<long>();
-  EXPECT_GE(frames, std::lround(30 * std::min(20.0, t_before)) - 1);
-  EXPECT_LE(frames, std::lround(30 * std::min(20.0, t_after)) + 1);
+  EXPECT_GE(frames, std::lround(25 * std::min(20.0, t_before)) - 1);
+  EXPECT_LE(frames, std::lround(25 * std::min(20.0, t_after)) + 1);
   EXPECT_EQ(all.body["number"].get<int>(), a.body["number"].get<int>() + 1);
   done = wait_saved(live);
   ASSERT_TRUE(done.contains("last")) << done.dump();
@@ -81,7 +84,7 @@ TEST(SaveLastRoute, MakesAnMp4OfTheLastSecondsAtTheAskedSizeForDownload) {
 TEST(SaveLastRoute, BadBodiesGet400NamingTheField) {
   Live live;
   live.wait_state();
-  for (const char* body : {R"({"seconds": 0})", R"({"seconds": 25})", R"({"seconds": -1})", R"({"seconds": "all"})",
+  for (const char* body : {R"({"seconds": 0})", R"({"seconds": 61})", R"({"seconds": -1})", R"({"seconds": "all"})",
                            R"({"seconds": null, "x": 1})"}) {
     Answer a = post(live, body);
     EXPECT_EQ(a.status, 400) << body;

@@ -88,8 +88,8 @@ function addSamples(samples) {
     }
     inspector.last = s;
   }
-  // Keep a little more than the widest window.
-  const keepFrom = buf.t.length ? buf.t[buf.t.length - 1] - 31 : 0;
+  // Keep the server's history (60 s, what the review can go back to) and a little more.
+  const keepFrom = buf.t.length ? buf.t[buf.t.length - 1] - 61 : 0;
   let drop = 0;
   while (drop < buf.t.length && buf.t[drop] < keepFrom) drop++;
   if (drop > 0) {
@@ -99,6 +99,9 @@ function addSamples(samples) {
   }
   dirty = true;
 }
+
+// The legend of plot q (0 h, 1 vx, 2 vy, 3 vz): {series: text}, for tests and the review.
+inspector.legend = (q) => (plots[q] ? plots[q].legend() : {});
 
 // Largest true vy since sim time t0 in this episode (for tests: a push shows as a spike).
 inspector.maxVy = (t0) => {
@@ -113,34 +116,86 @@ function rmseText(name, q) {
 }
 
 // ---------------------------------------------------------------- plots
-let plots = [];  // one per quantity: { draw(), resize(), destroy() }
+let plots = [];  // one per quantity: { draw(), resize(), destroy(), legend() }
+let reviewT = null;  // the review cursor's sim time (null: live); the plots centre on it
 
+// The review (web/static/timeline.js) moves the plots' cursor; null returns them to live.
+function setReviewCursor(t) {
+  reviewT = t;
+  dirty = true;
+}
+
+// [first, end) of the buffered samples the plots show: the last window, or in review the window
+// centred on the cursor.
 function visibleSlice() {
   const t = buf.t;
-  if (!t.length) return 0;
-  const from = t[t.length - 1] - windowSeconds();
+  if (!t.length) return [0, 0];
+  const w = windowSeconds();
+  const from = reviewT === null ? t[t.length - 1] - w : reviewT - w / 2;
+  const to = reviewT === null ? Infinity : reviewT + w / 2;
   let i = 0;
   while (i < t.length && t[i] < from) i++;
-  return i;
+  let j = i;
+  while (j < t.length && t[j] <= to) j++;
+  return [i, j];
+}
+
+// Index into ts of the sample nearest the review cursor, or null (live, or no sample near it).
+function cursorIndex(ts) {
+  if (reviewT === null || !ts.length) return null;
+  let best = 0;
+  ts.forEach((t, k) => { if (Math.abs(t - reviewT) < Math.abs(ts[best] - reviewT)) best = k; });
+  return Math.abs(ts[best] - reviewT) < 0.011 ? best : null;
+}
+
+const fmt4 = (v) => (v == null || !Number.isFinite(v) ? '–' : v.toFixed(4));
+
+// The cursor's vertical line on a plot's canvas context, x in canvas pixels.
+function drawCursorLine(g, x, top, height) {
+  g.save();
+  g.strokeStyle = '#e53e3e';
+  g.lineWidth = 2;
+  g.beginPath();
+  g.moveTo(x, top);
+  g.lineTo(x, top + height);
+  g.stroke();
+  g.restore();
 }
 
 function makeUplot(el, q) {
-  const series = [{ label: 't [s]' }, { label: 'true', stroke: '#1a202c', width: 1.5 }];
-  estimators.forEach((name, i) => series.push({ label: name, stroke: COLORS[i % COLORS.length], width: 1, dash: [6, 4] }));
+  const value = (self, v) => fmt4(v);
+  const series = [{ label: 't [s]', value: (self, v) => (v == null ? '–' : v.toFixed(2)) }, { label: 'true', stroke: '#1a202c', width: 1.5, value }];
+  estimators.forEach((name, i) => series.push({ label: name, stroke: COLORS[i % COLORS.length], width: 1, dash: [6, 4], value }));
+  let cursorIdx = null;
   const u = new uPlot({
     width: el.clientWidth || 600, height: 170, series,
     scales: { x: { time: false } },
     axes: [{ label: 'sim time [s]' }, { label: QUANTITIES[q].unit, size: 55 }],
     legend: { live: true },
     cursor: { drag: { x: true, y: false } },
+    hooks: {
+      draw: [(self) => {
+        if (cursorIdx === null) return;
+        drawCursorLine(self.ctx, self.valToPos(self.data[0][cursorIdx], 'x', true), self.bbox.top, self.bbox.height);
+      }],
+    },
   }, [[], [], ...estimators.map(() => [])], el);
   return {
     draw() {
-      const i = visibleSlice();
-      const data = [buf.t.slice(i), buf.truth[q].slice(i), ...estimators.map((n) => buf.est[n][q].slice(i))];
+      const [i, j] = visibleSlice();
+      const data = [buf.t.slice(i, j), buf.truth[q].slice(i, j), ...estimators.map((n) => buf.est[n][q].slice(i, j))];
+      cursorIdx = cursorIndex(data[0]);
       u.setData(data);
+      if (cursorIdx !== null) u.setLegend({ idx: cursorIdx });
       const labels = u.root.querySelectorAll('.u-legend .u-series .u-label');
       estimators.forEach((n, k) => { if (labels[k + 2]) labels[k + 2].textContent = `${n} (RMSE ${rmseText(n, q)})`; });
+    },
+    // The legend's values: {series: text} ("t", "true", then each estimator by name).
+    legend() {
+      const out = {};
+      const rows = u.root.querySelectorAll('.u-legend .u-series');
+      ['t', 'true', ...estimators].forEach((n, k) => { const v = rows[k] && rows[k].querySelector('.u-value'); if (v) out[n] = v.textContent; });
+      return out;
     },
     resize() { u.setSize({ width: el.clientWidth, height: 170 }); },
     destroy() { u.destroy(); },
@@ -153,6 +208,7 @@ function makeCanvasPlot(el, q) {
   legend.className = 'fallback-legend';
   const names = ['true', ...estimators];
   const shown = names.map(() => true);
+  const values = {};  // the legend's values at the review cursor
   const labels = names.map((n, k) => {
     const l = document.createElement('label');
     const cb = document.createElement('input');
@@ -177,10 +233,15 @@ function makeCanvasPlot(el, q) {
       const g = canvas.getContext('2d');
       g.scale(dpr, dpr);
       g.clearRect(0, 0, w, h);
-      const i0 = visibleSlice();
-      const t = buf.t.slice(i0);
-      const lines = [buf.truth[q].slice(i0), ...estimators.map((n) => buf.est[n][q].slice(i0))];
-      names.forEach((n, k) => { labels[k].textContent = k === 0 ? 'true' : `${n} (RMSE ${rmseText(n, q)})`; });
+      const [i0, i1] = visibleSlice();
+      const t = buf.t.slice(i0, i1);
+      const lines = [buf.truth[q].slice(i0, i1), ...estimators.map((n) => buf.est[n][q].slice(i0, i1))];
+      const c = cursorIndex(t);
+      names.forEach((n, k) => {
+        values[n] = c === null ? '–' : fmt4(lines[k][c]);
+        const base = k === 0 ? 'true' : `${n} (RMSE ${rmseText(n, q)})`;
+        labels[k].textContent = c === null ? base : `${base}: ${values[n]}`;
+      });
       if (t.length < 2) return;
       let lo = Infinity, hi = -Infinity;
       lines.forEach((a, k) => { if (shown[k]) for (const v of a) { lo = Math.min(lo, v); hi = Math.max(hi, v); } });
@@ -204,7 +265,9 @@ function makeCanvasPlot(el, q) {
         a.forEach((v, j) => (j ? g.lineTo(x(t[j]), y(v)) : g.moveTo(x(t[j]), y(v))));
         g.stroke();
       });
+      if (c !== null) drawCursorLine(g, x(t[c]), 5, h - 20);
     },
+    legend() { return { ...values }; },
     resize() { dirty = true; },
     destroy() { el.innerHTML = ''; },
   };
@@ -296,6 +359,7 @@ function applyState(s) {
   }
   if (document.activeElement !== $('estimator')) $('estimator').value = s.driver;
   if (!$('camera').options.length) fillSelect($('camera'), s.cameras, s.video.camera || 'track', []);
+  if (window.showReviewState) window.showReviewState(s);
   for (const b of document.querySelectorAll('button.skill')) {
     const ok = s.skills[b.dataset.skill];
     b.disabled = !ok;
@@ -304,7 +368,7 @@ function applyState(s) {
   showNotice(s.notice, s.time);
   showRecording(s.recording || {});
   showSaveLast(s.save_last || {});
-  $('pause').textContent = s.paused ? 'resume' : 'pause';
+  $('pause').textContent = s.paused ? 'resume (space)' : 'pause and review (space)';
   if (document.activeElement !== $('speed')) $('speed').value = String(s.speed);
   staticNotes = s.notes || [];
   if (!flashTimer) showNotes();
@@ -359,9 +423,9 @@ function showSaveLast(c) {
   inspector.saveLast = c;
   document.body.dataset.saving = c.busy ? '1' : '0';
   b.disabled = !c.available || !!c.busy;
-  b.textContent = c.busy ? `saving… ${c.frames_done || 0}/${c.frames_total || 0} frames` : `save the last ${c.max_seconds || 20} s (MP4)`;
+  b.textContent = c.busy ? `saving… ${c.frames_done || 0}/${c.frames_total || 0} frames` : `save the last ${c.default_seconds || 20} s (MP4)`;
   b.title = !c.available ? 'no renderer in this server: nothing to render'
-    : `re-render the last ${c.max_seconds || 20} s of sim time into an MP4 (${(c.buffered || 0).toFixed(1)} s buffered); the sim runs on meanwhile`;
+    : `re-render the last ${c.default_seconds || 20} s of sim time into an MP4 (${(c.buffered || 0).toFixed(1)} s buffered); the sim runs on meanwhile`;
   $('save-last-status').textContent = c.error ? `save the last seconds: ${c.error}` : '';
   const link = $('last-link');
   if (c.last) {
@@ -375,7 +439,7 @@ function showSaveLast(c) {
 
 async function saveLast() {
   const c = inspector.saveLast || {};
-  const res = await post('/api/save_last', { seconds: c.max_seconds || 20 });
+  const res = await post('/api/save_last', { seconds: c.default_seconds || 20 });
   if (res.ok) showSaveLast({ ...c, busy: true, frames_done: 0, frames_total: res.body.frames });
 }
 
@@ -489,7 +553,11 @@ function skill(type) {
 function push(direction, scale = 1, frame = 'heading') {
   return post('/api/push', { dv: +(Math.min(3, +$('push-dv').value * scale)).toFixed(2), direction, duration: 0.1, frame });
 }
-function togglePause() { post('/api/sim', { action: inspector.state && inspector.state.paused ? 'resume' : 'pause' }); }
+// Pausing enters the review at the newest tick (web/static/timeline.js); resuming goes live.
+function togglePause() {
+  if (inspector.state && inspector.state.paused) post('/api/sim', { action: 'resume' }).then(() => window.reviewLeft());
+  else window.reviewAt({});
+}
 
 $('stop-cmd').onclick = stopCommand;
 for (const b of document.querySelectorAll('button.skill')) b.onclick = () => skill(b.dataset.skill);
@@ -522,6 +590,8 @@ document.addEventListener('keydown', (e) => {
     '0': stopCommand, Escape: stopCommand,
     j: () => skill('jump'), b: () => skill('backflip'), l: () => skill('sideflip'),
     p: () => push('front'), r: toggleRecording, ' ': togglePause,
+    ',': () => window.reviewAt({ step: -1 }), '.': () => window.reviewAt({ step: 1 }),
+    Home: () => window.reviewEnd('from'), End: () => window.reviewEnd('to'),
   }[k.length === 1 ? k.toLowerCase() : k];
   if (handled) { e.preventDefault(); handled(); }
 });

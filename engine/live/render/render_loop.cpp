@@ -96,15 +96,13 @@ void RenderLoop::run() {
       session_.wait_pose(0, std::chrono::milliseconds(50));
       continue;
     }
-    char overlay[96];
-    std::snprintf(overlay, sizeof overlay, "t %.2f s  %s", status.scenario_time, status.state.c_str());
     auto t0 = Clock::now();
-    renderer->render(pose.qpos.data(), camera, overlay);
+    renderer->render(pose.qpos.data(), camera, session::pose_overlay(pose), true, pose.reviewed);
     auto t1 = Clock::now();
     auto frame = std::make_shared<Frame>();
     frame->jpeg = renderer->encode_jpeg();
     auto t2 = Clock::now();
-    frame->sim_time = status.scenario_time - (status.time - pose.time);
+    frame->sim_time = pose.scenario_time;
     {
       std::lock_guard lock(sink_mutex_);
       if (sink_ && sink_->wants_frames())

@@ -97,7 +97,8 @@ Renderer::~Renderer() {
   if (model_) mj_deleteModel(model_);
 }
 
-void Renderer::render(const double* qpos, const std::string& camera, const std::string& overlay, bool read_back) {
+void Renderer::render(const double* qpos, const std::string& camera, const std::string& overlay, bool read_back,
+                      bool settle) {
   mju_copy(data_->qpos, qpos, model_->nq);
   mj_fwdPosition(model_, data_);  // poses, CoMs and camera/light positions from qpos alone
 
@@ -107,6 +108,7 @@ void Renderer::render(const double* qpos, const std::string& camera, const std::
   if (pose->tracking) {
     camera_.type = mjCAMERA_TRACKING;
     camera_.trackbodyid = trunk_body_;
+    if (settle) mju_copy3(camera_.lookat, data_->subtree_com + 3 * trunk_body_);
   } else {
     camera_.type = mjCAMERA_FREE;
     camera_.lookat[0] = 0.5, camera_.lookat[1] = 0, camera_.lookat[2] = 0.2;

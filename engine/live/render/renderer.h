@@ -39,9 +39,12 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the pose qpos (nq values) from the named camera into rgb(); overlay may be empty.
-  // read_back false leaves the picture in the framebuffer only (rgb() keeps the previous frame):
-  // renders that only move a tracking camera need no read-back.
-  void render(const double* qpos, const std::string& camera, const std::string& overlay = "", bool read_back = true);
+  // read_back false leaves the picture in the framebuffer only (rgb() keeps the previous frame).
+  // A tracking camera moves its look-at a fifth of the way to the trunk's subtree centre of mass
+  // per render (MuJoCo's smoothing); settle puts it there at once: the first frame of a clip, a
+  // review's jump in time.
+  void render(const double* qpos, const std::string& camera, const std::string& overlay = "", bool read_back = true,
+              bool settle = false);
   // The last frame: width × height × 3 bytes, bottom row first (OpenGL order).
   const std::vector<unsigned char>& rgb() const { return rgb_; }
   // JPEG of the last frame, top row first (libturbojpeg flips while encoding).

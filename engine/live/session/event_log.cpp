@@ -26,12 +26,20 @@ void EventLog::record(double t, const Request& request) {
   if (!log_.events.empty()) {
     auto& last = log_.events.back();
     if (std::holds_alternative<CommandRequest>(request) && std::holds_alternative<CommandRequest>(last.request) &&
-        t - last.t < 0.02) {
+        t == last.t) {
       last.request = request;
       return;
     }
   }
   log_.events.push_back({t, request});
+}
+
+Scenario EventLog::before(double t) const {
+  std::lock_guard lock(mutex_);
+  Scenario scenario = log_;
+  std::erase_if(scenario.events, [&](const TimedRequest& e) { return e.t >= t - 1e-6; });
+  scenario.duration = std::max(t, 1e-3);
+  return scenario;
 }
 
 nlohmann::json EventLog::to_json(double duration) const {

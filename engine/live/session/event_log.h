@@ -16,9 +16,11 @@ class EventLog {
   // A new episode: its start, no events yet.
   void start(uint64_t seed, InitialPose pose, StateId state, bool randomization, const std::string& driver);
   void set_driver(const std::string& driver);  // the driver the episode starts with (a loaded scenario's)
-  // A request applied at scenario time t (s). A command within 20 ms of the previous command
-  // replaces it: a joystick's 100 commands/s replay as the same motion without growing the log.
+  // A request applied at scenario time t (s). A command applied at the same tick boundary as the
+  // previous command replaces it (only the last one acted): the log replays the episode exactly.
   void record(double t, const Request& request);
+  // The episode as a scenario with the events before scenario time t (s) only: what a fork replays.
+  Scenario before(double t) const;
   // The episode so far as a scenario file, `duration` s long (at least 1 ms, and at least until the
   // last event: what it writes always loads).
   nlohmann::json to_json(double duration) const;

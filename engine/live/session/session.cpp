@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "common/text.h"
 #include "engine/robot/estimator_factory.h"
@@ -39,6 +40,12 @@ class TimedEstimator : public Estimator {
 };
 
 }  // namespace
+
+std::string pose_overlay(const PoseSnapshot& pose) {
+  char text[96];
+  std::snprintf(text, sizeof text, "t %.2f s  %s", pose.scenario_time, state_name(pose.state));
+  return text;
+}
 
 Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const std::vector<std::string>& estimators,
                  SessionOptions options, EstimatorFactory factory)
@@ -85,8 +92,12 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
   }
   attention_.snapshot.weights.reserve(attention_floats);  // the tick copies into these, never grows them
   attention_.estimator.reserve(longest_name);
-  history_ = std::make_unique<StateHistory>(model_->nq, options_.history_fps, options_.history_seconds);
   history_frame_.qpos.assign(static_cast<size_t>(model_->nq), 0.0);
+  history_frame_.estimates.assign(estimator_names_.size(), Privileged{});
+  history_frame_.attention.weights.reserve(attention_floats);
+  HistoryFrame shape = history_frame_;
+  shape.attention.weights.assign(attention_floats, 0.0f);  // each slot's room for the widest attention
+  history_ = std::make_unique<StateHistory>(shape, engine.sim.estimator_hz, options_.history_seconds);
   reset_episode(options_.seed, options_.pose, options_.start_state);
 }
 
@@ -216,6 +227,10 @@ void Session::run() {
 
 void Session::run_until_stopped() {
   while (!stopping_) {
+    if (fork_) {
+      replay_fork_tick();
+      continue;
+    }
     drain_requests();
     apply_due_scenario_events();
     if (paused_) {
@@ -252,7 +267,7 @@ void Session::run_until_stopped() {
 }
 
 void Session::drain_requests() {
-  while (steps_pending_ == 0) {
+  while (steps_pending_ == 0 && !fork_) {  // a fork's replay runs before anything queued after it
     Queued q;
     {
       std::lock_guard lock(queue_mutex_);
@@ -287,6 +302,16 @@ void Session::apply_request(const Request& request) {
   std::snprintf(last_event_.data(), last_event_.size(), "%s", a.text.c_str());
   if (a.outcome != Outcome::Applied)
     post_notice(last_event_time_, a.outcome == Outcome::Clamped ? "command: " + a.reason : a.text);
+  if (std::holds_alternative<SkillRequest>(request)) mark(kMarkSkill, a.text);
+  if (std::holds_alternative<PushRequest>(request)) mark(kMarkPush, a.text);
+  if (std::holds_alternative<EstimatorRequest>(request)) mark(kMarkEstimator, a.text);
+}
+
+void Session::mark(HistoryMark kind, const std::string& text) {
+  pending_marks_ |= kind;
+  const size_t used = std::strlen(pending_mark_text_.data());
+  std::snprintf(pending_mark_text_.data() + used, pending_mark_text_.size() - used, "%s%s", used ? "; " : "",
+                text.c_str());
 }
 
 void Session::post_notice(double time, std::string text) {
@@ -299,6 +324,7 @@ void Session::apply(const Control& control) {
   if (auto* r = std::get_if<Request>(&control)) {
     apply_request(*r);
   } else if (auto* r = std::get_if<PauseRequest>(&control)) {
+    if (!r->paused) leave_review();
     if (paused_ && !r->paused) {
       anchor_pacing();
       rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
@@ -306,6 +332,7 @@ void Session::apply(const Control& control) {
     paused_ = r->paused;
     if (paused_) rtf_ = 0;
   } else if (auto* r = std::get_if<StepRequest>(&control)) {
+    leave_review();
     paused_ = true;
     rtf_ = 0;
     steps_pending_ = r->ticks;
@@ -313,16 +340,94 @@ void Session::apply(const Control& control) {
     speed_ = r->speed;
     anchor_pacing();
   } else if (auto* r = std::get_if<ResetRequest>(&control)) {
+    leave_review();
     reset_episode(r->seed, initial_pose_, start_state_);
   } else if (auto* scenario = std::get_if<Scenario>(&control)) {
-    reset_episode(scenario->seed, scenario->pose, scenario->start);
-    if (!scenario->estimator.empty()) {
-      episode_->set_driver(estimator_index(scenario->estimator));
-      events_.set_driver(estimator_names_[episode_->driver()]);
+    leave_review();
+    start_scenario(*scenario);
+  } else if (auto* fork = std::get_if<ForkRequest>(&control)) {
+    leave_review();
+    if (fork->episode != episode_count_) {
+      post_notice(episode_->sim().time() - episode_start_time_, "fork dropped: a new episode began before it");
+      return;
     }
-    scheduled_ = scenario->events;
-    next_scheduled_ = 0;
+    start_scenario(fork->replay);
+    steps_pending_ = 0;
+    fork_ = *fork;
+    fork_started_ = Clock::now();
+    std::lock_guard lock(out_mutex_);
+    fork_progress_ = ForkProgress{.active = true, .until = fork->until, .driver = fork->estimator};
   }
+}
+
+void Session::start_scenario(const Scenario& scenario) {
+  reset_episode(scenario.seed, scenario.pose, scenario.start);
+  if (!scenario.estimator.empty()) {
+    episode_->set_driver(estimator_index(scenario.estimator));
+    events_.set_driver(estimator_names_[episode_->driver()]);
+  }
+  scheduled_ = scenario.events;
+  next_scheduled_ = 0;
+}
+
+void Session::replay_fork_tick() {
+  const uint64_t episode = episode_count_;
+  apply_due_scenario_events();
+  tick_once();
+  const double t = episode_->sim().time() - episode_start_time_;
+  const double wall = seconds_between(fork_started_, Clock::now());
+  if (episode_count_ != episode) {  // diverged: the replay cannot reach its tick
+    fork_.reset();
+    std::lock_guard lock(out_mutex_);
+    fork_progress_.active = false;
+    return;
+  }
+  if (t < fork_->until - 1e-9) {
+    std::lock_guard lock(out_mutex_);
+    fork_progress_.replayed = t;
+    fork_progress_.wall_seconds = wall;
+    return;
+  }
+  const Sim& sim = episode_->sim();
+  const HistoryFrame& want = fork_->expected;
+  const Privileged& truth = episode_->last_row().truth;
+  const bool identical =
+      std::equal(want.qpos.begin(), want.qpos.end(), sim.data()->qpos) && truth.as_array() == want.truth.as_array();
+  const ForkRequest done = std::move(*fork_);
+  fork_.reset();
+  scheduled_.clear();  // the replayed events end here; the fork runs live
+  next_scheduled_ = 0;
+  if (!done.estimator.empty() && done.estimator != estimator_names_[episode_->driver()])
+    apply_request(Request(EstimatorRequest{done.estimator}));
+  paused_ = false;
+  anchor_pacing();
+  rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
+  publish_status();  // before the progress says finished: a reader then sees the live status
+  {
+    std::lock_guard lock(out_mutex_);
+    fork_progress_ = ForkProgress{.finished = true,
+                                  .until = done.until,
+                                  .replayed = t,
+                                  .wall_seconds = wall,
+                                  .identical = identical,
+                                  .driver = estimator_names_[episode_->driver()]};
+  }
+  char text[160];
+  std::snprintf(text, sizeof text, "forked at t %.2f s: replayed in %.1f s (%.0fx real time), %s; %s drives", t, wall,
+                wall > 0 ? t / wall : 0.0, identical ? "the state equals the original's" : "THE STATE DIFFERS",
+                estimator_names_[episode_->driver()].c_str());
+  post_notice(t, text);
+}
+
+void Session::leave_review() {
+  {
+    std::lock_guard lock(out_mutex_);
+    if (!review_) return;
+    review_.reset();
+  }
+  tick_pose_only();
+  publish_status();
+  pose_cv_.notify_all();
 }
 
 void Session::apply_due_scenario_events() {
@@ -339,7 +444,8 @@ void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
   episode_start_time_ = episode_->sim().time();
   scheduled_.clear();
   next_scheduled_ = 0;
-  row_in_episode_ = false;
+  pending_marks_ = 0;
+  pending_mark_text_[0] = '\0';
   last_event_[0] = '\0';
   last_event_time_ = -1;
   faults_noticed_ = 0;
@@ -368,6 +474,7 @@ void Session::tick_pose_only() {
   std::lock_guard lock(out_mutex_);
   pose_.seq = ++pose_seq_;
   pose_.time = sim.time();
+  pose_.scenario_time = sim.time() - episode_start_time_;
   pose_.state = episode_->policy().state();
   pose_.qpos.assign(sim.data()->qpos, sim.data()->qpos + sim.model()->nq);
 }
@@ -391,7 +498,9 @@ bool Session::report_after_tick() {
   if (skill.seq != skill_reports_noticed_) {
     skill_reports_noticed_ = skill.seq;
     post_notice(episode_->sim().time() - episode_start_time_, skill.text);
+    mark(kMarkReport, skill.text);
   }
+  if (episode_->policy().reset_triggered_this_tick()) mark(kMarkFall, "fell: the reset policy took over");
   return false;
 }
 
@@ -406,12 +515,6 @@ void Session::tick_once() {
     rtf_wall_ = now, rtf_sim_ = sim.time();
   }
   tick_pose_only();
-  row_in_episode_ = row_in_episode_ || new_row;
-  history_due_ -= policy_dt_;
-  if (history_due_ <= 1e-9) {  // the first tick at or after each video frame's sim time
-    history_due_ += 1.0 / history_->fps();
-    record_history();
-  }
   if (new_row) {
     const TelemetryRow& row = episode_->last_row();
     for (size_t i = 0; i < latency_us_.size(); ++i) latency_us_[i] = *latency_slots_[i];
@@ -435,11 +538,14 @@ void Session::tick_once() {
     const std::pair<int, const Estimator*>* watched = nullptr;  // the driver if it attends, else the first
     for (const auto& entry : attending_)
       if (!watched || entry.first == s.driver) watched = &entry;
+    history_frame_.attention_estimator = watched ? watched->first : -1;
+    if (watched) history_frame_.attention = *watched->second->attention();
+    record_history();
     std::lock_guard lock(out_mutex_);
     if (watched) {
       attention_.estimator = estimator_names_[watched->first];
       attention_.time = s.time;
-      attention_.snapshot = *watched->second->attention();
+      attention_.snapshot = history_frame_.attention;
     }
     telemetry_.push(std::move(s));
   }
@@ -455,19 +561,18 @@ void Session::record_history() {
   f.episode = episode_count_;
   const TelemetryRow& row = episode_->last_row();
   f.driver = episode_->driver();
-  if (row_in_episode_ && f.driver < static_cast<int>(row.estimates.size())) {
-    f.row_time = row.time - episode_start_time_;
-    f.truth = row.truth;
-    f.estimate = row.estimates[static_cast<size_t>(f.driver)];
-  } else {
-    f.row_time = -1;
-  }
+  f.truth = row.truth;
+  std::copy(row.estimates.begin(), row.estimates.end(), f.estimates.begin());
   f.state = episode_->policy().state();
   std::snprintf(f.skill_phase.data(), f.skill_phase.size(), "%s", episode_->policy().skill_phase());
   f.command = episode_->command();
   f.reset_triggers = episode_->policy().reset_triggers();
   f.event = last_event_;
   f.event_time = last_event_time_;
+  f.marks = pending_marks_;
+  f.mark_text = pending_mark_text_;
+  pending_marks_ = 0;
+  pending_mark_text_[0] = '\0';
   history_->record(f);
 }
 
@@ -504,6 +609,8 @@ SessionStatus Session::status() const {
   SessionStatus s = status_;
   s.last_notice = last_notice_;  // here, not at each tick's publish: the text is copied only when read
   s.notices = notices_;
+  s.reviewing = review_.has_value();
+  s.review_time = review_ ? review_->time : -1;
   return s;
 }
 
@@ -517,13 +624,74 @@ uint64_t Session::wait_samples(uint64_t after_seq, std::chrono::milliseconds tim
 
 PoseSnapshot Session::pose() const {
   std::lock_guard lock(out_mutex_);
-  return pose_;
+  if (!review_) return pose_;
+  return {pose_seq_, review_->time, review_->time, true, review_->state, review_->qpos};
 }
 
 std::optional<AttentionReading> Session::attention() const {
   if (attending_.empty()) return std::nullopt;
   std::lock_guard lock(out_mutex_);
+  if (review_ && review_->attention_estimator >= 0)
+    return AttentionReading{estimator_names_[static_cast<size_t>(review_->attention_estimator)], review_->time,
+                            review_->attention};
   return attention_;
+}
+
+HistorySpan Session::review_span() const { return history_->span(status().episode); }
+
+HistoryFrame Session::review(std::optional<double> t, int step) {
+  if (t && !std::isfinite(*t)) throw std::invalid_argument("t: must be a finite number of seconds");
+  if (fork_progress().active) throw Unavailable("a fork is replaying: review once it is live again");
+  if (!wait_applied(pause(), std::chrono::seconds(2)))
+    throw Unavailable("the simulation did not pause in 2 s: try again");
+  const uint64_t episode = status().episode;
+  const HistorySpan span = history_->span(episode);
+  const double half = 0.5 / history_->rate();
+  if (span.count == 0) throw std::invalid_argument("t: no history of this episode yet (no estimator tick has run)");
+  if (t && (*t < span.from - half || *t > span.to + half))
+    throw std::invalid_argument("t: " + seconds_text(*t) + " is outside the history, " + seconds_text(span.from) +
+                                " to " + seconds_text(span.to));
+  std::optional<HistoryFrame> current = reviewed();
+  const double at = t ? *t : current ? current->time : span.to;
+  HistoryFrame f;
+  history_->nearest(episode, at, step, f);
+  {
+    std::lock_guard lock(out_mutex_);
+    review_ = f;
+    ++pose_seq_;
+    status_.pose_seq = pose_seq_;
+  }
+  pose_cv_.notify_all();
+  return f;
+}
+
+std::optional<HistoryFrame> Session::reviewed() const {
+  std::lock_guard lock(out_mutex_);
+  return review_;
+}
+
+uint64_t Session::fork(double t, const std::string& estimator) {
+  if (!std::isfinite(t)) throw std::invalid_argument("t: must be a finite number of seconds");
+  if (!estimator.empty()) check_estimator(estimator);
+  if (fork_progress().active) throw Unavailable("a fork is replaying already: wait until it is live");
+  const uint64_t episode = status().episode;
+  const HistorySpan span = history_->span(episode);
+  const double half = 0.5 / history_->rate();
+  if (span.count == 0 || t < span.from - half || t > span.to + half)
+    throw std::invalid_argument("t: " + seconds_text(t) + " is outside the history" +
+                                (span.count ? ", " + seconds_text(span.from) + " to " + seconds_text(span.to) : ""));
+  ForkRequest r;
+  r.episode = episode;
+  if (!estimator.empty()) r.estimator = estimator_names_[static_cast<size_t>(estimator_index(estimator))];
+  history_->nearest(episode, t, 0, r.expected);
+  r.until = r.expected.time;
+  r.replay = events_.before(r.until);
+  return submit(std::move(r));
+}
+
+ForkProgress Session::fork_progress() const {
+  std::lock_guard lock(out_mutex_);
+  return fork_progress_;
 }
 
 uint64_t Session::wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const {

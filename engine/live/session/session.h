@@ -37,8 +37,8 @@ struct SessionOptions {
   double speed = 1.0;
   std::string driver = "truth";
   size_t telemetry_capacity = 50 * 120;  // rows: two minutes at 50 Hz
-  // The state history behind "save the last 20 s": one entry per video frame of sim time.
-  double history_fps = 30, history_seconds = 20;
+  // The state history behind the review and "save the last seconds": one entry per estimator tick.
+  double history_seconds = 60;
   std::shared_ptr<WallClock> clock;  // what sim time is paced against; null: the steady clock
 };
 
@@ -57,13 +57,27 @@ struct SessionStatus {
   uint64_t seed = 0, episode = 0, last_sample = 0, pose_seq = 0, applied_request = 0;
   Command command;
   int reset_triggers = 0, divergences = 0;
-  double scenario_time = 0;  // s since the episode began (the scenario's clock)
+  double scenario_time = 0;  // s since the episode began
+  bool reviewed = false;  // an entry of the history under the review cursor, not the live pose (the scenario's clock)
   // The latest notice of this episode (time < 0: none): a request clamped or refused, an
   // estimator fault, or what became of a skill (the policy's report).
   RequestNotice last_notice;
   int notices = 0;  // notices in this episode
   // Estimators whose estimate went non-finite in this episode (held at their last finite value).
   std::vector<std::string> faulted_estimators;
+  bool reviewing = false;   // the sim is paused and the dashboard shows the history at review_time
+  double review_time = -1;  // s, scenario time of the reviewed entry
+};
+
+// A fork: the episode replayed from its seed and events up to a tick of the history, then live.
+struct ForkProgress {
+  bool active = false;      // replaying now
+  bool finished = false;    // the last fork reached its tick
+  double until = -1;        // s, scenario time of the tick forked from
+  double replayed = 0;      // s of sim time replayed so far
+  double wall_seconds = 0;  // wall time the replay took (so far)
+  bool identical = false;   // finished: the replayed pose and truth equal the recorded ones bit for bit
+  std::string driver;       // the estimator driving after the fork
 };
 
 // An attending estimator's attention (SET: its last o_t query, per block and head) at its latest tick.
@@ -74,11 +88,16 @@ struct AttentionReading {
 };
 
 struct PoseSnapshot {
-  uint64_t seq = 0;  // increments every tick
+  uint64_t seq = 0;  // increments every tick (and every move of the review cursor)
   double time = 0;
+  double scenario_time = 0;  // s since the episode began
+  bool reviewed = false;     // an entry of the history under the review cursor, not the live pose
   StateId state = StateId::Passive;
   std::vector<double> qpos;
 };
+
+// The overlay text of a rendered frame: "t 3.20 s  Locomotion" (live and review alike).
+std::string pose_overlay(const PoseSnapshot& pose);
 
 class Session {
  public:
@@ -134,10 +153,25 @@ class Session {
   // events; loading it replays the same episode.
   nlohmann::json scenario() const;
 
+  // Review (time travel). Pauses the sim and shows the history entry of this episode nearest to t
+  // (nullopt: the one under the cursor, or the newest when not reviewing), moved `step` entries
+  // (clamped at the ring's ends): pose() and attention() then answer that entry until a resume,
+  // a step, a reset, a scenario or a fork. Throws std::invalid_argument naming "t" for a time
+  // outside this episode's entries, Unavailable while a fork replays. Returns the entry.
+  HistoryFrame review(std::optional<double> t, int step = 0);
+  std::optional<HistoryFrame> reviewed() const;  // the entry under the cursor while reviewing
+  HistorySpan review_span() const;               // this episode's entries in the history
+  // Restarts the run from the tick nearest to t of this episode's history: a new episode from
+  // the seed with the events before that tick, replayed as fast as the machine goes, then live
+  // (unpaused) with `estimator` driving (empty: the driver of the replay). Throws like review(),
+  // and std::invalid_argument / Unavailable for the estimator as set_estimator().
+  uint64_t fork(double t, const std::string& estimator = "");
+  ForkProgress fork_progress() const;
+
   // The unrandomized model, constant for the session's life: the renderer copies it.
   const mjModel* model() const { return model_.get(); }
   int trunk_body() const { return trunk_body_; }
-  // The last history_seconds of sim time, history_fps entries a second (thread-safe to read).
+  // The last history_seconds of sim time, one entry per estimator tick (thread-safe to read).
   const StateHistory& history() const { return *history_; }
 
  private:
@@ -154,7 +188,14 @@ class Session {
   struct ResetRequest {
     uint64_t seed;
   };
-  using Control = std::variant<Request, PauseRequest, StepRequest, SpeedRequest, ResetRequest, Scenario>;
+  struct ForkRequest {
+    Scenario replay;        // the episode's start and its events before `until`
+    double until = 0;       // s, scenario time of the tick forked from
+    uint64_t episode = 0;   // the episode it forks (dropped if a reset came first)
+    std::string estimator;  // driving after the fork ("": unchanged)
+    HistoryFrame expected;  // the recorded entry at `until`
+  };
+  using Control = std::variant<Request, PauseRequest, StepRequest, SpeedRequest, ResetRequest, Scenario, ForkRequest>;
   struct Queued {
     uint64_t id;
     Control request;
@@ -169,7 +210,11 @@ class Session {
   void apply_request(const Request& request);  // through engine/scenario/apply.h, logged as an event
   void post_notice(double time, std::string text);  // the dashboard's latest notice (scenario time)
   void apply_due_scenario_events();
+  void start_scenario(const Scenario& scenario);  // a new episode that plays the scenario's events
   void tick_once();
+  void replay_fork_tick();                               // one tick of a fork's replay, unpaced; goes live at its tick
+  void leave_review();                                   // sim thread: the live pose again
+  void mark(HistoryMark kind, const std::string& text);  // for the next history entry
   // After a tick: a divergence starts a new episode (the sim was put back at rest), a new
   // estimator fault or the policy's new skill report becomes the notice. True when the episode
   // was restarted.
@@ -179,7 +224,7 @@ class Session {
   void reset_episode(uint64_t seed, InitialPose pose, StateId start);
   void anchor_pacing();
   void record_event(const Request& request);
-  void record_history();  // one StateHistory entry from the episode as it stands
+  void record_history();  // one StateHistory entry at each estimator tick
   int estimator_index(const std::string& name) const;
   // Throws Unavailable for a known kind that is not loaded, std::invalid_argument for an unknown name.
   void check_estimator(const std::string& name) const;
@@ -212,9 +257,11 @@ class Session {
   std::vector<TimedRequest> scheduled_;  // a loaded scenario's events, in time order
   size_t next_scheduled_ = 0;
   std::unique_ptr<StateHistory> history_;
-  HistoryFrame history_frame_;         // filled in place each video frame (its qpos sized once)
-  double history_due_ = 0;             // s of sim time until the next history entry
-  bool row_in_episode_ = false;        // the episode's last_row() belongs to this episode
+  HistoryFrame history_frame_;  // filled in place each estimator tick (sized once)
+  uint8_t pending_marks_ = 0;   // HistoryMark bits for the next entry
+  std::array<char, 96> pending_mark_text_{};
+  std::optional<ForkRequest> fork_;  // the fork replaying now
+  std::chrono::steady_clock::time_point fork_started_;
   std::array<char, 64> last_event_{};  // the latest request applied, for the saved clips' overlay
   double last_event_time_ = -1;
 
@@ -234,6 +281,8 @@ class Session {
   int notices_ = 0;
   size_t faults_noticed_ = 0;  // of the episode's estimator_faults()
   int skill_reports_noticed_ = 0;  // the policy's skill_report().seq already posted
+  std::optional<HistoryFrame> review_;  // the reviewed entry (written by review() and the sim thread)
+  ForkProgress fork_progress_;
 
   TelemetryRing telemetry_;
   EventLog events_;  // this episode so far: its start, its driver and its requests

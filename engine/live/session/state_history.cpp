@@ -7,17 +7,19 @@
 
 namespace set::session {
 
-StateHistory::StateHistory(int nq, double fps, double seconds) : nq_(nq), fps_(fps) {
-  if (nq < 1) throw std::invalid_argument("state history: nq must be positive, got " + std::to_string(nq));
-  if (!(fps > 0) || !(seconds > 0)) throw std::invalid_argument("state history: fps and seconds must be positive");
-  const auto frames = static_cast<size_t>(std::max(1L, std::lround(fps * seconds)));
-  ring_.resize(frames);
-  for (auto& f : ring_) f.qpos.assign(static_cast<size_t>(nq), 0.0);
+StateHistory::StateHistory(const HistoryFrame& shape, double rate, double seconds)
+    : nq_(static_cast<int>(shape.qpos.size())), rate_(rate) {
+  if (nq_ < 1) throw std::invalid_argument("state history: the shape frame needs its nq joint positions");
+  if (!(rate > 0) || !(seconds > 0)) throw std::invalid_argument("state history: rate and seconds must be positive");
+  const auto entries = static_cast<size_t>(std::max(1L, std::lround(rate * seconds)));
+  ring_.assign(entries, shape);
+  entry_bytes_ = sizeof(HistoryFrame) + shape.qpos.size() * sizeof(double) +
+                 shape.estimates.size() * sizeof(Privileged) + shape.attention.weights.size() * sizeof(float);
 }
 
 void StateHistory::record(const HistoryFrame& frame) {
   std::lock_guard lock(mutex_);
-  // Vector assignment reuses the slot's storage of nq values: nothing is allocated here.
+  // Vector assignment reuses the slot's storage (shaped as the frame): nothing is allocated here.
   ring_[next_] = frame;
   next_ = (next_ + 1) % ring_.size();
   count_ = std::min(count_ + 1, ring_.size());
@@ -34,14 +36,61 @@ size_t StateHistory::size() const {
   return count_;
 }
 
+const HistoryFrame& StateHistory::at(size_t age) const {
+  return ring_[(next_ + ring_.size() - 1 - age) % ring_.size()];
+}
+
 size_t StateHistory::last(double seconds, std::vector<HistoryFrame>& out) const {
   std::lock_guard lock(mutex_);
-  const long wanted = std::isfinite(seconds) && seconds > 0 ? std::lround(seconds * fps_) : 0;
+  const long wanted = std::isfinite(seconds) && seconds > 0 ? std::lround(seconds * rate_) : 0;
   const size_t n = std::min(static_cast<size_t>(wanted), count_);
   out.resize(n);
-  const size_t first = (next_ + ring_.size() - n) % ring_.size();  // oldest of the n newest
-  for (size_t i = 0; i < n; ++i) out[i] = ring_[(first + i) % ring_.size()];
+  for (size_t i = 0; i < n; ++i) out[i] = at(n - 1 - i);
   return n;
+}
+
+// An episode's entries are the newest ones, since episodes only count up.
+size_t StateHistory::episode_count(uint64_t episode) const {
+  size_t n = 0;
+  while (n < count_ && at(n).episode == episode) ++n;
+  return n;
+}
+
+HistorySpan StateHistory::span(uint64_t episode) const {
+  std::lock_guard lock(mutex_);
+  const size_t n = episode_count(episode);
+  if (n == 0) return {};
+  return {at(n - 1).time, at(0).time, n};
+}
+
+bool StateHistory::nearest(uint64_t episode, double t, int offset, HistoryFrame& out) const {
+  std::lock_guard lock(mutex_);
+  const size_t n = episode_count(episode);
+  if (n == 0) return false;
+  // Ages n-1 (oldest) .. 0 (newest) in time order; binary search by time over index i = n-1-age.
+  auto time_of = [&](size_t i) { return at(n - 1 - i).time; };
+  size_t lo = 0, hi = n - 1;
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    if (time_of(mid) < t)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  if (lo > 0 && t - time_of(lo - 1) <= time_of(lo) - t) --lo;  // the nearer of the two around t
+  const long moved = std::clamp(static_cast<long>(lo) + offset, 0L, static_cast<long>(n) - 1);
+  out = at(n - 1 - static_cast<size_t>(moved));
+  return true;
+}
+
+std::vector<HistoryMarker> StateHistory::markers(uint64_t episode) const {
+  std::lock_guard lock(mutex_);
+  std::vector<HistoryMarker> out;
+  for (size_t age = episode_count(episode); age-- > 0;) {
+    const HistoryFrame& f = at(age);
+    if (f.marks != 0) out.push_back({f.time, f.marks, f.mark_text.data()});
+  }
+  return out;
 }
 
 }  // namespace set::session

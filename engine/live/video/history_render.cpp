@@ -54,14 +54,13 @@ HistoryRenderResult render_history(const mjModel* model, int trunk_body,
         episode = f.episode;
         last_row = -1;
       }
-      if (i == 0) settle_camera(renderer, f.qpos.data(), options.camera);
-      renderer.render(f.qpos.data(), options.camera, "", true);
+      renderer.render(f.qpos.data(), options.camera, "", true, i == 0);  // the camera settled at frame 0
       if (!painter) {
         writer.write_frame(renderer.rgb().data());
       } else {
-        if (f.row_time >= 0 && f.row_time > last_row) {
-          plots.add(f.row_time, f.truth, f.estimate);
-          last_row = f.row_time;
+        if (f.time > last_row) {
+          plots.add(f.time, f.truth, f.driver_estimate());
+          last_row = f.time;
         }
         picture = renderer.rgb();
         painter->paint(picture, overlay_of(f, options.estimator_names), plots);  // as record draws it

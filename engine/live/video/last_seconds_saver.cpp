@@ -28,7 +28,22 @@ void lower_this_threads_priority(int nice) {
   if (errno == 0) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), std::min(19, now + nice));
 }
 
+// Every stride-th entry, the newest kept: the clip's frames.
+void thin_to_every(int stride, std::vector<session::HistoryFrame>& frames) {
+  if (stride <= 1) return;
+  const size_t n = frames.size(), first = (n - 1) % static_cast<size_t>(stride);
+  size_t kept = 0;
+  for (size_t i = first; i < n; i += static_cast<size_t>(stride)) std::swap(frames[kept++], frames[i]);
+  frames.resize(kept);
+}
+
 }  // namespace
+
+int clip_stride(double history_rate) {
+  return std::max(1, static_cast<int>(std::ceil(history_rate / kMaxClipFps - 1e-9)));
+}
+
+int clip_fps(double history_rate) { return static_cast<int>(std::lround(history_rate / clip_stride(history_rate))); }
 
 LastSecondsSaver::LastSecondsSaver(const session::Session& session, LastSecondsOptions options)
     : session_(session),
@@ -44,11 +59,12 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
   if (!render::is_camera(request.camera))
     throw std::invalid_argument("camera: unknown camera '" + request.camera + "'");
   try {
-    check_video_format(request.width, request.height, static_cast<int>(std::lround(session_.history().fps())));
+    check_video_format(request.width, request.height, clip_fps(session_.history().rate()));
   } catch (const VideoError& e) {
     throw std::invalid_argument(std::string("width: ") + e.what());
   }
-  const double fps = session_.history().fps();
+  const int stride = clip_stride(session_.history().rate());
+  const double fps = session_.history().rate() / stride;
   auto frames = std::make_shared<std::vector<session::HistoryFrame>>();
   std::filesystem::path file;
   SaveJob job;
@@ -58,6 +74,7 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
     if (worker_.joinable()) worker_.join();  // the previous one has finished
     if (session_.history().last(request.seconds, *frames) == 0)
       throw RecorderBusy("nothing to save yet: no sim time has passed");
+    thin_to_every(stride, *frames);
     try {
       file = folder_.stamped_mp4("last", count_ + 1);
     } catch (const VideoError& e) {
@@ -76,8 +93,12 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
     cancel_ = false;
   }
 
-  const Mp4Options mp4{.width = request.width, .height = request.height, .fps = static_cast<int>(std::lround(fps)),
-                       .ffmpeg = options_.ffmpeg, .preset = options_.preset, .crf = options_.crf};
+  const Mp4Options mp4{.width = request.width,
+                       .height = request.height,
+                       .fps = clip_fps(session_.history().rate()),
+                       .ffmpeg = options_.ffmpeg,
+                       .preset = options_.preset,
+                       .crf = options_.crf};
   HistoryRenderOptions ro;
   ro.camera = request.camera;
   ro.overlay = request.overlay;

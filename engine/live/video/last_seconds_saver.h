@@ -66,6 +66,12 @@ struct SaveLastStatus {
   std::optional<SavedClip> last;
 };
 
+// A clip shows every stride-th entry of the history, at most kMaxClipFps frames a second: the
+// 50 Hz history makes 25 fps clips.
+constexpr double kMaxClipFps = 30;
+int clip_stride(double history_rate);
+int clip_fps(double history_rate);
+
 class LastSecondsSaver {
  public:
   LastSecondsSaver(const session::Session& session, LastSecondsOptions options = {});

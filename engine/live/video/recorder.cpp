@@ -294,8 +294,7 @@ RecordResult record_scenario(const RecordOptions& options) {
     for (size_t i = 0; i < panels.size(); ++i) {
       auto t0 = Clock::now();
       contexts[i].make_current();
-      if (f.index == 0) settle_camera(*renderers[i], f.panels[i].qpos.data(), options.camera);
-      renderers[i]->render(f.panels[i].qpos.data(), options.camera);
+      renderers[i]->render(f.panels[i].qpos.data(), options.camera, "", true, f.index == 0);
       render_ms += ms_since(t0);
       out.rgb.push_back(renderers[i]->rgb());
       f.panels[i].qpos.clear();
