@@ -217,7 +217,7 @@ try {
           `the recording lasts the sim time recorded (${last && fmt(last.duration)} s of ${fmt(st.time - tRec)} s between the clicks)`);
   }
   // ---- save the last 20 s: the server re-renders its buffer of recent states into an MP4 while the
-  // sim runs on; the page shows the progress, then a link to an MP4 of 30 frames per buffered second.
+  // sim runs on; the page shows the progress, then a link to an MP4 of 25 frames per buffered second.
   const saveBefore = await getState();
   await page.click('#save-last');
   const saving = await page.waitForFunction(() => document.body.dataset.saving === '1', null, { timeout: 10000 }).then(() => true, () => false);
@@ -241,11 +241,13 @@ try {
           `the link downloads an MP4 (${mp4.status}, ${mp4.type}, ${mp4.size} bytes, first box ${mp4.box})`);
     const st = await getState();
     const clip = st.save_last.last;
-    const want = Math.round(30 * Math.min(20, saveBefore.save_last.buffered));
-    check(clip && clip.frames >= want - 1 && clip.frames <= 600,
-          `the clip holds 30 frames per buffered second (${clip && clip.frames} frames, ${fmt(saveBefore.save_last.buffered, 1)} s buffered; rendered in ${clip && fmt(clip.render_seconds, 1)} s)`);
+    const want = Math.round(25 * Math.min(20, saveBefore.save_last.buffered));
+    check(clip && clip.frames >= want - 1 && clip.frames <= 500,
+          `the clip holds 25 frames per buffered second (${clip && clip.frames} frames, ${fmt(saveBefore.save_last.buffered, 1)} s buffered; rendered in ${clip && fmt(clip.render_seconds, 1)} s)`);
     check(st.time > saveBefore.time + 0.5, `the sim ran on while the clip was made (t ${fmt(saveBefore.time)} -> ${fmt(st.time)} s)`);
   }
+
+  await timeTravel();
 
   // ---- the report tab: the newest report.md (serve --reports) as HTML, its table and its figure
   await page.click('#tab-report');
@@ -293,6 +295,116 @@ try {
 }
 console.log(failed ? `${failed} check(s) failed` : 'all page checks passed');
 process.exit(failed ? 1 : 0);
+
+// ---- time travel: request a jump, pause (space), drag the timeline back to before the jump: the
+// video shows the stored state there (PSNR >= 35 dB against a direct re-render), the plots' legends
+// show the values GET /api/review gives; five presses of "." step five ticks; a fork with kf
+// driving goes on live from the reviewed tick in exactly the recorded state.
+async function timeTravel() {
+  const timeout = { timeout: 30000 };
+  await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
+  const tJump = await page.evaluate(() => window.inspector.last.t);
+  await page.click('#jump');
+  await page.waitForFunction((t) => window.inspector.last.t > t + 1.5, tJump, timeout);
+  await page.keyboard.press(' ');
+  const reviewing = await page.waitForFunction(() => document.body.dataset.reviewing === '1', null, { timeout: 10000 }).then(() => true, () => false);
+  const s1 = await getState();
+  check(reviewing && s1.paused && s1.review.active, `space pauses and enters the review (paused ${s1.paused}, review at t ${fmt(s1.review.t)} s)`);
+  const marked = await page.waitForFunction((t) => window.inspector.timeline.markers.some((m) => m.kinds.includes('skill') && Math.abs(m.t - t) < 0.5), tJump, timeout)
+    .then(() => true, () => false);
+  check(marked, `the timeline marks the jump request (near t ${fmt(tJump)} s)`);
+
+  const pictureBefore = await pictureOf('#video');
+  const target = tJump - 0.5;
+  const box = await page.locator('#timeline').boundingBox();
+  const span = await page.evaluate(() => ({ from: window.inspector.timeline.from, to: window.inspector.timeline.to }));
+  const xAt = (t) => box.x + ((t - span.from) / (span.to - span.from)) * box.width;
+  await page.mouse.move(xAt(span.to) - 1, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(xAt(target + 1), box.y + box.height / 2, { steps: 4 });
+  await page.mouse.move(xAt(target), box.y + box.height / 2, { steps: 2 });
+  await page.mouse.up();
+  const perPixel = (span.to - span.from) / box.width;
+  const cursorT = await page.waitForFunction(([t, tol]) => {
+    const r = window.inspector.review;
+    return r && r.reviewing && Math.abs(r.cursor.t - t) <= tol && r.cursor.t;
+  }, [target, perPixel + 0.02], timeout).then((h) => h.jsonValue(), () => null);
+  check(cursorT !== null && cursorT < tJump, `dragging the timeline reviews t ${fmt(cursorT, 3)} s (wanted ${fmt(target, 3)} s, before the jump at ${fmt(tJump)} s)`);
+  // The frame shown: the server rendered the stored state (its frame time is the cursor's), and
+  // the page's picture equals a direct re-render of that tick.
+  const direct = await pictureOf(null, `/api/review/frame.jpg?t=${cursorT}`);
+  const shown = await waitFor(async () => {
+    const st = await getState();
+    if (st.video.frame_time !== cursorT) return null;
+    const p = await pictureOf('#video');
+    const db = psnr(p, direct);
+    return db >= 35 ? { p, db } : null;
+  }, 15000);
+  check(shown !== null, `the video shows the reviewed tick: PSNR ${shown ? (Number.isFinite(shown.db) ? fmt(shown.db, 1) : 'inf') : '<35'} dB against a direct re-render`);
+  check(shown !== null && psnr(shown.p, pictureBefore) < 35, 'the frame shown changed from the one before the drag');
+  // Each plot's legend at the cursor: truth and every estimator, as GET /api/review says.
+  const review = await (await fetch(api('/api/review'))).json();
+  const keys = ['h', 'vx', 'vy', 'vz'];
+  let worst = 0, compared = 0;
+  for (let q = 0; q < 4; q++) {
+    const legend = await page.evaluate((k) => window.inspector.legend(k), q);
+    const want = { true: review.cursor.truth[keys[q]] };
+    for (const [n, e] of Object.entries(review.cursor.estimates)) want[n] = e[keys[q]];
+    for (const [n, v] of Object.entries(want)) {
+      const d = Math.abs(Number(legend[n]) - v);
+      worst = Math.max(worst, Number.isFinite(d) ? d : Infinity);
+      compared += 1;
+    }
+  }
+  check(worst <= 1.5e-4, `the plots' legends at the cursor equal GET /api/review (${compared} values, largest difference ${worst.toExponential(1)})`);
+  for (let i = 0; i < 5; i++) await page.keyboard.press('.');
+  const stepped = await page.waitForFunction((t) => {
+    const r = window.inspector.review;
+    return r && r.reviewing && Math.abs(r.cursor.t - (t + 0.1)) < 1e-6 && r.cursor.t;
+  }, cursorT, { timeout: 10000 }).then((h) => h.jsonValue(), () => null);
+  check(stepped !== null, `five presses of "." step five ticks (t ${fmt(cursorT, 3)} -> ${fmt(stepped, 3)} s)`);
+
+  const at = await (await fetch(api('/api/review'))).json();
+  const hasKf = (await getState()).estimators.includes('kf');
+  check(hasKf, 'kf is loaded to fork with');
+  await page.selectOption('#fork-estimator', 'kf');
+  await page.click('#fork');
+  const forked = await waitFor(async () => { const st = await getState(); return st.fork.finished && !st.fork.replaying && st; }, 60000);
+  check(forked && forked.fork.identical && forked.fork.driver === 'kf' && forked.driver === 'kf',
+        `fork with kf: replayed ${forked && fmt(forked.fork.until)} s at ${forked && fmt(forked.fork.replay_rate, 1)}x real time, state identical ${forked && forked.fork.identical}, driver ${forked && forked.driver}`);
+  const going = await waitFor(async () => { const st = await getState(); return !st.paused && st.time > at.cursor.t + 0.5 && st; }, 15000);
+  check(going !== null, `the forked run goes on live (t ${going && fmt(going.time)} s)`);
+  const again = await (await fetch(api('/api/review'), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ t: at.cursor.t }) })).json();
+  const same = again.cursor && again.cursor.t === at.cursor.t && JSON.stringify(again.cursor.truth) === JSON.stringify(at.cursor.truth) &&
+    JSON.stringify(again.cursor.qpos) === JSON.stringify(at.cursor.qpos);
+  check(same, `the fork's truth at the fork tick equals the original's bit for bit (h ${again.cursor && again.cursor.truth.h} vs ${at.cursor.truth.h})`);
+  await page.waitForFunction(() => window.inspector.state.paused && window.inspector.state.review.active, null, timeout);
+  await page.keyboard.press(' ');
+  const live = await waitFor(async () => { const st = await getState(); return !st.paused && !st.review.active && st; }, 10000);
+  check(live !== null, 'space again: live');
+}
+
+// A picture as {w, h, data} decoded in the page: the <img> of selector, or the JPEG at url.
+async function pictureOf(selector, url) {
+  return page.evaluate(async ([sel, src]) => {
+    const img = sel ? document.querySelector(sel) : new Image();
+    if (!sel) { img.src = src; await img.decode(); }
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    return { w: c.width, h: c.height, data: Array.from(g.getImageData(0, 0, c.width, c.height).data) };
+  }, [selector, url]);
+}
+
+// Peak signal-to-noise ratio (dB) of two pictures' RGB; -Infinity for different sizes.
+function psnr(a, b) {
+  if (!a || !b || a.w !== b.w || a.h !== b.h) return -Infinity;
+  let se = 0, n = 0;
+  for (let i = 0; i < a.data.length; i += 4)
+    for (let c = 0; c < 3; c++) { const d = a.data[i + c] - b.data[i + c]; se += d * d; n += 1; }
+  return se === 0 ? Infinity : 10 * Math.log10((255 * 255) / (se / n));
+}
 
 // The session's telemetry (GET /api/telemetry.csv) as objects keyed by the header's names.
 async function telemetryRows() {

@@ -75,11 +75,12 @@
     draw();
   }
 
-  // One review request in flight; while it runs, only the newest wanted position waits.
+  // One review request in flight; while it runs, the wanted position waits (one request).
   let inFlight = false, queued = null;
   window.reviewAt = async (body) => {
-    if (inFlight) {
-      queued = body;
+    if (inFlight) {  // steps add up (five presses of "." are five ticks); a time replaces what waits
+      const steps = queued && queued.t === undefined && body.t === undefined;
+      queued = steps ? { step: (queued.step || 0) + (body.step || 0) } : body;
       return;
     }
     inFlight = true;
