@@ -156,6 +156,26 @@ TEST(Fork, ReplaysTheEpisodeToTheForkedTickBitForBit) {
   EXPECT_NEAR(events.back()["t"].get<double>(), p.until, 1e-4);
 }
 
+// "Save as scenario" after a fork holds the original events up to the fork and the new ones after:
+// loading it replays the whole forked run.
+TEST(Fork, ItsScenarioReproducesTheForkedRun) {
+  Stepped s;
+  Session& session = *s.session;
+  s.run(1.0);
+  ASSERT_TRUE(session.wait_applied(session.set_command(0.5, 0, 0), 10s));
+  s.run(1.0);
+  ASSERT_TRUE(s.fork(1.5, "none").identical);
+  ASSERT_TRUE(session.wait_applied(session.pause(), 10s));
+  ASSERT_TRUE(session.wait_applied(session.set_command(0.2, 0.1, 0), 10s));
+  s.run(1.0);
+  const HistoryFrame want = s.recorded(session.review_span().to);
+  const nlohmann::json scenario = session.scenario();
+  ASSERT_TRUE(session.wait_applied(session.load_scenario(scenario), 10s));
+  s.run(want.time);
+  expect_same_tick(s.recorded(want.time), want);
+  EXPECT_EQ(session.status().driver, "none");
+}
+
 TEST(Fork, AtTheHistorysOldestAndNewestTicks) {
   Stepped s(1.0);  // one second of history, so three seconds of run wrap it
   s.run(1.0);

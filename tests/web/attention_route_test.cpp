@@ -81,6 +81,30 @@ TEST(AttentionRoute, GivesEachBlockAndHeadADistributionOverTheContextWindow) {
   }
 }
 
+// In review the route answers the attention stored with the reviewed tick.
+TEST(AttentionRoute, InReviewGivesTheReviewedTicksAttention) {
+  LiveWithSet live;
+  httplib::Client c("127.0.0.1", live.port);
+  c.set_read_timeout(10, 0);
+  auto attention = [&] { return nlohmann::json::parse(c.Get("/api/attention")->body); };
+  ASSERT_TRUE(test::wait_for(*live.session, [&] { return live.session->status().scenario_time > 1.5; }, 30s));
+  auto review = [&](const std::string& body) {
+    auto r = c.Post("/api/review", body, "application/json");
+    EXPECT_EQ(r->status, 200) << r->body;
+    return nlohmann::json::parse(r->body)["cursor"]["t"].get<double>();
+  };
+  const double newest = review("{}");
+  nlohmann::json a = attention();
+  EXPECT_EQ(a["time"].get<double>(), newest);
+  const double earlier = review(R"({"step": -25})");
+  nlohmann::json b = attention();
+  EXPECT_EQ(b["time"].get<double>(), earlier);
+  EXPECT_NEAR(newest - earlier, 0.5, 1e-9);
+  EXPECT_NE(a["weights"], b["weights"]) << "another tick, another attention";
+  EXPECT_EQ(review(R"({"step": 25})"), newest);
+  EXPECT_EQ(attention()["weights"], a["weights"]) << "the same tick, the same stored weights";
+}
+
 TEST(AttentionRoute, WithoutASetEstimatorAnswers409NamingWhatIsLoaded) {
   test::Live live(false);  // truth, none; "set" has no weights here
   auto c = live.client();
