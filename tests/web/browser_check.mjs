@@ -374,6 +374,8 @@ async function timeTravel() {
         `fork with kf: replayed ${forked && fmt(forked.fork.until)} s at ${forked && fmt(forked.fork.replay_rate, 1)}x real time, state identical ${forked && forked.fork.identical}, driver ${forked && forked.driver}`);
   const going = await waitFor(async () => { const st = await getState(); return !st.paused && st.time > at.cursor.t + 0.5 && st; }, 15000);
   check(going !== null, `the forked run goes on live (t ${going && fmt(going.time)} s)`);
+  const overlaid = await page.waitForFunction(() => window.inspector.ghostPoints > 10 && window.inspector.ghostPoints, null, timeout).then((h) => h.jsonValue(), () => 0);
+  check(overlaid > 10, `the plots overlay the original run after the fork (${overlaid} of its ticks)`);
   const again = await (await fetch(api('/api/review'), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ t: at.cursor.t }) })).json();
   const same = again.cursor && again.cursor.t === at.cursor.t && JSON.stringify(again.cursor.truth) === JSON.stringify(at.cursor.truth) &&
     JSON.stringify(again.cursor.qpos) === JSON.stringify(at.cursor.qpos);

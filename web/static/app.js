@@ -57,6 +57,8 @@ let estimators = [];  // names, in the server's order
 let buf = null;       // { t: [], truth: [[],[],[],[]], est: {name: [[],[],[],[]]} }
 let rmse = null;      // { name: { sse: [4], n } } over the episode
 let dirty = false;
+let previousBuf = null;  // the episode before this one: a fork's original run
+let ghost = null;        // the original run's truth after the fork: { episode, until, byTick: Map(tick -> [h, vx, vy, vz]) }
 
 function resetBuffers() {
   buf = { t: [], truth: QUANTITIES.map(() => []), est: {} };
@@ -72,7 +74,10 @@ function windowSeconds() { return Number($('window').value); }
 
 function addSamples(samples) {
   for (const s of samples) {
-    if (inspector.episode !== null && s.episode !== inspector.episode) resetBuffers();  // cleared on reset
+    if (inspector.episode !== null && s.episode !== inspector.episode) {  // cleared on reset
+      previousBuf = buf;
+      resetBuffers();
+    }
     inspector.episode = s.episode;
     buf.t.push(s.t);
     for (let q = 0; q < 4; q++) buf.truth[q].push(s.truth[q]);
@@ -102,6 +107,21 @@ function addSamples(samples) {
 
 // The legend of plot q (0 h, 1 vx, 2 vy, 3 vz): {series: text}, for tests and the review.
 inspector.legend = (q) => (plots[q] ? plots[q].legend() : {});
+
+// After a fork (GET /api/state "fork"), the original run's truth from the fork's tick on is drawn
+// beside the fork's (the series "original run"): the same moment, driven two ways.
+const tickKey = (t) => Math.round(t * 1000);
+function followFork(s) {
+  const f = s.fork || {};
+  if (ghost && ghost.episode !== s.episode) ghost = null;  // a later reset: the comparison is over
+  if (!f.finished || !previousBuf || (ghost && ghost.episode === s.episode) || inspector.episode !== s.episode) return;
+  const byTick = new Map();
+  previousBuf.t.forEach((t, i) => { if (t >= f.until - 1e-6) byTick.set(tickKey(t), previousBuf.truth.map((a) => a[i])); });
+  ghost = { episode: s.episode, until: f.until, byTick };
+  inspector.ghostPoints = byTick.size;
+  dirty = true;
+}
+const ghostValues = (ts, q) => ts.map((t) => { const v = ghost && ghost.byTick.get(tickKey(t)); return v ? v[q] : null; });
 
 // Largest true vy since sim time t0 in this episode (for tests: a push shows as a spike).
 inspector.maxVy = (t0) => {
@@ -166,6 +186,7 @@ function makeUplot(el, q) {
   const value = (self, v) => fmt4(v);
   const series = [{ label: 't [s]', value: (self, v) => (v == null ? '–' : v.toFixed(2)) }, { label: 'true', stroke: '#1a202c', width: 1.5, value }];
   estimators.forEach((name, i) => series.push({ label: name, stroke: COLORS[i % COLORS.length], width: 1, dash: [6, 4], value }));
+  series.push({ label: 'original run', stroke: '#a0aec0', width: 2.5, value });
   let cursorIdx = null;
   const u = new uPlot({
     width: el.clientWidth || 600, height: 170, series,
@@ -179,11 +200,12 @@ function makeUplot(el, q) {
         drawCursorLine(self.ctx, self.valToPos(self.data[0][cursorIdx], 'x', true), self.bbox.top, self.bbox.height);
       }],
     },
-  }, [[], [], ...estimators.map(() => [])], el);
+  }, [[], [], ...estimators.map(() => []), []], el);
   return {
     draw() {
       const [i, j] = visibleSlice();
-      const data = [buf.t.slice(i, j), buf.truth[q].slice(i, j), ...estimators.map((n) => buf.est[n][q].slice(i, j))];
+      const ts = buf.t.slice(i, j);
+      const data = [ts, buf.truth[q].slice(i, j), ...estimators.map((n) => buf.est[n][q].slice(i, j)), ghostValues(ts, q)];
       cursorIdx = cursorIndex(data[0]);
       u.setData(data);
       if (cursorIdx !== null) u.setLegend({ idx: cursorIdx });
@@ -194,7 +216,7 @@ function makeUplot(el, q) {
     legend() {
       const out = {};
       const rows = u.root.querySelectorAll('.u-legend .u-series');
-      ['t', 'true', ...estimators].forEach((n, k) => { const v = rows[k] && rows[k].querySelector('.u-value'); if (v) out[n] = v.textContent; });
+      ['t', 'true', ...estimators, 'original run'].forEach((n, k) => { const v = rows[k] && rows[k].querySelector('.u-value'); if (v) out[n] = v.textContent; });
       return out;
     },
     resize() { u.setSize({ width: el.clientWidth, height: 170 }); },
@@ -206,7 +228,7 @@ function makeUplot(el, q) {
 function makeCanvasPlot(el, q) {
   const legend = document.createElement('div');
   legend.className = 'fallback-legend';
-  const names = ['true', ...estimators];
+  const names = ['true', ...estimators, 'original run'];
   const shown = names.map(() => true);
   const values = {};  // the legend's values at the review cursor
   const labels = names.map((n, k) => {
@@ -216,7 +238,7 @@ function makeCanvasPlot(el, q) {
     cb.checked = true;
     cb.onchange = () => { shown[k] = cb.checked; dirty = true; };
     const span = document.createElement('span');
-    span.style.color = k === 0 ? '#1a202c' : COLORS[(k - 1) % COLORS.length];
+    span.style.color = k === 0 ? '#1a202c' : k === names.length - 1 ? '#a0aec0' : COLORS[(k - 1) % COLORS.length];
     l.append(cb, span);
     legend.append(l);
     return span;
@@ -235,7 +257,7 @@ function makeCanvasPlot(el, q) {
       g.clearRect(0, 0, w, h);
       const [i0, i1] = visibleSlice();
       const t = buf.t.slice(i0, i1);
-      const lines = [buf.truth[q].slice(i0, i1), ...estimators.map((n) => buf.est[n][q].slice(i0, i1))];
+      const lines = [buf.truth[q].slice(i0, i1), ...estimators.map((n) => buf.est[n][q].slice(i0, i1)), ghostValues(t, q)];
       const c = cursorIndex(t);
       names.forEach((n, k) => {
         values[n] = c === null ? '–' : fmt4(lines[k][c]);
@@ -244,7 +266,7 @@ function makeCanvasPlot(el, q) {
       });
       if (t.length < 2) return;
       let lo = Infinity, hi = -Infinity;
-      lines.forEach((a, k) => { if (shown[k]) for (const v of a) { lo = Math.min(lo, v); hi = Math.max(hi, v); } });
+      lines.forEach((a, k) => { if (shown[k]) for (const v of a) if (v !== null) { lo = Math.min(lo, v); hi = Math.max(hi, v); } });
       if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
       const pad = 0.05 * (hi - lo);
       lo -= pad; hi += pad;
@@ -258,11 +280,11 @@ function makeCanvasPlot(el, q) {
       g.fillText(`${t[t.length - 1].toFixed(1)} s`, w - 45, h - 2);
       lines.forEach((a, k) => {
         if (!shown[k]) return;
-        g.strokeStyle = k === 0 ? '#1a202c' : COLORS[(k - 1) % COLORS.length];
+        g.strokeStyle = k === 0 ? '#1a202c' : k === names.length - 1 ? '#a0aec0' : COLORS[(k - 1) % COLORS.length];
         g.setLineDash(k === 0 ? [] : [6, 4]);
         g.lineWidth = k === 0 ? 1.5 : 1;
         g.beginPath();
-        a.forEach((v, j) => (j ? g.lineTo(x(t[j]), y(v)) : g.moveTo(x(t[j]), y(v))));
+        a.forEach((v, j) => { if (v !== null) (j && a[j - 1] !== null ? g.lineTo(x(t[j]), y(v)) : g.moveTo(x(t[j]), y(v))); });
         g.stroke();
       });
       if (c !== null) drawCursorLine(g, x(t[c]), 5, h - 20);
@@ -360,6 +382,7 @@ function applyState(s) {
   if (document.activeElement !== $('estimator')) $('estimator').value = s.driver;
   if (!$('camera').options.length) fillSelect($('camera'), s.cameras, s.video.camera || 'track', []);
   if (window.showReviewState) window.showReviewState(s);
+  followFork(s);
   for (const b of document.querySelectorAll('button.skill')) {
     const ok = s.skills[b.dataset.skill];
     b.disabled = !ok;

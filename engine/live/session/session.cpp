@@ -370,66 +370,6 @@ void Session::start_scenario(const Scenario& scenario) {
   next_scheduled_ = 0;
 }
 
-void Session::replay_fork_tick() {
-  const uint64_t episode = episode_count_;
-  apply_due_scenario_events();
-  tick_once();
-  const double t = episode_->sim().time() - episode_start_time_;
-  const double wall = seconds_between(fork_started_, Clock::now());
-  if (episode_count_ != episode) {  // diverged: the replay cannot reach its tick
-    fork_.reset();
-    std::lock_guard lock(out_mutex_);
-    fork_progress_.active = false;
-    return;
-  }
-  if (t < fork_->until - 1e-9) {
-    std::lock_guard lock(out_mutex_);
-    fork_progress_.replayed = t;
-    fork_progress_.wall_seconds = wall;
-    return;
-  }
-  const Sim& sim = episode_->sim();
-  const HistoryFrame& want = fork_->expected;
-  const Privileged& truth = episode_->last_row().truth;
-  const bool identical =
-      std::equal(want.qpos.begin(), want.qpos.end(), sim.data()->qpos) && truth.as_array() == want.truth.as_array();
-  const ForkRequest done = std::move(*fork_);
-  fork_.reset();
-  scheduled_.clear();  // the replayed events end here; the fork runs live
-  next_scheduled_ = 0;
-  if (!done.estimator.empty() && done.estimator != estimator_names_[episode_->driver()])
-    apply_request(Request(EstimatorRequest{done.estimator}));
-  paused_ = false;
-  anchor_pacing();
-  rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
-  publish_status();  // before the progress says finished: a reader then sees the live status
-  {
-    std::lock_guard lock(out_mutex_);
-    fork_progress_ = ForkProgress{.finished = true,
-                                  .until = done.until,
-                                  .replayed = t,
-                                  .wall_seconds = wall,
-                                  .identical = identical,
-                                  .driver = estimator_names_[episode_->driver()]};
-  }
-  char text[160];
-  std::snprintf(text, sizeof text, "forked at t %.2f s: replayed in %.1f s (%.0fx real time), %s; %s drives", t, wall,
-                wall > 0 ? t / wall : 0.0, identical ? "the state equals the original's" : "THE STATE DIFFERS",
-                estimator_names_[episode_->driver()].c_str());
-  post_notice(t, text);
-}
-
-void Session::leave_review() {
-  {
-    std::lock_guard lock(out_mutex_);
-    if (!review_) return;
-    review_.reset();
-  }
-  tick_pose_only();
-  publish_status();
-  pose_cv_.notify_all();
-}
-
 void Session::apply_due_scenario_events() {
   double t = episode_->sim().time() - episode_start_time_;
   while (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].t <= t + 1e-9)
@@ -635,63 +575,6 @@ std::optional<AttentionReading> Session::attention() const {
     return AttentionReading{estimator_names_[static_cast<size_t>(review_->attention_estimator)], review_->time,
                             review_->attention};
   return attention_;
-}
-
-HistorySpan Session::review_span() const { return history_->span(status().episode); }
-
-HistoryFrame Session::review(std::optional<double> t, int step) {
-  if (t && !std::isfinite(*t)) throw std::invalid_argument("t: must be a finite number of seconds");
-  if (fork_progress().active) throw Unavailable("a fork is replaying: review once it is live again");
-  if (!wait_applied(pause(), std::chrono::seconds(2)))
-    throw Unavailable("the simulation did not pause in 2 s: try again");
-  const uint64_t episode = status().episode;
-  const HistorySpan span = history_->span(episode);
-  const double half = 0.5 / history_->rate();
-  if (span.count == 0) throw std::invalid_argument("t: no history of this episode yet (no estimator tick has run)");
-  if (t && (*t < span.from - half || *t > span.to + half))
-    throw std::invalid_argument("t: " + seconds_text(*t) + " is outside the history, " + seconds_text(span.from) +
-                                " to " + seconds_text(span.to));
-  std::optional<HistoryFrame> current = reviewed();
-  const double at = t ? *t : current ? current->time : span.to;
-  HistoryFrame f;
-  history_->nearest(episode, at, step, f);
-  {
-    std::lock_guard lock(out_mutex_);
-    review_ = f;
-    ++pose_seq_;
-    status_.pose_seq = pose_seq_;
-  }
-  pose_cv_.notify_all();
-  return f;
-}
-
-std::optional<HistoryFrame> Session::reviewed() const {
-  std::lock_guard lock(out_mutex_);
-  return review_;
-}
-
-uint64_t Session::fork(double t, const std::string& estimator) {
-  if (!std::isfinite(t)) throw std::invalid_argument("t: must be a finite number of seconds");
-  if (!estimator.empty()) check_estimator(estimator);
-  if (fork_progress().active) throw Unavailable("a fork is replaying already: wait until it is live");
-  const uint64_t episode = status().episode;
-  const HistorySpan span = history_->span(episode);
-  const double half = 0.5 / history_->rate();
-  if (span.count == 0 || t < span.from - half || t > span.to + half)
-    throw std::invalid_argument("t: " + seconds_text(t) + " is outside the history" +
-                                (span.count ? ", " + seconds_text(span.from) + " to " + seconds_text(span.to) : ""));
-  ForkRequest r;
-  r.episode = episode;
-  if (!estimator.empty()) r.estimator = estimator_names_[static_cast<size_t>(estimator_index(estimator))];
-  history_->nearest(episode, t, 0, r.expected);
-  r.until = r.expected.time;
-  r.replay = events_.before(r.until);
-  return submit(std::move(r));
-}
-
-ForkProgress Session::fork_progress() const {
-  std::lock_guard lock(out_mutex_);
-  return fork_progress_;
 }
 
 uint64_t Session::wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const {
