@@ -27,8 +27,9 @@ struct Stepped {
     options.history_seconds = history_seconds;
     session = std::make_unique<Session>(engine, policy_config_for(engine), std::vector<std::string>{"truth", "none"},
                                         options);
+    const uint64_t paused = session->pause();  // queued before the sim thread starts: not one tick runs first
     session->start();
-    EXPECT_TRUE(session->wait_applied(session->pause(), 10s));
+    EXPECT_TRUE(session->wait_applied(paused, 10s));
   }
   void run(double seconds) {
     const int ticks = static_cast<int>(std::lround(seconds / session->policy_dt()));
@@ -109,10 +110,11 @@ TEST(Review, AResumeOrAStepShowsTheLiveRunAgain) {
   Stepped s;
   s.run(1.0);
   s.session->review(0.5);
+  const double live = s.session->status().scenario_time;
   ASSERT_TRUE(s.session->wait_applied(s.session->step(1), 10s));
   EXPECT_FALSE(s.session->status().reviewing);
   EXPECT_FALSE(s.session->pose().reviewed);
-  EXPECT_NEAR(s.session->pose().scenario_time, 1.002, 1e-9);
+  EXPECT_NEAR(s.session->pose().scenario_time, live + s.session->policy_dt(), 1e-9);
   s.session->review(0.5);
   ASSERT_TRUE(s.session->wait_applied(s.session->resume(), 10s));
   EXPECT_FALSE(s.session->status().reviewing);
