@@ -173,6 +173,11 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
           for (const auto& o : log.skill_outcomes) n += o.outcome == outcome;
       if (n > 0) line += (line.empty() ? "" : ", ") + std::string(outcome) + " " + std::to_string(n);
     }
+    int fell = 0, stood = 0;  // trials with a fall, and of those stood up within 8 s
+    for (const auto& log : logs)
+      if (log.driver == driver && log.fell) ++fell, stood += log.stood_up;
+    if (fell > 0)
+      line += "; trials with a fall " + std::to_string(fell) + ", stood up within 8 s " + std::to_string(stood);
     if (!line.empty()) std::cout << "\nskill requests, driver " << driver << ": " << line;
   }
   // Why trials failed without a fall, and estimators that went non-finite in shadow.

@@ -187,7 +187,7 @@ function makeUplot(el, q) {
   const series = [{ label: 't [s]', value: (self, v) => (v == null ? '–' : v.toFixed(2)) }, { label: 'true', stroke: '#1a202c', width: 1.5, value }];
   estimators.forEach((name, i) => series.push({ label: name, stroke: COLORS[i % COLORS.length], width: 1, dash: [6, 4], value }));
   series.push({ label: 'original run', stroke: '#a0aec0', width: 2.5, value });
-  let cursorIdx = null;
+  let cursorIdx = null, legendHeld = false;
   const u = new uPlot({
     width: el.clientWidth || 600, height: 170, series,
     scales: { x: { time: false } },
@@ -209,6 +209,8 @@ function makeUplot(el, q) {
       cursorIdx = cursorIndex(data[0]);
       u.setData(data);
       if (cursorIdx !== null) u.setLegend({ idx: cursorIdx });
+      else if (legendHeld) u.setLegend({ idx: null });  // back to live: no stale values
+      legendHeld = cursorIdx !== null;
       const labels = u.root.querySelectorAll('.u-legend .u-series .u-label');
       estimators.forEach((n, k) => { if (labels[k + 2]) labels[k + 2].textContent = `${n} (RMSE ${rmseText(n, q)})`; });
     },
