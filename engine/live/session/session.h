@@ -214,6 +214,8 @@ class Session {
   void tick_once();
   void replay_fork_tick();                               // one tick of a fork's replay, unpaced; goes live at its tick
   void leave_review();                                   // sim thread: the live pose again
+  // Throws std::invalid_argument naming "t" when t lies outside span (or span is empty).
+  void check_in_history(std::optional<double> t, const HistorySpan& span) const;
   void mark(HistoryMark kind, const std::string& text);  // for the next history entry
   // After a tick: a divergence starts a new episode (the sim was put back at rest), a new
   // estimator fault or the policy's new skill report becomes the notice. True when the episode

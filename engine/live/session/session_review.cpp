@@ -19,6 +19,15 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 }  // namespace
 
+// A time within half a tick of this episode's entries (nullopt: any, once there is one).
+void Session::check_in_history(std::optional<double> t, const HistorySpan& span) const {
+  if (span.count == 0) throw std::invalid_argument("t: no history of this episode yet (no estimator tick has run)");
+  const double half = 0.5 / history_->rate();
+  if (t && (*t < span.from - half || *t > span.to + half))
+    throw std::invalid_argument("t: " + seconds_text(*t) + " is outside the history, " + seconds_text(span.from) +
+                                " to " + seconds_text(span.to));
+}
+
 HistorySpan Session::review_span() const { return history_->span(status().episode); }
 
 HistoryFrame Session::review(std::optional<double> t, int step) {
@@ -28,11 +37,7 @@ HistoryFrame Session::review(std::optional<double> t, int step) {
     throw Unavailable("the simulation did not pause in 2 s: try again");
   const uint64_t episode = status().episode;
   const HistorySpan span = history_->span(episode);
-  const double half = 0.5 / history_->rate();
-  if (span.count == 0) throw std::invalid_argument("t: no history of this episode yet (no estimator tick has run)");
-  if (t && (*t < span.from - half || *t > span.to + half))
-    throw std::invalid_argument("t: " + seconds_text(*t) + " is outside the history, " + seconds_text(span.from) +
-                                " to " + seconds_text(span.to));
+  check_in_history(t, span);
   std::optional<HistoryFrame> current = reviewed();
   const double at = t ? *t : current ? current->time : span.to;
   HistoryFrame f;
@@ -57,11 +62,7 @@ uint64_t Session::fork(double t, const std::string& estimator) {
   if (!estimator.empty()) check_estimator(estimator);
   if (fork_progress().active) throw Unavailable("a fork is replaying already: wait until it is live");
   const uint64_t episode = status().episode;
-  const HistorySpan span = history_->span(episode);
-  const double half = 0.5 / history_->rate();
-  if (span.count == 0 || t < span.from - half || t > span.to + half)
-    throw std::invalid_argument("t: " + seconds_text(t) + " is outside the history" +
-                                (span.count ? ", " + seconds_text(span.from) + " to " + seconds_text(span.to) : ""));
+  check_in_history(t, history_->span(episode));
   ForkRequest r;
   r.episode = episode;
   if (!estimator.empty()) r.estimator = estimator_names_[static_cast<size_t>(estimator_index(estimator))];
