@@ -122,11 +122,7 @@ void get_review_frame(ServerContext& ctx, const httplib::Request& req, httplib::
     } catch (const std::exception&) {
       throw HttpError(400, "t", "t: not a number: '" + req.get_param_value("t") + "'");
     }
-    const session::HistorySpan span = ctx.session.review_span();
-    const double half = 0.5 / ctx.session.history().rate();
-    if (!std::isfinite(t) || span.count == 0 || t < span.from - half || t > span.to + half)
-      throw HttpError(400, "t", "t: outside the history of this episode");
-    ctx.session.history().nearest(ctx.session.status().episode, t, 0, f);
+    f = ctx.session.history_at(t);  // 400 naming t outside the history
   } else if (auto reviewed = ctx.session.reviewed()) {
     f = std::move(*reviewed);
   } else {

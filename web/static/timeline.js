@@ -12,7 +12,7 @@
   const forkStatus = document.getElementById('fork-status');
   const tl = (window.inspector.timeline = { from: null, to: null, markers: [], polls: 0 });
   const KIND_COLOR = { skill: '#38a169', push: '#dd6b20', estimator: '#805ad5', fall: '#e53e3e', report: '#3182ce' };
-  let cursor = null;  // the reviewed tick's time, null when live
+  // The reviewed tick's time is app.js's reviewT (null when live), set through setReviewCursor.
 
   function draw() {
     const dpr = window.devicePixelRatio || 1;
@@ -34,9 +34,9 @@
     g.font = '10px sans-serif';
     g.fillText(`${tl.from.toFixed(1)} s`, 2, h - 1);
     g.fillText(`${tl.to.toFixed(1)} s`, w - 40, h - 1);
-    if (cursor !== null) {
+    if (reviewT !== null) {
       g.fillStyle = '#1a202c';
-      g.fillRect(x(cursor) - 1, 0, 2, h);
+      g.fillRect(x(reviewT) - 1, 0, 2, h);
     }
   }
 
@@ -55,14 +55,13 @@
       }
     } catch (e) { /* the state poll shows a lost connection */
     }
-    setTimeout(poll, cursor === null ? 1000 : 3000);
+    setTimeout(poll, reviewT === null ? 1000 : 3000);
   }
 
   function show(j) {
     window.inspector.review = j;
-    cursor = j.reviewing ? j.cursor.t : null;
     document.body.dataset.reviewing = j.reviewing ? '1' : '0';
-    setReviewCursor(cursor);
+    setReviewCursor(j.reviewing ? j.cursor.t : null);
     if (j.from !== null) {
       tl.from = j.from;
       tl.to = j.to;
@@ -100,7 +99,7 @@
 
   // From GET /api/state: another client may have resumed, and a fork reports its replay.
   window.showReviewState = (s) => {
-    if (s.review && !s.review.active && cursor !== null) window.reviewLeft();
+    if (s.review && !s.review.active && reviewT !== null) window.reviewLeft();
     const key = s.estimators.join(',');
     if (forkEstimator.dataset.key !== key) {
       forkEstimator.dataset.key = key;
@@ -120,8 +119,8 @@
   };
 
   forkButton.onclick = async () => {
-    if (cursor === null) return;
-    const r = await post('/api/fork', { t: cursor, estimator: forkEstimator.value });
+    if (reviewT === null) return;
+    const r = await post('/api/fork', { t: reviewT, estimator: forkEstimator.value });
     if (r.ok) window.reviewLeft();
   };
   document.getElementById('review-back').onclick = () => window.reviewAt({ step: -1 });
@@ -138,7 +137,7 @@
     if (tl.from === null) return;
     e.preventDefault();
     dragging = true;
-    if (cursor === null) await window.reviewAt({});  // pause first: the span stops moving
+    if (reviewT === null) await window.reviewAt({});  // pause first: the span stops moving
     window.reviewAt({ t: timeAt(e) });
   });
   window.addEventListener('mousemove', (e) => {

@@ -85,13 +85,9 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
   randomization_ = engine.randomization.enabled;
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
     if (episode_->policy().skill_available(s)) skills_.push_back(s);
-  size_t attention_floats = 0, longest_name = 0;
-  for (const auto& [index, estimator] : attending_) {
-    attention_floats = std::max(attention_floats, estimator->attention()->weights.size());
-    longest_name = std::max(longest_name, estimator_names_[index].size());
-  }
-  attention_.snapshot.weights.reserve(attention_floats);  // the tick copies into these, never grows them
-  attention_.estimator.reserve(longest_name);
+  size_t attention_floats = 0;
+  for (const auto& entry : attending_)
+    attention_floats = std::max(attention_floats, entry.second->attention()->weights.size());
   history_frame_.qpos.assign(static_cast<size_t>(model_->nq), 0.0);
   history_frame_.estimates.assign(estimator_names_.size(), Privileged{});
   history_frame_.attention.weights.reserve(attention_floats);
@@ -397,7 +393,6 @@ void Session::reset_episode(uint64_t seed, InitialPose pose, StateId start) {
     events_.start(seed, pose, start, randomization_, estimator_names_[episode_->driver()]);
     last_notice_ = RequestNotice{};
     notices_ = 0;
-    attention_.snapshot.tokens = 0;  // the estimators start a fresh window
   }
   anchor_pacing();
   rtf_wall_ = anchor_wall_, rtf_sim_ = anchor_sim_;
@@ -482,11 +477,6 @@ void Session::tick_once() {
     if (watched) history_frame_.attention = *watched->second->attention();
     record_history();
     std::lock_guard lock(out_mutex_);
-    if (watched) {
-      attention_.estimator = estimator_names_[watched->first];
-      attention_.time = s.time;
-      attention_.snapshot = history_frame_.attention;
-    }
     telemetry_.push(std::move(s));
   }
   publish_status();
@@ -568,13 +558,20 @@ PoseSnapshot Session::pose() const {
   return {pose_seq_, review_->time, review_->time, true, review_->state, review_->qpos};
 }
 
+// The attention stored with the reviewed tick, else with this episode's newest tick (none yet:
+// the first attending estimator's, with no tokens).
 std::optional<AttentionReading> Session::attention() const {
   if (attending_.empty()) return std::nullopt;
-  std::lock_guard lock(out_mutex_);
-  if (review_ && review_->attention_estimator >= 0)
-    return AttentionReading{estimator_names_[static_cast<size_t>(review_->attention_estimator)], review_->time,
-                            review_->attention};
-  return attention_;
+  HistoryFrame f;
+  bool found = false;
+  {
+    std::lock_guard lock(out_mutex_);
+    if (review_) f = *review_, found = true;
+  }
+  found = found || history_->nearest(status().episode, INFINITY, 0, f);
+  if (!found || f.attention_estimator < 0)
+    return AttentionReading{estimator_names_[static_cast<size_t>(attending_.front().first)], 0, {}};
+  return AttentionReading{estimator_names_[static_cast<size_t>(f.attention_estimator)], f.time, std::move(f.attention)};
 }
 
 uint64_t Session::wait_pose(uint64_t after_seq, std::chrono::milliseconds timeout) const {

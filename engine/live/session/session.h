@@ -161,6 +161,9 @@ class Session {
   HistoryFrame review(std::optional<double> t, int step = 0);
   std::optional<HistoryFrame> reviewed() const;  // the entry under the cursor while reviewing
   HistorySpan review_span() const;               // this episode's entries in the history
+  // This episode's entry nearest to t; throws std::invalid_argument naming "t" for a time outside
+  // its entries (more than half a tick beyond them) or not finite.
+  HistoryFrame history_at(double t) const;
   // Restarts the run from the tick nearest to t of this episode's history: a new episode from
   // the seed with the events before that tick, replayed as fast as the machine goes, then live
   // (unpaused) with `estimator` driving (empty: the driver of the replay). Throws like review(),
@@ -278,7 +281,6 @@ class Session {
   mutable std::condition_variable pose_cv_;
   SessionStatus status_;
   PoseSnapshot pose_;
-  AttentionReading attention_;  // copied at each estimator tick into buffers sized once
   RequestNotice last_notice_;
   int notices_ = 0;
   size_t faults_noticed_ = 0;  // of the episode's estimator_faults()

@@ -30,6 +30,15 @@ void Session::check_in_history(std::optional<double> t, const HistorySpan& span)
 
 HistorySpan Session::review_span() const { return history_->span(status().episode); }
 
+HistoryFrame Session::history_at(double t) const {
+  if (!std::isfinite(t)) throw std::invalid_argument("t: must be a finite number of seconds");
+  const uint64_t episode = status().episode;
+  check_in_history(t, history_->span(episode));
+  HistoryFrame f;
+  history_->nearest(episode, t, 0, f);
+  return f;
+}
+
 HistoryFrame Session::review(std::optional<double> t, int step) {
   if (t && !std::isfinite(*t)) throw std::invalid_argument("t: must be a finite number of seconds");
   if (fork_progress().active) throw Unavailable("a fork is replaying: review once it is live again");
@@ -58,15 +67,12 @@ std::optional<HistoryFrame> Session::reviewed() const {
 }
 
 uint64_t Session::fork(double t, const std::string& estimator) {
-  if (!std::isfinite(t)) throw std::invalid_argument("t: must be a finite number of seconds");
   if (!estimator.empty()) check_estimator(estimator);
   if (fork_progress().active) throw Unavailable("a fork is replaying already: wait until it is live");
-  const uint64_t episode = status().episode;
-  check_in_history(t, history_->span(episode));
   ForkRequest r;
-  r.episode = episode;
+  r.expected = history_at(t);
+  r.episode = r.expected.episode;
   if (!estimator.empty()) r.estimator = estimator_names_[static_cast<size_t>(estimator_index(estimator))];
-  history_->nearest(episode, t, 0, r.expected);
   r.until = r.expected.time;
   r.replay = events_.before(r.until);
   return submit(std::move(r));

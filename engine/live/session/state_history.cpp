@@ -40,13 +40,14 @@ const HistoryFrame& StateHistory::at(size_t age) const {
   return ring_[(next_ + ring_.size() - 1 - age) % ring_.size()];
 }
 
-size_t StateHistory::last(double seconds, std::vector<HistoryFrame>& out) const {
+size_t StateHistory::last(double seconds, std::vector<HistoryFrame>& out, int stride) const {
   std::lock_guard lock(mutex_);
   const long wanted = std::isfinite(seconds) && seconds > 0 ? std::lround(seconds * rate_) : 0;
-  const size_t n = std::min(static_cast<size_t>(wanted), count_);
-  out.resize(n);
-  for (size_t i = 0; i < n; ++i) out[i] = at(n - 1 - i);
-  return n;
+  const size_t n = std::min(static_cast<size_t>(wanted), count_), step = static_cast<size_t>(std::max(1, stride));
+  const size_t kept = (n + step - 1) / step;  // ages 0, step, 2 step, ... below n
+  out.resize(kept);
+  for (size_t i = 0; i < kept; ++i) out[i] = at((kept - 1 - i) * step);
+  return kept;
 }
 
 // An episode's entries are the newest ones, since episodes only count up.

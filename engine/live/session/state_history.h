@@ -73,9 +73,9 @@ class StateHistory {
   void record(const HistoryFrame& frame);
   void clear();
 
-  // The last min(round(seconds × rate), size()) entries, oldest first, copied into out (its
-  // storage is reused). Returns how many.
-  size_t last(double seconds, std::vector<HistoryFrame>& out) const;
+  // The last min(round(seconds × rate), size()) entries, oldest first, every stride-th of them (the
+  // newest kept), copied into out (its storage is reused). Returns how many.
+  size_t last(double seconds, std::vector<HistoryFrame>& out, int stride = 1) const;
 
   HistorySpan span(uint64_t episode) const;
   // The entry of `episode` nearest to time t, moved `offset` entries (clamped at the episode's

@@ -28,15 +28,6 @@ void lower_this_threads_priority(int nice) {
   if (errno == 0) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), std::min(19, now + nice));
 }
 
-// Every stride-th entry, the newest kept: the clip's frames.
-void thin_to_every(int stride, std::vector<session::HistoryFrame>& frames) {
-  if (stride <= 1) return;
-  const size_t n = frames.size(), first = (n - 1) % static_cast<size_t>(stride);
-  size_t kept = 0;
-  for (size_t i = first; i < n; i += static_cast<size_t>(stride)) std::swap(frames[kept++], frames[i]);
-  frames.resize(kept);
-}
-
 }  // namespace
 
 int clip_stride(double history_rate) {
@@ -58,13 +49,12 @@ LastSecondsSaver::~LastSecondsSaver() {
 SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
   if (!render::is_camera(request.camera))
     throw std::invalid_argument("camera: unknown camera '" + request.camera + "'");
+  const int stride = clip_stride(session_.history().rate()), fps = clip_fps(session_.history().rate());
   try {
-    check_video_format(request.width, request.height, clip_fps(session_.history().rate()));
+    check_video_format(request.width, request.height, fps);
   } catch (const VideoError& e) {
     throw std::invalid_argument(std::string("width: ") + e.what());
   }
-  const int stride = clip_stride(session_.history().rate());
-  const double fps = session_.history().rate() / stride;
   auto frames = std::make_shared<std::vector<session::HistoryFrame>>();
   std::filesystem::path file;
   SaveJob job;
@@ -72,9 +62,8 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
     std::lock_guard lock(mutex_);
     if (busy_) throw RecorderBusy("a clip of the last seconds is being made: wait for it to finish");
     if (worker_.joinable()) worker_.join();  // the previous one has finished
-    if (session_.history().last(request.seconds, *frames) == 0)
+    if (session_.history().last(request.seconds, *frames, stride) == 0)
       throw RecorderBusy("nothing to save yet: no sim time has passed");
-    thin_to_every(stride, *frames);
     try {
       file = folder_.stamped_mp4("last", count_ + 1);
     } catch (const VideoError& e) {
@@ -95,7 +84,7 @@ SaveJob LastSecondsSaver::start(const SaveLastRequest& request) {
 
   const Mp4Options mp4{.width = request.width,
                        .height = request.height,
-                       .fps = clip_fps(session_.history().rate()),
+                       .fps = fps,
                        .ffmpeg = options_.ffmpeg,
                        .preset = options_.preset,
                        .crf = options_.crf};
