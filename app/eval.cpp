@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/condition.h"
 #include "common/config_reader.h"
 #include "common/output_path.h"
 #include "common/paths.h"
@@ -65,16 +66,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   } catch (const ScenarioError& e) {
     throw cli::UsageError(std::string("--scenario: ") + e.what());
   }
-  const std::string condition = args.has("condition") ? args.str("condition") : "nominal";
-  if (condition == "stress") {
-    try {
-      spec.engine = stressed(spec.engine, paper_config(root));
-    } catch (const ConfigError& e) {
-      throw cli::UsageError(std::string("--condition stress: ") + e.what());
-    }
-  } else if (condition != "nominal") {
-    throw cli::UsageError("--condition: '" + condition + "' is neither nominal nor stress");
-  }
+  const std::string condition = apply_condition(args, root, spec.engine);
   spec.condition = condition;
   spec.source = file.string();
   spec.task = spec.scenario.is_object() && spec.scenario.value("name", "").size() ? spec.scenario.value("name", "")
@@ -419,10 +411,7 @@ cli::Command eval_command() {
            "the table on stdout)",
            ""},
           {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
-          {"condition", "NAME",
-           "--scenario: nominal (the configs as they are) or stress (the paper suite's stronger noise and "
-           "randomization, configs/evaluation/paper.json \"stress\")",
-           "nominal"},
+          condition_flag("--scenario: "),
           {"shard", "I/N",
            "--scenario, --suite paper: run only every N-th trial from the I-th (each with its unsharded seed) and "
            "write them as a part to --json FILE or --out DIR; set-inspector merge joins the parts into the unsharded "

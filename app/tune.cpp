@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/condition.h"
 #include "common/paths.h"
 #include "engine/lab/tuning/cem.h"
 #include "engine/lab/tuning/flip_objective.h"
@@ -19,9 +20,9 @@ namespace set::app {
 namespace {
 
 // A flip's plan, tuned from the shipped file (or, where none exists yet, the file --out names).
-int tune_flip(const std::string& name, const CemOptions& options, int trials, const std::filesystem::path& out) {
+int tune_flip(const std::string& name, const TrialSetup& setup, const CemOptions& options, int trials,
+              const std::filesystem::path& out) {
   const Skill skill = name == "backflip" ? Skill::Backflip : Skill::Sideflip;
-  const TrialSetup setup = load_trial_setup(default_root());
   const std::filesystem::path shipped = default_root() / ("configs/skills/" + name + ".json");
   const std::filesystem::path from = std::filesystem::exists(shipped) ? shipped : out;
   if (!std::filesystem::exists(from))
@@ -126,6 +127,7 @@ int run_tune(const cli::Args& args) {
     if (estimator != "kf")
       throw cli::UsageError("--estimator '" + estimator +
                             "': only kf is tuned here (set and mlp are trained: set-inspector train)");
+    args.refuse_given({"condition", "falls-only"}, "with --estimator kf (it tunes on datasets)");
     return tune_kf(args.str("data"), options,
                    args.str("out").empty() ? default_root() / "configs/estimators/kf.json"
                                            : std::filesystem::path(args.str("out")));
@@ -142,9 +144,11 @@ int run_tune(const cli::Args& args) {
   const bool falls_only = args.on("falls-only");
   std::filesystem::path out = args.str("out").empty() ? default_root() / ("configs/skills/" + skill + ".json")
                                                       : std::filesystem::path(args.str("out"));
-  if (skill != "recover") return tune_flip(skill, options, trials, out);
+  TrialSetup setup = load_trial_setup(default_root());
+  const std::string condition = apply_condition(args, default_root(), setup.engine);
+  std::printf("tune %s: %s condition\n", skill.c_str(), condition.c_str());
+  if (skill != "recover") return tune_flip(skill, setup, options, trials, out);
 
-  const TrialSetup setup = load_trial_setup(default_root());
   RecoverConfig start = setup.policy.recover;
   auto bounds = RecoverConfig::bounds();
   std::vector<double> stddev;
@@ -194,6 +198,7 @@ cli::Command tune_command() {
           cli::seed_flag("tuning seed: candidates and episodes derive from it", "1"),
           cli::threads_flag("worker threads", "2"),
           {"falls-only", "", "score candidates on pushed falls only", ""},
+          condition_flag("the skills' trials: "),
           {"estimator", "NAME",
            "kf: tune the Kalman filter's noise on the validation episodes of --data instead of a skill", ""},
           {"data", "DIR[,DIR...]", "truth-driven datasets for --estimator kf", ""},

@@ -72,6 +72,14 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
   EXPECT_EQ(successes, log.skill_successes);
   EXPECT_EQ(started, log.skill_started);
   EXPECT_EQ(to_json(trial_log_from_json(to_json(log))), to_json(log));
+  // The record keeps the trial's randomization draw, within the configured ranges.
+  const RandomizationConfig& r = spec.engine.randomization;
+  EXPECT_GE(log.domain.friction, r.friction[0]);
+  EXPECT_LE(log.domain.friction, r.friction[1]);
+  EXPECT_GE(log.domain.payload_mass, r.payload_mass[0]);
+  EXPECT_LE(log.domain.payload_mass, r.payload_mass[1]);
+  EXPECT_GE(log.domain.motor_strength, r.motor_strength[0]);
+  EXPECT_LE(log.domain.motor_strength, r.motor_strength[1]);
   const auto& none = *log.find("none");
   EXPECT_GT(none.window.ticks, 25) << "at least one jump's window (0.5 s after touchdown alone is 25 ticks)";
   EXPECT_LT(none.window.ticks, none.whole.ticks / 2);

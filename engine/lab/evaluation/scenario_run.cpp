@@ -89,6 +89,8 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
   log.condition = spec.condition;
   log.index = index;
   log.seed = script.seed;
+  const DomainSample& domain = episode.sim().domain();
+  log.domain = {domain.friction, domain.payload_mass, domain.motor_strength, domain.kp_scale};
   log.estimators.resize(names.size());
   for (size_t i = 0; i < names.size(); ++i) {
     log.estimators[i].name = names[i];

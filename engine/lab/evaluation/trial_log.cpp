@@ -67,6 +67,11 @@ nlohmann::json to_json(const TrialLog& log) {
           {"condition", log.condition},
           {"index", log.index},
           {"seed", log.seed},
+          {"domain",
+           {{"friction", log.domain.friction},
+            {"payload_mass", log.domain.payload_mass},
+            {"motor_strength", log.domain.motor_strength},
+            {"kp_scale", log.domain.kp_scale}}},
           {"estimators", estimators},
           {"tracking_sum", log.tracking_sum},
           {"tracking_ticks", log.tracking_ticks},
@@ -92,6 +97,10 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
     log.condition = j.at("condition");
     log.index = j.at("index");
     log.seed = j.at("seed");
+    if (j.contains("domain")) {  // optional: records written before it have none
+      const auto& d = j.at("domain");
+      log.domain = {d.at("friction"), d.at("payload_mass"), d.at("motor_strength"), d.at("kp_scale")};
+    }
     for (const auto& e : j.at("estimators")) {
       EstimatorErrors errors;
       errors.name = e.at("name");

@@ -49,11 +49,17 @@ struct SkillOutcome {
   double heading_deg = 0;   // |heading change| at the verdict
 };
 
+// The trial's domain-randomization draw (the nominal robot's values when randomization is off).
+struct TrialDomain {
+  double friction = 0, payload_mass = 0, motor_strength = 1, kp_scale = 1;
+};
+
 struct TrialLog {
   std::string task, driver;  // driver: the estimator driving the policy
   std::string condition = "nominal";  // nominal: configured noise; stress: the Table III stand-in
   int index = 0;             // trial index within the run
   uint64_t seed = 0;         // the episode seed
+  TrialDomain domain;
   std::vector<EstimatorErrors> estimators;
   std::array<double, 3> tracking_sum{};  // Σ squared stride-averaged error: vx, vy, yaw rate
   int64_t tracking_ticks = 0;
