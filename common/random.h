@@ -40,6 +40,9 @@ class Rng {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
   }
   int index(int n) { return static_cast<int>(uniform() * n); }
+  // The whole generator state, for checkpoints that resume a run bit-identically.
+  uint64_t state() const { return state_; }
+  void set_state(uint64_t state) { state_ = state; }
 
  private:
   uint64_t state_;

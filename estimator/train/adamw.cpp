@@ -1,6 +1,8 @@
 #include "estimator/train/adamw.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace set {
 
@@ -24,6 +26,15 @@ void AdamW::step(float* p, const float* g, double lr) {
     if (decay_[i]) p[i] *= decay;
     p[i] -= step_size * m_[i] / (std::sqrt(v_[i]) * inv_sqrt_c2 + eps);
   }
+}
+
+void AdamW::restore(const std::vector<float>& m, const std::vector<float>& v, int steps_taken) {
+  if (m.size() != m_.size() || v.size() != v_.size())
+    throw std::invalid_argument("AdamW::restore: " + std::to_string(m.size()) + " and " + std::to_string(v.size()) +
+                                " moments for " + std::to_string(m_.size()) + " parameters");
+  m_ = m;
+  v_ = v;
+  t_ = steps_taken;
 }
 
 double warmup_cosine_lr(int step, int warmup_steps, int total_steps, double peak_lr, double min_lr) {

@@ -22,6 +22,11 @@ class AdamW {
   AdamW(const ParamList& params, const AdamWConfig& config);
   void step(float* params, const float* grad, double learning_rate);
   int steps_taken() const { return t_; }
+  // The moments and the step count, for checkpoints that resume bit-identically.
+  const std::vector<float>& first_moment() const { return m_; }
+  const std::vector<float>& second_moment() const { return v_; }
+  // Throws std::invalid_argument when the sizes do not match the parameter count.
+  void restore(const std::vector<float>& first_moment, const std::vector<float>& second_moment, int steps_taken);
 
  private:
   AdamWConfig config_;
