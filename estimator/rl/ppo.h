@@ -80,6 +80,8 @@ class Ppo {
  public:
   // The model must outlive the Ppo. seed: the minibatch shuffles.
   Ppo(const PpoConfig& config, ActorCritic& model, uint64_t seed);
+  Ppo(const Ppo&) = delete;
+  Ppo& operator=(const Ppo&) = delete;
   // GAE into rollout.advantages and .returns, then the epochs of minibatch steps on the model.
   PpoStats update(PpoRollout& rollout);
 

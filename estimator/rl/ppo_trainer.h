@@ -62,6 +62,8 @@ class PpoTrainer {
   // Makes num_envs environments (all with the same obs_dim and act_dim, else std::invalid_argument)
   // and starts an episode in each.
   PpoTrainer(const PpoTrainerConfig& config, const EnvironmentFactory& make_env);
+  PpoTrainer(const PpoTrainer&) = delete;  // its Ppo refers to its model
+  PpoTrainer& operator=(const PpoTrainer&) = delete;
 
   IterationStats run_iteration();
   // Runs iterations, writing format_iteration_stats to log (when given) after each.

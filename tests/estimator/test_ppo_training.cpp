@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common/config_reader.h"
 #include "estimator/io/format_error.h"
 #include "estimator/io/safetensors.h"
 #include "estimator/rl/ppo_checkpoint.h"
@@ -83,6 +84,39 @@ TEST(PpoTrainer, LearnsToReachAndHoldTheTarget) {
     reward += env.step(std::span<const float>(a.data(), 1), obs).reward;
   }
   EXPECT_GT(reward, 0.6 * test::PointMassEnv::kEpisodeSteps);
+}
+
+TEST(PpoTrainer, LearnsWithAdvantagesNormalizedOverTheWholeBatch) {
+  PpoTrainerConfig c = toy_config();
+  c.ppo.advantage_normalization = "batch";
+  PpoTrainer trainer(c, make_point_mass);
+  std::vector<IterationStats> stats = trainer.train(60);
+  EXPECT_GT(stats.back().mean_reward, stats.front().mean_reward + 0.25) << format_iteration_stats(stats.front()) << "\n"
+                                                                        << format_iteration_stats(stats.back());
+}
+
+TEST(PpoTrainerConfig, JsonRoundTripsAndErrorsNameTheKey) {
+  PpoTrainerConfig c = toy_config(2);
+  c.ppo.epochs = 2;
+  const PpoTrainerConfig back = parse_ppo_trainer_config(c.to_json(), "train.json");
+  EXPECT_EQ(back.to_json(), c.to_json());
+  nlohmann::json j = c.to_json();
+  j["actor_hidden"] = {64, 0.5};
+  try {
+    parse_ppo_trainer_config(j, "train.json");
+    FAIL() << "a layer width of 0.5 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("train.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("actor_hidden"), std::string::npos) << e.what();
+  }
+  j = c.to_json();
+  j["ppo"]["gamma"] = 1.5;
+  try {
+    parse_ppo_trainer_config(j, "train.json");
+    FAIL() << "gamma 1.5 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ppo.gamma"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PpoTrainer, AdaptiveLearningRateFollowsTheKl) {
