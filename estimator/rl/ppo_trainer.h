@@ -51,7 +51,8 @@ struct IterationStats {
   double mean_reward = 0;     // per step, this iteration
   double action_std = 0;      // mean exp(log_std) after the update
   PpoStats ppo;
-  double steps_per_second = 0;  // wall clock (the one figure that is not reproducible)
+  double steps_per_second = 0;  // env steps per wall-clock second of the iteration, update included (the one
+                                // figure that is not reproducible)
 };
 std::string format_iteration_stats(const IterationStats& stats);  // one log line
 
