@@ -166,8 +166,25 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
       if (n > 0) line += (line.empty() ? "" : ", ") + std::string(outcome) + " " + std::to_string(n);
     }
     int fell = 0, stood = 0;  // trials with a fall, and of those stood up within 8 s
-    for (const auto& log : logs)
-      if (log.driver == driver && log.fell) ++fell, stood += log.stood_up;
+    int started = 0, touched = 0, touched_success = 0;  // skills that ran, with the trunk on the floor
+    double apex_sum = 0;
+    for (const auto& log : logs) {
+      if (log.driver != driver) continue;
+      if (log.fell) ++fell, stood += log.stood_up;
+      for (const auto& o : log.skill_outcomes) {
+        if (o.apex_m <= 0) continue;  // never started
+        ++started, apex_sum += o.apex_m;
+        touched += o.trunk_contact;
+        touched_success += o.trunk_contact && o.outcome == "success";
+      }
+    }
+    if (started > 0) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "; skills run %d, mean apex %.3f m, trunk on the floor in %d (%d of them successes)", started,
+                    apex_sum / started, touched, touched_success);
+      line += text;
+    }
     if (fell > 0)
       line += "; trials with a fall " + std::to_string(fell) + ", stood up within 8 s " + std::to_string(stood);
     if (!line.empty()) std::cout << "\nskill requests, driver " << driver << ": " << line;

@@ -23,7 +23,7 @@ class Flip : public SkillState {
 
   std::array<double, 2> height_range() const override { return config_.height_range; }
   bool masks_reset_trigger() const override { return phase_ < Phase::Flight; }
-  std::optional<double> approach_speed() const override { return config_.approach_speed; }
+  std::optional<SkillApproach> approach() const override { return SkillApproach{config_.approach_speed, true}; }
   const char* phase_name() const override;
   double turned() const { return turned_; }  // rad about the flip axis, from the gyro
 

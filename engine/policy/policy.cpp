@@ -96,13 +96,15 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
     tilted_time_ = 0;
     switch_to(StateId::Recover, view);
   }
-  // A pending skill with an approach speed slows the trot first (straight ahead, no turning).
+  // A pending skill with an approach slows the trot first (for a flip: straight ahead, no turning).
   Command effective = command;
-  std::optional<double> approach = pending_skill_ != Skill::None ? skill_state(pending_skill_)->approach_speed()
-                                                                  : std::nullopt;
+  const std::optional<SkillApproach> approach =
+      pending_skill_ != Skill::None ? skill_state(pending_skill_)->approach() : std::nullopt;
+  bool slowing = false;
   if (approach) {
-    effective.vx = std::clamp(command.vx, -*approach, *approach);
-    effective.vy = effective.yaw_rate = 0;
+    effective.vx = std::clamp(command.vx, -approach->max_speed, approach->max_speed);
+    if (approach->straight) effective.vy = effective.yaw_rate = 0;
+    slowing = approach->straight || effective.vx != command.vx;
   }
   pending_time_ = pending_skill_ != Skill::None ? pending_time_ + dt_ : 0;
   PolicyTick tick{view, effective, imu, dt_, time_in_state_};
@@ -118,7 +120,7 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
   }
   // A requested skill starts when a trot pair has just touched down: all four feet are then
   // on or near the ground.
-  const bool slowed = !approach || std::abs(view.velocity.x() - effective.vx) < 0.15 || pending_time_ > 2.0;
+  const bool slowed = !slowing || std::abs(view.velocity.x() - effective.vx) < 0.15 || pending_time_ > 2.0;
   if (pending_skill_ != Skill::None && state() == StateId::Locomotion && slowed &&
       static_cast<Locomotion&>(*current_).touched_down()) {
     active_skill_ = pending_skill_;

@@ -26,6 +26,7 @@ JumpConfig load_jump_config(const std::filesystem::path& file) {
     r.read("touchdown_compression", c.touchdown_compression, 0.0, 0.1);
     r.read("max_flight_time", c.max_flight_time, 0.1, 3.0);
     r.read("landing_time", c.landing_time, 0.0, 3.0);
+    r.read("max_speed", c.max_speed, 0.0, 3.0);
   });
 }
 

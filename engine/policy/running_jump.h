@@ -19,6 +19,7 @@ class RunningJump : public SkillState {
   std::array<double, 2> height_range() const override { return config_.height_range; }
   bool masks_reset_trigger() const override { return phase_ == Phase::Crouch || phase_ == Phase::Push; }
   const char* phase_name() const override;
+  std::optional<SkillApproach> approach() const override { return SkillApproach{config_.max_speed, false}; }
   bool landed() const { return phase_ == Phase::Land || phase_ == Phase::Done; }
 
  private:

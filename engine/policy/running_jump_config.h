@@ -15,6 +15,7 @@ struct JumpConfig {
   std::array<double, 3> flight_kp{40, 40, 40}, flight_kd{1.5, 1.5, 1.5};
   double touchdown_compression = 0.012;  // m of leg shortening that means a foot landed
   double max_flight_time = 0.8, landing_time = 0.3;
+  double max_speed = 1.25;  // m/s: a faster trot slows to this before the jump (turning and side-stepping on)
 };
 JumpConfig load_jump_config(const std::filesystem::path& file);
 

@@ -9,6 +9,13 @@
 
 namespace set {
 
+// How Locomotion approaches a pending skill: the trot slows to at most max_speed (m/s) first and,
+// when straight, stops side-stepping and turning.
+struct SkillApproach {
+  double max_speed = 0;
+  bool straight = false;
+};
+
 class SkillState : public FsmState {
  public:
   StateId id() const override { return StateId::Skill; }
@@ -22,8 +29,8 @@ class SkillState : public FsmState {
   // While pushing off the ground the trunk tilts on purpose: the reset trigger is held off.
   virtual bool masks_reset_trigger() const = 0;
   virtual const char* phase_name() const = 0;
-  // Locomotion slows to this speed (m/s) before the skill starts; nullopt: starts at any speed.
-  virtual std::optional<double> approach_speed() const { return std::nullopt; }
+  // How the trot approaches the skill; nullopt: the skill starts at any speed.
+  virtual std::optional<SkillApproach> approach() const { return std::nullopt; }
   // Heading turned since the skill started, from the gyro: Locomotion turns it back after landing.
   double heading_change() const { return heading_.change(); }
 

@@ -168,4 +168,13 @@ std::array<bool, kNumLegs> Sim::foot_contacts() const {
   return c;
 }
 
+bool Sim::trunk_touches_floor() const {
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& con = data_->contact[i];
+    const int other = con.geom1 == index_.floor_geom ? con.geom2 : con.geom2 == index_.floor_geom ? con.geom1 : -1;
+    if (other >= 0 && model_->geom_bodyid[other] == index_.trunk_body) return true;
+  }
+  return false;
+}
+
 }  // namespace set

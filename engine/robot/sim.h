@@ -39,6 +39,7 @@ class Sim {
   // N·s still to be delivered by the pushes not yet over (|force| × time left of each).
   double pending_push_impulse() const;
   std::array<bool, kNumLegs> foot_contacts() const;  // truth, for metrics only
+  bool trunk_touches_floor() const;                  // a geom of the trunk body (not a leg) on the floor; metrics only
 
   double time() const { return data_->time; }
   uint64_t seed() const { return seed_; }

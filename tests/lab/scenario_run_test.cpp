@@ -67,6 +67,8 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
     EXPECT_EQ(o.rotation_deg, 0) << "a jump does not turn";
     if (o.outcome == "success") {
       EXPECT_LE(o.heading_deg, 20.0);
+      EXPECT_GT(o.apex_m, spec.policy.stand.h_walk + 0.05) << "a jump flies";
+      EXPECT_FALSE(o.trunk_contact) << "a jump lands on its feet";
     }
   }
   EXPECT_EQ(successes, log.skill_successes);

@@ -72,6 +72,32 @@ TEST(RunningJump, SkillsThePolicyLacksAreRefusedNamingTheirConfigFile) {
   EXPECT_EQ(episode.request_skill(Skill::Jump), "");  // the running jump is still there
 }
 
+TEST(RunningJump, AFasterTrotSlowsToTheJumpsTopSpeedFirstAndLands) {
+  auto setup = truth_setup();
+  const double top = setup.policy.jump.max_speed;
+  ASSERT_LT(top, 1.5) << "the shipped jump caps its take-off speed below the command box's 1.5 m/s";
+  Episode episode(setup.engine, setup.policy);
+  episode.add_builtin_estimator("truth");
+  episode.reset(8);
+  Command c;
+  c.vx = 1.5;
+  c.jump_height = 0.35;
+  episode.set_command(c);
+  while (episode.sim().time() < 3.0) episode.tick();
+  EXPECT_GT(episode.sim().truth().vx, top + 0.1) << "running faster than the jump's top speed";
+  ASSERT_EQ(episode.request_skill(Skill::Jump), "");
+  double pending = 0;
+  while (episode.policy().state() != StateId::Skill && pending < 3.0) episode.tick(), pending += episode.policy().dt();
+  ASSERT_EQ(episode.policy().state(), StateId::Skill) << "the jump started";
+  EXPECT_GT(pending, 0.1) << "after slowing down";
+  EXPECT_LT(episode.sim().truth().vx, top + 0.15);
+  // The running speeds of the command box all land.
+  std::vector<SkillTrialResult> results(4);
+  parallel_for(
+      4, 2, [&](int i) { results[i] = run_skill_trial(setup, Skill::Jump, derive_seed("test-fast-jump", 1, i), 1.5); });
+  for (const auto& r : results) EXPECT_TRUE(r.success) << "target " << r.target;
+}
+
 TEST(RunningJump, TheShippedBackflipIsAcceptedFromLocomotion) {
   auto setup = truth_setup();
   ASSERT_TRUE(setup.policy.backflip.has_value()) << "configs/skills/backflip.json ships";

@@ -39,6 +39,17 @@ TEST(Stand, PdAtStandPoseHoldsTrunkHeightWithinOneCentimetreForFiveSeconds) {
   EXPECT_GT(lowest, sim.stand_height() - 0.01);
   EXPECT_LT(highest, sim.stand_height() + 0.01);
   for (bool c : sim.foot_contacts()) EXPECT_TRUE(c);
+  EXPECT_FALSE(sim.trunk_touches_floor()) << "standing on its feet";
+}
+
+TEST(Stand, ARobotLyingOnItsBackOrSideHasItsTrunkOnTheFloor) {
+  for (InitialPose pose : {InitialPose::Back, InitialPose::Side}) {
+    Sim sim(test::nominal_config());
+    sim.reset(3, pose);
+    JointTargets limp;
+    while (sim.time() < 1.0) sim.step(limp);
+    EXPECT_TRUE(sim.trunk_touches_floor()) << (pose == InitialPose::Back ? "back" : "side");
+  }
 }
 
 TEST(Stand, WithoutTorqueTheRobotCollapses) {

@@ -177,6 +177,10 @@ TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script,
       if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows.window_if_no_touchdown)
         w.started = true;
       w.turn.update(sim, w.started && in_skill && !w.decided);  // through the landing too
+      if (w.started && in_skill && w.landed_at < 0) {
+        w.outcome.apex_m = std::max(w.outcome.apex_m, sim.truth().h);
+        w.outcome.trunk_contact |= sim.trunk_touches_floor();
+      }
       if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
         w.landed_at = t;
       in_window |= w.open(t, windows);

@@ -61,7 +61,9 @@ nlohmann::json to_json(const TrialLog& log) {
     outcomes.push_back({{"t", o.requested_at},
                         {"outcome", o.outcome},
                         {"rotation_deg", o.rotation_deg},
-                        {"heading_deg", o.heading_deg}});
+                        {"heading_deg", o.heading_deg},
+                        {"apex_m", o.apex_m},
+                        {"trunk_contact", o.trunk_contact}});
   return {{"task", log.task},
           {"driver", log.driver},
           {"condition", log.condition},
@@ -129,7 +131,8 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
     log.failure = j.value("failure", "");
     if (j.contains("skill_outcomes"))  // optional: records written before it have none
       for (const auto& o : j.at("skill_outcomes"))
-        log.skill_outcomes.push_back({o.at("t"), o.at("outcome"), o.at("rotation_deg"), o.at("heading_deg")});
+        log.skill_outcomes.push_back({o.at("t"), o.at("outcome"), o.at("rotation_deg"), o.at("heading_deg"),
+                                      o.value("apex_m", 0.0), o.value("trunk_contact", false)});
     return log;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("bad trial record: ") + e.what());

@@ -47,6 +47,8 @@ struct SkillOutcome {
   std::string outcome;
   double rotation_deg = 0;  // a flip's turn at the verdict (0 for a jump or without a verdict)
   double heading_deg = 0;   // |heading change| at the verdict
+  double apex_m = 0;        // highest true trunk-CoM height while the skill ran (0 if it never started)
+  bool trunk_contact = false;  // the trunk (not a leg) touched the floor while the skill ran
 };
 
 // The trial's domain-randomization draw (the nominal robot's values when randomization is off).
