@@ -36,9 +36,10 @@ int tune_flip(const std::string& name, const TrialSetup& setup, const CemOptions
   }
   FlipScore baseline = score_flip(setup, skill, start, trials, options.seed);
   std::printf(
-      "tune %s: start plan (%s) succeeds %.0f%% (score %.3f); %d iterations x %d candidates x %d trials, %.0f N·m\n",
-      name.c_str(), from.c_str(), 100 * baseline.success_rate, baseline.score, options.iterations, options.population,
-      trials, setup.engine.robot.torque_limit);
+      "tune %s: start plan (%s) succeeds %.0f%%, trunk on the floor in %.0f%% (score %.3f); %d iterations x %d "
+      "candidates x %d trials, %.0f N·m\n",
+      name.c_str(), from.c_str(), 100 * baseline.success_rate, 100 * baseline.trunk_contact_rate, baseline.score,
+      options.iterations, options.population, trials, setup.engine.robot.torque_limit);
   std::fflush(stdout);
   auto plan = [&](const std::vector<double>& x) {
     FlipConfig c = start;
@@ -60,8 +61,9 @@ int tune_flip(const std::string& name, const TrialSetup& setup, const CemOptions
     return 0;
   }
   save_flip_config(best, out);
-  std::printf("tune %s: best succeeds %.0f%%, mean turn %.0f deg (score %.3f); wrote %s\n", name.c_str(),
-              100 * final_score.success_rate, final_score.mean_rotation * 180 / M_PI, final_score.score, out.c_str());
+  std::printf("tune %s: best succeeds %.0f%%, trunk on the floor in %.0f%%, mean turn %.0f deg (score %.3f); wrote %s\n",
+              name.c_str(), 100 * final_score.success_rate, 100 * final_score.trunk_contact_rate,
+              final_score.mean_rotation * 180 / M_PI, final_score.score, out.c_str());
   return 0;
 }
 

@@ -34,6 +34,7 @@ TEST(RunningJump, LandsBackInLocomotionNearTheTargetApexWithHeadingKept) {
     EXPECT_TRUE(r.accepted);
     EXPECT_TRUE(r.success) << "speed " << r.speed << " target " << r.target;
     EXPECT_NEAR(r.apex, r.target, 0.03);
+    EXPECT_FALSE(r.trunk_contact) << "in the air and onto its feet";
     EXPECT_LT(r.heading_change, 20.0 * M_PI / 180.0);
     EXPECT_EQ(r.reset_triggers, 0);
   }

@@ -39,6 +39,7 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
     r.successes += t.success;
     r.apex_within_bar += std::abs(t.apex - t.target) <= config.apex_error_bar;
     if (t.success) r.resets_in_successes += t.reset_triggers;
+    r.trunk_contacts += t.trunk_contact;
     if (t.accepted) errors.push_back(std::abs(t.apex - t.target));
   }
   std::sort(errors.begin(), errors.end());
@@ -53,13 +54,14 @@ std::string format_skill_table(const SkillSuiteConfig& config, const TrialRules&
   char line[512];
   std::snprintf(line, sizeof line,
                 "| skill | driver | torque limit | success | Wilson 95 %% | apex within ±%.0f cm | median apex error | "
-                "resets during successes |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+                "resets during successes | trunk on the floor |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
                 100 * config.apex_error_bar);
   out << line;
   for (const auto& r : results) {
-    std::snprintf(line, sizeof line, "| %s | %s | %.0f N·m | %d / %d | [%.2f, %.2f] | %d / %d | %.3f m | %d |\n",
+    std::snprintf(line, sizeof line, "| %s | %s | %.0f N·m | %d / %d | [%.2f, %.2f] | %d / %d | %.3f m | %d | %d / %d |\n",
                   r.skill.c_str(), r.estimator.c_str(), r.torque_limit, r.successes, r.trials, r.success_ci[0],
-                  r.success_ci[1], r.apex_within_bar, r.trials, r.median_apex_error, r.resets_in_successes);
+                  r.success_ci[1], r.apex_within_bar, r.trials, r.median_apex_error, r.resets_in_successes,
+                  r.trunk_contacts, r.trials);
     out << line;
   }
   bool any_flip = false;

@@ -13,6 +13,7 @@ struct SkillSuiteResult {
   std::string skill, estimator;
   int trials = 0, accepted = 0, successes = 0, resets_in_successes = 0;
   int apex_within_bar = 0;  // apex within ± the suite's apex_error bar of the target
+  int trunk_contacts = 0;   // skills whose trunk touched the floor before the landing
   std::array<double, 2> success_ci{0, 1};
   double median_apex_error = 0;  // m, |apex − target|
   double torque_limit = 12;

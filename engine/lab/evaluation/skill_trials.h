@@ -18,6 +18,7 @@ struct SkillTrialResult {
   int reset_triggers = 0;  // during the skill and the 2 s after
   double speed = 0;        // m/s, the running command
   double upright_after = -1;  // cos(tilt) when the trial ended (shapes the flip tuner's search)
+  bool trunk_contact = false;  // the trunk (not a leg) touched the floor between the request and the landing
 };
 
 // The true trunk yaw (rad), for metrics; and an angle wrapped into [−π, π].

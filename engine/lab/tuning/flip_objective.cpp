@@ -14,10 +14,12 @@ FlipScore score_flip(const TrialSetup& setup, Skill skill, const FlipConfig& con
   int successes = 0;
   for (int i = 0; i < trials; ++i) {
     const SkillTrialResult r = run_skill_trial(with_plan, skill, derive_seed("tune-flip", seed, i));
-    successes += r.success;
+    const bool clean = r.success && !r.trunk_contact;
+    successes += clean;
+    s.trunk_contact_rate += static_cast<double>(r.trunk_contact) / trials;
     s.mean_rotation += r.rotation / trials;
     const double turn_error = std::min(std::abs(r.rotation - 2 * M_PI) / M_PI, 1.0);
-    s.score += (r.success + 0.5 * (1 - turn_error) + 0.25 * std::max(0.0, r.upright_after)) / trials;
+    s.score += (clean + 0.5 * (1 - turn_error) + 0.25 * std::max(0.0, r.upright_after)) / trials;
   }
   s.success_rate = trials ? static_cast<double>(successes) / trials : 0;
   return s;

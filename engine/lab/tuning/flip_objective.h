@@ -1,8 +1,9 @@
 #pragma once
 // How well a flip plan works: the share of Policy II acceptance trials (running at 0.5–1.5 m/s,
-// requested at a random time, truth driving with noise and randomization on) that succeed, plus
-// small terms for how close the turn came to a full circle and how upright it ended, which
-// shape the search before any trial succeeds.
+// requested at a random time, truth driving with noise and randomization on) that succeed in the
+// air — a flip whose trunk touched the floor before the landing (a roll over the ground) counts
+// as failed — plus small terms for how close the turn came to a full circle and how upright it
+// ended, which shape the search before any trial succeeds.
 #include <cstdint>
 
 #include "engine/lab/evaluation/skill_trials.h"
@@ -11,7 +12,8 @@ namespace set {
 
 struct FlipScore {
   double score = 0;
-  double success_rate = 0;
+  double success_rate = 0;   // succeeded with the trunk off the floor
+  double trunk_contact_rate = 0;
   double mean_rotation = 0;  // rad
 };
 
