@@ -24,6 +24,19 @@ std::unique_ptr<Episode> episode_asking_height(const TrialSetup& setup, double h
   episode->set_command(c);
   return episode;
 }
+
+// An episode trotting at vx with a jump height of 0.35 m asked, truth driving, at sim time until.
+std::unique_ptr<Episode> episode_running(const TrialSetup& setup, uint64_t seed, double vx, double until) {
+  auto episode = std::make_unique<Episode>(setup.engine, setup.policy);
+  episode->add_builtin_estimator("truth");
+  episode->reset(seed);
+  Command c;
+  c.vx = vx;
+  c.jump_height = 0.35;
+  episode->set_command(c);
+  while (episode->sim().time() < until) episode->tick();
+  return episode;
+}
 }  // namespace
 
 TEST(RunningJump, LandsBackInLocomotionNearTheTargetApexWithHeadingKept) {
@@ -77,14 +90,8 @@ TEST(RunningJump, AFasterTrotSlowsToTheJumpsTopSpeedFirstAndLands) {
   auto setup = truth_setup();
   const double top = setup.policy.jump.max_speed;
   ASSERT_LT(top, 1.5) << "the shipped jump caps its take-off speed below the command box's 1.5 m/s";
-  Episode episode(setup.engine, setup.policy);
-  episode.add_builtin_estimator("truth");
-  episode.reset(8);
-  Command c;
-  c.vx = 1.5;
-  c.jump_height = 0.35;
-  episode.set_command(c);
-  while (episode.sim().time() < 3.0) episode.tick();
+  auto episode_ptr = episode_running(setup, 8, 1.5, 3.0);
+  Episode& episode = *episode_ptr;
   EXPECT_GT(episode.sim().truth().vx, top + 0.1) << "running faster than the jump's top speed";
   ASSERT_EQ(episode.request_skill(Skill::Jump), "");
   double pending = 0;
@@ -109,14 +116,8 @@ TEST(RunningJump, TheShippedBackflipIsAcceptedFromLocomotion) {
 
 TEST(RunningJump, JumpSignalIsSetByTheRequestAndClearedByLanding) {
   auto setup = truth_setup();
-  Episode episode(setup.engine, setup.policy);
-  episode.add_builtin_estimator("truth");
-  episode.reset(6);
-  Command c;
-  c.vx = 0.8;
-  c.jump_height = 0.35;
-  episode.set_command(c);
-  while (episode.sim().time() < 2.0) episode.tick();
+  auto episode_ptr = episode_running(setup, 6, 0.8, 2.0);
+  Episode& episode = *episode_ptr;
   ASSERT_EQ(episode.request_skill(Skill::Jump), "");
   bool signal_seen = false, cleared_after = false;
   while (episode.sim().time() < 4.0) {
