@@ -1,4 +1,5 @@
-// set-inspector train: train SET, the teacher-forced SET (set-tf) or the MLP on datasets.
+// set-inspector train: train SET, the teacher-forced SET (set-tf) or the MLP on datasets, or
+// (--policy rl-walk) the walking policy with PPO on the simulator.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,8 @@
 #include "common/progress_bar.h"
 #include "engine/lab/collect/train_run.h"
 #include "engine/lab/collect/training_data.h"
+#include "engine/lab/rl/walk_train_run.h"
+#include "engine/robot/config.h"
 #include "estimator/train/train_config.h"
 
 namespace set::app {
@@ -31,7 +34,77 @@ void check_writable(const fs::path& out) {
 
 namespace {
 
+// --policy rl-walk: PPO on the walking env (engine/lab/rl/walk_train_run.h).
+int run_train_policy(const cli::Args& args) {
+  const std::string policy = args.str("policy");
+  if (policy != "rl-walk") throw cli::UsageError("unknown --policy '" + policy + "' (rl-walk)");
+  args.refuse_given({"model", "data", "steps"}, "with --policy (it trains on the simulator, not on datasets)");
+  if (args.str("out").empty()) throw cli::UsageError("--out DIR is required (the run folder)");
+  const fs::path out = args.str("out");
+  if (fs::exists(out) && !fs::is_directory(out)) throw cli::UsageError("--out " + out.string() + ": not a folder");
+
+  const fs::path root = default_root();
+  const fs::path config_file =
+      args.has("config") ? fs::path(args.str("config")) : root / "configs" / "training" / "rl_walk.json";
+  RlWalkRunOptions run;
+  run.config = read_rl_walk_config(config_file);
+  if (args.has("iterations")) args.read("iterations", run.config.iterations, 1, 100'000'000);
+  if (args.has("threads")) args.read("threads", run.config.trainer.threads, 1, 256);
+  if (args.has("seed")) args.read("seed", run.config.trainer.seed, 0, 2'000'000'000);
+  if (args.has("checkpoint-seconds")) args.read("checkpoint-seconds", run.config.checkpoint_seconds, 1.0, 1e6);
+  run.engine = load_engine_config(root);
+  run.out = out;
+  run.resume = args.on("resume");
+
+  const RlWalkConfig& c = run.config;
+  const long long per_iteration = static_cast<long long>(c.trainer.num_envs) * c.trainer.ppo.steps_per_env;
+  std::cerr << (run.resume ? "resuming" : "training") << " rl-walk (" << walk_observations_name(c.env.observations)
+            << ", obs " << c.env.obs_dim() << ") into " << out.string() << ": " << c.iterations << " iterations of "
+            << c.trainer.num_envs << " envs x " << c.trainer.ppo.steps_per_env << " steps (" << per_iteration
+            << " env steps each), physics " << c.env.physics_hz << " Hz, policy " << c.env.policy_hz << " Hz, "
+            << c.trainer.threads << " thread" << (c.trainer.threads == 1 ? "" : "s") << ", seed " << c.trainer.seed
+            << "\n";
+  const bool quiet = args.on("quiet");
+  std::unique_ptr<ProgressBar> bar;
+  run.progress = [&](const RlWalkProgress& p) {
+    if (!quiet && !bar) bar = std::make_unique<ProgressBar>(true, "train rl-walk", p.total_iterations);
+    const IterationStats& s = p.stats;
+    if (s.iteration % 10 == 0 || p.checkpointed || s.iteration == p.total_iterations) {
+      const bool tty = stderr_is_terminal();
+      std::fprintf(stderr,
+                   "%siteration %d/%d  steps %lld  return %.3f  length %.0f  vx rmse %.3f  vy rmse %.3f  yaw rmse %.3f  "
+                   "std %.3f  lr %.1e  %.0f steps/s  %s%s%s\n",
+                   tty ? "\r" : "", s.iteration, p.total_iterations, s.env_steps, s.mean_episode_return,
+                   s.mean_episode_length, p.vx_rmse, p.vy_rmse, p.yaw_rate_rmse, s.action_std, s.ppo.learning_rate,
+                   s.steps_per_second, format_duration(p.wall_seconds).c_str(), p.checkpointed ? "  (checkpoint)" : "",
+                   tty ? "\033[K" : "");
+    }
+    if (bar) {
+      char extra[96];
+      std::snprintf(extra, sizeof extra, "return %.2f  vx rmse %.3f", s.mean_episode_return, p.vx_rmse);
+      bar->set(s.iteration, extra);
+    }
+  };
+  RlWalkResult r;
+  try {
+    r = run_rl_walk_training(run);
+  } catch (const RlRunError& e) {
+    throw cli::UsageError(e.what());
+  }
+  bar.reset();
+  std::printf("wrote %s/{checkpoint,policy}.safetensors and curve.csv: %d iterations, %lld env steps in %s; "
+              "last return %.3f, vx rmse %.3f, vy rmse %.3f\n",
+              out.string().c_str(), r.iterations, r.env_steps, format_duration(r.wall_seconds).c_str(),
+              r.last.stats.mean_episode_return, r.last.vx_rmse, r.last.vy_rmse);
+  return 0;
+}
+
 int run_train(const cli::Args& args) {
+  if (args.has("policy")) {
+    if (args.given("model")) throw cli::UsageError("give --model (an estimator) or --policy, not both");
+    return run_train_policy(args);
+  }
+  args.refuse_given({"iterations", "resume", "checkpoint-seconds"}, "without --policy");
   const std::string model = args.str("model");
   if (model == "kf") {
     std::cout << "kf needs no training: the Kalman filter is configured by configs/estimators/kf.json (noise "
@@ -122,17 +195,30 @@ int run_train(const cli::Args& args) {
 cli::Command train_command() {
   return {
       "train",
-      "Train an estimator (set, set-tf, mlp) on datasets and write weights.",
+      "Train an estimator (set, set-tf, mlp) on datasets, or the walking policy with PPO (--policy rl-walk).",
       "Train an estimator on datasets. Keeps the best validation checkpoint, writes the loss\n"
       "curve as CSV and reports the test-split RMSE per target, teacher-forced and\n"
-      "autoregressive (feeding back its own outputs).",
+      "autoregressive (feeding back its own outputs).\n\n"
+      "With --policy rl-walk: train the walking policy with PPO on privileged states in the\n"
+      "simulator (configs/training/rl_walk.json). --out DIR receives checkpoint.safetensors\n"
+      "(every checkpoint_seconds and at the end), policy.safetensors (the deployable actor and\n"
+      "observation normalizer), run.json and curve.csv; --resume continues a run from its\n"
+      "checkpoint bit-identically.",
       {
           {"model", "NAME",
            "set (SET with feedback noise), set-tf (teacher-forced, paper-faithful), mlp; kf needs no training", ""},
+          {"policy", "NAME", "rl-walk: train the walking policy with PPO instead of an estimator", ""},
           {"data", "DIR[,DIR2...]", "dataset directories (from collect), concatenated", ""},
-          {"out", "FILE", "weight file to write (.safetensors); the loss curve goes beside it as .loss.csv", ""},
-          {"config", "FILE", "training config (default configs/training/<model>.json)", ""},
+          {"out", "FILE|DIR",
+           "weight file to write (.safetensors; the loss curve goes beside it as .loss.csv); with --policy the run "
+           "folder",
+           ""},
+          {"config", "FILE", "training config (default configs/training/<model>.json, or rl_walk.json with --policy)",
+           ""},
           cli::threads_flag("worker threads (the weights are the same for any count; default: the config's)", ""),
+          {"iterations", "N", "--policy: PPO iterations in all, resumed ones included (default: the config's)", ""},
+          {"resume", "", "--policy: continue the run in --out from its checkpoint", ""},
+          {"checkpoint-seconds", "S", "--policy: wall time between checkpoints (default: the config's)", ""},
           {"steps", "N", "optimizer steps (default: the config's; warm-up and validation interval scale with it)", ""},
           cli::seed_flag("initialization and sampling seed (default: the config's)", ""),
           cli::quiet_flag(),

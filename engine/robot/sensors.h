@@ -28,6 +28,18 @@ class SensorModel {
   // MuJoCo's forward kinematics on a private mjData. Writes 12 values.
   void feet_from_joints(const double* q, double* feet_out);
 
+  // The noise stream and the bias walks, for checkpoints that resume an episode bit-identically.
+  struct State {
+    uint64_t rng = 0;
+    std::array<double, 3> gyro_bias{}, accel_bias{};
+  };
+  State state() const { return {rng_.state(), gyro_bias_, accel_bias_}; }
+  void set_state(const State& s) {
+    rng_.set_state(s.rng);
+    gyro_bias_ = s.gyro_bias;
+    accel_bias_ = s.accel_bias;
+  }
+
  private:
   double noise(double scale) { return config_.enabled ? rng_.symmetric(scale) : 0.0; }
   const mjModel* m_;

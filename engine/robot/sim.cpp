@@ -69,6 +69,7 @@ void Sim::place(InitialPose pose) {
 
 void Sim::reset(uint64_t seed, InitialPose pose) {
   seed_ = seed;
+  pose_ = pose;
   Rng rng(derive_seed("sim-domain", seed, 0));
   domain_ = draw_domain(config_.randomization, rng);
   apply_domain(domain_, base_model_.get(), model_.get(), data_.get(), index_);
@@ -150,9 +151,61 @@ StepStatus Sim::step(const JointTargets& targets) {
 StepStatus Sim::diverge() {
   ++divergences_;
   const double t = data_->time;
-  reset(seed_);
+  reset(seed_, pose_);
   data_->time = t;  // the clock goes on: a loop that runs to a sim time always ends
   return {true};
+}
+
+namespace {
+std::vector<double> copy_of(const mjtNum* values, int count) { return std::vector<double>(values, values + count); }
+void copy_into(const std::vector<double>& from, mjtNum* to, int count, const char* what) {
+  if (static_cast<int>(from.size()) != count)
+    throw std::invalid_argument(std::string("Sim::restore: ") + what + " has " + std::to_string(from.size()) +
+                                " values, the model " + std::to_string(count));
+  std::copy(from.begin(), from.end(), to);
+}
+}  // namespace
+
+SimState Sim::save_state() const {
+  if (!pushes_.empty()) throw std::logic_error("Sim::save_state: pushes are pending");
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  SimState s;
+  s.seed = seed_;
+  s.pose = pose_;
+  s.time = d->time;
+  s.qpos = copy_of(d->qpos, m->nq);
+  s.qvel = copy_of(d->qvel, m->nv);
+  s.act = copy_of(d->act, m->na);
+  s.ctrl = copy_of(d->ctrl, m->nu);
+  s.qacc_warmstart = copy_of(d->qacc_warmstart, m->nv);
+  s.qfrc_applied = copy_of(d->qfrc_applied, m->nv);
+  s.xfrc_applied = copy_of(d->xfrc_applied, 6 * m->nbody);
+  s.sensors = sensors_.state();
+  s.torques = torques_;
+  s.divergences = divergences_;
+  return s;
+}
+
+void Sim::restore(const SimState& s) {
+  reset(s.seed, s.pose);  // the domain, drawn from the seed
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  copy_into(s.qpos, d->qpos, m->nq, "qpos");
+  copy_into(s.qvel, d->qvel, m->nv, "qvel");
+  copy_into(s.act, d->act, m->na, "act");
+  copy_into(s.ctrl, d->ctrl, m->nu, "ctrl");
+  copy_into(s.qfrc_applied, d->qfrc_applied, m->nv, "qfrc_applied");
+  copy_into(s.xfrc_applied, d->xfrc_applied, 6 * m->nbody, "xfrc_applied");
+  d->time = s.time;
+  // The position and velocity stages, as mj_step1 left them (step() relies on them); forward's
+  // acceleration stage is recomputed by the next mj_step2, and the warm start is put back after it.
+  mj_forward(model_.get(), d);
+  copy_into(s.qacc_warmstart, d->qacc_warmstart, m->nv, "qacc_warmstart");
+  sensors_.set_state(s.sensors);
+  torques_ = s.torques;
+  divergences_ = s.divergences;
+  warnings_seen_ = warning_total(d);
 }
 
 std::array<bool, kNumLegs> Sim::foot_contacts() const {

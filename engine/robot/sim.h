@@ -20,6 +20,20 @@ struct StepStatus {
   bool diverged = false;  // the state blew up: the robot was put back at rest, the clock kept going
 };
 
+// A Sim's whole mid-episode state, for checkpoints (RL training resumes episodes bit-identically):
+// the episode seed (the domain is redrawn from it), MuJoCo's integration state (time, qpos, qvel,
+// act, ctrl, applied forces, the solver's warm start) and the sensor model's noise stream and biases.
+// Pushes are not part of it (restore refuses a Sim with pushes pending).
+struct SimState {
+  uint64_t seed = 0;
+  InitialPose pose = InitialPose::Stand;
+  double time = 0;
+  std::vector<double> qpos, qvel, act, ctrl, qacc_warmstart, qfrc_applied, xfrc_applied;
+  SensorModel::State sensors;
+  std::array<double, kNumJoints> torques{};
+  int divergences = 0;
+};
+
 class Sim {
  public:
   explicit Sim(const EngineConfig& config);
@@ -34,6 +48,12 @@ class Sim {
   // IMU samples since the last clear_imu (the episode clears it at every estimator tick).
   const ImuExtension& imu() const { return imu_; }
   void clear_imu() { imu_.count = 0; }
+
+  // save_state() then, on any Sim of the same config, restore(state) continues exactly as this one
+  // would. restore throws std::invalid_argument on arrays of the wrong size, std::logic_error when
+  // pushes are pending at save.
+  SimState save_state() const;
+  void restore(const SimState& state);
 
   void push(const Push& p) { pushes_.push_back(p); }
   // N·s still to be delivered by the pushes not yet over (|force| × time left of each).
@@ -70,6 +90,7 @@ class Sim {
   std::vector<Push> pushes_;
   std::array<double, kNumJoints> torques_{};
   uint64_t seed_ = 0;
+  InitialPose pose_ = InitialPose::Stand;
   int divergences_ = 0;
   double stand_height_ = 0;
   int warnings_seen_ = 0;

@@ -230,3 +230,35 @@ TEST(Cli, ListFlagsRefuseEmptyItems) {
 
 }  // namespace
 }  // namespace set::cli
+
+namespace set::cli {
+namespace {
+
+// train --policy rl-walk: bad flags, configs and run folders are refused with a message, before
+// any training.
+TEST(CliInputs, TrainPolicyRefusesBadFlagsConfigsAndFolders) {
+  test::TempDir dir;
+  const std::string out = (dir.path / "run").string();
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-run", "--out", out}), "unknown --policy 'rl-run'"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk"}), "--out DIR is required"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--model", "set", "--out", out}), "not both"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--data", "x", "--out", out}), "--data has no effect"));
+  EXPECT_TRUE(contains(answer_of("train", {"--model", "mlp", "--resume", "--data", "x", "--out", "w.safetensors"}),
+                       "--resume has no effect without --policy"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--iterations", "0"}), "--iterations"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--threads", "x"}), "--threads"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--resume", "--quiet"}),
+                       "nothing to resume"));
+  const std::string bad = (dir.path / "bad.json").string();
+  std::ofstream(bad) << R"({"trainer": {}, "env": {}})";
+  const std::string a = answer_of("train", {"--policy", "rl-walk", "--out", out, "--config", bad});
+  EXPECT_TRUE(contains(a, "bad.json")) << a;
+  const std::string missing = answer_of("train", {"--policy", "rl-walk", "--out", out, "--config", bad + ".no"});
+  EXPECT_TRUE(contains(missing, "bad.json.no")) << missing;
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", (dir.path / "a" / "b").string()}),
+                       "does not exist"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "a"));
+}
+
+}  // namespace
+}  // namespace set::cli

@@ -1,0 +1,160 @@
+#pragma once
+// The walking task for PPO on the real simulator (issue #21, the paper's first stage, §V-A): a Sim
+// stepped at the env's own rates (default physics 200 Hz, policy 50 Hz, legged_gym's dt 0.005 and
+// decimation 4), its actuator model, sensor noise and domain randomization as configured.
+//
+//   action   12 raw values a; q* = stand pose + action_scale * clamp(a, +-action_clip), held with
+//            fixed PD gains (kp, kd per joint kind); the Sim's actuator model applies the
+//            randomized gains, the torque clamp and the torque-speed curve. Nothing else moves it.
+//   obs      by the observation set (WalkObservations), each followed by the last clamped action
+//            when last_action is on:
+//              ground_true  o (47) + true o' (4: h, vx, vy, vz)          63 with the last action
+//              blind        o (47)                                       59
+//              implicit     the last `history` o, oldest first (20 x 47)  952
+//            o's cmd entries hold the commanded vx, vy, yaw rate, jump height 0 and jump signal 0.
+//            Truth enters the observation only through ground_true's o' slot.
+//   commands drawn uniformly from the command box at reset and every resample_seconds (a draw
+//            from the interval), zero with probability zero_probability (standing still).
+//   reward   a weighted sum of named terms (walk_reward_names()), each scale multiplied by the
+//            policy dt as legged_gym does; the terms read the simulator's truth (the reward is
+//            not the policy). With only_positive_rewards the step's sum is clipped at 0 from below.
+//   done     trunk tilt beyond max_tilt, the trunk touching the ground, the trunk CoM below
+//            min_height, or the simulator diverging; truncated at episode_seconds.
+//
+// Checkpoints: save_state() serializes the Sim's integration state (SimState: qpos, qvel, act,
+// ctrl, warm start, time, sensor noise stream, with the domain redrawn from the episode seed) plus
+// the env's command state, Rng, previous action and velocities, feet air times and observation
+// history, so load_state() continues bit-identically (tests/lab/walk_env_test.cpp checks it).
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/random.h"
+#include "engine/robot/sim.h"
+#include "estimator/rl/vec_env.h"
+
+namespace set {
+
+class ConfigReader;
+
+enum class WalkObservations { GroundTrue, Blind, Implicit };
+std::string walk_observations_name(WalkObservations set);
+
+// The reward terms, in the order the config lists them.
+const std::vector<std::string>& walk_reward_names();
+
+struct WalkEnvConfig {
+  WalkObservations observations = WalkObservations::GroundTrue;
+  int history = 20;  // implicit: o's stacked
+  bool last_action = true;
+
+  int physics_hz = 200, policy_hz = 50;
+  double episode_seconds = 20.0;
+  bool sensor_noise = true;     // configs/sensors.json as it is, or off
+  bool randomization = true;    // configs/randomization.json as it is, or off
+
+  double action_scale = 0.25;   // rad per unit of action
+  double action_clip = 10.0;    // |a| at most, before scaling
+  std::array<double, 3> kp{20, 20, 20};    // N·m/rad: abad, hip, knee
+  std::array<double, 3> kd{0.5, 0.5, 0.5}; // N·m·s/rad
+
+  // The command box (Policy I, engine/policy/command.h CommandRange): vx in [lo, hi], vy and yaw
+  // rate symmetric.
+  std::array<double, 2> vx{-1.0, 2.0}, vy{-0.6, 0.6}, yaw_rate{-2.0, 2.0};
+  std::array<double, 2> resample_seconds{5.0, 10.0};
+  double zero_probability = 0.1;
+
+  double max_tilt_degrees = 70.0;  // trunk z axis from vertical
+  double min_height = 0.12;        // m, trunk CoM
+  bool terminate_on_trunk_contact = true;
+
+  // Rewards: scale per term (walk_reward_names(); 0 switches one off) and the terms' parameters.
+  std::vector<double> reward_scales;  // one per walk_reward_names()
+  double tracking_sigma = 0.25;
+  double base_height_target = 0.25;   // m
+  double feet_air_time_target = 0.5;  // s
+  bool only_positive_rewards = true;
+
+  int obs_dim() const;
+  double policy_dt() const { return 1.0 / policy_hz; }
+  int episode_steps() const;
+  double scale(const std::string& reward) const;  // throws std::invalid_argument for an unknown name
+  nlohmann::json to_json() const;
+};
+
+// legged_gym's scales for the terms it has, ours for the rest (see configs/training/rl_walk.json).
+WalkEnvConfig default_walk_env_config();
+// Every key required; unknown keys and reward names are errors (ConfigError naming file and key).
+WalkEnvConfig read_walk_env_config(ConfigReader& reader);
+
+// What one step measured, for the rewards and the curve (truth).
+struct WalkStepInfo {
+  std::array<double, 3> command{};       // vx, vy, yaw rate
+  std::array<double, 3> lin_vel{};       // trunk CoM velocity, trunk frame
+  std::array<double, 3> ang_vel{};       // trunk frame
+  std::array<double, 3> gravity{};       // projected gravity, trunk frame
+  double height = 0;                     // trunk CoM z
+  std::array<double, kNumJoints> torques{}, joint_acc{}, action{}, last_action{};
+  std::array<bool, kNumLegs> first_contact{};
+  std::array<double, kNumLegs> air_time_at_contact{};
+  int collisions = 0;  // leg contacts with the ground other than feet
+  bool trunk_contact = false;
+  bool terminated = false;
+};
+
+// The unweighted value of the named term for a step.
+double walk_reward_term(const std::string& name, const WalkStepInfo& info, const WalkEnvConfig& config);
+
+class WalkEnv : public Environment {
+ public:
+  // engine: the robot, sensor and randomization configs (their sim rates are replaced by the env's).
+  WalkEnv(const EngineConfig& engine, const WalkEnvConfig& config);
+
+  int obs_dim() const override { return config_.obs_dim(); }
+  int act_dim() const override { return kNumJoints; }
+  void reset(uint64_t seed, std::span<float> obs) override;
+  StepOutcome step(std::span<const float> action, std::span<float> obs) override;
+  nlohmann::json save_state() const override;
+  void load_state(const nlohmann::json& state) override;
+  std::string name() const override { return "walk env"; }
+
+  // For tests and tools.
+  void set_command(const std::array<double, 3>& command) { command_ = command; }
+  const std::array<double, 3>& command() const { return command_; }
+  const WalkStepInfo& last_info() const { return info_; }
+  const Sim& sim() const { return sim_; }
+  int steps() const { return steps_; }
+  // The per-term reward sums (scaled, before clipping) and tracking errors since the last take.
+  struct Tally {
+    long long steps = 0;
+    double vx_sq = 0, vy_sq = 0, yaw_sq = 0;  // squared tracking errors, summed
+    std::vector<double> terms;                // per walk_reward_names()
+  };
+  Tally take_tally();
+
+ private:
+  void write_obs(std::span<float> obs);
+  void draw_command();
+
+  WalkEnvConfig config_;
+  Sim sim_;
+  int episode_steps_;
+  std::array<double, kNumJoints> stand_{};
+  uint64_t seed_ = 0;
+  Rng rng_;
+  std::array<double, 3> command_{};
+  int steps_ = 0, next_resample_ = 0;
+  std::array<double, kNumJoints> last_action_{}, last_qd_{};
+  std::array<double, kNumLegs> air_time_{};
+  std::array<bool, kNumLegs> last_contact_{};
+  std::deque<std::array<float, kObsDim>> history_;  // implicit only
+  WalkStepInfo info_;
+  Tally tally_;
+};
+
+}  // namespace set
