@@ -228,11 +228,6 @@ RlWalkConfig tiny_run_config() {
   return c;
 }
 
-std::string file_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 std::vector<float> policy_weights(const fs::path& file) { return read_safetensors(file).buffer(); }
 
 // The curve's rows without their last two columns (steps/s and wall time are not reproducible).
@@ -303,9 +298,9 @@ TEST(WalkTrainRun, RefusesAFolderThatHoldsARunAMissingCheckpointAndAForeignOne) 
   o.resume = true;
   EXPECT_NE(refusal(o).find("nothing left to do"), std::string::npos);
   o.config.iterations = 2;
-  o.config.trainer.ppo.clip = 0.3;  // another run's config
+  o.config.trainer.ppo.loss.clip = 0.3;  // another run's config
   EXPECT_NE(refusal(o).find("cannot resume"), std::string::npos) << refusal(o);
-  o.config.trainer.ppo.clip = 0.2;
+  o.config.trainer.ppo.loss.clip = 0.2;
   o.config.env.action_scale = 0.5;
   EXPECT_NE(refusal(o).find("another env config"), std::string::npos) << refusal(o);
   o.config.env.action_scale = 0.25;

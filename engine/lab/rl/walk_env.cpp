@@ -12,6 +12,7 @@ namespace set {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kFootZone = 0.03;  // m beyond the foot sphere's radius
 
 double square(double x) { return x * x; }
 
@@ -85,7 +86,7 @@ nlohmann::json WalkEnvConfig::to_json() const {
 WalkEnvConfig default_walk_env_config() {
   WalkEnvConfig c;
   // tracking_lin_vel .. termination, as walk_reward_names().
-  c.reward_scales = {1.0, 0.5, -2.0, -0.05, -1.0, -10.0, -1e-5, -2.5e-7, -0.01, 1.0, -1.0, 0.0};
+  c.reward_scales = {1.0, 0.5, -2.0, -0.05, -1.0, -10.0, -2e-4, -2.5e-7, -0.01, 1.0, -1.0, 0.0};
   return c;
 }
 
@@ -282,9 +283,17 @@ StepOutcome WalkEnv::step(std::span<const float> action, std::span<float> obs) {
     const mjContact& con = d->contact[i];
     int other = con.geom1 == ix.floor_geom ? con.geom2 : con.geom2 == ix.floor_geom ? con.geom1 : -1;
     if (other < 0) continue;
-    const auto foot = std::find(ix.foot_geom.begin(), ix.foot_geom.end(), other);
-    if (foot != ix.foot_geom.end()) {
-      contact[foot - ix.foot_geom.begin()] = true;
+    int leg = static_cast<int>(std::find(ix.foot_geom.begin(), ix.foot_geom.end(), other) - ix.foot_geom.begin());
+    if (leg == kNumLegs) {  // the calf's box ends just above its foot sphere: a touch there is the foot's
+      for (int l = 0; l < kNumLegs; ++l) {
+        const int f = ix.foot_geom[l];
+        if (m->geom_bodyid[other] == m->geom_bodyid[f] &&
+            mju_dist3(con.pos, d->geom_xpos + 3 * f) < kFootZone + m->geom_size[3 * f])
+          leg = l;
+      }
+    }
+    if (leg < kNumLegs) {
+      contact[leg] = true;
     } else if (m->geom_bodyid[other] == ix.trunk_body) {
       s.trunk_contact = true;
     } else {

@@ -60,8 +60,8 @@ struct WalkEnvConfig {
 
   double action_scale = 0.25;   // rad per unit of action
   double action_clip = 10.0;    // |a| at most, before scaling
-  std::array<double, 3> kp{20, 20, 20};    // N·m/rad: abad, hip, knee
-  std::array<double, 3> kd{0.5, 0.5, 0.5}; // N·m·s/rad
+  std::array<double, 3> kp{40, 40, 40};  // N·m/rad: abad, hip, knee (20 sags 6 cm onto the calves)
+  std::array<double, 3> kd{1, 1, 1};     // N·m·s/rad
 
   // The command box (Policy I, engine/policy/command.h CommandRange): vx in [lo, hi], vy and yaw
   // rate symmetric.
@@ -87,7 +87,7 @@ struct WalkEnvConfig {
   nlohmann::json to_json() const;
 };
 
-// legged_gym's scales for the terms it has, ours for the rest (see configs/training/rl_walk.json).
+// The scales of configs/training/rl_walk.json (legged_gym's where it has the term; see its _comment).
 WalkEnvConfig default_walk_env_config();
 // Every key required; unknown keys and reward names are errors (ConfigError naming file and key).
 WalkEnvConfig read_walk_env_config(ConfigReader& reader);
@@ -102,7 +102,8 @@ struct WalkStepInfo {
   std::array<double, kNumJoints> torques{}, joint_acc{}, action{}, last_action{};
   std::array<bool, kNumLegs> first_contact{};
   std::array<double, kNumLegs> air_time_at_contact{};
-  int collisions = 0;  // leg contacts with the ground other than feet
+  int collisions = 0;  // leg contacts with the ground other than feet (a calf touching within 3 cm of its
+                       // foot sphere counts as the foot)
   bool trunk_contact = false;
   bool terminated = false;
 };
