@@ -216,6 +216,19 @@ TEST(WalkEnv, SameSeedSameRolloutAndSavedStateContinuesBitIdentically) {
   EXPECT_THROW(c2.load_state(bad), std::runtime_error);
 }
 
+TEST(WalkEnv, TheImplicitHistorySurvivesASavedState) {
+  const WalkEnvConfig c = config_with(WalkObservations::Implicit);
+  WalkEnv a(engine(), c), b(engine(), c);
+  std::vector<float> obs(a.obs_dim());
+  a.reset(4, obs);
+  roll(a, 7);
+  b.load_state(nlohmann::json::parse(a.save_state().dump()));
+  EXPECT_EQ(roll(a, 5, 7).obs, roll(b, 5, 7).obs);
+  nlohmann::json bad = a.save_state();
+  bad["history"].erase(0);
+  EXPECT_THROW(b.load_state(bad), std::runtime_error) << "a history of the wrong length";
+}
+
 RlWalkConfig tiny_run_config() {
   RlWalkConfig c = read_rl_walk_config(project_root() / "configs/training/rl_walk.json");
   c.trainer.num_envs = 2;
