@@ -115,10 +115,10 @@ TEST(WalkEnv, TrackingRewardIsOneAtPerfectTrackingAndTermsAreNamedInTheConfig) {
   EXPECT_NEAR(walk_reward_term("tracking_lin_vel", s, c), std::exp(-1.0), 1e-12);
   s.lin_vel[2] = 0.3;
   EXPECT_NEAR(walk_reward_term("lin_vel_z", s, c), 0.09, 1e-12);
-  // feet air time: a touchdown after 0.7 s in the air earns 0.2, only when asked to move.
+  // feet air time: a touchdown after 0.7 s in the air earns 0.7 - 0.25, only when asked to move.
   s.first_contact = {true, false, false, false};
   s.air_time_at_contact = {0.7, 0, 0, 0};
-  EXPECT_NEAR(walk_reward_term("feet_air_time", s, c), 0.2, 1e-12);
+  EXPECT_NEAR(walk_reward_term("feet_air_time", s, c), 0.45, 1e-12);
   s.command = {0, 0, 0.5};
   EXPECT_EQ(walk_reward_term("feet_air_time", s, c), 0.0);
   EXPECT_THROW(walk_reward_term("no_such_term", s, c), std::invalid_argument);
@@ -171,6 +171,29 @@ TEST(WalkEnv, StandingStillWithZeroActionIsRewardedAndLimpLegsFall) {
   for (int t = 0; t < 150 && !done; ++t) done = limp.step(zero, obs).done;
   EXPECT_TRUE(done) << "a limp robot falls";
   EXPECT_TRUE(limp.last_info().terminated);
+}
+
+TEST(WalkEnv, TheCommandCurriculumRisesAfterAWellTrackedFullEpisodeOnly) {
+  WalkEnvConfig c = default_walk_env_config();
+  c.episode_seconds = 0.2;
+  c.zero_probability = 1;  // standing still at the stand pose tracks a zero command well
+  WalkEnv env(engine(), c);
+  std::vector<float> obs(env.obs_dim());
+  env.reset(1, obs);
+  EXPECT_DOUBLE_EQ(env.command_scale(), 0.3);
+  const std::vector<float> zero(12, 0.f);
+  StepOutcome out;
+  for (int t = 0; t < 10; ++t) out = env.step(zero, obs);
+  ASSERT_TRUE(out.truncated);
+  env.reset(2, obs);
+  EXPECT_NEAR(env.command_scale(), 0.4, 1e-12);
+  for (int t = 0; t < 5; ++t) env.step(zero, obs);
+  env.reset(3, obs);  // cut short: no rise
+  EXPECT_NEAR(env.command_scale(), 0.4, 1e-12);
+  c.curriculum = false;
+  WalkEnv full(engine(), c);
+  full.reset(1, obs);
+  EXPECT_EQ(full.command_scale(), 1.0);
 }
 
 TEST(WalkEnv, TruncatesAtTheEpisodeLength) {

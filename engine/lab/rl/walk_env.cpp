@@ -70,7 +70,11 @@ nlohmann::json WalkEnvConfig::to_json() const {
             {"vy", vy},
             {"yaw_rate", yaw_rate},
             {"resample_seconds", resample_seconds},
-            {"zero_probability", zero_probability}}},
+            {"zero_probability", zero_probability},
+            {"curriculum", curriculum},
+            {"curriculum_start", curriculum_start},
+            {"curriculum_step", curriculum_step},
+            {"curriculum_threshold", curriculum_threshold}}},
           {"termination",
            {{"max_tilt_degrees", max_tilt_degrees},
             {"min_height", min_height},
@@ -114,6 +118,10 @@ WalkEnvConfig read_walk_env_config(ConfigReader& r) {
     c.yaw_rate = s.interval("yaw_rate", -20, 20);
     c.resample_seconds = s.interval("resample_seconds", 0.02, 3600);
     s.read("zero_probability", c.zero_probability, 0.0, 1.0);
+    s.read("curriculum", c.curriculum);
+    s.read("curriculum_start", c.curriculum_start, 0.0, 1.0);
+    s.read("curriculum_step", c.curriculum_step, 0.0, 1.0);
+    s.read("curriculum_threshold", c.curriculum_threshold, 0.0, 1.0);
   });
   r.read_section("termination", c, [](ConfigReader& s, WalkEnvConfig& c) {
     s.read("max_tilt_degrees", c.max_tilt_degrees, 1.0, 180.0);
@@ -184,7 +192,8 @@ WalkEnv::WalkEnv(const EngineConfig& engine, const WalkEnvConfig& config)
     : config_(config),
       sim_(env_engine(engine, config)),
       episode_steps_(config.episode_steps()),
-      stand_(stand_joint_pose(engine.robot)) {
+      stand_(stand_joint_pose(engine.robot)),
+      level_(config.curriculum ? config.curriculum_start : 1.0) {
   if (config_.reward_scales.size() != walk_reward_names().size())
     throw std::invalid_argument("WalkEnv: expected " + std::to_string(walk_reward_names().size()) + " reward scales");
   tally_.terms.assign(walk_reward_names().size(), 0.0);
@@ -194,14 +203,20 @@ void WalkEnv::draw_command() {
   if (rng_.uniform() < config_.zero_probability) {
     command_ = {0, 0, 0};
   } else {
-    command_ = {rng_.uniform(config_.vx[0], config_.vx[1]), rng_.uniform(config_.vy[0], config_.vy[1]),
-                rng_.uniform(config_.yaw_rate[0], config_.yaw_rate[1])};
+    const double k = level_;
+    command_ = {rng_.uniform(k * config_.vx[0], k * config_.vx[1]), rng_.uniform(k * config_.vy[0], k * config_.vy[1]),
+                rng_.uniform(k * config_.yaw_rate[0], k * config_.yaw_rate[1])};
   }
   const double hold = rng_.uniform(config_.resample_seconds[0], config_.resample_seconds[1]);
   next_resample_ = steps_ + std::max(1, static_cast<int>(std::lround(hold * config_.policy_hz)));
 }
 
 void WalkEnv::reset(uint64_t seed, std::span<float> obs) {
+  // The curriculum: the episode just ended (if any) ran its full length and tracked well.
+  if (config_.curriculum && steps_ >= episode_steps_ && !info_.terminated &&
+      episode_tracking_ / steps_ >= config_.curriculum_threshold)
+    level_ = std::min(1.0, level_ + config_.curriculum_step);
+  episode_tracking_ = 0;
   seed_ = seed;
   sim_.reset(seed);
   rng_ = Rng(derive_seed("walk-env", seed, 0));
@@ -323,6 +338,7 @@ StepOutcome WalkEnv::step(std::span<const float> action, std::span<float> obs) {
     reward += term;
   }
   if (config_.only_positive_rewards) reward = std::max(0.0, reward);
+  episode_tracking_ += walk_reward_term("tracking_lin_vel", s, config_);
   tally_.steps += 1;
   tally_.vx_sq += square(s.command[0] - s.lin_vel[0]);
   tally_.vy_sq += square(s.command[1] - s.lin_vel[1]);
@@ -371,7 +387,9 @@ nlohmann::json WalkEnv::save_state() const {
           {"last_qd", last_qd_},
           {"air_time", air_time_},
           {"last_contact", last_contact_},
-          {"history", history}};
+          {"history", history},
+          {"level", level_},
+          {"episode_tracking", episode_tracking_}};
 }
 
 void WalkEnv::load_state(const nlohmann::json& j) {
@@ -405,6 +423,7 @@ void WalkEnv::load_state(const nlohmann::json& j) {
     const auto last_qd = j.at("last_qd").get<std::array<double, kNumJoints>>();
     const auto air_time = j.at("air_time").get<std::array<double, kNumLegs>>();
     const auto last_contact = j.at("last_contact").get<std::array<bool, kNumLegs>>();
+    const auto level = j.at("level").get<double>(), episode_tracking = j.at("episode_tracking").get<double>();
     sim_.restore(s);  // after every entry is read: a malformed state leaves the env as it was
     seed_ = seed;
     rng_.set_state(rng);
@@ -415,6 +434,9 @@ void WalkEnv::load_state(const nlohmann::json& j) {
     last_qd_ = last_qd;
     air_time_ = air_time;
     last_contact_ = last_contact;
+    level_ = level;
+    episode_tracking_ = episode_tracking;
+    info_.terminated = false;  // a saved env is mid-episode (the trainer resets it after an end)
     history_.assign(history.begin(), history.end());
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(std::string("walk env state: ") + e.what());

@@ -14,7 +14,11 @@
 //            o's cmd entries hold the commanded vx, vy, yaw rate, jump height 0 and jump signal 0.
 //            Truth enters the observation only through ground_true's o' slot.
 //   commands drawn uniformly from the command box at reset and every resample_seconds (a draw
-//            from the interval), zero with probability zero_probability (standing still).
+//            from the interval), zero with probability zero_probability (standing still). With the
+//            curriculum on, each env draws from the box scaled by its own level (about 0): it starts
+//            at curriculum_start and rises by curriculum_step after an episode that ran its full
+//            length with a mean tracking_lin_vel term of at least curriculum_threshold (legged_gym's
+//            command curriculum), up to 1 (the whole box).
 //   reward   a weighted sum of named terms (walk_reward_names()), each scale multiplied by the
 //            policy dt as legged_gym does; the terms read the simulator's truth (the reward is
 //            not the policy). With only_positive_rewards the step's sum is clipped at 0 from below.
@@ -68,6 +72,8 @@ struct WalkEnvConfig {
   std::array<double, 2> vx{-1.0, 2.0}, vy{-0.6, 0.6}, yaw_rate{-2.0, 2.0};
   std::array<double, 2> resample_seconds{5.0, 10.0};
   double zero_probability = 0.1;
+  bool curriculum = true;
+  double curriculum_start = 0.3, curriculum_step = 0.1, curriculum_threshold = 0.8;
 
   double max_tilt_degrees = 70.0;  // trunk z axis from vertical
   double min_height = 0.12;        // m, trunk CoM
@@ -77,7 +83,7 @@ struct WalkEnvConfig {
   std::vector<double> reward_scales;  // one per walk_reward_names()
   double tracking_sigma = 0.25;
   double base_height_target = 0.25;   // m
-  double feet_air_time_target = 0.5;  // s
+  double feet_air_time_target = 0.25;  // s (legged_gym's 0.5 is ANYmal's)
   bool only_positive_rewards = true;
 
   int obs_dim() const;
@@ -130,6 +136,7 @@ class WalkEnv : public Environment {
   const WalkStepInfo& last_info() const { return info_; }
   const Sim& sim() const { return sim_; }
   int steps() const { return steps_; }
+  double command_scale() const { return level_; }  // the curriculum's level (1 without it)
   // The per-term reward sums (scaled, before clipping) and tracking errors since the last take.
   struct Tally {
     long long steps = 0;
@@ -156,6 +163,8 @@ class WalkEnv : public Environment {
   std::deque<std::array<float, kObsDim>> history_;  // implicit only
   WalkStepInfo info_;
   Tally tally_;
+  double level_ = 1;             // carried across episodes (the curriculum)
+  double episode_tracking_ = 0;  // sum of the tracking_lin_vel term this episode
 };
 
 }  // namespace set

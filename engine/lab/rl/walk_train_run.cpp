@@ -45,7 +45,7 @@ std::string walk_curve_header() {
       "iteration,env_steps,mean_return,mean_episode_length,episodes_in_window,vx_rmse,vy_rmse,yaw_rate_rmse,"
       "mean_reward,kl,value_loss,entropy,action_std,learning_rate";
   for (const auto& name : walk_reward_names()) h += ",r_" + name;
-  return h + ",steps_per_second,wall_seconds";
+  return h + ",command_scale,steps_per_second,wall_seconds";
 }
 
 void write_walk_policy(const PpoTrainer& trainer, const RlWalkConfig& config, const fs::path& file) {
@@ -110,7 +110,7 @@ std::string curve_up_to(const fs::path& file, int iteration) {
   return text;
 }
 
-std::string curve_row(const RlWalkProgress& p, const std::vector<double>& terms) {
+std::string curve_row(const RlWalkProgress& p, const std::vector<double>& terms, double command_scale) {
   const IterationStats& s = p.stats;
   std::ostringstream row;
   row.precision(6);
@@ -119,6 +119,7 @@ std::string curve_row(const RlWalkProgress& p, const std::vector<double>& terms)
       << ',' << s.ppo.kl << ',' << s.ppo.value_loss << ',' << s.ppo.entropy << ',' << s.action_std << ','
       << s.ppo.learning_rate;
   for (double t : terms) row << ',' << t;
+  row << ',' << command_scale;
   row.precision(2);
   row << std::fixed << ',' << s.steps_per_second << ',' << p.wall_seconds;
   return row.str();
@@ -206,8 +207,10 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
     p.vy_rmse = std::sqrt(sum.vy_sq / n);
     p.yaw_rate_rmse = std::sqrt(sum.yaw_sq / n);
     for (double& t : sum.terms) t /= n;
+    double level = 0;
+    for (int e = 0; e < N; ++e) level += static_cast<WalkEnv&>(trainer.env(e)).command_scale() / N;
     p.wall_seconds = wall();
-    curve << curve_row(p, sum.terms) << '\n' << std::flush;
+    curve << curve_row(p, sum.terms, level) << '\n' << std::flush;
     if (trainer.iteration() == config.iterations || p.wall_seconds - last_checkpoint >= config.checkpoint_seconds) {
       checkpoint();
       last_checkpoint = p.wall_seconds;
