@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <unistd.h>
+
 #include "common/config_reader.h"
 #include "common/paths.h"
 #include "engine/lab/rl/walk_env.h"
@@ -342,6 +344,10 @@ TEST(WalkTrainRun, RefusesAFolderThatHoldsARunAMissingCheckpointAndAForeignOne) 
   o.config.env.action_scale = 0.25;
   std::ofstream(o.out / "checkpoint.safetensors") << "not a checkpoint";
   EXPECT_NE(refusal(o).find("cannot resume"), std::string::npos) << refusal(o);
+
+  std::ofstream(o.out / "run.lock") << getppid() << "\n";  // a live process holds the folder
+  EXPECT_NE(refusal(o).find("is in use by process"), std::string::npos) << refusal(o);
+  fs::remove(o.out / "run.lock");
 
   RlWalkRunOptions nested = o;
   nested.resume = false;

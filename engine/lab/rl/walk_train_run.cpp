@@ -6,6 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include "common/config_reader.h"
 #include "common/json_text.h"
 #include "estimator/io/safetensors.h"
@@ -125,6 +128,28 @@ std::string curve_row(const RlWalkProgress& p, const std::vector<double>& terms,
   return row.str();
 }
 
+// DIR/run.lock holds the pid of the process training there; a second one is refused while that
+// process lives (a stale lock of a dead process is taken over).
+class RunLock {
+ public:
+  explicit RunLock(const fs::path& dir) : file_(dir / "run.lock") {
+    std::ifstream in(file_);
+    long pid = 0;
+    if (in >> pid && pid > 0 && pid != getpid() && kill(static_cast<pid_t>(pid), 0) == 0)
+      throw RlRunError(dir.string() + " is in use by process " + std::to_string(pid) + " (run.lock)");
+    std::ofstream(file_, std::ios::trunc) << getpid() << "\n";
+  }
+  ~RunLock() {
+    std::error_code ec;
+    fs::remove(file_, ec);
+  }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  fs::path file_;
+};
+
 }  // namespace
 
 RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
@@ -142,6 +167,7 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
   fs::create_directory(o.out, ec);  // one level: a missing parent is a typo, not a request
   if (ec || !fs::is_directory(o.out)) throw RlRunError("--out: cannot make the run folder " + o.out.string());
 
+  const RunLock lock(o.out);
   const RlWalkConfig& config = o.config;
   PpoTrainer trainer(config.trainer,
                      [&](int) { return std::make_unique<WalkEnv>(o.engine, config.env); });

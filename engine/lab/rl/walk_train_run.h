@@ -11,6 +11,7 @@
 //                           metadata the run config, the normalizer's JSON, obs_dim, act_dim, the
 //                           observation set and the iteration
 //   curve.csv               one row per iteration (walk_curve_header())
+//   run.lock                the training process's pid while it runs (a second run there is refused)
 // resume continues from checkpoint.safetensors bit-identically (the same rows, the same weights
 // as a run without the break); the curve's rows past the checkpoint are dropped first.
 #include <filesystem>
