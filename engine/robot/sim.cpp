@@ -79,6 +79,7 @@ void Sim::reset(uint64_t seed, InitialPose pose) {
   imu_.dt = model_->opt.timestep;
   torques_ = {};
   sensors_.reset(derive_seed("sim-sensors", seed, 0), domain_.gyro_bias, domain_.accel_bias);
+  qpos_integrated_.assign(data_->qpos, data_->qpos + model_->nq);
   mj_forward(model_.get(), data_.get());
   warnings_seen_ = warning_total(data_.get());
 }
@@ -142,6 +143,7 @@ StepStatus Sim::step(const JointTargets& targets) {
     apply_pushes();
     mj_step2(m, d);
     sensors_.sample_imu(d, m->opt.timestep, imu_);  // gyro and accelerometer of the state just left
+    std::copy_n(d->qpos, m->nq, qpos_integrated_.begin());  // before mj_step1 renormalizes the quaternion
     mj_step1(m, d);
     if (state_is_bad()) return diverge();
   }
@@ -174,7 +176,7 @@ SimState Sim::save_state() const {
   s.seed = seed_;
   s.pose = pose_;
   s.time = d->time;
-  s.qpos = copy_of(d->qpos, m->nq);
+  s.qpos = qpos_integrated_;  // what mj_step1 normalized into d->qpos: normalizing twice can move a bit
   s.qvel = copy_of(d->qvel, m->nv);
   s.act = copy_of(d->act, m->na);
   s.ctrl = copy_of(d->ctrl, m->nu);
@@ -198,8 +200,10 @@ void Sim::restore(const SimState& s) {
   copy_into(s.qfrc_applied, d->qfrc_applied, m->nv, "qfrc_applied");
   copy_into(s.xfrc_applied, d->xfrc_applied, 6 * m->nbody, "xfrc_applied");
   d->time = s.time;
-  // The position and velocity stages, as mj_step1 left them (step() relies on them); forward's
+  // The position and velocity stages, as mj_step1 left them (step() relies on them): mj_forward runs
+  // the same stages on the same qpos (normalizing its quaternion in place as mj_step1 did); its
   // acceleration stage is recomputed by the next mj_step2, and the warm start is put back after it.
+  qpos_integrated_ = s.qpos;
   mj_forward(model_.get(), d);
   copy_into(s.qacc_warmstart, d->qacc_warmstart, m->nv, "qacc_warmstart");
   sensors_.set_state(s.sensors);

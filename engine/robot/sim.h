@@ -23,6 +23,8 @@ struct StepStatus {
 // A Sim's whole mid-episode state, for checkpoints (RL training resumes episodes bit-identically):
 // the episode seed (the domain is redrawn from it), MuJoCo's integration state (time, qpos, qvel,
 // act, ctrl, applied forces, the solver's warm start) and the sensor model's noise stream and biases.
+// qpos is the one the last mj_step1 received (it renormalizes the free joint's quaternion in place,
+// and renormalizing a restored qpos again could move its last bit).
 // Pushes are not part of it (restore refuses a Sim with pushes pending).
 struct SimState {
   uint64_t seed = 0;
@@ -89,6 +91,7 @@ class Sim {
   ImuExtension imu_;
   std::vector<Push> pushes_;
   std::array<double, kNumJoints> torques_{};
+  std::vector<double> qpos_integrated_;  // qpos before the last mj_step1 / mj_forward (for save_state)
   uint64_t seed_ = 0;
   InitialPose pose_ = InitialPose::Stand;
   int divergences_ = 0;

@@ -233,6 +233,25 @@ TEST(WalkEnv, SameSeedSameRolloutAndSavedStateContinuesBitIdentically) {
   EXPECT_EQ(next_a.rewards, next_c.rewards);
   EXPECT_EQ(next_a.ends, next_c.ends);
 
+  // Bit for bit in the simulator's doubles too, from many save points (the free joint's quaternion
+  // once moved by a bit when a restored qpos was renormalized).
+  for (int k = 0; k < 12; ++k) {
+    WalkEnv x(engine(), c), y(engine(), c);
+    std::vector<float> ox(x.obs_dim());
+    x.reset(100 + k, ox);
+    roll(x, 20 + 5 * k);
+    y.load_state(nlohmann::json::parse(x.save_state().dump()));
+    roll(x, 30, 20 + 5 * k);
+    roll(y, 30, 20 + 5 * k);
+    const mjModel* m = x.sim().model();
+    EXPECT_EQ(std::vector<double>(x.sim().data()->qpos, x.sim().data()->qpos + m->nq),
+              std::vector<double>(y.sim().data()->qpos, y.sim().data()->qpos + m->nq))
+        << "save point " << k;
+    EXPECT_EQ(std::vector<double>(x.sim().data()->qvel, x.sim().data()->qvel + m->nv),
+              std::vector<double>(y.sim().data()->qvel, y.sim().data()->qvel + m->nv))
+        << "save point " << k;
+  }
+
   nlohmann::json bad = state;
   bad["sim"]["qpos"] = std::vector<double>(3, 0.0);
   EXPECT_THROW(c2.load_state(bad), std::runtime_error);
@@ -308,8 +327,10 @@ TEST(WalkTrainRun, ResumeIsBitIdenticalAndWritesPolicyAndCurve) {
   run_rl_walk_training(half);
   EXPECT_EQ(policy_weights(o.out / "policy.safetensors"), policy_weights(half.out / "policy.safetensors"));
   EXPECT_EQ(reproducible_curve(o.out / "curve.csv"), reproducible_curve(half.out / "curve.csv"));
-  EXPECT_EQ(read_safetensors(o.out / "checkpoint.safetensors").buffer(),
-            read_safetensors(half.out / "checkpoint.safetensors").buffer());
+  const TensorFile a = read_safetensors(o.out / "checkpoint.safetensors"),
+                   b = read_safetensors(half.out / "checkpoint.safetensors");
+  EXPECT_EQ(a.buffer(), b.buffer());
+  EXPECT_EQ(a.metadata, b.metadata) << "every env's state, doubles included";
 }
 
 std::string refusal(const RlWalkRunOptions& o) {
