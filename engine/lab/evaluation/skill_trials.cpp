@@ -87,8 +87,10 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
     if (in_skill) {
       started = true;
       r.rotation = meter.rotation();
-      if (landed_at < 0) r.apex = std::max(r.apex, sim.truth().h);
-      if (landed_at < 0) r.trunk_contact |= sim.trunk_touches_floor();
+      if (landed_at < 0) {  // between the start and the landing
+        r.apex = std::max(r.apex, sim.truth().h);
+        r.trunk_contact |= sim.trunk_touches_floor();
+      }
     }
     if (started && landed_at < 0 && episode.policy().state() != StateId::Skill) landed_at = sim.time();
     if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
