@@ -303,16 +303,25 @@ process.exit(failed ? 1 : 0);
 async function timeTravel() {
   const timeout = { timeout: 30000 };
   await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
-  const tJump = await page.evaluate(() => window.inspector.last.t);
+  const tClick = await page.evaluate(() => window.inspector.last.t);
   await page.click('#jump');
+  // The jump's time is the server's: the tick its request was applied, as the timeline marks it
+  // (a click Playwright had to retry, or a slow POST on a loaded machine, lands later than tClick).
+  const jumpMark = await page.waitForFunction((t) => window.inspector.timeline.markers.find((m) =>
+    m.kinds.includes('skill') && m.text.startsWith('jump') && m.t >= t - 0.05) || null, tClick, timeout)
+    .then((h) => h.jsonValue(), () => null);
+  const markers = await page.evaluate(() => window.inspector.timeline.markers.map((m) => `${m.t.toFixed(2)} ${m.text}`).join('; '));
+  check(jumpMark !== null, `the timeline marks the jump request (${jumpMark ? `at t ${fmt(jumpMark.t)} s, clicked at ${fmt(tClick)} s` :
+    `none after the click at t ${fmt(tClick)} s; markers: ${markers}`})`);
+  const tJump = jumpMark ? jumpMark.t : tClick;
   await page.waitForFunction((t) => window.inspector.last.t > t + 1.5, tJump, timeout);
   await page.keyboard.press(' ');
   const reviewing = await page.waitForFunction(() => document.body.dataset.reviewing === '1', null, { timeout: 10000 }).then(() => true, () => false);
   const s1 = await getState();
   check(reviewing && s1.paused && s1.review.active, `space pauses and enters the review (paused ${s1.paused}, review at t ${fmt(s1.review.t)} s)`);
-  const marked = await page.waitForFunction((t) => window.inspector.timeline.markers.some((m) => m.kinds.includes('skill') && Math.abs(m.t - t) < 0.5), tJump, timeout)
+  const kept = await page.waitForFunction((t) => window.inspector.timeline.markers.some((m) => m.kinds.includes('skill') && Math.abs(m.t - t) < 1e-9), tJump, timeout)
     .then(() => true, () => false);
-  check(marked, `the timeline marks the jump request (near t ${fmt(tJump)} s)`);
+  check(kept, `the paused timeline still marks the jump (t ${fmt(tJump)} s)`);
 
   const pictureBefore = await pictureOf('#video');
   const target = tJump - 0.5;
