@@ -11,6 +11,7 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/condition.h"
+#include "app/policy_flag.h"
 #include "common/config_reader.h"
 #include "common/output_path.h"
 #include "common/paths.h"
@@ -61,6 +62,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   ScenarioRunSpec spec;
   spec.engine = load_engine_config(root);
   spec.policy = policy_config_for(spec.engine);
+  spec.policy_name = apply_policy_flag(args, root, spec.policy);
   try {
     spec.scenario = read_scenario_json(file);
   } catch (const ScenarioError& e) {
@@ -145,9 +147,11 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     return 0;
   }
   const std::vector<RunResult> runs = scenario_runs(logs, spec.estimators, spec.task, spec.seed, spec.trials);
-  std::cout << "eval --scenario " << file.string() << ": " << spec.trials << " trials per driver, seed " << spec.seed
-            << "\n\n| driver | falls | failed | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
-               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::cout
+      << "eval --scenario " << file.string() << ": policy " << spec.policy_name << ", " << spec.trials
+      << " trials per driver, seed " << spec.seed
+      << "\n\n| driver | falls | failed | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : runs) {
     char text[256];
     std::snprintf(text, sizeof text, "| %s | %d | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n",
@@ -339,6 +343,8 @@ int run_eval(const cli::Args& args) {
   const std::string suite = args.has("suite") ? args.str("suite") : "locomotion";
   if (suite != "locomotion" && suite != "skills" && suite != "speeds" && suite != "paper")
     throw cli::UsageError("unknown --suite '" + suite + "' (locomotion, skills, speeds, paper)");
+  if (suite != "locomotion")
+    args.refuse_given({"policy"}, "with --suite " + suite + " (for --suite locomotion and --scenario)");
   if (suite == "paper") {
     args.refuse_given({"json", "teacher-forced", "condition"}, "with --suite paper (they are for --scenario)");
     args.refuse_given({"estimators", "skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
@@ -362,6 +368,7 @@ int run_eval(const cli::Args& args) {
   for (const auto& name : names)
     if (name != "truth" && name != "none") throw cli::UsageError("unknown estimator '" + name + "' (truth, none)");
   TrialSetup setup = load_trial_setup(root);
+  const std::string policy_name = apply_policy_flag(args, root, setup.policy);
   if (suite == "speeds") return eval_speeds(args, root, setup, names, options);
   if (suite == "skills") {
     std::vector<SkillSuiteResult> skill_results;
@@ -383,7 +390,7 @@ int run_eval(const cli::Args& args) {
     setup.estimator = name;
     results.push_back(run_locomotion_suite(setup, options));
   }
-  std::cout << "Policy I table: seed " << options.seed << ", " << options.trials
+  std::cout << "Policy I table: policy " << policy_name << ", seed " << options.seed << ", " << options.trials
             << " trials per row, sensor noise and randomization as configured\n\n"
             << format_locomotion_table(locomotion_suite_config(root), trial_rules(root), results);
   return 0;
@@ -429,6 +436,7 @@ cli::Command eval_command() {
            ""},
           {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
           condition_flag("--scenario: "),
+          policy_flag(),
           {"shard", "I/N",
            "--scenario, --suite paper: run only every N-th trial from the I-th (each with its unsharded seed) and "
            "write them as a part to --json FILE or --out DIR; set-inspector merge joins the parts into the unsharded "

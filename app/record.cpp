@@ -9,9 +9,10 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "common/text.h"
+#include "app/policy_flag.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
+#include "common/text.h"
 #include "engine/live/render/renderer.h"
 #include "engine/live/video/mp4_writer.h"
 #include "engine/live/video/recorder.h"
@@ -57,6 +58,9 @@ int run_record(const cli::Args& args) {
   } catch (const video::RecordError& e) {
     throw cli::UsageError(e.what());
   }
+  PolicyConfig learned;
+  apply_policy_flag(args, options.root, learned);
+  options.learned_walk = learned.learned_walk;
   if (args.has("seed") && !args.str("seed").empty())
     options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
   args.read("fps", options.fps, 1, 240);
@@ -122,6 +126,7 @@ cli::Command record_command() {
                "scenario and seed with each driving, side by side (default: the scenario's, else truth)",
                ""},
               {"out", "FILE.mp4", "the video to write (H.264, yuv420p, +faststart); replaced if it exists", ""},
+              policy_flag(),
               cli::seed_flag("episode seed (default: the scenario's)", ""),
               {"fps", "N", "frames per second of sim time", "30"},
               {"size", "WxH", "frame size, even numbers; side by side: two panels of W/2 x H", "1280x720"},

@@ -10,8 +10,9 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "common/text.h"
+#include "app/policy_flag.h"
 #include "common/paths.h"
+#include "common/text.h"
 #include "engine/live/render/render_loop.h"
 #include "engine/live/session/session.h"
 #include "engine/live/video/last_seconds_saver.h"
@@ -88,6 +89,10 @@ int run_serve(const cli::Args& args) {
     scenario = read_scenario_json(file);
   }
 
+  EngineConfig engine = load_engine_config(default_root());
+  PolicyConfig policy = policy_config_for(engine);
+  server_options.policy = apply_policy_flag(args, default_root(), policy);
+
   // Refuse early, before the sim starts, if another server answers on the port.
   if (web::port_answers(server_options.host, server_options.port))
     throw std::runtime_error("port " + std::to_string(server_options.port) + " on " + server_options.host +
@@ -100,9 +105,8 @@ int run_serve(const cli::Args& args) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-  EngineConfig engine = load_engine_config(default_root());
   std::vector<std::string> estimator_notes;
-  session::Session live(engine, policy_config_for(engine),
+  session::Session live(engine, policy,
                         wanted_estimators(default_root(), args.str("estimators"), session_options.driver),
                         session_options, learned_estimators(default_root(), estimator_notes));
   if (!scenario.is_null()) live.load_scenario(scenario);  // throws with the key at fault
@@ -113,8 +117,8 @@ int run_serve(const cli::Args& args) {
   video.start();
   server.start();
 
-  std::printf("serve: http://%s:%d/  (driver %s, estimators %s)\n", server_options.host.c_str(), port,
-              live.status().driver.c_str(), join(live.estimator_names()).c_str());
+  std::printf("serve: http://%s:%d/  (policy %s, driver %s, estimators %s)\n", server_options.host.c_str(), port,
+              server_options.policy.c_str(), live.status().driver.c_str(), join(live.estimator_names()).c_str());
   if (!live.missing_estimators().empty())
     std::printf("serve: not loaded (no weights or not built yet): %s\n", join(live.missing_estimators()).c_str());
   for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
@@ -161,6 +165,7 @@ cli::Command serve_command() {
            "configs/scenarios/walk.json",
            ""},
           cli::seed_flag("episode seed", "1"),
+          policy_flag(),
           {"estimator", "NAME", "estimator that drives the policy at start", "truth"},
           {"estimators", "LIST",
            "estimators the session runs beside the driver, comma-separated (bare set, set-tf, mlp: their all variant); "

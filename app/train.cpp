@@ -58,7 +58,7 @@ int run_train_policy(const cli::Args& args) {
 
   const RlWalkConfig& c = run.config;
   const long long per_iteration = static_cast<long long>(c.trainer.num_envs) * c.trainer.ppo.steps_per_env;
-  std::cerr << (run.resume ? "resuming" : "training") << " rl-walk (" << walk_observations_name(c.env.observations)
+  std::cerr << (run.resume ? "resuming" : "training") << " rl-walk (" << walk_observations_name(c.env.io.observations)
             << ", obs " << c.env.obs_dim() << ") into " << out.string() << ": " << c.iterations << " iterations of "
             << c.trainer.num_envs << " envs x " << c.trainer.ppo.steps_per_env << " steps (" << per_iteration
             << " env steps each), physics " << c.env.physics_hz << " Hz, policy " << c.env.policy_hz << " Hz, "

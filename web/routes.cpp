@@ -96,6 +96,7 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                           {"speed", st.speed},
                           {"real_time_factor", st.real_time_factor},
                           {"state", st.state},
+                          {"policy", ctx.options.policy},
                           {"driver", st.driver},
                           {"seed", st.seed},
                           {"episode", st.episode},

@@ -19,6 +19,8 @@ struct PolicyTick {
   const ImuExtension& imu;
   double dt;             // s, policy period
   double time_in_state;  // s since enter()
+  const Observation& o;  // as the view was built from (a learned policy reads it whole)
+  const Privileged& estimate;  // the driving estimate ô'
 };
 
 class FsmState {

@@ -5,6 +5,7 @@
 
 #include "common/text.h"
 #include "engine/policy/flip.h"
+#include "engine/policy/learned_locomotion.h"
 #include "engine/policy/locomotion.h"
 #include "engine/policy/passive.h"
 #include "engine/policy/recover.h"
@@ -23,12 +24,16 @@ Policy::Policy(const PolicyConfig& config) : config_(config) {
   states_[static_cast<int>(StateId::Passive)] = std::make_unique<Passive>();
   states_[static_cast<int>(StateId::StandUp)] = std::make_unique<StandUp>(config);
   states_[static_cast<int>(StateId::Stand)] = std::make_unique<Stand>(config);
-  states_[static_cast<int>(StateId::Locomotion)] = std::make_unique<Locomotion>(config);
   states_[static_cast<int>(StateId::Recover)] = std::make_unique<Recover>(config.recover);
-  // StateId::Skill: the skill slot, holding whichever skill runs.
-  skills_[0] = std::make_unique<RunningJump>(config, config.jump);
-  if (config.backflip) skills_[1] = std::make_unique<Flip>(config, *config.backflip);
-  if (config.sideflip) skills_[2] = std::make_unique<Flip>(config, *config.sideflip);
+  if (config.learned_walk) {  // a learned walking policy in Locomotion's place: no skills start from it
+    states_[static_cast<int>(StateId::Locomotion)] = std::make_unique<LearnedLocomotion>(config, *config.learned_walk);
+  } else {
+    states_[static_cast<int>(StateId::Locomotion)] = std::make_unique<Locomotion>(config);
+    // StateId::Skill: the skill slot, holding whichever skill runs.
+    skills_[0] = std::make_unique<RunningJump>(config, config.jump);
+    if (config.backflip) skills_[1] = std::make_unique<Flip>(config, *config.backflip);
+    if (config.sideflip) skills_[2] = std::make_unique<Flip>(config, *config.sideflip);
+  }
   reset();
 }
 
@@ -107,7 +112,7 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
     slowing = approach->straight || effective.vx != command.vx;
   }
   pending_time_ = pending_skill_ != Skill::None ? pending_time_ + dt_ : 0;
-  PolicyTick tick{view, effective, imu, dt_, time_in_state_};
+  PolicyTick tick{view, effective, imu, dt_, time_in_state_, o, estimate};
   if (auto next = current_->next(tick)) {
     const bool landed = state() == StateId::Skill && *next == StateId::Locomotion;
     const double heading_change = landed ? active().heading_change() : 0.0;
@@ -140,6 +145,8 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
 }
 
 std::string Policy::request_skill(Skill skill, double height) {
+  if (!skill_available(skill) && config_.learned_walk)
+    return std::string("skill '") + skill_name(skill) + "' is not available: the learned walking policy has no skills";
   if (!skill_available(skill)) {
     const char* name = skill == Skill::Backflip ? "backflip" : skill == Skill::Sideflip ? "sideflip" : "none";
     return std::string("skill '") + name + "' is not available: this policy has no configs/skills/" + name + ".json";
@@ -157,6 +164,7 @@ std::string Policy::request_skill(Skill skill, double height) {
 
 double Policy::commanded_yaw_rate() const {
   if (state() != StateId::Locomotion) return 0;
+  if (config_.learned_walk) return static_cast<const LearnedLocomotion&>(*current_).command().yaw_rate;
   return static_cast<const Locomotion&>(*current_).smoothed_command().yaw_rate;
 }
 

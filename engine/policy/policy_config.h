@@ -2,6 +2,7 @@
 // The policy's parameters (configs/policy/*.json): frozen after tuning, the same for every estimator.
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <optional>
 
 #include "engine/policy/command.h"
@@ -44,6 +45,8 @@ struct StandConfig {
   double reset_hold_time = 0.1;       // ...with ĥ < h_walk, held this long, starts the reset policy
 };
 
+struct LearnedWalk;
+
 struct PolicyConfig {
   LocomotionConfig locomotion;
   StandConfig stand;
@@ -54,6 +57,9 @@ struct PolicyConfig {
   std::array<double, 3> stand_pose{0, 0.8, -1.5};
   double mass = 8.52;                 // kg, the nominal robot
   double torque_limit = 12.0;
+  // A learned walking policy (learned_walk.h) runs Locomotion in place of the model-based trot;
+  // null: the model-based controller. With it no skill is available.
+  std::shared_ptr<const LearnedWalk> learned_walk;
 };
 
 LocomotionConfig load_locomotion_config(const std::filesystem::path& file);

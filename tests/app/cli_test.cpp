@@ -260,5 +260,44 @@ TEST(CliInputs, TrainPolicyRefusesBadFlagsConfigsAndFolders) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "a"));
 }
 
+// --policy (serve, eval, record): unknown names, missing and broken files and suites without a
+// learned policy are refused before anything runs; a policy file a run wrote drives eval.
+TEST(CliInputs, ThePolicyFlagRefusesWhatItCannotLoadAndRunsALearnedPolicy) {
+  test::TempDir dir;
+  const std::string junk = (dir.path / "junk.safetensors").string();
+  std::ofstream(junk) << "junk";
+  const std::vector<std::string> loco = {"--suite", "locomotion", "--trials", "1", "--quiet"};
+  auto with = [](std::vector<std::string> argv, const std::vector<std::string>& more) {
+    argv.insert(argv.end(), more.begin(), more.end());
+    return argv;
+  };
+  EXPECT_TRUE(contains(answer_of("eval", with(loco, {"--policy", "rl-run"})), "unknown policy 'rl-run'"));
+  const std::string missing = answer_of("eval", with(loco, {"--policy", "rl-walk-nosuch"}));
+  EXPECT_TRUE(contains(missing, "policy-rl-walk-nosuch.safetensors")) << missing;
+  const std::string broken = answer_of("eval", with(loco, {"--policy", junk}));
+  EXPECT_TRUE(contains(broken, "junk.safetensors")) << broken;
+  EXPECT_TRUE(contains(answer_of("eval", {"--suite", "skills", "--policy", junk}), "--policy has no effect"));
+  EXPECT_TRUE(contains(answer_of("serve", {"--policy", "rl-run"}), "unknown policy 'rl-run'"));
+  EXPECT_TRUE(contains(answer_of("serve", {"--policy", junk}), "junk.safetensors"));
+  const std::string rec =
+      answer_of("record", {"--scenario", "walk", "--out", (dir.path / "v.mp4").string(), "--policy", junk});
+  EXPECT_TRUE(contains(rec, "junk.safetensors")) << rec;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "v.mp4"));
+
+  // A policy a (tiny) PPO run wrote: eval drives the walk scenario with it; the jump scenario's
+  // requests are refused up front (the learned policy has no skills).
+  const std::string run = (dir.path / "run").string();
+  ASSERT_EQ(answer_of("train", {"--policy", "rl-walk", "--out", run, "--iterations", "1", "--threads", "1", "--quiet"}),
+            "ok");
+  const std::string policy = run + "/policy.safetensors";
+  EXPECT_EQ(answer_of("eval",
+                      {"--scenario", "walk", "--estimators", "truth", "--trials", "1", "--quiet", "--policy", policy}),
+            "ok");
+  const std::string jump = answer_of(
+      "eval", {"--scenario", "jump", "--estimators", "truth", "--trials", "1", "--quiet", "--policy", policy});
+  EXPECT_TRUE(contains(jump, "jump")) << jump;
+  EXPECT_NE(jump, "ok");
+}
+
 }  // namespace
 }  // namespace set::cli

@@ -29,7 +29,7 @@ const EngineConfig& engine() {
 
 WalkEnvConfig config_with(WalkObservations set) {
   WalkEnvConfig c = default_walk_env_config();
-  c.observations = set;
+  c.io.observations = set;
   return c;
 }
 
@@ -63,7 +63,7 @@ TEST(WalkEnv, ObservationLayoutAndSizesPerSet) {
   EXPECT_EQ(config_with(WalkObservations::Blind).obs_dim(), 47 + 12);
   EXPECT_EQ(config_with(WalkObservations::Implicit).obs_dim(), 20 * 47 + 12);
   WalkEnvConfig no_action = config_with(WalkObservations::GroundTrue);
-  no_action.last_action = false;
+  no_action.io.last_action = false;
   EXPECT_EQ(no_action.obs_dim(), 51);
 
   WalkEnvConfig c = config_with(WalkObservations::GroundTrue);
@@ -88,7 +88,7 @@ TEST(WalkEnv, ObservationLayoutAndSizesPerSet) {
   a[3] = 100.f;  // clamped to action_clip
   env.step(a, obs);
   EXPECT_FLOAT_EQ(obs[51 + 0], 0.5f);
-  EXPECT_FLOAT_EQ(obs[51 + 3], static_cast<float>(c.action_clip));
+  EXPECT_FLOAT_EQ(obs[51 + 3], static_cast<float>(c.io.action_clip));
 
   WalkEnv implicit(engine(), config_with(WalkObservations::Implicit));
   std::vector<float> io(implicit.obs_dim());
@@ -127,7 +127,7 @@ TEST(WalkEnv, TrackingRewardIsOneAtPerfectTrackingAndTermsAreNamedInTheConfig) {
 
   // Every term has a scale in the shipped config, and an unknown one is refused.
   const RlWalkConfig shipped = read_rl_walk_config(project_root() / "configs/training/rl_walk.json");
-  EXPECT_EQ(shipped.env.observations, WalkObservations::GroundTrue);
+  EXPECT_EQ(shipped.env.io.observations, WalkObservations::GroundTrue);
   EXPECT_EQ(shipped.env.reward_scales.size(), walk_reward_names().size());
   nlohmann::json j = shipped.to_json();
   EXPECT_EQ(parse_rl_walk_config(j, "x").to_json(), j) << "to_json and parse agree";
@@ -165,8 +165,8 @@ TEST(WalkEnv, StandingStillWithZeroActionIsRewardedAndLimpLegsFall) {
   EXPECT_GT(env.sim().truth().h, 0.15);
 
   // No stiffness, no damping: the trunk sinks to the ground and the episode ends.
-  c.kp = {0, 0, 0};
-  c.kd = {0, 0, 0};
+  c.io.kp = {0, 0, 0};
+  c.io.kd = {0, 0, 0};
   WalkEnv limp(engine(), c);
   limp.reset(5, obs);
   bool done = false;
@@ -360,9 +360,9 @@ TEST(WalkTrainRun, RefusesAFolderThatHoldsARunAMissingCheckpointAndAForeignOne) 
   o.config.trainer.ppo.loss.clip = 0.3;  // another run's config
   EXPECT_NE(refusal(o).find("cannot resume"), std::string::npos) << refusal(o);
   o.config.trainer.ppo.loss.clip = 0.2;
-  o.config.env.action_scale = 0.5;
+  o.config.env.io.action_scale = 0.5;
   EXPECT_NE(refusal(o).find("another env config"), std::string::npos) << refusal(o);
-  o.config.env.action_scale = 0.25;
+  o.config.env.io.action_scale = 0.25;
   std::ofstream(o.out / "checkpoint.safetensors") << "not a checkpoint";
   EXPECT_NE(refusal(o).find("cannot resume"), std::string::npos) << refusal(o);
 

@@ -42,10 +42,12 @@ JointTargets run_for(Recover& recover, const RobotView& view, double& time, doub
                      std::optional<Recover::Phase> until = std::nullopt) {
   Command command;
   ImuExtension imu;
+  Observation o;  // Recover reads the view only
+  Privileged estimate;
   JointTargets targets;
   for (double end = time + seconds; time < end; time += 0.002) {
     if (until && recover.phase() == *until) break;
-    PolicyTick tick{view, command, imu, 0.002, time};
+    PolicyTick tick{view, command, imu, 0.002, time, o, estimate};
     targets = recover.run(tick);
   }
   return targets;

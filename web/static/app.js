@@ -406,7 +406,7 @@ function applyState(s) {
     document.body.dataset.frames = inspector.frames;
   }
   $('status').textContent =
-    `t ${s.time.toFixed(2)} s │ ${s.state}${s.paused ? ' (paused)' : ''} │ driver ${s.driver}` +
+    `t ${s.time.toFixed(2)} s │ ${s.state}${s.paused ? ' (paused)' : ''} │ ${s.policy === 'model' ? '' : `policy ${s.policy} │ `}driver ${s.driver}` +
     (s.estimator_faults && s.estimator_faults.length ? ` │ failed: ${s.estimator_faults.join(', ')}` : '') + ` │ RTF ${s.real_time_factor.toFixed(2)} × ${s.speed}` +
     ` │ video ${v.fps != null ? v.fps.toFixed(0) : '–'} fps, frame age ${v.frame_age_ms != null ? v.frame_age_ms.toFixed(0) : '–'} ms` +
     ` │ estimator latency ${lat} │ reset triggers ${s.reset_triggers}${last && last.reset ? ' (now!)' : ''} │ seed ${s.seed}` +

@@ -45,6 +45,7 @@ void write_scenario_part(const fs::path& out, const ScenarioRunSpec& spec, const
                              {"scenario", scenario},
                              {"scenario_hash", fnv1a_hex(fnv1a(text.data(), text.size()))},
                              {"task", spec.task},
+                             {"policy", spec.policy_name},
                              {"seed", spec.seed},
                              {"trials", spec.trials},
                              {"estimators", spec.estimators},

@@ -22,6 +22,7 @@ namespace set {
 struct ScenarioRunSpec {
   EngineConfig engine;  // noise and randomization as the run should have them
   PolicyConfig policy;
+  std::string policy_name = "model";    // what drives: the model-based FSM or a learned policy's name
   std::string task;                     // names the run: walk, jump, backflip, sideflip, reset, ...
   std::string condition = "nominal";    // or "stress" (stronger noise and randomization)
   nlohmann::json scenario;              // the template

@@ -18,27 +18,11 @@ double square(double x) { return x * x; }
 
 }  // namespace
 
-std::string walk_observations_name(WalkObservations set) {
-  switch (set) {
-    case WalkObservations::GroundTrue: return "ground_true";
-    case WalkObservations::Blind: return "blind";
-    case WalkObservations::Implicit: return "implicit";
-  }
-  return "?";
-}
-
 const std::vector<std::string>& walk_reward_names() {
   static const std::vector<std::string> names = {
       "tracking_lin_vel", "tracking_ang_vel", "lin_vel_z",   "ang_vel_xy", "orientation", "base_height",
       "torques",          "dof_acc",          "action_rate", "feet_air_time", "collision", "termination"};
   return names;
-}
-
-int WalkEnvConfig::obs_dim() const {
-  int dim = kObsDim;
-  if (observations == WalkObservations::GroundTrue) dim += kPrivDim;
-  if (observations == WalkObservations::Implicit) dim = history * kObsDim;
-  return dim + (last_action ? kNumJoints : 0);
 }
 
 int WalkEnvConfig::episode_steps() const { return static_cast<int>(std::lround(episode_seconds * policy_hz)); }
@@ -53,38 +37,33 @@ double WalkEnvConfig::scale(const std::string& reward) const {
 nlohmann::json WalkEnvConfig::to_json() const {
   nlohmann::json scales = nlohmann::json::object();
   for (size_t i = 0; i < walk_reward_names().size(); ++i) scales[walk_reward_names()[i]] = reward_scales.at(i);
-  return {{"observations", walk_observations_name(observations)},
-          {"history", history},
-          {"last_action", last_action},
-          {"physics_hz", physics_hz},
-          {"policy_hz", policy_hz},
-          {"episode_seconds", episode_seconds},
-          {"sensor_noise", sensor_noise},
-          {"randomization", randomization},
-          {"action_scale", action_scale},
-          {"action_clip", action_clip},
-          {"kp", kp},
-          {"kd", kd},
-          {"commands",
-           {{"vx", vx},
-            {"vy", vy},
-            {"yaw_rate", yaw_rate},
-            {"resample_seconds", resample_seconds},
-            {"zero_probability", zero_probability},
-            {"curriculum", curriculum},
-            {"curriculum_start", curriculum_start},
-            {"curriculum_step", curriculum_step},
-            {"curriculum_threshold", curriculum_threshold}}},
-          {"termination",
-           {{"max_tilt_degrees", max_tilt_degrees},
-            {"min_height", min_height},
-            {"trunk_contact", terminate_on_trunk_contact}}},
-          {"rewards",
-           {{"scales", scales},
-            {"tracking_sigma", tracking_sigma},
-            {"base_height_target", base_height_target},
-            {"feet_air_time_target", feet_air_time_target},
-            {"only_positive_rewards", only_positive_rewards}}}};
+  nlohmann::json j = {{"physics_hz", physics_hz},
+                      {"policy_hz", policy_hz},
+                      {"episode_seconds", episode_seconds},
+                      {"sensor_noise", sensor_noise},
+                      {"randomization", randomization},
+                      {"commands",
+                       {{"vx", vx},
+                        {"vy", vy},
+                        {"yaw_rate", yaw_rate},
+                        {"resample_seconds", resample_seconds},
+                        {"zero_probability", zero_probability},
+                        {"curriculum", curriculum},
+                        {"curriculum_start", curriculum_start},
+                        {"curriculum_step", curriculum_step},
+                        {"curriculum_threshold", curriculum_threshold}}},
+                      {"termination",
+                       {{"max_tilt_degrees", max_tilt_degrees},
+                        {"min_height", min_height},
+                        {"trunk_contact", terminate_on_trunk_contact}}},
+                      {"rewards",
+                       {{"scales", scales},
+                        {"tracking_sigma", tracking_sigma},
+                        {"base_height_target", base_height_target},
+                        {"feet_air_time_target", feet_air_time_target},
+                        {"only_positive_rewards", only_positive_rewards}}}};
+  write_walk_policy_io(io, j);
+  return j;
 }
 
 WalkEnvConfig default_walk_env_config() {
@@ -96,22 +75,13 @@ WalkEnvConfig default_walk_env_config() {
 
 WalkEnvConfig read_walk_env_config(ConfigReader& r) {
   WalkEnvConfig c = default_walk_env_config();
-  const std::string set = r.string("observations", {"ground_true", "blind", "implicit"});
-  c.observations = set == "ground_true" ? WalkObservations::GroundTrue
-                   : set == "blind"     ? WalkObservations::Blind
-                                        : WalkObservations::Implicit;
-  r.read("history", c.history, 1, 200);
-  r.read("last_action", c.last_action);
+  c.io = read_walk_policy_io(r);
   r.read("physics_hz", c.physics_hz, 100, 10000);
   r.read("policy_hz", c.policy_hz, 1, 1000);
   if (c.physics_hz % c.policy_hz != 0) r.fail("policy_hz", "must divide physics_hz");
   r.read("episode_seconds", c.episode_seconds, 0.01, 3600.0);
   r.read("sensor_noise", c.sensor_noise);
   r.read("randomization", c.randomization);
-  r.read("action_scale", c.action_scale, 1e-4, 10.0);
-  r.read("action_clip", c.action_clip, 1e-3, 1e3);
-  r.read("kp", c.kp, 0.0, 1000.0);
-  r.read("kd", c.kd, 0.0, 100.0);
   r.read_section("commands", c, [](ConfigReader& s, WalkEnvConfig& c) {
     c.vx = s.interval("vx", -10, 10);
     c.vy = s.interval("vy", -10, 10);
@@ -193,6 +163,7 @@ WalkEnv::WalkEnv(const EngineConfig& engine, const WalkEnvConfig& config)
       sim_(env_engine(engine, config)),
       episode_steps_(config.episode_steps()),
       stand_(stand_joint_pose(engine.robot)),
+      input_(config.io),
       level_(config.curriculum ? config.curriculum_start : 1.0) {
   if (config_.reward_scales.size() != walk_reward_names().size())
     throw std::invalid_argument("WalkEnv: expected " + std::to_string(walk_reward_names().size()) + " reward scales");
@@ -222,58 +193,26 @@ void WalkEnv::reset(uint64_t seed, std::span<float> obs) {
   rng_ = Rng(derive_seed("walk-env", seed, 0));
   steps_ = 0;
   draw_command();
-  last_action_.fill(0);
+  input_.reset();
   last_qd_.fill(0);
   air_time_.fill(0);
   last_contact_.fill(false);
-  history_.clear();
   info_ = WalkStepInfo{};
   write_obs(obs);
 }
 
 void WalkEnv::write_obs(std::span<float> obs) {
-  Observation o = sim_.observe();
+  const Observation o = sim_.observe();
   sim_.clear_imu();  // nobody reads the IMU extension here; clearing keeps its noise stream running
-  o.values[Observation::kCmd + 0] = command_[0];
-  o.values[Observation::kCmd + 1] = command_[1];
-  o.values[Observation::kCmd + 2] = command_[2];
-  o.values[Observation::kCmd + 3] = 0;  // target jump height
-  o.values[Observation::kCmd + 4] = 0;  // jump signal
-  size_t at = 0;
-  if (config_.observations == WalkObservations::Implicit) {
-    std::array<float, kObsDim> row;
-    for (int i = 0; i < kObsDim; ++i) row[i] = static_cast<float>(o.values[i]);
-    if (history_.empty())
-      history_.assign(config_.history, row);  // the first o stands in for the ticks before the episode
-    else
-      history_.push_back(row);
-    while (static_cast<int>(history_.size()) > config_.history) history_.pop_front();
-    for (const auto& r : history_)
-      for (float v : r) obs[at++] = v;
-  } else {
-    for (int i = 0; i < kObsDim; ++i) obs[at++] = static_cast<float>(o.values[i]);
-    if (config_.observations == WalkObservations::GroundTrue) {
-      const Privileged p = sim_.truth();
-      for (double v : p.as_array()) obs[at++] = static_cast<float>(v);
-    }
-  }
-  if (config_.last_action)
-    for (double a : last_action_) obs[at++] = static_cast<float>(a);
+  input_.write(o, command_, sim_.truth(), obs);
 }
 
 StepOutcome WalkEnv::step(std::span<const float> action, std::span<float> obs) {
   WalkStepInfo s;
   s.command = command_;
-  JointTargets targets;
-  for (int k = 0; k < kNumJoints; ++k) {
-    double a = static_cast<double>(action[k]);
-    if (!std::isfinite(a)) a = 0;
-    s.action[k] = std::clamp(a, -config_.action_clip, config_.action_clip);
-    s.last_action[k] = last_action_[k];
-    targets.q[k] = stand_[k] + config_.action_scale * s.action[k];
-    targets.kp[k] = config_.kp[k % 3];
-    targets.kd[k] = config_.kd[k % 3];
-  }
+  s.last_action = input_.last_action();
+  const JointTargets targets = input_.targets(action, stand_);
+  s.action = input_.last_action();
   const StepStatus status = sim_.step(targets);
   ++steps_;
 
@@ -344,7 +283,6 @@ StepOutcome WalkEnv::step(std::span<const float> action, std::span<float> obs) {
   tally_.vy_sq += square(s.command[1] - s.lin_vel[1]);
   tally_.yaw_sq += square(s.command[2] - s.ang_vel[2]);
 
-  last_action_ = s.action;
   info_ = s;
   const bool truncated = steps_ >= episode_steps_;
   if (!s.terminated && !truncated && steps_ >= next_resample_) draw_command();
@@ -362,7 +300,7 @@ WalkEnv::Tally WalkEnv::take_tally() {
 nlohmann::json WalkEnv::save_state() const {
   const SimState s = sim_.save_state();
   nlohmann::json history = nlohmann::json::array();
-  for (const auto& row : history_) history.push_back(row);
+  for (const auto& row : input_.history()) history.push_back(row);
   return {{"sim",
            {{"seed", s.seed},
             {"time", s.time},
@@ -383,7 +321,7 @@ nlohmann::json WalkEnv::save_state() const {
           {"command", command_},
           {"steps", steps_},
           {"next_resample", next_resample_},
-          {"last_action", last_action_},
+          {"last_action", input_.last_action()},
           {"last_qd", last_qd_},
           {"air_time", air_time_},
           {"last_contact", last_contact_},
@@ -411,9 +349,9 @@ void WalkEnv::load_state(const nlohmann::json& j) {
     s.torques = js.at("torques").get<std::array<double, kNumJoints>>();
     s.divergences = js.at("divergences").get<int>();
     const auto history = j.at("history").get<std::vector<std::array<float, kObsDim>>>();
-    if (config_.observations == WalkObservations::Implicit && static_cast<int>(history.size()) != config_.history)
+    if (config_.io.observations == WalkObservations::Implicit && static_cast<int>(history.size()) != config_.io.history)
       throw std::invalid_argument("history has " + std::to_string(history.size()) + " rows, the config " +
-                                  std::to_string(config_.history));
+                                  std::to_string(config_.io.history));
     const int steps = j.at("steps").get<int>(), next_resample = j.at("next_resample").get<int>();
     if (steps < 0 || steps > episode_steps_) throw std::invalid_argument("steps out of range");
     const auto seed = j.at("seed").get<uint64_t>();
@@ -430,14 +368,13 @@ void WalkEnv::load_state(const nlohmann::json& j) {
     command_ = command;
     steps_ = steps;
     next_resample_ = next_resample;
-    last_action_ = last_action;
     last_qd_ = last_qd;
     air_time_ = air_time;
     last_contact_ = last_contact;
     level_ = level;
     episode_tracking_ = episode_tracking;
     info_.terminated = false;  // a saved env is mid-episode (the trainer resets it after an end)
-    history_.assign(history.begin(), history.end());
+    input_.restore(last_action, {history.begin(), history.end()});
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(std::string("walk env state: ") + e.what());
   } catch (const std::invalid_argument& e) {

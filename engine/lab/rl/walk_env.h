@@ -3,16 +3,8 @@
 // stepped at the env's own rates (default physics 200 Hz, policy 50 Hz, legged_gym's dt 0.005 and
 // decimation 4), its actuator model, sensor noise and domain randomization as configured.
 //
-//   action   12 raw values a; q* = stand pose + action_scale * clamp(a, +-action_clip), held with
-//            fixed PD gains (kp, kd per joint kind); the Sim's actuator model applies the
-//            randomized gains, the torque clamp and the torque-speed curve. Nothing else moves it.
-//   obs      by the observation set (WalkObservations), each followed by the last clamped action
-//            when last_action is on:
-//              ground_true  o (47) + true o' (4: h, vx, vy, vz)          63 with the last action
-//              blind        o (47)                                       59
-//              implicit     the last `history` o, oldest first (20 x 47)  952
-//            o's cmd entries hold the commanded vx, vy, yaw rate, jump height 0 and jump signal 0.
-//            Truth enters the observation only through ground_true's o' slot.
+//   action   and observations: the policy's interface, engine/policy/walk_policy_io.h (the same
+//            rule the deployed policy follows); in training o' is the simulator's truth.
 //   commands drawn uniformly from the command box at reset and every resample_seconds (a draw
 //            from the interval), zero with probability zero_probability (standing still). With the
 //            curriculum on, each env draws from the box scaled by its own level (about 0): it starts
@@ -39,6 +31,7 @@
 #include <vector>
 
 #include "common/random.h"
+#include "engine/policy/walk_policy_io.h"
 #include "engine/robot/sim.h"
 #include "estimator/rl/vec_env.h"
 
@@ -46,26 +39,16 @@ namespace set {
 
 class ConfigReader;
 
-enum class WalkObservations { GroundTrue, Blind, Implicit };
-std::string walk_observations_name(WalkObservations set);
-
 // The reward terms, in the order the config lists them.
 const std::vector<std::string>& walk_reward_names();
 
 struct WalkEnvConfig {
-  WalkObservations observations = WalkObservations::GroundTrue;
-  int history = 20;  // implicit: o's stacked
-  bool last_action = true;
+  WalkPolicyIo io;  // observations, history, last action, action scale and clip, PD gains
 
   int physics_hz = 200, policy_hz = 50;
   double episode_seconds = 20.0;
   bool sensor_noise = true;     // configs/sensors.json as it is, or off
   bool randomization = true;    // configs/randomization.json as it is, or off
-
-  double action_scale = 0.25;   // rad per unit of action
-  double action_clip = 10.0;    // |a| at most, before scaling
-  std::array<double, 3> kp{40, 40, 40};  // N·m/rad: abad, hip, knee (20 sags 6 cm onto the calves)
-  std::array<double, 3> kd{1, 1, 1};     // N·m·s/rad
 
   // The command box (Policy I, engine/policy/command.h CommandRange): vx in [lo, hi], vy and yaw
   // rate symmetric.
@@ -86,7 +69,7 @@ struct WalkEnvConfig {
   double feet_air_time_target = 0.25;  // s (legged_gym's 0.5 is ANYmal's)
   bool only_positive_rewards = true;
 
-  int obs_dim() const;
+  int obs_dim() const { return io.input_dim(); }
   double policy_dt() const { return 1.0 / policy_hz; }
   int episode_steps() const;
   double scale(const std::string& reward) const;  // throws std::invalid_argument for an unknown name
@@ -157,10 +140,10 @@ class WalkEnv : public Environment {
   Rng rng_;
   std::array<double, 3> command_{};
   int steps_ = 0, next_resample_ = 0;
-  std::array<double, kNumJoints> last_action_{}, last_qd_{};
+  WalkPolicyInput input_;
+  std::array<double, kNumJoints> last_qd_{};
   std::array<double, kNumLegs> air_time_{};
   std::array<bool, kNumLegs> last_contact_{};
-  std::deque<std::array<float, kObsDim>> history_;  // implicit only
   WalkStepInfo info_;
   Tally tally_;
   double level_ = 1;             // carried across episodes (the curriculum)

@@ -72,7 +72,7 @@ void write_walk_policy(const PpoTrainer& trainer, const RlWalkConfig& config, co
   f.metadata["normalized"] = config.trainer.normalize_observations ? "true" : "false";
   f.metadata["obs_dim"] = std::to_string(dim);
   f.metadata["act_dim"] = std::to_string(model.config().act_dim);
-  f.metadata["observations"] = walk_observations_name(config.env.observations);
+  f.metadata["observations"] = walk_observations_name(config.env.io.observations);
   f.metadata["iteration"] = std::to_string(trainer.iteration());
   write_safetensors(file, f);
 }

@@ -128,7 +128,8 @@ RecordResult record_scenario(const RecordOptions& options) {
   const auto wall_start = Clock::now();
   check_record_options(options);
   EngineConfig engine = load_engine_config(options.root);
-  const PolicyConfig policy = policy_config_for(engine);  // the randomization switch below does not change it
+  PolicyConfig policy = policy_config_for(engine);  // the randomization switch below does not change it
+  policy.learned_walk = options.learned_walk;
   Scenario script;
   try {
     script = read_scenario(resolve_scenario(options.scenario, options.root), policy.command_range);

@@ -14,10 +14,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "engine/policy/policy_config.h"
 
 namespace set::video {
 
@@ -31,6 +34,7 @@ struct RecordOptions {
   std::filesystem::path scenario;  // scenario file
   std::filesystem::path out;       // the MP4 to write
   std::vector<std::string> estimators;  // 1 or 2 drivers; empty: the scenario's "estimator", else truth
+  std::shared_ptr<const LearnedWalk> learned_walk;  // the policy: a learned walking one, or null for the model's
   std::optional<uint64_t> seed;         // overrides the scenario's seed
   int fps = 30;
   int width = 1280, height = 720;  // even

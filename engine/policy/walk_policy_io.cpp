@@ -1,0 +1,106 @@
+#include "engine/policy/walk_policy_io.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/config_reader.h"
+
+namespace set {
+
+std::string walk_observations_name(WalkObservations set) {
+  switch (set) {
+    case WalkObservations::GroundTrue:
+      return "ground_true";
+    case WalkObservations::Blind:
+      return "blind";
+    case WalkObservations::Implicit:
+      return "implicit";
+  }
+  return "?";
+}
+
+int WalkPolicyIo::input_dim() const {
+  int dim = kObsDim;
+  if (observations == WalkObservations::GroundTrue) dim += kPrivDim;
+  if (observations == WalkObservations::Implicit) dim = history * kObsDim;
+  return dim + (last_action ? kNumJoints : 0);
+}
+
+WalkPolicyIo read_walk_policy_io(ConfigReader& r) {
+  WalkPolicyIo io;
+  const std::string set = r.string("observations", {"ground_true", "blind", "implicit"});
+  io.observations = set == "ground_true" ? WalkObservations::GroundTrue
+                    : set == "blind"     ? WalkObservations::Blind
+                                         : WalkObservations::Implicit;
+  r.read("history", io.history, 1, 200);
+  r.read("last_action", io.last_action);
+  r.read("action_scale", io.action_scale, 1e-4, 10.0);
+  r.read("action_clip", io.action_clip, 1e-3, 1e3);
+  r.read("kp", io.kp, 0.0, 1000.0);
+  r.read("kd", io.kd, 0.0, 100.0);
+  return io;
+}
+
+void write_walk_policy_io(const WalkPolicyIo& io, nlohmann::json& out) {
+  out["observations"] = walk_observations_name(io.observations);
+  out["history"] = io.history;
+  out["last_action"] = io.last_action;
+  out["action_scale"] = io.action_scale;
+  out["action_clip"] = io.action_clip;
+  out["kp"] = io.kp;
+  out["kd"] = io.kd;
+}
+
+void WalkPolicyInput::reset() {
+  last_action_.fill(0);
+  history_.clear();
+}
+
+void WalkPolicyInput::write(const Observation& observation, const std::array<double, 3>& command,
+                            const Privileged& privileged, std::span<float> out) {
+  Observation o = observation;
+  o.values[Observation::kCmd + 0] = command[0];
+  o.values[Observation::kCmd + 1] = command[1];
+  o.values[Observation::kCmd + 2] = command[2];
+  o.values[Observation::kCmd + 3] = 0;  // target jump height
+  o.values[Observation::kCmd + 4] = 0;  // jump signal
+  size_t at = 0;
+  if (io_.observations == WalkObservations::Implicit) {
+    std::array<float, kObsDim> row;
+    for (int i = 0; i < kObsDim; ++i) row[i] = static_cast<float>(o.values[i]);
+    if (history_.empty())
+      history_.assign(io_.history, row);
+    else
+      history_.push_back(row);
+    while (static_cast<int>(history_.size()) > io_.history) history_.pop_front();
+    for (const auto& r : history_)
+      for (float v : r) out[at++] = v;
+  } else {
+    for (int i = 0; i < kObsDim; ++i) out[at++] = static_cast<float>(o.values[i]);
+    if (io_.observations == WalkObservations::GroundTrue)
+      for (double v : privileged.as_array()) out[at++] = static_cast<float>(v);
+  }
+  if (io_.last_action)
+    for (double a : last_action_) out[at++] = static_cast<float>(a);
+}
+
+JointTargets WalkPolicyInput::targets(std::span<const float> action, const std::array<double, kNumJoints>& stand) {
+  JointTargets t;
+  for (int k = 0; k < kNumJoints; ++k) {
+    double a = static_cast<double>(action[k]);
+    if (!std::isfinite(a)) a = 0;
+    last_action_[k] = std::clamp(a, -io_.action_clip, io_.action_clip);
+    t.q[k] = stand[k] + io_.action_scale * last_action_[k];
+    t.kp[k] = io_.kp[k % 3];
+    t.kd[k] = io_.kd[k % 3];
+  }
+  return t;
+}
+
+void WalkPolicyInput::restore(const std::array<double, kNumJoints>& last_action,
+                              std::deque<std::array<float, kObsDim>> history) {
+  last_action_ = last_action;
+  history_ = std::move(history);
+}
+
+}  // namespace set
