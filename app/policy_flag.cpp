@@ -1,5 +1,7 @@
 #include "app/policy_flag.h"
 
+#include <algorithm>
+
 #include "engine/policy/learned_walk.h"
 #include "estimator/io/format_error.h"
 
@@ -19,6 +21,30 @@ bool names_a_file(const std::string& name) { return std::filesystem::path(name).
 std::filesystem::path policy_file(const std::string& name, const std::filesystem::path& root) {
   if (names_a_file(name)) return name;
   return root / "assets" / "weights" / ("policy-" + name + ".safetensors");
+}
+
+std::vector<std::pair<std::string, PolicyConfig>> shipped_policies(const std::filesystem::path& root,
+                                                                   const PolicyConfig& model,
+                                                                   std::vector<std::string>& notes) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(root / "assets" / "weights", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("policy-", 0) == 0 && entry.path().extension() == ".safetensors") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::string, PolicyConfig>> out;
+  for (const auto& file : files) {
+    PolicyConfig p = model;
+    try {
+      p.learned_walk = load_learned_walk(file);
+    } catch (const FormatError& e) {
+      notes.push_back(std::string("policy not loaded: ") + e.what());
+      continue;
+    }
+    out.emplace_back(file.stem().string().substr(7), p);
+  }
+  return out;
 }
 
 std::string apply_policy_flag(const cli::Args& args, const std::filesystem::path& root, PolicyConfig& policy) {

@@ -90,8 +90,9 @@ int run_serve(const cli::Args& args) {
   }
 
   EngineConfig engine = load_engine_config(default_root());
-  PolicyConfig policy = policy_config_for(engine);
-  server_options.policy = apply_policy_flag(args, default_root(), policy);
+  const PolicyConfig model = policy_config_for(engine);
+  PolicyConfig policy = model;
+  session_options.policy = apply_policy_flag(args, default_root(), policy);
 
   // Refuse early, before the sim starts, if another server answers on the port.
   if (web::port_answers(server_options.host, server_options.port))
@@ -109,6 +110,12 @@ int run_serve(const cli::Args& args) {
   session::Session live(engine, policy,
                         wanted_estimators(default_root(), args.str("estimators"), session_options.driver),
                         session_options, learned_estimators(default_root(), estimator_notes));
+  // The dashboard's policy menu: the model-based controller and every shipped learned policy.
+  std::vector<std::string> policy_notes;
+  std::vector<std::pair<std::string, PolicyConfig>> menu = {{"model", model}};
+  for (auto& p : shipped_policies(default_root(), model, policy_notes)) menu.push_back(std::move(p));
+  for (const auto& [name, config] : menu)
+    if (name != session_options.policy) live.add_policy(name, config);
   if (!scenario.is_null()) live.load_scenario(scenario);  // throws with the key at fault
   render::RenderLoop video(live, render_options, fps);
   web::Server server(live, &video, server_options);
@@ -118,10 +125,12 @@ int run_serve(const cli::Args& args) {
   server.start();
 
   std::printf("serve: http://%s:%d/  (policy %s, driver %s, estimators %s)\n", server_options.host.c_str(), port,
-              server_options.policy.c_str(), live.status().driver.c_str(), join(live.estimator_names()).c_str());
+              session_options.policy.c_str(), live.status().driver.c_str(), join(live.estimator_names()).c_str());
   if (!live.missing_estimators().empty())
     std::printf("serve: not loaded (no weights or not built yet): %s\n", join(live.missing_estimators()).c_str());
   for (const auto& n : estimator_notes) std::printf("serve: note: %s\n", n.c_str());
+  for (const auto& n : policy_notes) std::printf("serve: note: %s\n", n.c_str());
+  std::printf("serve: policies: %s\n", join(live.policy_names()).c_str());
   std::vector<std::string> have, lack;
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
     (live.skill_available(s) ? have : lack).push_back(skill_name(s));

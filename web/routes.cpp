@@ -96,7 +96,8 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                           {"speed", st.speed},
                           {"real_time_factor", st.real_time_factor},
                           {"state", st.state},
-                          {"policy", ctx.options.policy},
+                          {"policy", st.policy},
+                          {"policies", ctx.session.policy_names()},
                           {"driver", st.driver},
                           {"seed", st.seed},
                           {"episode", st.episode},
@@ -205,6 +206,12 @@ void post_estimator(ServerContext& ctx, const httplib::Request& req, httplib::Re
   accepted(ctx, res, id, {{"driver", loaded[index_of_estimator(loaded, name)]}});
 }
 
+void post_policy(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  JsonBody body(req.body, {"name"});
+  const std::string name = body.string("name");
+  accepted(ctx, res, ctx.session.set_policy(name), {{"policy", name}});
+}
+
 void post_sim(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   JsonBody body(req.body, {"action", "value"});
   std::string action = body.string("action", {"pause", "resume", "step", "speed"});
@@ -290,6 +297,8 @@ const std::vector<Route>& routes() {
       {"POST", "/api/push", post_push,
        "{dv (m/s) | force (N), direction: [x,y,z] | front|back|left|right|up, duration, frame: heading|world}"},
       {"POST", "/api/estimator", post_estimator, "{name}: the estimator that drives the policy"},
+      {"POST", "/api/policy", post_policy,
+       "{name}: the policy that drives (a new episode), one of /api/state policies"},
       {"POST", "/api/sim", post_sim, "{action: pause|resume|step|speed, value?}"},
       {"POST", "/api/reset", post_reset, "{seed?}: new episode"},
       {"POST", "/api/camera", post_camera, "{name: track|side|front|top|fixed}"},

@@ -30,9 +30,6 @@ struct ServerOptions {
   // GET /api/report: the folder `eval --suite paper --out DIR` wrote (or a folder of such folders:
   // the newest report.md is served); empty: the route answers 503 saying how to give one.
   std::filesystem::path reports_dir;
-  // What drives the robot, as GET /api/state names it: "model" (the model-based FSM) or a learned
-  // policy's name (serve --policy).
-  std::string policy = "model";
 };
 
 struct ServerContext;

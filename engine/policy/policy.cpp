@@ -38,6 +38,8 @@ Policy::Policy(const PolicyConfig& config) : config_(config) {
 }
 
 Policy::~Policy() = default;
+Policy::Policy(Policy&&) noexcept = default;
+Policy& Policy::operator=(Policy&&) noexcept = default;
 
 FsmState& Policy::state_for(StateId id) {
   if (id == StateId::Skill) return active();

@@ -14,6 +14,9 @@ class Policy {
  public:
   explicit Policy(const PolicyConfig& config);
   ~Policy();
+  // Moving keeps the states (owned through pointers) where they are: current_ stays valid.
+  Policy(Policy&&) noexcept;
+  Policy& operator=(Policy&&) noexcept;
 
   void reset(StateId start = StateId::Locomotion);
   // One control tick (policy rate).

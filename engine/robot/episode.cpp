@@ -41,6 +41,13 @@ void Episode::set_driver(int index) {
   policy_.set_height_available(estimators_[index]->name() != "none");
 }
 
+void Episode::set_policy(const PolicyConfig& config) {
+  const double dt = policy_.dt();
+  policy_ = Policy(config);
+  policy_.set_dt(dt);
+  if (!estimators_.empty()) set_driver(driver_);  // the height availability of the driving estimator
+}
+
 void Episode::reset(uint64_t seed, InitialPose pose, StateId start) {
   if (estimators_.empty()) throw std::logic_error("an episode needs at least one estimator");
   sim_.reset(seed, pose);

@@ -48,6 +48,8 @@ class Episode {
   const std::vector<std::unique_ptr<Estimator>>& estimators() const { return estimators_; }
 
   void reset(uint64_t seed, InitialPose pose = InitialPose::Stand, StateId start = StateId::Locomotion);
+  // Another policy from the next reset() on (call reset() before the next tick()).
+  void set_policy(const PolicyConfig& config);
   // Applies at the next tick boundary; returns what was clamped ("" if nothing).
   std::string set_command(const Command& command);
   // Asks the policy for a skill at the command's jump height; "" if accepted, else why not.

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "common/paths.h"
+#include "engine/policy/learned_walk.h"
 #include "tests/live/manual_clock.h"
 #include "tests/robot/non_finite_estimator.h"
 
@@ -294,6 +295,36 @@ TEST(Session, SkillsFromThePolicyAreExactlyThoseThePolicyHas) {
   auto without_sideflip = make_session({}, {Skill::Sideflip});
   EXPECT_TRUE(without_sideflip->skill_available(Skill::Backflip));
   EXPECT_FALSE(without_sideflip->skill_available(Skill::Sideflip));
+}
+
+TEST(Session, APolicySwitchStartsANewEpisodeWithThatPolicysSkills) {
+  auto s = make_session();
+  const EngineConfig engine = load_engine_config(project_root());
+  PolicyConfig learned = policy_config_for(engine);
+  learned.learned_walk = load_learned_walk(project_root() / "assets/weights/policy-rl-walk.safetensors");
+  s->add_policy("rl-walk", learned);
+  EXPECT_EQ(s->policy_names(), (std::vector<std::string>{"model", "rl-walk"}));
+  EXPECT_THROW(s->add_policy("rl-walk", learned), std::invalid_argument);
+  EXPECT_THROW(s->set_policy("bogus"), std::invalid_argument);
+  s->start();
+  EXPECT_THROW(s->add_policy("late", learned), std::logic_error);
+  wait_sim_time(*s, 0.1);
+  EXPECT_EQ(s->status().policy, "model");
+  const uint64_t episode = s->status().episode;
+  ASSERT_TRUE(s->wait_applied(s->set_policy("rl-walk"), 10s));
+  SessionStatus st = s->status();
+  EXPECT_EQ(st.policy, "rl-walk");
+  EXPECT_EQ(st.episode, episode + 1);
+  EXPECT_NE(st.last_notice.text.find("policy rl-walk drives"), std::string::npos) << st.last_notice.text;
+  for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) {
+    EXPECT_FALSE(s->skill_available(skill)) << skill_name(skill);
+    EXPECT_THROW(s->request_skill(skill, std::nullopt), Unavailable);
+  }
+  wait_sim_time(*s, 2.0);  // stood up by the model's StandUp, then the learned policy walks
+  EXPECT_EQ(s->status().state, "locomotion");
+  ASSERT_TRUE(s->wait_applied(s->set_policy("model"), 10s));
+  EXPECT_EQ(s->status().policy, "model");
+  EXPECT_TRUE(s->skill_available(Skill::Backflip));
 }
 
 TEST(Session, ASkillThePolicyRefusesIsReportedWithItsReason) {

@@ -123,12 +123,12 @@ try {
   await page.waitForFunction(() => window.inspector.last && ['stand', 'locomotion'].includes(window.inspector.last.state), null, timeout);
   const tBefore = await page.evaluate(() => window.inspector.last.t);
   await page.waitForFunction((t) => window.inspector.last.t > t + 0.5, tBefore, timeout);
-  const baseline = await page.evaluate((t) => window.inspector.maxVy(t), tBefore);
+  const baseline = await page.evaluate((t) => Math.max(0, ...window.inspector.truthSince(2, t).map(Math.abs)), tBefore);
   const tPush = await page.evaluate(() => window.inspector.last.t);
   const dv = await page.evaluate(() => Number(document.getElementById('push-dv').value));
   await page.click('button.push[data-dir="left"]');
   await page.waitForFunction((t) => window.inspector.last.t > t + 0.6, tPush, timeout);
-  const spike = await page.evaluate((t) => window.inspector.maxVy(t), tPush);
+  const spike = await page.evaluate((t) => Math.max(0, ...window.inspector.truthSince(2, t).map(Math.abs)), tPush);
   check(spike > Math.max(0.3, baseline + 0.25),
         `push left (Δv ${dv} m/s) shows as a vy spike: max |vy| ${fmt(spike)} m/s after, ${fmt(baseline)} m/s before`);
 
@@ -279,6 +279,8 @@ try {
     window.inspector.samples > n + 10, n1, timeout).then(() => true, () => false);
   check(backToPlots, 'plots tab: the plots show again and samples keep arriving');
 
+  await learnedPolicy();
+
   const posts = await page.evaluate(() => window.inspector.posts);
   const counted = await page.textContent('#status');
   check(posts.applied >= 4 && /requests: \d+ applied/.test(counted), `the status line counts requests (${counted.slice(counted.indexOf('this page'))})`);
@@ -295,6 +297,49 @@ try {
 }
 console.log(failed ? `${failed} check(s) failed` : 'all page checks passed');
 process.exit(failed ? 1 : 0);
+
+// ---- the learned walking policy: the policy menu switches to rl-walk (a new episode; every skill
+// button disabled, saying why), the estimator switch works as before, and with truth driving a
+// forward command of 0.6 m/s makes it walk; then back to the model-based controller. (The shipped
+// SETs learned on the model-based controller's gait; with them driving this policy falls.)
+async function learnedPolicy() {
+  const timeout = { timeout: 30000 };
+  const s0 = await getState();
+  check(s0.policies.includes('rl-walk'), `the server offers the learned policy (policies: ${s0.policies.join(', ')})`);
+  await page.selectOption('#policy', 'rl-walk');
+  const switched = await waitFor(async () => {
+    const s = await getState();
+    return s.policy === 'rl-walk' && s.episode > s0.episode && s;
+  }, 10000);
+  check(switched !== null, `the policy menu switches to rl-walk in a new episode (${s0.episode} -> ${switched && switched.episode})`);
+  await page.selectOption('#estimator', 'kf');
+  const kf = await waitFor(async () => { const s = await getState(); return s.driver === 'kf' && s.policy === 'rl-walk' && s; }, 10000);
+  check(kf !== null, 'the estimator switch works under the learned policy (kf drives)');
+  await page.selectOption('#estimator', 'truth');
+  await waitFor(async () => { const s = await getState(); return s.driver === 'truth' && s; }, 10000);
+  const buttons = await waitFor(async () => {
+    const all = await page.evaluate(() => [...document.querySelectorAll('button.skill')].map((b) => [b.disabled, b.title]));
+    return all.every(([d]) => d) && all;
+  }, 5000);
+  check(buttons !== null && /learned policy rl-walk/.test(buttons[0][1]), `every skill button is disabled: "${buttons && buttons[0][1]}"`);
+  await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
+  await page.evaluate(() => document.activeElement && document.activeElement.blur());  // keys to the page, not the menu
+  const before = await getState();
+  for (let i = 0; i < 6; i++) await page.keyboard.press('w');
+  const commanded = await waitFor(async () => { const s = await getState(); return Math.abs(s.command.vx - 0.6) < 1e-6 && s; }, 5000);
+  check(commanded !== null, 'six presses of W command vx 0.6 m/s');
+  const t0 = await page.evaluate(() => window.inspector.last.t);
+  await page.waitForFunction((t) => window.inspector.last.t > t + 4, t0, timeout);
+  const vx = await page.evaluate((t) => window.inspector.truthSince(1, t + 2), t0);
+  const mean = vx.reduce((a, b) => a + b, 0) / Math.max(1, vx.length);
+  const st = await getState();
+  check(vx.length > 50 && mean > 0.3 && st.reset_triggers === before.reset_triggers && st.episode === before.episode,
+        `the learned policy walks (truth driving): true vx ${fmt(mean)} m/s over ${vx.length} ticks 2-4 s after the command, ${st.reset_triggers - before.reset_triggers} reset triggers`);
+  await page.keyboard.press('0');
+  await page.selectOption('#policy', 'model');
+  const back = await waitFor(async () => { const s = await getState(); return s.policy === 'model' && s.driver === 'truth' && s.skills.backflip && s; }, 10000);
+  check(back !== null, 'back to the model-based controller with truth driving: its skills return');
+}
 
 // ---- time travel: request a jump, pause (space), drag the timeline back to before the jump: the
 // video shows the stored state there (PSNR >= 35 dB against a direct re-render), the plots' legends

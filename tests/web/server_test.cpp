@@ -150,6 +150,17 @@ TEST_F(ServerTest, PushTakesVelocityChangeOrForceWithADirection) {
   EXPECT_EQ(post_refused("/api/push", R"({"dv": 0.5, "t": 1})", 400)["field"], "t");
 }
 
+TEST_F(ServerTest, PolicySwitchesOnlyToOneTheServerHas) {
+  EXPECT_EQ(state()["policy"], "model");
+  EXPECT_EQ(state()["policies"], json::array({"model"}));  // this server was given no other
+  EXPECT_EQ(post_ok("/api/policy", {{"name", "model"}})["policy"], "model");
+  EXPECT_EQ(post_refused("/api/policy", R"({"name": "rl-walk"})", 400)["field"], "name");
+  EXPECT_EQ(post_refused("/api/policy", R"({"name": ["model"]})", 400)["field"], "name");
+  EXPECT_EQ(post_refused("/api/policy", R"({})", 400)["field"], "name");
+  EXPECT_EQ(post_refused("/api/policy", R"({"name": "model", "seed": 1})", 400)["field"], "seed");
+  EXPECT_EQ(state()["policy"], "model");
+}
+
 TEST_F(ServerTest, EstimatorSwitchesByNameAmongLoadedOnes) {
   post_ok("/api/estimator", {{"name", "none"}});
   EXPECT_EQ(state()["driver"], "none");

@@ -123,12 +123,9 @@ function followFork(s) {
 }
 const ghostValues = (ts, q) => ts.map((t) => { const v = ghost && ghost.byTick.get(tickKey(t)); return v ? v[q] : null; });
 
-// Largest true vy since sim time t0 in this episode (for tests: a push shows as a spike).
-inspector.maxVy = (t0) => {
-  let m = 0;
-  buf.t.forEach((t, i) => { if (t >= t0) m = Math.max(m, Math.abs(buf.truth[2][i])); });
-  return m;
-};
+// The true quantity q (0 h, 1 vx, 2 vy, 3 vz) since sim time t0 in this episode, for tests (a push
+// shows as a vy spike, a walk as a forward velocity).
+inspector.truthSince = (q, t0) => buf.truth[q].filter((v, i) => buf.t[i] >= t0);
 
 function rmseText(name, q) {
   const r = rmse[name];
@@ -382,13 +379,17 @@ function applyState(s) {
     buildPlots();
   }
   if (document.activeElement !== $('estimator')) $('estimator').value = s.driver;
+  if ($('policy').options.length !== s.policies.length) fillSelect($('policy'), s.policies, s.policy, []);
+  if (document.activeElement !== $('policy')) $('policy').value = s.policy;
   if (!$('camera').options.length) fillSelect($('camera'), s.cameras, s.video.camera || 'track', []);
   if (window.showReviewState) window.showReviewState(s);
   followFork(s);
   for (const b of document.querySelectorAll('button.skill')) {
     const ok = s.skills[b.dataset.skill];
     b.disabled = !ok;
-    b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` : `${b.dataset.skill}: not available yet — the policy has no such skill in this version`;
+    b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` :
+      s.policy === 'model' ? `${b.dataset.skill}: not available yet — the policy has no such skill in this version` :
+      `${b.dataset.skill}: not available — the learned policy ${s.policy} walks only`;
   }
   showNotice(s.notice, s.time);
   showRecording(s.recording || {});
@@ -600,6 +601,10 @@ $('reset').onclick = async () => {
   if (r.ok) { stopCommand(); resetBuffers(); }
 };
 $('estimator').onchange = () => post('/api/estimator', { name: $('estimator').value });
+$('policy').onchange = async () => {
+  const r = await post('/api/policy', { name: $('policy').value });
+  if (r.ok) { stopCommand(); resetBuffers(); }
+};
 $('camera').onchange = () => post('/api/camera', { name: $('camera').value });
 $('window').onchange = () => { dirty = true; };
 window.addEventListener('resize', () => { for (const p of plots) p.resize(); dirty = true; });

@@ -83,6 +83,8 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
   policy_dt_ = 1.0 / engine.sim.policy_hz;
   command_range_ = policy.command_range;
   randomization_ = engine.randomization.enabled;
+  policies_.emplace_back(options_.policy, policy);
+  policy_name_ = options_.policy;
   for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
     if (episode_->policy().skill_available(s)) skills_.push_back(s);
   size_t attention_floats = 0;
@@ -122,7 +124,28 @@ void Session::stop() {
 int Session::estimator_index(const std::string& name) const { return index_of_estimator(estimator_names_, name); }
 
 bool Session::skill_available(Skill skill) const {
+  std::lock_guard lock(out_mutex_);
   return std::find(skills_.begin(), skills_.end(), skill) != skills_.end();
+}
+
+void Session::add_policy(const std::string& name, const PolicyConfig& policy) {
+  if (running_) throw std::logic_error("add_policy after start()");
+  for (const auto& p : policies_)
+    if (p.first == name) throw std::invalid_argument("policy '" + name + "' added twice");
+  policies_.emplace_back(name, policy);
+}
+
+std::vector<std::string> Session::policy_names() const {
+  std::vector<std::string> names;
+  for (const auto& p : policies_) names.push_back(p.first);
+  return names;
+}
+
+uint64_t Session::set_policy(const std::string& name) {
+  const auto names = policy_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw std::invalid_argument("name: unknown policy '" + name + "' (this server has " + join(names) + ")");
+  return submit(PolicyRequest{name});
 }
 
 // ---- requests -----------------------------------------------------------------------------------
@@ -338,6 +361,20 @@ void Session::apply(const Control& control) {
   } else if (auto* r = std::get_if<ResetRequest>(&control)) {
     leave_review();
     reset_episode(r->seed, initial_pose_, start_state_);
+  } else if (auto* r = std::get_if<PolicyRequest>(&control)) {
+    leave_review();
+    for (const auto& [name, config] : policies_)
+      if (name == r->name) episode_->set_policy(config);
+    std::vector<Skill> skills;
+    for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+      if (episode_->policy().skill_available(s)) skills.push_back(s);
+    {
+      std::lock_guard lock(out_mutex_);
+      skills_ = skills;
+    }
+    policy_name_ = r->name;
+    reset_episode(seed_, initial_pose_, start_state_);
+    post_notice(0, "policy " + r->name + " drives from a new episode (seed " + std::to_string(seed_) + ")");
   } else if (auto* scenario = std::get_if<Scenario>(&control)) {
     leave_review();
     start_scenario(*scenario);
@@ -516,6 +553,7 @@ void Session::publish_status() {
   s.real_time_factor = paused_ ? 0 : rtf_;
   s.state = state_name(episode_->policy().state());
   s.driver = estimator_names_[episode_->driver()];
+  s.policy = policy_name_;
   s.seed = seed_;
   s.command = episode_->command();
   s.reset_triggers = episode_->policy().reset_triggers();

@@ -36,6 +36,7 @@ struct SessionOptions {
   StateId start_state = StateId::StandUp;
   double speed = 1.0;
   std::string driver = "truth";
+  std::string policy = "model";          // the name of the policy the session is built with
   size_t telemetry_capacity = 50 * 120;  // rows: two minutes at 50 Hz
   // The state history behind the review and "save the last seconds": one entry per estimator tick.
   double history_seconds = 60;
@@ -53,7 +54,7 @@ struct SessionStatus {
   bool paused = false;
   double speed = 1;
   double real_time_factor = 0;
-  std::string state, driver;
+  std::string state, driver, policy;
   uint64_t seed = 0, episode = 0, last_sample = 0, pose_seq = 0, applied_request = 0;
   Command command;
   int reset_triggers = 0, divergences = 0;
@@ -112,6 +113,11 @@ class Session {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
+  // Another policy the dashboard may switch to (before start()); the constructor's is
+  // options.policy. Throws std::invalid_argument for a name given twice.
+  void add_policy(const std::string& name, const PolicyConfig& policy);
+  std::vector<std::string> policy_names() const;  // the constructor's first, then in the order added
+
   void start();  // starts the sim thread
   void stop();   // joins it; wakes every waiter
   bool running() const { return running_; }
@@ -122,6 +128,9 @@ class Session {
   uint64_t request_skill(Skill skill, std::optional<double> height);
   uint64_t push(const PushRequest& push);
   uint64_t set_estimator(const std::string& name);
+  // The named policy (policy_names()) drives from a new episode at the current seed; std::invalid_argument
+  // "name: ..." for a name the session does not have.
+  uint64_t set_policy(const std::string& name);
   uint64_t pause();
   uint64_t resume();
   uint64_t step(int ticks = 1);  // pauses, then advances exactly `ticks` policy ticks
@@ -191,6 +200,9 @@ class Session {
   struct ResetRequest {
     uint64_t seed;
   };
+  struct PolicyRequest {
+    std::string name;
+  };
   struct ForkRequest {
     Scenario replay;        // the episode's start and its events before `until`
     double until = 0;       // s, scenario time of the tick forked from
@@ -198,7 +210,8 @@ class Session {
     std::string estimator;  // driving after the fork ("": unchanged)
     HistoryFrame expected;  // the recorded entry at `until`
   };
-  using Control = std::variant<Request, PauseRequest, StepRequest, SpeedRequest, ResetRequest, Scenario, ForkRequest>;
+  using Control = std::variant<Request, PauseRequest, StepRequest, SpeedRequest, ResetRequest, PolicyRequest, Scenario,
+                               ForkRequest>;
   struct Queued {
     uint64_t id;
     Control request;
@@ -246,7 +259,9 @@ class Session {
   std::vector<std::pair<int, const Estimator*>> attending_;  // (index, estimator) of each that reports attention
   CommandRange command_range_;
   bool randomization_ = true;
-  std::vector<Skill> skills_;  // what the policy has
+  std::vector<std::pair<std::string, PolicyConfig>> policies_;  // by name; fixed once started
+  std::vector<Skill> skills_;                                   // what the driving policy has (under out_mutex_)
+  std::string policy_name_;                                     // the driving policy (sim thread)
 
   // Sim-thread state (touched only by the sim thread once running).
   bool paused_ = false;
