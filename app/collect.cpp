@@ -5,6 +5,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/policy_flag.h"
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
@@ -23,7 +24,8 @@ int run_collect(const cli::Args& args) {
   options.task = args.str("task");
   if (!is_task_name(options.task))
     throw cli::UsageError("unknown --task '" + options.task + "' (" + join(task_names()) + ")");
-  const CollectSetup setup = load_collect_setup(root);
+  CollectSetup setup = load_collect_setup(root);
+  setup.policy_name = apply_policy_flag(args, root, setup.policy);
   TaskSelection tasks;
   try {
     tasks = select_tasks(options.task, policy_skills(setup.policy));
@@ -130,6 +132,7 @@ cli::Command collect_command() {
               {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},
               {"seconds", "T", "episode length in seconds (shorter when it falls; default: configs/collect.json)", ""},
               cli::threads_flag("worker threads (the dataset is the same for any count)", "2"),
+              policy_flag(),
               {"driver", "NAME",
                "estimator driving the policy: truth (the paper's stage-2 data) or any other, "
                "e.g. set:walk, to measure it in the loop",

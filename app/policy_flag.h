@@ -1,5 +1,5 @@
 #pragma once
-// --policy NAME, shared by serve, eval and record: the controller that drives the robot.
+// --policy NAME, shared by serve, eval, record and collect: the controller that drives the robot.
 //   model     the model-based FSM (configs/policy/, configs/skills/), every skill; the default
 //   rl-walk   the learned walking policy, assets/weights/policy-rl-walk.safetensors (no skills)
 //   rl-walk-<variant>  assets/weights/policy-rl-walk-<variant>.safetensors

@@ -297,6 +297,18 @@ TEST(CliInputs, ThePolicyFlagRefusesWhatItCannotLoadAndRunsALearnedPolicy) {
       "eval", {"--scenario", "jump", "--estimators", "truth", "--trials", "1", "--quiet", "--policy", policy});
   EXPECT_TRUE(contains(jump, "jump")) << jump;
   EXPECT_NE(jump, "ok");
+
+  // collect rolls the learned policy out (the data its own estimators learn from) and says so.
+  const std::string data = (dir.path / "data").string();
+  ASSERT_EQ(answer_of("collect", {"--task", "walk", "--episodes", "1", "--seconds", "1", "--threads", "1", "--quiet",
+                                  "--policy", policy, "--out", data}),
+            "ok");
+  std::ifstream meta(data + "/meta.json");
+  EXPECT_EQ(nlohmann::json::parse(meta).at("policy"), policy);
+  const std::string no_jump = answer_of(
+      "collect", {"--task", "jump", "--episodes", "1", "--policy", policy, "--out", (dir.path / "jumps").string()});
+  EXPECT_TRUE(contains(no_jump, "jump")) << no_jump;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "jumps"));
 }
 
 }  // namespace

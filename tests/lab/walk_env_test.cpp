@@ -307,8 +307,26 @@ TEST(WalkTrainRun, ResumeIsBitIdenticalAndWritesPolicyAndCurve) {
   const RlWalkResult straight = run_rl_walk_training(o);
   EXPECT_EQ(straight.iterations, 2);
   EXPECT_EQ(straight.env_steps, 2 * 2 * 8);
-  for (const char* f : {"checkpoint.safetensors", "policy.safetensors", "curve.csv", "run.json"})
+  for (const char* f : {"checkpoint.safetensors", "policy.safetensors", "curve.csv", "curve.png", "run.json"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
+  const TrainingCurve curve = read_walk_curve(o.out / "curve.csv", "ground_true");
+  ASSERT_EQ(curve.steps, (std::vector<double>{16, 32}));  // 2 envs x 8 steps per iteration
+  EXPECT_EQ(curve.vx_rmse.size(), 2u);
+  EXPECT_GT(curve.vx_rmse[0], 0.0);
+  std::ofstream(dir.path / "other.csv") << "a,b\n1,2\n";
+  EXPECT_THROW(read_walk_curve(dir.path / "other.csv", "x"), RlRunError);
+  {
+    std::ifstream in(o.out / "curve.csv");
+    std::string header;
+    std::getline(in, header);
+    std::ofstream(dir.path / "bad.csv") << header << "\n1,oops\n";
+  }
+  try {
+    read_walk_curve(dir.path / "bad.csv", "x");
+    ADD_FAILURE() << "a bad row was read";
+  } catch (const RlRunError& e) {
+    EXPECT_NE(std::string(e.what()).find("row 2"), std::string::npos) << e.what();
+  }
 
   const TensorFile policy = read_safetensors(o.out / "policy.safetensors");
   EXPECT_EQ(policy.meta("format"), "set-inspector-rl-policy");

@@ -83,6 +83,7 @@ struct EpisodeRecording {
 struct CollectSetup {
   EngineConfig engine;
   PolicyConfig policy;
+  std::string policy_name = "model";  // meta.json "policy": the model-based FSM or a learned policy
 };
 // The shipped configs under root (noise and randomization on, as collect uses them).
 CollectSetup load_collect_setup(const std::filesystem::path& root);

@@ -1,13 +1,14 @@
 #include "engine/lab/rl/walk_train_run.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-
-#include <signal.h>
-#include <unistd.h>
 
 #include "common/config_reader.h"
 #include "common/json_text.h"
@@ -75,6 +76,42 @@ void write_walk_policy(const PpoTrainer& trainer, const RlWalkConfig& config, co
   f.metadata["observations"] = walk_observations_name(config.env.io.observations);
   f.metadata["iteration"] = std::to_string(trainer.iteration());
   write_safetensors(file, f);
+}
+
+TrainingCurve read_walk_curve(const fs::path& file, const std::string& name) {
+  std::ifstream in(file);
+  std::string line;
+  if (!in || !std::getline(in, line)) throw RlRunError(file.string() + ": cannot read the curve");
+  if (line != walk_curve_header()) throw RlRunError(file.string() + ": not a walking run's curve (its header differs)");
+  std::vector<std::string> columns;
+  for (std::stringstream h(line); std::getline(h, line, ',');) columns.push_back(line);
+  auto column = [&](const char* name) {
+    return static_cast<size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  const size_t steps = column("env_steps"), ret = column("mean_return"), vx = column("vx_rmse"), vy = column("vy_rmse");
+  TrainingCurve c;
+  c.name = name;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      try {
+        v.push_back(std::stod(cell));
+      } catch (const std::exception&) {
+        throw RlRunError(file.string() + ": row " + std::to_string(row) + ": '" + cell + "' is not a number");
+      }
+    }
+    if (v.size() != columns.size())
+      throw RlRunError(file.string() + ": row " + std::to_string(row) + " has " + std::to_string(v.size()) +
+                       " cells, the header " + std::to_string(columns.size()));
+    c.steps.push_back(v[steps]);
+    c.mean_return.push_back(v[ret]);
+    c.vx_rmse.push_back(v[vx]);
+    c.vy_rmse.push_back(v[vy]);
+  }
+  return c;
 }
 
 namespace {
@@ -206,6 +243,10 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
   auto checkpoint = [&] {
     save_ppo_checkpoint(trainer, files.checkpoint);
     write_walk_policy(trainer, config, files.policy);
+    curve.flush();
+    plot_training_curves(o.out / "curve.png",
+                         {read_walk_curve(files.curve, walk_observations_name(config.env.io.observations))},
+                         "PPO training of the walking policy (" + o.out.filename().string() + ")");
     nlohmann::json run = {{"config", config.to_json()}, {"iteration", trainer.iteration()}, {"wall_seconds", wall()}};
     write_text_atomically(files.run_json, run.dump(2) + "\n");
   };

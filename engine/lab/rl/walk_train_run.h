@@ -11,6 +11,7 @@
 //                           metadata the run config, the normalizer's JSON, obs_dim, act_dim, the
 //                           observation set and the iteration
 //   curve.csv               one row per iteration (walk_curve_header())
+//   curve.png               at each checkpoint: return and tracking RMSE against env steps
 //   run.lock                the training process's pid while it runs (a second run there is refused)
 // resume continues from checkpoint.safetensors bit-identically (the same rows, the same weights
 // as a run without the break); the curve's rows past the checkpoint are dropped first.
@@ -19,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/lab/evaluation/plots.h"
 #include "engine/lab/rl/walk_env.h"
 #include "engine/robot/config.h"
 #include "estimator/rl/ppo_trainer.h"
@@ -68,6 +70,9 @@ struct RlWalkResult {
 };
 
 std::string walk_curve_header();
+// A run's curve.csv as a TrainingCurve named name. Throws RlRunError naming the file for one that
+// is missing, has another header or a row that does not parse.
+TrainingCurve read_walk_curve(const std::filesystem::path& file, const std::string& name);
 RlWalkResult run_rl_walk_training(const RlWalkRunOptions& options);
 
 // The deployable policy file's actor and normalizer (written by run_rl_walk_training).
