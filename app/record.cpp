@@ -59,7 +59,7 @@ int run_record(const cli::Args& args) {
     throw cli::UsageError(e.what());
   }
   PolicyConfig learned;
-  apply_policy_flag(args, options.root, learned);
+  const std::string policy = apply_policy_flag(args, options.root, learned);
   options.learned_walk = learned.learned_walk;
   if (args.has("seed") && !args.str("seed").empty())
     options.seed = static_cast<uint64_t>(args.integer("seed", 0, 1LL << 62));
@@ -94,8 +94,8 @@ int run_record(const cli::Args& args) {
   }
   bar.reset();
   const std::string drivers = join(r.drivers, " | ");
-  std::printf("record: wrote %s: %ld frames, %dx%d at %d fps, %.2f s; driver %s\n", options.out.c_str(), r.frames,
-              r.width, r.height, r.fps, r.duration, drivers.c_str());
+  std::printf("record: wrote %s: %ld frames, %dx%d at %d fps, %.2f s; policy %s, driver %s\n", options.out.c_str(),
+              r.frames, r.width, r.height, r.fps, r.duration, policy.c_str(), drivers.c_str());
   std::printf(
       "record: %.1f s wall, %.2fx real time (per frame: sim %.1f ms on its thread, render %.1f ms, "
       "overlay %.1f ms, to ffmpeg %.1f ms)\n",

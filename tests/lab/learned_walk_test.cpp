@@ -17,24 +17,18 @@
 #include "estimator/io/format_error.h"
 #include "estimator/io/safetensors.h"
 #include "tests/common/temp_dir.h"
+#include "tests/lab/rl_support.h"
 
 namespace set {
 namespace {
 
 namespace fs = std::filesystem;
 
-const EngineConfig& engine() {
-  static const EngineConfig e = load_engine_config(project_root());
-  return e;
-}
+const EngineConfig& engine() { return test::shipped_engine(); }
 
 RlWalkConfig tiny_config() {
-  RlWalkConfig c = read_rl_walk_config(project_root() / "configs/training/rl_walk.json");
-  c.trainer.num_envs = 2;
-  c.trainer.ppo.steps_per_env = 8;
-  c.trainer.actor_hidden = {16, 8};
-  c.trainer.critic_hidden = {16};
-  c.trainer.threads = 1;
+  RlWalkConfig c = test::tiny_walk_run();
+  c.trainer.actor_hidden = {16, 8};  // two hidden layers: the file's layer chain is read back
   c.trainer.init_std = 2.0;  // a large first update, so that the actor is far from its initial zeros
   return c;
 }

@@ -1,31 +1,29 @@
 // The PPO walking env (engine/lab/rl/walk_env.h) and its training run (walk_train_run.h): the
 // observation layout per set, reward terms, termination on a fall, determinism, bit-identical
 // env state and run resumes, and the refusals of bad configs and run folders.
+#include "engine/lab/rl/walk_env.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
 #include <iterator>
 
-#include <unistd.h>
-
 #include "common/config_reader.h"
 #include "common/paths.h"
-#include "engine/lab/rl/walk_env.h"
 #include "engine/lab/rl/walk_train_run.h"
 #include "estimator/io/safetensors.h"
 #include "estimator/rl/ppo_checkpoint.h"
 #include "tests/common/temp_dir.h"
+#include "tests/lab/rl_support.h"
 
 namespace set {
 namespace {
 
 namespace fs = std::filesystem;
 
-const EngineConfig& engine() {
-  static const EngineConfig e = load_engine_config(project_root());
-  return e;
-}
+const EngineConfig& engine() { return test::shipped_engine(); }
 
 WalkEnvConfig config_with(WalkObservations set) {
   WalkEnvConfig c = default_walk_env_config();
@@ -274,12 +272,7 @@ TEST(WalkEnv, TheImplicitHistorySurvivesASavedState) {
 }
 
 RlWalkConfig tiny_run_config() {
-  RlWalkConfig c = read_rl_walk_config(project_root() / "configs/training/rl_walk.json");
-  c.trainer.num_envs = 2;
-  c.trainer.ppo.steps_per_env = 8;
-  c.trainer.actor_hidden = {16};
-  c.trainer.critic_hidden = {16};
-  c.trainer.threads = 1;
+  RlWalkConfig c = test::tiny_walk_run();
   c.env.episode_seconds = 0.2;  // episodes end (and restart) inside the run
   c.iterations = 2;
   return c;
