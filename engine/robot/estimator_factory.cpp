@@ -29,10 +29,16 @@ const std::vector<std::string>& ablation_variants() {
   return variants;
 }
 
+const std::vector<std::string>& policy_variants() {
+  static const std::vector<std::string> variants = {"rl-walk"};
+  return variants;
+}
+
 const std::vector<std::string>& weight_variants() {
   static const std::vector<std::string> variants = [] {
     std::vector<std::string> v = weight_tasks();
     v.insert(v.end(), ablation_variants().begin(), ablation_variants().end());
+    v.insert(v.end(), policy_variants().begin(), policy_variants().end());
     return v;
   }();
   return variants;
@@ -61,7 +67,8 @@ EstimatorName parse_estimator_name(const std::string& name) {
   const auto& variants = weight_variants();
   if (std::find(variants.begin(), variants.end(), n.task) == variants.end())
     throw EstimatorError("unknown task '" + n.task + "' in estimator '" + name + "' (" + join(weight_tasks()) +
-                         "; ablations: " + join(ablation_variants()) + ")");
+                         "; ablations: " + join(ablation_variants()) +
+                         "; learned policies: " + join(policy_variants()) + ")");
   return n;
 }
 

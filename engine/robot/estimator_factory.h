@@ -40,7 +40,10 @@ const std::vector<std::string>& weight_tasks();      // walk, jump, backflip, si
 // data), walk-h1 (context H = 1), jump-nocmd (trained without o's cmd inputs). Named like a task:
 // set:walk-h1 is assets/weights/set-walk-h1.safetensors.
 const std::vector<std::string>& ablation_variants();
-// weight_tasks() then ablation_variants(): every variant a learned kind may name.
+// Estimators of a learned walking policy, trained on its own rollouts (collect --policy NAME) and
+// named by it: set:rl-walk is assets/weights/set-rl-walk.safetensors.
+const std::vector<std::string>& policy_variants();
+// weight_tasks(), ablation_variants(), then policy_variants(): every variant a learned kind may name.
 const std::vector<std::string>& weight_variants();
 // A bare learned kind means its `all` variant, else its first task variant whose weight file
 // exists (walk, jump, backflip, sideflip); kept bare when none does. Other names come back as given.
