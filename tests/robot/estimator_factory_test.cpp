@@ -99,6 +99,15 @@ TEST_F(FactoryTest, WeightFilesAreNamedKindDashTask) {
   EXPECT_EQ(available_estimators(root_), (std::vector<std::string>{"truth", "none", "kf", "set:walk", "set-tf:jump"}));
 }
 
+// A learned policy's own estimator is named by the policy: set:rl-walk is set-rl-walk.safetensors.
+TEST_F(FactoryTest, ALearnedPolicysEstimatorIsNamedByThePolicy) {
+  EXPECT_EQ(parse_estimator_name("set:rl-walk").task, "rl-walk");
+  EXPECT_NE(error_of([] { parse_estimator_name("set:rl-run"); }).find("learned policies: rl-walk"), std::string::npos);
+  save_set_model(weights("set-rl-walk.safetensors"), small_set());
+  EXPECT_EQ(available_estimators(root_), (std::vector<std::string>{"truth", "none", "kf", "set:rl-walk"}));
+  EXPECT_EQ(make_estimator("set:rl-walk", root_).file, weights("set-rl-walk.safetensors"));
+}
+
 // The ablations are named like tasks: set:walk-h1 is set-walk-h1.safetensors, listed and made.
 TEST_F(FactoryTest, AblationVariantsAreNamedLikeTasksAndListedWhereTheirFilesAre) {
   EXPECT_EQ(parse_estimator_name("set:walk-h1").task, "walk-h1");
