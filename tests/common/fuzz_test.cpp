@@ -19,8 +19,8 @@ TEST(FuzzHarness, ACrashAHangAndAnUnclearErrorAreReportedAndACleanRefusalIsNot) 
   EXPECT_EQ(crash.rfind("crashed", 0), 0u) << crash;  // by the signal, or by ASan's report of it
   EXPECT_EQ(test::run_case(
                 [] {
-                  for (volatile int i = 0;;) {
-                    i = i + 1;
+                  for (volatile unsigned i = 0;;) {  // unsigned: it wraps (an int would overflow, which
+                    i = i + 1;                        // UBSan stops as a crash within about a second)
                   }
                 },
                 names_file, 1),
