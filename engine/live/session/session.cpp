@@ -47,6 +47,16 @@ std::string pose_overlay(const PoseSnapshot& pose) {
   return text;
 }
 
+namespace {
+// The skills a policy has, in the order the dashboard lists them.
+std::vector<Skill> skills_of(const Policy& policy) {
+  std::vector<Skill> skills;
+  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+    if (policy.skill_available(s)) skills.push_back(s);
+  return skills;
+}
+}  // namespace
+
 Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const std::vector<std::string>& estimators,
                  SessionOptions options, EstimatorFactory factory)
     : options_(std::move(options)),
@@ -85,8 +95,7 @@ Session::Session(const EngineConfig& engine, const PolicyConfig& policy, const s
   randomization_ = engine.randomization.enabled;
   policies_.emplace_back(options_.policy, policy);
   policy_name_ = options_.policy;
-  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
-    if (episode_->policy().skill_available(s)) skills_.push_back(s);
+  skills_ = skills_of(episode_->policy());
   size_t attention_floats = 0;
   for (const auto& entry : attending_)
     attention_floats = std::max(attention_floats, entry.second->attention()->weights.size());
@@ -365,12 +374,10 @@ void Session::apply(const Control& control) {
     leave_review();
     for (const auto& [name, config] : policies_)
       if (name == r->name) episode_->set_policy(config);
-    std::vector<Skill> skills;
-    for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
-      if (episode_->policy().skill_available(s)) skills.push_back(s);
+    std::vector<Skill> skills = skills_of(episode_->policy());
     {
       std::lock_guard lock(out_mutex_);
-      skills_ = skills;
+      skills_ = std::move(skills);
     }
     policy_name_ = r->name;
     reset_episode(seed_, initial_pose_, start_state_);
