@@ -2,6 +2,7 @@
 // --suite paper (the paper's tables and figures, into a report directory), and --scenario FILE for
 // custom runs: each listed estimator drives N trials drawn from the scenario template, every
 // listed estimator scored in shadow on each run.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "common/text.h"
 #include "engine/lab/evaluation/eval_results.h"
 #include "engine/lab/evaluation/locomotion_suite.h"
+#include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/plots.h"
 #include "engine/lab/evaluation/result_parts.h"
@@ -248,6 +250,14 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   args.read("seed", options.seed, 0, 1LL << 62);
   args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
+  if (args.has("tables")) {
+    for (const auto& t : split(args.str("tables"), ',')) {
+      if (std::find(paper_tables().begin(), paper_tables().end(), t) == paper_tables().end())
+        throw cli::UsageError("--tables: unknown table '" + t + "' (" + join(paper_tables()) + ")");
+      if (std::find(options.tables.begin(), options.tables.end(), t) == options.tables.end())
+        options.tables.push_back(t);
+    }
+  }
   try {
     check_output_folder(options.out);  // run_paper_suite checks it too; here it is a usage error
   } catch (const OutputPathError& e) {
@@ -352,6 +362,7 @@ int run_eval(const cli::Args& args) {
   }
   args.refuse_given({"json", "teacher-forced", "condition"}, "with --suite " + suite + " (they are for --scenario)");
   if (suite != "speeds") args.refuse_given({"out"}, "with --suite " + suite + " (it is for --suite paper, speeds)");
+  args.refuse_given({"tables"}, "with --suite " + suite + " (for --suite paper)");
   args.refuse_given({"shard", "plan", "check"}, "with --suite " + suite + " (for --suite paper and --scenario)");
   if (suite == "locomotion") args.refuse_given({"skills"}, "with --suite locomotion");
   LocomotionSuiteOptions options;
@@ -433,6 +444,11 @@ cli::Command eval_command() {
            "--suite paper: the report directory; --suite speeds: where skill-speeds.md and skill-speeds.png go "
            "(default: "
            "the table on stdout)",
+           ""},
+          {"tables", "LIST",
+           "--suite paper: only these tables, comma-separated: I (walking, the model-based controller), I-learned "
+           "(walking, the learned policies, Fig. 3), II (jump tasks in shadow, Fig. 4), III (success under stress, "
+           "reset); default all",
            ""},
           {"teacher-forced", "", "--scenario: also score each SET teacher-forced (NAME/tf)", ""},
           condition_flag("--scenario: "),

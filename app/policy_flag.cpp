@@ -20,7 +20,7 @@ bool names_a_file(const std::string& name) { return std::filesystem::path(name).
 
 std::filesystem::path policy_file(const std::string& name, const std::filesystem::path& root) {
   if (names_a_file(name)) return name;
-  return root / "assets" / "weights" / ("policy-" + name + ".safetensors");
+  return learned_policy_file(root, name);
 }
 
 std::vector<std::pair<std::string, PolicyConfig>> shipped_policies(const std::filesystem::path& root,

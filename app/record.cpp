@@ -1,8 +1,6 @@
 // set-inspector record: a scenario rendered headless to an MP4 (engine/live/video/recorder.h).
-#include <signal.h>
 #include <stdlib.h>
 
-#include <atomic>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -10,6 +8,7 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/policy_flag.h"
+#include "app/stop_signals.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
 #include "common/text.h"
@@ -18,30 +17,6 @@
 #include "engine/live/video/recorder.h"
 
 namespace set::app {
-
-namespace {
-
-std::atomic<bool> g_cancel{false};
-void on_stop_signal(int) { g_cancel = true; }
-
-// SIGINT/SIGTERM stop the recording between frames (the half-written file is removed).
-struct StopSignals {
-  struct sigaction old_int {
-  }, old_term{};
-  StopSignals() {
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
-
-}  // namespace
 
 namespace {
 
@@ -76,7 +51,7 @@ int run_record(const cli::Args& args) {
     if (!bar) bar = std::make_unique<ProgressBar>(true, "record", total);
     bar->set(done, "frames");
   };
-  options.cancel = &g_cancel;
+  options.cancel = &stop_requested();
   // A batch job: let llvmpipe rasterize on both cores (serve keeps it to one, for the live sim).
   // Set LP_NUM_THREADS to choose otherwise.
   setenv("LP_NUM_THREADS", "2", 0);
@@ -86,7 +61,7 @@ int run_record(const cli::Args& args) {
     r = video::record_scenario(options);
   } catch (const video::RecordError& e) {
     bar.reset();
-    if (g_cancel) {
+    if (stop_requested()) {
       std::cerr << "set-inspector record: stopped by a signal; " << options.out.string() << " not written\n";
       return 130;
     }

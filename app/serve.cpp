@@ -41,8 +41,10 @@ session::Session::EstimatorFactory learned_estimators(const std::filesystem::pat
 }
 
 // The estimators the live session runs (each one every 50 Hz tick: 0.5 ms a SET). "all": every
-// variant with weights; otherwise the listed names, bare kinds resolved. The driver always runs.
-std::vector<std::string> wanted_estimators(const std::filesystem::path& root, const std::string& list,
+// variant with weights; otherwise the listed names, bare kinds resolved; by default (the flag not
+// given) also the learned policies' own (set:rl-walk, ...) that have weights, so the policy menu's
+// policies can be driven by them. The driver always runs.
+std::vector<std::string> wanted_estimators(const std::filesystem::path& root, const std::string& list, bool given,
                                            const std::string& driver) {
   std::vector<std::string> names;
   auto add = [&](const std::string& n) {
@@ -52,6 +54,12 @@ std::vector<std::string> wanted_estimators(const std::filesystem::path& root, co
     for (const auto& n : available_estimators(root)) add(n);
   else
     for (const auto& n : cli::split_list(list, "--estimators")) add(resolve_estimator_name(n, root));
+  if (!given)
+    for (const std::string kind : {"set", "mlp"})
+      for (const auto& variant : policy_variants()) {
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(weight_file(root, kind, variant), ec)) add(kind + ":" + variant);
+      }
   add(driver);
   return names;
 }
@@ -107,9 +115,10 @@ int run_serve(const cli::Args& args) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   std::vector<std::string> estimator_notes;
-  session::Session live(engine, policy,
-                        wanted_estimators(default_root(), args.str("estimators"), session_options.driver),
-                        session_options, learned_estimators(default_root(), estimator_notes));
+  session::Session live(
+      engine, policy,
+      wanted_estimators(default_root(), args.str("estimators"), args.given("estimators"), session_options.driver),
+      session_options, learned_estimators(default_root(), estimator_notes));
   // The dashboard's policy menu: the model-based controller and every shipped learned policy.
   std::vector<std::string> policy_notes;
   std::vector<std::pair<std::string, PolicyConfig>> menu = {{"model", model}};
@@ -178,7 +187,8 @@ cli::Command serve_command() {
           {"estimator", "NAME", "estimator that drives the policy at start", "truth"},
           {"estimators", "LIST",
            "estimators the session runs beside the driver, comma-separated (bare set, set-tf, mlp: their all variant); "
-           "all = every variant with weights",
+           "all = every variant with weights; by default also the learned policies' own (set:rl-walk, mlp:rl-walk) "
+           "where their weights ship",
            "truth,none,kf,set,set-tf,mlp"},
           {"speed", "X", "sim speed factor, 0.1 to 2", "1"},
           {"width", "PX", "video width", "640"},

@@ -7,12 +7,15 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/stop_signals.h"
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
+#include "common/text.h"
 #include "engine/lab/collect/train_run.h"
 #include "engine/lab/collect/training_data.h"
 #include "engine/lab/rl/walk_train_run.h"
+#include "engine/policy/walk_policy_io.h"
 #include "engine/robot/config.h"
 #include "estimator/train/train_config.h"
 
@@ -52,6 +55,13 @@ int run_train_policy(const cli::Args& args) {
   if (args.has("threads")) args.read("threads", run.config.trainer.threads, 1, 256);
   if (args.has("seed")) args.read("seed", run.config.trainer.seed, 0, 2'000'000'000);
   if (args.has("checkpoint-seconds")) args.read("checkpoint-seconds", run.config.checkpoint_seconds, 1.0, 1e6);
+  if (args.has("observations")) {
+    const auto set = walk_observations_from_name(args.str("observations"));
+    if (!set)
+      throw cli::UsageError("--observations: unknown set '" + args.str("observations") + "' (" +
+                            join(walk_observation_names()) + ")");
+    run.config.env.io.observations = *set;
+  }
   run.engine = load_engine_config(root);
   run.out = out;
   run.resume = args.on("resume");
@@ -85,6 +95,9 @@ int run_train_policy(const cli::Args& args) {
       bar->set(s.iteration, extra);
     }
   };
+  // SIGINT/SIGTERM end the run after its iteration with a checkpoint (resume goes on from it).
+  const StopSignals stop_signals;
+  run.stop = [] { return stop_requested().load(); };
   RlWalkResult r;
   try {
     r = run_rl_walk_training(run);
@@ -92,11 +105,13 @@ int run_train_policy(const cli::Args& args) {
     throw cli::UsageError(e.what());
   }
   bar.reset();
+  if (r.stopped)
+    std::printf("stopped by a signal after iteration %d, checkpoint written: --resume goes on from it\n", r.iterations);
   std::printf("wrote %s/{checkpoint,policy}.safetensors and curve.csv: %d iterations, %lld env steps in %s; "
               "last return %.3f, vx rmse %.3f, vy rmse %.3f\n",
               out.string().c_str(), r.iterations, r.env_steps, format_duration(r.wall_seconds).c_str(),
               r.last.stats.mean_episode_return, r.last.vx_rmse, r.last.vy_rmse);
-  return 0;
+  return r.stopped ? 130 : 0;
 }
 
 int run_train(const cli::Args& args) {
@@ -104,7 +119,7 @@ int run_train(const cli::Args& args) {
     if (args.given("model")) throw cli::UsageError("give --model (an estimator) or --policy, not both");
     return run_train_policy(args);
   }
-  args.refuse_given({"iterations", "resume", "checkpoint-seconds"}, "without --policy");
+  args.refuse_given({"iterations", "resume", "checkpoint-seconds", "observations"}, "without --policy");
   const std::string model = args.str("model");
   if (model == "kf") {
     std::cout << "kf needs no training: the Kalman filter is configured by configs/estimators/kf.json (noise "
@@ -203,7 +218,8 @@ cli::Command train_command() {
       "simulator (configs/training/rl_walk.json). --out DIR receives checkpoint.safetensors\n"
       "(every checkpoint_seconds and at the end), policy.safetensors (the deployable actor and\n"
       "observation normalizer), run.json and curve.csv; --resume continues a run from its\n"
-      "checkpoint bit-identically.",
+      "checkpoint bit-identically. SIGINT/SIGTERM (Ctrl-C) end the run after its current iteration\n"
+      "with a checkpoint (exit status 130).",
       {
           {"model", "NAME",
            "set (SET with feedback noise), set-tf (teacher-forced, paper-faithful), mlp; kf needs no training", ""},
@@ -217,6 +233,10 @@ cli::Command train_command() {
            ""},
           cli::threads_flag("worker threads (the weights are the same for any count; default: the config's)", ""),
           {"iterations", "N", "--policy: PPO iterations in all, resumed ones included (default: the config's)", ""},
+          {"observations", "SET",
+           "--policy: what the policy reads, in place of the config's: ground_true (o and the true o'), blind (o "
+           "only: the paper's w/o Estimator) or implicit (the last 20 o: the paper's Implicit)",
+           ""},
           {"resume", "", "--policy: continue the run in --out from its checkpoint", ""},
           {"checkpoint-seconds", "S", "--policy: wall time between checkpoints (default: the config's)", ""},
           {"steps", "N", "optimizer steps (default: the config's; warm-up and validation interval scale with it)", ""},

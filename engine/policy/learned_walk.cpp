@@ -29,4 +29,12 @@ std::shared_ptr<const LearnedWalk> load_learned_walk(const std::filesystem::path
   return walk;
 }
 
+std::filesystem::path learned_policy_file(const std::filesystem::path& root, const std::string& name) {
+  return root / "assets" / "weights" / ("policy-" + name + ".safetensors");
+}
+
+std::filesystem::path learned_policy_run(const std::filesystem::path& root, const std::string& name) {
+  return root / "assets" / "weights" / (name + "-run");
+}
+
 }  // namespace set

@@ -23,4 +23,10 @@ struct LearnedWalk {
 // keys, an input size other than the interface's, or an action size other than 12 joints.
 std::shared_ptr<const LearnedWalk> load_learned_walk(const std::filesystem::path& file);
 
+// Where a shipped learned policy named name ("rl-walk", "rl-walk-blind", ...) lives:
+// root/assets/weights/policy-<name>.safetensors, and its training run's folder (checkpoint,
+// run.json, curve.csv) root/assets/weights/<name>-run/.
+std::filesystem::path learned_policy_file(const std::filesystem::path& root, const std::string& name);
+std::filesystem::path learned_policy_run(const std::filesystem::path& root, const std::string& name);
+
 }  // namespace set

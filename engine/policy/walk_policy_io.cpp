@@ -19,6 +19,17 @@ std::string walk_observations_name(WalkObservations set) {
   return "?";
 }
 
+const std::vector<std::string>& walk_observation_names() {
+  static const std::vector<std::string> names = {"ground_true", "blind", "implicit"};
+  return names;
+}
+
+std::optional<WalkObservations> walk_observations_from_name(const std::string& name) {
+  for (auto set : {WalkObservations::GroundTrue, WalkObservations::Blind, WalkObservations::Implicit})
+    if (walk_observations_name(set) == name) return set;
+  return std::nullopt;
+}
+
 int WalkPolicyIo::input_dim() const {
   int dim = kObsDim;
   if (observations == WalkObservations::GroundTrue) dim += kPrivDim;
@@ -28,10 +39,7 @@ int WalkPolicyIo::input_dim() const {
 
 WalkPolicyIo read_walk_policy_io(ConfigReader& r) {
   WalkPolicyIo io;
-  const std::string set = r.string("observations", {"ground_true", "blind", "implicit"});
-  io.observations = set == "ground_true" ? WalkObservations::GroundTrue
-                    : set == "blind"     ? WalkObservations::Blind
-                                         : WalkObservations::Implicit;
+  io.observations = *walk_observations_from_name(r.string("observations", walk_observation_names()));
   r.read("history", io.history, 1, 200);
   r.read("last_action", io.last_action);
   r.read("action_scale", io.action_scale, 1e-4, 10.0);

@@ -14,8 +14,10 @@
 #include <array>
 #include <deque>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/robot/actuator.h"
 #include "estimator/types.h"
@@ -26,6 +28,8 @@ class ConfigReader;
 
 enum class WalkObservations { GroundTrue, Blind, Implicit };
 std::string walk_observations_name(WalkObservations set);
+const std::vector<std::string>& walk_observation_names();  // ground_true, blind, implicit
+std::optional<WalkObservations> walk_observations_from_name(const std::string& name);
 
 struct WalkPolicyIo {
   WalkObservations observations = WalkObservations::GroundTrue;

@@ -13,6 +13,7 @@
 
 #include "app/commands.h"
 #include "estimator/dataset.h"
+#include "estimator/io/safetensors.h"
 #include "tests/common/temp_dir.h"
 #include "tests/estimator/synthetic_data.h"
 
@@ -247,6 +248,11 @@ TEST(CliInputs, TrainPolicyRefusesBadFlagsConfigsAndFolders) {
                        "--resume has no effect without --policy"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--iterations", "0"}), "--iterations"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--threads", "x"}), "--threads"));
+  EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--observations", "eyes"}),
+                       "unknown set 'eyes' (ground_true, blind, implicit)"));
+  EXPECT_TRUE(contains(
+      answer_of("train", {"--model", "mlp", "--observations", "blind", "--data", "x", "--out", "w.safetensors"}),
+      "--observations has no effect without --policy"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--resume", "--quiet"}),
                        "nothing to resume"));
   const std::string bad = (dir.path / "bad.json").string();
@@ -297,6 +303,17 @@ TEST(CliInputs, ThePolicyFlagRefusesWhatItCannotLoadAndRunsALearnedPolicy) {
       "eval", {"--scenario", "jump", "--estimators", "truth", "--trials", "1", "--quiet", "--policy", policy});
   EXPECT_TRUE(contains(jump, "jump")) << jump;
   EXPECT_NE(jump, "ok");
+
+  // The paper's Implicit policy (the last 20 o, no o'): trained with --observations, its file
+  // says so and drives the same scenario.
+  const std::string implicit = (dir.path / "implicit").string();
+  ASSERT_EQ(answer_of("train", {"--policy", "rl-walk", "--observations", "implicit", "--out", implicit, "--iterations",
+                                "1", "--threads", "1", "--quiet"}),
+            "ok");
+  EXPECT_EQ(read_safetensors(implicit + "/policy.safetensors").meta("observations"), "implicit");
+  EXPECT_EQ(answer_of("eval", {"--scenario", "walk", "--estimators", "truth", "--trials", "1", "--quiet", "--policy",
+                               implicit + "/policy.safetensors"}),
+            "ok");
 
   // collect rolls the learned policy out (the data its own estimators learn from) and says so.
   const std::string data = (dir.path / "data").string();

@@ -163,6 +163,33 @@ void StatesNAndWallTimeAndWritesTheRawLogs() {
   EXPECT_NE(s.report.find("\nWall time: "), std::string::npos) << "on a line of its own";
 }
 
+// Each trial's tracking errors (vx, vy, yaw rate), in trial order: the unit of the paired comparison.
+std::vector<SquaredErrors> tracking_of(const std::vector<const TrialLog*>& logs) {
+  std::vector<SquaredErrors> out;
+  for (const auto* l : logs) {
+    SquaredErrors e;
+    for (int k = 0; k < 3; ++k) e.sum[k] = l->tracking_sum[k];
+    e.ticks = l->tracking_ticks;
+    out.push_back(e);
+  }
+  return out;
+}
+
+// A driver's row: the trial count, the falls and the tracking RMSE (vx, vy, yaw) from cells[at] on.
+void expect_tracking_row(const std::vector<std::string>& cells, size_t at, const std::vector<const TrialLog*>& logs) {
+  EXPECT_EQ(cells[at], std::to_string(logs.size()));
+  int falls = 0;
+  std::array<double, 3> sum{};
+  int64_t ticks = 0;
+  for (const auto* l : logs) {
+    falls += l->fell;
+    for (int k = 0; k < 3; ++k) sum[k] += l->tracking_sum[k];
+    ticks += l->tracking_ticks;
+  }
+  EXPECT_EQ(cells[at + 1], std::to_string(falls));
+  for (int k = 0; k < 3; ++k) expect_printed(cells[at + 2 + k], std::sqrt(sum[k] / ticks));
+}
+
 void TableOneTrackingIsRecomputedFromTheLogs() {
   for (const auto& d : paper_drivers()) {
     const std::string name = resolved(d.kind);
@@ -172,32 +199,12 @@ void TableOneTrackingIsRecomputedFromTheLogs() {
       EXPECT_EQ(cells[2], "—") << d.label << " has no run, and says why";
       continue;
     }
-    EXPECT_EQ(cells[2], std::to_string(logs.size()));
-    int falls = 0;
-    std::array<double, 3> sum{};
-    int64_t ticks = 0;
-    for (const auto* l : logs) {
-      falls += l->fell;
-      for (int k = 0; k < 3; ++k) sum[k] += l->tracking_sum[k];
-      ticks += l->tracking_ticks;
-    }
-    EXPECT_EQ(cells[3], std::to_string(falls));
-    for (int k = 0; k < 3; ++k) expect_printed(cells[4 + k], std::sqrt(sum[k] / ticks));
+    expect_tracking_row(cells, 2, logs);
     // Against the truth-driven run, trial by trial (the same episodes).
-    const auto tracking = [](const std::vector<const TrialLog*>& of) {
-      std::vector<SquaredErrors> out;
-      for (const auto* l : of) {
-        SquaredErrors e;
-        for (int k = 0; k < 3; ++k) e.sum[k] = l->tracking_sum[k];
-        e.ticks = l->tracking_ticks;
-        out.push_back(e);
-      }
-      return out;
-    };
     const std::string paired =
         d.kind == "truth"
             ? "—"
-            : verdicts_text(paired_rmse_difference(tracking(logs), tracking(logs_of("walk", "nominal", "truth")),
+            : verdicts_text(paired_rmse_difference(tracking_of(logs), tracking_of(logs_of("walk", "nominal", "truth")),
                                                    run_bootstrap(run_seed("walk", "nominal", name))),
                             {"vx", "vy", "yaw"});
     EXPECT_EQ(cells[7], paired) << d.label;
@@ -228,6 +235,86 @@ void TableOneEstimationErrorsAreRecomputedFromTheLogs() {
                                             {"h", "vx", "vy", "vz"}))
         << d.label;
   }
+}
+
+// Table I with learned policies: each row's tracking, falls and paired verdict against the
+// ground_true policy's truth-driven run; the paper's ordering, step by step; the estimators'
+// shadow errors on that run.
+
+void LearnedTableOneIsRecomputedFromTheLogs() {
+  const std::string section = "## Table I with learned policies";
+  const std::string truth_task = learned_walk_task("rl-walk");
+  const auto truth_logs = logs_of(truth_task, "nominal", "truth");
+  std::map<std::string, std::vector<const TrialLog*>> of;  // by row label
+  int measured = 0;
+  for (const auto& r : learned_rows()) {
+    const std::string driver = resolved(r.driver);
+    auto cells = row(section, {r.label, r.policy, driver});
+    auto logs = logs_of(learned_walk_task(r.policy), "nominal", driver);
+    if (logs.empty()) {
+      EXPECT_EQ(cells[3], "—") << r.label << " has no run, and says why: " << cells[5];
+      EXPECT_FALSE(cells[5].empty());
+      continue;
+    }
+    ++measured;
+    of[r.label] = logs;
+    expect_tracking_row(cells, 3, logs);
+    if (r.driver != "truth" && !truth_logs.empty()) {
+      EXPECT_EQ(cells[8], verdicts_text(paired_rmse_difference(tracking_of(logs), tracking_of(truth_logs),
+                                                               run_bootstrap(run_seed(truth_task, "nominal", "truth"))),
+                                        {"vx", "vy", "yaw"}))
+          << r.label;
+    }
+  }
+  EXPECT_EQ(measured, 5) << "the shipped policies and their estimators give every row";
+  // Each step of the ordering: the paired difference, its interval and whether it holds.
+  const std::vector<std::array<std::string, 3>> claims = {{"SET (ours)", "Ground-true", "no difference"},
+                                                          {"SET (ours)", "MLP", "better"},
+                                                          {"MLP", "Implicit", "better"},
+                                                          {"MLP", "w/o Estimator", "better"}};
+  for (const auto& [a, b, expected] : claims) {
+    if (!of.count(a) || !of.count(b)) continue;
+    const PairedDifference d = paired_rmse_difference(tracking_of(of[a]), tracking_of(of[b]),
+                                                      run_bootstrap(run_seed(truth_task, "nominal", "truth")));
+    std::string line = "(" + a + " − " + b + "): ";
+    for (int k = 0; k < 2; ++k) {
+      char text[96];
+      const bool can_tell = static_cast<int>(of[a].size()) >= BootstrapOptions{}.min_trials_for_verdict;
+      std::snprintf(text, sizeof text, "%s%s %+.3f [%+.3f, %+.3f]: %s", k == 0 ? "" : "; ", k == 0 ? "vx" : "vy",
+                    d.difference[k], d.interval[k].lo, d.interval[k].hi,
+                    !can_tell                                ? "too few trials to tell"
+                    : verdict_name(d.verdict[k]) == expected ? "confirmed"
+                                                             : "refuted");
+      line += text;
+    }
+    EXPECT_NE(suite().report.find(line + "\n"), std::string::npos) << line;
+  }
+  for (const std::string kind : {"set:rl-walk", "mlp:rl-walk", "kf"}) {
+    auto shadow = rmse_of(truth_logs, kind, false);
+    auto cells = row("Estimation error on the ground_true policy", {kind});
+    if (shadow.ticks == 0) continue;
+    for (int k = 0; k < 4; ++k) expect_printed(cells[1 + k], shadow.rmse[k]);
+    if (auto own = logs_of(truth_task, "nominal", kind); !own.empty()) {
+      expect_printed(cells[5], rmse_of(own, kind, false).rmse[1]);
+      expect_printed(cells[6], rmse_of(own, kind, false).rmse[2]);
+    }
+  }
+  EXPECT_NE(suite().report.find("fig3-training-curves.png"), std::string::npos) << "the shipped runs' curves";
+}
+
+// --tables: the runs of the tables left out are planned unavailable and say so.
+void TablesSelectTheRunsTheyName() {
+  const PaperPlan plan = plan_paper_suite(project_root(), paper_config(project_root()), 1, 5, {"I-learned"});
+  int learned = 0;
+  for (const auto& p : plan.runs) {
+    const bool mine = p.spec.task.rfind("walk-rl-walk", 0) == 0;
+    learned += mine;
+    if (!mine) {
+      EXPECT_EQ(p.unavailable, "left out (--tables I-learned)") << p.spec.task << " " << p.spec.driver;
+    }
+  }
+  EXPECT_EQ(learned, static_cast<int>(learned_rows().size()));
+  EXPECT_EQ(paper_tables(), (std::vector<std::string>{"I", "I-learned", "II", "III"}));
 }
 
 // SET-1e4 and SET-H1: shadow on the truth-driven walk run where their weights ship, else "no weights".
@@ -465,6 +552,14 @@ TEST(PaperSuite, ReducedSuiteReportAndResultsAreRecomputedFromTheTrialLogs) {
   {
     SCOPED_TRACE("TableOneEstimationErrorsAreRecomputedFromTheLogs");
     TableOneEstimationErrorsAreRecomputedFromTheLogs();
+  }
+  {
+    SCOPED_TRACE("LearnedTableOneIsRecomputedFromTheLogs");
+    LearnedTableOneIsRecomputedFromTheLogs();
+  }
+  {
+    SCOPED_TRACE("TablesSelectTheRunsTheyName");
+    TablesSelectTheRunsTheyName();
   }
   {
     SCOPED_TRACE("AblationRowsAreRecomputedFromTheLogs");

@@ -291,7 +291,7 @@ std::string reproducible_curve(const fs::path& file) {
   return out;
 }
 
-TEST(WalkTrainRun, ResumeIsBitIdenticalAndWritesPolicyAndCurve) {
+TEST(WalkTrainRun, ResumeIsBitIdenticalAfterABreakOrAStopAndWritesPolicyAndCurve) {
   test::TempDir dir;
   RlWalkRunOptions o;
   o.engine = engine();
@@ -342,6 +342,24 @@ TEST(WalkTrainRun, ResumeIsBitIdenticalAndWritesPolicyAndCurve) {
                    b = read_safetensors(half.out / "checkpoint.safetensors");
   EXPECT_EQ(a.buffer(), b.buffer());
   EXPECT_EQ(a.metadata, b.metadata) << "every env's state, doubles included";
+
+  // Stopped (a signal) after its first iteration of two: a checkpoint there, and resumed it is the
+  // straight run.
+  RlWalkRunOptions stopped = o;
+  stopped.out = dir.path / "stopped";
+  int asked = 0;
+  stopped.stop = [&] { return ++asked == 1; };
+  const RlWalkResult first = run_rl_walk_training(stopped);
+  EXPECT_TRUE(first.stopped);
+  EXPECT_EQ(first.iterations, 1);
+  EXPECT_TRUE(first.last.checkpointed);
+  EXPECT_EQ(read_walk_curve(stopped.out / "curve.csv", "x").steps.size(), 1u);
+  stopped.resume = true;
+  const RlWalkResult rest = run_rl_walk_training(stopped);
+  EXPECT_FALSE(rest.stopped) << "the stop is not asked after the last iteration";
+  EXPECT_EQ(rest.iterations, 2);
+  EXPECT_EQ(read_safetensors(stopped.out / "checkpoint.safetensors").buffer(), a.buffer());
+  EXPECT_EQ(reproducible_curve(o.out / "curve.csv"), reproducible_curve(stopped.out / "curve.csv"));
 }
 
 std::string refusal(const RlWalkRunOptions& o) {

@@ -299,9 +299,9 @@ console.log(failed ? `${failed} check(s) failed` : 'all page checks passed');
 process.exit(failed ? 1 : 0);
 
 // ---- the learned walking policy: the policy menu switches to rl-walk (a new episode; every skill
-// button disabled, saying why), the estimator switch works as before, and with truth driving a
-// forward command of 0.6 m/s makes it walk; then back to the model-based controller. (The shipped
-// SETs learned on the model-based controller's gait; with them driving this policy falls.)
+// button disabled, saying why), the estimator switch works as before, and with its own SET
+// (set:rl-walk, trained on its rollouts) driving, a forward command of 0.6 m/s makes it walk; then
+// back to the model-based controller with truth driving.
 async function learnedPolicy() {
   const timeout = { timeout: 30000 };
   const s0 = await getState();
@@ -315,8 +315,10 @@ async function learnedPolicy() {
   await page.selectOption('#estimator', 'kf');
   const kf = await waitFor(async () => { const s = await getState(); return s.driver === 'kf' && s.policy === 'rl-walk' && s; }, 10000);
   check(kf !== null, 'the estimator switch works under the learned policy (kf drives)');
-  await page.selectOption('#estimator', 'truth');
-  await waitFor(async () => { const s = await getState(); return s.driver === 'truth' && s; }, 10000);
+  check(s0.estimators.includes('set:rl-walk'), `serve runs the learned policy's own SET (estimators: ${s0.estimators.join(', ')})`);
+  await page.selectOption('#estimator', 'set:rl-walk');
+  const set = await waitFor(async () => { const s = await getState(); return s.driver === 'set:rl-walk' && s; }, 10000);
+  check(set !== null, 'set:rl-walk drives the learned policy');
   const buttons = await waitFor(async () => {
     const all = await page.evaluate(() => [...document.querySelectorAll('button.skill')].map((b) => [b.disabled, b.title]));
     return all.every(([d]) => d) && all;
@@ -333,9 +335,12 @@ async function learnedPolicy() {
   const vx = await page.evaluate((t) => window.inspector.truthSince(1, t + 2), t0);
   const mean = vx.reduce((a, b) => a + b, 0) / Math.max(1, vx.length);
   const st = await getState();
-  check(vx.length > 50 && mean > 0.3 && st.reset_triggers === before.reset_triggers && st.episode === before.episode,
-        `the learned policy walks (truth driving): true vx ${fmt(mean)} m/s over ${vx.length} ticks 2-4 s after the command, ${st.reset_triggers - before.reset_triggers} reset triggers`);
+  check(vx.length > 50 && mean > 0.3 && st.reset_triggers === before.reset_triggers && st.episode === before.episode &&
+        st.driver === 'set:rl-walk',
+        `the learned policy walks with SET driving (${st.driver}): true vx ${fmt(mean)} m/s over ${vx.length} ticks 2-4 s after the command, ${st.reset_triggers - before.reset_triggers} reset triggers`);
   await page.keyboard.press('0');
+  await page.selectOption('#estimator', 'truth');
+  await waitFor(async () => { const s = await getState(); return s.driver === 'truth' && s; }, 10000);
   await page.selectOption('#policy', 'model');
   const back = await waitFor(async () => { const s = await getState(); return s.policy === 'model' && s.driver === 'truth' && s.skills.backflip && s; }, 10000);
   check(back !== null, 'back to the model-based controller with truth driving: its skills return');

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <map>
 
+#include "common/text.h"
+#include "engine/policy/learned_walk.h"
 #include "engine/robot/estimator_factory.h"
+#include "estimator/io/format_error.h"
 
 namespace set {
 
@@ -20,6 +23,22 @@ const std::vector<std::string>& jump_tasks() {
   return tasks;
 }
 
+const std::vector<LearnedRow>& learned_rows() {
+  static const std::vector<LearnedRow> rows = {{"Ground-true", "rl-walk", "truth"},
+                                               {"SET (ours)", "rl-walk", "set:rl-walk"},
+                                               {"MLP", "rl-walk", "mlp:rl-walk"},
+                                               {"Implicit", "rl-walk-implicit", "none"},
+                                               {"w/o Estimator", "rl-walk-blind", "none"}};
+  return rows;
+}
+
+std::string learned_walk_task(const std::string& policy) { return "walk-" + policy; }
+
+const std::vector<std::string>& paper_tables() {
+  static const std::vector<std::string> tables = {"I", "I-learned", "II", "III"};
+  return tables;
+}
+
 std::string PaperPlan::why_missing(const std::string& kind) const {
   if (resolved.count(kind)) return "";
   return "no weights (collect a dataset, then `set-inspector train --model " + parse_estimator_name(kind).kind +
@@ -34,12 +53,14 @@ void add_unique(std::vector<std::string>& list, const std::string& name) {
 
 }  // namespace
 
-PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int trials, uint64_t seed) {
+PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int trials, uint64_t seed,
+                           const std::vector<std::string>& tables) {
   PaperPlan plan;
   EngineConfig nominal = load_engine_config(root);
   const PolicyConfig policy = policy_config_for(nominal);
   const EngineConfig stress = stressed(nominal, paper);
-  for (const std::string kind : {"set", "mlp", "set-tf", "kf", "truth", "none", "set:all", "mlp:all"}) {
+  for (const std::string kind :
+       {"set", "mlp", "set-tf", "kf", "truth", "none", "set:all", "mlp:all", "set:rl-walk", "mlp:rl-walk"}) {
     if (is_builtin_estimator(kind)) {
       plan.resolved[kind] = kind;
       continue;
@@ -49,8 +70,9 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
       plan.resolved[kind] = made.name;
       for (const auto& n : made.notes) plan.notes.push_back(n);
     } catch (const EstimatorError&) {
+      const EstimatorName n = parse_estimator_name(kind);
       plan.notes.push_back(kind + ": no weights in assets/weights/ (" +
-                           weight_file(root, parse_estimator_name(kind).kind, "all").filename().string() +
+                           weight_file(root, n.kind, n.task.empty() ? "all" : n.task).filename().string() +
                            (kind.find(':') == std::string::npos ? " or any variant" : "") + ")");
     }
   }
@@ -91,13 +113,17 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
     s.seed = seed;
     return s;
   };
-  auto add = [&](ScenarioRunSpec s, const std::string& why) {
+  std::string table;  // the table the runs added next belong to
+  auto add = [&](ScenarioRunSpec s, std::string why) {
+    if (!tables.empty() && std::find(tables.begin(), tables.end(), table) == tables.end())
+      why = "left out (--tables " + join(tables, ",") + ")";
     if (why.empty())
       for (const auto& e : s.estimators) add_unique(plan.all_estimators, e);
     plan.runs.push_back({std::move(s), why});
   };
 
   // Table I: walking, every driver; SET, MLP and KF (and the built-ins) in shadow.
+  table = "I";
   std::vector<std::string> walk_estimators;
   for (const auto& row : paper_drivers())
     if (plan.resolved.count(row.kind)) walk_estimators.push_back(plan.resolved[row.kind]);
@@ -109,8 +135,48 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
     s.driver = plan.resolved.count(row.kind) ? plan.resolved[row.kind] : row.kind;
     add(s, plan.why_missing(row.kind));
   }
+  // Table I with learned policies: each on the walk scenario with its driver; the ground_true
+  // policy's estimators and the KF in shadow of its runs.
+  table = "I-learned";
+  std::map<std::string, std::string> policy_missing;  // policy -> why it does not load
+  std::map<std::string, PolicyConfig> learned_policies;
+  for (const auto& row : learned_rows()) {
+    if (learned_policies.count(row.policy) || policy_missing.count(row.policy)) continue;
+    const fs::path file = learned_policy_file(root, row.policy);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      policy_missing[row.policy] = "no policy file " + file.filename().string() +
+                                   " (docs/learned-policy.md: set-inspector train --policy rl-walk ...)";
+      continue;
+    }
+    try {
+      PolicyConfig p = policy;
+      p.learned_walk = load_learned_walk(file);
+      learned_policies[row.policy] = p;
+    } catch (const FormatError& e) {
+      policy_missing[row.policy] = std::string("policy not loaded: ") + e.what();
+    }
+  }
+  for (const auto& row : learned_rows()) {
+    ScenarioRunSpec s = spec_for("walk", "nominal");
+    s.task = learned_walk_task(row.policy);
+    s.policy_name = row.policy;
+    if (learned_policies.count(row.policy)) s.policy = learned_policies[row.policy];
+    s.driver = plan.resolved.count(row.driver) ? plan.resolved[row.driver] : row.driver;
+    if (row.driver == "truth") {
+      s.estimators = {"truth", "kf"};
+      for (const std::string kind : {"set:rl-walk", "mlp:rl-walk"})
+        if (plan.resolved.count(kind)) s.estimators.push_back(plan.resolved[kind]);
+    } else {
+      s.estimators = {s.driver};
+    }
+    const auto missing = policy_missing.find(row.policy);
+    add(s, missing != policy_missing.end() ? missing->second : plan.why_missing(row.driver));
+  }
+
   // Table II and Fig. 4: truth driving the jump tasks, every learned variant and the KF in shadow,
   // each SET also teacher-forced.
+  table = "II";
   for (const auto& task : jump_tasks()) {
     ScenarioRunSpec s = spec_for(task, "nominal");
     s.estimators = {"truth", "kf"};
@@ -123,6 +189,7 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
   }
   // Table III: success under the stress condition with each driver; distillation with the all
   // estimators; reset after induced falls.
+  table = "III";
   for (const auto& task : jump_tasks())
     for (const auto& row : paper_drivers()) {
       ScenarioRunSpec s = spec_for(task, "stress");

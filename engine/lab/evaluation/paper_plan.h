@@ -20,6 +20,22 @@ struct DriverRow {
 const std::vector<DriverRow>& paper_drivers();  // SET, MLP, KF, w/o Estimator (none), Ground-true (truth)
 const std::vector<std::string>& jump_tasks();   // jump, backflip, sideflip
 
+// Table I with learned policies (PPO, docs/learned-policy.md): each row a policy and what drives
+// it. Ground-true, SET and MLP are the ground_true policy fed by the truth or by an estimator
+// trained on its own rollouts; Implicit and w/o Estimator are policies trained without o' (no
+// estimator: driver none).
+struct LearnedRow {
+  std::string label, policy, driver;  // "SET (ours)", "rl-walk", "set:rl-walk"
+};
+const std::vector<LearnedRow>& learned_rows();
+// The task name of a learned policy's walk runs: "walk-<policy>".
+std::string learned_walk_task(const std::string& policy);
+
+// The suite's tables, each a part of the plan --tables can select: I (walking, the model-based
+// controller), I-learned (walking, the learned policies, and their training curves), II (shadow
+// RMSE on the jump tasks, Fig. 4), III (success under stress, distillation, reset).
+const std::vector<std::string>& paper_tables();
+
 struct PaperPlan {
   std::vector<PlannedRun> runs;
   std::vector<std::string> notes;
@@ -32,7 +48,10 @@ struct PaperPlan {
   std::string why_missing(const std::string& kind) const;
 };
 
-PaperPlan plan_paper_suite(const std::filesystem::path& root, const PaperConfig& paper, int trials, uint64_t seed);
+// tables: the tables to run (empty: all); the runs of the others are planned as unavailable,
+// "left out (--tables ...)".
+PaperPlan plan_paper_suite(const std::filesystem::path& root, const PaperConfig& paper, int trials, uint64_t seed,
+                           const std::vector<std::string>& tables = {});
 
 // Fig. 4: estimators trained on a task (rows) applied to a task (columns), shadow RMSE per target.
 // SET against MLP per target: the paired bootstrap of their RMSE difference over the same trials.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -64,6 +65,93 @@ std::string wall_time_line(const PaperSuiteResult& result) {
   for (const auto& shard : result.shards) longest = std::max(longest, shard.value("wall_seconds", 0.0));
   return "Wall time: " + std::to_string(result.shards.size()) + " shards merged by `set-inspector merge`, " +
          fmt("%.0f", result.seconds) + " s in all, the longest " + fmt("%.0f", longest) + " s.";
+}
+
+// Table I with the learned policies: tracking per row, paired against Ground-true; the estimators'
+// errors in shadow of the ground_true policy's truth-driven run; the paper's ordering checked pair
+// by pair; Fig. 3's analogue.
+void learned_table(std::ostream& out, const PaperSuiteResult& result, const PaperPlan& plan,
+                   const std::vector<std::string>& figures) {
+  out << "\n## Table I with learned policies (PPO; `configs/scenarios/walk.json`)\n\n";
+  out << "The paper's rows with its learned policies ([learned policy](../../learned-policy.md)): Ground-true, SET "
+         "and MLP are the `ground_true` policy (`rl-walk`, reading o and o') fed by the truth or by an estimator "
+         "trained on its own rollouts; Implicit (`rl-walk-implicit`, the last 20 o) and w/o Estimator "
+         "(`rl-walk-blind`, o only) are policies trained without o'. Same trials (episodes, commands, pushes) in "
+         "every row; tracking as in Table I above; paired against Ground-true by the bootstrap over whole "
+         "trials.\n\n";
+  out << header({"row", "policy", "driver", "trials", "falls", "tracking vx", "tracking vy", "tracking yaw",
+                 "vs Ground-true (paired)"});
+  const std::string truth_task = learned_walk_task(learned_rows().front().policy);
+  const auto truth_tracking = tracking_per_trial(result.logs, truth_task, "nominal", "truth");
+  std::map<std::string, std::vector<SquaredErrors>> tracking;  // by row label
+  uint64_t seed = 1;
+  for (const auto& r : learned_rows()) {
+    const std::string task = learned_walk_task(r.policy), driver = resolved(plan, r.driver);
+    const RunResult* run = find_run(result, task, "nominal", driver);
+    if (!run) {
+      out << row({r.label, r.policy, driver, "—", "—", unavailable_reason(plan, task, "nominal", driver), "", "", ""});
+      continue;
+    }
+    seed = run->seed;
+    tracking[r.label] = tracking_per_trial(result.logs, task, "nominal", driver);
+    const auto& own = tracking[r.label];
+    const std::string paired =
+        r.driver == "truth" || own.size() != truth_tracking.size() || truth_tracking.empty()
+            ? "—"
+            : verdicts_text(paired_rmse_difference(own, truth_tracking, run_bootstrap(run->seed)), {"vx", "vy", "yaw"});
+    out << row({r.label, r.policy, driver, std::to_string(run->trials), std::to_string(run->falls),
+                format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2]),
+                paired});
+  }
+
+  // The paper: Ground-true ≈ SET < MLP ≪ Implicit, w/o Estimator (its tracking errors).
+  struct Claim {
+    std::string a, b, text;
+    Verdict expected;
+  };
+  const std::vector<Claim> claims = {{"SET (ours)", "Ground-true", "Ground-true ≈ SET", Verdict::NoDifference},
+                                     {"SET (ours)", "MLP", "SET < MLP", Verdict::Better},
+                                     {"MLP", "Implicit", "MLP ≪ Implicit", Verdict::Better},
+                                     {"MLP", "w/o Estimator", "MLP ≪ w/o Estimator", Verdict::Better}};
+  out << "\nThe paper's ordering (Ground-true ≈ SET < MLP ≪ Implicit, w/o Estimator), each step by the paired 95 % "
+         "interval of the tracking-RMSE difference (first minus second):\n\n";
+  for (const auto& c : claims) {
+    if (!tracking.count(c.a) || !tracking.count(c.b) || tracking[c.a].size() != tracking[c.b].size()) {
+      out << "- " << c.text << ": not measured (a row did not run)\n";
+      continue;
+    }
+    const BootstrapOptions bootstrap = run_bootstrap(seed);
+    const PairedDifference d = paired_rmse_difference(tracking[c.a], tracking[c.b], bootstrap);
+    const bool can_tell = static_cast<int>(tracking[c.a].size()) >= bootstrap.min_trials_for_verdict;
+    std::vector<std::string> parts;
+    const char* names[] = {"vx", "vy"};
+    for (int k = 0; k < 2; ++k)
+      parts.push_back(std::string(names[k]) + " " + fmt("%+.3f", d.difference[k]) + " [" +
+                      fmt("%+.3f", d.interval[k].lo) + ", " + fmt("%+.3f", d.interval[k].hi) + "]: " +
+                      (!can_tell                    ? "too few trials to tell"
+                       : d.verdict[k] == c.expected ? "confirmed"
+                                                    : "refuted"));
+    out << "- " << c.text << " (" << c.a << " − " << c.b << "): " << join(parts, "; ") << "\n";
+  }
+
+  // The estimators in shadow of the truth-driven run, and in their own loop.
+  const RunResult* truth_run = find_run(result, truth_task, "nominal", "truth");
+  out << "\nEstimation error on the ground_true policy's trajectories: shadow = on the truth-driven run (the same "
+         "data for every estimator), in-loop = the estimator's own driving run.\n\n";
+  out << header({"estimator", "shadow h", "shadow vx", "shadow vy", "shadow vz", "in-loop vx", "in-loop vy"});
+  for (const std::string kind : {"set:rl-walk", "mlp:rl-walk", "kf"}) {
+    const std::string name = resolved(plan, kind);
+    if (!truth_run || !truth_run->shadow_rmse.count(name)) {
+      out << row({name, plan.why_missing(kind).empty() ? "not run" : plan.why_missing(kind)});
+      continue;
+    }
+    const auto t = targets_of(truth_run->shadow_rmse.at(name));
+    const RunResult* own = find_run(result, truth_task, "nominal", name);
+    out << row({name, t[0], t[1], t[2], t[3], own ? format_v(own->rmse[1]) : "—", own ? format_v(own->rmse[2]) : "—"});
+  }
+  if (std::find(figures.begin(), figures.end(), "fig3-training-curves.png") != figures.end())
+    out << "\nFig. 3's analogue, the training curves of the three trained policies (return and tracking RMSE "
+           "against environment steps, from each shipped run's `curve.csv`): `fig3-training-curves.png`.\n";
 }
 
 }  // namespace
@@ -144,7 +232,7 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
     } else
       out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", "", ""});
   }
-  out << row({"Implicit", "—", "—", "—", "not measurable: needs a learned policy (ours is model-based)", "", "", ""});
+  out << row({"Implicit", "—", "—", "—", "a learned policy's row: the table below", "", "", ""});
   out << "\nEstimation error: shadow = on the truth-driven trajectories (every estimator sees the same data); "
          "in-loop = the estimator's own driving run.\n\n";
   out << "SET against each other estimator: the paired difference of their shadow RMSE over the same trials.\n\n";
@@ -182,6 +270,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << row({label, "—", why});
     }
   }
+
+  learned_table(out, result, plan, figures);
 
   // Table II.
   out << "\n## Table II: shadow RMSE on the jump tasks (truth driving, `configs/scenarios/<task>.json`)\n\n";
@@ -381,7 +471,6 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
     if (!p.unavailable.empty())
       out << "- " << p.spec.task << " (" << p.spec.condition << ") driven by " << p.spec.driver << ": " << p.unavailable
           << "\n";
-  out << "- Table I \"Implicit\" and Fig. 3 (training curves): need a learned policy; ours is model-based.\n";
   for (const auto& variant : ablation_variants())
     if (std::find(plan.ablations.begin(), plan.ablations.end(), "set:" + variant) == plan.ablations.end())
       out << "- set:" << variant << ": no weights.\n";

@@ -12,6 +12,8 @@
 #include "engine/lab/evaluation/paper_report.h"
 #include "engine/lab/evaluation/plots.h"
 #include "engine/lab/evaluation/trials.h"
+#include "engine/lab/rl/walk_train_run.h"
+#include "engine/policy/learned_walk.h"
 #include "engine/robot/estimator_factory.h"
 
 namespace set {
@@ -59,6 +61,7 @@ struct Job {
 // The suite as planned: its config, its plan, and every available run's trial scenarios.
 struct Suite {
   PaperConfig paper;
+  std::vector<std::string> tables;  // selected (empty: all)
   PaperPlan plan;
   std::vector<int> run_of_plan;                  // the plan entry of each available run
   std::vector<std::vector<Scenario>> scenarios;  // each available run's trials
@@ -86,11 +89,13 @@ void create_output_folder(const fs::path& out) {
   if (ec) throw std::runtime_error(out.string() + ": cannot create the output directory: " + ec.message());
 }
 
-Suite plan_suite(const fs::path& root, int trials, uint64_t seed, PaperSuiteResult& result) {
+Suite plan_suite(const fs::path& root, int trials, uint64_t seed, const std::vector<std::string>& tables,
+                 PaperSuiteResult& result) {
   Suite suite;
   suite.paper = paper_config(root);
+  suite.tables = tables;
   result.trials = trials > 0 ? trials : suite.paper.trials;
-  suite.plan = plan_paper_suite(root, suite.paper, result.trials, seed);
+  suite.plan = plan_paper_suite(root, suite.paper, result.trials, seed, tables);
   result.plan = suite.plan.runs;
   result.notes = suite.plan.notes;
   result.resolved = suite.plan.resolved;
@@ -109,13 +114,37 @@ nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result
   for (const auto& p : suite.plan.runs)
     plan.push_back(Suite::run_key(p.spec.task, p.spec.driver, p.spec.condition) +
                    (p.unavailable.empty() ? "" : " (not run: " + p.unavailable + ")"));
-  nlohmann::json manifest = {{"command", "eval --suite paper"},
-                             {"seed", seed},
-                             {"trials", result.trials},
-                             {"configs", configs_hash(root)},
-                             {"plan", plan}};
+  nlohmann::json manifest = {{"command", "eval --suite paper"}, {"seed", seed},           {"trials", result.trials},
+                             {"configs", configs_hash(root)},   {"tables", suite.tables}, {"plan", plan}};
   manifest.update(result.provenance);
   return manifest;
+}
+
+// Fig. 3's analogue: the training curve of each learned policy whose run folder ships
+// (learned_policy_run), named by its Table I row, when the I-learned table is in the suite. A
+// missing or unreadable curve is a note.
+std::vector<TrainingCurve> learned_training_curves(const Suite& suite, const fs::path& root,
+                                                   std::vector<std::string>& notes) {
+  const auto& t = suite.tables;
+  if (!t.empty() && std::find(t.begin(), t.end(), "I-learned") == t.end()) return {};
+  std::vector<TrainingCurve> curves;
+  std::vector<std::string> seen;
+  for (const auto& row : learned_rows()) {
+    if (std::find(seen.begin(), seen.end(), row.policy) != seen.end()) continue;
+    seen.push_back(row.policy);
+    const fs::path file = learned_policy_run(root, row.policy) / "curve.csv";
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      notes.push_back("Fig. 3: no training curve for " + row.policy + " (" + file.string() + ")");
+      continue;
+    }
+    try {
+      curves.push_back(read_walk_curve(file, row.policy == "rl-walk" ? "Ground-true" : row.label));
+    } catch (const RlRunError& e) {
+      notes.push_back(std::string("Fig. 3: ") + e.what());
+    }
+  }
+  return curves;
 }
 
 // Writes DIR's trial log, traces, figures, results.json and report.md; logs[r] holds every trial of
@@ -145,6 +174,8 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
     write_trace_csv(out / ("trace-" + spec.task + ".csv"), trace);
     // The headline estimators and the task's own: a dozen variants in one panel hide each other.
     std::vector<std::string> shown = {"kf", "set:" + spec.task, "mlp:" + spec.task};
+    if (spec.policy_name != "model")  // a learned policy's own estimators
+      for (const std::string kind : {"set:", "mlp:"}) shown.push_back(kind + spec.policy_name);
     for (const std::string kind : {"set", "mlp"})
       if (plan.resolved.count(kind)) shown.push_back(plan.resolved.at(kind));
     plot_trace(out / ("trace-" + spec.task + ".png"), trace,
@@ -158,6 +189,11 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
   const CrossTransfer cross = cross_transfer(result.runs, plan);
   plot_cross_transfer(out / "fig4-cross-transfer.png", cross);
   figures.push_back("fig4-cross-transfer.png");
+  if (const auto curves = learned_training_curves(suite, root, result.notes); !curves.empty()) {
+    plot_training_curves(out / "fig3-training-curves.png", curves,
+                         "Fig. 3 analogue: PPO training of the walking policies (shipped runs)");
+    figures.push_back("fig3-training-curves.png");
+  }
 
   nlohmann::json runs = nlohmann::json::array();
   for (const auto& run : result.runs) runs.push_back(to_json(run));
@@ -203,7 +239,7 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
     throw OutputPathError(options.out.string() + ": exists already (a part is never written over)");
   PaperSuiteResult result;
   result.threads = options.threads;
-  const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
+  const Suite suite = plan_suite(options.root, options.trials, options.seed, options.tables, result);
 
   // Every trial is one job, so both cores stay busy to the end.
   const std::vector<Job> jobs = suite.jobs(options.shard);
@@ -246,7 +282,7 @@ double PaperCost::mine_cpu_seconds() const {
 
 PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed) {
   PaperSuiteResult result;
-  const Suite suite = plan_suite(options.root, options.trials, options.seed, result);
+  const Suite suite = plan_suite(options.root, options.trials, options.seed, options.tables, result);
   PaperCost cost;
   cost.runs = static_cast<int>(suite.scenarios.size());
   cost.trials_per_cell = result.trials;
@@ -288,8 +324,20 @@ PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, cons
     return manifest[key].get<uint64_t>();
   };
   const uint64_t seed = number("seed");
+  std::vector<std::string> tables;  // a part of an older revision has none: all
+  if (manifest.contains("tables")) {
+    if (!manifest["tables"].is_array())
+      throw PartError(parts.paths[0].string() + ": its manifest's tables is not a list");
+    for (const auto& t : manifest["tables"]) {
+      if (!t.is_string() ||
+          std::find(paper_tables().begin(), paper_tables().end(), t.get<std::string>()) == paper_tables().end())
+        throw PartError(parts.paths[0].string() + ": its manifest names an unknown table " + t.dump());
+      tables.push_back(t.get<std::string>());
+    }
+  }
   PaperSuiteResult result;
-  const Suite suite = plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, result);
+  const Suite suite =
+      plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, tables, result);
   check_parts_made_here(parts, suite_manifest(suite, result, seed, root), root);
   result.shards = parts.layouts;
 

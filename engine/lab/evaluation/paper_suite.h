@@ -35,6 +35,9 @@ struct PaperSuiteOptions {
   // --shard I/N: only the suite's trials j with j mod N = I (counted over every run's trials in plan
   // order), written to DIR as a part (part.json, trials.jsonl) for merge_paper_parts.
   Shard shard;
+  // The tables to run (paper_tables(): I, I-learned, II, III); empty: all of them. The others'
+  // cells say "left out".
+  std::vector<std::string> tables;
 };
 
 // One planned run, or a cell that cannot run and why.
@@ -79,8 +82,9 @@ struct PaperCost {
 PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed);
 
 // Writes at out what the unsharded suite writes, from the parts' trials (read_parts checked that
-// they make one run), replaying the traced trials on `threads`. The plan is made again here and must match the parts' (the same weights,
-// configs and source revision); otherwise PartError names what differs.
+// they make one run), replaying the traced trials on `threads`. The plan is made again here (for
+// the parts' tables) and must match the parts' (the same weights, configs and source revision);
+// otherwise PartError names what differs.
 PaperSuiteResult merge_paper_parts(const Parts& parts, const std::filesystem::path& out,
                                    const std::filesystem::path& root, int threads);
 

@@ -278,13 +278,16 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
     for (int e = 0; e < N; ++e) level += static_cast<WalkEnv&>(trainer.env(e)).command_scale() / N;
     p.wall_seconds = wall();
     curve << curve_row(p, sum.terms, level) << '\n' << std::flush;
-    if (trainer.iteration() == config.iterations || p.wall_seconds - last_checkpoint >= config.checkpoint_seconds) {
+    result.stopped = trainer.iteration() < config.iterations && o.stop && o.stop();
+    if (result.stopped || trainer.iteration() == config.iterations ||
+        p.wall_seconds - last_checkpoint >= config.checkpoint_seconds) {
       checkpoint();
       last_checkpoint = p.wall_seconds;
       p.checkpointed = true;
     }
     result.last = p;
     if (o.progress) o.progress(p);
+    if (result.stopped) break;
   }
   result.iterations = trainer.iteration();
   result.env_steps = result.last.stats.env_steps;

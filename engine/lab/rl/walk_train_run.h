@@ -13,6 +13,7 @@
 //   curve.csv               one row per iteration (walk_curve_header())
 //   curve.png               at each checkpoint: return and tracking RMSE against env steps
 //   run.lock                the training process's pid while it runs (a second run there is refused)
+// options.stop ends a run early with a checkpoint at the iteration it stopped after.
 // resume continues from checkpoint.safetensors bit-identically (the same rows, the same weights
 // as a run without the break); the curve's rows past the checkpoint are dropped first.
 #include <filesystem>
@@ -60,6 +61,9 @@ struct RlWalkRunOptions {
   std::filesystem::path out;  // the run folder (made if missing)
   bool resume = false;
   std::function<void(const RlWalkProgress&)> progress;  // after each iteration; may be null
+  // Asked after each iteration (may be null): true writes a checkpoint and ends the run there, to
+  // be resumed later (a signal, the end of a session).
+  std::function<bool()> stop;
 };
 
 struct RlWalkResult {
@@ -67,6 +71,7 @@ struct RlWalkResult {
   long long env_steps = 0;
   double wall_seconds = 0;
   RlWalkProgress last;
+  bool stopped = false;  // by options.stop, before config.iterations
 };
 
 std::string walk_curve_header();
