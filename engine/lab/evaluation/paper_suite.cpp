@@ -62,6 +62,9 @@ struct Job {
 struct Suite {
   PaperConfig paper;
   std::vector<std::string> tables;  // selected (empty: all)
+  bool has_table(const std::string& t) const {
+    return tables.empty() || std::find(tables.begin(), tables.end(), t) != tables.end();
+  }
   PaperPlan plan;
   std::vector<int> run_of_plan;                  // the plan entry of each available run
   std::vector<std::vector<Scenario>> scenarios;  // each available run's trials
@@ -125,8 +128,7 @@ nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result
 // missing or unreadable curve is a note.
 std::vector<TrainingCurve> learned_training_curves(const Suite& suite, const fs::path& root,
                                                    std::vector<std::string>& notes) {
-  const auto& t = suite.tables;
-  if (!t.empty() && std::find(t.begin(), t.end(), "I-learned") == t.end()) return {};
+  if (!suite.has_table("I-learned")) return {};
   std::vector<TrainingCurve> curves;
   std::vector<std::string> seen;
   for (const auto& row : learned_rows()) {
@@ -187,8 +189,10 @@ void write_suite(const Suite& suite, PaperSuiteResult& result, const std::vector
   for (size_t r : traced)
     for (const std::string kind : {"trace-", "errors-"}) figures.push_back(kind + suite.spec(r).task + ".png");
   const CrossTransfer cross = cross_transfer(result.runs, plan);
-  plot_cross_transfer(out / "fig4-cross-transfer.png", cross);
-  figures.push_back("fig4-cross-transfer.png");
+  if (suite.has_table("II")) {
+    plot_cross_transfer(out / "fig4-cross-transfer.png", cross);
+    figures.push_back("fig4-cross-transfer.png");
+  }
   if (const auto curves = learned_training_curves(suite, root, result.notes); !curves.empty()) {
     plot_training_curves(out / "fig3-training-curves.png", curves,
                          "Fig. 3 analogue: PPO training of the walking policies (shipped runs)");
