@@ -311,6 +311,9 @@ TEST(CliInputs, ThePolicyFlagRefusesWhatItCannotLoadAndRunsALearnedPolicy) {
                                 "1", "--threads", "1", "--quiet"}),
             "ok");
   EXPECT_EQ(read_safetensors(implicit + "/policy.safetensors").meta("observations"), "implicit");
+  const std::string resumed = answer_of("train", {"--policy", "rl-walk", "--out", implicit, "--resume", "--iterations",
+                                                  "2", "--threads", "1", "--quiet"});
+  EXPECT_TRUE(contains(resumed, "observations (the run's \"implicit\", now \"ground_true\")")) << resumed;
   EXPECT_EQ(answer_of("eval", {"--scenario", "walk", "--estimators", "truth", "--trials", "1", "--quiet", "--policy",
                                implicit + "/policy.safetensors"}),
             "ok");

@@ -390,7 +390,8 @@ TEST(WalkTrainRun, RefusesAFolderThatHoldsARunAMissingCheckpointAndAForeignOne) 
   EXPECT_NE(refusal(o).find("cannot resume"), std::string::npos) << refusal(o);
   o.config.trainer.ppo.loss.clip = 0.2;
   o.config.env.io.action_scale = 0.5;
-  EXPECT_NE(refusal(o).find("another env config"), std::string::npos) << refusal(o);
+  EXPECT_NE(refusal(o).find("another env config: action_scale (the run's 0.25, now 0.5)"), std::string::npos)
+      << refusal(o);
   o.config.env.io.action_scale = 0.25;
   std::ofstream(o.out / "checkpoint.safetensors") << "not a checkpoint";
   EXPECT_NE(refusal(o).find("cannot resume"), std::string::npos) << refusal(o);

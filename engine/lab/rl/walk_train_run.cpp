@@ -12,6 +12,7 @@
 
 #include "common/config_reader.h"
 #include "common/json_text.h"
+#include "common/text.h"
 #include "estimator/io/safetensors.h"
 #include "estimator/rl/ppo_checkpoint.h"
 
@@ -217,8 +218,17 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
       if (!in) throw RlRunError(files.run_json.string() + " is missing: cannot resume");
       run = parse_json(in);
       wall_before = run.at("wall_seconds").get<double>();
-      if (run.at("config").at("env") != config.env.to_json())
-        throw RlRunError(o.out.string() + ": the checkpoint was written with another env config");
+      const nlohmann::json& was = run.at("config").at("env");
+      const nlohmann::json now = config.env.to_json();
+      if (was != now) {
+        std::vector<std::string> keys;  // the top-level keys that differ, with the run's value
+        for (const auto& [key, value] : now.items())
+          if (!was.contains(key) || was.at(key) != value)
+            keys.push_back(key + " (the run's " + (was.contains(key) ? was.at(key).dump() : "none") + ", now " +
+                           value.dump() + ")");
+        throw RlRunError(o.out.string() + ": the checkpoint was written with another env config: " + join(keys, "; ") +
+                         " (resume with the flags and config the run started with)");
+      }
     } catch (const nlohmann::json::exception& e) {
       throw RlRunError(files.run_json.string() + ": " + e.what());
     }
