@@ -252,7 +252,7 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   options.progress = !args.on("quiet");
   if (args.has("tables")) {
     for (const auto& t : split(args.str("tables"), ',')) {
-      if (std::find(paper_tables().begin(), paper_tables().end(), t) == paper_tables().end())
+      if (!is_paper_table(t))
         throw cli::UsageError("--tables: unknown table '" + t + "' (" + join(paper_tables()) + ")");
       if (std::find(options.tables.begin(), options.tables.end(), t) == options.tables.end())
         options.tables.push_back(t);

@@ -54,12 +54,10 @@ std::vector<std::string> wanted_estimators(const std::filesystem::path& root, co
     for (const auto& n : available_estimators(root)) add(n);
   else
     for (const auto& n : cli::split_list(list, "--estimators")) add(resolve_estimator_name(n, root));
+  const auto& learned = policy_variants();
   if (!given)
-    for (const std::string kind : {"set", "mlp"})
-      for (const auto& variant : policy_variants()) {
-        std::error_code ec;
-        if (std::filesystem::is_regular_file(weight_file(root, kind, variant), ec)) add(kind + ":" + variant);
-      }
+    for (const auto& n : available_estimators(root))
+      if (std::find(learned.begin(), learned.end(), parse_estimator_name(n).task) != learned.end()) add(n);
   add(driver);
   return names;
 }

@@ -19,13 +19,22 @@ std::string walk_observations_name(WalkObservations set) {
   return "?";
 }
 
+namespace {
+constexpr WalkObservations kWalkObservationSets[] = {WalkObservations::GroundTrue, WalkObservations::Blind,
+                                                     WalkObservations::Implicit};
+}  // namespace
+
 const std::vector<std::string>& walk_observation_names() {
-  static const std::vector<std::string> names = {"ground_true", "blind", "implicit"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (auto set : kWalkObservationSets) out.push_back(walk_observations_name(set));
+    return out;
+  }();
   return names;
 }
 
 std::optional<WalkObservations> walk_observations_from_name(const std::string& name) {
-  for (auto set : {WalkObservations::GroundTrue, WalkObservations::Blind, WalkObservations::Implicit})
+  for (auto set : kWalkObservationSets)
     if (walk_observations_name(set) == name) return set;
   return std::nullopt;
 }

@@ -240,7 +240,6 @@ void TableOneEstimationErrorsAreRecomputedFromTheLogs() {
 // Table I with learned policies: each row's tracking, falls and paired verdict against the
 // ground_true policy's truth-driven run; the paper's ordering, step by step; the estimators'
 // shadow errors on that run.
-
 void LearnedTableOneIsRecomputedFromTheLogs() {
   const std::string section = "## Table I with learned policies";
   const std::string truth_task = learned_walk_task("rl-walk");
@@ -277,9 +276,9 @@ void LearnedTableOneIsRecomputedFromTheLogs() {
     const PairedDifference d = paired_rmse_difference(tracking_of(of[a]), tracking_of(of[b]),
                                                       run_bootstrap(run_seed(truth_task, "nominal", "truth")));
     std::string line = "(" + a + " − " + b + "): ";
+    const bool can_tell = static_cast<int>(of[a].size()) >= BootstrapOptions{}.min_trials_for_verdict;
     for (int k = 0; k < 2; ++k) {
       char text[96];
-      const bool can_tell = static_cast<int>(of[a].size()) >= BootstrapOptions{}.min_trials_for_verdict;
       std::snprintf(text, sizeof text, "%s%s %+.3f [%+.3f, %+.3f]: %s", k == 0 ? "" : "; ", k == 0 ? "vx" : "vy",
                     d.difference[k], d.interval[k].lo, d.interval[k].hi,
                     !can_tell                                ? "too few trials to tell"

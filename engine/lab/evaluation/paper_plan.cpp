@@ -32,11 +32,29 @@ const std::vector<LearnedRow>& learned_rows() {
   return rows;
 }
 
+const std::vector<std::string>& learned_row_estimators() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& row : learned_rows())
+      if (!is_builtin_estimator(row.driver)) out.push_back(row.driver);
+    return out;
+  }();
+  return names;
+}
+
 std::string learned_walk_task(const std::string& policy) { return "walk-" + policy; }
 
 const std::vector<std::string>& paper_tables() {
   static const std::vector<std::string> tables = {"I", "I-learned", "II", "III"};
   return tables;
+}
+
+bool is_paper_table(const std::string& table) {
+  return std::find(paper_tables().begin(), paper_tables().end(), table) != paper_tables().end();
+}
+
+bool table_selected(const std::vector<std::string>& selected, const std::string& table) {
+  return selected.empty() || std::find(selected.begin(), selected.end(), table) != selected.end();
 }
 
 std::string PaperPlan::why_missing(const std::string& kind) const {
@@ -59,8 +77,9 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
   EngineConfig nominal = load_engine_config(root);
   const PolicyConfig policy = policy_config_for(nominal);
   const EngineConfig stress = stressed(nominal, paper);
-  for (const std::string kind :
-       {"set", "mlp", "set-tf", "kf", "truth", "none", "set:all", "mlp:all", "set:rl-walk", "mlp:rl-walk"}) {
+  std::vector<std::string> kinds = {"set", "mlp", "set-tf", "kf", "truth", "none", "set:all", "mlp:all"};
+  kinds.insert(kinds.end(), learned_row_estimators().begin(), learned_row_estimators().end());
+  for (const std::string& kind : kinds) {
     if (is_builtin_estimator(kind)) {
       plan.resolved[kind] = kind;
       continue;
@@ -115,8 +134,7 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
   };
   std::string table;  // the table the runs added next belong to
   auto add = [&](ScenarioRunSpec s, std::string why) {
-    if (!tables.empty() && std::find(tables.begin(), tables.end(), table) == tables.end())
-      why = "left out (--tables " + join(tables, ",") + ")";
+    if (!table_selected(tables, table)) why = "left out (--tables " + join(tables, ",") + ")";
     if (why.empty())
       for (const auto& e : s.estimators) add_unique(plan.all_estimators, e);
     plan.runs.push_back({std::move(s), why});
@@ -165,7 +183,7 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
     s.driver = plan.resolved.count(row.driver) ? plan.resolved[row.driver] : row.driver;
     if (row.driver == "truth") {
       s.estimators = {"truth", "kf"};
-      for (const std::string kind : {"set:rl-walk", "mlp:rl-walk"})
+      for (const auto& kind : learned_row_estimators())
         if (plan.resolved.count(kind)) s.estimators.push_back(plan.resolved[kind]);
     } else {
       s.estimators = {s.driver};

@@ -28,6 +28,9 @@ struct LearnedRow {
   std::string label, policy, driver;  // "SET (ours)", "rl-walk", "set:rl-walk"
 };
 const std::vector<LearnedRow>& learned_rows();
+// The estimators the learned rows drive with (set:rl-walk, mlp:rl-walk): the rows' drivers that
+// are not built in.
+const std::vector<std::string>& learned_row_estimators();
 // The task name of a learned policy's walk runs: "walk-<policy>".
 std::string learned_walk_task(const std::string& policy);
 
@@ -35,6 +38,9 @@ std::string learned_walk_task(const std::string& policy);
 // controller), I-learned (walking, the learned policies, and their training curves), II (shadow
 // RMSE on the jump tasks, Fig. 4), III (success under stress, distillation, reset).
 const std::vector<std::string>& paper_tables();
+bool is_paper_table(const std::string& table);
+// Whether table is among the selected (an empty selection is every table).
+bool table_selected(const std::vector<std::string>& selected, const std::string& table);
 
 struct PaperPlan {
   std::vector<PlannedRun> runs;

@@ -67,6 +67,22 @@ std::string wall_time_line(const PaperSuiteResult& result) {
          fmt("%.0f", result.seconds) + " s in all, the longest " + fmt("%.0f", longest) + " s.";
 }
 
+// A walking run's cells after its names: trials, falls, tracking vx / vy / yaw, and the paired
+// verdict of its per-trial tracking (own) against the truth-driven run's (reference): "—" for the
+// truth-driven run itself or when the two do not pair.
+std::vector<std::string> tracking_cells(std::vector<std::string> names, const RunResult& run,
+                                        const std::vector<SquaredErrors>& own,
+                                        const std::vector<SquaredErrors>& reference, bool is_reference) {
+  const std::string paired =
+      is_reference || own.size() != reference.size() || reference.empty()
+          ? "—"
+          : verdicts_text(paired_rmse_difference(own, reference, run_bootstrap(run.seed)), {"vx", "vy", "yaw"});
+  for (const std::string& cell : {std::to_string(run.trials), std::to_string(run.falls), format_v(run.tracking_rmse[0]),
+                                  format_v(run.tracking_rmse[1]), format_v(run.tracking_rmse[2]), paired})
+    names.push_back(cell);
+  return names;
+}
+
 // Table I with the learned policies: tracking per row, paired against Ground-true; the estimators'
 // errors in shadow of the ground_true policy's truth-driven run; the paper's ordering checked pair
 // by pair; Fig. 3's analogue.
@@ -94,14 +110,8 @@ void learned_table(std::ostream& out, const PaperSuiteResult& result, const Pape
     }
     seed = run->seed;
     tracking[r.label] = tracking_per_trial(result.logs, task, "nominal", driver);
-    const auto& own = tracking[r.label];
-    const std::string paired =
-        r.driver == "truth" || own.size() != truth_tracking.size() || truth_tracking.empty()
-            ? "—"
-            : verdicts_text(paired_rmse_difference(own, truth_tracking, run_bootstrap(run->seed)), {"vx", "vy", "yaw"});
-    out << row({r.label, r.policy, driver, std::to_string(run->trials), std::to_string(run->falls),
-                format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2]),
-                paired});
+    out << row(
+        tracking_cells({r.label, r.policy, driver}, *run, tracking[r.label], truth_tracking, r.driver == "truth"));
   }
 
   // The paper: Ground-true ≈ SET < MLP ≪ Implicit, w/o Estimator (its tracking errors).
@@ -139,7 +149,9 @@ void learned_table(std::ostream& out, const PaperSuiteResult& result, const Pape
   out << "\nEstimation error on the ground_true policy's trajectories: shadow = on the truth-driven run (the same "
          "data for every estimator), in-loop = the estimator's own driving run.\n\n";
   out << header({"estimator", "shadow h", "shadow vx", "shadow vy", "shadow vz", "in-loop vx", "in-loop vy"});
-  for (const std::string kind : {"set:rl-walk", "mlp:rl-walk", "kf"}) {
+  std::vector<std::string> estimators = learned_row_estimators();
+  estimators.push_back("kf");
+  for (const std::string& kind : estimators) {
     const std::string name = resolved(plan, kind);
     if (!truth_run || !truth_run->shadow_rmse.count(name)) {
       out << row({name, plan.why_missing(kind).empty() ? "not run" : plan.why_missing(kind)});
@@ -220,15 +232,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   for (const auto& d : paper_drivers()) {
     const std::string name = resolved(plan, d.kind);
     if (const RunResult* run = find_run(result, "walk", "nominal", name)) {
-      const auto own = tracking_per_trial(result.logs, "walk", "nominal", name);
-      const std::string paired =
-          name == "truth" || own.size() != truth_tracking.size() || truth_tracking.empty()
-              ? "—"
-              : verdicts_text(paired_rmse_difference(own, truth_tracking, run_bootstrap(run->seed)),
-                              {"vx", "vy", "yaw"});
-      out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls),
-                  format_v(run->tracking_rmse[0]), format_v(run->tracking_rmse[1]), format_v(run->tracking_rmse[2]),
-                  paired});
+      out << row(tracking_cells({d.label, name}, *run, tracking_per_trial(result.logs, "walk", "nominal", name),
+                                truth_tracking, name == "truth"));
     } else
       out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", "", ""});
   }

@@ -62,9 +62,7 @@ struct Job {
 struct Suite {
   PaperConfig paper;
   std::vector<std::string> tables;  // selected (empty: all)
-  bool has_table(const std::string& t) const {
-    return tables.empty() || std::find(tables.begin(), tables.end(), t) != tables.end();
-  }
+  bool has_table(const std::string& t) const { return table_selected(tables, t); }
   PaperPlan plan;
   std::vector<int> run_of_plan;                  // the plan entry of each available run
   std::vector<std::vector<Scenario>> scenarios;  // each available run's trials
@@ -124,8 +122,8 @@ nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result
 }
 
 // Fig. 3's analogue: the training curve of each learned policy whose run folder ships
-// (learned_policy_run), named by its Table I row, when the I-learned table is in the suite. A
-// missing or unreadable curve is a note.
+// (learned_policy_run), named by its first Table I row (rl-walk's is Ground-true), when the
+// I-learned table is in the suite. A missing or unreadable curve is a note.
 std::vector<TrainingCurve> learned_training_curves(const Suite& suite, const fs::path& root,
                                                    std::vector<std::string>& notes) {
   if (!suite.has_table("I-learned")) return {};
@@ -141,7 +139,7 @@ std::vector<TrainingCurve> learned_training_curves(const Suite& suite, const fs:
       continue;
     }
     try {
-      curves.push_back(read_walk_curve(file, row.policy == "rl-walk" ? "Ground-true" : row.label));
+      curves.push_back(read_walk_curve(file, row.label));
     } catch (const RlRunError& e) {
       notes.push_back(std::string("Fig. 3: ") + e.what());
     }
@@ -333,8 +331,7 @@ PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, cons
     if (!manifest["tables"].is_array())
       throw PartError(parts.paths[0].string() + ": its manifest's tables is not a list");
     for (const auto& t : manifest["tables"]) {
-      if (!t.is_string() ||
-          std::find(paper_tables().begin(), paper_tables().end(), t.get<std::string>()) == paper_tables().end())
+      if (!t.is_string() || !is_paper_table(t.get<std::string>()))
         throw PartError(parts.paths[0].string() + ": its manifest names an unknown table " + t.dump());
       tables.push_back(t.get<std::string>());
     }
