@@ -65,15 +65,18 @@ int run_train_policy(const cli::Args& args) {
   run.engine = load_engine_config(root);
   run.out = out;
   run.resume = args.on("resume");
+  if (args.has("init-from")) run.init_from = args.str("init-from");
 
   const RlWalkConfig& c = run.config;
   const long long per_iteration = static_cast<long long>(c.trainer.num_envs) * c.trainer.ppo.steps_per_env;
-  std::cerr << (run.resume ? "resuming" : "training") << " rl-walk (" << walk_observations_name(c.env.io.observations)
-            << ", obs " << c.env.obs_dim() << ") into " << out.string() << ": " << c.iterations << " iterations of "
-            << c.trainer.num_envs << " envs x " << c.trainer.ppo.steps_per_env << " steps (" << per_iteration
-            << " env steps each), physics " << c.env.physics_hz << " Hz, policy " << c.env.policy_hz << " Hz, "
-            << c.trainer.threads << " thread" << (c.trainer.threads == 1 ? "" : "s") << ", seed " << c.trainer.seed
-            << "\n";
+  std::cerr << (run.resume              ? "resuming"
+                : run.init_from.empty() ? "training"
+                                        : "warm-starting")
+            << " rl-walk (" << walk_observations_name(c.env.io.observations) << ", obs " << c.env.obs_dim() << ") into "
+            << out.string() << ": " << c.iterations << " iterations of " << c.trainer.num_envs << " envs x "
+            << c.trainer.ppo.steps_per_env << " steps (" << per_iteration << " env steps each), physics "
+            << c.env.physics_hz << " Hz, policy " << c.env.policy_hz << " Hz, " << c.trainer.threads << " thread"
+            << (c.trainer.threads == 1 ? "" : "s") << ", seed " << c.trainer.seed << "\n";
   const bool quiet = args.on("quiet");
   std::unique_ptr<ProgressBar> bar;
   run.progress = [&](const RlWalkProgress& p) {
@@ -119,7 +122,7 @@ int run_train(const cli::Args& args) {
     if (args.given("model")) throw cli::UsageError("give --model (an estimator) or --policy, not both");
     return run_train_policy(args);
   }
-  args.refuse_given({"iterations", "resume", "checkpoint-seconds", "observations"}, "without --policy");
+  args.refuse_given({"iterations", "resume", "init-from", "checkpoint-seconds", "observations"}, "without --policy");
   const std::string model = args.str("model");
   if (model == "kf") {
     std::cout << "kf needs no training: the Kalman filter is configured by configs/estimators/kf.json (noise "
@@ -238,6 +241,10 @@ cli::Command train_command() {
            "only: the paper's w/o Estimator) or implicit (the last 20 o: the paper's Implicit)",
            ""},
           {"resume", "", "--policy: continue the run in --out from its checkpoint", ""},
+          {"init-from", "RUN",
+           "--policy: start a new run from another run's weights and normalizer (its folder or checkpoint), with "
+           "this run's config (e.g. configs/training/rl_walk_pushes.json): a fine-tune",
+           ""},
           {"checkpoint-seconds", "S", "--policy: wall time between checkpoints (default: the config's)", ""},
           {"steps", "N", "optimizer steps (default: the config's; warm-up and validation interval scale with it)", ""},
           cli::seed_flag("initialization and sampling seed (default: the config's)", ""),

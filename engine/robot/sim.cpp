@@ -101,7 +101,10 @@ void Sim::apply_pushes() {
       xfrc[3 + i] += tau;
     }
   }
-  std::erase_if(pushes_, [t](const Push& p) { return t >= p.start + p.duration; });
+  // A push is dropped after the substep that last applies it (the next substep starts at t + h),
+  // so a state can be saved right after it.
+  const double next = t + model_->opt.timestep;
+  std::erase_if(pushes_, [next](const Push& p) { return next >= p.start + p.duration; });
 }
 
 double Sim::pending_push_impulse() const {

@@ -82,19 +82,67 @@ void save_ppo_checkpoint(const PpoTrainer& t, const std::filesystem::path& file)
   write_safetensors(file, f);
 }
 
-void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
-  TensorFile f = read_safetensors(file);
-  const std::string& src = f.source;
-  auto fail = [&](const std::string& what) { return FormatError(src + ": " + what); };
-  if (!f.metadata.count("format") || f.metadata.at("format") != kFormat)
-    throw fail("not a PPO checkpoint (metadata \"format\" is not \"" + std::string(kFormat) + "\")");
-  auto parse = [&](const std::string& key) {
+namespace {
+
+// A checkpoint file read and its format checked, with its metadata parsed on request.
+struct CheckpointFile {
+  TensorFile f;
+  explicit CheckpointFile(const std::filesystem::path& file) : f(read_safetensors(file)) {
+    if (!f.metadata.count("format") || f.metadata.at("format") != kFormat)
+      throw fail("not a PPO checkpoint (metadata \"format\" is not \"" + std::string(kFormat) + "\")");
+  }
+  FormatError fail(const std::string& what) const { return FormatError(f.source + ": " + what); }
+  nlohmann::json parse(const std::string& key) const {
     try {
       return parse_json(f.meta(key));
     } catch (const nlohmann::json::exception& e) {
       throw fail("metadata '" + key + "' is not valid JSON: " + e.what());
     }
-  };
+  }
+};
+
+}  // namespace
+
+int warm_start_from_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
+  const CheckpointFile c(file);
+  const nlohmann::json config = c.parse("config"), state = c.parse("state");
+  const nlohmann::json expected = comparable_config(t);
+  for (const char* key : {"obs_dim", "act_dim", "actor_hidden", "critic_hidden"})
+    if (!config.is_object() || !config.contains(key) || config[key] != expected[key])
+      throw c.fail(std::string("its network differs: ") + key + " " +
+                   (config.is_object() && config.contains(key) ? config[key].dump() : "missing") + ", this run's " +
+                   expected[key].dump());
+  const ParamList& list = t.model().layout().params;
+  std::vector<float> params(list.total());
+  for (const auto& tensor : list.tensors()) {
+    const float* data = c.f.data(tensor.name, tensor.shape);
+    for (size_t i = 0; i < tensor.count; ++i)
+      if (!std::isfinite(data[i])) throw c.fail("tensor '" + tensor.name + "' holds a non-finite weight");
+    std::copy_n(data, tensor.count, params.begin() + static_cast<std::ptrdiff_t>(tensor.offset));
+  }
+  RunningNormalizer normalizer;
+  int iteration = 0;
+  try {
+    if (!state.is_object()) throw c.fail("metadata 'state' is not an object");
+    normalizer = RunningNormalizer::from_json(state.at("normalizer"), c.f.source);
+    iteration = state.at("iteration").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw c.fail(std::string("state: ") + e.what());
+  }
+  if (normalizer.dim() != t.model().config().obs_dim)
+    throw c.fail("state: the observation normalizer has " + std::to_string(normalizer.dim()) + " values, not " +
+                 std::to_string(t.model().config().obs_dim));
+  t.model_.params() = params;
+  t.normalizer_ = normalizer;
+  return iteration;
+}
+
+void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
+  const CheckpointFile c(file);
+  const TensorFile& f = c.f;
+  const std::string& src = f.source;
+  auto fail = [&](const std::string& what) { return c.fail(what); };
+  auto parse = [&](const std::string& key) { return c.parse(key); };
   const nlohmann::json config = parse("config");
   const nlohmann::json expected = comparable_config(t);
   if (config != expected) {

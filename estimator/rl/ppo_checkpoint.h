@@ -28,4 +28,12 @@ void save_ppo_checkpoint(const PpoTrainer& trainer, const std::filesystem::path&
 // before it hold the loaded state: build a fresh trainer).
 void load_ppo_checkpoint(PpoTrainer& trainer, const std::filesystem::path& file);
 
+// A warm start: a fresh trainer takes another run's model (actor, its log-std, critic) and
+// observation normalizer from that run's checkpoint; its optimizer, envs, counters and Rngs stay
+// fresh (its own config and seed). The network sizes (obs_dim, act_dim, hidden layers) must match,
+// everything else may differ. Returns the checkpoint's iteration. Throws FormatError naming the
+// file for a missing or foreign file, other network sizes, a missing tensor or a non-finite
+// weight; the trainer is unchanged then.
+int warm_start_from_ppo_checkpoint(PpoTrainer& trainer, const std::filesystem::path& file);
+
 }  // namespace set

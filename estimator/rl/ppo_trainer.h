@@ -83,6 +83,7 @@ class PpoTrainer {
  private:
   friend void save_ppo_checkpoint(const PpoTrainer&, const std::filesystem::path&);
   friend void load_ppo_checkpoint(PpoTrainer&, const std::filesystem::path&);
+  friend int warm_start_from_ppo_checkpoint(PpoTrainer&, const std::filesystem::path&);
   uint64_t episode_seed(int env, uint64_t episode) const;
   void normalize(const float* raw, int rows, float* out, bool update);
 

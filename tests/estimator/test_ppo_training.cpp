@@ -3,6 +3,7 @@
 // files are clear errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -256,6 +257,68 @@ TEST(PpoCheckpoint, BadFilesAreClearErrorsNamingTheFile) {
     FAIL() << "a checkpoint of 16 envs loaded into a trainer of 8";
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("num_envs"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PpoCheckpoint, AWarmStartTakesTheModelAndNormalizerAndNothingElse) {
+  test::TempDir dir;
+  const std::filesystem::path file = dir.path / "source.safetensors";
+  PpoTrainer source(toy_config(), make_point_mass);
+  source.train(3);
+  save_ppo_checkpoint(source, file);
+
+  // Another run: more envs, another seed and learning rate; the same networks.
+  PpoTrainerConfig config = toy_config();
+  config.num_envs = 8;
+  config.seed = 99;
+  config.ppo.learning_rate = 1e-4;
+  PpoTrainer warm(config, make_point_mass), cold(config, make_point_mass);
+  EXPECT_EQ(warm_start_from_ppo_checkpoint(warm, file), 3) << "the source's iteration";
+  EXPECT_EQ(warm.model().params(), source.model().params());
+  EXPECT_EQ(warm.normalizer().to_json(), source.normalizer().to_json());
+  EXPECT_EQ(warm.iteration(), 0) << "a new run's counters";
+  EXPECT_EQ(warm.ppo().optimizer().steps_taken(), 0) << "a fresh optimizer";
+  const float obs[3] = {0.3f, -0.2f, 0.1f};
+  const RowMat<float> a = source.deterministic_action(obs, 1), b = warm.deterministic_action(obs, 1);
+  EXPECT_EQ(a(0, 0), b(0, 0)) << "the source's policy, as deployed";
+  EXPECT_NE(cold.deterministic_action(obs, 1)(0, 0), a(0, 0));
+  // The rollouts are the new run's own: its envs, its seed, its schedule.
+  const IterationStats s = warm.train(1).back();
+  EXPECT_EQ(s.env_steps, 8LL * config.ppo.steps_per_env);
+
+  // Other networks are refused, naming what differs; the trainer is left as it was.
+  PpoTrainerConfig wider = toy_config();
+  wider.actor_hidden = {64, 32};
+  PpoTrainer other(wider, make_point_mass);
+  const std::vector<float> before = other.model().params();
+  try {
+    warm_start_from_ppo_checkpoint(other, file);
+    FAIL() << "a 32-32 actor loaded into a 64-32 one";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("actor_hidden"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("source.safetensors"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(other.model().params(), before);
+  // A file that is not a checkpoint, and one with a non-finite weight.
+  TensorFile plain;
+  const float x[2] = {1, 2};
+  plain.add("weight", {2}, x);
+  write_safetensors(dir.path / "plain.safetensors", plain);
+  EXPECT_THROW(warm_start_from_ppo_checkpoint(cold, dir.path / "plain.safetensors"), FormatError);
+  TensorFile f = read_safetensors(file), poisoned;
+  poisoned.metadata = f.metadata;
+  for (const TensorView& v : f.tensors()) {
+    std::vector<float> data(f.buffer().begin() + static_cast<std::ptrdiff_t>(v.offset),
+                            f.buffer().begin() + static_cast<std::ptrdiff_t>(v.offset + v.count));
+    if (v.name == "critic.layers.0.bias") data[0] = std::nanf("");
+    poisoned.add(v.name, v.shape, data.data());
+  }
+  write_safetensors(dir.path / "nan.safetensors", poisoned);
+  try {
+    warm_start_from_ppo_checkpoint(cold, dir.path / "nan.safetensors");
+    FAIL() << "a NaN weight was taken";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("critic.layers.0.bias"), std::string::npos) << e.what();
   }
 }
 

@@ -258,6 +258,60 @@ TEST(WalkEnv, SameSeedSameRolloutAndSavedStateContinuesBitIdentically) {
   EXPECT_THROW(c2.load_state(bad), std::runtime_error);
 }
 
+TEST(WalkEnv, PushesShoveTheTrunkLeaveTheCommandsAndSurviveASavedState) {
+  WalkEnvConfig calm = default_walk_env_config();
+  calm.resample_seconds = {0.3, 0.5};
+  WalkEnvConfig pushed = calm;
+  pushed.pushes = true;
+  pushed.push_interval = {0.1, 0.3};  // the first push 5 to 15 policy steps in
+  pushed.push_velocity = {1.0, 0.6};
+  EXPECT_FALSE(calm.to_json().contains("pushes")) << "a run without pushes keeps its config as before";
+  ASSERT_TRUE(pushed.to_json().contains("pushes"));
+  {
+    ConfigReader r(pushed.to_json(), "pushed.json");
+    const WalkEnvConfig back = read_walk_env_config(r);
+    EXPECT_EQ(back.to_json(), pushed.to_json());
+    EXPECT_TRUE(back.pushes);
+    nlohmann::json j = pushed.to_json();
+    j["pushes"]["velocity"] = {1.0, -0.5};
+    ConfigReader bad(j, "bad.json");
+    EXPECT_THROW(read_walk_env_config(bad), ConfigError);
+  }
+
+  WalkEnv a(engine(), pushed), b(engine(), calm);
+  std::vector<float> oa(a.obs_dim()), ob(b.obs_dim());
+  a.reset(21, oa);
+  b.reset(21, ob);
+  int first = -1;
+  double shove = 0;
+  for (int t = 0; t < 40; ++t) {
+    const auto act = wiggle(t);
+    a.step(act, oa);
+    b.step(act, ob);
+    EXPECT_EQ(a.command(), b.command()) << "step " << t << ": pushes draw from their own stream";
+    if (first < 0 && oa != ob) {
+      first = t;
+      const double* va = a.sim().data()->qvel;
+      const double* vb = b.sim().data()->qvel;
+      shove = std::hypot(va[0] - vb[0], va[1] - vb[1]);
+    }
+  }
+  ASSERT_GE(first, 4) << "no push before 0.1 s";
+  EXPECT_LE(first, 15) << "the first push by 0.3 s";
+  EXPECT_GT(shove, 0.05) << "the push step changes the trunk's horizontal velocity";
+  EXPECT_LT(shove, 3.0);
+
+  // Saved and loaded at many points, pushes in between included: bit-identical.
+  for (int k = 0; k < 6; ++k) {
+    WalkEnv x(engine(), pushed), y(engine(), pushed);
+    std::vector<float> ox(x.obs_dim());
+    x.reset(300 + k, ox);
+    roll(x, 7 + 9 * k);
+    y.load_state(nlohmann::json::parse(x.save_state().dump()));
+    EXPECT_EQ(roll(x, 40, 7 + 9 * k).obs, roll(y, 40, 7 + 9 * k).obs) << "save point " << k;
+  }
+}
+
 TEST(WalkEnv, TheImplicitHistorySurvivesASavedState) {
   const WalkEnvConfig c = config_with(WalkObservations::Implicit);
   WalkEnv a(engine(), c), b(engine(), c);
@@ -369,6 +423,50 @@ std::string refusal(const RlWalkRunOptions& o) {
     return e.what();
   }
   return "ran";
+}
+
+TEST(WalkTrainRun, AWarmStartBeginsFromAnotherRunsPolicyWithItsOwnConfig) {
+  test::TempDir dir;
+  RlWalkRunOptions source;
+  source.engine = engine();
+  source.config = tiny_run_config();
+  source.out = dir.path / "source";
+  run_rl_walk_training(source);
+
+  RlWalkRunOptions tune = source;
+  tune.out = dir.path / "tune";
+  tune.config.env.pushes = true;  // another env config: a warm start may change it
+  tune.config.env.push_interval = {0.05, 0.1};
+  tune.config.iterations = 1;
+  tune.init_from = source.out;  // the folder; its checkpoint is taken
+  const RlWalkResult r = run_rl_walk_training(tune);
+  EXPECT_EQ(r.iterations, 1) << "a new run counts its own iterations";
+  std::ifstream in(tune.out / "run.json");
+  const nlohmann::json run = nlohmann::json::parse(in);
+  EXPECT_EQ(run.at("init_from").at("iteration"), 2);
+  EXPECT_NE(run.at("init_from").at("checkpoint").get<std::string>().find("source"), std::string::npos);
+  EXPECT_TRUE(run.at("config").at("env").contains("pushes"));
+  EXPECT_NE(policy_weights(tune.out / "policy.safetensors"), policy_weights(source.out / "policy.safetensors"))
+      << "it trained on from there";
+
+  // Resumed, it keeps its record; --init-from with --resume, a missing source and a source with
+  // other networks are refused.
+  tune.config.iterations = 2;
+  tune.resume = true;
+  EXPECT_NE(refusal(tune).find("not both"), std::string::npos) << refusal(tune);
+  tune.init_from.clear();
+  run_rl_walk_training(tune);
+  std::ifstream again(tune.out / "run.json");
+  EXPECT_EQ(nlohmann::json::parse(again).at("init_from").at("iteration"), 2);
+
+  RlWalkRunOptions bad = source;
+  bad.out = dir.path / "bad";
+  bad.init_from = dir.path / "nowhere";
+  EXPECT_NE(refusal(bad).find("does not exist"), std::string::npos) << refusal(bad);
+  bad.out = dir.path / "wide";
+  bad.init_from = source.out;
+  bad.config.trainer.actor_hidden = {24};
+  EXPECT_NE(refusal(bad).find("actor_hidden"), std::string::npos) << refusal(bad);
 }
 
 TEST(WalkTrainRun, RefusesAFolderThatHoldsARunAMissingCheckpointAndAForeignOne) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/config_reader.h"
+#include "engine/robot/perturbation.h"
 #include "estimator/io/format_error.h"
 
 namespace set {
@@ -62,6 +63,7 @@ nlohmann::json WalkEnvConfig::to_json() const {
                         {"base_height_target", base_height_target},
                         {"feet_air_time_target", feet_air_time_target},
                         {"only_positive_rewards", only_positive_rewards}}}};
+  if (pushes) j["pushes"] = {{"interval_seconds", push_interval}, {"velocity", push_velocity}};
   write_walk_policy_io(io, j);
   return j;
 }
@@ -93,6 +95,13 @@ WalkEnvConfig read_walk_env_config(ConfigReader& r) {
     s.read("curriculum_step", c.curriculum_step, 0.0, 1.0);
     s.read("curriculum_threshold", c.curriculum_threshold, 0.0, 1.0);
   });
+  if (r.has("pushes")) {
+    c.pushes = true;
+    r.read_section("pushes", c, [](ConfigReader& s, WalkEnvConfig& c) {
+      c.push_interval = s.interval("interval_seconds", 0.02, 3600);
+      c.push_velocity = s.numbers<2>("velocity", 0.0, 10.0);
+    });
+  }
   r.read_section("termination", c, [](ConfigReader& s, WalkEnvConfig& c) {
     s.read("max_tilt_degrees", c.max_tilt_degrees, 1.0, 180.0);
     s.read("min_height", c.min_height, 0.0, 1.0);
@@ -182,6 +191,26 @@ void WalkEnv::draw_command() {
   next_resample_ = steps_ + std::max(1, static_cast<int>(std::lround(hold * config_.policy_hz)));
 }
 
+void WalkEnv::schedule_push() {
+  if (!config_.pushes) return;
+  const double wait = push_rng_.uniform(config_.push_interval[0], config_.push_interval[1]);
+  next_push_ = steps_ + std::max(1, static_cast<int>(std::lround(wait * config_.policy_hz)));
+}
+
+void WalkEnv::push_if_due() {
+  if (!config_.pushes || steps_ < next_push_) return;
+  const double h = sim_.model()->opt.timestep;
+  const int substeps = config_.physics_hz / config_.policy_hz;
+  const std::array<double, 3> dv{push_rng_.uniform(-config_.push_velocity[0], config_.push_velocity[0]),
+                                 push_rng_.uniform(-config_.push_velocity[1], config_.push_velocity[1]), 0.0};
+  // Applied at each substep of this policy step (the duration ends half a substep before the next
+  // step), so its impulse is the force times substeps * h.
+  Push p = push_for_velocity_change(dv, sim_.total_mass(), sim_.time(), substeps * h);
+  p.duration = (substeps - 0.5) * h;
+  sim_.push(p);
+  schedule_push();
+}
+
 void WalkEnv::reset(uint64_t seed, std::span<float> obs) {
   // The curriculum: the episode just ended (if any) ran its full length and tracked well.
   if (config_.curriculum && steps_ >= episode_steps_ && !info_.terminated &&
@@ -193,6 +222,8 @@ void WalkEnv::reset(uint64_t seed, std::span<float> obs) {
   rng_ = Rng(derive_seed("walk-env", seed, 0));
   steps_ = 0;
   draw_command();
+  push_rng_ = Rng(derive_seed("walk-env-push", seed, 0));
+  schedule_push();
   input_.reset();
   last_qd_.fill(0);
   air_time_.fill(0);
@@ -213,6 +244,7 @@ StepOutcome WalkEnv::step(std::span<const float> action, std::span<float> obs) {
   s.last_action = input_.last_action();
   const JointTargets targets = input_.targets(action, stand_);
   s.action = input_.last_action();
+  push_if_due();
   const StepStatus status = sim_.step(targets);
   ++steps_;
 
@@ -326,6 +358,8 @@ nlohmann::json WalkEnv::save_state() const {
           {"air_time", air_time_},
           {"last_contact", last_contact_},
           {"history", history},
+          {"push_rng", push_rng_.state()},
+          {"next_push", next_push_},
           {"level", level_},
           {"episode_tracking", episode_tracking_}};
 }
@@ -362,6 +396,9 @@ void WalkEnv::load_state(const nlohmann::json& j) {
     const auto air_time = j.at("air_time").get<std::array<double, kNumLegs>>();
     const auto last_contact = j.at("last_contact").get<std::array<bool, kNumLegs>>();
     const auto level = j.at("level").get<double>(), episode_tracking = j.at("episode_tracking").get<double>();
+    // States written before pushes existed have no push entries (their runs had no pushes).
+    const auto push_rng = j.value("push_rng", push_rng_.state());
+    const int next_push = j.value("next_push", next_push_);
     sim_.restore(s);  // after every entry is read: a malformed state leaves the env as it was
     seed_ = seed;
     rng_.set_state(rng);
@@ -371,6 +408,8 @@ void WalkEnv::load_state(const nlohmann::json& j) {
     last_qd_ = last_qd;
     air_time_ = air_time;
     last_contact_ = last_contact;
+    push_rng_.set_state(push_rng);
+    next_push_ = next_push;
     level_ = level;
     episode_tracking_ = episode_tracking;
     info_.terminated = false;  // a saved env is mid-episode (the trainer resets it after an end)

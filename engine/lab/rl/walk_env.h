@@ -14,6 +14,7 @@
 //   reward   a weighted sum of named terms (walk_reward_names()), each scale multiplied by the
 //            policy dt as legged_gym does; the terms read the simulator's truth (the reward is
 //            not the policy). With only_positive_rewards the step's sum is clipped at 0 from below.
+//   pushes   when configured, a random horizontal shove every few seconds (see the config).
 //   done     trunk tilt beyond max_tilt, the trunk touching the ground, the trunk CoM below
 //            min_height, or the simulator diverging; truncated at episode_seconds.
 //
@@ -57,6 +58,13 @@ struct WalkEnvConfig {
   double zero_probability = 0.1;
   bool curriculum = true;
   double curriculum_start = 0.3, curriculum_step = 0.1, curriculum_threshold = 0.8;
+
+  // Pushes (legged_gym's push_robots, as a force rather than a velocity edit): with pushes on, every
+  // push_interval seconds (a draw from the interval) the whole robot gets a horizontal velocity
+  // change, uniform in +-push_velocity (world x, y; m/s), from a force on the trunk over one policy
+  // step. The config's "pushes" section; without it, none.
+  bool pushes = false;
+  std::array<double, 2> push_interval{5.0, 10.0}, push_velocity{1.0, 0.6};
 
   double max_tilt_degrees = 70.0;  // trunk z axis from vertical
   double min_height = 0.12;        // m, trunk CoM
@@ -131,6 +139,8 @@ class WalkEnv : public Environment {
  private:
   void write_obs(std::span<float> obs);
   void draw_command();
+  void schedule_push();
+  void push_if_due();
 
   WalkEnvConfig config_;
   Sim sim_;
@@ -146,6 +156,8 @@ class WalkEnv : public Environment {
   std::array<bool, kNumLegs> last_contact_{};
   WalkStepInfo info_;
   Tally tally_;
+  Rng push_rng_;                 // its own stream: pushes leave the commands' draws as they were
+  int next_push_ = 0;            // step of the next push
   double level_ = 1;             // carried across episodes (the curriculum)
   double episode_tracking_ = 0;  // sum of the tracking_lin_vel term this episode
 };

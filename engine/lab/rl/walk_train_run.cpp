@@ -195,6 +195,8 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
   if (!o.resume && fs::exists(files.checkpoint))
     throw RlRunError(o.out.string() + " already holds a run (checkpoint.safetensors): --resume continues it, or "
                      "choose another --out");
+  if (o.resume && !o.init_from.empty())
+    throw RlRunError("--init-from starts a new run from another run's weights; --resume continues this one: not both");
   if (o.resume && !fs::exists(files.checkpoint))
     throw RlRunError(files.checkpoint.string() + " does not exist: nothing to resume (drop --resume to start)");
 
@@ -211,6 +213,17 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
                      [&](int) { return std::make_unique<WalkEnv>(o.engine, config.env); });
 
   double wall_before = 0;  // of the run before this process
+  nlohmann::json init_from;  // null: from scratch
+  if (!o.init_from.empty()) {
+    const fs::path source = fs::is_directory(o.init_from) ? o.init_from / "checkpoint.safetensors" : o.init_from;
+    if (!fs::exists(source)) throw RlRunError("--init-from: " + source.string() + " does not exist");
+    try {
+      const int iteration = warm_start_from_ppo_checkpoint(trainer, source);
+      init_from = {{"checkpoint", source.string()}, {"iteration", iteration}};
+    } catch (const FormatError& e) {
+      throw RlRunError(std::string("--init-from: ") + e.what());
+    }
+  }
   if (o.resume) {
     nlohmann::json run;
     try {
@@ -218,6 +231,7 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
       if (!in) throw RlRunError(files.run_json.string() + " is missing: cannot resume");
       run = parse_json(in);
       wall_before = run.at("wall_seconds").get<double>();
+      if (run.contains("init_from")) init_from = run.at("init_from");
       const nlohmann::json& was = run.at("config").at("env");
       const nlohmann::json now = config.env.to_json();
       if (was != now) {
@@ -258,6 +272,7 @@ RlWalkResult run_rl_walk_training(const RlWalkRunOptions& o) {
                          {read_walk_curve(files.curve, walk_observations_name(config.env.io.observations))},
                          "PPO training of the walking policy (" + o.out.filename().string() + ")");
     nlohmann::json run = {{"config", config.to_json()}, {"iteration", trainer.iteration()}, {"wall_seconds", wall()}};
+    if (!init_from.is_null()) run["init_from"] = init_from;
     write_text_atomically(files.run_json, run.dump(2) + "\n");
   };
 

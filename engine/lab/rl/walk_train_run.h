@@ -4,6 +4,7 @@
 //   checkpoint.safetensors  the trainer's whole state (estimator/rl/ppo_checkpoint.h), every
 //                           checkpoint_seconds of wall time and at the end
 //   run.json                beside it: the run's config, the checkpoint's iteration and wall time
+//                           (and "init_from": the checkpoint and iteration a warm start began from)
 //   policy.safetensors      the deployable policy at each checkpoint: the actor's tensors
 //                           ("actor.layers.<i>.*", "actor.log_std"), the observation normalizer as
 //                           "normalizer.mean" and "normalizer.std" (sqrt of the variance; the policy
@@ -60,6 +61,10 @@ struct RlWalkRunOptions {
   RlWalkConfig config;
   std::filesystem::path out;  // the run folder (made if missing)
   bool resume = false;
+  // A new run that starts from another run's weights and normalizer (its folder or its
+  // checkpoint.safetensors; estimator/rl/ppo_checkpoint.h's warm start), with this run's own
+  // config; run.json records it as "init_from". Empty: from scratch. Not with resume.
+  std::filesystem::path init_from;
   std::function<void(const RlWalkProgress&)> progress;  // after each iteration; may be null
   // Asked after each iteration (may be null): true writes a checkpoint and ends the run there, to
   // be resumed later (a signal, the end of a session).
