@@ -196,6 +196,23 @@ TEST(WalkEnv, TheCommandCurriculumRisesAfterAWellTrackedFullEpisodeOnly) {
   EXPECT_EQ(full.command_scale(), 1.0);
 }
 
+// An env saved after `before` steps and loaded into a fresh one: both roll on alike for `after`
+// steps, in their observations and in the simulator's qpos and qvel, bit for bit.
+void expect_resumes_alike(const WalkEnvConfig& c, uint64_t seed, int before, int after) {
+  WalkEnv x(engine(), c), y(engine(), c);
+  std::vector<float> ox(x.obs_dim());
+  x.reset(seed, ox);
+  roll(x, before);
+  y.load_state(nlohmann::json::parse(x.save_state().dump()));
+  EXPECT_EQ(roll(x, after, before).obs, roll(y, after, before).obs) << "seed " << seed << ", saved at " << before;
+  const mjModel* m = x.sim().model();
+  const mjData *dx = x.sim().data(), *dy = y.sim().data();
+  EXPECT_EQ(std::vector<double>(dx->qpos, dx->qpos + m->nq), std::vector<double>(dy->qpos, dy->qpos + m->nq))
+      << "seed " << seed << ", saved at " << before;
+  EXPECT_EQ(std::vector<double>(dx->qvel, dx->qvel + m->nv), std::vector<double>(dy->qvel, dy->qvel + m->nv))
+      << "seed " << seed << ", saved at " << before;
+}
+
 TEST(WalkEnv, TruncatesAtTheEpisodeLength) {
   WalkEnvConfig c = default_walk_env_config();
   c.episode_seconds = 0.2;  // 10 policy steps
@@ -233,22 +250,7 @@ TEST(WalkEnv, SameSeedSameRolloutAndSavedStateContinuesBitIdentically) {
 
   // Bit for bit in the simulator's doubles too, from many save points (the free joint's quaternion
   // once moved by a bit when a restored qpos was renormalized).
-  for (int k = 0; k < 12; ++k) {
-    WalkEnv x(engine(), c), y(engine(), c);
-    std::vector<float> ox(x.obs_dim());
-    x.reset(100 + k, ox);
-    roll(x, 20 + 5 * k);
-    y.load_state(nlohmann::json::parse(x.save_state().dump()));
-    roll(x, 30, 20 + 5 * k);
-    roll(y, 30, 20 + 5 * k);
-    const mjModel* m = x.sim().model();
-    EXPECT_EQ(std::vector<double>(x.sim().data()->qpos, x.sim().data()->qpos + m->nq),
-              std::vector<double>(y.sim().data()->qpos, y.sim().data()->qpos + m->nq))
-        << "save point " << k;
-    EXPECT_EQ(std::vector<double>(x.sim().data()->qvel, x.sim().data()->qvel + m->nv),
-              std::vector<double>(y.sim().data()->qvel, y.sim().data()->qvel + m->nv))
-        << "save point " << k;
-  }
+  for (int k = 0; k < 12; ++k) expect_resumes_alike(c, 100 + k, 20 + 5 * k, 30);
 
   nlohmann::json bad = state;
   bad["sim"]["qpos"] = std::vector<double>(3, 0.0);
@@ -302,14 +304,7 @@ TEST(WalkEnv, PushesShoveTheTrunkLeaveTheCommandsAndSurviveASavedState) {
   EXPECT_LT(shove, 3.0);
 
   // Saved and loaded at many points, pushes in between included: bit-identical.
-  for (int k = 0; k < 6; ++k) {
-    WalkEnv x(engine(), pushed), y(engine(), pushed);
-    std::vector<float> ox(x.obs_dim());
-    x.reset(300 + k, ox);
-    roll(x, 7 + 9 * k);
-    y.load_state(nlohmann::json::parse(x.save_state().dump()));
-    EXPECT_EQ(roll(x, 40, 7 + 9 * k).obs, roll(y, 40, 7 + 9 * k).obs) << "save point " << k;
-  }
+  for (int k = 0; k < 6; ++k) expect_resumes_alike(pushed, 300 + k, 7 + 9 * k, 40);
 }
 
 TEST(WalkEnv, TheImplicitHistorySurvivesASavedState) {
