@@ -99,6 +99,20 @@ struct CheckpointFile {
       throw fail("metadata '" + key + "' is not valid JSON: " + e.what());
     }
   }
+  // The observation normalizer in the "state" metadata, of obs_dim values.
+  RunningNormalizer normalizer(const nlohmann::json& state, int obs_dim) const {
+    RunningNormalizer n;
+    try {
+      if (!state.is_object()) throw fail("metadata 'state' is not an object");
+      n = RunningNormalizer::from_json(state.at("normalizer"), f.source);
+    } catch (const nlohmann::json::exception& e) {
+      throw fail(std::string("state: ") + e.what());
+    }
+    if (n.dim() != obs_dim)
+      throw fail("state: the observation normalizer has " + std::to_string(n.dim()) + " values, not " +
+                 std::to_string(obs_dim));
+    return n;
+  }
 };
 
 }  // namespace
@@ -120,18 +134,13 @@ int warm_start_from_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& f
       if (!std::isfinite(data[i])) throw c.fail("tensor '" + tensor.name + "' holds a non-finite weight");
     std::copy_n(data, tensor.count, params.begin() + static_cast<std::ptrdiff_t>(tensor.offset));
   }
-  RunningNormalizer normalizer;
+  const RunningNormalizer normalizer = c.normalizer(state, t.model().config().obs_dim);
   int iteration = 0;
   try {
-    if (!state.is_object()) throw c.fail("metadata 'state' is not an object");
-    normalizer = RunningNormalizer::from_json(state.at("normalizer"), c.f.source);
     iteration = state.at("iteration").get<int>();
   } catch (const nlohmann::json::exception& e) {
     throw c.fail(std::string("state: ") + e.what());
   }
-  if (normalizer.dim() != t.model().config().obs_dim)
-    throw c.fail("state: the observation normalizer has " + std::to_string(normalizer.dim()) + " values, not " +
-                 std::to_string(t.model().config().obs_dim));
   t.model_.params() = params;
   t.normalizer_ = normalizer;
   return iteration;
@@ -139,11 +148,7 @@ int warm_start_from_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& f
 
 void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
   const CheckpointFile c(file);
-  const TensorFile& f = c.f;
-  const std::string& src = f.source;
-  auto fail = [&](const std::string& what) { return c.fail(what); };
-  auto parse = [&](const std::string& key) { return c.parse(key); };
-  const nlohmann::json config = parse("config");
+  const nlohmann::json config = c.parse("config");
   const nlohmann::json expected = comparable_config(t);
   if (config != expected) {
     std::string key = "?";
@@ -153,14 +158,14 @@ void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
           key = k;
           break;
         }
-    throw fail("written by a run with another configuration (first difference: \"" + key + "\")");
+    throw c.fail("written by a run with another configuration (first difference: \"" + key + "\")");
   }
 
   const CheckpointLayout L = checkpoint_layout(t);
   std::vector<float> flat(L.list.total());
-  params_from_file(L.list, f, flat.data());  // presence and shape of every tensor, no foreign ones
+  params_from_file(L.list, c.f, flat.data());  // presence and shape of every tensor, no foreign ones
 
-  const nlohmann::json state = parse("state");
+  const nlohmann::json state = c.parse("state");
   const int N = t.config().num_envs;
   const size_t P = t.model().params().size();
   std::vector<uint64_t> action_rngs, episodes_started;
@@ -170,9 +175,8 @@ void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
   long long env_steps = 0;
   double learning_rate = 0;
   uint64_t shuffle_rng = 0;
-  RunningNormalizer normalizer;
   try {
-    if (!state.is_object()) throw fail("metadata 'state' is not an object");
+    if (!state.is_object()) throw c.fail("metadata 'state' is not an object");
     iteration = state.at("iteration").get<int>();
     env_steps = state.at("env_steps").get<long long>();
     learning_rate = state.at("learning_rate").get<double>();
@@ -184,22 +188,19 @@ void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
     episode_length = state.at("episode_length").get<std::vector<int>>();
     recent_returns = state.at("recent_returns").get<std::vector<double>>();
     recent_lengths = state.at("recent_lengths").get<std::vector<double>>();
-    normalizer = RunningNormalizer::from_json(state.at("normalizer"), src);
   } catch (const nlohmann::json::exception& e) {
-    throw fail(std::string("state: ") + e.what());
+    throw c.fail(std::string("state: ") + e.what());
   }
   if (iteration < 0 || env_steps < 0 || adam_steps < 0 || !(learning_rate > 0))
-    throw fail("state: negative iteration, step count or learning rate");
+    throw c.fail("state: negative iteration, step count or learning rate");
   if (action_rngs.size() != static_cast<size_t>(N) || episodes_started.size() != static_cast<size_t>(N) ||
       episode_return.size() != static_cast<size_t>(N) || episode_length.size() != static_cast<size_t>(N))
-    throw fail("state: per-env entries are not " + std::to_string(N) + " long");
+    throw c.fail("state: per-env entries are not " + std::to_string(N) + " long");
   if (recent_returns.size() != recent_lengths.size())
-    throw fail("state: recent_returns and recent_lengths differ in length");
-  if (normalizer.dim() != t.model().config().obs_dim)
-    throw fail("state: the observation normalizer has " + std::to_string(normalizer.dim()) + " values, not " +
-               std::to_string(t.model().config().obs_dim));
+    throw c.fail("state: recent_returns and recent_lengths differ in length");
+  const RunningNormalizer normalizer = c.normalizer(state, t.model().config().obs_dim);
   if (!state.contains("envs") || !state["envs"].is_array() || state["envs"].size() != static_cast<size_t>(N))
-    throw fail("state: 'envs' must hold " + std::to_string(N) + " env states");
+    throw c.fail("state: 'envs' must hold " + std::to_string(N) + " env states");
 
   // Commit: everything checked above, the envs last.
   std::copy_n(flat.begin(), P, t.model_.params().begin());
@@ -222,7 +223,7 @@ void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
     try {
       t.envs_[e]->load_state(state["envs"][e]);
     } catch (const std::exception& ex) {
-      throw fail("env " + std::to_string(e) + " refused its state: " + ex.what());
+      throw c.fail("env " + std::to_string(e) + " refused its state: " + ex.what());
     }
   }
 }

@@ -327,6 +327,15 @@ RlWalkConfig tiny_run_config() {
   return c;
 }
 
+// A tiny run into out, from scratch.
+RlWalkRunOptions tiny_run(const fs::path& out) {
+  RlWalkRunOptions o;
+  o.engine = engine();
+  o.config = tiny_run_config();
+  o.out = out;
+  return o;
+}
+
 std::vector<float> policy_weights(const fs::path& file) { return read_safetensors(file).buffer(); }
 
 // The curve's rows without their last two columns (steps/s and wall time are not reproducible).
@@ -342,10 +351,7 @@ std::string reproducible_curve(const fs::path& file) {
 
 TEST(WalkTrainRun, ResumeIsBitIdenticalAfterABreakOrAStopAndWritesPolicyAndCurve) {
   test::TempDir dir;
-  RlWalkRunOptions o;
-  o.engine = engine();
-  o.config = tiny_run_config();
-  o.out = dir.path / "straight";
+  RlWalkRunOptions o = tiny_run(dir.path / "straight");
   const RlWalkResult straight = run_rl_walk_training(o);
   EXPECT_EQ(straight.iterations, 2);
   EXPECT_EQ(straight.env_steps, 2 * 2 * 8);
@@ -422,10 +428,7 @@ std::string refusal(const RlWalkRunOptions& o) {
 
 TEST(WalkTrainRun, AWarmStartBeginsFromAnotherRunsPolicyWithItsOwnConfig) {
   test::TempDir dir;
-  RlWalkRunOptions source;
-  source.engine = engine();
-  source.config = tiny_run_config();
-  source.out = dir.path / "source";
+  RlWalkRunOptions source = tiny_run(dir.path / "source");
   run_rl_walk_training(source);
 
   RlWalkRunOptions tune = source;
@@ -466,11 +469,8 @@ TEST(WalkTrainRun, AWarmStartBeginsFromAnotherRunsPolicyWithItsOwnConfig) {
 
 TEST(WalkTrainRun, RefusesAFolderThatHoldsARunAMissingCheckpointAndAForeignOne) {
   test::TempDir dir;
-  RlWalkRunOptions o;
-  o.engine = engine();
-  o.config = tiny_run_config();
+  RlWalkRunOptions o = tiny_run(dir.path / "run");
   o.config.iterations = 1;
-  o.out = dir.path / "run";
   o.resume = true;
   EXPECT_NE(refusal(o).find("nothing to resume"), std::string::npos) << refusal(o);
   o.resume = false;
