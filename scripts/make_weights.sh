@@ -91,15 +91,22 @@ run train --model set --config assets/weights/set-jump-nocmd.config.json \
 
 # --- set-rl-walk, mlp-rl-walk: the estimators of the learned walking policy, on its own rollouts ---
 # (docs/learned-policy.md). Made with the shipped policy-rl-walk.safetensors (the datasets' meta.json
-# names the policy file): one truth-driven collection, then one round driven by each estimator.
-collect --task walk --episodes 120 --seed 21 --policy rl-walk --out datasets/rlwalk-s1                              # ~1.5 min
-run train --model set --data datasets/rlwalk-s1 --out assets/weights/set-rl-walk.safetensors --steps 3000 --threads 1  # ~4.5 min
+# names the policy file): one truth-driven collection, then two rounds driven by each estimator;
+# both models train their config's 6000 steps in the DAgger rounds.
+collect --task walk --episodes 120 --seed 21 --policy rl-walk --out datasets/rlwalk-s1                              # ~0.5 min
+run train --model set --data datasets/rlwalk-s1 --out assets/weights/set-rl-walk.safetensors --steps 3000 --threads 1  # ~5 min
 run train --model mlp --data datasets/rlwalk-s1 --out assets/weights/mlp-rl-walk.safetensors --threads 1             # ~5 min
-collect --task walk --episodes 120 --seed 22 --policy rl-walk --driver set:rl-walk --out datasets/rlwalk-setdriven-s2
-collect --task walk --episodes 120 --seed 23 --policy rl-walk --driver mlp:rl-walk --out datasets/rlwalk-mlpdriven-s3
+collect --task walk --episodes 120 --seed 22 --policy rl-walk --driver set:rl-walk --out datasets/rlwalk-setdriven-s2 --threads 1
+collect --task walk --episodes 120 --seed 23 --policy rl-walk --driver mlp:rl-walk --out datasets/rlwalk-mlpdriven-s3 --threads 1
 run train --model set --data datasets/rlwalk-s1,datasets/rlwalk-setdriven-s2 \
-   --out assets/weights/set-rl-walk.safetensors --steps 3000 --threads 1                                     # ~6 min
+   --out assets/weights/set-rl-walk.safetensors --threads 1                                                  # ~7 min
 run train --model mlp --data datasets/rlwalk-s1,datasets/rlwalk-mlpdriven-s3 \
-   --out assets/weights/mlp-rl-walk.safetensors --threads 1                                                  # ~8 min
+   --out assets/weights/mlp-rl-walk.safetensors --threads 1                                                  # ~7 min
+collect --task walk --episodes 120 --seed 24 --policy rl-walk --driver set:rl-walk --out datasets/rlwalk-setdriven-s4 --threads 1
+collect --task walk --episodes 120 --seed 25 --policy rl-walk --driver mlp:rl-walk --out datasets/rlwalk-mlpdriven-s5 --threads 1
+run train --model set --data datasets/rlwalk-s1,datasets/rlwalk-setdriven-s2,datasets/rlwalk-setdriven-s4 \
+   --out assets/weights/set-rl-walk.safetensors --threads 1                                                  # shipped, ~8 min
+run train --model mlp --data datasets/rlwalk-s1,datasets/rlwalk-mlpdriven-s3,datasets/rlwalk-mlpdriven-s5 \
+   --out assets/weights/mlp-rl-walk.safetensors --threads 1                                                  # shipped, ~8 min
 
 echo "make_weights: done; assets/weights/ holds the new weights (git diff --stat assets/weights)" >&2
