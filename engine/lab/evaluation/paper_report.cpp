@@ -358,7 +358,8 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
     }
   out << "\nSET against MLP over the paper's 48 cells: " << verdict_counts_text(cross.paper) << " ("
       << 48 - cross.paper.compared
-      << " cells have no weights or no skill; the paper: SET lower in 32 of 48, on point values). Walk row: "
+      << " not compared: no weights, no skill or left out by --tables; the paper: SET lower in 32 of 48, on point "
+         "values). Walk row: "
       << verdict_counts_text(cross.walk) << "."
       << (std::find(figures.begin(), figures.end(), "fig4-cross-transfer.png") != figures.end()
               ? " Heatmap: `fig4-cross-transfer.png`."
