@@ -33,15 +33,23 @@ TEST(RecordRoute, StartStopGivesAnMp4OfTheSimTimeThatPassedForDownload) {
   EXPECT_EQ(again.status, 409);
   EXPECT_NE(again.body["error"].get<std::string>().find("already recording"), std::string::npos);
 
+  // A frame rendered after the start (newer than the one shown when it answered) is recorded: the
+  // recording's first frame is no later than it.
+  auto frame_time = [&] { return live.get_json("/api/state")["video"].value("frame_time", -1.0); };
+  const double shown_at_start = frame_time();
+  double first_seen = shown_at_start;
+  EXPECT_TRUE(live.wait_for([&] { return (first_seen = frame_time()) > shown_at_start; }, 30s));
   EXPECT_TRUE(live.wait_scenario_time(t_start + 1.5));  // nobody watches the stream: the recording alone keeps frames coming
+  const double last_seen = frame_time();  // rendered before the stop: the recording's last frame is no earlier
   double t_stop = live.session->status().scenario_time;
   Answer stopped = live.post("/api/record", R"({"action": "stop"})");
   ASSERT_EQ(stopped.status, 200) << stopped.body.dump();
   double span = t_stop - t_start;
   long frames = stopped.body["frames"].get<long>();
   // 30 fps of sim time from the first frame rendered after the start to the last before the stop:
-  // each end may miss up to one render interval (0.1 s when a loaded machine renders at 10 fps).
-  EXPECT_GE(frames, std::lround(30 * (span - 0.25)));
+  // at least the frames between the two seen here, at most the sim time that passed and a margin.
+  EXPECT_GE(frames, static_cast<long>(std::floor(30 * (last_seen - first_seen)))) << first_seen << " " << last_seen;
+  EXPECT_GE(last_seen - first_seen, 0.75) << "the frames seen span at least half of the 1.5 s recorded";
   EXPECT_LE(frames, std::lround(30 * (span + 0.5)));
   EXPECT_DOUBLE_EQ(stopped.body["duration"].get<double>(), frames / 30.0);
   EXPECT_EQ(live.post("/api/record", R"({"action": "stop"})").status, 409);  // nothing records now
