@@ -117,7 +117,7 @@ JointTargets Flip::run(const PolicyTick& tick) {
       if (t >= config_.step_time) begin(Phase::Crouch, now);
       return step(view, std::clamp(t / std::max(config_.step_time, 1e-3), 0.0, 1.0));
     case Phase::Crouch:
-      if (t >= config_.crouch_time) begin(Phase::Push, now);
+      if (t >= config_.crouch_time || (config_.push_turn > 0 && turned_ >= config_.push_turn)) begin(Phase::Push, now);
       return pose(&FlipGroup::crouch, config_.pose_kp, config_.pose_kd);
     case Phase::Push:
       if (t >= config_.push_time) begin(Phase::Flight, now);

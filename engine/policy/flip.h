@@ -2,11 +2,13 @@
 // A running flip (the paper's RB and RS), played back from an offline-tuned plan as MIT's Mini
 // Cheetah flips are (shared/research/controllers.md §1.2): from a trot touchdown (the trot slowed
 // to the approach speed) the trailing pair steps under its hips; all four legs gather into the
-// crouch pose by PD; the push plays the plan's feed-forward torque knots on hip and knee (no PD:
-// the lead legs throw the trunk up about the pivot legs, then the pivot legs push off); in flight
-// the legs tuck, and unfold for the landing when the gyro-integrated turn reaches the plan's
-// opening angle (or earlier, when the *estimated* height and vertical velocity say the ground is
-// near); touchdown is read from the estimate; land by PD, back to Locomotion.
+// crouch pose by PD, for the plan's time or until the gyro-integrated turn reaches its push_turn
+// (the sideflip's crouch already tips the trunk over); the push plays the plan's feed-forward
+// torque knots on hip and knee (no PD: the lead legs throw the trunk up about the pivot legs, then
+// the pivot legs push off); in flight the legs tuck, and unfold for the landing when the
+// gyro-integrated turn reaches the plan's opening angle (or earlier, when the *estimated* height
+// and vertical velocity say the ground is near); touchdown is read from the estimate; land by PD,
+// back to Locomotion.
 #include "engine/policy/balance_controller.h"
 #include "engine/policy/flip_config.h"
 #include "engine/policy/skill_state.h"

@@ -49,6 +49,7 @@ FlipConfig load_flip_config(const std::filesystem::path& file) {
     r.read("approach_speed", c.approach_speed, 0.0, 2.0);
     r.read("step_time", c.step_time, 0.0, 0.5);
     r.read("crouch_time", c.crouch_time, 0.0, 1.0);
+    r.read("push_turn", c.push_turn, 0.0, 3.0);
     r.read("push_time", c.push_time, 0.05, 1.0);
     c.lead = load_group(r.child("lead"));
     c.pivot = load_group(r.child("pivot"));
@@ -79,6 +80,7 @@ void save_flip_config(const FlipConfig& c, const std::filesystem::path& file) {
   j["approach_speed"] = c.approach_speed;
   j["step_time"] = c.step_time;
   j["crouch_time"] = c.crouch_time;
+  j["push_turn"] = c.push_turn;
   j["push_time"] = c.push_time;
   j["lead"] = group_json(c.lead);
   j["pivot"] = group_json(c.pivot);
@@ -130,7 +132,8 @@ void set_flip_plan_vector(FlipConfig& c, const std::vector<double>& x) {
 }
 
 std::vector<std::array<double, 2>> flip_plan_bounds(const FlipConfig& c, double torque_limit) {
-  std::vector<std::array<double, 2>> b{{0.1, 0.5}, {0.15, 0.7}, {3.0, 6.2}};
+  // With a push_turn the crouch time is the longest wait for that turn.
+  std::vector<std::array<double, 2>> b{{0.1, c.push_turn > 0 ? 1.0 : 0.5}, {0.15, 0.7}, {3.0, 6.2}};
   const int first = tunes_abad(c) ? 0 : 1;
   const JointRanges& pose = kFlipJointRange;
   for (const FlipGroup* g : {&c.lead, &c.pivot}) {

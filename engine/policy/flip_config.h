@@ -25,7 +25,10 @@ struct FlipConfig {
   std::array<double, 2> height_range{0.4, 0.5};  // m: apex targets accepted (the plan is fixed)
   double approach_speed = 0.3;  // m/s: the trot slows to this before the flip starts
   double step_time = 0.12;      // s: the trailing trot pair steps under its hips
-  double crouch_time = 0.25;    // s: PD to the crouch pose
+  double crouch_time = 0.25;    // s: PD to the crouch pose (with a push_turn: the longest wait for it)
+  // rad turned (gyro-integrated) in the crouch that starts the push: a sideflip's crouch tips the
+  // trunk over the pivot feet at a rate the robot's strength and gains change; 0: time alone.
+  double push_turn = 0.0;
   double push_time = 0.45;      // s: feed-forward torques alone on hip and knee (abad held by PD)
   FlipGroup lead, pivot;
   double open_turn = 5.0;       // rad turned (gyro-integrated): unfold for the landing

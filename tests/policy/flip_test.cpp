@@ -1,20 +1,22 @@
 // The running flips (engine/policy/flip.*) with their shipped plans (configs/skills/{backflip,
 // sideflip}.json): available only with their config, a full turn from a run landing back in
-// Locomotion, the phases in order, no reset trigger while flipping, the reset policy catching a
-// flip made to fail, and the plan file's round trip and errors.
+// Locomotion, the phases in order, no reset trigger while flipping, the sideflip's push waiting
+// for its turn, the reset policy catching a flip made to fail, and the plan file's round trip and
+// errors.
 #include <gtest/gtest.h>
-
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "common/paths.h"
-#include "engine/robot/episode.h"
+#include "engine/lab/evaluation/scenario_run.h"
 #include "engine/lab/evaluation/skill_trials.h"
 #include "engine/policy/flip_config.h"
+#include "engine/robot/episode.h"
+#include "tests/lab/eval_support.h"
 
 namespace set {
 
@@ -25,8 +27,8 @@ TrialSetup shipped_setup() {
 }
 
 // The phases a flip goes through from a run, in order of first appearance.
-std::vector<std::string> flip_phases(Skill skill, uint64_t seed, int* triggers_while_flipping) {
-  TrialSetup setup = shipped_setup();
+std::vector<std::string> flip_phases(const TrialSetup& setup, Skill skill, uint64_t seed,
+                                     int* triggers_while_flipping) {
   Episode episode(setup.engine, setup.policy);
   episode.add_builtin_estimator("truth");
   episode.reset(seed);
@@ -73,9 +75,22 @@ TEST(Flip, IsAvailableOnlyWithItsConfigAndRefusedWithTheFileNamedOtherwise) {
 
 TEST(Flip, BackflipRunsItsPhasesInOrderAndNeverTriggersTheResetPolicy) {
   int triggers = -1;
-  const auto phases = flip_phases(Skill::Backflip, 3, &triggers);
+  const auto phases = flip_phases(shipped_setup(), Skill::Backflip, 3, &triggers);
   const std::vector<std::string> expected{"step", "crouch", "push", "flight", "land", "done"};
   ASSERT_EQ(phases, expected);
+  EXPECT_EQ(triggers, 0);
+}
+
+// A push_turn the crouch never reaches (a backflip's crouch barely pitches) leaves the push to the
+// crouch time: the flip still runs every phase and lands.
+TEST(Flip, APushTurnNeverReachedPushesAtTheCrouchTime) {
+  TrialSetup setup = shipped_setup();
+  ASSERT_EQ(setup.policy.backflip->push_turn, 0.0) << "the backflip's push starts by time alone";
+  setup.policy.backflip->push_turn = 3.0;
+  int triggers = -1;
+  const auto phases = flip_phases(setup, Skill::Backflip, 3, &triggers);
+  const std::vector<std::string> expected{"step", "crouch", "push", "flight", "land", "done"};
+  EXPECT_EQ(phases, expected);
   EXPECT_EQ(triggers, 0);
 }
 
@@ -102,6 +117,26 @@ TEST(Flip, BackflipFromARunTurnsAFullCircleAndRunsOn) { expect_most_flips_succee
 TEST(Flip, SideflipFromARunTurnsAFullCircleAndRunsOn) {
   ASSERT_TRUE(shipped_setup().policy.sideflip.has_value()) << "configs/skills/sideflip.json is shipped";
   expect_most_flips_succeed(Skill::Sideflip, {21, 22, 23, 24, 25, 26, 27, 28}, 8);
+}
+
+// The sideflip's crouch tips the trunk over the pivot feet at a rate that the motor strength and
+// PD gains change. A push at a fixed time came too early for some of the strongest robots, which
+// then rolled onto their backs and stopped there (the plan with crouch_time 0.374 s and no
+// push_turn: 4 falls and 19 of 24 landed in these trials). The push starts at the plan's
+// push_turn instead: the sideflip scenario with the stress range's strongest motors lands every one.
+TEST(Flip, SideflipScenarioLandsEveryRequestWithTheStrongestMotors) {
+  ScenarioRunSpec spec = eval_test::spec_for("sideflip", {"truth"}, "truth", 12);
+  ASSERT_GT(spec.policy.sideflip->push_turn, 0.0) << "the sideflip's push waits for its turn";
+  spec.engine.randomization.motor_strength = {1.10, 1.15};
+  spec.seed = 1;
+  int requests = 0, successes = 0;
+  for (const TrialLog& log : run_scenario_trials(spec, 2)) {
+    EXPECT_FALSE(log.fell) << "trial " << log.index;
+    requests += log.skill_requests;
+    successes += log.skill_successes;
+  }
+  EXPECT_EQ(requests, 24);
+  EXPECT_EQ(successes, requests);
 }
 
 TEST(Flip, AFlipMadeToFailIsCaughtByTheResetPolicyOnTheGroundNotInTheAir) {
@@ -132,6 +167,10 @@ TEST(Flip, PlanFileRoundTripsAndItsVectorCoversEveryTunedValue) {
   EXPECT_EQ(flip_plan_vector(changed), x);
   EXPECT_NE(changed.pivot.torque.back()[2], shipped.pivot.torque.back()[2]);
   EXPECT_EQ(flip_plan_bounds(shipped, 12.0).size(), x.size());
+  const FlipConfig sideflip = load_flip_config(project_root() / "configs/skills/sideflip.json");
+  save_flip_config(sideflip, file);
+  EXPECT_EQ(load_flip_config(file).push_turn, sideflip.push_turn);
+  std::filesystem::remove(file);
 }
 
 TEST(Flip, ConfigErrorsNameTheFileAndTheKey) {
@@ -149,6 +188,9 @@ TEST(Flip, ConfigErrorsNameTheFileAndTheKey) {
   expect_error(R"({"axis": 2})", "axis");
   nlohmann::json shipped;
   std::ifstream(project_root() / "configs/skills/backflip.json") >> shipped;
+  nlohmann::json far = shipped;
+  far["push_turn"] = 4.0;
+  expect_error(far.dump(), "push_turn");
   nlohmann::json odd = shipped;
   odd["lead"]["torque"].erase(0);
   expect_error(odd.dump(), "torque");
