@@ -110,7 +110,9 @@ void draw_x_ticks(Canvas& c, const Panel& p) {
   if (!(p.x1 > p.x0)) return;
   cairo_t* cr = c.cr();
   const double step = tick_step(p.x0, p.x1);
-  for (double t = std::ceil(p.x0 / step) * step; t <= p.x1 + 1e-9; t += step) {
+  // Ticks at whole multiples of the step (k · step, so that none reads "-0" or drifts).
+  for (long k = std::lround(std::ceil(p.x0 / step)); k * step <= p.x1 + 1e-9; ++k) {
+    const double t = static_cast<double>(k) * step;
     const double x = std::round(p.px(t)) + 0.5;
     cairo_set_line_width(cr, 1);
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
