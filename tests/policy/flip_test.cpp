@@ -73,12 +73,17 @@ TEST(Flip, IsAvailableOnlyWithItsConfigAndRefusedWithTheFileNamedOtherwise) {
   EXPECT_NE(without.request_skill(Skill::Backflip, 0.45).find("configs/skills/backflip.json"), std::string::npos);
 }
 
-TEST(Flip, BackflipRunsItsPhasesInOrderAndNeverTriggersTheResetPolicy) {
+// A backflip from a run at seed 3 goes through every phase in order and never triggers the reset policy.
+void expect_backflip_phases_in_order(const TrialSetup& setup) {
   int triggers = -1;
-  const auto phases = flip_phases(shipped_setup(), Skill::Backflip, 3, &triggers);
+  const auto phases = flip_phases(setup, Skill::Backflip, 3, &triggers);
   const std::vector<std::string> expected{"step", "crouch", "push", "flight", "land", "done"};
   ASSERT_EQ(phases, expected);
   EXPECT_EQ(triggers, 0);
+}
+
+TEST(Flip, BackflipRunsItsPhasesInOrderAndNeverTriggersTheResetPolicy) {
+  expect_backflip_phases_in_order(shipped_setup());
 }
 
 // A push_turn the crouch never reaches (a backflip's crouch barely pitches) leaves the push to the
@@ -87,11 +92,7 @@ TEST(Flip, APushTurnNeverReachedPushesAtTheCrouchTime) {
   TrialSetup setup = shipped_setup();
   ASSERT_EQ(setup.policy.backflip->push_turn, 0.0) << "the backflip's push starts by time alone";
   setup.policy.backflip->push_turn = 3.0;
-  int triggers = -1;
-  const auto phases = flip_phases(setup, Skill::Backflip, 3, &triggers);
-  const std::vector<std::string> expected{"step", "crouch", "push", "flight", "land", "done"};
-  EXPECT_EQ(phases, expected);
-  EXPECT_EQ(triggers, 0);
+  expect_backflip_phases_in_order(setup);
 }
 
 // Running flips at fixed seeds (at least `at_least` of them) turn a full circle, land in
