@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The libraries also link into the Python module (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 
 # -DSET_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh builds it into
@@ -33,12 +35,16 @@ target_include_directories(mujoco_lib INTERFACE ${MUJOCO_INCLUDE_DIR})
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
+# LibTorch (Debian's libtorch-dev): the torch estimator kind, estimator/torch/.
+find_package(Torch REQUIRED)
 
 enable_testing()
 
 add_subdirectory(common)
 add_subdirectory(estimator)
+add_subdirectory(rl)
 add_subdirectory(engine)
 add_subdirectory(web)
 add_subdirectory(app)
+add_subdirectory(python)
 add_subdirectory(tests)

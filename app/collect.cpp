@@ -9,6 +9,7 @@
 #include "common/output_path.h"
 #include "common/paths.h"
 #include "common/progress_bar.h"
+#include "common/text.h"
 #include "engine/lab/collect/collect_parts.h"
 #include "engine/lab/collect/collector.h"
 #include "engine/robot/estimator_factory.h"
@@ -117,6 +118,13 @@ int run_collect(const cli::Args& args) {
   return 0;
 }
 
+// "walk, jump, backflip, sideflip": every single task.
+std::string single_tasks() {
+  std::vector<std::string> names;
+  for (const auto& t : collect_tasks()) names.push_back(t.name);
+  return join(names);
+}
+
 }  // namespace
 
 cli::Command collect_command() {
@@ -124,9 +132,9 @@ cli::Command collect_command() {
           "Roll out the policy with truth driving and write a dataset.",
           "Roll the policy out through randomized commands (configs/collect.json), occasional pushes,\n"
           "sensor noise and domain randomization, and write a dataset (obs.npy, priv.npy,\n"
-          "episode_start.npy, extras and meta.json; DESIGN.md's format). Rows after a fall are cut.",
+          "episode_start.npy, extras and meta.json; the format: docs/formats.md). Rows after a fall are cut.",
           {
-              {"task", "NAME", "walk, jump, backflip, sideflip, or all (every task the policy has skills for)", "walk"},
+              {"task", "NAME", single_tasks() + ", or all (every task the policy has skills for)", "walk"},
               {"episodes", "N", "episodes to roll out", ""},
               cli::seed_flag("dataset seed; episode i gets derive_seed(\"collect-<task>\", S, i)", "1"),
               {"out", "DIR", "dataset directory to create (written to DIR.tmp, renamed on success)", ""},

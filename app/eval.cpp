@@ -3,7 +3,6 @@
 // custom runs: each listed estimator drives N trials drawn from the scenario template, every
 // listed estimator scored in shadow on each run.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -24,21 +23,18 @@
 #include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/plots.h"
 #include "engine/lab/evaluation/result_parts.h"
+#include "engine/lab/evaluation/scenario_eval.h"
+#include "engine/lab/evaluation/scenario_report.h"
 #include "engine/lab/evaluation/scenario_run.h"
 #include "engine/lab/evaluation/skill_suite.h"
 #include "engine/lab/evaluation/speed_sweep.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/scenario/scenario.h"
 
 namespace set::app {
 
 namespace {
-
-std::string rmse_cells(const std::array<double, 4>& r) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%.4f | %.3f | %.3f | %.3f", r[0], r[1], r[2], r[3]);
-  return text;
-}
 
 // " 1 thread", " 2 threads"
 std::string threads_text(int threads) {
@@ -59,8 +55,23 @@ Shard shard_flag(const cli::Args& args) {
   }
 }
 
-int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
-  const std::filesystem::path file = resolve_scenario(args.str("scenario"), root);
+// --estimators: each name loads (its notes on stderr), none listed twice.
+void check_estimators_flag(const std::vector<std::string>& names, const std::filesystem::path& root) {
+  for (const auto& name : names) {
+    if (std::count(names.begin(), names.end(), name) > 1)
+      throw cli::UsageError("--estimators: '" + name + "' is listed twice");
+    if (is_builtin_estimator(name)) continue;
+    try {
+      for (const auto& note : make_estimator(name, root).notes) std::cerr << "note: " << note << "\n";
+    } catch (const EstimatorError& e) {
+      throw cli::UsageError(std::string("--estimators: ") + e.what());
+    }
+  }
+}
+
+// The run --scenario describes: the template, policy, condition, trials, seed, estimators and shard.
+ScenarioRunSpec scenario_spec_flags(const cli::Args& args, const std::filesystem::path& root,
+                                    const std::filesystem::path& file) {
   ScenarioRunSpec spec;
   spec.engine = load_engine_config(root);
   spec.policy = policy_config_for(spec.engine);
@@ -80,21 +91,12 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   spec.estimators =
       cli::split_list(args.has("estimators") ? args.str("estimators") : "set,mlp,kf,truth,none", "--estimators");
   spec.teacher_forced = args.on("teacher-forced");
-  for (const auto& name : spec.estimators) {
-    if (std::count(spec.estimators.begin(), spec.estimators.end(), name) > 1)
-      throw cli::UsageError("--estimators: '" + name + "' is listed twice");
-    if (is_builtin_estimator(name)) continue;
-    try {
-      for (const auto& note : make_estimator(name, root).notes) std::cerr << "note: " << note << "\n";
-    } catch (const EstimatorError& e) {
-      throw cli::UsageError(std::string("--estimators: ") + e.what());
-    }
-  }
-  const int threads = static_cast<int>(args.integer("threads", 1, 64));
-  if (args.has("shard")) {
-    spec.shard = shard_flag(args);
-    if (!args.has("json")) throw cli::UsageError("--shard needs --json PART.json (the part that merge reads)");
-  }
+  check_estimators_flag(spec.estimators, root);
+  return spec;
+}
+
+// --json OUT, checked ("" when not given).
+std::filesystem::path json_flag(const cli::Args& args) {
   const std::filesystem::path json_out = args.has("json") ? args.str("json") : "";
   if (!json_out.empty()) {
     try {
@@ -103,6 +105,36 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
       throw cli::UsageError(std::string("--json: ") + e.what());
     }
   }
+  return json_out;
+}
+
+void print_scenario_check(const ScenarioRunSpec& spec, int mine) {
+  std::cout << "eval --scenario --check: " << spec.trials << " trials x " << spec.estimators.size() << " drivers";
+  if (!spec.shard.whole())
+    std::cout << "; shard " << spec.shard.text() << ": " << mine << " x " << spec.estimators.size();
+  std::cout << ". The flags, scenario, weights and output are fine.\n";
+}
+
+void print_scenario_plan(const ScenarioRunSpec& spec, int mine, int threads) {
+  const double per_trial = time_one_trial(spec);
+  const double all = per_trial * spec.trials * static_cast<double>(spec.estimators.size());
+  std::cout << "eval --scenario --plan: " << spec.trials << " trials x " << spec.estimators.size() << " drivers, "
+            << format_duration(per_trial) << " per trial timed here on 1 thread: " << hours(all) << " CPU-hours, about "
+            << format_duration(all / threads) << " here with" << threads_text(threads) << ".\n";
+  if (!spec.shard.whole())
+    std::cout << "Shard " << spec.shard.text() << ": " << mine * spec.estimators.size() << " trials, about "
+              << format_duration(per_trial * mine * static_cast<double>(spec.estimators.size()) / threads) << ".\n";
+}
+
+int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
+  const std::filesystem::path file = resolve_scenario(args.str("scenario"), root);
+  ScenarioRunSpec spec = scenario_spec_flags(args, root, file);
+  const int threads = static_cast<int>(args.integer("threads", 1, 64));
+  if (args.has("shard")) {
+    spec.shard = shard_flag(args);
+    if (!args.has("json")) throw cli::UsageError("--shard needs --json PART.json (the part that merge reads)");
+  }
+  const std::filesystem::path json_out = json_flag(args);
   try {
     trial_scenarios(spec);  // a bad template or a skill the policy lacks fails before anything runs
   } catch (const ScenarioError& e) {
@@ -110,38 +142,14 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
   }
   const int mine = static_cast<int>(spec.shard.items(spec.trials).size());
   if (args.on("check")) {
-    std::cout << "eval --scenario --check: " << spec.trials << " trials x " << spec.estimators.size() << " drivers";
-    if (!spec.shard.whole())
-      std::cout << "; shard " << spec.shard.text() << ": " << mine << " x " << spec.estimators.size();
-    std::cout << ". The flags, scenario, weights and output are fine.\n";
+    print_scenario_check(spec, mine);
     return 0;
   }
   if (args.on("plan")) {  // one trial of the first driver timed: every driver scores the same estimators
-    spec.driver = spec.estimators[0];
-    const Scenario first = trial_scenarios(spec)[0];
-    run_scenario_trial(spec, first, 0);  // loads the weights: untimed
-    const auto start = std::chrono::steady_clock::now();
-    run_scenario_trial(spec, first, 0);
-    const double per_trial = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double all = per_trial * spec.trials * static_cast<double>(spec.estimators.size());
-    std::cout << "eval --scenario --plan: " << spec.trials << " trials x " << spec.estimators.size() << " drivers, "
-              << format_duration(per_trial) << " per trial timed here on 1 thread: " << hours(all)
-              << " CPU-hours, about " << format_duration(all / threads) << " here with" << threads_text(threads)
-              << ".\n";
-    if (!spec.shard.whole())
-      std::cout << "Shard " << spec.shard.text() << ": " << mine * spec.estimators.size() << " trials, about "
-                << format_duration(per_trial * mine * static_cast<double>(spec.estimators.size()) / threads) << ".\n";
+    print_scenario_plan(spec, mine, threads);
     return 0;
   }
-  std::vector<TrialLog> logs;
-  {
-    ProgressBar bar(!args.on("quiet"), "eval " + spec.task, static_cast<long>(mine) * static_cast<long>(spec.estimators.size()));
-    for (const auto& driver : spec.estimators) {
-      spec.driver = driver;
-      auto run_logs = run_scenario_trials(spec, threads, &bar);
-      logs.insert(logs.end(), run_logs.begin(), run_logs.end());
-    }
-  }
+  const std::vector<TrialLog> logs = run_each_driver(spec, threads, !args.on("quiet"));
   if (!spec.shard.whole()) {
     write_scenario_part(json_out, spec, file.string(), root, logs);
     std::cerr << "wrote part " << spec.shard.text() << " (" << logs.size() << " trials) to " << json_out.string()
@@ -149,62 +157,7 @@ int eval_scenario(const cli::Args& args, const std::filesystem::path& root) {
     return 0;
   }
   const std::vector<RunResult> runs = scenario_runs(logs, spec.estimators, spec.task, spec.seed, spec.trials);
-  std::cout
-      << "eval --scenario " << file.string() << ": policy " << spec.policy_name << ", " << spec.trials
-      << " trials per driver, seed " << spec.seed
-      << "\n\n| driver | falls | failed | success | Wilson 95 % | in-loop h | vx | vy | vz | tracking vx | vy | yaw |\n"
-         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& r : runs) {
-    char text[256];
-    std::snprintf(text, sizeof text, "| %s | %d | %d | %d / %d | [%.2f, %.2f] | %s | %.3f | %.3f | %.3f |\n",
-                  r.estimator.c_str(), r.falls, r.failures, r.successes, r.attempts, r.success_ci[0], r.success_ci[1],
-                  rmse_cells(r.rmse).c_str(), r.tracking_rmse[0], r.tracking_rmse[1], r.tracking_rmse[2]);
-    std::cout << text;
-  }
-  // What became of the skill requests, per driver (trials.jsonl has each one's turn and heading).
-  for (const auto& driver : spec.estimators) {
-    std::string line;
-    for (const char* outcome : kSkillOutcomes) {
-      int n = 0;
-      for (const auto& log : logs)
-        if (log.driver == driver)
-          for (const auto& o : log.skill_outcomes) n += o.outcome == outcome;
-      if (n > 0) line += (line.empty() ? "" : ", ") + std::string(outcome) + " " + std::to_string(n);
-    }
-    int fell = 0, stood = 0;  // trials with a fall, and of those stood up within 8 s
-    int started = 0, touched = 0, touched_success = 0;  // skills that ran, with the trunk on the floor
-    double apex_sum = 0;
-    for (const auto& log : logs) {
-      if (log.driver != driver) continue;
-      if (log.fell) ++fell, stood += log.stood_up;
-      for (const auto& o : log.skill_outcomes) {
-        if (o.apex_m <= 0) continue;  // never started
-        ++started, apex_sum += o.apex_m;
-        touched += o.trunk_contact;
-        touched_success += o.trunk_contact && o.outcome == "success";
-      }
-    }
-    if (started > 0) {
-      char text[160];
-      std::snprintf(text, sizeof text,
-                    "; skills run %d, mean apex %.3f m, trunk on the floor in %d (%d of them successes)", started,
-                    apex_sum / started, touched, touched_success);
-      line += text;
-    }
-    if (fell > 0)
-      line += "; trials with a fall " + std::to_string(fell) + ", stood up within 8 s " + std::to_string(stood);
-    if (!line.empty()) std::cout << "\nskill requests, driver " << driver << ": " << line;
-  }
-  // Why trials failed without a fall, and estimators that went non-finite in shadow.
-  for (const auto& log : logs) {
-    if (!log.failure.empty())
-      std::cout << "\nfailed: driver " << log.driver << ", trial " << log.index << ": " << log.failure;
-    for (const auto& e : log.estimators)
-      if (e.faulted_at >= 0 && e.name != log.driver)
-        std::cout << "\nestimator fault: " << e.name << " gave a non-finite estimate at " << seconds_text(e.faulted_at)
-                  << " (driver " << log.driver << ", trial " << log.index << "); scored up to then";
-  }
-  std::cout << "\n";
+  std::cout << scenario_report(file.string(), spec, runs, logs);
   if (!json_out.empty()) {
     write_results(json_out, scenario_results(file.string(), spec.seed, spec.trials, spec.estimators, runs, root), logs);
     std::cerr << "wrote " << json_out.string() << " and " << trials_log_beside(json_out).string() << "\n";
@@ -286,7 +239,7 @@ std::vector<Skill> skills_flag(const cli::Args& args, const TrialSetup& setup) {
   const Policy policy(setup.policy);
   for (const auto& wanted : cli::split_list(args.str("skills"), "--skills")) {
     const std::optional<Skill> skill = skill_from_name(wanted);
-    if (!skill) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (jump, backflip, sideflip)");
+    if (!skill) throw cli::UsageError("unknown skill '" + wanted + "' in --skills (" + join(skill_names()) + ")");
     if (!policy.skill_available(*skill)) {
       std::cerr << "set-inspector eval: skipping " << wanted << ": configs/skills/" << wanted
                 << ".json does not exist\n";
@@ -420,19 +373,18 @@ cli::Command eval_command() {
       "--trials 20 --seed 1 --json jump.json",
       {
           {"suite", "NAME",
-           "locomotion: the Policy I table; skills: the Policy II table (jump, backflip, sideflip); speeds: each "
-           "skill's "
-           "success at each running speed (configs/evaluation/skills.json sweep_speeds); paper: the paper's tables and "
-           "figures into --out DIR",
+           "locomotion: the Policy I table; skills: the Policy II table (" + join(skill_names()) +
+               "); speeds: each skill's success at each running speed (configs/evaluation/skills.json "
+               "sweep_speeds); paper: the paper's tables and figures into --out DIR",
            ""},
-          {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see README", ""},
+          {"scenario", "FILE", "a scenario template (or a name in configs/scenarios/): custom runs, see docs/evaluation.md", ""},
           {"estimators", "LIST",
            "comma-separated estimators, each driving one run (suites locomotion, skills, speeds: truth, none; default "
            "truth,none, speeds: truth. "
            "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
            ""},
           {"skills", "LIST", "--suite skills, speeds: the skills to measure (those without a config are skipped)",
-           "jump,backflip,sideflip"},
+           join(skill_names(), ",")},
           {"trials", "N",
            "trials per driver (suites locomotion, skills: 100; speeds: 50 per speed; paper: "
            "configs/evaluation/paper.json)",

@@ -5,6 +5,7 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "common/paths.h"
+#include "estimator/torch/torch_estimator.h"
 
 namespace {
 
@@ -22,6 +23,7 @@ void print_overview(const std::vector<set::cli::Command>& commands) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  set::register_torch_estimator_kind();  // torch:MODULE.pt, beside the built-in kinds
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (auto root = set::cli::take_root_flag(args)) set::set_default_root(*root);

@@ -16,8 +16,10 @@
 #include "engine/live/render/render_loop.h"
 #include "engine/live/session/session.h"
 #include "engine/live/video/last_seconds_saver.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/scenario/scenario.h"
+#include "estimator/registry/registry.h"
 #include "web/server.h"
 
 namespace set::app {
@@ -139,7 +141,7 @@ int run_serve(const cli::Args& args) {
   for (const auto& n : policy_notes) std::printf("serve: note: %s\n", n.c_str());
   std::printf("serve: policies: %s\n", join(live.policy_names()).c_str());
   std::vector<std::string> have, lack;
-  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+  for (Skill s : all_skills())
     (live.skill_available(s) ? have : lack).push_back(skill_name(s));
   std::printf("serve: skills: %s%s\n", have.empty() ? "none" : join(have).c_str(),
               lack.empty() ? "" : ("  (not in this policy; their buttons are disabled: " + join(lack) + ")").c_str());
@@ -164,6 +166,17 @@ int run_serve(const cli::Args& args) {
   return 0;
 }
 
+// Every kind of the registry, as --estimators names them by default: truth and none, the kinds
+// made from configs (kf), then the learned kinds (set, set-tf, mlp; their all variant).
+std::string default_estimator_list() {
+  using Made = EstimatorKind::Made;
+  std::vector<std::string> names;
+  for (Made made : {Made::ByEpisode, Made::FromConfig, Made::FromWeights})
+    for (const auto& n : estimator_kind_names([made](const EstimatorKind& k) { return k.made == made; }))
+      names.push_back(n);
+  return join(names, ",");
+}
+
 }  // namespace
 
 cli::Command serve_command() {
@@ -173,7 +186,7 @@ cli::Command serve_command() {
       "Start the web inspector: the robot runs live in real time; open the printed URL for\n"
       "video, estimated-vs-true plots and controls. Stops on Ctrl-C or SIGTERM.",
       {
-          {"host", "ADDR", "address to bind (127.0.0.1: this machine only; see the README for an SSH tunnel)",
+          {"host", "ADDR", "address to bind (127.0.0.1: this machine only; docs/dashboard.md shows an SSH tunnel)",
            "127.0.0.1"},
           {"port", "N", "TCP port", "8080"},
           {"scenario", "FILE",
@@ -187,7 +200,7 @@ cli::Command serve_command() {
            "estimators the session runs beside the driver, comma-separated (bare set, set-tf, mlp: their all variant); "
            "all = every variant with weights; by default also the learned policies' own (set:rl-walk, mlp:rl-walk) "
            "where their weights ship",
-           "truth,none,kf,set,set-tf,mlp"},
+           default_estimator_list()},
           {"speed", "X", "sim speed factor, 0.1 to 2", "1"},
           {"width", "PX", "video width", "640"},
           {"height", "PX", "video height", "480"},

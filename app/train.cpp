@@ -12,11 +12,12 @@
 #include "common/paths.h"
 #include "common/progress_bar.h"
 #include "common/text.h"
-#include "engine/lab/collect/train_run.h"
-#include "engine/lab/collect/training_data.h"
-#include "engine/lab/rl/walk_train_run.h"
+#include "engine/lab/training/train_run.h"
+#include "engine/lab/training/training_data.h"
+#include "engine/lab/training/walk_train_run.h"
 #include "engine/policy/walk_policy_io.h"
 #include "engine/robot/config.h"
+#include "estimator/registry/registry.h"
 #include "estimator/train/train_config.h"
 
 namespace set::app {
@@ -37,7 +38,7 @@ void check_writable(const fs::path& out) {
 
 namespace {
 
-// --policy rl-walk: PPO on the walking env (engine/lab/rl/walk_train_run.h).
+// --policy rl-walk: PPO on the walking env (engine/lab/training/walk_train_run.h).
 int run_train_policy(const cli::Args& args) {
   const std::string policy = args.str("policy");
   if (policy != "rl-walk") throw cli::UsageError("unknown --policy '" + policy + "' (rl-walk)");
@@ -122,16 +123,18 @@ int run_train(const cli::Args& args) {
     if (args.given("model")) throw cli::UsageError("give --model (an estimator) or --policy, not both");
     return run_train_policy(args);
   }
-  args.refuse_given({"iterations", "resume", "init-from", "checkpoint-seconds", "observations"}, "without --policy");
+  args.refuse_given({"iterations", "init-from", "observations"}, "without --policy");
   const std::string model = args.str("model");
   if (model == "kf") {
     std::cout << "kf needs no training: the Kalman filter is configured by configs/estimators/kf.json (noise "
                  "parameters, stance trust), not by weights.\n";
     return 2;
   }
-  if (model != "set" && model != "set-tf" && model != "mlp")
-    throw cli::UsageError(model.empty() ? "--model is required (set, set-tf, mlp)"
-                                        : "unknown --model '" + model + "' (set, set-tf, mlp; kf needs no training)");
+  const std::string trainable = join(estimator_kind_names([](const EstimatorKind& k) { return k.trains(); }));
+  const EstimatorKind* kind = find_estimator_kind(model);
+  if (!kind || !kind->trains())
+    throw cli::UsageError(model.empty() ? "--model is required (" + trainable + ")"
+                                        : "unknown --model '" + model + "' (" + trainable + "; kf needs no training)");
   if (args.str("data").empty()) throw cli::UsageError("--data DIR[,DIR2...] is required");
   if (args.str("out").empty()) throw cli::UsageError("--out FILE.safetensors is required");
   const fs::path out = args.str("out");
@@ -142,10 +145,9 @@ int run_train(const cli::Args& args) {
   const fs::path config_file =
       args.has("config") ? fs::path(args.str("config")) : root / "configs" / "training" / (model + ".json");
   TrainConfig config = read_train_config(config_file);
-  const std::string family = model == "mlp" ? "mlp" : "set";
-  if (config.model != family)
+  if (config.model != kind->trains_as)
     throw cli::UsageError(config_file.string() + ": model is '" + config.model + "', --model " + model + " needs '" +
-                          family + "'");
+                          kind->trains_as + "'");
   if (model == "set-tf" && config.feedback_noise_std != 0)
     std::cerr << "note: " << config_file.string() << " has feedback_noise_std " << config.feedback_noise_std
               << "; set-tf is meant to be purely teacher-forced (0)\n";
@@ -164,15 +166,23 @@ int run_train(const cli::Args& args) {
   run.out = out;
   run.config = config;
   run.root = root;
+  run.resume = args.on("resume");
+  if (args.has("checkpoint-seconds")) args.read("checkpoint-seconds", run.state_every_seconds, 1.0, 1e6);
   for (const auto& d : cli::split_list(args.str("data"), "--data")) run.data.emplace_back(d);
-  std::cerr << "training " << model << " on " << args.str("data") << ": " << config.steps << " steps of "
+  std::cerr << (run.resume ? "resuming " : "training ") << model << " on " << args.str("data") << ": " << config.steps << " steps of "
             << config.batch_size << " windows, " << config.threads << " thread" << (config.threads == 1 ? "" : "s")
             << ", seed " << config.seed << "\n";
   std::unique_ptr<ProgressBar> bar;  // made at the first step, after the data's notes
   const bool quiet = args.on("quiet");
+  int first_step = 0;  // a resumed run's bar counts the steps of this process, so that its ETA holds
   run.progress = [&](const TrainProgress& p) {
     if (quiet) return;
-    if (!bar) bar = std::make_unique<ProgressBar>(true, "train " + model, p.total_steps);
+    if (!bar) {
+      first_step = p.step - 1;
+      bar = std::make_unique<ProgressBar>(
+          true, "train " + model + (first_step > 0 ? " from step " + std::to_string(first_step) : ""),
+          p.total_steps - first_step);
+    }
     char extra[160];
     std::snprintf(extra, sizeof extra, "loss %.4f  best val %.4f  lr %.2e", p.train_loss, p.best_val_loss,
                   p.learning_rate);
@@ -182,17 +192,35 @@ int run_train(const cli::Args& args) {
                    p.total_steps, p.train_loss, p.val_loss, p.best_val_loss, p.learning_rate,
                    format_duration(p.seconds).c_str(), tty ? "\033[K" : "");
     }
-    if (p.val_loss >= 0 || p.step % 5 == 0 || p.step == p.total_steps) bar->set(p.step, extra);
+    if (p.val_loss >= 0 || p.step % 5 == 0 || p.step == p.total_steps) bar->set(p.step - first_step, extra);
   };
   run.warn = [&](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
-  const TrainRunResult r = run_training(run);
+  // SIGINT/SIGTERM end the run after its step with the resumable state written (--resume goes on from it).
+  const StopSignals stop_signals;
+  run.stop = [] { return stop_requested().load(); };
+  TrainRunResult r;
+  try {
+    r = run_training(run);
+  } catch (const std::invalid_argument& e) {
+    if (!run.resume) throw;
+    throw cli::UsageError(std::string("--resume: ") + e.what());
+  }
   bar.reset();
+  if (r.stopped) {
+    std::printf("stopped by a signal after step %d, state written to %s: --resume goes on from it\n",
+                r.train.steps_done, training_state_path(out).string().c_str());
+    return 130;
+  }
   const TrainResult& result = r.train;
   const TargetRmse &tf = r.test_teacher_forced, &ar = r.test_autoregressive;
 
   std::printf("wrote %s (%.1f MB) and %s; trained on %d episodes, %lld rows\n", out.string().c_str(),
               static_cast<double>(fs::file_size(out)) / 1e6, r.loss_curve.string().c_str(), r.episodes,
               static_cast<long long>(r.rows));
+  std::printf("validation curve: %s, %s\n", r.validation_curve.string().c_str(), r.validation_figure.string().c_str());
+  if (result.plateaued)
+    std::printf("stopped at step %d of %d: %d validations without an improvement over min_delta\n", result.steps_done,
+                config.steps, config.stop.patience);
   std::printf(
       "best validation loss %.5f at step %d (normalized MSE; start %.5f, mean predictor %.5f); %.0f sequences/s\n",
       result.best_val_loss, result.best_step, result.initial_val_loss, result.mean_predictor_val_loss,
@@ -203,7 +231,7 @@ int run_train(const cli::Args& args) {
     std::printf("test RMSE over %zu episodes, %lld rows:\n", result.split.test.size(), static_cast<long long>(tf.rows));
     std::printf("  teacher-forced   %s\n", format_rmse(tf).c_str());
     std::printf("  autoregressive   %s%s\n", format_rmse(ar).c_str(),
-                model == "mlp" ? "  (the MLP feeds nothing back: the same)" : "");
+                kind->feeds_back ? "" : "  (it feeds nothing back: the same)");
   }
   return 0;
 }
@@ -215,8 +243,10 @@ cli::Command train_command() {
       "train",
       "Train an estimator (set, set-tf, mlp) on datasets, or the walking policy with PPO (--policy rl-walk).",
       "Train an estimator on datasets. Keeps the best validation checkpoint, writes the loss\n"
-      "curve as CSV and reports the test-split RMSE per target, teacher-forced and\n"
-      "autoregressive (feeding back its own outputs).\n\n"
+      "curve as CSV, the validation curve as CSV and PNG, and reports the test-split RMSE per\n"
+      "target, teacher-forced and autoregressive (feeding back its own outputs). The run writes a\n"
+      "resumable state every --checkpoint-seconds; SIGINT/SIGTERM (Ctrl-C) end it after the current\n"
+      "step with that state (exit status 130), and --resume continues it bit-identically.\n\n"
       "With --policy rl-walk: train the walking policy with PPO on privileged states in the\n"
       "simulator (configs/training/rl_walk.json). --out DIR receives checkpoint.safetensors\n"
       "(every checkpoint_seconds and at the end), policy.safetensors (the deployable actor and\n"
@@ -240,12 +270,17 @@ cli::Command train_command() {
            "--policy: what the policy reads, in place of the config's: ground_true (o and the true o'), blind (o "
            "only: the paper's w/o Estimator) or implicit (the last 20 o: the paper's Implicit)",
            ""},
-          {"resume", "", "--policy: continue the run in --out from its checkpoint", ""},
+          {"resume", "",
+           "continue a stopped run: --policy, the run in --out from its checkpoint; --model, the run of --out from "
+           "FILE.safetensors.partial.state (the same config and data; the same bits as an uninterrupted run)",
+           ""},
           {"init-from", "RUN",
            "--policy: start a new run from another run's weights and normalizer (its folder or checkpoint), with "
            "this run's config (e.g. configs/training/rl_walk_pushes.json): a fine-tune",
            ""},
-          {"checkpoint-seconds", "S", "--policy: wall time between checkpoints (default: the config's)", ""},
+          {"checkpoint-seconds", "S",
+           "wall time between checkpoints (--policy: default the config's; --model: the resumable state, default 60)",
+           ""},
           {"steps", "N", "optimizer steps (default: the config's; warm-up and validation interval scale with it)", ""},
           cli::seed_flag("initialization and sampling seed (default: the config's)", ""),
           cli::quiet_flag(),

@@ -9,20 +9,30 @@
 #include "app/commands.h"
 #include "app/condition.h"
 #include "common/paths.h"
+#include "common/text.h"
 #include "engine/lab/tuning/cem.h"
 #include "engine/lab/tuning/flip_objective.h"
 #include "engine/lab/tuning/kf_objective.h"
 #include "engine/lab/tuning/recover_objective.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/episode.h"
 
 namespace set::app {
 
 namespace {
 
+// The skills with keyframes to tune: recover and the flips of the skill table.
+std::vector<std::string> tunable_skills() {
+  std::vector<std::string> names = {"recover"};
+  for (Skill s : all_skills())
+    if (is_flip(s)) names.push_back(skill_name(s));
+  return names;
+}
+
 // A flip's plan, tuned from the shipped file (or, where none exists yet, the file --out names).
 int tune_flip(const std::string& name, const TrialSetup& setup, const CemOptions& options, int trials,
               const std::filesystem::path& out) {
-  const Skill skill = name == "backflip" ? Skill::Backflip : Skill::Sideflip;
+  const Skill skill = *skill_from_name(name);
   const std::filesystem::path shipped = default_root() / ("configs/skills/" + name + ".json");
   const std::filesystem::path from = std::filesystem::exists(shipped) ? shipped : out;
   if (!std::filesystem::exists(from))
@@ -140,8 +150,9 @@ int run_tune(const cli::Args& args) {
                  "  (configs/skills/jump.json holds its gains)\n";
     return 2;
   }
-  if (skill != "recover" && skill != "backflip" && skill != "sideflip")
-    throw cli::UsageError("unknown --skill '" + skill + "' (recover, backflip, sideflip)");
+  const std::vector<std::string> tunable = tunable_skills();
+  if (std::find(tunable.begin(), tunable.end(), skill) == tunable.end())
+    throw cli::UsageError("unknown --skill '" + skill + "' (" + join(tunable) + ")");
   const int trials = static_cast<int>(args.integer("trials", 1, 1000));
   const bool falls_only = args.on("falls-only");
   std::filesystem::path out = args.str("out").empty() ? default_root() / ("configs/skills/" + skill + ".json")
@@ -191,7 +202,7 @@ cli::Command tune_command() {
       "with sensor noise and randomization on; or, with --estimator kf, the Kalman\n"
       "filter's noise settings on the validation episodes of datasets. Deterministic for a seed.",
       {
-          {"skill", "NAME", "recover | backflip | sideflip", "recover"},
+          {"skill", "NAME", join(tunable_skills(), " | "), "recover"},
           {"iterations", "N", "CEM iterations", "12"},
           {"population", "N", "candidates per iteration", "24"},
           {"elites", "N", "candidates kept to refit the search distribution", "6"},

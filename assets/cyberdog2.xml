@@ -1,12 +1,12 @@
-<!-- CyberDog2-class quadruped, primitive geoms only. Numbers: shared/research/cyberdog2.md
-     (trunk S1/L1; legs S1/S2; rotors merged into the links that carry them; URDF sign convention:
-     standing hip > 0, knee < 0). Torque motors only: PD, torque clamp and torque-speed curve are in
-     engine/actuator.cpp. Total mass 4.03 + 4 x (0.4107 + 0.5954 + 0.116) = 8.518 kg. -->
+<!-- CyberDog2-class quadruped, primitive geoms only, with the robot's link dimensions, masses and
+     inertias (rotors merged into the links that carry them). URDF sign convention: standing hip > 0,
+     knee < 0 (docs/formats.md). Torque motors only: PD, torque clamp and torque-speed curve are in
+     engine/robot/actuator.cpp. Total mass 4.03 + 4 x (0.4107 + 0.5954 + 0.116) = 8.518 kg. -->
 <mujoco model="cyberdog2">
   <compiler angle="radian" autolimits="true"/>
   <!-- Elliptic friction cones: Coulomb friction alike in every direction. MuJoCo's default pyramid
        is inscribed in the cone along the floor's x and y axes (0.71 mu on the diagonals), which
-       made a flip's push depend on the robot's heading in the world. -->
+       makes a flip's push depend on the robot's heading in the world. -->
   <option timestep="0.001" cone="elliptic"/>
   <default>
     <default class="robot">
@@ -26,6 +26,9 @@
       <geom name="trunk" type="box" size="0.118 0.095 0.0545" rgba="0.85 0.86 0.88 1"/>
       <geom name="head1" type="box" pos="0.256 0 0.120" size="0.038 0.030 0.020" rgba="0.2 0.2 0.22 1"/>
       <geom name="head2" type="box" pos="0.225 0 0.150" size="0.010 0.040 0.050" rgba="0.2 0.2 0.22 1"/>
+      <!-- The neck, joining the head to the trunk: visual only (contype and conaffinity 0: no
+           contacts; the trunk's <inertial> gives the body's mass, so no geom of it adds any). -->
+      <geom name="neck" type="box" pos="0.1625 0 0.0825" euler="0 -0.597 0" size="0.08 0.035 0.025" contype="0" conaffinity="0" rgba="0.2 0.2 0.22 1"/>
       <site name="imu" pos="0.0334 -0.0172765 0.0510469" size="0.01" rgba="1 0.4 0 1"/>
       <body name="FR_abad" pos="0.164 -0.042 0">
         <inertial pos="-0.00392 -0.0150 -0.000306" mass="0.4107" diaginertia="0.00019 0.000276 0.000233"/>

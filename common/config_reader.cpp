@@ -1,5 +1,6 @@
 #include "common/config_reader.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -74,6 +75,19 @@ std::string ConfigReader::string(const std::string& key, const std::vector<std::
   for (const auto& a : allowed)
     if (a == s) return s;
   fail(key, "value \"" + s + "\" is not one of: " + join(allowed));
+}
+
+std::vector<std::string> ConfigReader::string_list(const std::string& key, const std::vector<std::string>& allowed) {
+  const auto& v = at(key);
+  if (!v.is_array() || v.empty()) fail(key, "expected a non-empty array of strings, got " + v.dump());
+  std::vector<std::string> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_string()) fail(key, "element " + std::to_string(i) + " is not a string: " + v[i].dump());
+    out.push_back(v[i].get<std::string>());
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), out.back()) == allowed.end())
+      fail(key, "element " + std::to_string(i) + " \"" + out.back() + "\" is not one of: " + join(allowed));
+  }
+  return out;
 }
 
 std::vector<double> ConfigReader::number_list(const std::string& key, double lo, double hi, size_t count) {

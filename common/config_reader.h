@@ -34,6 +34,8 @@ class ConfigReader {
     for (size_t i = 0; i < N; ++i) out[i] = values[i];
     return out;
   }
+  // A non-empty array of strings, each one of `allowed` when that is given.
+  std::vector<std::string> string_list(const std::string& key, const std::vector<std::string>& allowed = {});
   // count 0 means any length.
   std::vector<double> number_list(const std::string& key, double lo, double hi, size_t count = 0);
   // An array of rows of N numbers each (e.g. commands [vx, vy, yaw rate]), every number in [lo, hi].
@@ -102,6 +104,17 @@ class ConfigReader {
   std::string file_;
   std::string prefix_;
   std::set<std::string> read_;
+};
+
+// One list of a config's keys for loading and saving it: a fields(config, visit) function calls
+// visit(key, field, range...) for each key in the file's order; ReadFields reads each field as
+// ConfigReader::read does (WriteFields, common/config_writer.h, writes them).
+struct ReadFields {
+  ConfigReader& reader;
+  template <typename T, typename... Range>
+  void operator()(const std::string& key, T& field, const Range&... range) const {
+    reader.read(key, field, range...);
+  }
 };
 
 }  // namespace set

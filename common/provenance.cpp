@@ -56,7 +56,40 @@ uint64_t hash_named_files(const fs::path& base, const std::vector<fs::path>& fil
   return hash;
 }
 
+// Drops every "_comment" key, at any depth.
+void drop_comments(nlohmann::json& json) {
+  if (json.is_object()) {
+    json.erase("_comment");
+    for (auto& [key, value] : json.items()) drop_comments(value);
+  } else if (json.is_array()) {
+    for (auto& value : json) drop_comments(value);
+  }
+}
+
+// Like hash_named_files over config files, each hashed by its content without comments (its JSON
+// with the "_comment" keys dropped, written compactly with sorted keys): rewording a comment
+// changes no hash.
+uint64_t hash_named_configs(const fs::path& base, const std::vector<fs::path>& files) {
+  uint64_t hash = 0xCBF29CE484222325ull;
+  for (const auto& f : files) {
+    const std::string name = f.generic_string();
+    hash = fnv1a(name.data(), name.size() + 1, hash);
+    const std::string text = config_content(base / f);
+    hash = fnv1a(text.data(), text.size(), hash);
+  }
+  return hash;
+}
+
 }  // namespace
+
+std::string config_content(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot read the file to hash it");
+  nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
+  if (json.is_discarded()) throw std::runtime_error(file.string() + ": not JSON, cannot hash its content");
+  drop_comments(json);
+  return json.dump();
+}
 
 std::vector<fs::path> policy_config_files(const fs::path& root) {
   std::vector<fs::path> files = json_files_in(root, "configs/policy");
@@ -72,12 +105,15 @@ nlohmann::json config_file_hashes(const fs::path& root) {
   nlohmann::json hashes = nlohmann::json::object();
   std::error_code ec;
   for (const auto& f : files)
-    if (fs::is_regular_file(root / f, ec)) hashes[f.generic_string()] = "fnv1a64:" + fnv1a_hex(hash_file(root / f));
+    if (fs::is_regular_file(root / f, ec)) {
+      const std::string text = config_content(root / f);
+      hashes[f.generic_string()] = "fnv1a64:" + fnv1a_hex(fnv1a(text.data(), text.size()));
+    }
   return hashes;
 }
 
 std::string policy_config_hash(const fs::path& root) {
-  return "fnv1a64:" + fnv1a_hex(hash_named_files(root, policy_config_files(root)));
+  return "fnv1a64:" + fnv1a_hex(hash_named_configs(root, policy_config_files(root)));
 }
 
 std::string dataset_hash(const fs::path& dir) {

@@ -1,7 +1,7 @@
 #pragma once
 // Where a dataset or a weight file came from: content hashes of files and of the policy's
 // configs, and the git revision of the source tree. Recorded in meta.json and in weight metadata
-// so that a retuned policy shows which data and weights must be redone (DESIGN.md "Budgets").
+// so that a retuned policy shows which data and weights must be redone (docs/formats.md, "Datasets").
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -21,10 +21,15 @@ uint64_t hash_file(const std::filesystem::path& file, uint64_t hash = 0xCBF29CE4
 // configs/robot.json, relative to root. (Skill configs, configs/skills/*.json, are hashed one by
 // one in config_file_hashes: retuning the recovery skill does not change walking data.)
 std::vector<std::filesystem::path> policy_config_files(const std::filesystem::path& root);
-// FNV-1a over each file's relative name and bytes, in that order ("fnv1a64:<hex>").
+// A config file's content as hashed: its JSON without the "_comment" keys (at any depth), written
+// compactly with sorted keys, so that rewording a comment changes no hash. Throws
+// std::runtime_error naming the file when it cannot be read or is not JSON.
+std::string config_content(const std::filesystem::path& file);
+// FNV-1a over each file's relative name and its config_content, in that order ("fnv1a64:<hex>").
 std::string policy_config_hash(const std::filesystem::path& root);
-// Every config that shapes the data, each file's own hash: configs/policy/*.json,
-// configs/skills/*.json, robot, sim, sensors, randomization. Missing files are left out.
+// Every config that shapes the data, each file's own hash of its config_content:
+// configs/policy/*.json, configs/skills/*.json, robot, sim, sensors, randomization. Missing files
+// are left out.
 nlohmann::json config_file_hashes(const std::filesystem::path& root);
 
 // Hash of a dataset directory: its .npy files in name order, names and bytes ("fnv1a64:<hex>").

@@ -12,5 +12,13 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 std::vector<std::string> split(const std::string& text, char separator = ',');
 // "12.34 s": a time for messages, to the centisecond.
 std::string seconds_text(double seconds);
+// The name of each row of a table (rows with a .name), in the table's order: the names a flag or
+// a config key accepts.
+template <typename Table>
+std::vector<std::string> names_of(const Table& table) {
+  std::vector<std::string> names;
+  for (const auto& row : table) names.push_back(row.name);
+  return names;
+}
 
 }  // namespace set

@@ -15,7 +15,7 @@ endfunction()
 
 # The simulated robot and its policy: MuJoCo, Eigen, the estimators.
 set_engine_layer(set_robot ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/policy/*.cpp)
-target_link_libraries(set_robot PUBLIC set_estimator set_common mujoco_lib Eigen3::Eigen)
+target_link_libraries(set_robot PUBLIC set_rl set_estimator set_common mujoco_lib Eigen3::Eigen)
 
 # The one scenario model: requests, scenarios, templates, the applier and the player.
 set_engine_layer(set_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp)

@@ -1,9 +1,9 @@
 #pragma once
-// A dataset directory, one row per estimator tick (DESIGN.md "File formats"):
+// A dataset directory, one row per estimator tick (docs/formats.md, "Datasets"):
 //   meta.json          {"obs_dim": 47, "priv_dim": 4, "rows": N, "episode_tasks": ["walk", ...], ...}
 //                      plus whatever the collector records (rates, seeds, noise, git revision),
 //                      kept as it is in Dataset::meta.
-//   obs.npy            N x 47 float32, o in DESIGN.md's order
+//   obs.npy            N x 47 float32, o in Observation's order (estimator/types.h)
 //   priv.npy           N x 4  float32, o' = (h, vx, vy, vz)
 //   episode_start.npy  int64, the first row of each episode, increasing, starting at 0
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
-// The CyberDog2 model's rigid-body geometry, in the trunk frame, m (assets/cyberdog2.xml;
-// research/cyberdog2.md §2–3). The one copy: the leg kinematics, the Kalman filter and the policy
+// The CyberDog2 model's rigid-body geometry, in the trunk frame, m (assets/cyberdog2.xml, the
+// robot's link dimensions). The one copy: the leg kinematics, the Kalman filter and the policy
 // read these; tests/robot/leg_kinematics_test.cpp holds them against MuJoCo's model.
 #include <Eigen/Dense>
 

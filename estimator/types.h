@@ -1,5 +1,5 @@
 #pragma once
-// The paper's observations, as DESIGN.md fixes them. Plain arrays; SI units.
+// The paper's observations, as docs/formats.md fixes them. Plain arrays; SI units.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -14,7 +14,7 @@ constexpr int kMaxImuSamples = 64;  // physics steps per estimator tick, at most
 
 // o (47): non-privileged observation, noisy.
 struct Observation {
-  // Offsets into values, in DESIGN.md's order.
+  // Offsets into values, in docs/formats.md's order.
   static constexpr int kOmega = 0;     // body angular velocity, rad/s (3)
   static constexpr int kGravity = 3;   // projected gravity in the body frame, unit vector (3)
   static constexpr int kQ = 6;         // joint positions, rad (12)

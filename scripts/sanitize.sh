@@ -3,7 +3,7 @@
 # -DSET_SANITIZE=ON (no benchmarks, no e2e tests) and runs the unit and integration labels there.
 # A sanitizer report fails the test that made it: ASan and UBSan stop the process, LeakSanitizer
 # fails it at exit. Leaks inside system libraries this project does not build are listed in
-# tests/sanitize/lsan.supp. Called by scripts/test.sh; run alone after scripts/setup.sh.
+# tests/sanitize/lsan.supp. Run after scripts/setup.sh (or scripts/test.sh); .ci/run runs it after test.sh.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}"

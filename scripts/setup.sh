@@ -7,13 +7,13 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 
-# Build toolchain and libraries (see README, "Dependencies", for why each one is here).
+# Build toolchain and libraries (docs/architecture.md, "Dependencies", says why each one is here).
 PACKAGES=(
   g++ cmake make pkg-config ca-certificates
   libmujoco-dev libmujoco-samples libeigen3-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libosmesa6-dev libcpp-httplib-dev libturbojpeg0-dev ffmpeg libcairo2-dev
-  python3-torch libopenblas0-pthread
+  python3-torch libopenblas0-pthread libtorch-dev pybind11-dev python3-dev python3-pytest
   chromium
 )
 # scripts/test.sh adds the test-only packages (TEST_PACKAGES: the Slurm cluster its e2e test starts).

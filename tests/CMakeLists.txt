@@ -6,7 +6,7 @@ include(GoogleTest)
 # (label `integration`, 600 s): whole episodes, trials, servers and videos. `ctest -L unit` is the
 # quick check; scripts/test.sh runs every label. Files in SET_TEST_SUPPORT hold no tests and go
 # into both executables.
-set(SET_TEST_SUPPORT malloc_counter)
+set(SET_TEST_SUPPORT malloc_counter leg_odometry_estimator)
 set(SET_INTEGRATION_TESTS
   test_torch_reference                                                 # estimator: against PyTorch
   estimator_factory_test                                               # robot: the shipped weights drive
@@ -15,6 +15,8 @@ set(SET_INTEGRATION_TESTS
   record_test record_cli_test                                          # live: videos
   server_test save_last_route_test record_route_test report_routes_test review_route_test  # web: a live server
   shard_merge_test                                                     # app: sharded evaluations
+  extending_test                                                       # extending: whole trials
+  set_export_test                                                      # torch: the exported SET in the loop
 )
 function(set_test_suite name lib)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -67,6 +69,7 @@ endfunction()
 set_test_suite(architecture set_common)
 set_test_suite(common set_common)
 set_test_suite(estimator set_estimator)
+set_test_suite(rl set_rl)
 # The robot's and the policy's acceptance tests run whole trials through the lab's harness.
 set_test_suite(robot set_lab)
 set_test_suite(policy set_lab)
@@ -75,6 +78,10 @@ set_test_suite(live set_live)
 set_test_suite(lab set_lab)
 set_test_suite(web set_web)
 set_test_suite(app set_app)
+# The worked examples of docs/extending.md: an estimator (and a skill) added from this folder alone.
+set_test_suite(extending set_app)
+# The torch estimator kind (LibTorch): its own executable, the only tests that link LibTorch.
+set_test_suite(torch "set_torch;set_lab")
 
 if(NOT SET_SANITIZE)
   add_subdirectory(bench)
@@ -107,6 +114,15 @@ add_test(NAME Lab.SlurmEndToEnd
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab/slurm_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/slurm-e2e)
 set_tests_properties(Lab.SlurmEndToEnd PROPERTIES TIMEOUT 900 LABELS e2e COST 50)
+# The Python module (python/): pytest with Debian's Python, the module from build/python.
+add_test(NAME Python.Pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 600 LABELS integration
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SET_INSPECTOR=$<TARGET_FILE:set-inspector>")
+# The PyTorch example: collect, train a GRU in PyTorch, export it, evaluate it beside SET and the MLP.
+add_test(NAME Torch.PyTorchExampleEndToEnd
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/torch/pytorch_example_e2e.sh $<TARGET_FILE:set-inspector> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/pytorch-e2e)
+set_tests_properties(Torch.PyTorchExampleEndToEnd PROPERTIES TIMEOUT 600 LABELS e2e)
 # Load: 8 viewers (MJPEG + SSE) and 100 commands/s for SET_LOAD_SECONDS (default 60) s.
 add_executable(test_serve_load web/load/serve_load_test.cpp)
 target_link_libraries(test_serve_load PRIVATE set_web)

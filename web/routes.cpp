@@ -3,8 +3,11 @@
 #include <chrono>
 
 #include "common/json_text.h"
+#include "common/text.h"
 #include "engine/live/render/renderer.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/estimator_factory.h"
+#include "estimator/registry/registry.h"
 #include "web/json_body.h"
 #include "web/server_context.h"
 #include "web/telemetry_format.h"
@@ -76,6 +79,36 @@ nlohmann::json recording_json(ServerContext& ctx) {
   return j;
 }
 
+// Every estimator kind of the registry, for the dashboard's lists: what it is and what it offers.
+nlohmann::json estimator_kinds_json() {
+  static const char* made[] = {"episode", "config", "weights", "file"};
+  nlohmann::json kinds = nlohmann::json::array();
+  for (const auto& k : estimator_kind_table())
+    kinds.push_back({{"name", k.name},
+                     {"summary", k.summary},
+                     {"made_from", made[static_cast<int>(k.made)]},
+                     {"trains", k.trains()},
+                     {"feeds_back", k.feeds_back},
+                     {"attention", k.attends}});
+  return kinds;
+}
+
+// Every skill of the skill table, in its order, for the dashboard's buttons: name, label, key,
+// whether the driving policy has it and the apex targets it accepts there (null where it lacks it).
+nlohmann::json skill_table_json(ServerContext& ctx) {
+  nlohmann::json table = nlohmann::json::array();
+  for (Skill s : all_skills()) {
+    const SkillEntry& e = skill_entry(s);
+    const auto range = ctx.session.skill_height_range(s);
+    table.push_back({{"name", e.name},
+                     {"label", e.label},
+                     {"key", e.key},
+                     {"available", ctx.session.skill_available(s)},
+                     {"height_range", range ? nlohmann::json(*range) : nlohmann::json(nullptr)}});
+  }
+  return table;
+}
+
 void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& res) {
   bool renderer_failed = ctx.video && ctx.video->ready() && !ctx.video->failure().empty();
   if (ctx.video && !ctx.video->frames().latest() && !renderer_failed) {
@@ -84,8 +117,7 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
   }
   session::SessionStatus st = ctx.session.status();
   nlohmann::json skills = nlohmann::json::object();
-  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
-    skills[skill_name(s)] = ctx.session.skill_available(s);
+  for (Skill s : all_skills()) skills[skill_name(s)] = ctx.session.skill_available(s);
   std::vector<std::string> notes;
   bool uplot = std::filesystem::is_regular_file(ctx.options.uplot_dir / "uPlot.iife.min.js");
   if (!uplot) notes.push_back("uPlot not installed (run npm ci): the dashboard draws simple canvas plots");
@@ -115,7 +147,9 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                           {"applied_request", st.applied_request},
                           {"estimators", ctx.session.estimator_names()},
                           {"missing_estimators", ctx.session.missing_estimators()},
+                          {"estimator_kinds", estimator_kinds_json()},
                           {"skills", skills},
+                          {"skill_table", skill_table_json(ctx)},
                           {"cameras", render::camera_names()},
                           {"video", video_json(ctx)},
                           {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},
@@ -175,7 +209,7 @@ void post_command(ServerContext& ctx, const httplib::Request& req, httplib::Resp
 
 void post_jump(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   JsonBody body(req.body, {"type", "height"});
-  std::string type = body.string("type", {"jump", "backflip", "sideflip"});
+  std::string type = body.string("type", skill_names());
   std::optional<double> height;
   if (body.has("height")) height = body.number("height", Limits::kJumpHeightMin, Limits::kJumpHeightMax, "m");
   Skill skill = *skill_from_name(type);
@@ -287,13 +321,14 @@ void get_recording(ServerContext& ctx, const httplib::Request& req, httplib::Res
 }  // namespace
 
 const std::vector<Route>& routes() {
+  static const std::string jump_summary = "{type: " + join(skill_names(), "|") + ", height?}: start a skill";
   static const std::vector<Route> core = {
       {"GET", "/api", get_api, "this list"},
       {"GET", "/api/state", get_state, "status, estimators, skills, cameras, video stats (503 until the first frame)"},
       {"GET", "/api/telemetry.csv", get_telemetry_csv, "the telemetry buffer as CSV (this episode)"},
       {"GET", "/api/scenario", get_scenario, "this episode as a scenario: seed and timed events"},
       {"POST", "/api/command", post_command, "{vx, vy, yaw_rate}: velocity command (m/s, m/s, rad/s)"},
-      {"POST", "/api/jump", post_jump, "{type: jump|backflip|sideflip, height?}: start a skill"},
+      {"POST", "/api/jump", post_jump, jump_summary.c_str()},
       {"POST", "/api/push", post_push,
        "{dv (m/s) | force (N), direction: [x,y,z] | front|back|left|right|up, duration, frame: heading|world}"},
       {"POST", "/api/estimator", post_estimator, "{name}: the estimator that drives the policy"},

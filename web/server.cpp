@@ -90,10 +90,9 @@ Server::Server(session::Session& session, render::RenderLoop* video, ServerOptio
   // Request bodies are read by read_body (web/request_body.cpp), which holds chunked ones to
   // max_body_bytes too; the library's payload limit is left unset.
   http.set_keep_alive_max_count(10);
-  http.set_keep_alive_timeout(2);
-  // Short timeouts: a stalled client must not hold a worker (or stop()) for long.
-  http.set_read_timeout(2, 0);
-  http.set_write_timeout(2, 0);
+  http.set_keep_alive_timeout(ctx.options.timeout_seconds);
+  http.set_read_timeout(ctx.options.timeout_seconds, 0);
+  http.set_write_timeout(ctx.options.timeout_seconds, 0);
   http.set_tcp_nodelay(true);
 
   // Every request the library has read passes here before its body is read.

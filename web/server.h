@@ -18,6 +18,9 @@ struct ServerOptions {
   int port = 8080;                    // 0: any free port (tests)
   int max_stream_clients = 16;        // per stream kind (video, events); 503 beyond
   size_t max_body_bytes = 64 * 1024;  // request bodies; 413 beyond
+  // A connection's read, write and keep-alive timeouts, s: short, so that a stalled client holds a
+  // worker (or stop()) no longer.
+  int timeout_seconds = 2;
   std::filesystem::path static_dir;   // web/static
   std::filesystem::path uplot_dir;    // node_modules/uplot/dist (may be absent)
   // POST /api/record: where the MP4s go (empty: a temporary folder removed at exit), the encoder

@@ -2,34 +2,9 @@
 // The user's command to the policy (cmd in o: vx, vy, yaw rate, target jump height, jump signal).
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <string>
 
 namespace set {
-
-enum class Skill { None, Jump, Backflip, Sideflip };
-
-// jump | backflip | sideflip ("none" for Skill::None).
-inline const char* skill_name(Skill skill) {
-  switch (skill) {
-    case Skill::Jump:
-      return "jump";
-    case Skill::Backflip:
-      return "backflip";
-    case Skill::Sideflip:
-      return "sideflip";
-    case Skill::None:
-      break;
-  }
-  return "none";
-}
-
-// The skill of a name skill_name gives; nullopt for any other name.
-inline std::optional<Skill> skill_from_name(const std::string& name) {
-  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
-    if (name == skill_name(s)) return s;
-  return std::nullopt;
-}
 
 struct Command {
   double vx = 0, vy = 0, yaw_rate = 0;  // m/s, m/s, rad/s, body frame

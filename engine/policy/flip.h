@@ -1,6 +1,6 @@
 #pragma once
 // A running flip (the paper's RB and RS), played back from an offline-tuned plan as MIT's Mini
-// Cheetah flips are (shared/research/controllers.md §1.2): from a trot touchdown (the trot slowed
+// Cheetah flips are (docs/policy.md): from a trot touchdown (the trot slowed
 // to the approach speed) the trailing pair steps under its hips; all four legs gather into the
 // crouch pose by PD, for the plan's time or until the gyro-integrated turn reaches its push_turn
 // (the sideflip's crouch already tips the trunk over); the push plays the plan's feed-forward

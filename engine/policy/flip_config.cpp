@@ -1,8 +1,7 @@
 #include "engine/policy/flip_config.h"
 
-#include <fstream>
-
 #include "common/config_reader.h"
+#include "common/config_writer.h"
 #include "engine/policy/joint_ranges.h"
 
 namespace set {
@@ -95,9 +94,7 @@ void save_flip_config(const FlipConfig& c, const std::filesystem::path& file) {
   j["touchdown_height"] = c.touchdown_height;
   j["max_flight_time"] = c.max_flight_time;
   j["landing_time"] = c.landing_time;
-  std::ofstream out(file);
-  if (!out) throw ConfigError(file.string() + ": cannot write");
-  out << j.dump(2) << "\n";
+  write_config_file(file, j);
 }
 
 // Layout: crouch_time, push_time, open_turn, then per group (lead, pivot): crouch hip, knee

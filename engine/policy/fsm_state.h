@@ -3,7 +3,7 @@
 #include <array>
 #include <optional>
 
-#include "engine/robot/actuator.h"
+#include "engine/policy/joint_targets.h"
 #include "engine/policy/command.h"
 #include "engine/policy/policy_config.h"
 #include "engine/policy/robot_view.h"

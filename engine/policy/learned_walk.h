@@ -6,7 +6,7 @@
 #include <string>
 
 #include "engine/policy/walk_policy_io.h"
-#include "estimator/rl/actor_policy.h"
+#include "rl/actor_policy.h"
 
 namespace set {
 

@@ -4,12 +4,11 @@
 #include <cmath>
 
 #include "common/text.h"
-#include "engine/policy/flip.h"
 #include "engine/policy/learned_locomotion.h"
 #include "engine/policy/locomotion.h"
 #include "engine/policy/passive.h"
 #include "engine/policy/recover.h"
-#include "engine/policy/running_jump.h"
+#include "engine/policy/skill_table.h"
 #include "engine/policy/stand.h"
 #include "engine/policy/stand_up.h"
 
@@ -30,9 +29,7 @@ Policy::Policy(const PolicyConfig& config) : config_(config) {
   } else {
     states_[static_cast<int>(StateId::Locomotion)] = std::make_unique<Locomotion>(config);
     // StateId::Skill: the skill slot, holding whichever skill runs.
-    skills_[0] = std::make_unique<RunningJump>(config, config.jump);
-    if (config.backflip) skills_[1] = std::make_unique<Flip>(config, *config.backflip);
-    if (config.sideflip) skills_[2] = std::make_unique<Flip>(config, *config.sideflip);
+    for (Skill skill : all_skills()) skills_.push_back(skill_entry(skill).make_state(config));
   }
   reset();
 }
@@ -47,7 +44,7 @@ FsmState& Policy::state_for(StateId id) {
 }
 
 SkillState* Policy::skill_state(Skill skill) const {
-  int i = static_cast<int>(skill) - static_cast<int>(Skill::Jump);
+  const int i = skill.index();
   return i >= 0 && i < static_cast<int>(skills_.size()) ? skills_[i].get() : nullptr;
 }
 
@@ -150,8 +147,8 @@ std::string Policy::request_skill(Skill skill, double height) {
   if (!skill_available(skill) && config_.learned_walk)
     return std::string("skill '") + skill_name(skill) + "' is not available: the learned walking policy has no skills";
   if (!skill_available(skill)) {
-    const char* name = skill == Skill::Backflip ? "backflip" : skill == Skill::Sideflip ? "sideflip" : "none";
-    return std::string("skill '") + name + "' is not available: this policy has no configs/skills/" + name + ".json";
+    const std::string name = skill_name(skill);
+    return "skill '" + name + "' is not available: this policy has no configs/skills/" + name + ".json";
   }
   if (state() == StateId::Skill || pending_skill_ != Skill::None) return "a skill is already running";
   if (state() != StateId::Locomotion) return std::string("skills start from locomotion; the robot is in ") + state_name();

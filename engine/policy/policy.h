@@ -5,7 +5,9 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "engine/policy/skill.h"
 #include "engine/policy/skill_state.h"
 
 namespace set {
@@ -65,7 +67,7 @@ class Policy {
 
   PolicyConfig config_;
   std::array<std::unique_ptr<FsmState>, 5> states_;   // by StateId, all but Skill
-  std::array<std::unique_ptr<SkillState>, 3> skills_;  // Jump, Backflip, Sideflip; null: not available
+  std::vector<std::unique_ptr<SkillState>> skills_;   // by place in the skill table; null: not available
   FsmState* current_ = nullptr;
   double time_in_state_ = 0, tilted_time_ = 0, dt_ = 0.002, pending_time_ = 0;
   bool height_available_ = true, triggered_now_ = false, fresh_ = true;

@@ -1,6 +1,7 @@
 #include "engine/policy/policy_config.h"
 
 #include "common/config_reader.h"
+#include "engine/policy/skill_table.h"
 
 namespace set {
 
@@ -52,11 +53,11 @@ PolicyConfig load_policy_config(const std::filesystem::path& root) {
   c.locomotion = load_locomotion_config(root / "configs/policy/locomotion.json");
   c.stand = load_stand_config(root / "configs/policy/stand.json");
   c.recover = load_recover_config(root / "configs/skills/recover.json");
-  c.jump = load_jump_config(root / "configs/skills/jump.json");
-  if (std::filesystem::exists(root / "configs/skills/backflip.json"))
-    c.backflip = load_flip_config(root / "configs/skills/backflip.json");
-  if (std::filesystem::exists(root / "configs/skills/sideflip.json"))
-    c.sideflip = load_flip_config(root / "configs/skills/sideflip.json");
+  for (Skill skill : all_skills()) {
+    const SkillEntry& entry = skill_entry(skill);
+    const std::filesystem::path file = root / entry.config_file();
+    if (entry.required || std::filesystem::exists(file)) entry.load(file, c);
+  }
   return c;
 }
 

@@ -1,9 +1,12 @@
 #pragma once
 // The policy's parameters (configs/policy/*.json): frozen after tuning, the same for every estimator.
+#include <any>
 #include <array>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "engine/policy/command.h"
 #include "engine/policy/flip_config.h"
@@ -60,12 +63,14 @@ struct PolicyConfig {
   // A learned walking policy (learned_walk.h) runs Locomotion in place of the model-based trot;
   // null: the model-based controller. With it no skill is available.
   std::shared_ptr<const LearnedWalk> learned_walk;
+  // The configs of the skills registered with register_skill (skill_table.h), by skill name.
+  std::map<std::string, std::any> skill_configs;
 };
 
 LocomotionConfig load_locomotion_config(const std::filesystem::path& file);
 StandConfig load_stand_config(const std::filesystem::path& file);
-// configs/policy/{locomotion,stand}.json and configs/skills/{recover,jump,backflip,sideflip}.json
-// under root (the flips only where their files exist).
+// configs/policy/{locomotion,stand}.json, configs/skills/recover.json and each skill's file in the
+// skill table (configs/skills/NAME.json) under root (an optional skill's only where its file exists).
 PolicyConfig load_policy_config(const std::filesystem::path& root);
 
 }  // namespace set

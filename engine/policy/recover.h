@@ -6,7 +6,7 @@ namespace set {
 
 // The reset policy: fold the legs and wait until the body lies still; if it lies on the side or
 // back, the legs of the lower side reach over the back and snap straight to roll the robot over,
-// then fold and wait again; once upright, hand over to StandUp (research/controllers.md §1.5).
+// then fold and wait again; once upright, hand over to StandUp (docs/policy.md).
 // A roll that overshoots upright is caught by the legs of the side the body rolls towards.
 // Keyframes in configs/skills/recover.json.
 class Recover : public FsmState {

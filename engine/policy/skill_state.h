@@ -24,7 +24,7 @@ class SkillState : public FsmState {
   virtual std::array<double, 2> height_range() const = 0;
   // The trot pair that has just touched down (some skills push with it alone).
   void set_push_legs(const std::array<bool, kNumLegs>& legs) { push_legs_ = legs; }
-  // cmd[4] of o while the skill runs (DESIGN.md: cleared at ĥ ≥ target, touchdown or 1 s).
+  // cmd[4] of o while the skill runs (cleared at ĥ ≥ target, touchdown or 1 s: docs/policy.md).
   bool jump_signal() const { return jump_signal_; }
   // While pushing off the ground the trunk tilts on purpose: the reset trigger is held off.
   virtual bool masks_reset_trigger() const = 0;
@@ -36,7 +36,7 @@ class SkillState : public FsmState {
 
  protected:
   explicit SkillState(double target_height) : target_height_(target_height) {}
-  // DESIGN.md's rule: the jump signal clears when ĥ reaches the target or 1 s after the request
+  // The jump signal clears when ĥ reaches the target or 1 s after the request
   // (and at touchdown, which each skill detects itself).
   void clear_jump_signal_when_due(double estimated_height, double time_in_state) {
     if (estimated_height >= target_height_ || time_in_state >= 1.0) jump_signal_ = false;

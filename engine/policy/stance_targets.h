@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "engine/robot/actuator.h"
+#include "engine/policy/joint_targets.h"
 #include "engine/policy/balance_controller.h"
 
 namespace set {

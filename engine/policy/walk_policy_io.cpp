@@ -4,38 +4,38 @@
 #include <cmath>
 
 #include "common/config_reader.h"
+#include "common/config_writer.h"
+#include "common/text.h"
 
 namespace set {
 
+namespace {
+
+// Each observation set with its name in configs and files, in the order the names are listed.
+struct NamedWalkObservations {
+  WalkObservations set;
+  const char* name;
+};
+constexpr NamedWalkObservations kWalkObservationSets[] = {{WalkObservations::GroundTrue, "ground_true"},
+                                                          {WalkObservations::Blind, "blind"},
+                                                          {WalkObservations::Implicit, "implicit"}};
+
+}  // namespace
+
 std::string walk_observations_name(WalkObservations set) {
-  switch (set) {
-    case WalkObservations::GroundTrue:
-      return "ground_true";
-    case WalkObservations::Blind:
-      return "blind";
-    case WalkObservations::Implicit:
-      return "implicit";
-  }
+  for (const auto& s : kWalkObservationSets)
+    if (s.set == set) return s.name;
   return "?";
 }
 
-namespace {
-constexpr WalkObservations kWalkObservationSets[] = {WalkObservations::GroundTrue, WalkObservations::Blind,
-                                                     WalkObservations::Implicit};
-}  // namespace
-
 const std::vector<std::string>& walk_observation_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (auto set : kWalkObservationSets) out.push_back(walk_observations_name(set));
-    return out;
-  }();
+  static const std::vector<std::string> names = names_of(kWalkObservationSets);
   return names;
 }
 
 std::optional<WalkObservations> walk_observations_from_name(const std::string& name) {
-  for (auto set : kWalkObservationSets)
-    if (walk_observations_name(set) == name) return set;
+  for (const auto& s : kWalkObservationSets)
+    if (name == s.name) return s.set;
   return std::nullopt;
 }
 
@@ -46,26 +46,31 @@ int WalkPolicyIo::input_dim() const {
   return dim + (last_action ? kNumJoints : 0);
 }
 
+namespace {
+
+// The keys after "observations", in the file's order, with their ranges.
+template <typename Io, typename Visit>
+void walk_policy_io_fields(Io& io, const Visit& visit) {
+  visit("history", io.history, 1, 200);
+  visit("last_action", io.last_action);
+  visit("action_scale", io.action_scale, 1e-4, 10.0);
+  visit("action_clip", io.action_clip, 1e-3, 1e3);
+  visit("kp", io.kp, 0.0, 1000.0);
+  visit("kd", io.kd, 0.0, 100.0);
+}
+
+}  // namespace
+
 WalkPolicyIo read_walk_policy_io(ConfigReader& r) {
   WalkPolicyIo io;
   io.observations = *walk_observations_from_name(r.string("observations", walk_observation_names()));
-  r.read("history", io.history, 1, 200);
-  r.read("last_action", io.last_action);
-  r.read("action_scale", io.action_scale, 1e-4, 10.0);
-  r.read("action_clip", io.action_clip, 1e-3, 1e3);
-  r.read("kp", io.kp, 0.0, 1000.0);
-  r.read("kd", io.kd, 0.0, 100.0);
+  walk_policy_io_fields(io, ReadFields{r});
   return io;
 }
 
 void write_walk_policy_io(const WalkPolicyIo& io, nlohmann::json& out) {
   out["observations"] = walk_observations_name(io.observations);
-  out["history"] = io.history;
-  out["last_action"] = io.last_action;
-  out["action_scale"] = io.action_scale;
-  out["action_clip"] = io.action_clip;
-  out["kp"] = io.kp;
-  out["kd"] = io.kd;
+  walk_policy_io_fields(io, WriteFields<nlohmann::json>{out});
 }
 
 void WalkPolicyInput::reset() {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/robot/actuator.h"
+#include "engine/policy/joint_targets.h"
 #include "estimator/types.h"
 
 namespace set {

@@ -2,16 +2,11 @@
 // The actuator model at physics rate: PD plus feed-forward, torque clamp, torque-speed curve.
 #include <array>
 
+#include "engine/policy/joint_targets.h"
 #include "engine/robot/config.h"
 #include "estimator/types.h"
 
 namespace set {
-
-// What the policy asks of the joints; held between policy ticks.
-struct JointTargets {
-  std::array<double, kNumJoints> q{}, qd{}, tau_ff{};
-  std::array<double, kNumJoints> kp{}, kd{};  // N·m/rad, N·m·s/rad
-};
 
 // Limits the torque a motor can give at joint speed qd: ±torque_limit always, and when motoring
 // (torque and speed of the same sign) full torque up to speed_full_torque, falling linearly to 0

@@ -1,6 +1,7 @@
 #include "engine/robot/config.h"
 
 #include "common/config_reader.h"
+#include "common/config_writer.h"
 
 namespace set {
 
@@ -37,17 +38,32 @@ SimConfig load_sim_config(const std::filesystem::path& file) {
   });
 }
 
+namespace {
+
+// The keys of configs/sensors.json, in the file's order, with their ranges.
+template <typename Config, typename Visit>
+void sensor_fields(Config& c, const Visit& visit) {
+  visit("enabled", c.enabled);
+  visit("omega", c.omega, 0.0, 10.0);
+  visit("gravity", c.gravity, 0.0, 1.0);
+  visit("q", c.q, 0.0, 1.0);
+  visit("qd", c.qd, 0.0, 50.0);
+  visit("accel", c.accel, 0.0, 50.0);
+  visit("gyro_bias_walk", c.gyro_bias_walk, 0.0, 1.0);
+  visit("accel_bias_walk", c.accel_bias_walk, 0.0, 10.0);
+}
+
+}  // namespace
+
 SensorConfig load_sensor_config(const std::filesystem::path& file) {
-  return ConfigReader::load_into<SensorConfig>(file, [](ConfigReader& r, SensorConfig& c) {
-    r.read("enabled", c.enabled);
-    r.read("omega", c.omega, 0.0, 10.0);
-    r.read("gravity", c.gravity, 0.0, 1.0);
-    r.read("q", c.q, 0.0, 1.0);
-    r.read("qd", c.qd, 0.0, 50.0);
-    r.read("accel", c.accel, 0.0, 50.0);
-    r.read("gyro_bias_walk", c.gyro_bias_walk, 0.0, 1.0);
-    r.read("accel_bias_walk", c.accel_bias_walk, 0.0, 10.0);
-  });
+  return ConfigReader::load_into<SensorConfig>(
+      file, [](ConfigReader& r, SensorConfig& c) { sensor_fields(c, ReadFields{r}); });
+}
+
+nlohmann::json sensor_config_json(const SensorConfig& c) {
+  nlohmann::json j;
+  sensor_fields(c, WriteFields<nlohmann::json>{j});
+  return j;
 }
 
 RandomizationConfig load_randomization_config(const std::filesystem::path& file) {

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace set {
 
 struct RobotConfig {
@@ -47,6 +49,8 @@ RobotConfig load_robot_config(const std::filesystem::path& file);
 SimConfig load_sim_config(const std::filesystem::path& file);
 SensorConfig load_sensor_config(const std::filesystem::path& file);
 RandomizationConfig load_randomization_config(const std::filesystem::path& file);
+// The sensor noise as configs/sensors.json gives it (datasets record it).
+nlohmann::json sensor_config_json(const SensorConfig& config);
 
 struct EngineConfig {
   std::filesystem::path root;

@@ -12,7 +12,7 @@
 
 namespace set {
 
-// What happened at one estimator tick (DESIGN.md's telemetry row).
+// What happened at one estimator tick: one telemetry row (docs/formats.md, "Telemetry CSV").
 struct TelemetryRow {
   double time = 0;
   Privileged truth;

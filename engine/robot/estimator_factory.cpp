@@ -6,18 +6,13 @@
 #include "engine/robot/tasks.h"
 #include "engine/robot/episode.h"
 #include "estimator/io/safetensors.h"
-#include "estimator/kf/kalman_filter.h"
-#include "estimator/mlp/mlp_inference.h"
-#include "estimator/set/set_inference.h"
+#include "estimator/registry/registry.h"
 
 namespace set {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string>& estimator_kinds() {
-  static const std::vector<std::string> kinds = {"set", "set-tf", "mlp", "kf", "truth", "none"};
-  return kinds;
-}
+std::vector<std::string> estimator_kinds() { return estimator_kind_names(); }
 
 const std::vector<std::string>& weight_tasks() {
   static const std::vector<std::string> tasks = {"walk", "jump", "backflip", "sideflip", "all"};
@@ -44,25 +39,39 @@ const std::vector<std::string>& weight_variants() {
   return variants;
 }
 
-bool is_builtin_estimator(const std::string& name) { return name == "truth" || name == "none"; }
-bool is_learned_kind(const std::string& kind) { return kind == "set" || kind == "set-tf" || kind == "mlp"; }
+bool is_builtin_estimator(const std::string& name) {
+  const EstimatorKind* kind = find_estimator_kind(name);
+  return kind && kind->made == EstimatorKind::Made::ByEpisode;
+}
+bool is_learned_kind(const std::string& name) {
+  const EstimatorKind* kind = find_estimator_kind(name);
+  return kind && kind->learned();
+}
+bool is_file_kind(const std::string& name) {
+  const EstimatorKind* kind = find_estimator_kind(name);
+  return kind && kind->made == EstimatorKind::Made::FromFile;
+}
 
 EstimatorName parse_estimator_name(const std::string& name) {
   EstimatorName n;
   const auto colon = name.find(':');
   n.kind = name.substr(0, colon);
-  const auto& kinds = estimator_kinds();
-  if (std::find(kinds.begin(), kinds.end(), n.kind) == kinds.end())
-    throw EstimatorError("unknown estimator '" + name + "' (kinds: " + join(kinds) +
+  if (!find_estimator_kind(n.kind))
+    throw EstimatorError("unknown estimator '" + name + "' (kinds: " + join(estimator_kinds()) +
                          "; learned ones take a task variant, e.g. set:walk)");
   if (colon == std::string::npos) {
     if (is_learned_kind(n.kind)) {
       n.task = "all";
       n.bare = true;
     }
+    if (is_file_kind(n.kind)) throw EstimatorError("estimator '" + n.kind + "' needs its file: " + n.kind + ":MODULE.pt");
     return n;
   }
   n.task = name.substr(colon + 1);
+  if (is_file_kind(n.kind)) {
+    if (n.task.empty()) throw EstimatorError("estimator '" + name + "' needs its file: " + n.kind + ":MODULE.pt");
+    return n;
+  }
   if (!is_learned_kind(n.kind)) throw EstimatorError("estimator '" + n.kind + "' has no weight variants (got '" + name + "')");
   const auto& variants = weight_variants();
   if (std::find(variants.begin(), variants.end(), n.task) == variants.end())
@@ -102,16 +111,38 @@ std::string resolve_estimator_name(const std::string& name, const fs::path& root
 }
 
 std::vector<std::string> available_estimators(const fs::path& root) {
-  std::vector<std::string> names = {"truth", "none", "kf"};
-  for (const std::string kind : {"set", "set-tf", "mlp"})
+  using Made = EstimatorKind::Made;
+  std::vector<std::string> names = estimator_kind_names([](const EstimatorKind& k) { return k.made == Made::ByEpisode; });
+  for (const auto& kind : estimator_kind_names([](const EstimatorKind& k) { return k.made == Made::FromConfig; }))
+    names.push_back(kind);
+  for (const auto& kind : estimator_kind_names([](const EstimatorKind& k) { return k.learned(); }))
     for (const auto& task : weight_variants()) {
       std::error_code ec;
       if (fs::is_regular_file(weight_file(root, kind, task), ec)) names.push_back(kind + ":" + task);
     }
+  // The shipped modules of file kinds: assets/weights/NAME.pt with its NAME.contract.json.
+  std::vector<std::string> modules;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(root / "assets" / "weights", ec)) {
+    const fs::path p = entry.path();
+    fs::path contract = p;
+    contract.replace_extension(".contract.json");
+    if (p.extension() == ".pt" && fs::is_regular_file(contract, ec)) modules.push_back(p.filename().string());
+  }
+  std::sort(modules.begin(), modules.end());
+  for (const auto& kind : estimator_kind_names([](const EstimatorKind& k) { return k.made == Made::FromFile; }))
+    for (const auto& m : modules) names.push_back(kind + ":" + m);
   return names;
 }
 
 namespace {
+
+// A file kind's file: the path as given when it exists, else the name in assets/weights/.
+fs::path module_file(const fs::path& root, const std::string& given) {
+  std::error_code ec;
+  if (fs::is_regular_file(given, ec)) return given;
+  return root / "assets" / "weights" / given;
+}
 
 std::string relative_to_root(const fs::path& file, const fs::path& root) {
   std::error_code ec;
@@ -119,7 +150,7 @@ std::string relative_to_root(const fs::path& file, const fs::path& root) {
   return ec || rel.empty() || rel.native().rfind("..", 0) == 0 ? file.string() : rel.string();
 }
 
-// The policy config the weights' data came from, against today's (a note when they differ).
+// The policy config the weights' data came from, against the current one (a note when they differ).
 void check_policy_hash(const fs::path& file, const fs::path& root, const std::string& name, std::vector<std::string>& notes) {
   TensorFile tensors = read_safetensors(file);
   auto it = tensors.metadata.find("policy_config_hash");
@@ -145,11 +176,26 @@ MadeEstimator make_estimator(const std::string& requested, const fs::path& root)
   const EstimatorName n = parse_estimator_name(requested);
   if (is_builtin_estimator(n.kind))
     throw EstimatorError("estimator '" + n.kind + "' is built by the episode (use add_estimators)");
+  const EstimatorKind& kind = *find_estimator_kind(n.kind);
   MadeEstimator made;
-  if (n.kind == "kf") {
-    const fs::path config = root / "configs" / "estimators" / "kf.json";
-    made.estimator = std::make_unique<KalmanFilterEstimator>(KfConfig::read(config), "kf");
-    made.name = "kf";
+  if (kind.made == EstimatorKind::Made::FromFile) {
+    MadeEstimator made;
+    made.name = requested;
+    made.file = module_file(root, n.task);
+    std::error_code ec;
+    if (!fs::is_regular_file(made.file, ec))
+      throw EstimatorError("estimator '" + requested + "': " + n.task + " not found (nor " +
+                           relative_to_root(root / "assets" / "weights" / n.task, root) + ")");
+    try {
+      made.estimator = kind.make({root, made.file, made.name});
+    } catch (const std::exception& e) {
+      throw EstimatorError("estimator '" + requested + "': " + e.what());
+    }
+    return made;
+  }
+  if (!kind.learned()) {  // a bad config is a ConfigError naming its file and key
+    made.estimator = kind.make({root, {}, n.kind});
+    made.name = n.kind;
     return made;
   }
   EstimatorName use = parse_estimator_name(resolve_estimator_name(requested, root));
@@ -166,8 +212,7 @@ MadeEstimator make_estimator(const std::string& requested, const fs::path& root)
   made.name = use.text();
   made.file = file;
   try {
-    if (n.kind == "mlp") made.estimator = MlpEstimator::load(file, made.name);
-    else made.estimator = SetEstimator::load(file, made.name);
+    made.estimator = kind.make({root, file, made.name});
     check_policy_hash(file, root, made.name, made.notes);
   } catch (const std::exception& e) {
     throw EstimatorError("estimator '" + requested + "': " + e.what());

@@ -1,9 +1,10 @@
 #pragma once
-// Estimators by name (DESIGN.md "Estimator names"):
+// Estimators by name, over the kinds of estimator/registry/registry.h:
 //   truth, none           built by the Episode (truth needs the simulator)
 //   kf                    the Kalman filter, configs/estimators/kf.json; no weights, no variants
 //   set, set-tf, mlp      learned; variants by training task: set:walk, mlp:all, set-tf:jump, ...
 //                         weights in assets/weights/<kind>-<task>.safetensors
+// and any kind registered after them, made the same way as its entry says.
 // A bare learned name means its ":all" variant; when that file is missing the best available
 // variant (walk, then jump, backflip, sideflip) is used instead, with a note saying so. An
 // explicit variant whose file is missing, or any bad weight file, is an error naming the file.
@@ -24,17 +25,18 @@ struct EstimatorError : std::runtime_error {
 };
 
 struct EstimatorName {
-  std::string kind;   // set | set-tf | mlp | kf | truth | none
-  std::string task;   // walk | jump | backflip | sideflip | all; "" for kf, truth, none
+  std::string kind;   // a registered kind: set | set-tf | mlp | kf | truth | none | ...
+  std::string task;   // walk | jump | backflip | sideflip | all; a file kind's file; "" for kf, truth, none
   bool bare = false;  // a learned kind given without ":task" (task is then "all")
   std::string text() const { return task.empty() ? kind : kind + ":" + task; }
 };
 
 // Throws EstimatorError for an unknown kind or task, or a variant on kf / truth / none.
 EstimatorName parse_estimator_name(const std::string& name);
-bool is_builtin_estimator(const std::string& name);  // truth | none
-bool is_learned_kind(const std::string& kind);       // set | set-tf | mlp
-const std::vector<std::string>& estimator_kinds();   // every kind, in the order above
+bool is_builtin_estimator(const std::string& name);  // made by the episode: truth | none
+bool is_learned_kind(const std::string& kind);       // made from weight files: set | set-tf | mlp | ...
+bool is_file_kind(const std::string& kind);          // made from the file after the colon: torch:MODULE.pt
+std::vector<std::string> estimator_kinds();          // every kind, in the registry's order
 const std::vector<std::string>& weight_tasks();      // walk, jump, backflip, sideflip, all
 // The ablations' variants (the paper's Table I and our leak check): walk-1e4 (a tenth of the walk
 // data), walk-h1 (context H = 1), jump-nocmd (trained without o's cmd inputs). Named like a task:
@@ -69,7 +71,7 @@ struct MadeEstimator {
   std::vector<std::string> notes;  // fallbacks taken, a policy config the weights were not trained on
 };
 
-// Makes kf or a learned estimator (not truth or none: see add_estimators). Throws EstimatorError
+// Makes an estimator of any kind but truth and none (see add_estimators). Throws EstimatorError
 // naming the file and listing what is available.
 MadeEstimator make_estimator(const std::string& name, const std::filesystem::path& root);
 

@@ -34,7 +34,8 @@ struct RobotIndex {
   std::array<double, kNumJoints> q_lo{}, q_hi{};  // joint ranges
 };
 
-// Looks up every name DESIGN.md fixes; throws naming the first one missing.
+// Looks up every name the code relies on (the trunk, the floor, the imu site and its sensors, the
+// feet, the joints and their motors); throws naming the first one missing.
 RobotIndex index_robot(const mjModel* m);
 
 constexpr const char* kLegNames[kNumLegs] = {"FR", "FL", "RR", "RL"};

@@ -1,5 +1,5 @@
 #pragma once
-// The sensor model: o (47) from the simulator's state with DESIGN.md's noise, and the IMU
+// The sensor model: o (47) from the simulator's state with configs/sensors.json's noise, and the IMU
 // extension's physics-rate samples. Feet positions come from forward kinematics of the noisy q.
 #include <array>
 

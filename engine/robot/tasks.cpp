@@ -2,15 +2,13 @@
 
 #include <algorithm>
 
+#include "engine/policy/skill_table.h"
+
 namespace set {
 
-const std::vector<CollectTask>& collect_tasks() {
-  static const std::vector<CollectTask> tasks = {
-      {"walk", Skill::None},
-      {"jump", Skill::Jump},
-      {"backflip", Skill::Backflip},
-      {"sideflip", Skill::Sideflip},
-  };
+std::vector<CollectTask> collect_tasks() {
+  std::vector<CollectTask> tasks = {{"walk", Skill::None}};
+  for (Skill skill : all_skills()) tasks.push_back({skill_name(skill), skill});
   return tasks;
 }
 

@@ -1,15 +1,15 @@
 #pragma once
-// The tasks a dataset or a weight variant is named after (DESIGN.md "Estimator names"): walk,
-// jump, backflip, sideflip, and all (every available task, mixed). A task is available when the
-// policy has the skill its episodes need (Policy::skill_available): walking always; the running
-// jump, backflip and sideflip as Policy II provides them.
+// The tasks a dataset or a weight variant is named after: walk, one task per skill of the skill
+// table (jump, backflip, sideflip, named as the skill), and all (every available task, mixed). A
+// task is available when the policy has the skill its episodes need (Policy::skill_available):
+// walking always, a skill's task where the policy has that skill.
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/text.h"
-#include "engine/policy/command.h"
+#include "engine/policy/skill.h"
 
 namespace set {
 
@@ -18,8 +18,8 @@ struct CollectTask {
   Skill skill = Skill::None;  // the skill its episodes request (None: walking only)
 };
 
-// Every single task (not "all"), in the order walk, jump, backflip, sideflip.
-const std::vector<CollectTask>& collect_tasks();
+// Every single task (not "all"): walk, then the skills in the table's order (jump, backflip, sideflip).
+std::vector<CollectTask> collect_tasks();
 // The names accepted by --task: the single tasks and "all".
 std::vector<std::string> task_names();
 bool is_task_name(const std::string& name);

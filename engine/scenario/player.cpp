@@ -6,8 +6,10 @@
 
 namespace set {
 
-ScenarioPlayer::ScenarioPlayer(Episode& episode, const Scenario& scenario, std::vector<std::string> names)
-    : episode_(episode), scenario_(scenario), names_(std::move(names)) {
+ScenarioPlayer::ScenarioPlayer(Episode& episode, const Scenario& scenario, std::vector<std::string> names,
+                               PlayOptions options)
+    : episode_(episode), scenario_(scenario), names_(std::move(names)), options_(std::move(options)) {
+  if (!options_.check) return;
   check_skills(scenario_, [&episode](Skill s) { return episode.policy().skill_available(s); });
   for (size_t k = 0; k < scenario_.events.size(); ++k)
     if (auto* r = std::get_if<EstimatorRequest>(&scenario_.events[k].request); r && index_of_estimator(names_, r->name) < 0)
@@ -43,6 +45,7 @@ void ScenarioPlayer::apply_due() {
     }
     last_event_ = a.text;
     last_event_time_ = t;
+    if (options_.on_applied) options_.on_applied(request, a);
   }
 }
 

@@ -2,6 +2,7 @@
 // A scenario played against one Episode headless, in sim time: its requests apply at the first
 // tick boundary at or after their times, through engine/scenario/apply.h.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,12 +13,21 @@
 
 namespace set {
 
+struct PlayOptions {
+  // Check the scenario against the episode when the player is made (see ScenarioPlayer). False
+  // for a caller that checked each request itself when it was given, with its own errors (the
+  // live session): a request the episode cannot take is then refused when it is due.
+  bool check = true;
+  // Called after each request the player applies, with what became of it.
+  std::function<void(const Request&, const Applied&)> on_applied;
+};
+
 class ScenarioPlayer {
  public:
   // Keeps a copy of the scenario. names: the episode's estimators in order, as given (e.g.
   // "set"). Throws ScenarioError naming the source when an "estimator" event names one that is
-  // not loaded, or a skill request asks for a skill the policy lacks.
-  ScenarioPlayer(Episode& episode, const Scenario& scenario, std::vector<std::string> names);
+  // not loaded, or a skill request asks for a skill the policy lacks (unless options.check is false).
+  ScenarioPlayer(Episode& episode, const Scenario& scenario, std::vector<std::string> names, PlayOptions options = {});
 
   // Resets the episode to the scenario's seed (or seed_override), pose and start state.
   void reset(std::optional<uint64_t> seed_override = std::nullopt);
@@ -39,6 +49,7 @@ class ScenarioPlayer {
   Episode& episode_;
   Scenario scenario_;
   std::vector<std::string> names_;
+  PlayOptions options_;
   size_t next_ = 0;
   double start_time_ = 0;
   std::string last_event_;

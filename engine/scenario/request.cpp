@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "engine/policy/skill_table.h"
 #include "engine/robot/sim.h"
 
 namespace set {
@@ -133,7 +134,7 @@ Request request_from_json(const nlohmann::json& event, const CommandRange& range
     allow_only(event, {"t", "type", "skill", "height"}, where);
     auto s = event.find("skill");
     if (s == event.end() || !s->is_string() || !skill_from_name(*s))
-      throw std::invalid_argument(where + "skill: must be jump, backflip or sideflip");
+      throw std::invalid_argument(where + "skill: must be " + skill_choices());
     std::optional<double> height;
     if (event.contains("height")) height = number_at(event, "height", where);
     return make_skill_request(*skill_from_name(*s), height, where);

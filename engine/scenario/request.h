@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "engine/policy/command.h"
+#include "engine/policy/skill.h"
 #include "engine/robot/perturbation.h"
 
 namespace set {

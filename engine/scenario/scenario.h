@@ -1,5 +1,5 @@
 #pragma once
-// A scenario (DESIGN.md "Scenario"; docs/scenarios.md): a seed, a length of sim time, how the
+// A scenario (docs/scenarios.md): a seed, a length of sim time, how the
 // episode starts and what the user asks of it when, as typed requests. It is read and checked
 // once, here; `record`, `eval --scenario`, the paper suite and the live session play it through
 // engine/scenario/player.h and engine/scenario/apply.h, and the live session writes what happened

@@ -1,5 +1,5 @@
 #pragma once
-// Scenario templates (DESIGN.md "Scenarios"): any value of a scenario may be a number or a range
+// Scenario templates (docs/scenarios.md, "Templates"): any value of a scenario may be a number or a range
 // drawn per trial from a seed, so one file serves a fixed video and an N-trial evaluation:
 //   {"uniform": [lo, hi]}     a number drawn uniformly in [lo, hi]
 //   {"choice": [a, b, ...]}   one of the listed values (numbers, strings, arrays), equally likely

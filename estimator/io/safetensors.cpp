@@ -72,6 +72,14 @@ const std::string& TensorFile::meta(const std::string& key) const {
   return it->second;
 }
 
+nlohmann::json TensorFile::meta_json(const std::string& key) const {
+  try {
+    return parse_json(meta(key));
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(source + ": metadata '" + key + "' is not valid JSON: " + e.what());
+  }
+}
+
 void write_safetensors(const std::filesystem::path& file, const TensorFile& tensors) {
   nlohmann::json header = nlohmann::json::object();
   size_t offset_bytes = 0;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ class TensorFile {
   const float* data(const std::string& name, const std::vector<int64_t>& expected_shape) const;
   // The metadata value; throws FormatError "<source>: metadata key 'key' is missing".
   const std::string& meta(const std::string& key) const;
+  // The metadata value parsed as JSON; also throws FormatError "<source>: metadata 'key' is not
+  // valid JSON: ..." when it is not.
+  nlohmann::json meta_json(const std::string& key) const;
 
   const std::vector<TensorView>& tensors() const { return tensors_; }
   const std::vector<float>& buffer() const { return buffer_; }

@@ -1,5 +1,5 @@
 #pragma once
-// The classical baseline: MIT Cheetah-Software's linear Kalman filter (research/estimators.md 4.1).
+// The classical baseline: MIT Cheetah-Software's linear Kalman filter (LinearKFPositionVelocityEstimator).
 //   state (18, world frame): trunk-origin position p, velocity v, four foot-centre positions
 //   predict at every physics-rate IMU sample: p += v dt + a dt^2 / 2, v += a dt, a = R f + g
 //   update at every tick from leg kinematics of the measured q, q-dot (28 rows):

@@ -1,7 +1,7 @@
 #pragma once
 // Noise and trust settings of the linear Kalman-filter baseline (configs/estimators/kf.json).
-// Defaults are MIT Cheetah-Software's mini-cheetah values, with CyberDog2's foot velocity noise
-// (research/estimators.md 4.1, 4.2); issue 5 asks for them to be tuned on validation.
+// Defaults are MIT Cheetah-Software's mini-cheetah values with CyberDog2's foot velocity noise;
+// `tune --estimator kf` tunes them on validation data (docs/estimators.md, "The Kalman-filter baseline").
 #include <filesystem>
 
 namespace set {

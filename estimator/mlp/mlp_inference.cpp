@@ -2,7 +2,8 @@
 
 #include <algorithm>
 
-#include "estimator/set/kernels.h"
+#include "estimator/nn/kernels.h"
+#include "estimator/normalized_update.h"
 
 namespace set {
 
@@ -36,12 +37,8 @@ MlpEstimator::MlpEstimator(const MlpModelFile& m, std::string name)
 }
 
 std::unique_ptr<MlpEstimator> MlpEstimator::load(const std::filesystem::path& file, std::string name) {
-  MlpModelFile m = load_mlp_model(file);
-  try {
-    return std::make_unique<MlpEstimator>(m, std::move(name));
-  } catch (const FormatError& e) {
-    throw FormatError(file.string() + ": " + e.what());
-  }
+  const MlpModelFile m = load_mlp_model(file);
+  return naming_file(file, [&] { return std::make_unique<MlpEstimator>(m, std::move(name)); });
 }
 
 void MlpEstimator::update_normalized(const float* obs, float* priv_out) {
@@ -68,11 +65,8 @@ void MlpEstimator::update_normalized(const float* obs, float* priv_out) {
 }
 
 Privileged MlpEstimator::update(const Observation& o, const ImuExtension&) {
-  for (int k = 0; k < kObsDim; ++k) obs_in_[k] = norm_.obs(k, o.values[k]);
-  update_normalized(obs_in_.data(), out_.data());
-  std::array<double, kPrivDim> a{};
-  for (int k = 0; k < kPrivDim; ++k) a[k] = norm_.priv_value(k, out_[k]);
-  return Privileged::from_array(a);
+  return normalized_update(norm_, o, obs_in_, out_,
+                           [this](const float* obs, float* priv) { update_normalized(obs, priv); });
 }
 
 }  // namespace set

@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "common/json_text.h"
-
 namespace set {
 
 MlpLayout make_mlp_layout(const MlpConfig& c) {
@@ -89,21 +87,7 @@ void save_mlp_model(const std::filesystem::path& file, const MlpModelFile& m, co
 }
 
 MlpModelFile load_mlp_model(const std::filesystem::path& file) {
-  TensorFile f = read_safetensors(file);
-  auto parse = [&](const std::string& key) {
-    try {
-      return parse_json(f.meta(key));
-    } catch (const nlohmann::json::exception& e) {
-      throw FormatError(f.source + ": metadata '" + key + "' is not valid JSON: " + e.what());
-    }
-  };
-  MlpModelFile m;
-  m.config = MlpConfig::from_json(parse("config"), f.source);
-  m.normalization = Normalization::from_json(parse("normalization"), m.config.obs_dim, m.config.priv_dim, f.source);
-  MlpLayout L = make_mlp_layout(m.config);
-  m.params.resize(L.params.total());
-  params_from_file(L.params, f, m.params.data());
-  return m;
+  return read_model_file<MlpModelFile>(file, make_mlp_layout);
 }
 
 }  // namespace set

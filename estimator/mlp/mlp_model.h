@@ -8,9 +8,9 @@
 
 #include "estimator/dataset.h"
 #include "estimator/mlp/mlp_config.h"
-#include "estimator/params.h"
-#include "estimator/set/dropout.h"
-#include "estimator/set/linear.h"
+#include "estimator/nn/params.h"
+#include "estimator/nn/dropout.h"
+#include "estimator/nn/linear.h"
 
 namespace set {
 

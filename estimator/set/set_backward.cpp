@@ -42,7 +42,7 @@ void head_backward(const Backward<T>& g, const RowMat<T>& dpred, RowMat<T>& dx) 
   linear_backward(dpred, g.cache.f, g.P + L.head_w, g.G + L.head_w, g.G + L.head_b, &df);
   layer_norm_backward(df, g.cache.lnf, g.P + L.lnf_g, g.G + L.lnf_g, g.G + L.lnf_b, dxo);
   dx = RowMat<T>::Zero(g.N, g.d);
-  for (int r = 0; r < g.B * g.n; ++r) dx.row((r / g.n) * g.tokens + obs_token(r % g.n)) = dxo.row(r);
+  for (int r = 0; r < g.B * g.n; ++r) dx.row((r / g.n) * g.tokens + obs_token(r % g.n, g.c.feedback)) = dxo.row(r);
 }
 
 // MLP: x = x_mid + dropout(W_mp gelu(W_fc LN_2(x_mid) + b_fc) + b_mp). dx (B 2n, d) += the MLP's
@@ -103,43 +103,64 @@ void attention_backward(const Backward<T>& g, const SetLayout::Block& k, const S
 // Embedding: x = dropout(LN_e(x0)), x0 the interleaved token embeddings plus E_step.
 //   dx (B 2n, d) -> deo, dep (B n, d) -> the embeddings' gradients
 template <typename T>
-void embedding_backward(const Backward<T>& g, const SetBatch<T>& batch, RowMat<T>& dx) {
+void embedding_backward(const Backward<T>& g, const SetBatch<T>& batch, RowMat<T>& dx, RowMat<T>* d_priv) {
   const SetLayout& L = g.L;
   if (g.cache.dropout) dx.array() *= g.cache.embed_mask.array();
   RowMat<T> dx0;  // (B 2n, d)
   layer_norm_backward(dx, g.cache.eln, g.P + L.eln_g, g.G + L.eln_g, g.G + L.eln_b, dx0);
-  RowMat<T> deo(g.B * g.n, g.d), dep(g.B * g.n, g.d);
+  Eigen::Map<const RowMat<T>> obs(batch.obs, g.B * g.n, g.c.obs_dim);
   const long window = static_cast<long>(g.n) * g.d;
+  if (!g.c.feedback) {  // x0 = eo + E_step per window
+    for (int b = 0; b < g.B; ++b)
+      for (long e = 0; e < window; ++e) g.G[L.step + e] += dx0.data()[b * window + e];
+    linear_backward<T>(dx0, obs, g.P + L.obs_w, g.G + L.obs_w, g.G + L.obs_b, nullptr);
+    if (d_priv) *d_priv = RowMat<T>::Zero(g.B * g.n, g.c.priv_dim);
+    return;
+  }
+  RowMat<T> deo(g.B * g.n, g.d), dep(g.B * g.n, g.d);
   for (int b = 0; b < g.B; ++b)
     split_tokens(dx0.data() + 2 * b * window, g.n, g.d, deo.data() + b * window, dep.data() + b * window, g.G + L.step);
-  Eigen::Map<const RowMat<T>> obs(batch.obs, g.B * g.n, g.c.obs_dim), priv(batch.priv, g.B * g.n, g.c.priv_dim);
+  Eigen::Map<const RowMat<T>> priv(batch.priv, g.B * g.n, g.c.priv_dim);
   linear_backward<T>(deo, obs, g.P + L.obs_w, g.G + L.obs_w, g.G + L.obs_b, nullptr);
-  linear_backward<T>(dep, priv, g.P + L.priv_w, g.G + L.priv_w, g.G + L.priv_b, nullptr);
+  linear_backward<T>(dep, priv, g.P + L.priv_w, g.G + L.priv_w, g.G + L.priv_b, d_priv);
 }
 
 }  // namespace
 
 template <typename T>
-void set_backward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch<T>& batch,
-                  const SetCache<T>& cache, T loss_scale, T* G) {
+void set_backward_from_predictions(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch<T>& batch,
+                                   const SetCache<T>& cache, const RowMat<T>& dpred, T* G, RowMat<T>* d_priv) {
   const int B = batch.sequences, n = batch.steps;
   BackwardScratch<T> scratch;
-  const Backward<T> g{c, L, P, G, cache, B, n, 2 * n, B * 2 * n, c.d_model, c.head_dim(), scratch};
-  // Loss: loss_scale * sum (pred - target)^2.   (B n, priv_dim)
-  Eigen::Map<const RowMat<T>> target(batch.target, B * n, c.priv_dim);
-  RowMat<T> dpred = T(2) * loss_scale * (cache.pred - target);
+  const int tokens = c.tokens_per_step() * n;
+  const Backward<T> g{c, L, P, G, cache, B, n, tokens, B * tokens, c.d_model, c.head_dim(), scratch};
   RowMat<T> dx;  // (B 2n, d) gradient of the residual stream
   head_backward(g, dpred, dx);
   for (int l = c.blocks - 1; l >= 0; --l) {
     mlp_backward(g, L.blocks[l], cache.blocks[l], dx);        // now d(x_mid)
     attention_backward(g, L.blocks[l], cache.blocks[l], dx);  // now d(x_in)
   }
-  embedding_backward(g, batch, dx);
+  embedding_backward(g, batch, dx, d_priv);
+}
+
+template <typename T>
+void set_backward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch<T>& batch,
+                  const SetCache<T>& cache, T loss_scale, T* G) {
+  // Loss: loss_scale * sum (pred - target)^2.   (B n, priv_dim)
+  Eigen::Map<const RowMat<T>> target(batch.target, batch.sequences * batch.steps, c.priv_dim);
+  const RowMat<T> dpred = T(2) * loss_scale * (cache.pred - target);
+  set_backward_from_predictions(c, L, P, batch, cache, dpred, G, static_cast<RowMat<T>*>(nullptr));
 }
 
 template void set_backward<float>(const SetConfig&, const SetLayout&, const float*, const SetBatch<float>&,
                                   const SetCache<float>&, float, float*);
 template void set_backward<double>(const SetConfig&, const SetLayout&, const double*, const SetBatch<double>&,
                                    const SetCache<double>&, double, double*);
+template void set_backward_from_predictions<float>(const SetConfig&, const SetLayout&, const float*,
+                                                   const SetBatch<float>&, const SetCache<float>&,
+                                                   const RowMat<float>&, float*, RowMat<float>*);
+template void set_backward_from_predictions<double>(const SetConfig&, const SetLayout&, const double*,
+                                                    const SetBatch<double>&, const SetCache<double>&,
+                                                    const RowMat<double>&, double*, RowMat<double>*);
 
 }  // namespace set

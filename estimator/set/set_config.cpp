@@ -18,8 +18,10 @@ void SetConfig::validate(const std::string& where) const {
 }
 
 nlohmann::json SetConfig::to_json() const {
-  return {{"model", "set"},     {"obs_dim", obs_dim}, {"priv_dim", priv_dim}, {"d_model", d_model},
-          {"heads", heads},     {"blocks", blocks},   {"context", context},   {"dropout", dropout}};
+  nlohmann::json j = {{"model", "set"}, {"obs_dim", obs_dim}, {"priv_dim", priv_dim}, {"d_model", d_model},
+                      {"heads", heads},  {"blocks", blocks},   {"context", context},   {"dropout", dropout}};
+  if (!feedback) j["feedback"] = false;  // absent for the default, so files with feedback are unchanged
+  return j;
 }
 
 SetConfig SetConfig::from_json(const nlohmann::json& j, const std::string& where) {
@@ -33,6 +35,7 @@ SetConfig SetConfig::from_json(const nlohmann::json& j, const std::string& where
     c.blocks = j.at("blocks").get<int>();
     c.context = j.at("context").get<int>();
     c.dropout = j.at("dropout").get<double>();
+    if (j.contains("feedback")) c.feedback = j.at("feedback").get<bool>();
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(where + ": SET config: " + e.what());
   }
@@ -47,6 +50,7 @@ SetConfig SetConfig::from_reader(ConfigReader& r) {
   r.read("blocks", c.blocks, 1, 64);
   r.read("context", c.context, 1, 1024);
   r.read("dropout", c.dropout, 0.0, 0.95);
+  if (r.has("feedback")) r.read("feedback", c.feedback);
   if (c.d_model % c.heads != 0) r.fail("heads", "must divide d_model (" + std::to_string(c.d_model) + ")");
   return c;
 }

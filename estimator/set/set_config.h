@@ -16,14 +16,16 @@ struct SetConfig {
   int blocks = 6;       // GPT decoder blocks (the paper: 6)
   int context = 20;     // H, steps per window (the paper: 20); 2H tokens
   double dropout = 0.1; // embedding, attention and residual dropout, training only
+  bool feedback = true; // o' tokens fed back; false: the ablation on o tokens alone (optional key, in the file only when false)
 
   int head_dim() const { return d_model / heads; }
-  int tokens() const { return 2 * context; }
+  int tokens_per_step() const { return feedback ? 2 : 1; }
+  int tokens() const { return tokens_per_step() * context; }
   // Throws FormatError naming `where` when a value is out of range.
   void validate(const std::string& where) const;
   nlohmann::json to_json() const;
   static SetConfig from_json(const nlohmann::json& j, const std::string& where);
-  // Reads the keys d_model, heads, blocks, context, dropout (every key required) from a config.
+  // Reads the keys d_model, heads, blocks, context, dropout (required) and feedback (optional) from a config.
   static SetConfig from_reader(ConfigReader& reader);
 };
 

@@ -1,5 +1,6 @@
 // SET's training forward pass in the paper's pieces: embedding, causal self-attention, MLP, block,
-// head. B windows of n steps, 2n tokens each, N = B 2n token rows in all.
+// head. B windows of n steps, 2n tokens each, N = B 2n token rows in all (n tokens, N = B n,
+// without fed-back o').
 #include "estimator/set/set_forward.h"
 
 namespace set {
@@ -13,26 +14,32 @@ struct Pass {
   const SetLayout& L;
   const T* P;
   int B, n;                  // windows, steps per window
-  int tokens, N;             // 2n per window, B 2n in all
+  int tokens, N;             // 2n per window, B 2n in all (n and B n without feedback)
   int d, hd;                 // d_model, head_dim
   double dropout_p;          // 0: no dropout
   Rng& rng;
 };
 
 // Embedding: x = dropout(LN_e(x0)), x0 the interleaved tokens W_o o_t + b_o and W_p o'_t + b_p,
-// each plus E_step[t].   obs (B n, obs_dim), priv (B n, priv_dim) -> x (B 2n, d)
+// each plus E_step[t] (without feedback: W_o o_t + b_o + E_step[t] alone).
+//   obs (B n, obs_dim), priv (B n, priv_dim) -> x (B 2n, d)
 template <typename T>
 void embedding(const Pass<T>& f, const SetBatch<T>& batch, SetCache<T>& cache, RowMat<T>& x) {
   const SetLayout& L = f.L;
-  Eigen::Map<const RowMat<T>> obs(batch.obs, f.B * f.n, f.c.obs_dim), priv(batch.priv, f.B * f.n, f.c.priv_dim);
+  Eigen::Map<const RowMat<T>> obs(batch.obs, f.B * f.n, f.c.obs_dim);
   RowMat<T> eo, ep;  // (B n, d) each
   linear_forward(obs, f.P + L.obs_w, f.P + L.obs_b, f.d, eo);
-  linear_forward(priv, f.P + L.priv_w, f.P + L.priv_b, f.d, ep);
   RowMat<T> x0(f.N, f.d);  // (B 2n, d)
   const long window = static_cast<long>(f.n) * f.d;
-  for (int b = 0; b < f.B; ++b)
-    interleave_tokens(eo.data() + b * window, ep.data() + b * window, f.P + L.step, f.n, f.n, f.d,
-                      x0.data() + 2 * b * window);
+  if (f.c.feedback) {
+    Eigen::Map<const RowMat<T>> priv(batch.priv, f.B * f.n, f.c.priv_dim);
+    linear_forward(priv, f.P + L.priv_w, f.P + L.priv_b, f.d, ep);
+    for (int b = 0; b < f.B; ++b)
+      interleave_tokens(eo.data() + b * window, ep.data() + b * window, f.P + L.step, f.n, f.n, f.d,
+                        x0.data() + 2 * b * window);
+  } else {
+    for (int b = 0; b < f.B; ++b) obs_only_tokens(eo.data() + b * window, f.P + L.step, f.n, f.d, x0.data() + b * window);
+  }
   layer_norm_forward(x0, f.P + L.eln_g, f.P + L.eln_b, cache.eln, x);
   if (f.dropout_p > 0) apply_dropout(x, f.dropout_p, f.rng, cache.embed_mask);
 }
@@ -96,7 +103,7 @@ void block(const Pass<T>& f, const SetLayout::Block& k, RowMat<T>& x, SetBlockCa
 template <typename T>
 void head(const Pass<T>& f, const RowMat<T>& x, SetCache<T>& cache) {
   RowMat<T> xo(f.B * f.n, f.d);  // (B n, d)
-  for (int r = 0; r < f.B * f.n; ++r) xo.row(r) = x.row((r / f.n) * f.tokens + obs_token(r % f.n));
+  for (int r = 0; r < f.B * f.n; ++r) xo.row(r) = x.row((r / f.n) * f.tokens + obs_token(r % f.n, f.c.feedback));
   layer_norm_forward(xo, f.P + f.L.lnf_g, f.P + f.L.lnf_b, cache.lnf, cache.f);
   linear_forward(cache.f, f.P + f.L.head_w, f.P + f.L.head_b, f.c.priv_dim, cache.pred);
 }
@@ -108,7 +115,8 @@ T set_forward(const SetConfig& c, const SetLayout& L, const T* P, const SetBatch
               uint64_t dropout_seed, SetCache<T>& cache) {
   Rng rng(dropout_seed);
   const int B = batch.sequences, n = batch.steps;
-  const Pass<T> f{c, L, P, B, n, 2 * n, B * 2 * n, c.d_model, c.head_dim(), dropout_p, rng};
+  const int tokens = c.tokens_per_step() * n;
+  const Pass<T> f{c, L, P, B, n, tokens, B * tokens, c.d_model, c.head_dim(), dropout_p, rng};
   cache.dropout = dropout_p > 0;
   RowMat<T> x;  // (B 2n, d) the residual stream
   embedding(f, batch, cache, x);

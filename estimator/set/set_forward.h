@@ -9,7 +9,7 @@
 //   ô'_t = W_head LN_f(x[o_t token]) + b_head               (n, priv_dim)
 // set_forward.cpp computes it in these pieces (embedding, causal_self_attention, mlp, block, head),
 // set_backward.cpp in their reverse; the ops are set_ops.h's, shared with the per-tick inference.
-// Departure from the paper (issue 5, README): E_step is indexed by the position inside the window
+// Departure from the paper (docs/estimators.md): E_step is indexed by the position inside the window
 // (0..H-1), not by the episode timestep that the paper's Alg. 1 samples; an estimator has no
 // meaningful episode start. GELU is the tanh approximation (GPT-2), LayerNorm eps 1e-5.
 #include <cstdint>
@@ -71,5 +71,13 @@ T set_forward(const SetConfig& config, const SetLayout& layout, const T* params,
 template <typename T>
 void set_backward(const SetConfig& config, const SetLayout& layout, const T* params, const SetBatch<T>& batch,
                   const SetCache<T>& cache, T loss_scale, T* grad);
+
+// The backward pass from a given gradient of the predictions, dpred (B n, priv_dim) = d loss / d pred:
+// accumulates into grad, and when d_priv is given, sets it to d loss / d batch.priv (B n, priv_dim),
+// the gradient at the fed-in o' tokens (embed_priv's weight^T times the gradient at their embeddings).
+template <typename T>
+void set_backward_from_predictions(const SetConfig& config, const SetLayout& layout, const T* params,
+                                   const SetBatch<T>& batch, const SetCache<T>& cache, const RowMat<T>& dpred, T* grad,
+                                   RowMat<T>* d_priv);
 
 }  // namespace set

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "estimator/set/kernels.h"
-#include "estimator/set/layer_norm.h"
-#include "estimator/set/softmax.h"
+#include "estimator/nn/kernels.h"
+#include "estimator/normalized_update.h"
+#include "estimator/nn/layer_norm.h"
+#include "estimator/nn/softmax.h"
 #include "estimator/set/tokens.h"
 
 namespace set {
@@ -30,7 +31,7 @@ SetEstimator::SetEstimator(const SetModelFile& model, std::string name)
   const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, H = config_.context;
   wt_.reserve(params_.size());  // every Linear weight, transposed once; never reallocated
   embed_obs_ = transposed(L.obs_w, L.obs_b, d, od);
-  embed_priv_ = transposed(L.priv_w, L.priv_b, d, pd);
+  if (config_.feedback) embed_priv_ = transposed(L.priv_w, L.priv_b, d, pd);
   head_ = transposed(L.head_w, L.head_b, pd, d);
   blocks_.resize(config_.blocks);
   for (int l = 0; l < config_.blocks; ++l) {
@@ -75,12 +76,8 @@ SetEstimator::SetEstimator(const SetModelFile& model, std::string name)
 }
 
 std::unique_ptr<SetEstimator> SetEstimator::load(const std::filesystem::path& file, std::string name) {
-  SetModelFile m = load_set_model(file);
-  try {
-    return std::make_unique<SetEstimator>(m, std::move(name));
-  } catch (const FormatError& e) {
-    throw FormatError(file.string() + ": " + e.what());
-  }
+  const SetModelFile m = load_set_model(file);
+  return naming_file(file, [&] { return std::make_unique<SetEstimator>(m, std::move(name)); });
 }
 
 void SetEstimator::reset() {
@@ -131,10 +128,14 @@ void SetEstimator::gather_window(int n) {
 // Embedding: x = LN_e(interleaved tokens W_o o_s + b_o, W_p ô'_s + b_p, each plus E_step[s]),
 // without the last step's ô' token (not estimated yet).   x_ (2n - 1, d)
 void SetEstimator::embedding(int n) {
-  const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, T = 2 * n - 1;
+  const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, T = window_tokens(n);
   kernels::matmul_bias(obs_win_.data(), n, od, od, embed_obs_.wt, d, embed_obs_.b, d, eo_.data(), d);  // (n, d)
-  if (n > 1) kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
-  interleave_tokens(eo_.data(), ep_.data(), step_, n, n - 1, d, x_.data());
+  if (config_.feedback) {
+    if (n > 1) kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
+    interleave_tokens(eo_.data(), ep_.data(), step_, n, n - 1, d, x_.data());
+  } else {
+    obs_only_tokens(eo_.data(), step_, n, d, x_.data());
+  }
   for (int r = 0; r < T; ++r) layer_norm_row(&x_[static_cast<size_t>(r) * d], eln_g_, eln_b_, d, &x_[static_cast<size_t>(r) * d]);
 }
 
@@ -173,7 +174,7 @@ void SetEstimator::block(int l, int T) {
 //   x_ row (d) -> priv_out (priv_dim)
 void SetEstimator::head(int n, float* priv_out) {
   const int d = config_.d_model, pd = config_.priv_dim;
-  layer_norm_row(x_.data() + static_cast<size_t>(obs_token(n - 1)) * d, lnf_g_, lnf_b_, d, a_.data());
+  layer_norm_row(x_.data() + static_cast<size_t>(obs_token(n - 1, config_.feedback)) * d, lnf_g_, lnf_b_, d, a_.data());
   kernels::matmul_bias(a_.data(), 1, d, d, head_.wt, pd, head_.b, pd, priv_out, pd);
 }
 
@@ -182,7 +183,7 @@ void SetEstimator::update_normalized(const float* obs, float* priv_out) {
   newest_ = (newest_ + 1) % H;
   steps_ = std::min(steps_ + 1, H);
   std::copy(obs, obs + od, obs_ring_.data() + static_cast<size_t>(newest_) * od);
-  const int n = steps_, T = 2 * n - 1;  // tokens o_1, ô'_1, ..., o_n
+  const int n = steps_, T = window_tokens(n);  // tokens o_1, ô'_1, ..., o_n
   gather_window(n);
   embedding(n);
   for (int l = 0; l < config_.blocks; ++l) block(l, T);
@@ -192,11 +193,8 @@ void SetEstimator::update_normalized(const float* obs, float* priv_out) {
 }
 
 Privileged SetEstimator::update(const Observation& o, const ImuExtension&) {
-  for (int k = 0; k < kObsDim; ++k) obs_in_[k] = norm_.obs(k, o.values[k]);
-  update_normalized(obs_in_.data(), out_.data());
-  std::array<double, kPrivDim> a{};
-  for (int k = 0; k < kPrivDim; ++k) a[k] = norm_.priv_value(k, out_[k]);
-  return Privileged::from_array(a);
+  return normalized_update(norm_, o, obs_in_, out_,
+                           [this](const float* obs, float* priv) { update_normalized(obs, priv); });
 }
 
 void SetEstimator::replace_last_feedback(const Privileged& truth) {

@@ -6,7 +6,8 @@
 // Window at tick t with n = min(t, H) steps: tokens (o_{t-n+1}, ô'_{t-n+1}, ..., o_t), 2n - 1 rows;
 // ô'_t is read at the o_t token (the causal mask makes a trailing ô'_t token irrelevant). Before H
 // ticks exist the window is simply shorter. The step embedding is indexed by the position in the
-// window (0 = oldest), as in training.
+// window (0 = oldest), as in training. A model without feedback (SetConfig::feedback false) reads
+// the window (o_{t-n+1}, ..., o_t), n rows, and its outputs are fed nowhere.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -17,7 +18,7 @@
 
 namespace set {
 
-class SetEstimator : public Estimator {
+class SetEstimator : public Estimator, public TeacherForcing {
  public:
   explicit SetEstimator(const SetModelFile& model, std::string name = "set");
   // Throws FormatError naming the file (bad file, wrong dims for o or o').
@@ -28,7 +29,8 @@ class SetEstimator : public Estimator {
   std::string_view name() const override { return name_; }
 
   // Teacher-forced scoring: replace the o' token of the latest step (its own output) by the truth.
-  void replace_last_feedback(const Privileged& truth);
+  void replace_last_feedback(const Privileged& truth) override;
+  TeacherForcing* teacher_forcing() override { return this; }
   // The same tick on normalized values: obs (obs_dim) in, o' (priv_dim) out. Used by update().
   void update_normalized(const float* obs, float* priv_out);
 
@@ -51,6 +53,7 @@ class SetEstimator : public Estimator {
   LinearT transposed(size_t w_offset, size_t b_offset, int out, int in);
   // The forward pass of one tick, in the pieces of the training pass (set_forward.cpp).
   void gather_window(int n);
+  int window_tokens(int n) const { return config_.feedback ? 2 * n - 1 : n; }
   void embedding(int n);
   void block(int l, int tokens);
   // Causal attention of rows first..T-1; keep (heads, 2H), when given, receives row T-1's weights.

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "common/json_text.h"
 #include "common/random.h"
 
 namespace set {
@@ -13,8 +12,10 @@ SetLayout make_set_layout(const SetConfig& c) {
   const int64_t d = c.d_model;
   L.obs_w = p.add("embed_obs.weight", {d, c.obs_dim}, true);
   L.obs_b = p.add("embed_obs.bias", {d}, false);
-  L.priv_w = p.add("embed_priv.weight", {d, c.priv_dim}, true);
-  L.priv_b = p.add("embed_priv.bias", {d}, false);
+  if (c.feedback) {  // without fed-back o' there is no o' embedding
+    L.priv_w = p.add("embed_priv.weight", {d, c.priv_dim}, true);
+    L.priv_b = p.add("embed_priv.bias", {d}, false);
+  }
   L.step = p.add("embed_step.weight", {c.context, d}, false);
   L.eln_g = p.add("embed_ln.weight", {d}, false);
   L.eln_b = p.add("embed_ln.bias", {d}, false);
@@ -70,21 +71,7 @@ void save_set_model(const std::filesystem::path& file, const SetModelFile& m, co
 }
 
 SetModelFile load_set_model(const std::filesystem::path& file) {
-  TensorFile f = read_safetensors(file);
-  SetModelFile m;
-  auto parse = [&](const std::string& key) {
-    try {
-      return parse_json(f.meta(key));
-    } catch (const nlohmann::json::exception& e) {
-      throw FormatError(f.source + ": metadata '" + key + "' is not valid JSON: " + e.what());
-    }
-  };
-  m.config = SetConfig::from_json(parse("config"), f.source);
-  m.normalization = Normalization::from_json(parse("normalization"), m.config.obs_dim, m.config.priv_dim, f.source);
-  SetLayout L = make_set_layout(m.config);
-  m.params.resize(L.params.total());
-  params_from_file(L.params, f, m.params.data());
-  return m;
+  return read_model_file<SetModelFile>(file, make_set_layout);
 }
 
 }  // namespace set

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "estimator/dataset.h"
-#include "estimator/params.h"
+#include "estimator/nn/params.h"
 #include "estimator/set/set_config.h"
 
 namespace set {
@@ -22,7 +22,7 @@ struct SetLayout {
     size_t mproj_w, mproj_b;  // (d, 4d), (d)
   };
   size_t obs_w, obs_b;    // embed_obs (d, obs_dim), (d)
-  size_t priv_w, priv_b;  // embed_priv (d, priv_dim), (d)
+  size_t priv_w = 0, priv_b = 0;  // embed_priv (d, priv_dim), (d); absent without feedback
   size_t step;            // embed_step (H, d): learned, indexed by position in the window
   size_t eln_g, eln_b;    // embed_ln (d)
   std::vector<Block> blocks;

@@ -9,10 +9,10 @@
 //   op_constants.h  LayerNorm's eps and GELU's constants, for every version of those ops
 //   dropout.h     inverted dropout masks
 //   tokens.h      the (o, o') token layout and its interleaving
-#include "estimator/set/dropout.h"
-#include "estimator/set/gelu.h"
-#include "estimator/set/layer_norm.h"
-#include "estimator/set/linear.h"
-#include "estimator/set/softmax.h"
-#include "estimator/set/tensor.h"
+#include "estimator/nn/dropout.h"
+#include "estimator/nn/gelu.h"
+#include "estimator/nn/layer_norm.h"
+#include "estimator/nn/linear.h"
+#include "estimator/nn/softmax.h"
+#include "estimator/nn/tensor.h"
 #include "estimator/set/tokens.h"

@@ -7,6 +7,14 @@ namespace set {
 
 constexpr int obs_token(int t) { return 2 * t; }
 constexpr int priv_token(int t) { return 2 * t + 1; }
+// Without fed-back o' (SetConfig::feedback false) a window is (o_1, ..., o_n): step t's o token at row t.
+constexpr int obs_token(int t, bool feedback) { return feedback ? obs_token(t) : t; }
+
+// x (n, d) <- eo[t] + E_step[t]: the window's tokens without fed-back o'.
+template <typename T>
+inline void obs_only_tokens(const T* eo, const T* step, int n, int d, T* x) {
+  for (long e = 0; e < static_cast<long>(n) * d; ++e) x[e] = eo[e] + step[e];
+}
 
 // x (2n, d) <- the window's tokens from the embeddings eo (n, d) of o and ep (n, d) of o', and
 // E_step (H, d): x[obs_token(t)] = eo[t] + E_step[t] for t < n, x[priv_token(t)] = ep[t] + E_step[t]

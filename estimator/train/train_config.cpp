@@ -9,7 +9,7 @@ namespace set {
 
 nlohmann::json TrainConfig::to_json() const {
   nlohmann::json arch = model == "set" ? set.to_json() : mlp.to_json();
-  return {{"model", model},
+  nlohmann::json j = {{"model", model},
           {"architecture", arch},
           {"steps", steps},
           {"batch_size", batch_size},
@@ -30,6 +30,9 @@ nlohmann::json TrainConfig::to_json() const {
           {"test_fraction", test_fraction},
           {"split_seed", split_seed},
           {"seed", seed}};
+  if (unroll.steps > 0) j["unroll"] = {{"steps", unroll.steps}, {"gradient", unroll.gradient}};  // absent when off
+  if (stop.patience > 0) j["stop"] = {{"patience", stop.patience}, {"min_delta", stop.min_delta}};
+  return j;
 }
 
 TrainConfig parse_train_config(const nlohmann::json& json, const std::string& file) {
@@ -54,6 +57,19 @@ TrainConfig parse_train_config(const nlohmann::json& json, const std::string& fi
   r.read("grad_clip", c.grad_clip, 0.0, 1e6);
   r.read("feedback_noise_std", c.feedback_noise_std, 0.0, 10.0);
   if (r.has("drop_command_inputs")) c.drop_command_inputs = r.boolean("drop_command_inputs");
+  if (r.has("unroll")) {
+    if (c.model != "set") r.fail("unroll", "is for SET only (model '" + c.model + "' feeds nothing back)");
+    if (!c.set.feedback) r.fail("unroll", "needs fed-back o' tokens (architecture.feedback is false)");
+    r.read_section("unroll", c.unroll, [](ConfigReader& u, UnrollConfig& out) {
+      u.read("steps", out.steps, 1, 1024);
+      u.read("gradient", out.gradient);
+    });
+  }
+  if (r.has("stop"))
+    r.read_section("stop", c.stop, [](ConfigReader& s, StopConfig& out) {
+      s.read("patience", out.patience, 1, 1'000'000);
+      s.read("min_delta", out.min_delta, 0.0, 1e6);
+    });
   r.read("eval_every", c.eval_every, 1, 10'000'000);
   r.read("val_windows", c.val_windows, 1, 10'000'000);
   r.read("val_fraction", c.val_fraction, 0.0, 0.5);

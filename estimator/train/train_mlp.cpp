@@ -10,7 +10,7 @@ namespace {
 
 class MlpTrainable : public TrainableModel {
  public:
-  explicit MlpTrainable(const MlpConfig& c) : config_(c), layout_(make_mlp_layout(c)) {}
+  MlpTrainable(const MlpConfig& c, const TrainConfig&) : config_(c), layout_(make_mlp_layout(c)) {}
   const ParamList& params() const override { return layout_.params; }
   int window_steps() const override { return config_.history; }
   bool pads_episode_start() const override { return true; }
@@ -50,8 +50,8 @@ class MlpTrainable : public TrainableModel {
 }  // namespace
 
 TrainResult train_mlp(const Dataset& data, const TrainConfig& config, const std::string& out_path,
-                      const ProgressCallback& progress) {
-  return train_model_of<MlpTrainable>("mlp", config.mlp, data, config, out_path, progress);
+                      const ProgressCallback& progress, const TrainControl& control) {
+  return train_model_of<MlpTrainable>("mlp", config.mlp, data, config, out_path, progress, control);
 }
 
 }  // namespace set

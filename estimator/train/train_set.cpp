@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "estimator/set/set_forward.h"
+#include "estimator/set/set_unroll.h"
 
 namespace set {
 
@@ -10,17 +10,27 @@ namespace {
 
 class SetTrainable : public TrainableModel {
  public:
-  explicit SetTrainable(const SetConfig& c) : config_(c), layout_(make_set_layout(c)) {}
+  SetTrainable(const SetConfig& c, const TrainConfig& t) : config_(c), layout_(make_set_layout(c)), unroll_(t.unroll) {}
   const ParamList& params() const override { return layout_.params; }
   int window_steps() const override { return config_.context; }
   bool pads_episode_start() const override { return false; }
   int targets_per_window() const override { return config_.context; }
   std::vector<float> init_params(uint64_t seed) const override { return init_set_params(config_, seed); }
-  void prepare_workers(int workers) override { caches_.resize(workers); }
+  void prepare_workers(int workers) override {
+    caches_.resize(workers);
+    if (unroll_.steps > 0) unroll_caches_.resize(workers);
+  }
   double dropout() const override { return config_.dropout; }
   double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed, double scale,
               float* grad, int worker) override {
     SetBatch<float> batch{chunk.count, chunk.steps, chunk.obs, chunk.priv_in, chunk.target};
+    if (unroll_.steps > 0) {  // validation scores the same unrolled loss, so the best checkpoint is the best unrolled
+      SetUnrollCache<float>& cache = unroll_caches_[worker];
+      double sse = set_unrolled_forward(config_, layout_, params, batch, unroll_.steps, dropout_p, dropout_seed, cache);
+      if (grad)
+        set_unrolled_backward(config_, layout_, params, batch, cache, unroll_.gradient, static_cast<float>(scale), grad);
+      return sse;
+    }
     SetCache<float>& cache = caches_[worker];
     double sse = set_forward(config_, layout_, params, batch, dropout_p, dropout_seed, cache);
     if (grad) set_backward(config_, layout_, params, batch, cache, static_cast<float>(scale), grad);
@@ -34,14 +44,16 @@ class SetTrainable : public TrainableModel {
  private:
   SetConfig config_;
   SetLayout layout_;
+  UnrollConfig unroll_;
   std::vector<SetCache<float>> caches_;
+  std::vector<SetUnrollCache<float>> unroll_caches_;
 };
 
 }  // namespace
 
 TrainResult train_set(const Dataset& data, const TrainConfig& config, const std::string& out_path,
-                      const ProgressCallback& progress) {
-  return train_model_of<SetTrainable>("set", config.set, data, config, out_path, progress);
+                      const ProgressCallback& progress, const TrainControl& control) {
+  return train_model_of<SetTrainable>("set", config.set, data, config, out_path, progress, control);
 }
 
 }  // namespace set

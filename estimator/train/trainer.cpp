@@ -2,12 +2,14 @@
 
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <thread>
 
 #include "common/random.h"
-#include "estimator/train/adamw.h"
+#include "estimator/io/safetensors.h"
+#include "estimator/nn/adamw.h"
 #include "estimator/types.h"
 
 namespace set {
@@ -94,10 +96,95 @@ class BatchBuilder {
   std::vector<float> obs_, priv_, obs_b_, priv_b_, target_b_;
 };
 
+// What a resumed run needs besides the data and the config: everything the loop changes.
+struct LoopState {
+  int step = 0;  // optimizer steps done
+  std::vector<float> params, adam_m, adam_v;
+  uint64_t sample_rng = 0, noise_rng = 0;
+  double plateau_best = 0;  // the best validation loss that counted as an improvement for the stop rule
+  int plateau_count = 0;    // validations since then
+  double seconds = 0;       // wall time spent before this process
+};
+
+nlohmann::json progress_json(const TrainProgress& p) {
+  return {p.step, p.total_steps, p.train_loss, p.val_loss, p.best_val_loss, p.learning_rate, p.grad_norm, p.seconds};
+}
+
+TrainProgress progress_from_json(const nlohmann::json& j) {
+  TrainProgress p;
+  p.step = j.at(0).get<int>();
+  p.total_steps = j.at(1).get<int>();
+  p.train_loss = j.at(2).get<double>();
+  p.val_loss = j.at(3).get<double>();
+  p.best_val_loss = j.at(4).get<double>();
+  p.learning_rate = j.at(5).get<double>();
+  p.grad_norm = j.at(6).get<double>();
+  p.seconds = j.at(7).get<double>();
+  return p;
+}
+
+// The state as safetensors: the float vectors as tensors, the rest (doubles and 64-bit integers,
+// exact in JSON) in the metadata, with the config it belongs to.
+void write_state(const std::string& path, const TrainConfig& cfg, const LoopState& s, const TrainResult& r) {
+  TensorFile f;
+  const auto n = static_cast<int64_t>(s.params.size());
+  f.add("params", {n}, s.params.data());
+  f.add("adam_m", {n}, s.adam_m.data());
+  f.add("adam_v", {n}, s.adam_v.data());
+  f.add("best_params", {n}, r.best_params.data());
+  nlohmann::json curve = nlohmann::json::array();
+  for (const auto& p : r.curve) curve.push_back(progress_json(p));
+  f.metadata["train_config"] = cfg.to_json().dump();
+  f.metadata["loop"] = nlohmann::json{{"step", s.step},
+                                      {"sample_rng", s.sample_rng},
+                                      {"noise_rng", s.noise_rng},
+                                      {"plateau_best", s.plateau_best},
+                                      {"plateau_count", s.plateau_count},
+                                      {"seconds", s.seconds},
+                                      {"best_val_loss", r.best_val_loss},
+                                      {"best_step", r.best_step},
+                                      {"curve", curve}}
+                           .dump();
+  write_safetensors(path, f);
+}
+
+void read_state(const std::string& path, const TrainConfig& cfg, size_t param_count, LoopState& s, TrainResult& r) {
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("train: no state to resume at " + path);
+  const TensorFile f = read_safetensors(path);
+  if (f.meta("train_config") != cfg.to_json().dump())
+    throw std::invalid_argument("train: " + path + " is the state of a run with another training config");
+  const std::vector<int64_t> shape = {static_cast<int64_t>(param_count)};
+  auto vec = [&](const std::string& name) {
+    const float* d = f.data(name, shape);
+    return std::vector<float>(d, d + param_count);
+  };
+  s.params = vec("params");
+  s.adam_m = vec("adam_m");
+  s.adam_v = vec("adam_v");
+  r.best_params = vec("best_params");
+  try {
+    const nlohmann::json j = f.meta_json("loop");
+    s.step = j.at("step").get<int>();
+    s.sample_rng = j.at("sample_rng").get<uint64_t>();
+    s.noise_rng = j.at("noise_rng").get<uint64_t>();
+    s.plateau_best = j.at("plateau_best").get<double>();
+    s.plateau_count = j.at("plateau_count").get<int>();
+    s.seconds = j.at("seconds").get<double>();
+    r.best_val_loss = j.at("best_val_loss").get<double>();
+    r.best_step = j.at("best_step").get<int>();
+    r.curve.clear();
+    for (const auto& p : j.at("curve")) r.curve.push_back(progress_from_json(p));
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(path + ": bad training state: " + e.what());
+  }
+  if (s.step < 0 || s.step > cfg.steps || r.curve.size() != static_cast<size_t>(s.step))
+    throw FormatError(path + ": bad training state: step " + std::to_string(s.step));
+}
+
 }  // namespace
 
 TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& cfg, const std::string& out_path,
-                        const ProgressCallback& progress) {
+                        const ProgressCallback& progress, const TrainControl& control) {
   const auto t0 = std::chrono::steady_clock::now();
   const int steps = model.window_steps(), pd = data.priv_dim;
   if (cfg.batch_size % cfg.chunk_size != 0) throw std::invalid_argument("train: chunk_size must divide batch_size");
@@ -159,6 +246,34 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
   result.best_params = params;
 
   Rng sample_rng(derive_seed("train-windows", cfg.seed, 0)), noise_rng(derive_seed("feedback-noise", cfg.seed, 0));
+  LoopState state;
+  state.plateau_best = result.best_val_loss;
+  int first_step = 0;
+  double seconds_before = 0;  // wall time of the run before a resume
+  if (control.resume) {
+    if (control.state_path.empty()) throw std::invalid_argument("train: resume needs a state path");
+    read_state(control.state_path, cfg, params.size(), state, result);
+    params = state.params;
+    opt.restore(state.adam_m, state.adam_v, state.step);
+    sample_rng.set_state(state.sample_rng);
+    noise_rng.set_state(state.noise_rng);
+    first_step = state.step;
+    seconds_before = state.seconds;
+    result.plateaued = cfg.stop.patience > 0 && state.plateau_count >= cfg.stop.patience;  // saved as it ended
+  }
+  auto elapsed = [&] { return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  double last_state_at = elapsed();
+  auto save_state = [&](int steps_done) {
+    state.step = steps_done;
+    state.params = params;
+    state.adam_m = opt.first_moment();
+    state.adam_v = opt.second_moment();
+    state.sample_rng = sample_rng.state();
+    state.noise_rng = noise_rng.state();
+    state.seconds = elapsed();
+    write_state(control.state_path, cfg, state, result);
+    last_state_at = state.seconds;
+  };
   std::vector<int64_t> ends(cfg.batch_size), begins(cfg.batch_size);
   const double scale = 1.0 / (static_cast<double>(cfg.batch_size) * model.targets_per_window() * pd);
   auto meta = [&](int best_step, double best_val) {
@@ -166,7 +281,10 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
                           {"val_fraction", cfg.val_fraction}, {"test_fraction", cfg.test_fraction},
                           {"split_seed", cfg.split_seed}, {"train_episodes", result.split.train.size()}};
   };
-  for (int step = 0; step < cfg.steps; ++step) {
+  if (control.resume && result.best_step > 0 && !out_path.empty())  // the best checkpoint as of the state
+    model.save(out_path, result.best_params, result.normalization, meta(result.best_step, result.best_val_loss));
+  int step = first_step;
+  for (; step < cfg.steps && !result.plateaued; ++step) {
     for (int i = 0; i < cfg.batch_size; ++i) {
       const int k = sample_rng.index(static_cast<int>(train.ends.size()));
       ends[i] = train.ends[k];
@@ -200,17 +318,53 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
         result.best_params = params;
         if (!out_path.empty()) model.save(out_path, params, result.normalization, meta(p.step, p.val_loss));
       }
+      if (cfg.stop.patience > 0) {
+        if (p.val_loss < state.plateau_best - cfg.stop.min_delta) {
+          state.plateau_best = p.val_loss;
+          state.plateau_count = 0;
+        } else if (++state.plateau_count >= cfg.stop.patience) {
+          result.plateaued = true;
+        }
+      }
     }
     p.best_val_loss = result.best_val_loss;
-    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p.seconds = elapsed();
     result.curve.push_back(p);
     if (progress) progress(p);
+    const bool stop = control.stop && control.stop() && p.step < cfg.steps && !result.plateaued;
+    if (!control.state_path.empty() &&
+        (stop || (control.state_every_steps > 0 && p.step % control.state_every_steps == 0) ||
+         (control.state_every_seconds > 0 && p.seconds - last_state_at >= control.state_every_seconds)))
+      save_state(p.step);
+    if (stop) {
+      result.stopped = true;
+      ++step;
+      break;
+    }
   }
+  result.steps_done = step;
   if (!out_path.empty() && result.best_step == 0)  // never improved: still leave a usable file
     model.save(out_path, result.best_params, result.normalization, meta(0, result.best_val_loss));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.sequences_per_second = secs > 0 ? static_cast<double>(cfg.steps) * cfg.batch_size / secs : 0;
+  result.sequences_per_second = secs > 0 ? static_cast<double>(step - first_step) * cfg.batch_size / secs : 0;
   return result;
+}
+
+void write_validation_curve_csv(const std::string& path, const TrainResult& result) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write the validation curve");
+  out << "step,val_loss,best_val_loss,train_loss,learning_rate,seconds\n";
+  double train_sum = 0;
+  int train_steps = 0;
+  for (const auto& p : result.curve) {
+    train_sum += p.train_loss;
+    ++train_steps;
+    if (p.val_loss < 0) continue;
+    out << p.step << ',' << p.val_loss << ',' << p.best_val_loss << ',' << train_sum / train_steps << ','
+        << p.learning_rate << ',' << p.seconds << '\n';
+    train_sum = 0;
+    train_steps = 0;
+  }
 }
 
 void write_loss_curve_csv(const std::string& path, const TrainResult& result) {

@@ -2,7 +2,7 @@
 // The training loop shared by SET and the MLP: split by episode, normalization from the training
 // split, minibatches of windows that never cross an episode start, AdamW with warm-up + cosine,
 // global-norm clipping, validation every N steps, the best validation checkpoint written as
-// safetensors. Gradients are computed per chunk of windows on `threads` threads and summed in
+// safetensors, an optional plateau stop, and a resumable state (TrainControl). Gradients are computed per chunk of windows on `threads` threads and summed in
 // chunk order, so a seed gives the same weights for any thread count.
 #include <cstdint>
 #include <functional>
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "estimator/dataset.h"
-#include "estimator/params.h"
+#include "estimator/nn/params.h"
 #include "estimator/train/train_config.h"
 
 namespace set {
@@ -55,7 +55,19 @@ struct TrainProgress {
 };
 using ProgressCallback = std::function<void(const TrainProgress&)>;
 
+// How a run checkpoints, resumes and is stopped from outside; none of it changes the weights.
+struct TrainControl {
+  std::string state_path;          // the resumable state (safetensors); empty: none is written
+  int state_every_steps = 0;       // write it every N steps; 0: not by steps
+  double state_every_seconds = 0;  // write it every S seconds of wall time; 0: not by time
+  bool resume = false;             // continue the run saved in state_path (the same config and data)
+  std::function<bool()> stop;      // polled after each step; true ends the run there, the state written
+};
+
 struct TrainResult {
+  bool stopped = false;        // ended by TrainControl::stop before the budget (resume goes on)
+  bool plateaued = false;      // ended by the config's plateau stop
+  int steps_done = 0;
   double initial_val_loss = 0;
   double best_val_loss = 0;
   int best_step = 0;
@@ -67,27 +79,34 @@ struct TrainResult {
   std::vector<float> best_params;
 };
 
-// Runs the loop; writes the best checkpoint to out_path each time validation improves.
-// Throws FormatError / std::invalid_argument with context when the data cannot make a window.
+// Runs the loop; writes the best checkpoint to out_path each time validation improves. A resumed
+// run ends with the same bits as one that ran uninterrupted.
+// Throws FormatError / std::invalid_argument with context when the data cannot make a window, or
+// when the state to resume is missing or is for another config.
 TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& config,
-                        const std::string& out_path, const ProgressCallback& progress);
+                        const std::string& out_path, const ProgressCallback& progress,
+                        const TrainControl& control = {});
 
-// Trains a Model (a TrainableModel made from its config) named model_name in config.model, its
-// config given the dataset's dimensions and checked first.
+// Trains a Model (a TrainableModel made from its config and the training config) named model_name
+// in config.model, its config given the dataset's dimensions and checked first.
 template <typename Model, typename ModelConfig>
 TrainResult train_model_of(const std::string& model_name, ModelConfig model_config, const Dataset& data,
-                           const TrainConfig& config, const std::string& out_path, const ProgressCallback& progress) {
+                           const TrainConfig& config, const std::string& out_path, const ProgressCallback& progress,
+                           const TrainControl& control) {
   const std::string who = "train_" + model_name;
   if (config.model != model_name)
     throw std::invalid_argument(who + ": config.model is '" + config.model + "', not '" + model_name + "'");
   model_config.obs_dim = data.obs_dim;
   model_config.priv_dim = data.priv_dim;
   model_config.validate(who);
-  Model model(model_config);
-  return train_model(model, data, config, out_path, progress);
+  Model model(model_config, config);
+  return train_model(model, data, config, out_path, progress, control);
 }
 
 // step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds (val empty when not run).
 void write_loss_curve_csv(const std::string& path, const TrainResult& result);
+// The validation curve, one row per validation: step,val_loss,best_val_loss,train_loss,learning_rate,seconds
+// (train_loss the mean over the steps since the previous validation).
+void write_validation_curve_csv(const std::string& path, const TrainResult& result);
 
 }  // namespace set

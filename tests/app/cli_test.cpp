@@ -14,6 +14,7 @@
 #include "app/commands.h"
 #include "estimator/dataset.h"
 #include "estimator/io/safetensors.h"
+#include "tests/common/error_text.h"
 #include "tests/common/temp_dir.h"
 #include "tests/estimator/synthetic_data.h"
 
@@ -27,14 +28,13 @@ Command command_named(const std::string& name) {
 }
 
 std::string usage_error(const Command& c, const std::vector<std::string>& argv) {
-  try {
-    Args args(c.flags, argv);
-    double x = 0;
-    if (args.has("seconds")) args.read("seconds", x, 0.01, 3600);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_text<UsageError>(
+      [&] {
+        Args args(c.flags, argv);
+        double x = 0;
+        if (args.has("seconds")) args.read("seconds", x, 0.01, 3600);
+      },
+      "");
 }
 
 TEST(Cli, EverySubcommandHasAUniqueNameAndAHelpTextListingEachFlag) {

@@ -8,6 +8,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "tests/common/error_text.h"
 #include "tests/common/temp_dir.h"
 
 namespace set::cli {
@@ -24,13 +25,7 @@ Command command_named(const std::string& name) {
 // "ok" or the usage error the command threw.
 std::string run(const std::string& command, const std::vector<std::string>& argv) {
   const Command c = command_named(command);
-  try {
-    Args args(c.flags, argv, c.positional);
-    c.run(args);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "ok";
+  return test::error_text<UsageError>([&] { c.run(Args(c.flags, argv, c.positional)); }, "ok");
 }
 
 class ShardMerge : public ::testing::Test {

@@ -20,6 +20,7 @@
 #include "engine/live/video/cpu_overlay.h"
 #include "engine/live/video/recorder.h"
 #include "engine/live/video/video_render.h"
+#include "tests/bench/bench_flags.h"
 
 namespace {
 
@@ -44,13 +45,7 @@ int main(int argc, char** argv) {
   int fps = 30, repetitions = 3;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_record: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto value = [&] { return set::bench::flag_value(argc, argv, i, "bench_record: "); };
     if (a == "--scenario")
       scenario = value();
     else if (a == "--size")

@@ -8,8 +8,9 @@
 #include "common/paths.h"
 #include "common/random.h"
 #include "engine/lab/rl/walk_env.h"
-#include "engine/lab/rl/walk_train_run.h"
-#include "estimator/rl/ppo.h"
+#include "engine/lab/training/walk_train_run.h"
+#include "rl/ppo.h"
+#include "tests/bench/bare_mj_step.h"
 
 namespace {
 
@@ -57,22 +58,10 @@ void BM_BareMjStep(benchmark::State& state) {
   e.sim.policy_hz = 50;
   set::Sim sim(e);
   sim.reset(1);
-  set::ModelPtr m(mj_copyModel(nullptr, sim.model()));
-  set::DataPtr d(mj_makeData(m.get()));
-  mju_copy(d->qpos, sim.data()->qpos, m->nq);
-  const auto q = set::stand_joint_pose(e.robot);
-  const auto& ix = sim.index();
-  for (auto _ : state) {
-    for (int k = 0; k < set::kNumJoints; ++k)
-      d->ctrl[ix.actuator[k]] = 20.0 * (q[k] - d->qpos[ix.qpos_adr[k]]) - 0.5 * d->qvel[ix.dof_adr[k]];
-    mj_step(m.get(), d.get());
-    if (d->time > 20) {
-      mju_copy(d->qpos, sim.data()->qpos, m->nq);
-      mju_zero(d->qvel, m->nv);
-      d->time = 0;
-    }
-  }
-  state.counters["physics_steps_per_s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
+  set::bench::JointArray kp, kd;
+  kp.fill(20.0);
+  kd.fill(0.5);
+  set::bench::bare_mj_step(state, sim, set::stand_joint_pose(e.robot), kp, kd, 20);
 }
 BENCHMARK(BM_BareMjStep)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/bench/bench_flags.h"
 #include "tests/web/load/load_driver.h"
 
 namespace {
@@ -82,13 +83,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> serve_flags;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto value = [&] { return set::bench::flag_value(argc, argv, i, ""); };
     if (a == "--binary") binary = value();
     else if (a == "--idle") idle = std::stod(value());
     else if (a == "--one") one = std::stod(value());

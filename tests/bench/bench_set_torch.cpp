@@ -25,7 +25,7 @@
 
 #include "common/paths.h"
 #include "common/random.h"
-#include "estimator/set/kernels.h"
+#include "estimator/nn/kernels.h"
 #include "estimator/set/set_inference.h"
 #include "estimator/train/train_set.h"
 #include "tests/estimator/synthetic_data.h"

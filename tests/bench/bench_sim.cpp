@@ -4,6 +4,7 @@
 
 #include "common/paths.h"
 #include "engine/robot/sim.h"
+#include "tests/bench/bare_mj_step.h"
 
 namespace {
 
@@ -24,22 +25,8 @@ set::JointTargets stand(const set::RobotConfig& robot) {
 void BM_BareMjStep(benchmark::State& state) {
   set::Sim sim(config());
   sim.reset(1);
-  set::ModelPtr m(mj_copyModel(nullptr, sim.model()));
-  set::DataPtr d(mj_makeData(m.get()));
-  mju_copy(d->qpos, sim.data()->qpos, m->nq);
   const auto targets = stand(sim.config().robot);
-  const auto& ix = sim.index();
-  for (auto _ : state) {
-    for (int k = 0; k < set::kNumJoints; ++k)
-      d->ctrl[ix.actuator[k]] = targets.kp[k] * (targets.q[k] - d->qpos[ix.qpos_adr[k]]) - targets.kd[k] * d->qvel[ix.dof_adr[k]];
-    mj_step(m.get(), d.get());
-    if (d->time > 10) {
-      mju_copy(d->qpos, sim.data()->qpos, m->nq);
-      mju_zero(d->qvel, m->nv);
-      d->time = 0;
-    }
-  }
-  state.counters["physics_steps_per_s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
+  set::bench::bare_mj_step(state, sim, targets.q, targets.kp, targets.kd, 10);
 }
 BENCHMARK(BM_BareMjStep)->Unit(benchmark::kMicrosecond);
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/paths.h"
+#include "tests/common/error_text.h"
 #include "tests/common/temp_dir.h"
 
 namespace set {
@@ -26,12 +27,7 @@ class ShardParts : public ::testing::Test {
     return p;
   }
   static std::string refusal(const std::vector<fs::path>& parts) {
-    try {
-      read_parts(parts);
-    } catch (const PartError& e) {
-      return e.what();
-    }
-    return "accepted";
+    return test::error_text<PartError>([&] { read_parts(parts); }, "accepted");
   }
   test::TempDir dir_;
   int next_ = 0;

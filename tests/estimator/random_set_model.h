@@ -11,8 +11,10 @@
 
 namespace set::test {
 
-inline SetModelFile random_set_model(int d, int heads, int blocks, int H, uint64_t seed, double spread) {
+inline SetModelFile random_set_model(int d, int heads, int blocks, int H, uint64_t seed, double spread,
+                                     bool feedback = true) {
   SetModelFile m;
+  m.config.feedback = feedback;
   m.config.d_model = d;
   m.config.heads = heads;
   m.config.blocks = blocks;

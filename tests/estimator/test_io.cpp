@@ -11,6 +11,7 @@
 #include "common/random.h"
 #include "estimator/io/npy.h"
 #include "estimator/io/safetensors.h"
+#include "tests/common/error_text.h"
 
 namespace fs = std::filesystem;
 using namespace set;
@@ -47,12 +48,7 @@ TensorFile sample_tensors() {
 
 template <typename F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const FormatError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_text<FormatError>(std::forward<F>(f), "");
 }
 
 }  // namespace

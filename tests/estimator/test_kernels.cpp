@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "common/random.h"
-#include "estimator/set/gelu.h"
-#include "estimator/set/kernels.h"
-#include "estimator/set/layer_norm.h"
-#include "estimator/set/softmax.h"
+#include "estimator/nn/gelu.h"
+#include "estimator/nn/kernels.h"
+#include "estimator/nn/layer_norm.h"
+#include "estimator/nn/softmax.h"
 
 using namespace set;
 

@@ -1,32 +1,31 @@
-// Golden outputs, recorded from the code before the SET ops were shared (set_ops.h): the shipped
-// SET and MLP weights on 200 deterministic ticks, 5 training steps of a tiny SET and MLP, and one
-// forward + backward pass in float and double. A hash of the raw bits is compared. With
-// SET_GOLDEN_DIR set, the raw values are also written there (<name>.bin, doubles) so that a changed
-// hash can be looked at value by value.
+// Golden outputs of SET and the MLP: the shipped SET and MLP weights on 200 deterministic ticks,
+// 5 training steps of a tiny SET and MLP, and one forward + backward pass in float and double.
+// Each output's values are stored in golden/<name>.bin (doubles in the order computed, recorded
+// on the AVX2 path) and the outputs must stay within kTolerance of them, relative to the output's
+// largest magnitude. The kernels' AVX2 + FMA path and their portable path round differently
+// (fused multiply-adds, sums in 8 lanes): each output is computed on both paths where the CPU has
+// AVX2 and FMA (on the portable one elsewhere) and each is held to the same values, so the test
+// holds on any x86-64, while a changed weight (1e-3 on one weight of the shipped SET:
+// APerturbedWeightFallsOutsideTheTolerance) or a changed formula falls outside it.
 //
-// The MLP's inference is bit-identical to before. The other outputs are not: SET's training
-// LayerNorm became layer_norm_row (the inference's), and then every product of SET's and the
-// MLP's training and SET's attention went through kernels::gemm, and LayerNorm and softmax through
-// their AVX2 kernels (fused multiply-adds, sums in 8 lanes: other roundings). Those outputs keep
-// the values from before (golden/<name>.bin) and must stay within 1e-6 of each output's largest
-// magnitude; their hashes pin today's bits (on a CPU with AVX2 and FMA, as every machine that
-// runs this project's tests has).
+// With SET_GOLDEN_DIR set, each output's values are written there (<name>.bin): to look at a
+// change value by value, or to record the values anew after a deliberate change.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "common/paths.h"
 #include "common/random.h"
 #include "estimator/mlp/mlp_inference.h"
+#include "estimator/nn/kernels.h"
 #include "estimator/set/set_forward.h"
 #include "estimator/set/set_inference.h"
 #include "estimator/train/train_mlp.h"
@@ -39,15 +38,16 @@ using namespace set;
 
 namespace {
 
-// FNV-1a over the raw bytes of the values, and the values themselves as doubles for the dump.
+// The largest |now - golden| allowed, as a fraction of an output's largest |golden| value: some
+// ten times what the two kernel paths differ by (up to 4e-7), a thirtieth of what one weight of
+// the shipped SET moved by 1e-3 does (9e-5).
+constexpr double kTolerance = 3e-6;
+
+// An output's values, as doubles.
 struct Golden {
-  uint64_t hash = 1469598103934665603ull;
   std::vector<double> values;
   template <typename T>
   void add(T v) {
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &v, sizeof(T));
-    for (unsigned char b : bytes) hash = (hash ^ b) * 1099511628211ull;
     values.push_back(static_cast<double>(v));
   }
   template <typename C>
@@ -56,36 +56,53 @@ struct Golden {
   }
 };
 
-void check(const std::string& name, const Golden& g, uint64_t expected);
-
-// g within tolerance * max |before| of every value from before the LayerNorm was shared.
-void check_close_to_before(const std::string& name, const Golden& g, uint64_t expected, double tolerance) {
+std::vector<double> read_golden(const std::string& name) {
   const fs::path file = project_root() / "tests/estimator/golden" / (name + ".bin");
   std::ifstream f(file, std::ios::binary);
-  ASSERT_TRUE(f) << file;
-  std::vector<double> before(g.values.size() + 1);
-  f.read(reinterpret_cast<char*>(before.data()), static_cast<std::streamsize>(before.size() * sizeof(double)));
-  ASSERT_EQ(static_cast<size_t>(f.gcount()), g.values.size() * sizeof(double)) << file;
-  before.pop_back();
-  double scale = 0, max_diff = 0;
-  for (size_t i = 0; i < before.size(); ++i) {
-    scale = std::max(scale, std::abs(before[i]));
-    max_diff = std::max(max_diff, std::abs(g.values[i] - before[i]));
+  if (!f) {
+    ADD_FAILURE() << "cannot read " << file;
+    return {};
   }
-  std::printf("golden %-14s max |now - before| %.3g, %.3g of max |value| %.3g\n", name.c_str(), max_diff,
-              max_diff / scale, scale);
-  EXPECT_LE(max_diff, tolerance * scale) << name;
-  check(name, g, expected);
+  std::vector<double> values;
+  double v;
+  while (f.read(reinterpret_cast<char*>(&v), sizeof v)) values.push_back(v);
+  return values;
 }
 
-void check(const std::string& name, const Golden& g, uint64_t expected) {
-  if (const char* dir = std::getenv("SET_GOLDEN_DIR")) {
-    std::ofstream f(fs::path(dir) / (name + ".bin"), std::ios::binary);
-    f.write(reinterpret_cast<const char*>(g.values.data()), static_cast<std::streamsize>(g.values.size() * sizeof(double)));
+// max |now - golden| / max |golden| over the output's values; infinity when the counts differ.
+double deviation(const Golden& g, const std::vector<double>& golden) {
+  if (g.values.size() != golden.size()) return INFINITY;
+  double scale = 0, max_diff = 0;
+  for (size_t i = 0; i < golden.size(); ++i) {
+    scale = std::max(scale, std::abs(golden[i]));
+    max_diff = std::max(max_diff, std::abs(g.values[i] - golden[i]));  // NaN: fails below
+    if (std::isnan(g.values[i])) return INFINITY;
   }
-  std::printf("golden %-14s 0x%016llxull  (%zu values)\n", name.c_str(), static_cast<unsigned long long>(g.hash),
-              g.values.size());
-  EXPECT_EQ(g.hash, expected) << name << ": outputs changed";
+  return max_diff / scale;
+}
+
+// Runs make() on each kernel path this CPU has (AVX2 + FMA where it has them, and the portable
+// loops) and holds each output to the golden values of `name`.
+void check(const std::string& name, const std::function<Golden()>& make) {
+  const std::vector<double> golden = read_golden(name);
+  const bool has_avx2 = kernels::using_avx2();
+  for (bool avx2 : {true, false}) {
+    if (avx2 && !has_avx2) continue;
+    kernels::set_avx2_enabled(avx2);
+    const Golden g = make();
+    kernels::set_avx2_enabled(true);
+    const char* path = avx2 ? "avx2" : "portable";
+    if (const char* dir = std::getenv("SET_GOLDEN_DIR"); dir && avx2 == has_avx2) {
+      std::ofstream f(fs::path(dir) / (name + ".bin"), std::ios::binary);
+      f.write(reinterpret_cast<const char*>(g.values.data()),
+              static_cast<std::streamsize>(g.values.size() * sizeof(double)));
+    }
+    ASSERT_EQ(g.values.size(), golden.size()) << name << " (" << path << "): another number of values";
+    const double d = deviation(g, golden);
+    std::printf("golden %-14s %-8s max |now - golden| %.3g of max |golden| (%zu values)\n", name.c_str(), path, d,
+                golden.size());
+    EXPECT_LE(d, kTolerance) << name << " (" << path << "): outputs changed";
+  }
 }
 
 // 200 ticks of smooth random observations around the walking pose's scale.
@@ -121,8 +138,6 @@ void add_training(Golden& g, const TrainResult& r) {
   g.add_all(r.best_params);
 }
 
-}  // namespace
-
 // 200 ticks through est.update() (reset at tick 120), each estimate recorded; after_tick(t, g)
 // may record or do more.
 template <typename F>
@@ -138,28 +153,16 @@ Golden run_200_ticks(Estimator& est, uint64_t seed, F&& after_tick) {
   return g;
 }
 
-TEST(SetGolden, ShippedSetWeightsOn200Ticks) {
-  auto est = SetEstimator::load(project_root() / "assets/weights/set-walk.safetensors");
-  const Golden g = run_200_ticks(*est, 11, [&](int t, Golden& out) {
-    if (t % 7 == 3) est->replace_last_feedback(Privileged::from_array({0.27, 0.1 * t / 200.0, -0.05, 0.01}));
-    if (t % 50 == 49) out.add_all((*est->attention()).weights);
+// The shipped SET on 200 ticks, with teacher forcing now and then and its attention every 50 ticks.
+Golden set_on_200_ticks(const SetModelFile& model) {
+  SetEstimator est(model);
+  return run_200_ticks(est, 11, [&](int t, Golden& out) {
+    if (t % 7 == 3) est.replace_last_feedback(Privileged::from_array({0.27, 0.1 * t / 200.0, -0.05, 0.01}));
+    if (t % 50 == 49) out.add_all((*est.attention()).weights);
   });
-  check_close_to_before("set-walk", g, 0x6b74e237b735e1afull, 1e-6);
 }
 
-TEST(SetGolden, ShippedMlpWeightsOn200Ticks) {
-  auto est = MlpEstimator::load(project_root() / "assets/weights/mlp-walk.safetensors");
-  check("mlp-walk", run_200_ticks(*est, 12, [](int, Golden&) {}), 0x77f88e0135bbe106ull);
-}
-
-TEST(SetGolden, FiveTrainingStepsOfATinySetAndMlp) {
-  const Dataset data = test::synthetic_dataset(10, 30, 4);
-  Golden set_g, mlp_g;
-  add_training(set_g, train_set(data, tiny_training("set"), "", nullptr));
-  add_training(mlp_g, train_mlp(data, tiny_training("mlp"), "", nullptr));
-  check_close_to_before("train-set", set_g, 0x3c817fe07682135eull, 1e-6);
-  check_close_to_before("train-mlp", mlp_g, 0xea571919d8ad4339ull, 1e-6);
-}
+SetModelFile shipped_set() { return load_set_model(project_root() / "assets/weights/set-walk.safetensors"); }
 
 // One forward and backward pass with dropout, in float (training) and double (the gradient check).
 template <typename T>
@@ -184,7 +187,46 @@ Golden forward_backward() {
   return g;
 }
 
+}  // namespace
+
+TEST(SetGolden, ShippedSetWeightsOn200Ticks) {
+  const SetModelFile model = shipped_set();
+  check("set-walk", [&] { return set_on_200_ticks(model); });
+}
+
+TEST(SetGolden, ShippedMlpWeightsOn200Ticks) {
+  check("mlp-walk", [] {
+    auto est = MlpEstimator::load(project_root() / "assets/weights/mlp-walk.safetensors");
+    return run_200_ticks(*est, 12, [](int, Golden&) {});
+  });
+}
+
+TEST(SetGolden, FiveTrainingStepsOfATinySetAndMlp) {
+  const Dataset data = test::synthetic_dataset(10, 30, 4);
+  check("train-set", [&] {
+    Golden g;
+    add_training(g, train_set(data, tiny_training("set"), "", nullptr));
+    return g;
+  });
+  check("train-mlp", [&] {
+    Golden g;
+    add_training(g, train_mlp(data, tiny_training("mlp"), "", nullptr));
+    return g;
+  });
+}
+
 TEST(SetGolden, ForwardBackwardInFloatAndDouble) {
-  check_close_to_before("fwd-bwd-float", forward_backward<float>(), 0xb93fa004174b74edull, 1e-6);
-  check_close_to_before("fwd-bwd-double", forward_backward<double>(), 0x3bd790087fb09662ull, 1e-6);
+  check("fwd-bwd-float", forward_backward<float>);
+  check("fwd-bwd-double", forward_backward<double>);
+}
+
+// The tolerance is no blanket: one weight of the shipped SET (in its first block's MLP) moved by
+// 1e-3 moves the outputs far beyond it.
+TEST(SetGolden, APerturbedWeightFallsOutsideTheTolerance) {
+  SetModelFile model = shipped_set();
+  const SetLayout L = make_set_layout(model.config);
+  model.params[L.blocks[0].fc_w] += 1e-3f;
+  const double d = deviation(set_on_200_ticks(model), read_golden("set-walk"));
+  std::printf("golden set-walk, one weight + 1e-3: max |now - golden| %.3g of max |golden|\n", d);
+  EXPECT_GT(d, 10 * kTolerance);
 }

@@ -119,3 +119,40 @@ TEST(SetInference, SaveLoadRoundTripAndMismatchedFilesAreClearErrors) {
   write_safetensors(dir / "nometa.safetensors", f);
   EXPECT_THROW(load_set_model(dir / "nometa.safetensors"), FormatError);
 }
+
+// The ablation without fed-back o' (feedback false): o tokens only, the same as the training pass
+// on the window, deaf to whatever is fed back, and the setting survives the weight file.
+TEST(SetInference, WithoutFeedbackReadsOTokensOnlyAndRoundTripsTheSetting) {
+  const int H = 4;
+  SetModelFile m = test::random_set_model(16, 2, 2, H, 6, 0.2, false);
+  m.normalization = test::test_normalization(0.1f, 2, {0.25f, 0.5f, 0, 0}, {0.05f, 0.5f, 0.3f, 0.2f});
+  EXPECT_EQ(m.params.size(), make_set_layout(m.config).params.total());
+  SetEstimator est(m), replaced(m);
+  Rng rng(8);
+  std::vector<std::vector<float>> obs, out;
+  for (int t = 0; t < 2 * H + 1; ++t) {
+    obs.emplace_back(kObsDim);
+    for (float& v : obs.back()) v = static_cast<float>(rng.normal());
+    out.emplace_back(kPrivDim);
+    est.update_normalized(obs.back().data(), out.back().data());
+    const int n = std::min(t + 1, H);
+    const SetCache<double> cache = test::forward_on_window(m, obs, out, t, n);
+    for (int k = 0; k < kPrivDim; ++k) EXPECT_NEAR(out[t][k], cache.pred(n - 1, k), 1e-5) << "tick " << t;
+    std::vector<float> other(kPrivDim);
+    replaced.update_normalized(obs.back().data(), other.data());
+    replaced.replace_last_feedback(Privileged{});  // nothing is fed back, so nothing changes
+    EXPECT_EQ(other, out[t]);
+  }
+  auto dir = std::filesystem::temp_directory_path() / ("set_est_inf_nofb_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  save_set_model(dir / "m.safetensors", m);
+  const SetModelFile loaded = load_set_model(dir / "m.safetensors");
+  EXPECT_FALSE(loaded.config.feedback);
+  EXPECT_EQ(loaded.params, m.params);
+  const TensorFile f = read_safetensors(dir / "m.safetensors");
+  for (const auto& v : f.tensors()) EXPECT_NE(v.name.rfind("embed_priv", 0), 0u) << v.name;
+  EXPECT_EQ(nlohmann::json::parse(f.meta("config")).at("feedback"), false);
+  save_set_model(dir / "fb.safetensors", random_model(16, 2, 2, H, 6));
+  EXPECT_FALSE(nlohmann::json::parse(read_safetensors(dir / "fb.safetensors").meta("config")).contains("feedback"))
+      << "the default leaves weight files as they are";
+}

@@ -2,7 +2,7 @@
 // Debian's python3-torch): the shipped weights and a small model with a shorter window, loaded by
 // PyTorch from our safetensors as they are, on random inputs. Both our paths are compared: the
 // training forward pass and the tick-by-tick inference (teacher-forced, last step of the window).
-// Bar (issue 5): max |ours - PyTorch| <= 1e-4 * max |y|.
+// Bar: max |ours - PyTorch| <= 1e-4 * max |y|.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -3,10 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "common/config_reader.h"
 #include "estimator/set/set_inference.h"
-#include "estimator/train/adamw.h"
+#include "estimator/nn/adamw.h"
 #include "estimator/train/train_set.h"
 #include "synthetic_data.h"
 
@@ -102,6 +103,170 @@ TEST(TrainSet, WithoutCommandInputsTheModelIgnoresThem) {
   for (int k = Observation::kCmd; k < kObsDim; ++k) EXPECT_EQ(run(k, 3.0), base) << "cmd input " << k;
   EXPECT_NE(run(Observation::kQ, 3.0), base) << "the joint positions still count";
   EXPECT_EQ(nlohmann::json::parse(read_safetensors(out).meta("normalization")).at("ignored_obs").size(), 5u);
+}
+
+// Unrolled training: the same weights for any thread count, the gradient setting and the unroll
+// matter, and the validation loss falls.
+TEST(TrainSet, UnrolledTrainingIsReproducibleAndLearns) {
+  Dataset data = test::synthetic_dataset(10, 30, 4);
+  TrainConfig c = tiny_set_config();
+  c.steps = 200;
+  c.warmup_steps = 10;
+  c.eval_every = 50;
+  c.set.dropout = 0.1;
+  c.feedback_noise_std = 0.1;
+  c.unroll = {2, true};
+  c.threads = 1;
+  TrainResult one = train_set(data, c, "", nullptr);
+  c.threads = 2;
+  TrainResult two = train_set(data, c, "", nullptr);
+  EXPECT_EQ(one.best_params, two.best_params);
+  EXPECT_LT(two.best_val_loss, two.initial_val_loss / 2);
+  c.unroll.gradient = false;
+  TrainResult detached = train_set(data, c, "", nullptr);
+  EXPECT_NE(detached.best_params, two.best_params);
+  EXPECT_LT(detached.best_val_loss, detached.initial_val_loss / 2);
+  c.unroll = {};
+  EXPECT_NE(train_set(data, c, "", nullptr).best_params, detached.best_params);
+}
+
+// The ablation without fed-back o': trains, and the weight file says so and loads as an estimator.
+TEST(TrainSet, WithoutFeedbackTrainsOnOTokensAndTheFileSaysSo) {
+  Dataset data = test::synthetic_dataset(10, 30, 5);
+  TrainConfig c = tiny_set_config();
+  c.steps = 200;
+  c.warmup_steps = 10;
+  c.eval_every = 50;
+  c.set.feedback = false;
+  const auto out = temp_file("set-nofeedback.safetensors");
+  TrainResult r = train_set(data, c, out.string(), nullptr);
+  EXPECT_LT(r.best_val_loss, r.initial_val_loss / 2);
+  EXPECT_EQ(r.best_params.size(), make_set_layout(c.set).params.total());
+  const SetModelFile m = load_set_model(out);
+  EXPECT_FALSE(m.config.feedback);
+  EXPECT_EQ(m.params, r.best_params);
+  EXPECT_NO_THROW(SetEstimator::load(out));
+}
+
+// Stop after N steps with the state written, resume to 2N: the same bits as 2N steps in one go.
+TEST(TrainSet, AResumedRunEndsWithTheSameBitsAsAnUninterruptedOne) {
+  Dataset data = test::synthetic_dataset(10, 30, 6);
+  TrainConfig c = tiny_set_config();
+  c.steps = 24;
+  c.warmup_steps = 4;
+  c.eval_every = 5;
+  c.set.dropout = 0.1;
+  c.feedback_noise_std = 0.1;
+  c.unroll = {1, true};
+  const auto whole_out = temp_file("whole.safetensors"), resumed_out = temp_file("resumed.safetensors");
+  const auto state = temp_file("resumed.state");
+  fs::remove(state);
+  const TrainResult whole = train_set(data, c, whole_out.string(), nullptr);
+  TrainControl first;
+  first.state_path = state.string();
+  int polls = 0;
+  first.stop = [&] { return ++polls == 12; };
+  const TrainResult half = train_set(data, c, resumed_out.string(), nullptr, first);
+  EXPECT_TRUE(half.stopped);
+  EXPECT_EQ(half.steps_done, 12);
+  ASSERT_TRUE(fs::exists(state));
+  TrainControl second;
+  second.state_path = state.string();
+  second.resume = true;
+  second.state_every_steps = 5;
+  const TrainResult resumed = train_set(data, c, resumed_out.string(), nullptr, second);
+  EXPECT_FALSE(resumed.stopped);
+  EXPECT_EQ(resumed.steps_done, 24);
+  EXPECT_EQ(resumed.best_params, whole.best_params);
+  EXPECT_EQ(resumed.best_step, whole.best_step);
+  ASSERT_EQ(resumed.curve.size(), whole.curve.size());
+  for (size_t i = 0; i < whole.curve.size(); ++i) {
+    EXPECT_EQ(resumed.curve[i].train_loss, whole.curve[i].train_loss) << "step " << i + 1;
+    EXPECT_EQ(resumed.curve[i].val_loss, whole.curve[i].val_loss) << "step " << i + 1;
+    EXPECT_EQ(resumed.curve[i].grad_norm, whole.curve[i].grad_norm) << "step " << i + 1;
+  }
+  EXPECT_EQ(load_set_model(resumed_out).params, load_set_model(whole_out).params);
+  // The state of step 20 (every 5 steps) resumes too, and a state is refused for another config.
+  const TrainResult again = train_set(data, c, "", nullptr, second);
+  EXPECT_EQ(again.best_params, whole.best_params);
+  c.seed = 9;
+  EXPECT_THROW(train_set(data, c, "", nullptr, second), std::invalid_argument);
+  second.state_path = temp_file("missing.state").string();
+  EXPECT_THROW(train_set(data, c, "", nullptr, second), std::invalid_argument);
+}
+
+// The plateau stop ends the run after `patience` validations without a large enough improvement;
+// the validation curve has a row per validation.
+TEST(TrainSet, PlateauStopEndsTheRunAndTheValidationCurveHasARowPerValidation) {
+  Dataset data = test::synthetic_dataset(10, 30, 7);
+  TrainConfig c = tiny_set_config();
+  c.steps = 60;
+  c.eval_every = 5;
+  c.stop = {2, 1e6};  // no validation counts as an improvement
+  TrainResult r = train_set(data, c, "", nullptr);
+  EXPECT_TRUE(r.plateaued);
+  EXPECT_EQ(r.steps_done, 10);
+  EXPECT_EQ(r.curve.size(), 10u);
+  c.stop = {1000, 0.0};
+  r = train_set(data, c, "", nullptr);
+  EXPECT_FALSE(r.plateaued);
+  EXPECT_EQ(r.steps_done, 60);
+  const auto csv = temp_file("validation.csv");
+  write_validation_curve_csv(csv.string(), r);
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line, "step,val_loss,best_val_loss,train_loss,learning_rate,seconds");
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 12);
+}
+
+TEST(TrainConfig, UnrollAndFeedbackKeysAreOptionalAndChecked) {
+  const fs::path root = SET_SOURCE_ROOT;
+  const TrainConfig shipped = read_train_config(root / "configs/training/set.json");
+  EXPECT_EQ(shipped.unroll.steps, 0);
+  EXPECT_TRUE(shipped.set.feedback);
+  EXPECT_FALSE(shipped.to_json().contains("unroll")) << "absent keys stay absent: the weight metadata is unchanged";
+  EXPECT_FALSE(shipped.to_json()["architecture"].contains("feedback"));
+  nlohmann::json j = shipped.to_json();
+  for (const char* k : {"model", "obs_dim", "priv_dim"}) j["architecture"].erase(k);
+  j["unroll"] = {{"steps", 3}, {"gradient", true}};
+  TrainConfig c = parse_train_config(j, "u.json");
+  EXPECT_EQ(c.unroll.steps, 3);
+  EXPECT_TRUE(c.unroll.gradient);
+  EXPECT_EQ(c.to_json()["unroll"], j["unroll"]);
+  auto error_of = [](const nlohmann::json& bad) {
+    try {
+      parse_train_config(bad, "t.json");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  nlohmann::json zero = j;
+  zero["unroll"]["steps"] = 0;
+  EXPECT_NE(error_of(zero).find("unroll.steps"), std::string::npos) << error_of(zero);
+  nlohmann::json typo = j;
+  typo["unroll"]["gradients"] = true;
+  EXPECT_NE(error_of(typo).find("gradients"), std::string::npos);
+  nlohmann::json no_feedback = j;
+  no_feedback["architecture"]["feedback"] = false;
+  EXPECT_NE(error_of(no_feedback).find("unroll"), std::string::npos);
+  no_feedback.erase("unroll");
+  EXPECT_FALSE(parse_train_config(no_feedback, "f.json").set.feedback);
+  EXPECT_EQ(parse_train_config(no_feedback, "f.json").to_json()["architecture"]["feedback"], false);
+  nlohmann::json mlp = read_train_config(root / "configs/training/mlp.json").to_json();
+  for (const char* k : {"model", "obs_dim", "priv_dim"}) mlp["architecture"].erase(k);
+  mlp["unroll"] = {{"steps", 1}, {"gradient", false}};
+  EXPECT_NE(error_of(mlp).find("unroll"), std::string::npos);
+  nlohmann::json stop = j;
+  stop["stop"] = {{"patience", 4}, {"min_delta", 0.001}};
+  EXPECT_EQ(parse_train_config(stop, "s.json").stop.patience, 4);
+  EXPECT_EQ(parse_train_config(stop, "s.json").to_json()["stop"], stop["stop"]);
+  EXPECT_FALSE(shipped.to_json().contains("stop"));
+  stop["stop"]["patience"] = 0;
+  EXPECT_NE(error_of(stop).find("stop.patience"), std::string::npos);
 }
 
 TEST(TrainConfig, ShippedConfigsParseAndBadKeysNameFileAndKey) {

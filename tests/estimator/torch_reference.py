@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""SET written again in PyTorch, loading our safetensors as they are (issue 5's reference check).
+"""SET written again in PyTorch, loading our safetensors as they are: the reference check of
+tests/estimator/test_torch_reference.cpp (outputs within 1e-4 of the largest output).
 
   torch_reference.py forward WEIGHTS OBS.npy PRIV.npy STEPS OUT.npy
       OBS (B n, obs_dim) and PRIV (B n, priv_dim), normalized, B windows of STEPS steps each;
@@ -56,7 +57,7 @@ class Block(nn.Module):
         b, t, d = x.shape
         q, k, v = self.attn.c_attn(self.ln_1(x)).split(d, dim=2)
         shape = (b, t, self.heads, d // self.heads)
-        q, k, v = (z.view(shape).transpose(1, 2) for z in (q, k, v))
+        q, k, v = q.view(shape).transpose(1, 2), k.view(shape).transpose(1, 2), v.view(shape).transpose(1, 2)
         att = (q @ k.transpose(-2, -1)) / (d // self.heads) ** 0.5
         mask = torch.ones(t, t, dtype=torch.bool).tril()
         att = att.masked_fill(~mask, float("-inf")).softmax(dim=-1)

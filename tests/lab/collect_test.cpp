@@ -11,11 +11,12 @@
 #include "common/paths.h"
 #include "common/random.h"
 #include "engine/lab/collect/collector.h"
-#include "engine/lab/collect/offline_eval.h"
+#include "engine/lab/training/offline_eval.h"
 #include "common/provenance.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/tasks.h"
-#include "engine/lab/collect/train_run.h"
-#include "engine/lab/collect/training_data.h"
+#include "engine/lab/training/train_run.h"
+#include "engine/lab/training/training_data.h"
 #include "estimator/io/npy.h"
 #include "tests/estimator/synthetic_data.h"
 #include "estimator/io/safetensors.h"
@@ -219,7 +220,7 @@ TEST(Collect, AvailabilityFollowsThePolicy) {
   const CollectSetup shipped = default_setup();
   const SkillAvailable skills = policy_skills(shipped.policy);
   const Policy policy(shipped.policy);
-  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) EXPECT_EQ(skills(s), policy.skill_available(s));
+  for (Skill s : all_skills()) EXPECT_EQ(skills(s), policy.skill_available(s));
   EXPECT_TRUE(skills(Skill::Backflip)) << "configs/skills/backflip.json ships";
   EXPECT_NO_THROW(select_tasks("backflip", skills));
 
@@ -529,7 +530,7 @@ TEST(TrainRun, WritesScoredWeightsWithProvenanceAndALossCurve) {
     fs::path partial = out;
     partial += ".partial";
     EXPECT_FALSE(fs::exists(partial));
-    ASSERT_EQ(warnings.size(), 1u);  // the data's policy config is not today's
+    ASSERT_EQ(warnings.size(), 1u);  // the data's policy config is not the current one
     EXPECT_NE(warnings[0].find("fnv1a64:feedfeedfeedfeed"), std::string::npos);
 
     const TensorFile weights = read_safetensors(out);

@@ -1,5 +1,5 @@
 // The experiment design read from configs/ (configs/collect.json, configs/evaluation/{trials,
-// locomotion,skills}.json): the shipped files load with today's numbers, and a bad value or an
+// locomotion,skills}.json): the shipped files load with their numbers, and a bad value or an
 // unknown key is refused with an error naming the file and the key.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // A learned walking policy deployed: the policy file the PPO run writes read back
-// (estimator/rl/actor_policy.h, engine/policy/learned_walk.h), the refusals of files that are not
+// (rl/actor_policy.h, engine/policy/learned_walk.h), the refusals of files that are not
 // such a policy, and the FSM's Locomotion run by it (learned_locomotion.h): it acts at its own
 // rate from o, the command and the driving estimate, exactly as the training env's interface says.
 #include "engine/policy/learned_walk.h"
@@ -11,11 +11,13 @@
 
 #include "common/paths.h"
 #include "engine/lab/rl/walk_env.h"
-#include "engine/lab/rl/walk_train_run.h"
+#include "engine/lab/training/walk_train_run.h"
 #include "engine/policy/policy.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/episode.h"
 #include "estimator/io/format_error.h"
 #include "estimator/io/safetensors.h"
+#include "tests/common/error_text.h"
 #include "tests/common/temp_dir.h"
 #include "tests/lab/rl_support.h"
 
@@ -75,12 +77,7 @@ TEST(ActorPolicy, ThePolicyFileActsAsTheTrainersDeterministicPolicy) {
 }
 
 std::string load_error(const fs::path& file) {
-  try {
-    load_learned_walk(file);
-  } catch (const FormatError& e) {
-    return e.what();
-  }
-  return "loaded";
+  return test::error_text<FormatError>([&] { load_learned_walk(file); }, "loaded");
 }
 
 TEST(ActorPolicy, RefusesFilesThatAreNotAPolicyOrDisagreeWithThemselves) {
@@ -166,7 +163,7 @@ TEST(LearnedLocomotion, ActsAtItsOwnRateFromOTheCommandAndTheDrivingEstimate) {
   pc.learned_walk = load_learned_walk(dir.path / "policy.safetensors");
   Policy policy(pc);
   policy.set_dt(0.002);  // the FSM at 500 Hz, the learned policy at 50 Hz
-  for (Skill s : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) {
+  for (Skill s : all_skills()) {
     EXPECT_FALSE(policy.skill_available(s));
     EXPECT_NE(policy.request_skill(s, 0.4).find("learned walking policy has no skills"), std::string::npos);
   }

@@ -2,7 +2,7 @@
 // Shared by the PPO walking tests: the shipped engine config, and a run config small enough for a
 // unit test (2 envs x 8 steps, tiny networks, one thread).
 #include "common/paths.h"
-#include "engine/lab/rl/walk_train_run.h"
+#include "engine/lab/training/walk_train_run.h"
 
 namespace set::test {
 

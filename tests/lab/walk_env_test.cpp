@@ -12,9 +12,10 @@
 
 #include "common/config_reader.h"
 #include "common/paths.h"
-#include "engine/lab/rl/walk_train_run.h"
+#include "engine/lab/training/walk_train_run.h"
 #include "estimator/io/safetensors.h"
-#include "estimator/rl/ppo_checkpoint.h"
+#include "rl/ppo_checkpoint.h"
+#include "tests/common/error_text.h"
 #include "tests/common/temp_dir.h"
 #include "tests/lab/rl_support.h"
 
@@ -130,13 +131,10 @@ TEST(WalkEnv, TrackingRewardIsOneAtPerfectTrackingAndTermsAreNamedInTheConfig) {
   nlohmann::json j = shipped.to_json();
   EXPECT_EQ(parse_rl_walk_config(j, "x").to_json(), j) << "to_json and parse agree";
   j["env"]["rewards"]["scales"]["stand_tall"] = 1.0;
-  try {
-    parse_rl_walk_config(j, "cfg.json");
-    FAIL() << "an unknown reward term was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("stand_tall"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("cfg.json"), std::string::npos) << e.what();
-  }
+  const std::string unknown_term = test::error_text<ConfigError>([&] { parse_rl_walk_config(j, "cfg.json"); },
+                                                                 "an unknown reward term was accepted");
+  EXPECT_NE(unknown_term.find("stand_tall"), std::string::npos) << unknown_term;
+  EXPECT_NE(unknown_term.find("cfg.json"), std::string::npos) << unknown_term;
   j = shipped.to_json();
   j["env"]["policy_hz"] = 70;  // does not divide 200
   EXPECT_THROW(parse_rl_walk_config(j, "cfg.json"), ConfigError);
@@ -248,8 +246,8 @@ TEST(WalkEnv, SameSeedSameRolloutAndSavedStateContinuesBitIdentically) {
   EXPECT_EQ(next_a.rewards, next_c.rewards);
   EXPECT_EQ(next_a.ends, next_c.ends);
 
-  // Bit for bit in the simulator's doubles too, from many save points (the free joint's quaternion
-  // once moved by a bit when a restored qpos was renormalized).
+  // Bit for bit in the simulator's doubles too, from many save points (a restored qpos must not be
+  // renormalized: that moves the free joint's quaternion by a bit).
   for (int k = 0; k < 12; ++k) expect_resumes_alike(c, 100 + k, 20 + 5 * k, 30);
 
   nlohmann::json bad = state;
@@ -418,12 +416,7 @@ TEST(WalkTrainRun, ResumeIsBitIdenticalAfterABreakOrAStopAndWritesPolicyAndCurve
 }
 
 std::string refusal(const RlWalkRunOptions& o) {
-  try {
-    run_rl_walk_training(o);
-  } catch (const RlRunError& e) {
-    return e.what();
-  }
-  return "ran";
+  return test::error_text<RlRunError>([&] { run_rl_walk_training(o); }, "ran");
 }
 
 TEST(WalkTrainRun, AWarmStartBeginsFromAnotherRunsPolicyWithItsOwnConfig) {

@@ -10,6 +10,7 @@
 
 #include "common/paths.h"
 #include "engine/policy/learned_walk.h"
+#include "engine/policy/skill_table.h"
 #include "tests/live/manual_clock.h"
 #include "tests/robot/non_finite_estimator.h"
 
@@ -286,8 +287,12 @@ TEST(Session, SkillsFromThePolicyAreExactlyThoseThePolicyHas) {
   auto s = make_session();
   EngineConfig engine = load_engine_config(project_root());
   Policy policy(policy_config_for(engine));
-  for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip})
+  for (Skill skill : all_skills()) {
     EXPECT_EQ(s->skill_available(skill), policy.skill_available(skill)) << skill_name(skill);
+    const std::optional<std::array<double, 2>> range = s->skill_height_range(skill);
+    EXPECT_EQ(range.has_value(), policy.skill_available(skill)) << skill_name(skill);
+    EXPECT_EQ(range.value_or(std::array<double, 2>{0, 0}), policy.height_range(skill)) << skill_name(skill);
+  }
   EXPECT_TRUE(s->skill_available(Skill::Jump));      // the running jump is in every policy since Policy II
   EXPECT_TRUE(s->skill_available(Skill::Backflip));  // configs/skills/backflip.json ships
   EXPECT_NO_THROW(s->request_skill(Skill::Backflip, std::nullopt));
@@ -295,6 +300,7 @@ TEST(Session, SkillsFromThePolicyAreExactlyThoseThePolicyHas) {
   auto without_sideflip = make_session({}, {Skill::Sideflip});
   EXPECT_TRUE(without_sideflip->skill_available(Skill::Backflip));
   EXPECT_FALSE(without_sideflip->skill_available(Skill::Sideflip));
+  EXPECT_EQ(without_sideflip->skill_height_range(Skill::Sideflip), std::nullopt);
 }
 
 TEST(Session, APolicySwitchStartsANewEpisodeWithThatPolicysSkills) {
@@ -316,8 +322,9 @@ TEST(Session, APolicySwitchStartsANewEpisodeWithThatPolicysSkills) {
   EXPECT_EQ(st.policy, "rl-walk");
   EXPECT_EQ(st.episode, episode + 1);
   EXPECT_NE(st.last_notice.text.find("policy rl-walk drives"), std::string::npos) << st.last_notice.text;
-  for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) {
+  for (Skill skill : all_skills()) {
     EXPECT_FALSE(s->skill_available(skill)) << skill_name(skill);
+    EXPECT_EQ(s->skill_height_range(skill), std::nullopt) << skill_name(skill);
     EXPECT_THROW(s->request_skill(skill, std::nullopt), Unavailable);
   }
   wait_sim_time(*s, 2.0);  // stood up by the model's StandUp, then the learned policy walks

@@ -97,7 +97,7 @@ TEST(Flip, APushTurnNeverReachedPushesAtTheCrouchTime) {
 
 // Running flips at fixed seeds (at least `at_least` of them) turn a full circle, land in
 // Locomotion with the heading kept, and never trigger the reset policy. The acceptance rate over
-// 100 trials is measured by `eval --suite skills` (README), not here.
+// 100 trials is measured by `eval --suite skills` (docs/evaluation.md), not here.
 void expect_most_flips_succeed(Skill skill, const std::vector<uint64_t>& seeds, int at_least) {
   const TrialSetup setup = shipped_setup();
   int successes = 0;

@@ -4,6 +4,7 @@
 
 #include "common/config_reader.h"
 #include "engine/robot/config.h"
+#include "tests/common/error_text.h"
 
 namespace set {
 
@@ -17,12 +18,7 @@ const char* kRobot = R"({"model": "assets/scene.xml", "torque_limit": 12.0, "spe
   "speed_zero_torque": 30.997, "stand_pose": [0, 0.8, -1.5], "default_kp": [60, 80, 60], "default_kd": [2.5, 2, 1.5]})";
 
 std::string error_of(const std::filesystem::path& file) {
-  try {
-    load_robot_config(file);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_text<ConfigError>([&] { load_robot_config(file); }, "");
 }
 std::string with(const std::string& from, const std::string& to) {
   std::string s = kRobot;

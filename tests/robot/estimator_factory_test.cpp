@@ -10,7 +10,7 @@
 #include "tests/estimator/test_normalization.h"
 #include "common/paths.h"
 #include "engine/lab/collect/collector.h"
-#include "engine/lab/collect/offline_eval.h"
+#include "engine/lab/training/offline_eval.h"
 #include "common/provenance.h"
 #include "engine/robot/episode.h"
 #include "engine/robot/estimator_factory.h"

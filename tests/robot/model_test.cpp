@@ -32,7 +32,7 @@ TEST(Model, TrunkInertiaAndCenterOfMassMatchTheResearchNumbers) {
   auto m = load_model(project_root() / "assets/cyberdog2.xml");
   int trunk = mj_name2id(m.get(), mjOBJ_BODY, "trunk");
   EXPECT_NEAR(m->body_mass[trunk], 4.03, 1e-9);
-  // MuJoCo stores the principal moments; research/cyberdog2.md gives 0.01534, 0.05145, 0.05170.
+  // MuJoCo stores the principal moments; the robot's trunk has 0.01534, 0.05145, 0.05170.
   std::vector<double> moments(m->body_inertia + 3 * trunk, m->body_inertia + 3 * trunk + 3);
   std::sort(moments.begin(), moments.end());
   EXPECT_NEAR(moments[0], 0.01534, 2e-4);

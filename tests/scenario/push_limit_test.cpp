@@ -6,6 +6,7 @@
 
 #include "engine/scenario/apply.h"
 #include "engine/scenario/request.h"
+#include "tests/common/error_text.h"
 #include "tests/robot/test_support.h"
 
 namespace set {
@@ -21,12 +22,7 @@ PushRequest force_push(double newtons, double seconds) {
 }
 
 std::string refusal(const PushRequest& p) {
-  try {
-    validated_push(p, "events[3].");
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "accepted";
+  return test::error_text<std::invalid_argument>([&] { validated_push(p, "events[3]."); }, "accepted");
 }
 
 TEST(PushLimits, AForcePushAboveTheImpulseLimitIsRefusedNamingTheField) {

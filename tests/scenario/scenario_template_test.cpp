@@ -1,5 +1,5 @@
 // Scenario templates: ranges drawn per trial from the seed, and bad files named by file, event and
-// field (issue "Evaluation", acceptance).
+// field (docs/scenarios.md, "Templates").
 #include "engine/scenario/scenario_template.h"
 
 #include "engine/lab/evaluation/scenario_run.h"

@@ -19,7 +19,7 @@ const reportShot = process.argv[4] || 'report.png';
 const ownProfile = !process.env.USER_DATA_DIR;
 const profile = process.env.USER_DATA_DIR || mkdtempSync(join(tmpdir(), 'set-inspector-e2e-'));
 const api = (path) => new URL(path, url).href;
-const skillNames = ['backflip', 'jump', 'sideflip'];  // backflip first: the issue's check
+const skillNames = ['backflip', 'jump', 'sideflip'];  // the order the skills are tried in
 const withoutSkills = (process.env.WITHOUT_SKILLS || '').split(',').filter(Boolean);
 const offered = skillNames.filter((n) => !withoutSkills.includes(n));
 
@@ -119,6 +119,15 @@ try {
   const vxZero = await waitFor(async () => { const s = await getState(); return Math.abs(s.command.vx) < 1e-9; }, 5000);
   check(vxZero !== null, 'key 0 stops (server command vx 0)');
 
+  // ---- the velocity sliders follow the command the server applies, whoever set it
+  const postCommand = (body) => fetch(api('/api/command'), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+  await postCommand({ vx: 0.5 });
+  const slid = await waitFor(() => page.evaluate(() => document.getElementById('vx').value === '0.5' && document.getElementById('vx-out').textContent), 5000);
+  check(slid === '0.50', `vx set over the API moves the page's slider (${slid})`);
+  await postCommand({ vx: 0 });
+  const back = await waitFor(() => page.evaluate(() => document.getElementById('vx').value === '0' && document.getElementById('vx-out').textContent), 5000);
+  check(back === '0.00', `and back to 0 (${back})`);
+
   // ---- a push button makes a lateral velocity spike in the telemetry (true vy in the plot buffers)
   await page.waitForFunction(() => window.inspector.last && ['stand', 'locomotion'].includes(window.inspector.last.state), null, timeout);
   const tBefore = await page.evaluate(() => window.inspector.last.t);
@@ -146,7 +155,7 @@ try {
     }
   }
   // Each skill the server must offer (Policy II): its button starts it from locomotion; the telemetry
-  // shows the skill state, then locomotion again. Backflip first (the issue's check), then the rest.
+  // shows the skill state, then locomotion again. Backflip first, then the rest.
   let lastBack = -Infinity;  // when the previous skill handed back to locomotion
   for (const name of offered) {
     const label = name[0].toUpperCase() + name.slice(1);

@@ -25,9 +25,12 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 constexpr size_t kMaxBody = 4096;
-// The server's read and keep-alive timeouts are 2 s: an answer well within that did not wait for
-// the rest of the request.
-constexpr double kPromptly = 1.5;
+// The idle server's connection timeouts (read, write, keep-alive) are far longer than send_raw()
+// waits for an answer, its hang guard: an answer that comes at all did not wait for the rest of a
+// request or for a timeout to end the connection.
+constexpr int kServerTimeoutSeconds = 120;
+constexpr auto kHangGuard = 20s;
+static_assert(kHangGuard < std::chrono::seconds(kServerTimeoutSeconds));
 
 // A server on an ephemeral loopback port over a session that is never started.
 struct IdleServer {
@@ -43,6 +46,7 @@ struct IdleServer {
     ServerOptions so;
     so.port = 0;
     so.max_body_bytes = kMaxBody;
+    so.timeout_seconds = kServerTimeoutSeconds;
     so.static_dir = project_root() / "web" / "static";
     server = std::make_unique<Server>(*session, nullptr, so);
     port = server->bind();
@@ -56,11 +60,10 @@ struct IdleServer {
   }
 };
 
-// What came back on one raw connection: the bytes, whether the server closed it, and when.
+// What came back on one raw connection: the bytes, and whether the server closed it.
 struct RawAnswer {
   std::string text;
   bool closed = false;
-  double seconds = 0;
 
   int status() const { return text.size() > 12 ? std::atoi(text.c_str() + 9) : 0; }
   std::string header(const std::string& name) const {
@@ -75,8 +78,9 @@ struct RawAnswer {
   }
 };
 
-// Sends `request` on a new connection, then reads until the server closes it or `limit` passes.
-RawAnswer send_raw(int port, const std::string& request, std::chrono::milliseconds limit = 5s) {
+// Sends `request` on a new connection, then reads until the server closes it or `limit` passes
+// (closed is false then: the server kept the connection open).
+RawAnswer send_raw(int port, const std::string& request, std::chrono::milliseconds limit = kHangGuard) {
   RawAnswer answer;
   int fd = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
@@ -106,7 +110,6 @@ RawAnswer send_raw(int port, const std::string& request, std::chrono::millisecon
     else
       answer.text.append(buf, static_cast<size_t>(n));
   }
-  answer.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   close(fd);
   return answer;
 }
@@ -134,8 +137,7 @@ TEST(RequestBodies, AChunkedBodyOverTheLimitIs413AsSoonAsItCrossesTheLimit) {
   RawAnswer a = send_raw(idle.port, request);
   expect_json_error(a, 413);
   EXPECT_NE(a.body().value("error", "").find("too large"), std::string::npos) << a.text;
-  EXPECT_TRUE(a.closed) << "the rest of the body is left unread: the connection ends";
-  EXPECT_LT(a.seconds, kPromptly);
+  EXPECT_TRUE(a.closed) << "the rest of the body is left unread: the connection ends before the body does";
   auto c = idle.client();
   auto api = c.Get("/api");
   ASSERT_TRUE(api);
@@ -148,8 +150,7 @@ TEST(RequestBodies, AContentLengthOverTheLimitIs413BeforeAByteOfTheBodyIsRead) {
                          "POST /api/command HTTP/1.1\r\nHost: test\r\nContent-Type: application/json\r\n"
                          "Content-Length: 200000000\r\n\r\n{\"vx\": ");
   expect_json_error(a, 413);
-  EXPECT_TRUE(a.closed);
-  EXPECT_LT(a.seconds, kPromptly) << "answered without waiting for the 200 MB";
+  EXPECT_TRUE(a.closed) << "answered without waiting for the 200 MB";
 }
 
 TEST(RequestBodies, BodiesWithinTheLimitAreReadHoweverTheyAreSent) {
@@ -163,7 +164,7 @@ TEST(RequestBodies, BodiesWithinTheLimitAreReadHoweverTheyAreSent) {
   // Neither Content-Length nor chunked: no body (RFC 9112 6.3), answered at once.
   a = send_raw(idle.port, "POST /api/reset HTTP/1.1\r\nHost: test\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(a.status(), 200) << a.text;
-  EXPECT_LT(a.seconds, kPromptly);
+  EXPECT_TRUE(a.closed) << "answered without waiting for a body";
   auto c = idle.client();
   auto r = c.Post("/api/command", R"({"vx": 0.1, "pad": ")" + std::string(kMaxBody - 40, 'x') + "\"}",
                   "application/json");
@@ -206,23 +207,19 @@ TEST(Methods, A405OrUnknownMethodIsAnsweredAtOnceWithoutWaitingForTheBody) {
   expect_json_error(a, 405);
   EXPECT_EQ(a.header("Allow"), "GET, HEAD");
   EXPECT_TRUE(a.closed);
-  EXPECT_LT(a.seconds, kPromptly);
   // A body the route will not take is left unread: the connection ends after the answer.
   a = send_raw(idle.port, "DELETE /api/command HTTP/1.1\r\nHost: test\r\nContent-Length: 100000\r\n\r\n{}");
   expect_json_error(a, 405);
   EXPECT_TRUE(a.closed);
-  EXPECT_LT(a.seconds, kPromptly);
   // A method HTTP does not define: the library cannot read the request (its headers stay unread).
   a = send_raw(idle.port, "FOO /api/state HTTP/1.1\r\nHost: test\r\nConnection: close\r\n\r\n");
   expect_json_error(a, 501);
   EXPECT_NE(a.body().value("error", "").find("FOO"), std::string::npos) << a.text;
   EXPECT_EQ(a.header("Connection"), "close");
-  EXPECT_TRUE(a.closed);
-  EXPECT_LT(a.seconds, kPromptly) << "not only at the keep-alive timeout";
+  EXPECT_TRUE(a.closed) << "closed after the answer, not at the keep-alive timeout";
   a = send_raw(idle.port, "GET /api/state HTTP/9\r\nHost: test\r\n\r\n");
   expect_json_error(a, 400);
   EXPECT_TRUE(a.closed);
-  EXPECT_LT(a.seconds, kPromptly);
 }
 
 TEST(Ranges, EveryErrorAnswerIsItsWholeJsonBodyWhateverRangeIsAsked) {

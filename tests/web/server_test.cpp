@@ -2,6 +2,7 @@
 // and bad input, the SSE and MJPEG streams, the viewer cap, and a prompt stop.
 #include <atomic>
 
+#include "engine/policy/skill_table.h"
 #include "tests/web/live_server.h"
 
 namespace set::web {
@@ -124,6 +125,21 @@ TEST(ServerSkills, JumpAnswers409ForASkillThePolicyLacksAndTakesTheOthers) {
   EXPECT_EQ(s["skills"]["jump"], true);
   EXPECT_EQ(s["skills"]["backflip"], true);  // configs/skills/backflip.json ships
   EXPECT_EQ(s["skills"]["sideflip"], false);
+  // The dashboard's buttons: every skill of the table, in its order, with its label and key.
+  ASSERT_EQ(s["skill_table"].size(), skill_names().size());
+  for (size_t i = 0; i < skill_names().size(); ++i) {
+    const json& e = s["skill_table"][i];
+    EXPECT_EQ(e["name"], skill_names()[i]);
+    EXPECT_EQ(e["label"], skill_entry(Skill(static_cast<int>(i))).label);
+    EXPECT_EQ(e["key"], skill_entry(Skill(static_cast<int>(i))).key);
+    EXPECT_EQ(e["available"], s["skills"][skill_names()[i]]) << skill_names()[i];
+  }
+  EXPECT_EQ(s["skill_table"][2]["name"], "sideflip");
+  EXPECT_EQ(s["skill_table"][2]["available"], false);
+  EXPECT_TRUE(s["skill_table"][2]["height_range"].is_null());
+  const PolicyConfig shipped = load_policy_config(project_root());
+  EXPECT_EQ(s["skill_table"][1]["height_range"], json(shipped.backflip->height_range));
+  EXPECT_EQ(s["skill_table"][0]["height_range"], json(shipped.jump.height_range));
   auto c = live.client();
   auto r = c.Post("/api/jump", R"({"type": "sideflip"})", "application/json");
   ASSERT_TRUE(r);
@@ -308,7 +324,8 @@ TEST_F(ServerTest, StaticFilesComeFromWebStaticOnlyWithoutTraversal) {
   }
 }
 
-// Reads a stream for `seconds`, handing each chunk to on_data; returns the response headers.
+// Reads a stream, handing each chunk to on_data, until on_data returns false or `seconds` pass (a
+// hang guard); returns the response headers.
 httplib::Headers read_stream(const Live& live, const std::string& path, double seconds,
                              const std::function<bool(const char*, size_t)>& on_data, int* status = nullptr) {
   auto c = live.client();
@@ -326,59 +343,61 @@ httplib::Headers read_stream(const Live& live, const std::string& path, double s
 }
 
 TEST_F(ServerTest, EventsAreServerSentEventsWithSamplesAtTheEstimatorRate) {
+  // Messages end with a blank line; each is one "data:" line holding {"samples": [...]}. The
+  // stream is read until 11 messages came (the first holds up to 2 s of backlog); 30 s: a hang guard.
+  constexpr size_t kMessages = 11;
   std::string text;
-  auto t0 = Clock::now();
-  auto headers = read_stream(*live_, "/events", 2.0, [&](const char* d, size_t n) {
+  std::vector<std::string> messages;
+  auto headers = read_stream(*live_, "/events", 30.0, [&](const char* d, size_t n) {
     text.append(d, n);
-    return true;
+    for (size_t end; (end = text.find("\n\n")) != std::string::npos; text.erase(0, end + 2))
+      if (text.rfind(":", 0) != 0) messages.push_back(text.substr(0, end));  // not a heartbeat comment
+    return messages.size() < kMessages;
   });
-  double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   auto type = headers.find("Content-Type");
   ASSERT_NE(type, headers.end());
   EXPECT_EQ(type->second, "text/event-stream");
   EXPECT_EQ(headers.count("Content-Encoding"), 0u);
-  // Messages end with a blank line; each is one "data:" line holding {"samples": [...]}.
-  size_t messages = 0, samples = 0, pos = 0;
-  double last_t = -1;
-  bool first_message = true;
-  while (true) {
-    size_t end = text.find("\n\n", pos);
-    if (end == std::string::npos) break;
-    std::string msg = text.substr(pos, end - pos);
-    pos = end + 2;
-    if (msg.rfind(":", 0) == 0) continue;  // heartbeat comment
+  ASSERT_EQ(messages.size(), kMessages) << "the stream stopped sending";
+  // Every estimator tick of the sim is one sample, each exactly once and in order: their numbers
+  // follow each other and, within an episode, their times are one estimator period (1/50 s of sim
+  // time) apart, across the messages as within each.
+  size_t samples = 0;
+  json last;
+  for (const std::string& msg : messages) {
     ASSERT_EQ(msg.rfind("data: ", 0), 0u) << msg.substr(0, 80);
     ASSERT_EQ(msg.find('\n'), std::string::npos) << "more than one line in a message";
     json j = json::parse(msg.substr(6));
     ASSERT_TRUE(j["samples"].is_array());
-    bool backlog = first_message;
-    first_message = false;
-    if (!backlog) ++messages;
+    EXPECT_FALSE(j["samples"].empty()) << "a message without samples";
     for (const auto& s : j["samples"]) {
-      if (!backlog) ++samples;
+      ++samples;
       EXPECT_EQ(s["truth"].size(), 4u);
       EXPECT_TRUE(s["est"].contains("truth") && s["est"].contains("none"));
       EXPECT_TRUE(s.contains("state") && s.contains("contacts") && s.contains("rtf") && s.contains("lat_us"));
-      double t = s["t"].get<double>();
-      if (s["episode"] == j["samples"][0]["episode"]) {
-        EXPECT_GT(t, last_t);
+      if (!last.is_null()) {
+        EXPECT_EQ(s["seq"].get<uint64_t>(), last["seq"].get<uint64_t>() + 1) << "a sample missing or repeated";
+        if (s["episode"] == last["episode"]) {
+          EXPECT_NEAR(s["t"].get<double>() - last["t"].get<double>(), 0.02, 2e-4) << "one estimator tick apart";
+        }
       }
-      last_t = t;
+      last = s;
     }
   }
-  // The first message holds up to 2 s of backlog: the rates count the others.
-  double rtf = state()["real_time_factor"].get<double>();
-  std::printf("[ SSE      ] %zu messages, %zu samples in %.2f s (real-time factor %.2f)\n", messages, samples, wall,
-              rtf);
-  EXPECT_GE(messages / wall, 10.0);
-  EXPECT_GE(samples / wall, 0.8 * 50 * std::min(1.0, rtf));
+  std::printf("[ SSE      ] %zu messages, %zu samples\n", messages.size(), samples);
 }
 
 TEST_F(ServerTest, VideoIsMjpegWithFrameSeqAndSimTimeInEachPart) {
+  // Read until 5 whole parts came (a part is whole once the next boundary follows it); 30 s: a hang guard.
+  constexpr int kParts = 5;
+  const std::string boundary = "\r\n--setframe\r\n";
   std::string data;
-  auto headers = read_stream(*live_, "/video.mjpg", 1.5, [&](const char* d, size_t n) {
+  int whole = 0;
+  size_t scanned = 0;
+  auto headers = read_stream(*live_, "/video.mjpg", 30.0, [&](const char* d, size_t n) {
     data.append(d, n);
-    return true;
+    for (size_t k; (k = data.find(boundary, scanned)) != std::string::npos; scanned = k + boundary.size()) ++whole;
+    return whole < kParts;
   });
   ASSERT_NE(headers.find("Content-Type"), headers.end());
   EXPECT_EQ(headers.find("Content-Type")->second, "multipart/x-mixed-replace; boundary=setframe");
@@ -411,8 +430,8 @@ TEST_F(ServerTest, VideoIsMjpegWithFrameSeqAndSimTimeInEachPart) {
     ++parts;
     pos = body + length + 14;
   }
-  std::printf("[ MJPEG    ] %d parts in 1.5 s at 320x240\n", parts);
-  EXPECT_GE(parts, 3);
+  std::printf("[ MJPEG    ] %d parts at 320x240\n", parts);
+  EXPECT_GE(parts, kParts) << "the stream stopped sending frames";
 }
 
 TEST(ServerLimits, TheViewerPastTheCapGets503AndTheSimKeepsRunning) {

@@ -384,10 +384,12 @@ function applyState(s) {
   if (!$('camera').options.length) fillSelect($('camera'), s.cameras, s.video.camera || 'track', []);
   if (window.showReviewState) window.showReviewState(s);
   followFork(s);
-  for (const b of document.querySelectorAll('button.skill')) {
-    const ok = s.skills[b.dataset.skill];
+  buildSkillButtons(s.skill_table || []);
+  for (const e of s.skill_table || []) {
+    const b = skillButton(e.name), ok = e.available;
+    const range = e.height_range ? `, apex ${e.height_range[0].toFixed(2)}–${e.height_range[1].toFixed(2)} m` : '';
     b.disabled = !ok;
-    b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key})` :
+    b.title = ok ? `${b.dataset.skill} (key ${b.dataset.key}${range})` :
       s.policy === 'model' ? `${b.dataset.skill}: not available yet — the policy has no such skill in this version` :
       `${b.dataset.skill}: not available — the learned policy ${s.policy} walks only`;
   }
@@ -534,9 +536,12 @@ function fillSelect(sel, values, current, disabled) {
 
 async function pollState() {
   try {
+    const answersBefore = commandAnswers;
     const r = await fetch('/api/state');
     if (r.ok) {
-      applyState(await r.json());
+      const s = await r.json();
+      followCommand(s.command, answersBefore);
+      applyState(s);
       $('banner-lost').hidden = true;
     }
   } catch (e) {
@@ -546,10 +551,32 @@ async function pollState() {
 }
 
 // ---------------------------------------------------------------- controls
-let commandTimer = null;
+// The velocity sliders show the command the server applies (GET /api/state "command": set here, over
+// the API or by a scenario). A slider under the pointer, or while this page's command is on its way
+// (scheduled, posted, or answered during the state's fetch), keeps the user's value.
+let commandTimer = null, commandsUnanswered = 0, commandAnswers = 0, sliderHeld = null;
 function sendCommand() {
-  clearTimeout(commandTimer);
-  commandTimer = setTimeout(() => post('/api/command', { vx: +$('vx').value, vy: +$('vy').value, yaw_rate: +$('yaw').value }), 40);
+  if (commandTimer) clearTimeout(commandTimer);
+  else commandsUnanswered += 1;
+  commandTimer = setTimeout(() => {
+    commandTimer = null;
+    post('/api/command', { vx: +$('vx').value, vy: +$('vy').value, yaw_rate: +$('yaw').value })
+      .finally(() => { commandsUnanswered -= 1; commandAnswers += 1; });
+  }, 40);
+}
+const commandSliders = { vx: 'vx', vy: 'vy', yaw: 'yaw_rate' };
+for (const id of Object.keys(commandSliders)) $(id).addEventListener('pointerdown', () => { sliderHeld = id; });
+window.addEventListener('pointerup', () => { sliderHeld = null; });
+window.addEventListener('pointercancel', () => { sliderHeld = null; });
+// answersBefore: commandAnswers when the state's fetch began.
+function followCommand(command, answersBefore) {
+  if (!command || sliderHeld || commandsUnanswered > 0 || answersBefore !== commandAnswers) return;
+  for (const [id, key] of Object.entries(commandSliders)) {
+    const value = command[key];
+    if (typeof value !== 'number' || value === +$(id).value) continue;
+    $(id).value = value;
+    $(`${id}-out`).textContent = value.toFixed(2);
+  }
 }
 
 function bindSlider(id, onChange, digits = 2) {
@@ -572,9 +599,33 @@ function nudge(id, setter, delta) {
 }
 function stopCommand() { setVx(0); setVy(0); setYaw(0); }
 function skill(type) {
-  const b = $(type);
-  if (b.disabled) return flash(`${type}: not available yet`);
+  const b = skillButton(type);
+  if (!b || b.disabled) return flash(`${type}: not available yet`);
   post('/api/jump', { type, height: +$('jump-height').value });
+}
+// The skill buttons and keys, one per entry of the server's skill table (GET /api/state
+// skill_table), in its order; rebuilt only when the table's names change.
+const skillKeys = {};  // key -> skill name
+function skillButton(name) { return $('skill-buttons').querySelector(`button[data-skill="${name}"]`); }
+function buildSkillButtons(table) {
+  const box = $('skill-buttons'), names = table.map((e) => e.name).join(',');
+  if (box.dataset.names === names) return;
+  box.dataset.names = names;
+  box.replaceChildren();
+  for (const k of Object.keys(skillKeys)) delete skillKeys[k];
+  for (const e of table) {
+    const b = document.createElement('button');
+    b.id = e.name;
+    b.className = 'skill';
+    b.dataset.skill = e.name;
+    b.dataset.key = e.key.toUpperCase();
+    b.title = b.dataset.key;
+    b.textContent = e.label;
+    b.onclick = () => skill(e.name);
+    box.appendChild(b);
+    skillKeys[e.key] = e.name;
+  }
+  $('skill-keys').textContent = table.map((e) => `, ${e.key.toUpperCase()} ${e.name}`).join('');
 }
 function push(direction, scale = 1, frame = 'heading') {
   return post('/api/push', { dv: +(Math.min(3, +$('push-dv').value * scale)).toFixed(2), direction, duration: 0.1, frame });
@@ -586,7 +637,6 @@ function togglePause() {
 }
 
 $('stop-cmd').onclick = stopCommand;
-for (const b of document.querySelectorAll('button.skill')) b.onclick = () => skill(b.dataset.skill);
 for (const b of document.querySelectorAll('button.push')) b.onclick = () => push(b.dataset.dir);
 $('pause').onclick = togglePause;
 $('record').onclick = toggleRecording;
@@ -611,18 +661,17 @@ window.addEventListener('resize', () => { for (const p of plots) p.resize(); dir
 
 document.addEventListener('keydown', (e) => {
   if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT' || e.ctrlKey || e.metaKey || e.altKey) return;
-  const k = e.key;
+  const k = e.key.length === 1 ? e.key.toLowerCase() : e.key;
   const handled = {
     w: () => nudge('vx', setVx, 0.1), ArrowUp: () => nudge('vx', setVx, 0.1),
     s: () => nudge('vx', setVx, -0.1), ArrowDown: () => nudge('vx', setVx, -0.1),
     a: () => nudge('vy', setVy, 0.1), d: () => nudge('vy', setVy, -0.1),
     ArrowLeft: () => nudge('yaw', setYaw, 0.2), ArrowRight: () => nudge('yaw', setYaw, -0.2),
     '0': stopCommand, Escape: stopCommand,
-    j: () => skill('jump'), b: () => skill('backflip'), l: () => skill('sideflip'),
     p: () => push('front'), r: toggleRecording, ' ': togglePause,
     ',': () => window.reviewAt({ step: -1 }), '.': () => window.reviewAt({ step: 1 }),
     Home: () => window.reviewEnd('from'), End: () => window.reviewEnd('to'),
-  }[k.length === 1 ? k.toLowerCase() : k];
+  }[k] || (skillKeys[k] && (() => skill(skillKeys[k])));
   if (handled) { e.preventDefault(); handled(); }
 });
 

@@ -121,7 +121,7 @@ nlohmann::json collect_manifest(const CollectOptions& options, const fs::path& r
                              {"driver", options.driver},
                              {"start", options.stand_up ? "stand_up" : "locomotion"},
                              {"configs", configs_hash(root)}};
-  if (!is_builtin_estimator(options.driver) && parse_estimator_name(options.driver).kind != "kf")
+  if (is_learned_kind(parse_estimator_name(options.driver).kind))
     manifest["driver_weights"] = fnv1a_hex(hash_file(make_estimator(options.driver, root).file));
   return manifest;
 }

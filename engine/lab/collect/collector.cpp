@@ -13,6 +13,7 @@
 #include "common/random.h"
 #include "engine/lab/evaluation/tracking_meter.h"
 #include "engine/lab/evaluation/trials.h"
+#include "engine/policy/skill_table.h"
 #include "engine/scenario/apply.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/robot/tasks.h"
@@ -90,9 +91,9 @@ nlohmann::json observation_layout() {
 
 // The apex targets each available skill accepts (skill segments draw from their own skill's range).
 nlohmann::json skill_height_ranges(const PolicyConfig& p) {
-  nlohmann::json j = {{"jump", p.jump.height_range}};
-  if (p.backflip) j["backflip"] = p.backflip->height_range;
-  if (p.sideflip) j["sideflip"] = p.sideflip->height_range;
+  nlohmann::json j = nlohmann::json::object();
+  for (Skill s : all_skills())
+    if (const auto range = skill_entry(s).height_range(p)) j[skill_name(s)] = *range;
   return j;
 }
 
@@ -143,7 +144,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   TrackingAverager tracking(stride_ticks(setup.policy.locomotion, estimator_hz));
   const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
   double next_change = walks_at, changed_at = walks_at, skill_at = -1;
-  const bool flip = skill == Skill::Backflip || skill == Skill::Sideflip;
+  const bool flip = is_flip(skill);
   const CollectConfig& design = options.design;
   int driver = episode.driver();
   double push_at = -1;  // s: when pending_push applies; < 0: none pending
@@ -285,55 +286,58 @@ Collection collect(const CollectSetup& setup, const CollectOptions& options, con
   return assemble_collection(setup, options, record_episodes(setup, options, hook, note));
 }
 
-Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
-                               const std::vector<EpisodeRecording>& recordings) {
-  const TaskSelection selection = select_tasks(options.task, policy_skills(setup.policy));
-  Collection c;
+namespace {
+
+// A recording's counts, added to the summary (an empty episode's too).
+void count_episode(const EpisodeRecording& r, CollectSummary& s) {
+  ++s.episodes;
+  s.falls += r.fell;
+  s.diverged += r.diverged;
+  s.estimator_faults += r.estimator_fault;
+  s.pushes += static_cast<int>(r.pushes.size());
+  s.skill_requests += r.skill_requests;
+  s.skills_accepted += r.skills_accepted;
+  s.reset_triggers += r.reset_triggers;
+  s.false_resets += r.false_resets;
+  s.rows_cut += r.rows_cut();
+}
+
+// A recording's rows, appended to the collection's arrays as its next episode.
+void append_rows(const EpisodeRecording& r, Collection& c) {
   Dataset& d = c.dataset;
-  CollectSummary& s = c.summary;
-  nlohmann::json episode_info = nlohmann::json::array(), seeds = nlohmann::json::array();
-  for (const auto& r : recordings) {
-    ++s.episodes;
-    s.falls += r.fell;
-    s.diverged += r.diverged;
-    s.estimator_faults += r.estimator_fault;
-    s.pushes += static_cast<int>(r.pushes.size());
-    s.skill_requests += r.skill_requests;
-    s.skills_accepted += r.skills_accepted;
-    s.reset_triggers += r.reset_triggers;
-    s.false_resets += r.false_resets;
-    s.rows_cut += r.rows_cut();
-    if (r.rows == 0) {
-      ++s.empty_dropped;
-      continue;
-    }
-    d.episode_start.push_back(d.rows());
-    d.episode_tasks.push_back(r.task);
-    d.obs.insert(d.obs.end(), r.obs.begin(), r.obs.end());
-    d.priv.insert(d.priv.end(), r.priv.begin(), r.priv.end());
-    c.estimate.insert(c.estimate.end(), r.estimate.begin(), r.estimate.end());
-    c.time.insert(c.time.end(), r.time.begin(), r.time.end());
-    c.command.insert(c.command.end(), r.command.begin(), r.command.end());
-    c.contacts.insert(c.contacts.end(), r.contacts.begin(), r.contacts.end());
-    c.state.insert(c.state.end(), r.state.begin(), r.state.end());
-    c.imu.samples_per_row = r.imu.samples_per_row;
-    c.imu.dt = r.imu.dt;
-    c.imu.imu.insert(c.imu.imu.end(), r.imu.imu.begin(), r.imu.imu.end());
-    c.imu.stance_phase.insert(c.imu.stance_phase.end(), r.imu.stance_phase.begin(), r.imu.stance_phase.end());
-    seeds.push_back(r.seed);
-    episode_info.push_back({{"seed", r.seed},
-                            {"task", r.task},
-                            {"rows", r.rows},
-                            {"fell", r.fell},
-                            {"fell_at", r.fell ? nlohmann::json(r.fell_at) : nlohmann::json(nullptr)},
-                            {"diverged", r.diverged},
-                            {"estimator_fault", r.estimator_fault},
-                            {"rows_cut_after_fall", r.rows_cut()},
-                            {"reset_triggers", r.reset_triggers},
-                            {"pushes", r.pushes},
-                            {"skills", r.skills}});
-  }
-  s.rows = d.rows();
+  d.episode_start.push_back(d.rows());
+  d.episode_tasks.push_back(r.task);
+  d.obs.insert(d.obs.end(), r.obs.begin(), r.obs.end());
+  d.priv.insert(d.priv.end(), r.priv.begin(), r.priv.end());
+  c.estimate.insert(c.estimate.end(), r.estimate.begin(), r.estimate.end());
+  c.time.insert(c.time.end(), r.time.begin(), r.time.end());
+  c.command.insert(c.command.end(), r.command.begin(), r.command.end());
+  c.contacts.insert(c.contacts.end(), r.contacts.begin(), r.contacts.end());
+  c.state.insert(c.state.end(), r.state.begin(), r.state.end());
+  c.imu.samples_per_row = r.imu.samples_per_row;
+  c.imu.dt = r.imu.dt;
+  c.imu.imu.insert(c.imu.imu.end(), r.imu.imu.begin(), r.imu.imu.end());
+  c.imu.stance_phase.insert(c.imu.stance_phase.end(), r.imu.stance_phase.begin(), r.imu.stance_phase.end());
+}
+
+// The episode's entry in meta.json's "episodes".
+nlohmann::json episode_meta(const EpisodeRecording& r) {
+  return {{"seed", r.seed},
+          {"task", r.task},
+          {"rows", r.rows},
+          {"fell", r.fell},
+          {"fell_at", r.fell ? nlohmann::json(r.fell_at) : nlohmann::json(nullptr)},
+          {"diverged", r.diverged},
+          {"estimator_fault", r.estimator_fault},
+          {"rows_cut_after_fall", r.rows_cut()},
+          {"reset_triggers", r.reset_triggers},
+          {"pushes", r.pushes},
+          {"skills", r.skills}};
+}
+
+// The stride-averaged tracking RMSE and the driver's estimate RMSE per target, over every
+// recording (s.rows: the rows kept).
+void set_rmse(const std::vector<EpisodeRecording>& recordings, CollectSummary& s) {
   std::array<double, 3> tracking_sq{};
   long tracking_count = 0;
   std::array<double, 4> estimate_sq{};
@@ -344,15 +348,67 @@ Collection assemble_collection(const CollectSetup& setup, const CollectOptions& 
   }
   for (int i = 0; i < 3; ++i) s.tracking_rmse[i] = tracking_count ? std::sqrt(tracking_sq[i] / tracking_count) : 0;
   for (int k = 0; k < 4; ++k) s.estimate_rmse[k] = s.rows ? std::sqrt(estimate_sq[k] / s.rows) : 0;
-  if (d.episode_start.empty()) throw std::runtime_error("collect: every episode was empty (a fall at the first tick)");
+}
 
+// What the walk segments' commands are drawn from.
+nlohmann::json command_design_json(const CommandRange& range, const CollectConfig& design) {
+  return {{"vx", {range.vx_lo, range.vx_hi}},
+          {"vy", {-range.vy, range.vy}},
+          {"yaw_rate", {-range.yaw_rate, range.yaw_rate}},
+          {"hold_seconds", design.hold_seconds},
+          {"zero_command_probability", design.zero_command_probability}};
+}
+
+nlohmann::json push_design_json(const CollectConfig& design) {
+  return {{"probability_per_segment", design.push_probability},
+          {"speed", design.push_speed},
+          {"duration", design.push_duration},
+          {"at", design.push_at},
+          {"episodes", "walk only"}};
+}
+
+// What the skill episodes' segments are drawn from, and when they ask for the skill.
+nlohmann::json skill_segment_json(const PolicyConfig& policy, const CollectConfig& design) {
+  return {{"run_speed", design.skill_run_speed},
+          {"vy", {-design.skill_vy, design.skill_vy}},
+          {"yaw_rate", {-design.skill_yaw_rate, design.skill_yaw_rate}},
+          {"height_range", skill_height_ranges(policy)},
+          {"request_after", design.skill_request_after},
+          {"request_margin", design.skill_request_margin},
+          {"min_seconds", design.skill_segment_min},
+          {"flips",
+           {{"vy", 0},
+            {"yaw_rate", 0},
+            {"request_after", design.flip_request_after},
+            {"min_seconds", design.flip_segment_min}}}};
+}
+
+// What each array of the dataset holds (the estimate's entry is added when a learned estimator drove).
+nlohmann::json array_descriptions() {
+  return {{"obs", "rows x 47 float32: o as the estimators saw it (noisy; cmd as it stood after the previous tick)"},
+          {"priv", "rows x 4 float32: truth o' = (h, vx, vy, vz)"},
+          {"episode_start", "episodes int64: first row of each episode"},
+          {"time", "rows x 1 float32: s since the episode start"},
+          {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
+          {"state", "rows int64: the policy FSM state (state_names)"},
+          {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"},
+          {"imu",
+           "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
+           "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
+          {"stance_phase", "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)"}};
+}
+
+// meta.json: how the dataset was made (design, configs, revision), its counts and its layout.
+nlohmann::json dataset_meta(const CollectSetup& setup, const CollectOptions& options, const TaskSelection& selection,
+                            const nlohmann::json& seeds, const nlohmann::json& episode_info, const Collection& c) {
   const EngineConfig& e = setup.engine;
+  const CollectSummary& s = c.summary;
   const GitRevision git = git_revision(setup.engine.root);
   nlohmann::json policy_files = nlohmann::json::array();
   for (const auto& f : policy_config_files(setup.engine.root)) policy_files.push_back(f.generic_string());
   std::vector<std::string> state_names;
   for (int id = 0; id <= static_cast<int>(StateId::Skill); ++id) state_names.push_back(state_name(static_cast<StateId>(id)));
-  d.meta = {
+  return {
       {"format", "set-inspector dataset 1"},
       {"task", options.task},
       {"tasks_missing", selection.note},
@@ -364,15 +420,7 @@ Collection assemble_collection(const CollectSetup& setup, const CollectOptions& 
       {"start", options.stand_up ? "stand_up" : "locomotion"},
       {"rates",
        {{"physics_hz", e.sim.physics_hz}, {"policy_hz", e.sim.policy_hz}, {"estimator_hz", e.sim.estimator_hz}}},
-      {"noise",
-       {{"enabled", e.sensors.enabled},
-        {"omega", e.sensors.omega},
-        {"gravity", e.sensors.gravity},
-        {"q", e.sensors.q},
-        {"qd", e.sensors.qd},
-        {"accel", e.sensors.accel},
-        {"gyro_bias_walk", e.sensors.gyro_bias_walk},
-        {"accel_bias_walk", e.sensors.accel_bias_walk}}},
+      {"noise", sensor_config_json(e.sensors)},
       {"randomization",
        {{"enabled", e.randomization.enabled},
         {"friction", e.randomization.friction},
@@ -382,31 +430,9 @@ Collection assemble_collection(const CollectSetup& setup, const CollectOptions& 
         {"pd_gain_scale", e.randomization.pd_gain_scale},
         {"gyro_bias", e.randomization.gyro_bias},
         {"accel_bias", e.randomization.accel_bias}}},
-      {"commands",
-       {{"vx", {setup.policy.command_range.vx_lo, setup.policy.command_range.vx_hi}},
-        {"vy", {-setup.policy.command_range.vy, setup.policy.command_range.vy}},
-        {"yaw_rate", {-setup.policy.command_range.yaw_rate, setup.policy.command_range.yaw_rate}},
-        {"hold_seconds", options.design.hold_seconds},
-        {"zero_command_probability", options.design.zero_command_probability}}},
-      {"pushes",
-       {{"probability_per_segment", options.design.push_probability},
-        {"speed", options.design.push_speed},
-        {"duration", options.design.push_duration},
-        {"at", options.design.push_at},
-        {"episodes", "walk only"}}},
-      {"skill_segments",
-       {{"run_speed", options.design.skill_run_speed},
-        {"vy", {-options.design.skill_vy, options.design.skill_vy}},
-        {"yaw_rate", {-options.design.skill_yaw_rate, options.design.skill_yaw_rate}},
-        {"height_range", skill_height_ranges(setup.policy)},
-        {"request_after", options.design.skill_request_after},
-        {"request_margin", options.design.skill_request_margin},
-        {"min_seconds", options.design.skill_segment_min},
-        {"flips",
-         {{"vy", 0},
-          {"yaw_rate", 0},
-          {"request_after", options.design.flip_request_after},
-          {"min_seconds", options.design.flip_segment_min}}}}},
+      {"commands", command_design_json(setup.policy.command_range, options.design)},
+      {"pushes", push_design_json(options.design)},
+      {"skill_segments", skill_segment_json(setup.policy, options.design)},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
       {"policy", setup.policy_name},
@@ -431,21 +457,36 @@ Collection assemble_collection(const CollectSetup& setup, const CollectOptions& 
       {"priv_names", {"h", "vx", "vy", "vz"}},
       {"priv_definition", "h: world z of the trunk CoM (m); v: trunk-CoM velocity in the trunk frame (m/s)"},
       {"state_names", state_names},
-      {"arrays",
-       {{"obs", "rows x 47 float32: o as the estimators saw it (noisy; cmd as it stood after the previous tick)"},
-        {"priv", "rows x 4 float32: truth o' = (h, vx, vy, vz)"},
-        {"episode_start", "episodes int64: first row of each episode"},
-        {"time", "rows x 1 float32: s since the episode start"},
-        {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
-        {"state", "rows int64: the policy FSM state (state_names)"},
-        {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"},
-        {"imu",
-         "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
-         "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
-        {"stance_phase", "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)"}}},
+      {"arrays", array_descriptions()},
       {"imu_samples_per_row", c.imu.samples_per_row},
       {"imu_dt", c.imu.dt},
   };
+}
+
+}  // namespace
+
+Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
+                               const std::vector<EpisodeRecording>& recordings) {
+  const TaskSelection selection = select_tasks(options.task, policy_skills(setup.policy));
+  Collection c;
+  Dataset& d = c.dataset;
+  CollectSummary& s = c.summary;
+  nlohmann::json episode_info = nlohmann::json::array(), seeds = nlohmann::json::array();
+  for (const auto& r : recordings) {
+    count_episode(r, s);
+    if (r.rows == 0) {
+      ++s.empty_dropped;
+      continue;
+    }
+    append_rows(r, c);
+    seeds.push_back(r.seed);
+    episode_info.push_back(episode_meta(r));
+  }
+  s.rows = d.rows();
+  set_rmse(recordings, s);
+  if (d.episode_start.empty()) throw std::runtime_error("collect: every episode was empty (a fall at the first tick)");
+
+  d.meta = dataset_meta(setup, options, selection, seeds, episode_info, c);
   if (options.driver != "truth") {
     d.meta["arrays"]["estimate"] = "rows x 4 float32: the driver's estimate of o'";
     d.meta["driver_estimate_rmse"] = {{"h", s.estimate_rmse[0]}, {"vx", s.estimate_rmse[1]},

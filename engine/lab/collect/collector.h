@@ -1,5 +1,5 @@
 #pragma once
-// Dataset collection (issue 5, item 1): the policy rolled out with `truth` driving (the paper's
+// Dataset collection (`collect`): the policy rolled out with `truth` driving (the paper's
 // stage-2 data) through randomized command segments across the command ranges, occasional
 // pushes (configs/collect.json), sensor noise and domain randomization from the configs; in skill
 // episodes (jump, ...) running commands with one skill request per segment. One row per
@@ -18,7 +18,7 @@
 
 #include "common/shard.h"
 #include "engine/lab/collect/collect_config.h"
-#include "engine/lab/collect/offline_eval.h"
+#include "engine/lab/training/offline_eval.h"
 #include "engine/robot/episode.h"
 #include "engine/robot/tasks.h"
 #include "estimator/dataset.h"
@@ -26,7 +26,7 @@
 namespace set {
 
 struct CollectOptions {
-  std::string task = "walk";      // walk | jump | backflip | sideflip | all
+  std::string task = "walk";      // a task of collect_tasks() (walk, then one per skill) or all
   int episodes = 1;
   uint64_t seed = 1;
   double seconds = 0;             // per episode, unless it falls (--seconds; configs/collect.json's default)
@@ -130,7 +130,7 @@ std::vector<EpisodeRecording> record_episodes(const CollectSetup& setup, const C
 Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
                                const std::vector<EpisodeRecording>& recordings);
 
-// Writes out/ as DESIGN.md's dataset plus the extra arrays (time, command, state, contacts, imu,
+// Writes out/ as a dataset (docs/formats.md) plus the extra arrays (time, command, state, contacts, imu,
 // stance_phase, and estimate when a learned estimator drove). Everything goes to "<out>.tmp" first and is renamed
 // on success. An existing out is an error unless replace is set.
 class DatasetWriter {

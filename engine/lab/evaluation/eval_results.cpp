@@ -161,7 +161,8 @@ nlohmann::json scenario_results(const std::string& scenario, uint64_t seed, int 
 nlohmann::json provenance_of(const std::vector<std::string>& estimators, const std::filesystem::path& root) {
   nlohmann::json weights = nlohmann::json::object(), datasets = nlohmann::json::object();
   for (const auto& name : estimators) {
-    if (is_builtin_estimator(name) || parse_estimator_name(name).kind == "kf") continue;
+    if (!is_learned_kind(parse_estimator_name(name).kind) && !is_file_kind(parse_estimator_name(name).kind))
+      continue;  // no weight file
     MadeEstimator made = make_estimator(name, root);
     const std::string file = std::filesystem::relative(made.file, root).string();
     weights[file] = fnv1a_hex(hash_file(made.file));

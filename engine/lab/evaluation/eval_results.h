@@ -1,5 +1,5 @@
 #pragma once
-// results.json (README "Evaluation results"): one entry of `runs` per driver and task, every number
+// results.json (docs/evaluation.md, "results.json"): one entry of `runs` per driver and task, every number
 // a function of that run's trial logs, so a reader (and tests/lab) can recompute it from
 // trials.jsonl.
 #include <array>
@@ -56,7 +56,7 @@ nlohmann::json to_json(const RunResult& run);
 // driver does not have exactly `trials` logs, one per index.
 std::vector<RunResult> scenario_runs(const std::vector<TrialLog>& logs, const std::vector<std::string>& drivers,
                                      const std::string& task, uint64_t seed, int trials);
-// results.json of eval --scenario (README "Evaluation results").
+// results.json of eval --scenario (docs/evaluation.md, "results.json").
 nlohmann::json scenario_results(const std::string& scenario, uint64_t seed, int trials,
                                 const std::vector<std::string>& estimators, const std::vector<RunResult>& runs,
                                 const std::filesystem::path& root);

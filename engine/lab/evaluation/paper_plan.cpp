@@ -5,23 +5,29 @@
 
 #include "common/text.h"
 #include "engine/policy/learned_walk.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/estimator_factory.h"
+#include "estimator/registry/registry.h"
 #include "estimator/io/format_error.h"
 
 namespace set {
 
 namespace fs = std::filesystem;
 
-const std::vector<DriverRow>& paper_drivers() {
-  static const std::vector<DriverRow> rows = {
-      {"SET (ours)", "set"}, {"MLP", "mlp"}, {"KF", "kf"}, {"w/o Estimator", "none"}, {"Ground-true", "truth"}};
+std::vector<DriverRow> paper_drivers() {
+  std::vector<DriverRow> rows;
+  for (const auto& kind : estimator_kind_table())
+    if (kind.made != EstimatorKind::Made::ByEpisode && !kind.paper_label.empty()) rows.push_back({kind.paper_label, kind.name});
+  for (const std::string name : {"none", "truth"}) rows.push_back({find_estimator_kind(name)->paper_label, name});
   return rows;
 }
 
-const std::vector<std::string>& jump_tasks() {
-  static const std::vector<std::string> tasks = {"jump", "backflip", "sideflip"};
-  return tasks;
+std::vector<std::string> shadow_kinds() {
+  using Made = EstimatorKind::Made;
+  return estimator_kind_names([](const EstimatorKind& k) { return k.made != Made::ByEpisode && k.made != Made::FromFile; });
 }
+
+std::vector<std::string> jump_tasks() { return skill_names(); }
 
 const std::vector<LearnedRow>& learned_rows() {
   static const std::vector<LearnedRow> rows = {{"Ground-true", "rl-walk", "truth"},
@@ -69,16 +75,14 @@ void add_unique(std::vector<std::string>& list, const std::string& name) {
   if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
 }
 
-}  // namespace
-
-PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int trials, uint64_t seed,
-                           const std::vector<std::string>& tables) {
-  PaperPlan plan;
-  EngineConfig nominal = load_engine_config(root);
-  const PolicyConfig policy = policy_config_for(nominal);
-  const EngineConfig stress = stressed(nominal, paper);
-  std::vector<std::string> kinds = {"set", "mlp", "set-tf", "kf", "truth", "none", "set:all", "mlp:all"};
-  kinds.insert(kinds.end(), learned_row_estimators().begin(), learned_row_estimators().end());
+// Each estimator kind the suite may load, resolved by the factory (notes for those without weights).
+void resolve_estimators(const fs::path& root, PaperPlan& plan) {
+  // Every paper row's kind, every kind scored in shadow, the distillation rows' and the learned rows'.
+  std::vector<std::string> kinds;
+  for (const auto& row : paper_drivers()) add_unique(kinds, row.kind);
+  for (const auto& kind : shadow_kinds()) add_unique(kinds, kind);
+  for (const std::string kind : {"set:all", "mlp:all"}) add_unique(kinds, kind);
+  for (const auto& kind : learned_row_estimators()) add_unique(kinds, kind);
   for (const std::string& kind : kinds) {
     if (is_builtin_estimator(kind)) {
       plan.resolved[kind] = kind;
@@ -95,147 +99,234 @@ PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int t
                            (kind.find(':') == std::string::npos ? " or any variant" : "") + ")");
     }
   }
-  for (const std::string kind : {"set", "mlp"})
-    for (const auto& task : weight_tasks()) {
+}
+
+// The per-task variants and the ablations that have weights in assets/weights/.
+void find_variants(const fs::path& root, PaperPlan& plan) {
+  for (const auto& row : paper_drivers())  // the learned kinds of the paper's rows, by training task
+    for (const auto& task : is_learned_kind(row.kind) ? weight_tasks() : std::vector<std::string>{}) {
       std::error_code ec;
-      if (fs::exists(weight_file(root, kind, task), ec)) plan.variants.push_back(kind + ":" + task);
+      if (fs::exists(weight_file(root, row.kind, task), ec)) plan.variants.push_back(row.kind + ":" + task);
     }
   for (const auto& variant : ablation_variants()) {
     std::error_code ec;
     if (fs::exists(weight_file(root, "set", variant), ec)) plan.ablations.push_back("set:" + variant);
   }
-  auto ablations_of = [&](const std::string& task) {  // the ablations scored on a task's truth run
-    std::vector<std::string> names;
-    for (const auto& a : plan.ablations)
-      if (a.rfind("set:" + task + "-", 0) == 0) names.push_back(a);
-    return names;
-  };
+}
+
+void note_missing_skills(const PolicyConfig& policy, PaperPlan& plan) {
   Policy probe(policy);
   for (const auto& task : jump_tasks()) {
     plan.skill_missing[task] =
         probe.skill_available(*skill_from_name(task)) ? "" : "not available: the policy has no " + task + " skill yet";
   }
+}
 
-  std::map<std::string, nlohmann::json> scenario_files;  // each task's file, read once
-  auto spec_for = [&](const std::string& task, const std::string& condition) {
-    ScenarioRunSpec s;
-    s.engine = condition == "stress" ? stress : nominal;
-    s.policy = policy;
-    s.task = task;
-    s.condition = condition;
-    const fs::path file = root / "configs" / "scenarios" / (task + ".json");
-    s.source = file.string();
-    auto [it, fresh] = scenario_files.try_emplace(task);
-    if (fresh) it->second = read_scenario_json(file);
-    s.scenario = it->second;
-    s.trials = trials;
-    s.seed = seed;
-    return s;
-  };
-  std::string table;  // the table the runs added next belong to
-  auto add = [&](ScenarioRunSpec s, std::string why) {
-    if (!table_selected(tables, table)) why = "left out (--tables " + join(tables, ",") + ")";
-    if (why.empty())
-      for (const auto& e : s.estimators) add_unique(plan.all_estimators, e);
-    plan.runs.push_back({std::move(s), why});
-  };
+// The learned policies the I-learned rows drive, each loaded once; why a policy does not load.
+struct LearnedPolicies {
+  std::map<std::string, PolicyConfig> loaded;
+  std::map<std::string, std::string> missing;  // policy -> why it does not load
+};
 
-  // Table I: walking, every driver; SET, MLP and KF (and the built-ins) in shadow.
-  table = "I";
-  std::vector<std::string> walk_estimators;
-  for (const auto& row : paper_drivers())
-    if (plan.resolved.count(row.kind)) walk_estimators.push_back(plan.resolved[row.kind]);
-  for (const auto& row : paper_drivers()) {
-    ScenarioRunSpec s = spec_for("walk", "nominal");
-    s.estimators = walk_estimators;
-    if (row.kind == "truth")
-      for (const auto& a : ablations_of("walk")) s.estimators.push_back(a);
-    s.driver = plan.resolved.count(row.kind) ? plan.resolved[row.kind] : row.kind;
-    add(s, plan.why_missing(row.kind));
-  }
-  // Table I with learned policies: each on the walk scenario with its driver; the ground_true
-  // policy's estimators and the KF in shadow of its runs.
-  table = "I-learned";
-  std::map<std::string, std::string> policy_missing;  // policy -> why it does not load
-  std::map<std::string, PolicyConfig> learned_policies;
+LearnedPolicies load_learned_policies(const fs::path& root, const PolicyConfig& policy) {
+  LearnedPolicies out;
   for (const auto& row : learned_rows()) {
-    if (learned_policies.count(row.policy) || policy_missing.count(row.policy)) continue;
+    if (out.loaded.count(row.policy) || out.missing.count(row.policy)) continue;
     const fs::path file = learned_policy_file(root, row.policy);
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
-      policy_missing[row.policy] = "no policy file " + file.filename().string() +
-                                   " (docs/learned-policy.md: set-inspector train --policy rl-walk ...)";
+      out.missing[row.policy] = "no policy file " + file.filename().string() +
+                                " (docs/learned-policy.md: set-inspector train --policy rl-walk ...)";
       continue;
     }
     try {
       PolicyConfig p = policy;
       p.learned_walk = load_learned_walk(file);
-      learned_policies[row.policy] = p;
+      out.loaded[row.policy] = p;
     } catch (const FormatError& e) {
-      policy_missing[row.policy] = std::string("policy not loaded: ") + e.what();
+      out.missing[row.policy] = std::string("policy not loaded: ") + e.what();
     }
   }
-  for (const auto& row : learned_rows()) {
-    ScenarioRunSpec s = spec_for("walk", "nominal");
-    s.task = learned_walk_task(row.policy);
-    s.policy_name = row.policy;
-    if (learned_policies.count(row.policy)) s.policy = learned_policies[row.policy];
-    s.driver = plan.resolved.count(row.driver) ? plan.resolved[row.driver] : row.driver;
-    if (row.driver == "truth") {
-      s.estimators = {"truth", "kf"};
-      for (const auto& kind : learned_row_estimators())
-        if (plan.resolved.count(kind)) s.estimators.push_back(plan.resolved[kind]);
-    } else {
-      s.estimators = {s.driver};
+  return out;
+}
+
+// Adds the plan's runs table by table: each run's spec from its task's scenario file (read once);
+// a run of a table not selected is planned as left out.
+class PaperPlanner {
+ public:
+  PaperPlanner(const fs::path& root, PaperPlan& plan, const EngineConfig& nominal, const PaperConfig& paper, int trials,
+               uint64_t seed, const std::vector<std::string>& tables)
+      : root_(root),
+        plan_(plan),
+        nominal_(nominal),
+        policy_(policy_config_for(nominal)),
+        stress_(stressed(nominal, paper)),
+        trials_(trials),
+        seed_(seed),
+        tables_(tables) {}
+
+  const PolicyConfig& policy() const { return policy_; }
+
+  // Table I: walking, every driver; SET, MLP and KF (and the built-ins) in shadow.
+  void plan_walking() {
+    table_ = "I";
+    std::vector<std::string> walk_estimators;
+    for (const auto& row : paper_drivers())
+      if (plan_.resolved.count(row.kind)) walk_estimators.push_back(plan_.resolved[row.kind]);
+    for (const auto& row : paper_drivers()) {
+      ScenarioRunSpec s = spec("walk", "nominal");
+      s.estimators = walk_estimators;
+      if (row.kind == "truth")
+        for (const auto& a : ablations_of("walk")) s.estimators.push_back(a);
+      s.driver = resolved_or_kind(row.kind);
+      add(s, plan_.why_missing(row.kind));
     }
-    const auto missing = policy_missing.find(row.policy);
-    add(s, missing != policy_missing.end() ? missing->second : plan.why_missing(row.driver));
+  }
+
+  // Table I with learned policies: each on the walk scenario with its driver; the ground_true
+  // policy's estimators and the KF in shadow of its runs.
+  void plan_learned_walking() {
+    table_ = "I-learned";
+    LearnedPolicies policies = load_learned_policies(root_, policy_);
+    for (const auto& row : learned_rows()) {
+      ScenarioRunSpec s = spec("walk", "nominal");
+      s.task = learned_walk_task(row.policy);
+      s.policy_name = row.policy;
+      if (policies.loaded.count(row.policy)) s.policy = policies.loaded[row.policy];
+      s.driver = resolved_or_kind(row.driver);
+      if (row.driver == "truth") {
+        s.estimators = {"truth", "kf"};
+        for (const auto& kind : learned_row_estimators())
+          if (plan_.resolved.count(kind)) s.estimators.push_back(plan_.resolved[kind]);
+      } else {
+        s.estimators = {s.driver};
+      }
+      const auto missing = policies.missing.find(row.policy);
+      add(s, missing != policies.missing.end() ? missing->second : plan_.why_missing(row.driver));
+    }
   }
 
   // Table II and Fig. 4: truth driving the jump tasks, every learned variant and the KF in shadow,
   // each SET also teacher-forced.
-  table = "II";
-  for (const auto& task : jump_tasks()) {
-    ScenarioRunSpec s = spec_for(task, "nominal");
-    s.estimators = {"truth", "kf"};
-    if (plan.resolved.count("set-tf")) s.estimators.push_back(plan.resolved["set-tf"]);
-    for (const auto& v : plan.variants) s.estimators.push_back(v);
-    for (const auto& a : ablations_of(task)) s.estimators.push_back(a);
-    s.driver = "truth";
-    s.teacher_forced = true;
-    add(s, plan.skill_missing[task]);
+  void plan_jump_shadows() {
+    table_ = "II";
+    for (const auto& task : jump_tasks()) {
+      ScenarioRunSpec s = spec(task, "nominal");
+      // The kinds without weights (kf), the learned kinds without a paper row as they resolve
+      // (set-tf), then the paper rows' learned kinds by training task.
+      s.estimators = {"truth"};
+      for (const auto& kind : shadow_kinds())
+        if (!is_learned_kind(kind)) s.estimators.push_back(kind);
+      for (const auto& kind : shadow_kinds())
+        if (is_learned_kind(kind) && find_estimator_kind(kind)->paper_label.empty() && plan_.resolved.count(kind))
+          s.estimators.push_back(plan_.resolved[kind]);
+      for (const auto& v : plan_.variants) s.estimators.push_back(v);
+      for (const auto& a : ablations_of(task)) s.estimators.push_back(a);
+      s.driver = "truth";
+      s.teacher_forced = true;
+      add(s, plan_.skill_missing[task]);
+    }
   }
+
   // Table III: success under the stress condition with each driver; distillation with the all
   // estimators; reset after induced falls.
-  table = "III";
-  for (const auto& task : jump_tasks())
+  void plan_stress() {
+    table_ = "III";
+    for (const auto& task : jump_tasks())
+      for (const auto& row : paper_drivers()) {
+        ScenarioRunSpec s = spec(task, "stress");
+        s.driver = resolved_or_kind(row.kind);
+        s.estimators = {s.driver};
+        std::string why = plan_.skill_missing[task];
+        add(s, why.empty() ? plan_.why_missing(row.kind) : why);
+      }
+    for (const auto& task : jump_tasks())
+      for (const std::string kind : {"set:all", "mlp:all"}) {
+        ScenarioRunSpec s = spec(task, "stress");
+        s.task = "distillation-" + task;
+        s.driver = kind;
+        s.estimators = {kind};
+        std::string why = plan_.skill_missing[task];
+        add(s, why.empty() ? plan_.why_missing(kind) : why);
+      }
     for (const auto& row : paper_drivers()) {
-      ScenarioRunSpec s = spec_for(task, "stress");
-      s.driver = plan.resolved.count(row.kind) ? plan.resolved[row.kind] : row.kind;
+      ScenarioRunSpec s = spec("reset", "stress");
+      s.driver = resolved_or_kind(row.kind);
       s.estimators = {s.driver};
-      std::string why = plan.skill_missing[task];
-      add(s, why.empty() ? plan.why_missing(row.kind) : why);
+      add(s, plan_.why_missing(row.kind));
     }
-  for (const auto& task : jump_tasks())
-    for (const std::string kind : {"set:all", "mlp:all"}) {
-      ScenarioRunSpec s = spec_for(task, "stress");
-      s.task = "distillation-" + task;
-      s.driver = kind;
-      s.estimators = {kind};
-      std::string why = plan.skill_missing[task];
-      add(s, why.empty() ? plan.why_missing(kind) : why);
-    }
-  for (const auto& row : paper_drivers()) {
-    ScenarioRunSpec s = spec_for("reset", "stress");
-    s.driver = plan.resolved.count(row.kind) ? plan.resolved[row.kind] : row.kind;
-    s.estimators = {s.driver};
-    add(s, plan.why_missing(row.kind));
   }
+
+ private:
+  ScenarioRunSpec spec(const std::string& task, const std::string& condition) {
+    ScenarioRunSpec s;
+    s.engine = condition == "stress" ? stress_ : nominal_;
+    s.policy = policy_;
+    s.task = task;
+    s.condition = condition;
+    const fs::path file = root_ / "configs" / "scenarios" / (task + ".json");
+    s.source = file.string();
+    auto [it, fresh] = scenario_files_.try_emplace(task);
+    if (fresh) it->second = read_scenario_json(file);
+    s.scenario = it->second;
+    s.trials = trials_;
+    s.seed = seed_;
+    return s;
+  }
+
+  void add(ScenarioRunSpec s, std::string why) {
+    if (!table_selected(tables_, table_)) why = "left out (--tables " + join(tables_, ",") + ")";
+    if (why.empty())
+      for (const auto& e : s.estimators) add_unique(plan_.all_estimators, e);
+    plan_.runs.push_back({std::move(s), why});
+  }
+
+  std::string resolved_or_kind(const std::string& kind) const {
+    const auto it = plan_.resolved.find(kind);
+    return it != plan_.resolved.end() ? it->second : kind;
+  }
+
+  // The ablations scored on a task's truth run.
+  std::vector<std::string> ablations_of(const std::string& task) const {
+    std::vector<std::string> names;
+    for (const auto& a : plan_.ablations)
+      if (a.rfind("set:" + task + "-", 0) == 0) names.push_back(a);
+    return names;
+  }
+
+  const fs::path& root_;
+  PaperPlan& plan_;
+  const EngineConfig nominal_;
+  const PolicyConfig policy_;
+  const EngineConfig stress_;
+  const int trials_;
+  const uint64_t seed_;
+  const std::vector<std::string>& tables_;
+  std::map<std::string, nlohmann::json> scenario_files_;  // each task's file, read once
+  std::string table_;                                     // the table the runs added next belong to
+};
+
+}  // namespace
+
+PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int trials, uint64_t seed,
+                           const std::vector<std::string>& tables) {
+  PaperPlan plan;
+  PaperPlanner planner(root, plan, load_engine_config(root), paper, trials, seed, tables);
+  resolve_estimators(root, plan);
+  find_variants(root, plan);
+  note_missing_skills(planner.policy(), plan);
+  planner.plan_walking();
+  planner.plan_learned_walking();
+  planner.plan_jump_shadows();
+  planner.plan_stress();
   return plan;
 }
 
 CrossTransfer cross_transfer(const std::vector<RunResult>& runs, const PaperPlan& plan) {
   CrossTransfer c;
+  c.applied_to = jump_tasks();
+  c.trained_on = c.applied_to;
+  c.trained_on.insert(c.trained_on.end(), {"all", "walk"});
   c.cells.assign(c.trained_on.size(), std::vector<CrossCell>(c.applied_to.size()));
   for (size_t col = 0; col < c.applied_to.size(); ++col) {
     const RunResult* run = nullptr;

@@ -13,12 +13,19 @@
 
 namespace set {
 
-// The paper's rows, in its words, and the estimator names behind them.
+// The paper's rows, in its words, and the estimator names behind them, from the estimator registry
+// (estimator/registry/registry.h): every kind with a paper label that is not made by the episode, in the
+// registry's order (SET, MLP, KF, then registered kinds), then w/o Estimator (none) and
+// Ground-true (truth).
 struct DriverRow {
   std::string label, kind;  // "SET (ours)", "set"
 };
-const std::vector<DriverRow>& paper_drivers();  // SET, MLP, KF, w/o Estimator (none), Ground-true (truth)
-const std::vector<std::string>& jump_tasks();   // jump, backflip, sideflip
+std::vector<DriverRow> paper_drivers();
+// The kinds scored in shadow beside the truth in Table II: every kind that is neither made by the
+// episode nor named by a file (torch:MODULE.pt), in the registry's order (set, set-tf, mlp, kf, then
+// registered kinds).
+std::vector<std::string> shadow_kinds();
+std::vector<std::string> jump_tasks();  // every skill of the skill table: jump, backflip, sideflip
 
 // Table I with learned policies (PPO, docs/learned-policy.md): each row a policy and what drives
 // it. Ground-true, SET and MLP are the ground_true policy fed by the truth or by an estimator
@@ -76,8 +83,8 @@ struct VerdictCounts {
   }
 };
 struct CrossTransfer {
-  std::vector<std::string> trained_on = {"jump", "backflip", "sideflip", "all", "walk"};
-  std::vector<std::string> applied_to = {"jump", "backflip", "sideflip"};
+  std::vector<std::string> trained_on;  // the jump tasks, all, walk
+  std::vector<std::string> applied_to;  // the jump tasks
   std::vector<std::vector<CrossCell>> cells;  // [row][column]
   VerdictCounts paper;  // over the paper's 48 (rows jump..all × 3 × 4)
   VerdictCounts walk;   // the walk row

@@ -8,6 +8,7 @@
 
 #include "common/text.h"
 #include "engine/robot/estimator_factory.h"
+#include "estimator/registry/registry.h"
 
 namespace set {
 
@@ -166,41 +167,27 @@ void learned_table(std::ostream& out, const PaperSuiteResult& result, const Pape
            "against environment steps, from each shipped run's `curve.csv`): `fig3-training-curves.png`.\n";
 }
 
-}  // namespace
+// What every section of the report reads.
+struct ReportInputs {
+  const PaperSuiteResult& result;
+  const PaperConfig& paper;
+  const TrialRules& rules;
+  const PaperPlan& plan;
+  const CrossTransfer& cross;
+  const std::vector<std::string>& figures;
+};
 
-std::string format_h(double m) { return fmt("%.4f", m); }
-std::string format_v(double v) { return fmt("%.3f", v); }
-
-std::string verdict_counts_text(const VerdictCounts& c) {
-  return "better in " + std::to_string(c.better) + ", worse in " + std::to_string(c.worse) + ", no difference in " +
-         std::to_string(c.no_difference) + " of " + std::to_string(c.compared);
+// "A", "A and B", "A, B and C".
+std::string and_list(const std::vector<std::string>& items) {
+  if (items.size() < 2) return items.empty() ? "" : items[0];
+  std::vector<std::string> head(items.begin(), items.end() - 1);
+  return join(head) + " and " + items.back();
 }
 
-std::string verdicts_text(const PairedDifference& d, const std::vector<std::string>& targets) {
-  std::vector<std::string> parts;
-  for (size_t k = 0; k < targets.size() && k < 4; ++k) parts.push_back(targets[k] + " " + verdict_name(d.verdict[k]));
-  return join(parts, " · ");
-}
-
-std::vector<SquaredErrors> tracking_per_trial(const std::vector<TrialLog>& logs, const std::string& task,
-                                              const std::string& condition, const std::string& driver) {
-  std::vector<const TrialLog*> mine;
-  for (const auto& l : logs)
-    if (l.task == task && l.condition == condition && l.driver == driver) mine.push_back(&l);
-  std::sort(mine.begin(), mine.end(), [](const TrialLog* a, const TrialLog* b) { return a->index < b->index; });
-  std::vector<SquaredErrors> out;
-  for (const auto* l : mine) {
-    SquaredErrors e;
-    for (int k = 0; k < 3; ++k) e.sum[k] = l->tracking_sum[k];
-    e.ticks = l->tracking_ticks;
-    out.push_back(e);
-  }
-  return out;
-}
-
-std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const TrialRules& rules,
-                         const PaperPlan& plan, const CrossTransfer& cross, const std::vector<std::string>& figures) {
-  std::ostringstream out;
+// The title, N, the wall time, the estimators behind the names and the plan's notes.
+void write_preamble(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const PaperPlan& plan = in.plan;
   const int n = result.trials;
   out << "# Evaluation report (`set-inspector eval --suite paper`)\n\n";
   out << "N = " << n << " trials per cell (the paper: 2048), seed " << (result.runs.empty() ? 0 : result.runs[0].seed)
@@ -212,14 +199,21 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << "Estimators: SET = `" << resolved(plan, "set") << "`, MLP = `" << resolved(plan, "mlp") << "`, set-tf = `"
       << resolved(plan, "set-tf")
       << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune "
-         "--estimator kf`).\n\n";
+         "--estimator kf`)";
+  for (const auto& d : paper_drivers())  // kinds registered beside the built-in ones
+    if (find_estimator_kind(d.kind)->registered) out << ", " << d.label << " = `" << resolved(plan, d.kind) << "`";
+  out << ".\n\n";
   if (!plan.notes.empty()) {
     out << "Notes:\n\n";
     for (const auto& note : plan.notes) out << "- " << note << "\n";
     out << "\n";
   }
+}
 
-  // Table I.
+// Table I: each paper row driving the walk, its tracking error paired against Ground-true.
+void write_walking_tracking(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const PaperPlan& plan = in.plan;
   out << "## Table I: walking (`configs/scenarios/walk.json`, configured noise and randomization)\n\n";
   out << "Tracking error: RMSE of the stride-averaged true body velocity against the command (m/s; yaw rate "
          "rad/s), in Locomotion from 1 s after each command change, with each driver in the loop.\n\n";
@@ -238,6 +232,12 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", "", ""});
   }
   out << row({"Implicit", "—", "—", "—", "a learned policy's row: the table below", "", "", ""});
+}
+
+// Table I, estimation: each estimator's shadow and in-loop error, SET paired against each other one.
+void write_walking_estimation(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const PaperPlan& plan = in.plan;
   out << "\nEstimation error: shadow = on the truth-driven trajectories (every estimator sees the same data); "
          "in-loop = the estimator's own driving run.\n\n";
   out << "SET against each other estimator: the paired difference of their shadow RMSE over the same trials.\n\n";
@@ -262,6 +262,12 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << row({d.label, name, plan.why_missing(d.kind).empty() ? "not run" : plan.why_missing(d.kind)});
     }
   }
+}
+
+// Table I's ablation rows (SET-1e4, SET-H1): shadow only, on the truth-driven walk.
+void write_walking_ablations(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const RunResult* walk_truth = find_run(result, "walk", "nominal", "truth");
   const std::vector<std::array<std::string, 3>> ablation_rows = {
       {"SET-1e4", "set:walk-1e4",
        "no weights: train `set` on a tenth of the walk data into assets/weights/set-walk-1e4.safetensors"},
@@ -275,16 +281,19 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       out << row({label, "—", why});
     }
   }
+}
 
-  learned_table(out, result, plan, figures);
-
-  // Table II.
+// Table II: every shadow estimator on the truth-driven jump tasks, whole episode and skill window.
+void write_shadow_table(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const PaperPlan& plan = in.plan;
   out << "\n## Table II: shadow RMSE on the jump tasks (truth driving, `configs/scenarios/<task>.json`)\n\n";
   out << "Whole episode and skill window (request to touchdown + 0.5 s); teacher-forced = true o' fed back as "
          "context (only SETs feed back, so MLP and KF have no teacher-forced row).\n\n";
   out << header({"task", "estimator", "mode", "trials", "ticks", "h", "vx", "vy", "vz", "window ticks", "window h",
                  "window vx", "window vy", "window vz"});
-  std::vector<std::string> table2 = {resolved(plan, "set"), resolved(plan, "set-tf"), resolved(plan, "mlp"), "kf"};
+  std::vector<std::string> table2;  // every kind scored in shadow, as it resolved
+  for (const auto& kind : shadow_kinds()) table2.push_back(resolved(plan, kind));
   for (const auto& task : jump_tasks()) {
     const RunResult* run = find_run(result, task, "nominal", "truth");
     if (!run) {
@@ -305,10 +314,19 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                     std::to_string(run->window_ticks.at(key)), s[0], s[1], s[2], s[3]});
       }
   }
-  out << "\nSET (`" << set_name
-      << "`) against MLP and KF, shadow over whole episodes, paired over the same trials (95 % bootstrap interval "
+}
+
+// Table II, paired: SET against each other paper estimator per task, and the counts over all.
+void write_shadow_comparison(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const PaperPlan& plan = in.plan;
+  const std::string set_name = resolved(plan, "set");
+  std::vector<std::string> others, labels;  // the other paper rows that estimate (not none, not truth)
+  for (const auto& d : paper_drivers())
+    if (d.kind != "set" && !is_builtin_estimator(d.kind)) others.push_back(resolved(plan, d.kind)), labels.push_back(d.label);
+  out << "\nSET (`" << set_name << "`) against " << and_list(labels)
+      << ", shadow over whole episodes, paired over the same trials (95 % bootstrap interval "
          "of the RMSE difference):\n\n";
-  const std::vector<std::string> others = {resolved(plan, "mlp"), "kf"};
   std::vector<VerdictCounts> table2_counts(others.size());
   for (const auto& task : jump_tasks()) {
     const RunResult* run = find_run(result, task, "nominal", "truth");
@@ -327,8 +345,12 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   for (size_t o = 0; o < others.size(); ++o)
     if (table2_counts[o].compared > 0) totals.push_back("against " + others[o] + " " + verdict_counts_text(table2_counts[o]));
   if (!totals.empty()) out << "\nSET over Table II's tasks and targets: " << join(totals, "; ") << ".\n";
+}
 
-  // Fig. 4.
+// Fig. 4: SET and the MLP trained on each task applied to each task, paired per target.
+void write_cross_transfer(std::ostream& out, const ReportInputs& in) {
+  const CrossTransfer& cross = in.cross;
+  const std::vector<std::string>& figures = in.figures;
   out << "\n## Fig. 4: cross-transfer (shadow RMSE, truth driving)\n\n";
   out << "Estimators trained on a task (rows) applied to a task (columns). The paper's grid is trained on jump, "
          "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra "
@@ -365,8 +387,14 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
               ? " Heatmap: `fig4-cross-transfer.png`."
               : "")
       << "\n";
+}
 
-  // Table III.
+// Table III: success rates under stress per task and driver; the pairs whose rates differ go to `separations`.
+void write_success_rates(std::ostream& out, const ReportInputs& in, std::vector<std::string>& separations) {
+  const PaperSuiteResult& result = in.result;
+  const PaperConfig& paper = in.paper;
+  const TrialRules& rules = in.rules;
+  const PaperPlan& plan = in.plan;
   char stress[300];
   std::snprintf(stress, sizeof stress,
                 "sensor noise × %.2f, friction [%.2f, %.2f], payload [%.2f, %.2f] kg, motor strength [%.2f, %.2f], PD "
@@ -382,7 +410,6 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   out << header({"task", "driver", "estimator", "trials", "successes", "rate", "Wilson 95 %", "falls"});
   std::vector<std::string> tasks = jump_tasks();
   for (const auto& task : jump_tasks()) tasks.push_back("distillation-" + task);
-  std::vector<std::string> separations;
   for (const auto& task : tasks) {
     std::vector<std::pair<std::string, const RunResult*>> measured;
     std::vector<DriverRow> drivers = paper_drivers();
@@ -411,6 +438,13 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                                 " [" + fmt("%.2f", d.lo) + ", " + fmt("%.2f", d.hi) + "]");
       }
   }
+}
+
+// Table III, reset: falls, stand-ups and the reset policy's missed and false triggers per driver.
+void write_reset(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const TrialRules& rules = in.rules;
+  const PaperPlan& plan = in.plan;
   out << "\nReset (`configs/scenarios/reset.json`: running, then a shove that knocks the robot over): missed "
          "triggers = falls without a reset-policy trigger within "
       << fmt("%g", rules.scenario.reset_within)
@@ -430,11 +464,19 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
                 run->reset_success_rate ? fmt("%.2f", *run->reset_success_rate) : "no falls",
                 std::to_string(run->missed_resets), std::to_string(run->false_resets)});
   }
-  out << "\nDifferences claimed (the 95 % Newcombe interval of the difference in success rate excludes 0): " << (separations.empty() ? std::string("none at this N.") : "")
-      << "\n";
-  for (const auto& s : separations) out << "- " << s << "\n";
+}
 
-  // Leak check.
+// The differences in success rate that Table III's intervals claim.
+void write_separations(std::ostream& out, const std::vector<std::string>& separations) {
+  out << "\nDifferences claimed (the 95 % Newcombe interval of the difference in success rate excludes 0): "
+      << (separations.empty() ? std::string("none at this N.") : "") << "\n";
+  for (const auto& s : separations) out << "- " << s << "\n";
+}
+
+// The leak check: SET with and without the cmd inputs on the running jump.
+void write_leak_check(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
+  const PaperPlan& plan = in.plan;
   out << "\n## Leak check: the jump bit of o\n\n";
   out << "The jump bit (cmd[4] of o) clears when ĥ reaches the target, so it carries information about h. The check "
          "compares SET's skill-window h error with a SET trained without the cmd inputs.\n\n";
@@ -460,7 +502,11 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
       for (const auto& name : {full, blind}) cells.push_back(format_h(jump_truth->shadow_rmse.at(name)[0]));
     out << row(cells);
   }
+}
 
+// The runs with trials that failed without a fall, or with non-finite estimates.
+void write_failures(std::ostream& out, const ReportInputs& in) {
+  const PaperSuiteResult& result = in.result;
   out << "\n## Trials that failed without a fall\n\n";
   int failed_runs = 0;
   for (const auto& run : result.runs) {
@@ -475,7 +521,11 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   }
   if (failed_runs == 0)
     out << "None: no simulation diverged, no estimate went non-finite, no trial ended off the ground.\n";
+}
 
+// What was not run, and why.
+void write_unavailable(std::ostream& out, const ReportInputs& in) {
+  const PaperPlan& plan = in.plan;
   out << "\n## Not available, and why\n\n";
   for (const auto& p : plan.runs)
     if (!p.unavailable.empty())
@@ -484,9 +534,67 @@ std::string paper_report(const PaperSuiteResult& result, const PaperConfig& pape
   for (const auto& variant : ablation_variants())
     if (std::find(plan.ablations.begin(), plan.ablations.end(), "set:" + variant) == plan.ablations.end())
       out << "- set:" << variant << ": no weights.\n";
+}
 
+// The figures, inline.
+void write_figures(std::ostream& out, const ReportInputs& in) {
+  const std::vector<std::string>& figures = in.figures;
   out << "\n## Figures\n\n";
   for (const auto& f : figures) out << "![" << f << "](" << f << ")\n\n";
+}
+
+}  // namespace
+
+std::string format_h(double m) { return fmt("%.4f", m); }
+std::string format_v(double v) { return fmt("%.3f", v); }
+
+std::string verdict_counts_text(const VerdictCounts& c) {
+  return "better in " + std::to_string(c.better) + ", worse in " + std::to_string(c.worse) + ", no difference in " +
+         std::to_string(c.no_difference) + " of " + std::to_string(c.compared);
+}
+
+std::string verdicts_text(const PairedDifference& d, const std::vector<std::string>& targets) {
+  std::vector<std::string> parts;
+  for (size_t k = 0; k < targets.size() && k < 4; ++k) parts.push_back(targets[k] + " " + verdict_name(d.verdict[k]));
+  return join(parts, " · ");
+}
+
+std::vector<SquaredErrors> tracking_per_trial(const std::vector<TrialLog>& logs, const std::string& task,
+                                              const std::string& condition, const std::string& driver) {
+  std::vector<const TrialLog*> mine;
+  for (const auto& l : logs)
+    if (l.task == task && l.condition == condition && l.driver == driver) mine.push_back(&l);
+  std::sort(mine.begin(), mine.end(), [](const TrialLog* a, const TrialLog* b) { return a->index < b->index; });
+  std::vector<SquaredErrors> out;
+  for (const auto* l : mine) {
+    SquaredErrors e;
+    for (int k = 0; k < 3; ++k) e.sum[k] = l->tracking_sum[k];
+    e.ticks = l->tracking_ticks;
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::string paper_report(const PaperSuiteResult& result, const PaperConfig& paper, const TrialRules& rules,
+                         const PaperPlan& plan, const CrossTransfer& cross, const std::vector<std::string>& figures) {
+  const ReportInputs in{result, paper, rules, plan, cross, figures};
+  std::ostringstream out;
+  write_preamble(out, in);
+  write_walking_tracking(out, in);
+  write_walking_estimation(out, in);
+  write_walking_ablations(out, in);
+  learned_table(out, result, plan, figures);
+  write_shadow_table(out, in);
+  write_shadow_comparison(out, in);
+  write_cross_transfer(out, in);
+  std::vector<std::string> separations;
+  write_success_rates(out, in, separations);
+  write_reset(out, in);
+  write_separations(out, separations);
+  write_leak_check(out, in);
+  write_failures(out, in);
+  write_unavailable(out, in);
+  write_figures(out, in);
   return out.str();
 }
 

@@ -12,7 +12,8 @@
 #include "engine/lab/evaluation/paper_report.h"
 #include "engine/lab/evaluation/plots.h"
 #include "engine/lab/evaluation/trials.h"
-#include "engine/lab/rl/walk_train_run.h"
+#include "engine/lab/figures/training_curves.h"
+#include "engine/lab/training/walk_train_run.h"
 #include "engine/policy/learned_walk.h"
 #include "engine/robot/estimator_factory.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// eval --suite paper (issue "Evaluation"): the paper's Tables I–III and Fig. 4 re-measured on the
+// eval --suite paper (docs/evaluation.md): the paper's Tables I–III and Fig. 4 re-measured on the
 // shipped scenario templates, written to DIR as report.md, results.json, trials.jsonl (the raw
 // per-trial logs every figure is computed from), traces and PNG figures.
 #include <cstdint>

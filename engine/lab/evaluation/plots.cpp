@@ -10,141 +10,17 @@
 #include <stdexcept>
 
 #include "engine/lab/evaluation/paper_report.h"
+#include "engine/lab/figures/figure.h"
 
 namespace set {
+
+using namespace figure;
 
 namespace {
 
 namespace fs = std::filesystem;
 
 const char* kTargets[4] = {"h (m)", "vx (m/s)", "vy (m/s)", "vz (m/s)"};
-
-struct Colour {
-  double r, g, b;
-};
-Colour palette(size_t i) {
-  static const Colour colours[] = {{0.12, 0.47, 0.71}, {1.0, 0.50, 0.05},  {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
-                                   {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
-                                   {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
-  return colours[i % (sizeof colours / sizeof colours[0])];
-}
-
-// A Cairo image surface written to a PNG when it goes out of scope through save().
-class Canvas {
- public:
-  Canvas(int width, int height)
-      : surface_(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height)), cr_(cairo_create(surface_)) {
-    cairo_set_source_rgb(cr_, 1, 1, 1);
-    cairo_paint(cr_);
-    cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  }
-  ~Canvas() {
-    cairo_destroy(cr_);
-    cairo_surface_destroy(surface_);
-  }
-  Canvas(const Canvas&) = delete;
-  Canvas& operator=(const Canvas&) = delete;
-  cairo_t* cr() { return cr_; }
-  void save(const fs::path& file) {
-    cairo_surface_flush(surface_);
-    if (cairo_surface_write_to_png(surface_, file.c_str()) != CAIRO_STATUS_SUCCESS)
-      throw std::runtime_error("cannot write " + file.string());
-  }
-  void text(double x, double y, const std::string& s, double size = 12, bool centred = false) {
-    cairo_set_font_size(cr_, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr_, s.c_str(), &e);
-    cairo_move_to(cr_, centred ? x - e.width / 2 - e.x_bearing : x, y);
-    cairo_show_text(cr_, s.c_str());
-  }
-  void colour(const Colour& c, double alpha = 1) { cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha); }
-
- private:
-  cairo_surface_t* surface_;
-  cairo_t* cr_;
-};
-
-std::string number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", v);
-  return text;
-}
-
-// A plot area with data ranges; maps data to pixels and draws its frame and end labels.
-struct Panel {
-  double x, y, w, h;      // pixels
-  double x0, x1, y0, y1;  // data
-  double px(double v) const { return x + (v - x0) / (x1 - x0) * w; }
-  double py(double v) const { return y + h - (v - y0) / (y1 - y0) * h; }
-  void frame(Canvas& c, const std::string& label) const {
-    cairo_t* cr = c.cr();
-    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    cairo_set_line_width(cr, 1);
-    cairo_rectangle(cr, x, y, w, h);
-    cairo_stroke(cr);
-    if (y0 < 0 && y1 > 0) {
-      cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
-      cairo_move_to(cr, x, py(0));
-      cairo_line_to(cr, x + w, py(0));
-      cairo_stroke(cr);
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    c.text(x - 52, y + 10, number(y1), 10);
-    c.text(x - 52, y + h, number(y0), 10);
-    c.text(x, y + h + 13, number(x0), 10);
-    c.text(x + w - 30, y + h + 13, number(x1), 10);
-    c.text(x + 4, y + 14, label, 12);
-  }
-};
-
-// A step of 1, 2 or 5 × 10^k that cuts [lo, hi] into at most about eight parts.
-double tick_step(double lo, double hi) {
-  const double raw = (hi - lo) / 8, base = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * base >= raw) return m * base;
-  return 10 * base;
-}
-
-// Tick marks, light grid lines and labels at every step of the x axis between its two ends.
-void draw_x_ticks(Canvas& c, const Panel& p) {
-  if (!(p.x1 > p.x0)) return;
-  cairo_t* cr = c.cr();
-  const double step = tick_step(p.x0, p.x1);
-  // Ticks at whole multiples of the step (k · step, so that none reads "-0" or drifts).
-  for (long k = std::lround(std::ceil(p.x0 / step)); k * step <= p.x1 + 1e-9; ++k) {
-    const double t = static_cast<double>(k) * step;
-    const double x = std::round(p.px(t)) + 0.5;
-    cairo_set_line_width(cr, 1);
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, x, p.y);
-    cairo_line_to(cr, x, p.y + p.h);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    cairo_move_to(cr, x, p.y + p.h);
-    cairo_line_to(cr, x, p.y + p.h + 4);
-    cairo_stroke(cr);
-    if (p.px(t) - p.x < 30 || p.x + p.w - p.px(t) < 40) continue;  // the end labels are there
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    c.text(x - 8, p.y + p.h + 13, number(t), 10);
-  }
-}
-
-void widen(double& lo, double& hi) {
-  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
-  double pad = 0.05 * (hi - lo);
-  lo -= pad, hi += pad;
-}
-
-void legend(Canvas& c, double x, double y, const std::vector<std::pair<std::string, Colour>>& entries) {
-  for (const auto& [name, colour] : entries) {
-    c.colour(colour);
-    cairo_rectangle(c.cr(), x, y - 9, 14, 4);
-    cairo_fill(c.cr());
-    cairo_set_source_rgb(c.cr(), 0, 0, 0);
-    c.text(x + 18, y - 4, name, 11);
-    x += 26 + 7.0 * name.size();
-  }
-}
 
 }  // namespace
 
@@ -403,56 +279,6 @@ void plot_speed_sweeps(const fs::path& file, const std::vector<SpeedSweep>& swee
     }
   }
   legend(c, 20, 52, entries);
-  c.save(file);
-}
-
-void plot_training_curves(const fs::path& file, const std::vector<TrainingCurve>& curves, const std::string& title) {
-  const int width = 960, height = 360;
-  Canvas c(width, height);
-  cairo_set_source_rgb(c.cr(), 0, 0, 0);
-  c.text(20, 24, title, 15);
-  double x1 = 0;
-  for (const auto& r : curves)
-    if (!r.steps.empty()) x1 = std::max(x1, r.steps.back() / 1e6);
-  if (!(x1 > 0)) x1 = 1;
-  const std::vector<double> TrainingCurve::*series[3] = {&TrainingCurve::mean_return, &TrainingCurve::vx_rmse,
-                                                         &TrainingCurve::vy_rmse};
-  const char* labels[3] = {"mean episode return", "vx tracking RMSE (m/s)", "vy tracking RMSE (m/s)"};
-  const double gap = 75, pw = (width - 70.0 - 20 - 2 * gap) / 3;  // the y labels sit in the gaps
-  for (int k = 0; k < 3; ++k) {
-    double lo = 0, hi = 0;
-    for (const auto& r : curves)
-      for (double v : r.*series[k])
-        if (std::isfinite(v)) hi = std::max(hi, v), lo = std::min(lo, v);
-    widen(lo, hi);
-    Panel p{70 + k * (pw + gap), 60, pw, height - 120.0, 0, x1, lo, hi};
-    draw_x_ticks(c, p);
-    p.frame(c, labels[k]);
-    cairo_set_source_rgb(c.cr(), 0, 0, 0);
-    c.text(p.x + p.w / 2, p.y + p.h + 32, "environment steps (millions)", 11, true);
-    for (size_t i = 0; i < curves.size(); ++i) {
-      const auto& r = curves[i];
-      const std::vector<double>& v = r.*series[k];
-      // A running mean over 1 % of the run smooths the per-iteration noise.
-      const size_t n = std::min(v.size(), r.steps.size()), window = std::max<size_t>(1, n / 100);
-      c.colour(palette(i));
-      cairo_set_line_width(c.cr(), 1.5);
-      double sum = 0;
-      for (size_t j = 0; j < n; ++j) {
-        sum += v[j];
-        if (j >= window) sum -= v[j - window];
-        const double y = p.py(sum / static_cast<double>(std::min(j + 1, window))), x = p.px(r.steps[j] / 1e6);
-        if (j == 0)
-          cairo_move_to(c.cr(), x, y);
-        else
-          cairo_line_to(c.cr(), x, y);
-      }
-      cairo_stroke(c.cr());
-    }
-  }
-  std::vector<std::pair<std::string, Colour>> entries;
-  for (size_t i = 0; i < curves.size(); ++i) entries.push_back({curves[i].name, palette(i)});
-  legend(c, 20, 46, entries);
   c.save(file);
 }
 

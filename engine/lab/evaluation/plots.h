@@ -27,14 +27,6 @@ void plot_error_histograms(const std::filesystem::path& file, const std::vector<
 // colour log10 RMSE per target, cells without data grey with the reason; SET cells that beat the
 // MLP outlined in red (as in the paper).
 void plot_cross_transfer(const std::filesystem::path& file, const CrossTransfer& cross);
-// A learned policy's training (the paper's Fig. 3): per run, the mean episode return and the vx and
-// vy tracking RMSE against the environment steps, three panels, a line per run.
-struct TrainingCurve {
-  std::string name;
-  std::vector<double> steps, mean_return, vx_rmse, vy_rmse;  // one entry per iteration
-};
-void plot_training_curves(const std::filesystem::path& file, const std::vector<TrainingCurve>& curves,
-                          const std::string& title);
 // Success rate against the speed at the request, a line per sweep with Wilson bars, and the
 // acceptance bar (a rate) dashed.
 void plot_speed_sweeps(const std::filesystem::path& file, const std::vector<SpeedSweep>& sweeps, double bar);

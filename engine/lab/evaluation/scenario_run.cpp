@@ -9,7 +9,9 @@
 #include "engine/lab/evaluation/teacher_forced.h"
 #include "engine/lab/evaluation/tracking_meter.h"
 #include "engine/lab/evaluation/trials.h"
+#include "engine/policy/skill_table.h"
 #include "engine/robot/estimator_factory.h"
+#include "estimator/registry/registry.h"
 #include "engine/scenario/scenario_template.h"
 
 namespace set {
@@ -29,6 +31,296 @@ struct SkillWatch {
     if (landed_at >= 0) return t <= landed_at + windows.window_after_touchdown;
     return t <= requested_at + windows.window_if_no_touchdown;
   }
+};
+
+// A telemetry row held back while the robot lies on the ground.
+struct HeldRow {
+  double time;
+  std::vector<Privileged> estimates;
+  std::array<double, 4> truth;
+  bool in_window;
+};
+
+// One trial of a scenario run, from the episode's setup to its log: run() plays the scenario
+// tick by tick, each step named after what it follows.
+class ScenarioTrial {
+ public:
+  ScenarioTrial(const ScenarioRunSpec& spec, const Scenario& script, int index, Trace* trace)
+      : spec_(spec),
+        script_(script),
+        trace_(trace),
+        engine_(trial_engine(spec, script)),
+        episode_(engine_, spec.policy),
+        names_(add_trial_estimators()),
+        driver_(set_trial_driver()),
+        player_(episode_, script, names_),
+        sim_(episode_.sim()),
+        rules_(trial_rules(engine_.root)),
+        windows_(rules_.scenario),
+        h_walk_(spec.policy.stand.h_walk),
+        dt_(episode_.policy().dt()),
+        meter_(stride_ticks(spec.policy.locomotion, engine_.sim.estimator_hz)),
+        requests_(script.skill_requests()),
+        lying_(rules_.fall) {
+    player_.reset();
+    open_log(index);
+    last_command_ = episode_.command();
+  }
+
+  TrialLog run() {
+    while (player_.scenario_time() < script_.duration - 0.5 * dt_)
+      if (!step()) break;
+    finish();
+    return std::move(log_);
+  }
+
+ private:
+  static EngineConfig trial_engine(const ScenarioRunSpec& spec, const Scenario& script) {
+    EngineConfig engine = spec.engine;
+    if (script.randomization) engine.randomization.enabled = *script.randomization;
+    return engine;
+  }
+
+  // The spec's estimators, then (teacher-forced runs) a "NAME/tf" twin of each that feeds back.
+  std::vector<std::string> add_trial_estimators() {
+    add_estimators(episode_, spec_.estimators, engine_.root);
+    std::vector<std::string> names = spec_.estimators;
+    if (spec_.teacher_forced)
+      for (const auto& name : spec_.estimators) {
+        if (is_builtin_estimator(name)) continue;
+        const EstimatorKind* kind = find_estimator_kind(parse_estimator_name(name).kind);
+        if (!kind || !kind->feeds_back) continue;
+        MadeEstimator made = make_estimator(name, engine_.root);
+        if (!made.estimator->teacher_forcing()) continue;
+        names.push_back(name + "/tf");
+        episode_.add_estimator(
+            std::make_unique<TeacherForcedEstimator>(std::move(made.estimator), episode_.sim(), names.back()));
+      }
+    return names;
+  }
+
+  int set_trial_driver() {
+    const int driver = static_cast<int>(std::find(names_.begin(), names_.end(), spec_.driver) - names_.begin());
+    if (driver >= static_cast<int>(spec_.estimators.size()))
+      throw std::invalid_argument("eval: the driver '" + spec_.driver + "' is not among the estimators");
+    episode_.set_driver(driver);
+    return driver;
+  }
+
+  void open_log(int index) {
+    log_.task = spec_.task;
+    log_.driver = spec_.driver;
+    log_.condition = spec_.condition;
+    log_.index = index;
+    log_.seed = script_.seed;
+    const DomainSample& domain = episode_.sim().domain();
+    log_.domain = {domain.friction, domain.payload_mass, domain.motor_strength, domain.kp_scale};
+    log_.estimators.resize(names_.size());
+    for (size_t i = 0; i < names_.size(); ++i) {
+      log_.estimators[i].name = names_[i];
+      for (int k = 0; k < 4; ++k) log_.estimators[i].histogram[k].limit = k == 0 ? 0.05 : 1.0;  // m, m/s
+    }
+    if (trace_) trace_->names = names_;
+    log_.skill_requests = static_cast<int>(requests_.size());
+  }
+
+  // One tick of the scenario; false when the trial ends here (divergence, driver fault).
+  bool step() {
+    player_.apply_due();
+    const double t = player_.scenario_time();
+    open_due_watches(t);
+    note_command(t);
+    const double commanded_yaw_rate = episode_.policy().commanded_yaw_rate();
+    const bool row = episode_.tick();
+    for (auto& w : watches_)
+      if (!w.decided) w.commanded_turn += commanded_yaw_rate * dt_;
+    if (ended_by_failure()) return false;
+    const StateId state = episode_.policy().state();
+    const bool in_skill = state == StateId::Skill;
+    const bool in_window = watch_skills(t, in_skill);
+    note_fall(t, in_skill);
+    if (row) score_row(t, state, in_window);
+    if (log_.fell && !log_.stood_up && t - log_.fell_at <= rules_.fall.stand_within &&
+        is_back_on_feet(episode_, rules_.fall))
+      log_.stood_up = true;
+    return true;
+  }
+
+  void open_due_watches(double t) {
+    while (watches_.size() < requests_.size() && requests_[watches_.size()].first <= t + 1e-9) {
+      // A request within the last one's verdict time judges that one now, before it acts.
+      for (auto& w : watches_)
+        if (!w.decided && w.landed_at >= 0) decide(w);
+      SkillWatch w;
+      w.requested_at = t;
+      w.skill = requests_[watches_.size()].second;
+      w.turn = FlipTurnMeter(w.skill);
+      w.turn.update(sim_, false);
+      w.yaw_before = trunk_yaw(sim_);
+      watches_.push_back(w);
+    }
+  }
+
+  void note_command(double t) {
+    const Command& c = episode_.command();
+    if (c.vx != last_command_.vx || c.vy != last_command_.vy || c.yaw_rate != last_command_.yaw_rate) {
+      last_command_ = c;
+      changed_at_ = t;
+      meter_.restart();
+    }
+  }
+
+  // Notes a divergence or the estimators' faults after a tick; true when that ends the trial.
+  bool ended_by_failure() {
+    if (episode_.diverged()) {
+      log_.diverged = true;
+      log_.failure = "the simulation diverged at " + seconds_text(episode_.diverged_at() - player_.start_time());
+      return true;
+    }
+    for (const auto& fault : episode_.estimator_faults())
+      if (log_.estimators[fault.estimator].faulted_at < 0)
+        log_.estimators[fault.estimator].faulted_at = fault.time - player_.start_time();
+    if (episode_.driver_faulted()) {
+      log_.failure = "the driver " + spec_.driver + " gave a non-finite estimate at " +
+                     seconds_text(log_.estimators[driver_].faulted_at);
+      return true;
+    }
+    return false;
+  }
+
+  // Follows every skill request through the tick; true while any of their windows is open.
+  bool watch_skills(double t, bool in_skill) {
+    bool in_window = false;
+    for (auto& w : watches_) {
+      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows_.window_if_no_touchdown)
+        w.started = true;
+      w.turn.update(sim_, w.started && in_skill && !w.decided);  // through the landing too
+      if (w.started && in_skill && w.landed_at < 0) {
+        w.outcome.apex_m = std::max(w.outcome.apex_m, sim_.truth().h);
+        w.outcome.trunk_contact |= sim_.trunk_touches_floor();
+      }
+      if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode_.policy().skill_phase()) == "land"))
+        w.landed_at = t;
+      in_window |= w.open(t, windows_);
+      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules_.skill_success.verdict_after_landing) decide(w);
+    }
+    return in_window;
+  }
+
+  // The verdict on a landed skill: verdict_after_landing after its landing, or at the next
+  // request if that comes first.
+  void decide(SkillWatch& w) {
+    w.decided = true;
+    const double heading = wrap_angle(trunk_yaw(sim_) - w.yaw_before - w.commanded_turn);
+    w.outcome.outcome =
+        log_.fell ? "fell"
+                  : skill_verdict(rules_.skill_success, w.skill, episode_.policy().state() == StateId::Locomotion,
+                                  w.turn.rotation(), heading);
+    w.outcome.rotation_deg = is_flip(w.skill) ? w.turn.rotation() * 180 / M_PI : 0;
+    w.outcome.heading_deg = std::abs(heading) * 180 / M_PI;
+    log_.skill_successes += w.outcome.outcome == "success";
+  }
+
+  // A fall is lying on the ground (FallRule, as in the fall-recovery trials): a flip or a
+  // roll that lands on the feet is not one.
+  void note_fall(double t, bool in_skill) {
+    if (lying_.update(!in_skill && is_lying(sim_, rules_.fall), t) && !log_.fell) {
+      log_.fell = true;
+      log_.fell_at = lying_.since;
+      // The trigger (tilt held 0.1 s) may come before the robot has lain still long enough.
+      if (last_trigger_ >= 0 && log_.fell_at - last_trigger_ <= windows_.trigger_before_fall)
+        triggered_after_fall_ = true;
+    }
+  }
+
+  // The estimator tick's telemetry row: reset triggers, estimates, contacts, tracking, trace.
+  void score_row(double t, StateId state, bool in_window) {
+    const TelemetryRow& r = episode_.last_row();
+    if (r.reset_triggered) {
+      last_trigger_ = t;
+      ++log_.reset_triggers;
+      if (r.truth.h > h_walk_) ++log_.false_resets;
+      if (log_.fell && t - log_.fell_at <= windows_.reset_within) triggered_after_fall_ = true;
+    }
+    const auto truth = r.truth.as_array();
+    if (!log_.fell) hold_row({t, r.estimates, truth, in_window});
+    for (bool contact : r.contacts) last_contact_ = contact ? t : last_contact_;
+    meter_.add(sim_, episode_.command(),
+               !log_.fell && state == StateId::Locomotion && !in_window && t - changed_at_ >= 1.0);
+    if (trace_) {
+      trace_->time.push_back(t);
+      trace_->truth.push_back(truth);
+      std::vector<std::array<double, 4>> estimates;
+      for (const auto& e : r.estimates) estimates.push_back(e.as_array());
+      trace_->estimates.push_back(estimates);
+      trace_->in_window.push_back(in_window);
+      trace_->fallen.push_back(log_.fell);
+    }
+  }
+
+  // Ticks while lying are held back: scored if the robot gets up in time, dropped if that
+  // turns out to be the fall (the fall began when it started lying).
+  void hold_row(HeldRow row) {
+    held_.push_back(std::move(row));
+    if (lying_.since >= 0) return;
+    for (const auto& h : held_)
+      for (size_t i = 0; i < names_.size(); ++i) {
+        auto& e = log_.estimators[i];
+        if (e.faulted_at >= 0 && h.time >= e.faulted_at) continue;  // a held output is no estimate
+        const auto estimate = h.estimates[i].as_array();
+        e.whole.add(estimate, h.truth);
+        if (h.in_window) e.window.add(estimate, h.truth);
+        for (int k = 0; k < 4; ++k) e.histogram[k].add(estimate[k] - h.truth[k]);
+      }
+    held_.clear();
+  }
+
+  // Outcomes of the skill requests, an airborne end, a missed reset and the tracking sums.
+  void finish() {
+    for (auto& w : watches_) {
+      log_.skill_started += w.started;
+      if (!w.decided)
+        w.outcome.outcome = !w.started        ? "not started"
+                            : w.landed_at < 0 ? "no landing"
+                            : log_.fell       ? "fell"
+                                              : "no verdict";
+      w.outcome.requested_at = w.requested_at;
+      log_.skill_outcomes.push_back(w.outcome);
+    }
+    for (size_t i = watches_.size(); i < requests_.size(); ++i)  // the trial ended before the request
+      log_.skill_outcomes.push_back({requests_[i].first, "not started", 0, 0});
+    const double end = player_.scenario_time();
+    if (!log_.fell && log_.failure.empty() && end - last_contact_ > windows_.airborne_at_end)
+      log_.failure = "off the ground for the last " + seconds_text(end - last_contact_) + " of the scenario";
+    log_.missed_reset = log_.fell && !triggered_after_fall_ && end - log_.fell_at >= windows_.reset_within;
+    log_.tracking_sum = meter_.squared_sums();
+    log_.tracking_ticks = meter_.count();
+  }
+
+  // In setup order: the constructor's initializers run in the order declared here.
+  const ScenarioRunSpec& spec_;
+  const Scenario& script_;
+  Trace* trace_;
+  EngineConfig engine_;
+  Episode episode_;
+  std::vector<std::string> names_;  // the episode's estimators, teacher-forced twins last
+  int driver_;
+  ScenarioPlayer player_;
+  const Sim& sim_;
+  const TrialRules& rules_;
+  const ScenarioTrialWindows& windows_;
+  double h_walk_, dt_;
+  TrackingMeter meter_;
+  std::vector<std::pair<double, Skill>> requests_;
+  LyingClock lying_;
+  TrialLog log_;
+  std::vector<SkillWatch> watches_;
+  Command last_command_;
+  double changed_at_ = 0;
+  bool triggered_after_fall_ = false;
+  double last_trigger_ = -1;
+  double last_contact_ = 0;  // scenario time a foot last touched the ground
+  std::vector<HeldRow> held_;
 };
 
 }  // namespace
@@ -60,200 +352,7 @@ std::vector<Scenario> trial_scenarios(const ScenarioRunSpec& spec) {
 }
 
 TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script, int index, Trace* trace) {
-  EngineConfig engine = spec.engine;
-  if (script.randomization) engine.randomization.enabled = *script.randomization;
-  Episode episode(engine, spec.policy);
-  add_estimators(episode, spec.estimators, engine.root);
-  std::vector<std::string> names = spec.estimators;
-  if (spec.teacher_forced)
-    for (const auto& name : spec.estimators) {
-      if (is_builtin_estimator(name)) continue;
-      const std::string kind = parse_estimator_name(name).kind;
-      if (kind != "set" && kind != "set-tf") continue;
-      MadeEstimator made = make_estimator(name, engine.root);
-      std::unique_ptr<SetEstimator> set(dynamic_cast<SetEstimator*>(made.estimator.release()));
-      if (!set) continue;
-      names.push_back(name + "/tf");
-      episode.add_estimator(std::make_unique<TeacherForcedSet>(std::move(set), episode.sim(), names.back()));
-    }
-  const int driver = static_cast<int>(std::find(names.begin(), names.end(), spec.driver) - names.begin());
-  if (driver >= static_cast<int>(spec.estimators.size()))
-    throw std::invalid_argument("eval: the driver '" + spec.driver + "' is not among the estimators");
-  episode.set_driver(driver);
-  ScenarioPlayer player(episode, script, names);
-  player.reset();
-
-  TrialLog log;
-  log.task = spec.task;
-  log.driver = spec.driver;
-  log.condition = spec.condition;
-  log.index = index;
-  log.seed = script.seed;
-  const DomainSample& domain = episode.sim().domain();
-  log.domain = {domain.friction, domain.payload_mass, domain.motor_strength, domain.kp_scale};
-  log.estimators.resize(names.size());
-  for (size_t i = 0; i < names.size(); ++i) {
-    log.estimators[i].name = names[i];
-    for (int k = 0; k < 4; ++k) log.estimators[i].histogram[k].limit = k == 0 ? 0.05 : 1.0;  // m, m/s
-  }
-  if (trace) trace->names = names;
-
-  const Sim& sim = episode.sim();
-  const TrialRules& rules = trial_rules(engine.root);
-  const ScenarioTrialWindows& windows = rules.scenario;
-  const double h_walk = spec.policy.stand.h_walk, dt = episode.policy().dt();
-  TrackingMeter meter(stride_ticks(spec.policy.locomotion, engine.sim.estimator_hz));
-  auto requests = script.skill_requests();
-  log.skill_requests = static_cast<int>(requests.size());
-  std::vector<SkillWatch> watches;
-  Command last_command = episode.command();
-  double changed_at = 0;
-  bool triggered_after_fall = false;
-  double last_trigger = -1;
-  LyingClock lying(rules.fall);
-  struct HeldRow {
-    double time;
-    std::vector<Privileged> estimates;
-    std::array<double, 4> truth;
-    bool in_window;
-  };
-  double last_contact = 0;  // scenario time a foot last touched the ground
-  std::vector<HeldRow> held;
-  // The verdict on a landed skill: verdict_after_landing after its landing, or at the next
-  // request if that comes first.
-  auto decide = [&](SkillWatch& w) {
-    w.decided = true;
-    const double heading = wrap_angle(trunk_yaw(sim) - w.yaw_before - w.commanded_turn);
-    w.outcome.outcome =
-        log.fell ? "fell"
-                 : skill_verdict(rules.skill_success, w.skill, episode.policy().state() == StateId::Locomotion,
-                                 w.turn.rotation(), heading);
-    w.outcome.rotation_deg = w.skill == Skill::Jump ? 0 : w.turn.rotation() * 180 / M_PI;
-    w.outcome.heading_deg = std::abs(heading) * 180 / M_PI;
-    log.skill_successes += w.outcome.outcome == "success";
-  };
-  while (player.scenario_time() < script.duration - 0.5 * dt) {
-    player.apply_due();
-    const double t = player.scenario_time();
-    while (watches.size() < requests.size() && requests[watches.size()].first <= t + 1e-9) {
-      // A request within the last one's verdict time judges that one now, before it acts.
-      for (auto& w : watches)
-        if (!w.decided && w.landed_at >= 0) decide(w);
-      SkillWatch w;
-      w.requested_at = t;
-      w.skill = requests[watches.size()].second;
-      w.turn = FlipTurnMeter(w.skill);
-      w.turn.update(sim, false);
-      w.yaw_before = trunk_yaw(sim);
-      watches.push_back(w);
-    }
-    const Command& c = episode.command();
-    if (c.vx != last_command.vx || c.vy != last_command.vy || c.yaw_rate != last_command.yaw_rate) {
-      last_command = c;
-      changed_at = t;
-      meter.restart();
-    }
-    const double commanded_yaw_rate = episode.policy().commanded_yaw_rate();
-    const bool row = episode.tick();
-    for (auto& w : watches)
-      if (!w.decided) w.commanded_turn += commanded_yaw_rate * dt;
-    if (episode.diverged()) {
-      log.diverged = true;
-      log.failure = "the simulation diverged at " + seconds_text(episode.diverged_at() - player.start_time());
-      break;
-    }
-    for (const auto& fault : episode.estimator_faults())
-      if (log.estimators[fault.estimator].faulted_at < 0)
-        log.estimators[fault.estimator].faulted_at = fault.time - player.start_time();
-    if (episode.driver_faulted()) {
-      log.failure = "the driver " + spec.driver + " gave a non-finite estimate at " +
-                    seconds_text(log.estimators[driver].faulted_at);
-      break;
-    }
-    const StateId state = episode.policy().state();
-    const bool in_skill = state == StateId::Skill;
-    bool in_window = false;
-    for (auto& w : watches) {
-      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows.window_if_no_touchdown)
-        w.started = true;
-      w.turn.update(sim, w.started && in_skill && !w.decided);  // through the landing too
-      if (w.started && in_skill && w.landed_at < 0) {
-        w.outcome.apex_m = std::max(w.outcome.apex_m, sim.truth().h);
-        w.outcome.trunk_contact |= sim.trunk_touches_floor();
-      }
-      if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode.policy().skill_phase()) == "land"))
-        w.landed_at = t;
-      in_window |= w.open(t, windows);
-      if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules.skill_success.verdict_after_landing) decide(w);
-    }
-    // A fall is lying on the ground (FallRule, as in the fall-recovery trials): a flip or a
-    // roll that lands on the feet is not one.
-    if (lying.update(!in_skill && is_lying(sim, rules.fall), t) && !log.fell) {
-      log.fell = true;
-      log.fell_at = lying.since;
-      // The trigger (tilt held 0.1 s) may come before the robot has lain still long enough.
-      if (last_trigger >= 0 && log.fell_at - last_trigger <= windows.trigger_before_fall) triggered_after_fall = true;
-    }
-    if (row) {
-      const TelemetryRow& r = episode.last_row();
-      if (r.reset_triggered) {
-        last_trigger = t;
-        ++log.reset_triggers;
-        if (r.truth.h > h_walk) ++log.false_resets;
-        if (log.fell && t - log.fell_at <= windows.reset_within) triggered_after_fall = true;
-      }
-      const auto truth = r.truth.as_array();
-      // Ticks while lying are held back: scored if the robot gets up in time, dropped if
-      // that turns out to be the fall (the fall began when it started lying).
-      if (!log.fell) {
-        held.push_back({t, r.estimates, truth, in_window});
-        if (lying.since < 0) {
-          for (const auto& h : held)
-            for (size_t i = 0; i < names.size(); ++i) {
-              auto& e = log.estimators[i];
-              if (e.faulted_at >= 0 && h.time >= e.faulted_at) continue;  // a held output is no estimate
-              const auto estimate = h.estimates[i].as_array();
-              e.whole.add(estimate, h.truth);
-              if (h.in_window) e.window.add(estimate, h.truth);
-              for (int k = 0; k < 4; ++k) e.histogram[k].add(estimate[k] - h.truth[k]);
-            }
-          held.clear();
-        }
-      }
-      for (bool contact : r.contacts) last_contact = contact ? t : last_contact;
-      meter.add(sim, c, !log.fell && state == StateId::Locomotion && !in_window && t - changed_at >= 1.0);
-      if (trace) {
-        trace->time.push_back(t);
-        trace->truth.push_back(truth);
-        std::vector<std::array<double, 4>> estimates;
-        for (const auto& e : r.estimates) estimates.push_back(e.as_array());
-        trace->estimates.push_back(estimates);
-        trace->in_window.push_back(in_window);
-        trace->fallen.push_back(log.fell);
-      }
-    }
-    if (log.fell && !log.stood_up && t - log.fell_at <= rules.fall.stand_within && is_back_on_feet(episode, rules.fall))
-      log.stood_up = true;
-  }
-  for (auto& w : watches) {
-    log.skill_started += w.started;
-    if (!w.decided)
-      w.outcome.outcome = !w.started        ? "not started"
-                          : w.landed_at < 0 ? "no landing"
-                          : log.fell        ? "fell"
-                                            : "no verdict";
-    w.outcome.requested_at = w.requested_at;
-    log.skill_outcomes.push_back(w.outcome);
-  }
-  for (size_t i = watches.size(); i < requests.size(); ++i)  // the trial ended before the request
-    log.skill_outcomes.push_back({requests[i].first, "not started", 0, 0});
-  if (!log.fell && log.failure.empty() && player.scenario_time() - last_contact > windows.airborne_at_end)
-    log.failure = "off the ground for the last " + seconds_text(player.scenario_time() - last_contact) +
-                  " of the scenario";
-  log.missed_reset = log.fell && !triggered_after_fall && player.scenario_time() - log.fell_at >= windows.reset_within;
-  log.tracking_sum = meter.squared_sums();
-  log.tracking_ticks = meter.count();
-  return log;
+  return ScenarioTrial(spec, script, index, trace).run();
 }
 
 std::vector<TrialLog> run_scenario_trials(const ScenarioRunSpec& spec, int threads, ProgressBar* progress) {

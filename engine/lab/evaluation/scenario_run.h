@@ -1,5 +1,5 @@
 #pragma once
-// Evaluation runs on scenario templates (issue "Evaluation"): one run = one driver on N trials
+// Evaluation runs on scenario templates (docs/evaluation.md): one run = one driver on N trials
 // drawn from a template; every listed estimator runs in shadow on the same trajectory and is
 // scored over the whole episode and over skill windows (request to touchdown + 0.5 s); ticks after
 // a fall are excluded and the fall counted. Trial i of a run with seed S plays the same drawn

@@ -7,6 +7,7 @@
 #include "common/random.h"
 #include "engine/lab/evaluation/skill_suite_config.h"
 #include "engine/lab/evaluation/wilson.h"
+#include "engine/policy/skill_table.h"
 
 namespace set {
 
@@ -16,7 +17,7 @@ SkillSuiteResult run_skill_suite(const TrialSetup& setup, Skill skill, int trial
   const auto results = run_trials<SkillTrialResult>(trials, threads, progress, name + tag, [&](int i) {
     return run_skill_trial(setup, skill, derive_seed("eval-" + name, seed, i));
   });
-  const int failed_trials = skill == Skill::Jump ? 0 : trials;  // flips made to fail: the reset policy's turn
+  const int failed_trials = is_flip(skill) ? trials : 0;  // flips made to fail: the reset policy's turn
   const auto failed = run_trials<FailedFlipResult>(
       failed_trials, threads, progress, name + " failed on purpose" + tag,
       [&](int i) { return run_failed_flip_trial(setup, skill, derive_seed("eval-failed-" + name, seed, i)); });

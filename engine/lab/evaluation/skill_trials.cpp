@@ -1,10 +1,13 @@
 #include "engine/lab/evaluation/skill_trials.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 
 #include "common/random.h"
 #include "engine/lab/evaluation/skill_suite_config.h"
+#include "engine/policy/skill_table.h"
 
 namespace set {
 
@@ -29,7 +32,7 @@ void FlipTurnMeter::update(const Sim& sim, bool counting) {
 const char* skill_verdict(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
                           double heading_change) {
   if (!in_locomotion) return "not in locomotion";
-  if (skill != Skill::Jump && std::abs(rotation - 2 * M_PI) > rule.turn_tolerance) return "rotation";
+  if (is_flip(skill) && std::abs(rotation - 2 * M_PI) > rule.turn_tolerance) return "rotation";
   if (std::abs(heading_change) > rule.heading_tolerance) return "heading";
   return "success";
 }
@@ -106,6 +109,8 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
 }
 
 FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uint64_t seed) {
+  if (!is_flip(skill))
+    throw std::invalid_argument(std::string("a failed-flip trial needs a flip, not ") + skill_name(skill));
   const SkillSuiteConfig& suite = skill_suite_config(setup.engine.root);
   const SkillSuiteConfig::FailedFlip& plan = suite.failed_flip;
   const FallRule& fall = trial_rules(setup.engine.root).fall;
@@ -118,7 +123,7 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
   FailedFlipResult r;
   while (sim.time() < request_time) episode.tick();
   if (!episode.request_skill(skill).empty()) return r;
-  const FlipConfig& flip = skill == Skill::Backflip ? *setup.policy.backflip : *setup.policy.sideflip;
+  const FlipConfig& flip = *(setup.policy.*skill_entry(skill).flip);
   const double h_walk = setup.policy.stand.h_walk;
   double fell_at = 0;
   LyingClock lying(fall);

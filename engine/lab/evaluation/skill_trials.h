@@ -1,5 +1,5 @@
 #pragma once
-// Policy II acceptance trials: a skill requested while running (issue "Policy II").
+// Policy II acceptance trials: a skill requested while running (docs/policy.md, "Measuring it").
 #include <optional>
 #include <string>
 

@@ -1,29 +1,31 @@
 #pragma once
-// A SET scored teacher-forced inside an episode (DESIGN.md "How estimators are scored"): after
-// each update its fed-back o' token is replaced by the simulator's truth, so its context holds
-// true o'. Only ever a shadow for scoring: it reads the truth, so it never drives the policy.
+// An estimator scored teacher-forced inside an episode: after each update the o' it fed back is
+// replaced by the simulator's truth (its TeacherForcing interface), so its context holds true o'.
+// Only ever a shadow for scoring: it reads the truth, so it never drives the policy.
 #include <memory>
 #include <string>
 
 #include "engine/robot/sim.h"
-#include "estimator/set/set_inference.h"
+#include "estimator/estimator.h"
 
 namespace set {
 
-class TeacherForcedSet : public Estimator {
+class TeacherForcedEstimator : public Estimator {
  public:
-  TeacherForcedSet(std::unique_ptr<SetEstimator> set, const Sim& sim, std::string name)
-      : set_(std::move(set)), sim_(sim), name_(std::move(name)) {}
-  void reset() override { set_->reset(); }
+  // `estimator` must offer teacher forcing (teacher_forcing() not null).
+  TeacherForcedEstimator(std::unique_ptr<Estimator> estimator, const Sim& sim, std::string name)
+      : estimator_(std::move(estimator)), forcing_(*estimator_->teacher_forcing()), sim_(sim), name_(std::move(name)) {}
+  void reset() override { estimator_->reset(); }
   Privileged update(const Observation& o, const ImuExtension& imu) override {
-    Privileged estimate = set_->update(o, imu);
-    set_->replace_last_feedback(sim_.truth());  // the truth of this tick, as the row records it
+    Privileged estimate = estimator_->update(o, imu);
+    forcing_.replace_last_feedback(sim_.truth());  // the truth of this tick, as the row records it
     return estimate;
   }
   std::string_view name() const override { return name_; }
 
  private:
-  std::unique_ptr<SetEstimator> set_;
+  std::unique_ptr<Estimator> estimator_;
+  TeacherForcing& forcing_;
   const Sim& sim_;
   std::string name_;
 };

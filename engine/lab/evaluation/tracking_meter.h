@@ -1,5 +1,5 @@
 #pragma once
-// Stride-averaged velocity tracking error (README "Measuring it"): the true body velocity and yaw
+// Stride-averaged velocity tracking error (docs/policy.md, "Measuring it"): the true body velocity and yaw
 // rate averaged over one gait period, against the command, accumulated at estimator ticks.
 #include <algorithm>
 #include <array>

@@ -29,7 +29,7 @@ struct SkillSuccessRule {
 
 // The scenario trials' windows, all in s.
 struct ScenarioTrialWindows {
-  double window_after_touchdown = 0;  // the skill window ends this long after touchdown (DESIGN.md)
+  double window_after_touchdown = 0;  // the skill window ends this long after touchdown (docs/evaluation.md)
   double window_if_no_touchdown = 0;  // ... or this long after the request when it never lands
   double trigger_before_fall = 0;     // a reset trigger this long before the fall still answers it
   double reset_within = 0;            // from a fall to the reset policy's trigger

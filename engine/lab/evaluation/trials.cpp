@@ -18,11 +18,30 @@ TrialSetup load_trial_setup(const std::filesystem::path& root, const std::string
 
 namespace {
 
-std::unique_ptr<Episode> make_episode(const TrialSetup& setup) {
+// The trial's episode, its estimator driving, reset to the trial's seed.
+std::unique_ptr<Episode> start_episode(const TrialSetup& setup, uint64_t seed) {
   auto episode = std::make_unique<Episode>(setup.engine, setup.policy);
   episode->add_builtin_estimator(setup.estimator);
   episode->set_driver(0);
+  episode->reset(seed);
   return episode;
+}
+
+// A trial that draws values of its own: the fall rule, the episode reset to the seed, and the
+// trial's draws (derive_seed(purpose, seed, 0)).
+struct DrawingTrial {
+  const FallRule& fall;
+  std::unique_ptr<Episode> episode;
+  Rng rng;
+};
+
+DrawingTrial start_drawing_trial(const TrialSetup& setup, uint64_t seed, const char* purpose) {
+  return {trial_rules(setup.engine.root).fall, start_episode(setup, seed), Rng(derive_seed(purpose, seed, 0))};
+}
+
+// A fall fails the trial, and so does a blown-up sim.
+bool fell_or_diverged(const Episode& episode, const FallRule& fall) {
+  return has_fallen(episode.sim(), fall) || episode.diverged();
 }
 
 }  // namespace
@@ -48,14 +67,13 @@ bool is_back_on_feet(const Episode& episode, const FallRule& rule) {
 TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& command, uint64_t seed) {
   const auto& tracking = locomotion_suite_config(setup.engine.root).tracking;
   const FallRule& fall = trial_rules(setup.engine.root).fall;
-  auto episode = make_episode(setup);
-  episode->reset(seed);
+  auto episode = start_episode(setup, seed);
   episode->set_command(command);
   TrackingMeter meter(stride_ticks(setup.policy.locomotion, setup.engine.sim.estimator_hz));
   TrackingResult result;
   while (episode->sim().time() < tracking.seconds) {
     if (episode->tick()) meter.add(episode->sim(), episode->command(), episode->sim().time() >= tracking.settle);
-    if (has_fallen(episode->sim(), fall) || episode->diverged()) {  // a blown-up sim fails the trial too
+    if (fell_or_diverged(*episode, fall)) {
       result.fell = true;
       break;
     }
@@ -66,10 +84,7 @@ TrackingResult run_tracking_trial(const TrialSetup& setup, const Command& comman
 
 EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed) {
   const auto& plan = locomotion_suite_config(setup.engine.root).episodes;
-  const FallRule& fall = trial_rules(setup.engine.root).fall;
-  auto episode = make_episode(setup);
-  episode->reset(seed);
-  Rng rng(derive_seed("random-commands", seed, 0));
+  auto [fall, episode, rng] = start_drawing_trial(setup, seed, "random-commands");
   const auto& range = setup.policy.command_range;
   TrackingMeter meter(stride_ticks(setup.policy.locomotion, setup.engine.sim.estimator_hz));
   EpisodeResult result;
@@ -94,7 +109,7 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed) {
         if (episode->last_row().truth.h > h_walk) ++result.false_resets;
       }
     }
-    if (has_fallen(episode->sim(), fall) || episode->diverged()) {  // a blown-up sim fails the trial too
+    if (fell_or_diverged(*episode, fall)) {
       result.fell = true;
       break;
     }
@@ -105,10 +120,7 @@ EpisodeResult run_random_episode(const TrialSetup& setup, uint64_t seed) {
 
 PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& dv, uint64_t seed) {
   const auto& plan = locomotion_suite_config(setup.engine.root).pushes;
-  const FallRule& fall = trial_rules(setup.engine.root).fall;
-  auto episode = make_episode(setup);
-  episode->reset(seed);
-  Rng rng(derive_seed("push-trial", seed, 0));
+  auto [fall, episode, rng] = start_drawing_trial(setup, seed, "push-trial");
   Command c;
   c.vx = rng.uniform(plan.vx[0], plan.vx[1]);
   c.vy = rng.uniform(plan.vy[0], plan.vy[1]);
@@ -118,17 +130,14 @@ PushResult run_push_trial(const TrialSetup& setup, const std::array<double, 3>& 
   episode->sim().push(push_for_velocity_change(dv, episode->sim().total_mass(), push_time, plan.duration));
   while (episode->sim().time() < push_time + plan.survive) {
     episode->tick();
-    if (has_fallen(episode->sim(), fall) || episode->diverged()) return {false};
+    if (fell_or_diverged(*episode, fall)) return {false};
   }
   return {true};
 }
 
 RecoveryResult run_fall_recovery_trial(const TrialSetup& setup, uint64_t seed) {
   const auto& plan = locomotion_suite_config(setup.engine.root).falls;
-  const FallRule& fall = trial_rules(setup.engine.root).fall;
-  auto episode = make_episode(setup);
-  episode->reset(seed);
-  Rng rng(derive_seed("fall-trial", seed, 0));
+  auto [fall, episode, rng] = start_drawing_trial(setup, seed, "fall-trial");
   Command c;
   c.vx = rng.uniform(plan.vx[0], plan.vx[1]);
   episode->set_command(c);

@@ -1,5 +1,5 @@
 #pragma once
-// Policy I acceptance trials (issue "Policy I"): velocity and yaw tracking, randomized episodes,
+// Policy I acceptance trials (docs/policy.md, "Measuring it"): velocity and yaw tracking, randomized episodes,
 // pushes, falls and the reset policy. Truth is read here for metrics only, never by the policy.
 #include <cstdint>
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// The walking task for PPO on the real simulator (issue #21, the paper's first stage, §V-A): a Sim
+// The walking task for PPO on the real simulator (the paper's first stage, §V-A): a Sim
 // stepped at the env's own rates (default physics 200 Hz, policy 50 Hz, legged_gym's dt 0.005 and
 // decimation 4), its actuator model, sensor noise and domain randomization as configured.
 //
@@ -34,7 +34,7 @@
 #include "common/random.h"
 #include "engine/policy/walk_policy_io.h"
 #include "engine/robot/sim.h"
-#include "estimator/rl/vec_env.h"
+#include "rl/vec_env.h"
 
 namespace set {
 

@@ -2,14 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "common/random.h"
+#include "engine/policy/skill_table.h"
 
 namespace set {
 
 FlipScore score_flip(const TrialSetup& setup, Skill skill, const FlipConfig& config, int trials, uint64_t seed) {
   TrialSetup with_plan = setup;
-  (skill == Skill::Backflip ? with_plan.policy.backflip : with_plan.policy.sideflip) = config;
+  if (!is_flip(skill)) throw std::invalid_argument(std::string("score_flip needs a flip, not ") + skill_name(skill));
+  with_plan.policy.*skill_entry(skill).flip = config;
   FlipScore s;
   int successes = 0;
   for (int i = 0; i < trials; ++i) {

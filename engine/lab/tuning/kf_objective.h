@@ -1,5 +1,5 @@
 #pragma once
-// Tuning the Kalman-filter baseline on validation data (issue 5): its noise and trust settings
+// Tuning the Kalman-filter baseline on validation data (`tune --estimator kf`): its noise and trust settings
 // scored by the offline (shadow) RMSE on the validation episodes of truth-driven datasets, each
 // target in units of the estimator bars (h / 10 mm, each velocity axis / 0.1 m/s), summed over
 // targets and datasets. Lower is better. The split is the training split (split_by_episode with
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/lab/collect/offline_eval.h"
+#include "engine/lab/training/offline_eval.h"
 #include "estimator/dataset.h"
 #include "estimator/kf/kf_config.h"
 

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/text.h"
+
 namespace set::render {
 
 namespace {
@@ -25,11 +27,7 @@ constexpr CameraPose kCameras[] = {
 }  // namespace
 
 const std::vector<std::string>& camera_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& c : kCameras) n.push_back(c.name);
-    return n;
-  }();
+  static const std::vector<std::string> names = names_of(kCameras);
   return names;
 }
 

@@ -3,15 +3,10 @@
 // mjData) and steps it in real time at a chosen speed. Every other thread talks to it through
 // this class only: requests go into a queue and apply at tick boundaries; telemetry rows, the
 // latest pose (for the renderer) and the status come out as copies taken under short locks.
-#include <array>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
-#include <functional>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -21,10 +16,19 @@
 #include <vector>
 
 #include "engine/live/session/event_log.h"
+#include "engine/live/session/fork_replay.h"
+#include "engine/live/session/history_recorder.h"
+#include "engine/live/session/loaded_estimators.h"
+#include "engine/live/session/notices.h"
+#include "engine/live/session/pacing.h"
+#include "engine/live/session/policy_roster.h"
+#include "engine/live/session/published_state.h"
+#include "engine/live/session/request_queue.h"
 #include "engine/live/session/state_history.h"
 #include "engine/live/session/telemetry_ring.h"
 #include "engine/live/session/wall_clock.h"
 #include "engine/robot/episode.h"
+#include "engine/scenario/player.h"
 #include "engine/scenario/request.h"
 #include "engine/scenario/scenario.h"
 
@@ -43,58 +47,11 @@ struct SessionOptions {
   std::shared_ptr<WallClock> clock;  // what sim time is paced against; null: the steady clock
 };
 
-// A request the episode clamped or refused, as the dashboard shows it.
-struct RequestNotice {
-  double time = -1;   // s of scenario time
-  std::string text;   // "jump refused: a skill is already running", "command: vx clamped to [...]"
-};
-
-struct SessionStatus {
-  double time = 0;
-  bool paused = false;
-  double speed = 1;
-  double real_time_factor = 0;
-  std::string state, driver, policy;
-  uint64_t seed = 0, episode = 0, last_sample = 0, pose_seq = 0, applied_request = 0;
-  Command command;
-  int reset_triggers = 0, divergences = 0;
-  double scenario_time = 0;  // s since the episode began
-  bool reviewed = false;  // an entry of the history under the review cursor, not the live pose (the scenario's clock)
-  // The latest notice of this episode (time < 0: none): a request clamped or refused, an
-  // estimator fault, or what became of a skill (the policy's report).
-  RequestNotice last_notice;
-  int notices = 0;  // notices in this episode
-  // Estimators whose estimate went non-finite in this episode (held at their last finite value).
-  std::vector<std::string> faulted_estimators;
-  bool reviewing = false;   // the sim is paused and the dashboard shows the history at review_time
-  double review_time = -1;  // s, scenario time of the reviewed entry
-};
-
-// A fork: the episode replayed from its seed and events up to a tick of the history, then live.
-struct ForkProgress {
-  bool active = false;      // replaying now
-  bool finished = false;    // the last fork reached its tick
-  double until = -1;        // s, scenario time of the tick forked from
-  double replayed = 0;      // s of sim time replayed so far
-  double wall_seconds = 0;  // wall time the replay took (so far)
-  bool identical = false;   // finished: the replayed pose and truth equal the recorded ones bit for bit
-  std::string driver;       // the estimator driving after the fork
-};
-
 // An attending estimator's attention (SET: its last o_t query, per block and head) at its latest tick.
 struct AttentionReading {
   std::string estimator;  // its name in estimator_names()
   double time = 0;        // s, episode time of that tick
   AttentionSnapshot snapshot;
-};
-
-struct PoseSnapshot {
-  uint64_t seq = 0;  // increments every tick (and every move of the review cursor)
-  double time = 0;
-  double scenario_time = 0;  // s since the episode began
-  bool reviewed = false;     // an entry of the history under the review cursor, not the live pose
-  StateId state = StateId::Passive;
-  std::vector<double> qpos;
 };
 
 // The overlay text of a rendered frame: "t 3.20 s  Locomotion" (live and review alike).
@@ -103,7 +60,7 @@ std::string pose_overlay(const PoseSnapshot& pose);
 class Session {
  public:
   // Builds an estimator that is not built in (set, mlp, kf, ...): nullptr if it has none (no weights).
-  using EstimatorFactory = std::function<std::unique_ptr<Estimator>(const std::string& name, const Episode& episode)>;
+  using EstimatorFactory = LoadedEstimators::Factory;
 
   // Builds the episode with the named estimators ("truth" and "none" are built in; others come from
   // factory, and names it cannot build are skipped and listed in missing_estimators()).
@@ -142,9 +99,11 @@ class Session {
   // True once request id (and every earlier one) has been applied; false at the timeout.
   bool wait_applied(uint64_t id, std::chrono::milliseconds timeout) const;
 
-  const std::vector<std::string>& estimator_names() const { return estimator_names_; }
-  const std::vector<std::string>& missing_estimators() const { return missing_estimators_; }
+  const std::vector<std::string>& estimator_names() const { return estimators_.names(); }
+  const std::vector<std::string>& missing_estimators() const { return estimators_.missing(); }
   bool skill_available(Skill skill) const;
+  // The apex targets (m) of a skill of the driving policy; nullopt where it lacks the skill.
+  std::optional<std::array<double, 2>> skill_height_range(Skill skill) const { return policies_.height_range(skill); }
   double policy_dt() const { return policy_dt_; }
 
   SessionStatus status() const;
@@ -184,7 +143,7 @@ class Session {
   const mjModel* model() const { return model_.get(); }
   int trunk_body() const { return trunk_body_; }
   // The last history_seconds of sim time, one entry per estimator tick (thread-safe to read).
-  const StateHistory& history() const { return *history_; }
+  const StateHistory& history() const { return recorder_.history(); }
 
  private:
   // Session controls beside the scenario requests.
@@ -203,109 +162,86 @@ class Session {
   struct PolicyRequest {
     std::string name;
   };
-  struct ForkRequest {
-    Scenario replay;        // the episode's start and its events before `until`
-    double until = 0;       // s, scenario time of the tick forked from
-    uint64_t episode = 0;   // the episode it forks (dropped if a reset came first)
-    std::string estimator;  // driving after the fork ("": unchanged)
-    HistoryFrame expected;  // the recorded entry at `until`
-  };
   using Control = std::variant<Request, PauseRequest, StepRequest, SpeedRequest, ResetRequest, PolicyRequest, Scenario,
                                ForkRequest>;
-  struct Queued {
-    uint64_t id;
-    Control request;
+
+  // The episode running now: its number (0, 1, ...: the next one after a reset once something
+  // was published), how it began, and the sim time it began at, from which scenario time counts.
+  class CurrentEpisode {
+   public:
+    // A new episode began at sim time `time`; counted as a new one when `counted`.
+    void begin(uint64_t seed, InitialPose pose, StateId start, double time, bool counted);
+    uint64_t number() const { return number_; }
+    uint64_t seed() const { return seed_; }
+    InitialPose pose() const { return pose_; }
+    StateId start() const { return start_; }
+    double start_time() const { return start_time_; }
+    double scenario_time(double sim_time) const { return sim_time - start_time_; }
+
+   private:
+    uint64_t number_ = 0, seed_ = 0;
+    InitialPose pose_ = InitialPose::Stand;
+    StateId start_ = StateId::StandUp;
+    double start_time_ = 0;
   };
 
-  uint64_t submit(Control request);
+  // The policy ticks a step request still has to run, and that request.
+  struct PendingSteps {
+    int ticks = 0;
+    uint64_t request = 0;  // marked applied once its ticks ran
+  };
+
+  uint64_t submit(Control request) { return queue_.submit(std::move(request)); }
   void run();                // the sim thread: run_until_stopped, and a new episode after an error
   void run_until_stopped();  // requests, pacing and ticks until stop()
   // Applies queued requests; stops early after a step request (the ticks come first).
   void drain_requests();
   void apply(const Control& control);
-  void apply_request(const Request& request);  // through engine/scenario/apply.h, logged as an event
-  void post_notice(double time, std::string text);  // the dashboard's latest notice (scenario time)
+  void apply_request(const Request& request);  // through engine/scenario/apply.h
+  // What the session does with a request applied (by it or by the scenario's player): logged as
+  // an event, the history's latest event and marks, a notice when clamped or refused.
+  void on_applied(const Request& request, const Applied& applied);
+  void post_notice(double time, std::string text) { notices_.post(time, std::move(text)); }
   void apply_due_scenario_events();
   void start_scenario(const Scenario& scenario);  // a new episode that plays the scenario's events
   void tick_once();
-  void replay_fork_tick();                               // one tick of a fork's replay, unpaced; goes live at its tick
-  void leave_review();                                   // sim thread: the live pose again
+  void replay_fork_tick();  // one tick of a fork's replay, unpaced; goes live at its tick
+  void leave_review();      // sim thread: the live pose again
   // Throws std::invalid_argument naming "t" when t lies outside span (or span is empty).
   void check_in_history(std::optional<double> t, const HistorySpan& span) const;
-  void mark(HistoryMark kind, const std::string& text);  // for the next history entry
   // After a tick: a divergence starts a new episode (the sim was put back at rest), a new
   // estimator fault or the policy's new skill report becomes the notice. True when the episode
   // was restarted.
   bool report_after_tick();
   void tick_pose_only();  // publishes the pose without stepping (after a reset)
   void publish_status();
-  void reset_episode(uint64_t seed, InitialPose pose, StateId start);
-  void anchor_pacing();
-  void record_event(const Request& request);
-  void record_history();  // one StateHistory entry at each estimator tick
-  int estimator_index(const std::string& name) const;
-  // Throws Unavailable for a known kind that is not loaded, std::invalid_argument for an unknown name.
-  void check_estimator(const std::string& name) const;
+  void reset_episode(uint64_t seed, InitialPose pose, StateId start);  // a new episode, no scenario
+  void begin_episode(uint64_t seed, InitialPose pose, StateId start);  // after the episode's reset
+  double scenario_time() const { return current_.scenario_time(episode_->sim().time()); }
+  const std::string& driver_name() const { return estimators_.name(episode_->driver()); }
 
-  SessionOptions options_;
-  std::shared_ptr<WallClock> clock_;
   std::unique_ptr<Episode> episode_;  // the sim thread's alone once start() ran
+  LoadedEstimators estimators_;
+  PolicyRoster policies_;
   ModelPtr model_;
   int trunk_body_ = 0;
   double policy_dt_ = 0.002;
-  std::vector<std::string> estimator_names_, missing_estimators_;
-  std::vector<double*> latency_slots_;  // each estimator wrapper's last update() time, µs
-  std::vector<double> latency_us_;
-  std::vector<std::pair<int, const Estimator*>> attending_;  // (index, estimator) of each that reports attention
-  CommandRange command_range_;
   bool randomization_ = true;
-  std::vector<std::pair<std::string, PolicyConfig>> policies_;  // by name; fixed once started
-  std::vector<Skill> skills_;                                   // what the driving policy has (under out_mutex_)
-  std::string policy_name_;                                     // the driving policy (sim thread)
 
   // Sim-thread state (touched only by the sim thread once running).
-  bool paused_ = false;
-  double speed_ = 1;
-  int steps_pending_ = 0;
-  uint64_t step_request_id_ = 0;
-  WallClock::time_point anchor_wall_, rtf_wall_;
-  double anchor_sim_ = 0, rtf_sim_ = 0, rtf_ = 0;
-  uint64_t seed_ = 0, episode_count_ = 0, pose_seq_ = 0;
-  double episode_start_time_ = 0;
-  InitialPose initial_pose_ = InitialPose::Stand;  // how this episode started
-  StateId start_state_ = StateId::StandUp;
-  std::vector<TimedRequest> scheduled_;  // a loaded scenario's events, in time order
-  size_t next_scheduled_ = 0;
-  std::unique_ptr<StateHistory> history_;
-  HistoryFrame history_frame_;  // filled in place each estimator tick (sized once)
-  uint8_t pending_marks_ = 0;   // HistoryMark bits for the next entry
-  std::array<char, 96> pending_mark_text_{};
-  std::optional<ForkRequest> fork_;  // the fork replaying now
-  std::chrono::steady_clock::time_point fork_started_;
-  std::array<char, 64> last_event_{};  // the latest request applied, for the saved clips' overlay
-  double last_event_time_ = -1;
+  Pacing pacing_;
+  PendingSteps steps_;
+  CurrentEpisode current_;
+  std::optional<ScenarioPlayer> player_;  // a loaded scenario's (or a fork's replay's) events
+  HistoryRecorder recorder_;
+  ForkReplay fork_;
 
-  // The request queue.
-  mutable std::mutex queue_mutex_;
-  mutable std::condition_variable queue_cv_, applied_cv_;
-  std::deque<Queued> queue_;
-  uint64_t next_id_ = 0, applied_id_ = 0;
-
-  // What the other threads read.
-  mutable std::mutex out_mutex_;
-  mutable std::condition_variable pose_cv_;
-  SessionStatus status_;
-  PoseSnapshot pose_;
-  RequestNotice last_notice_;
-  int notices_ = 0;
-  size_t faults_noticed_ = 0;  // of the episode's estimator_faults()
-  int skill_reports_noticed_ = 0;  // the policy's skill_report().seq already posted
-  std::optional<HistoryFrame> review_;  // the reviewed entry (written by review() and the sim thread)
-  ForkProgress fork_progress_;
-
+  RequestQueue<Control> queue_;
+  PublishedState published_;  // what the other threads read
+  Notices notices_;
   TelemetryRing telemetry_;
   EventLog events_;  // this episode so far: its start, its driver and its requests
-  std::atomic<bool> running_{false}, stopping_{false};
+  std::atomic<bool> running_{false};
   std::thread thread_;
 };
 

@@ -15,7 +15,7 @@ const Colour kText{1, 1, 1, 1}, kLabel{0.75, 0.78, 0.85, 1}, kTick{0.85, 0.85, 0
 const Colour kTruth{0.3, 0.95, 0.4, 1}, kEstimate{1.0, 0.55, 0.1, 1};
 constexpr double kLineWidth = 2, kDash = 6;
 
-// Fixed y ranges (as the old figures had them), widened while the data in the window leave them.
+// Fixed y ranges, widened while the data in the window leave them.
 constexpr double kHRange[2] = {0.0, 0.6}, kVxRange[2] = {-0.5, 2.5};
 
 std::vector<std::string> lines_of(const std::string& text) {

@@ -5,8 +5,8 @@
 // one is kept for download until the next replaces it. Every method is thread-safe.
 //
 // The render thread and the ffmpeg it starts run at a lower CPU priority (nice, default +5): on a
-// machine with few cores the sim keeps real time and the clip takes longer instead. +10 kept the
-// live stream a little smoother but starved the clip under load (README, "Save the last 20 s").
+// machine with few cores the sim keeps real time and the clip takes longer instead. +10 keeps the
+// live stream a little smoother but starves the clip under load (docs/dashboard.md, "Save the last 20 s").
 #include <atomic>
 #include <chrono>
 #include <condition_variable>

@@ -1,5 +1,5 @@
 #pragma once
-// H.264 MP4 through the `ffmpeg` program, fed raw RGB frames over a pipe (DESIGN.md toolchain facts).
+// H.264 MP4 through the `ffmpeg` program, fed raw RGB frames over a pipe (docs/formats.md, "Videos").
 //
 // Why the program and not libavcodec: it is MuJoCo's own documented path, one Debian package
 // (`ffmpeg`, which also brings `ffprobe` for the tests), no ABI to track, and the encoder runs in

@@ -124,157 +124,211 @@ void check_record_options(const RecordOptions& o) {
   }
 }
 
-RecordResult record_scenario(const RecordOptions& options) {
-  const auto wall_start = Clock::now();
-  check_record_options(options);
-  EngineConfig engine = load_engine_config(options.root);
-  PolicyConfig policy = policy_config_for(engine);  // the randomization switch below does not change it
-  policy.learned_walk = options.learned_walk;
-  Scenario script;
+namespace {
+
+bool cancelled(const RecordOptions& options) { return options.cancel && options.cancel->load(); }
+
+Scenario read_record_scenario(const RecordOptions& options, const PolicyConfig& policy) {
   try {
-    script = read_scenario(resolve_scenario(options.scenario, options.root), policy.command_range);
+    return read_scenario(resolve_scenario(options.scenario, options.root), policy.command_range);
   } catch (const ScenarioError& e) {
     throw RecordError(std::string("--scenario: ") + e.what());
   }
-  const std::vector<std::string> event_estimators = script.event_estimators();
+}
 
+// Each panel's driver: the --estimator list, else the scenario's "estimator", else truth.
+std::vector<std::string> panel_drivers(const RecordOptions& options, const Scenario& script,
+                                       const std::vector<std::string>& event_estimators) {
   std::vector<std::string> drivers = options.estimators;
   if (drivers.empty()) drivers.push_back(script.estimator.empty() ? "truth" : script.estimator);
   if (drivers.size() == 2 && !event_estimators.empty())
     throw RecordError("--estimator: " + script.source +
                       " switches estimators during the run (\"estimator\" events); side by side needs one "
                       "driver per panel: record it with a single estimator");
+  return drivers;
+}
 
-  if (script.randomization) engine.randomization.enabled = *script.randomization;
-
-  RecordResult result;
-  std::vector<Panel> panels(drivers.size());
-  for (size_t i = 0; i < drivers.size(); ++i) {
-    Panel& p = panels[i];
-    p.names = {drivers[i]};
-    for (const auto& n : event_estimators)
-      if (n != drivers[i]) p.names.push_back(n);
-    p.episode = std::make_unique<Episode>(engine, policy);
-    std::vector<std::string> notes;
-    try {
-      add_estimators(*p.episode, p.names, options.root, &notes);
-    } catch (const std::exception& e) {
-      throw RecordError(std::string("--estimator: ") + e.what());
-    }
-    for (const auto& n : notes) result.notes.push_back(n);
-    p.episode->set_driver(0);
-    try {
-      p.player = std::make_unique<ScenarioPlayer>(*p.episode, script, p.names);
-    } catch (const ScenarioError& e) {
-      throw RecordError(std::string("--scenario: ") + e.what());
-    }
-    p.player->reset(options.seed);
-    result.drivers.push_back(std::string(p.episode->estimators()[0]->name()));
+// The panel's episode with its driver first and the estimators the scenario switches to, its
+// player reset to the seed; the estimators' notes and the driver's resolved name go to result.
+void set_up_panel(Panel& p, const std::string& driver, const std::vector<std::string>& event_estimators,
+                  const EngineConfig& engine, const PolicyConfig& policy, const Scenario& script,
+                  const RecordOptions& options, RecordResult& result) {
+  p.names = {driver};
+  for (const auto& n : event_estimators)
+    if (n != driver) p.names.push_back(n);
+  p.episode = std::make_unique<Episode>(engine, policy);
+  std::vector<std::string> notes;
+  try {
+    add_estimators(*p.episode, p.names, options.root, &notes);
+  } catch (const std::exception& e) {
+    throw RecordError(std::string("--estimator: ") + e.what());
   }
+  for (const auto& n : notes) result.notes.push_back(n);
+  p.episode->set_driver(0);
+  try {
+    p.player = std::make_unique<ScenarioPlayer>(*p.episode, script, p.names);
+  } catch (const ScenarioError& e) {
+    throw RecordError(std::string("--scenario: ") + e.what());
+  }
+  p.player->reset(options.seed);
+  result.drivers.push_back(std::string(p.episode->estimators()[0]->name()));
+}
 
-  const long total = std::lround(script.duration * options.fps);
-  if (total < 1) throw RecordError("--scenario: duration " + std::to_string(script.duration) + " s is shorter than one frame");
-  result.frames = 0;
-  result.duration = static_cast<double>(total) / options.fps;
-  result.width = options.width, result.height = options.height, result.fps = options.fps;
+long frame_count(const Scenario& script, int fps) {
+  const long total = std::lround(script.duration * fps);
+  if (total < 1)
+    throw RecordError("--scenario: duration " + std::to_string(script.duration) + " s is shorter than one frame");
+  return total;
+}
 
-  // GL: one renderer per panel (each tracking camera keeps its own smoothing state: MuJoCo moves a
-  // tracking camera's lookat a fifth of the way per render). Each Renderer leaves its context
-  // current when built: remember it.
-  const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
-  const render::RenderOptions ro = video_render_options(panel_w, options.height, options.shadows);
-  std::vector<std::unique_ptr<render::Renderer>> renderers;
-  std::vector<GlContextRef> contexts;
-  // A copy for all the GL work: the sim's own model changes if an episode diverges and is reset.
-  ModelPtr render_model(mj_copyModel(nullptr, panels[0].episode->sim().model()));
-  const mjModel* model = render_model.get();
-  const int trunk = panels[0].episode->sim().index().trunk_body;
-  struct FreeInOwnContext {  // each renderer frees its GL objects with its context current
-    std::vector<std::unique_ptr<render::Renderer>>& renderers;
-    std::vector<GlContextRef>& contexts;
-    ~FreeInOwnContext() {
-      for (size_t i = renderers.size(); i-- > 0;) {
-        try {
-          if (i < contexts.size()) contexts[i].make_current();
-        } catch (...) {
-        }
-        renderers[i].reset();
+// One renderer per panel (each tracking camera keeps its own smoothing state: MuJoCo moves a
+// tracking camera's lookat a fifth of the way per render), all on a copy of the model (the sim's
+// own model changes if an episode diverges and is reset). Each renderer leaves its context current
+// when built, is made current again to render, and frees its GL objects with it current.
+class PanelRenderers {
+ public:
+  PanelRenderers(const Sim& sim, const render::RenderOptions& ro, size_t count)
+      : model_(mj_copyModel(nullptr, sim.model())) {
+    try {
+      for (size_t i = 0; i < count; ++i) {
+        renderers_.push_back(std::make_unique<render::Renderer>(model_.get(), sim.index().trunk_body, ro));
+        contexts_.push_back(GlContextRef::current());
       }
+    } catch (...) {
+      free_in_own_contexts();
+      throw;
     }
-  } free_gl{renderers, contexts};
-  for (size_t i = 0; i < panels.size(); ++i) {
-    renderers.push_back(std::make_unique<render::Renderer>(model, trunk, ro));
-    contexts.push_back(GlContextRef::current());
+  }
+  ~PanelRenderers() { free_in_own_contexts(); }
+  PanelRenderers(const PanelRenderers&) = delete;
+  PanelRenderers& operator=(const PanelRenderers&) = delete;
+
+  void render(size_t i, const double* qpos, const std::string& camera, bool first_frame) {
+    contexts_[i].make_current();
+    renderers_[i]->render(qpos, camera, "", true, first_frame);
+  }
+  const std::vector<unsigned char>& rgb(size_t i) const { return renderers_[i]->rgb(); }
+
+ private:
+  void free_in_own_contexts() {
+    for (size_t i = renderers_.size(); i-- > 0;) {
+      try {
+        if (i < contexts_.size()) contexts_[i].make_current();
+      } catch (...) {
+      }
+      renderers_[i].reset();
+    }
   }
 
-  const Mp4Options mp4{.width = options.width, .height = options.height, .fps = options.fps,
-                       .ffmpeg = options.ffmpeg, .preset = options.preset, .crf = options.crf};
-  Mp4Writer writer(options.out, mp4);  // the temporary file exists from here on
+  ModelPtr model_;
+  std::vector<std::unique_ptr<render::Renderer>> renderers_;
+  std::vector<GlContextRef> contexts_;
+};
 
-  // Three stages, each on its own thread: the sim steps every panel to each frame's time in
-  // lockstep; this thread does all the GL work (render and read back: one thread, because llvmpipe
-  // rasterizes every context of a process on one shared rasterizer); the writer thread draws each
-  // panel's overlay on the CPU, puts the panels side by side and feeds ffmpeg (a process of its own).
-  BoundedQueue<FrameState> states(4);
-  BoundedQueue<RenderedFrame> rendered(3);
+// What the sim and writer stages measure and count, read once both have stopped.
+struct StageTimes {
   std::atomic<double> sim_ms{0}, write_ms{0}, cpu_overlay_ms{0};
   std::atomic<long> written{0};
-  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+};
 
-  std::thread sim([&] {
-    try {
-      for (long k = 0; k < total && !cancelled(); ++k) {
-        auto t0 = Clock::now();
-        const double t = static_cast<double>(k) / options.fps;
-        FrameState f;
-        f.index = k;
-        for (auto& p : panels) f.panels.push_back(snapshot(p, p.player->advance_to(t)));
-        sim_ms = sim_ms + ms_since(t0);
-        if (!states.push(std::move(f))) return;
-      }
-      states.finish();
-    } catch (...) {
-      states.finish(std::current_exception());
+// The sim stage: steps every panel to each frame's time in lockstep and hands on their states.
+void step_panels(std::vector<Panel>& panels, const RecordOptions& options, long total, BoundedQueue<FrameState>& states,
+                 StageTimes& times) {
+  try {
+    for (long k = 0; k < total && !cancelled(options); ++k) {
+      auto t0 = Clock::now();
+      const double t = static_cast<double>(k) / options.fps;
+      FrameState f;
+      f.index = k;
+      for (auto& p : panels) f.panels.push_back(snapshot(p, p.player->advance_to(t)));
+      times.sim_ms = times.sim_ms + ms_since(t0);
+      if (!states.push(std::move(f))) return;
     }
-  });
-  std::thread encoder([&] {
-    try {
-      std::vector<unsigned char> side_by_side;
-      std::vector<PlotHistory> histories(panels.size());
-      std::vector<std::unique_ptr<CpuOverlayPainter>> overlays;
-      if (options.overlay)
-        for (size_t i = 0; i < panels.size(); ++i)
-          overlays.push_back(std::make_unique<CpuOverlayPainter>(panel_w, options.height));
-      RenderedFrame f;
-      while (rendered.pop(f)) {
-        auto t0 = Clock::now();
-        for (size_t i = 0; i < overlays.size(); ++i) {
-          for (const auto& r : f.panels[i].rows) histories[i].add(r.t, r.truth, r.estimate);
-          overlays[i]->paint(f.rgb[i], f.panels[i].overlay, histories[i]);
-        }
-        auto t1 = Clock::now();
-        cpu_overlay_ms = cpu_overlay_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
-        const std::vector<unsigned char>* frame = &f.rgb[0];
-        if (f.rgb.size() > 1) {  // panels left to right, row by row (bottom row first, as GL gives them)
-          side_by_side.resize(static_cast<size_t>(options.width) * options.height * 3);
-          const size_t row = static_cast<size_t>(panel_w) * 3, out_row = static_cast<size_t>(options.width) * 3;
-          for (size_t i = 0; i < f.rgb.size(); ++i)
-            for (int y = 0; y < options.height; ++y)
-              std::copy_n(f.rgb[i].data() + y * row, row, side_by_side.data() + y * out_row + i * row);
-          frame = &side_by_side;
-        }
-        if (options.frame_tap) options.frame_tap(f.index, *frame);
-        writer.write_frame(frame->data());
-        write_ms = write_ms + ms_since(t1);
-        ++written;
-        if (options.progress) options.progress(written, total);
+    states.finish();
+  } catch (...) {
+    states.finish(std::current_exception());
+  }
+}
+
+// The panels left to right, row by row (bottom row first, as GL gives them), into out.
+void place_side_by_side(const std::vector<std::vector<unsigned char>>& rgb, int panel_w, int width, int height,
+                        std::vector<unsigned char>& out) {
+  out.resize(static_cast<size_t>(width) * height * 3);
+  const size_t row = static_cast<size_t>(panel_w) * 3, out_row = static_cast<size_t>(width) * 3;
+  for (size_t i = 0; i < rgb.size(); ++i)
+    for (int y = 0; y < height; ++y) std::copy_n(rgb[i].data() + y * row, row, out.data() + y * out_row + i * row);
+}
+
+// The writer stage: draws each panel's overlay, puts the panels side by side and feeds the encoder.
+void compose_and_write(const RecordOptions& options, size_t panel_count, int panel_w, long total,
+                       BoundedQueue<RenderedFrame>& rendered, Mp4Writer& writer, StageTimes& times) {
+  try {
+    std::vector<unsigned char> side_by_side;
+    std::vector<PlotHistory> histories(panel_count);
+    std::vector<std::unique_ptr<CpuOverlayPainter>> overlays;
+    if (options.overlay)
+      for (size_t i = 0; i < panel_count; ++i)
+        overlays.push_back(std::make_unique<CpuOverlayPainter>(panel_w, options.height));
+    RenderedFrame f;
+    while (rendered.pop(f)) {
+      auto t0 = Clock::now();
+      for (size_t i = 0; i < overlays.size(); ++i) {
+        for (const auto& r : f.panels[i].rows) histories[i].add(r.t, r.truth, r.estimate);
+        overlays[i]->paint(f.rgb[i], f.panels[i].overlay, histories[i]);
       }
-    } catch (...) {
-      rendered.close(std::current_exception());
-      return;
+      auto t1 = Clock::now();
+      times.cpu_overlay_ms = times.cpu_overlay_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
+      const std::vector<unsigned char>* frame = &f.rgb[0];
+      if (f.rgb.size() > 1) {
+        place_side_by_side(f.rgb, panel_w, options.width, options.height, side_by_side);
+        frame = &side_by_side;
+      }
+      if (options.frame_tap) options.frame_tap(f.index, *frame);
+      writer.write_frame(frame->data());
+      times.write_ms = times.write_ms + ms_since(t1);
+      ++times.written;
+      if (options.progress) options.progress(times.written, total);
     }
-    rendered.close();
-  });
+  } catch (...) {
+    rendered.close(std::current_exception());
+    return;
+  }
+  rendered.close();
+}
+
+// The render stage, on this thread: each frame state's panels rendered and read back, handed to
+// the writer stage. Returns the milliseconds spent rendering.
+double render_frames(const RecordOptions& options, PanelRenderers& renderers, size_t panel_count,
+                     BoundedQueue<FrameState>& states, BoundedQueue<RenderedFrame>& rendered) {
+  double render_ms = 0;
+  FrameState f;
+  while (!cancelled(options) && states.pop(f)) {
+    RenderedFrame out;
+    out.index = f.index;
+    for (size_t i = 0; i < panel_count; ++i) {
+      auto t0 = Clock::now();
+      renderers.render(i, f.panels[i].qpos.data(), options.camera, f.index == 0);
+      render_ms += ms_since(t0);
+      out.rgb.push_back(renderers.rgb(i));
+      f.panels[i].qpos.clear();
+      out.panels.push_back(std::move(f.panels[i]));
+    }
+    if (!rendered.push(std::move(out))) break;  // the writer stage failed
+  }
+  return render_ms;
+}
+
+// Three stages, each on its own thread: the sim steps every panel to each frame's time in
+// lockstep; this thread does all the GL work (render and read back: one thread, because llvmpipe
+// rasterizes every context of a process on one shared rasterizer); the writer thread draws each
+// panel's overlay on the CPU, puts the panels side by side and feeds ffmpeg (a process of its own).
+// Returns the milliseconds spent rendering; rethrows what stopped a stage.
+double run_stages(const RecordOptions& options, std::vector<Panel>& panels, PanelRenderers& renderers, int panel_w,
+                  long total, Mp4Writer& writer, StageTimes& times) {
+  BoundedQueue<FrameState> states(4);
+  BoundedQueue<RenderedFrame> rendered(3);
+  std::thread sim([&] { step_panels(panels, options, total, states, times); });
+  std::thread encoder([&] { compose_and_write(options, panels.size(), panel_w, total, rendered, writer, times); });
   struct Joiner {  // on any exit: stop every stage and wait for it
     std::thread &sim, &encoder;
     BoundedQueue<FrameState>& states;
@@ -287,31 +341,17 @@ RecordResult record_scenario(const RecordOptions& options) {
     }
   } joiner{sim, encoder, states, rendered};
 
-  double render_ms = 0;
-  FrameState f;
-  while (!cancelled() && states.pop(f)) {
-    RenderedFrame out;
-    out.index = f.index;
-    for (size_t i = 0; i < panels.size(); ++i) {
-      auto t0 = Clock::now();
-      contexts[i].make_current();
-      renderers[i]->render(f.panels[i].qpos.data(), options.camera, "", true, f.index == 0);
-      render_ms += ms_since(t0);
-      out.rgb.push_back(renderers[i]->rgb());
-      f.panels[i].qpos.clear();
-      out.panels.push_back(std::move(f.panels[i]));
-    }
-    if (!rendered.push(std::move(out))) break;  // the writer stage failed
-  }
+  const double render_ms = render_frames(options, renderers, panels.size(), states, rendered);
   rendered.finish();
   encoder.join();
   if (auto error = rendered.error()) std::rethrow_exception(error);
   if (auto error = states.error()) std::rethrow_exception(error);
-  if (cancelled()) throw RecordError("cancelled: '" + options.out.string() + "' not written");
-  result.frames = written;
-  if (result.frames != total) throw std::runtime_error("the recording stopped early");
-  writer.finish();
+  if (cancelled(options)) throw RecordError("cancelled: '" + options.out.string() + "' not written");
+  return render_ms;
+}
 
+// Each panel's refused requests, divergences and estimator faults, named after its driver.
+void add_panel_notes(const std::vector<Panel>& panels, RecordResult& result) {
   for (size_t i = 0; i < panels.size(); ++i) {
     for (const auto& r : panels[i].player->refusals()) result.notes.push_back(result.drivers[i] + ": " + r);
     if (panels[i].episode->sim().divergences() > 0)
@@ -323,12 +363,49 @@ RecordResult record_scenario(const RecordOptions& options) {
                              seconds_text(f.time - panels[i].player->start_time()) +
                              ": its estimate was not finite (held at its last finite value from then on)");
   }
+}
+
+}  // namespace
+
+RecordResult record_scenario(const RecordOptions& options) {
+  const auto wall_start = Clock::now();
+  check_record_options(options);
+  EngineConfig engine = load_engine_config(options.root);
+  PolicyConfig policy = policy_config_for(engine);  // the randomization switch below does not change it
+  policy.learned_walk = options.learned_walk;
+  const Scenario script = read_record_scenario(options, policy);
+  const std::vector<std::string> event_estimators = script.event_estimators();
+  const std::vector<std::string> drivers = panel_drivers(options, script, event_estimators);
+  if (script.randomization) engine.randomization.enabled = *script.randomization;
+
+  RecordResult result;
+  std::vector<Panel> panels(drivers.size());
+  for (size_t i = 0; i < drivers.size(); ++i)
+    set_up_panel(panels[i], drivers[i], event_estimators, engine, policy, script, options, result);
+  const long total = frame_count(script, options.fps);
+  result.frames = 0;
+  result.duration = static_cast<double>(total) / options.fps;
+  result.width = options.width, result.height = options.height, result.fps = options.fps;
+
+  const int panel_w = drivers.size() == 2 ? options.width / 2 : options.width;
+  PanelRenderers renderers(panels[0].episode->sim(), video_render_options(panel_w, options.height, options.shadows),
+                           panels.size());
+  const Mp4Options mp4{.width = options.width, .height = options.height, .fps = options.fps,
+                       .ffmpeg = options.ffmpeg, .preset = options.preset, .crf = options.crf};
+  Mp4Writer writer(options.out, mp4);  // the temporary file exists from here on
+  StageTimes times;
+  const double render_ms = run_stages(options, panels, renderers, panel_w, total, writer, times);
+  result.frames = times.written;
+  if (result.frames != total) throw std::runtime_error("the recording stopped early");
+  writer.finish();
+
+  add_panel_notes(panels, result);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   result.speed = result.duration / result.wall_seconds;
-  result.sim_ms = sim_ms / total;
+  result.sim_ms = times.sim_ms / total;
   result.render_ms = render_ms / total;
-  result.compose_ms = cpu_overlay_ms / total;
-  result.encode_wait_ms = write_ms / total;
+  result.compose_ms = times.cpu_overlay_ms / total;
+  result.encode_wait_ms = times.write_ms / total;
   return result;
 }
 

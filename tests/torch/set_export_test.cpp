@@ -1,0 +1,42 @@
+// The shipped SET exported as TorchScript by examples/pytorch/export_set.py (tests/estimator/
+// torch_reference.py's model, Debian's python3-torch) runs in the loop beside the C++ SET: on every
+// tick of a walk episode, both feeding back their own outputs, they agree within 1e-5.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "engine/lab/evaluation/scenario_run.h"
+#include "estimator/torch/torch_estimator.h"
+#include "tests/lab/eval_support.h"
+
+namespace set {
+namespace {
+
+TEST(TorchSetExport, TheTorchScriptSetAgreesWithTheCppSetOnEveryTick) {
+  const eval_test::TempDir dir;
+  const auto module = dir.path / "set-all.pt";
+  const std::string run = "/usr/bin/python3 " + (project_root() / "examples/pytorch/export_set.py").string() + " " +
+                          (project_root() / "assets/weights/set-all.safetensors").string() + " " + module.string() +
+                          " > /dev/null";
+  ASSERT_EQ(std::system(run.c_str()), 0) << run;
+  register_torch_estimator_kind();
+  const std::string torch_name = "torch:" + module.string();
+  const ScenarioRunSpec spec = eval_test::spec_for("walk", {"truth", "set:all", torch_name}, "truth");
+  Trace trace;
+  const TrialLog log = run_scenario_trial(spec, trial_scenarios(spec)[0], 0, &trace);
+  ASSERT_FALSE(log.fell);
+  ASSERT_GE(trace.time.back(), 10.0);
+  double largest = 0;
+  int worst = -1;
+  for (size_t t = 0; t < trace.estimates.size(); ++t)
+    for (int k = 0; k < 4; ++k) {
+      const double d = std::abs(trace.estimates[t][1][k] - trace.estimates[t][2][k]);
+      if (d > largest) largest = d, worst = static_cast<int>(t);
+    }
+  EXPECT_LE(largest, 1e-5) << "at tick " << worst << " of " << trace.estimates.size();
+  EXPECT_GT(trace.estimates.size(), 500u);  // 50 Hz over the whole episode
+}
+
+}  // namespace
+}  // namespace set

@@ -1,0 +1,131 @@
+// The torch estimator kind: TorchScript modules written by tests/torch/make_modules.py (Debian's
+// python3-torch) run through LibTorch as the contract beside each says; every broken field of a
+// contract is refused with a message naming it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "common/config_reader.h"
+#include "common/paths.h"
+#include "engine/robot/estimator_factory.h"
+#include "estimator/torch/torch_estimator.h"
+#include "tests/common/temp_dir.h"
+
+namespace set {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The modules, written once for the whole test program.
+const fs::path& modules() {
+  static const test::TempDir dir;
+  static const bool written = [] {
+    const std::string run = "/usr/bin/python3 " + (project_root() / "tests/torch/make_modules.py").string() + " " +
+                            dir.path.string();
+    return std::system(run.c_str()) == 0;
+  }();
+  EXPECT_TRUE(written) << "tests/torch/make_modules.py failed (needs Debian's python3-torch)";
+  return dir.path;
+}
+
+Observation observation(double omega_x, double omega_y, double omega_z, double gravity_z) {
+  Observation o;
+  o.values[Observation::kOmega + 0] = omega_x;
+  o.values[Observation::kOmega + 1] = omega_y;
+  o.values[Observation::kOmega + 2] = omega_z;
+  o.values[Observation::kGravity + 2] = gravity_z;
+  return o;
+}
+
+// The load's error message, or "" when it loads.
+std::string load_error(const std::string& module) {
+  try {
+    TorchEstimator::load(modules() / (module + ".pt"), "torch");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TorchEstimator, RunsTheModuleOnTheContractsInputsInOrder) {
+  auto e = TorchEstimator::load(modules() / "echo.pt", "torch:echo.pt");
+  EXPECT_EQ(e->name(), "torch:echo.pt");
+  EXPECT_EQ(e->teacher_forcing(), nullptr);  // no feedback
+  const Privileged p = e->update(observation(0.5, -0.25, 2.0, -1.0), {});
+  EXPECT_FLOAT_EQ(p.h, 0.5);
+  EXPECT_FLOAT_EQ(p.vx, -0.25);
+  EXPECT_FLOAT_EQ(p.vy, 2.0);
+  EXPECT_FLOAT_EQ(p.vz, -1.0);
+}
+
+TEST(TorchEstimator, NormalizesInputsAndOutputsAndReordersTheOutputs) {
+  // outputs ["vx", "h", "vy", "vz"]; input (o - [1,2,3,4]) / 2; o' = raw * [10,1,1,1] + [0.5,0,0,0].
+  auto e = TorchEstimator::load(modules() / "echo_normalized.pt", "torch");
+  const Privileged p = e->update(observation(3, 4, 5, 6), {});
+  EXPECT_FLOAT_EQ(p.vx, 1 * 10 + 0.5);
+  EXPECT_FLOAT_EQ(p.h, 1);
+  EXPECT_FLOAT_EQ(p.vy, 1);
+  EXPECT_FLOAT_EQ(p.vz, 1);
+}
+
+TEST(TorchEstimator, TheWindowGrowsToTheContextThenSlides) {
+  auto e = TorchEstimator::load(modules() / "window_sum.pt", "torch");
+  const double expected[] = {1, 3, 6, 9, 12};  // context 3: 1, 1+2, 1+2+3, 2+3+4, 3+4+5
+  for (int t = 0; t < 5; ++t) EXPECT_FLOAT_EQ(e->update(observation(t + 1, 0, 0, 0), {}).h, expected[t]) << t;
+  e->reset();
+  EXPECT_FLOAT_EQ(e->update(observation(7, 0, 0, 0), {}).h, 7);  // a new episode's window
+}
+
+TEST(TorchEstimator, FeedsBackItsOwnOutputsAndTheTruthWhenTeacherForced) {
+  auto e = TorchEstimator::load(modules() / "feedback.pt", "torch");
+  ASSERT_NE(e->teacher_forcing(), nullptr);
+  // out = 1 + the sum of the outputs fed back over the window (context 3).
+  const double expected[] = {1, 2, 4, 7, 12};  // 1; 1+1; 1+1+2; 1+2+4 (slid); 1+4+7
+  for (int t = 0; t < 5; ++t) EXPECT_FLOAT_EQ(e->update({}, {}).h, expected[t]) << t;
+  e->teacher_forcing()->replace_last_feedback({100, 0, 0, 0});
+  EXPECT_FLOAT_EQ(e->update({}, {}).h, 1 + 7 + 100);
+}
+
+TEST(TorchEstimator, ABrokenContractIsRefusedNamingTheField) {
+  EXPECT_NE(load_error("wrong_width").find("inputs: the module refused x of shape (1, 1, 4)"), std::string::npos)
+      << load_error("wrong_width");
+  EXPECT_NE(load_error("three_outputs").find("outputs: the module returned shape [1, 3]"), std::string::npos)
+      << load_error("three_outputs");
+  EXPECT_NE(load_error("not_finite").find("outputs: the module returned non-finite values"), std::string::npos)
+      << load_error("not_finite");
+  EXPECT_NE(load_error("feedback_arity").find("feedback: the contract says true"), std::string::npos)
+      << load_error("feedback_arity");
+  EXPECT_NE(load_error("unknown_input").find("key \"inputs\": element 3 \"gravity_w\" is not one of"), std::string::npos)
+      << load_error("unknown_input");
+  EXPECT_NE(load_error("missing_output").find("key \"outputs\": expected each of h, vx, vy, vz once"), std::string::npos)
+      << load_error("missing_output");
+  EXPECT_NE(load_error("wrong_unit").find("units.h"), std::string::npos) << load_error("wrong_unit");
+  EXPECT_NE(load_error("unknown_key").find("colour"), std::string::npos) << load_error("unknown_key");
+  EXPECT_NE(load_error("no_contract").find("no_contract.contract.json"), std::string::npos) << load_error("no_contract");
+  EXPECT_NE(load_error("not_a_module").find("not a TorchScript module"), std::string::npos) << load_error("not_a_module");
+}
+
+TEST(TorchEstimator, TheFactoryMakesTorchNamesAndRefusesBadOnes) {
+  register_torch_estimator_kind();
+  register_torch_estimator_kind();  // a second call does nothing
+  const std::string name = "torch:" + (modules() / "echo.pt").string();
+  MadeEstimator made = make_estimator(name, project_root());
+  EXPECT_EQ(made.name, name);
+  EXPECT_EQ(made.file, modules() / "echo.pt");
+  EXPECT_FLOAT_EQ(made.estimator->update(observation(0.125, 0, 0, 0), {}).h, 0.125);
+  EXPECT_THROW(parse_estimator_name("torch"), EstimatorError);   // no file
+  EXPECT_THROW(parse_estimator_name("torch:"), EstimatorError);  // no file
+  try {
+    make_estimator("torch:" + (modules() / "three_outputs.pt").string(), project_root());
+    ADD_FAILURE() << "made";
+  } catch (const EstimatorError& e) {
+    EXPECT_NE(std::string(e.what()).find("outputs:"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_estimator("torch:no-such-module.pt", project_root()), EstimatorError);
+}
+
+}  // namespace
+}  // namespace set
