@@ -6,7 +6,7 @@ include(GoogleTest)
 # (label `integration`, 600 s): whole episodes, trials, servers and videos. `ctest -L unit` is the
 # quick check; scripts/test.sh runs every label. Files in SET_TEST_SUPPORT hold no tests and go
 # into both executables.
-set(SET_TEST_SUPPORT malloc_counter leg_odometry_estimator)
+set(SET_TEST_SUPPORT malloc_counter leg_odometry_estimator hop_skill)
 set(SET_INTEGRATION_TESTS
   test_torch_reference                                                 # estimator: against PyTorch
   estimator_factory_test                                               # robot: the shipped weights drive

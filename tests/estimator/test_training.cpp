@@ -229,6 +229,8 @@ TEST(TrainConfig, UnrollAndFeedbackKeysAreOptionalAndChecked) {
   EXPECT_TRUE(shipped.set.feedback);
   EXPECT_FALSE(shipped.to_json().contains("unroll")) << "absent keys stay absent: the weight metadata is unchanged";
   EXPECT_FALSE(shipped.to_json()["architecture"].contains("feedback"));
+  EXPECT_GT(read_train_config(root / "configs/training/set-unroll.json").unroll.steps, 0);
+  EXPECT_FALSE(read_train_config(root / "configs/training/set-nofeedback.json").set.feedback);
   nlohmann::json j = shipped.to_json();
   for (const char* k : {"model", "obs_dim", "priv_dim"}) j["architecture"].erase(k);
   j["unroll"] = {{"steps", 3}, {"gradient", true}};
