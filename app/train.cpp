@@ -169,9 +169,9 @@ int run_train(const cli::Args& args) {
   run.resume = args.on("resume");
   if (args.has("checkpoint-seconds")) args.read("checkpoint-seconds", run.state_every_seconds, 1.0, 1e6);
   for (const auto& d : cli::split_list(args.str("data"), "--data")) run.data.emplace_back(d);
-  std::cerr << (run.resume ? "resuming " : "training ") << model << " on " << args.str("data") << ": " << config.steps << " steps of "
-            << config.batch_size << " windows, " << config.threads << " thread" << (config.threads == 1 ? "" : "s")
-            << ", seed " << config.seed << "\n";
+  std::cerr << (run.resume ? "resuming " : "training ") << model << " on " << args.str("data") << ": " << config.steps
+            << " steps of " << config.batch_size << " windows, " << config.threads << " thread"
+            << (config.threads == 1 ? "" : "s") << ", seed " << config.seed << "\n";
   std::unique_ptr<ProgressBar> bar;  // made at the first step, after the data's notes
   const bool quiet = args.on("quiet");
   int first_step = 0;  // a resumed run's bar counts the steps of this process, so that its ETA holds

@@ -69,7 +69,7 @@ ScenarioRunSpec make_spec(const std::string& scenario, const std::vector<std::st
   spec.source = file.string();
   spec.scenario = read_scenario_json(file);
   spec.task = spec.scenario.is_object() && !spec.scenario.value("name", "").empty() ? spec.scenario.value("name", "")
-                                                                                   : file.stem().string();
+                                                                                    : file.stem().string();
   if (estimators.empty()) throw std::invalid_argument("estimators: give at least one");
   for (const auto& name : estimators) parse_estimator_name(name);  // an unknown name fails here
   spec.estimators = estimators;
@@ -84,8 +84,8 @@ ScenarioRunSpec make_spec(const std::string& scenario, const std::vector<std::st
 // the same estimators, the same requests at the same ticks.
 class PyEpisode {
  public:
-  PyEpisode(const std::string& scenario, std::vector<std::string> estimators, const std::string& driver,
-            uint64_t seed, int index, const std::string& condition, const std::string& policy)
+  PyEpisode(const std::string& scenario, std::vector<std::string> estimators, const std::string& driver, uint64_t seed,
+            int index, const std::string& condition, const std::string& policy)
       : spec_(make_spec(scenario, estimators, driver, seed, condition, policy)), index_(index) {}
 
   py::tuple reset(std::optional<uint64_t> seed, std::optional<int> index) {
@@ -163,7 +163,8 @@ class PyEpisode {
     tick["o"] = array_of(r.observation.values.data(), r.observation.values.size());
     tick["truth"] = array_of(r.truth);
     py::dict estimates;
-    for (size_t i = 0; i < spec_.estimators.size(); ++i) estimates[py::str(spec_.estimators[i])] = array_of(r.estimates[i]);
+    for (size_t i = 0; i < spec_.estimators.size(); ++i)
+      estimates[py::str(spec_.estimators[i])] = array_of(r.estimates[i]);
     tick["estimates"] = estimates;
     tick["command"] = py::make_tuple(r.command.vx, r.command.vy, r.command.yaw_rate, r.command.jump_height);
     tick["contacts"] = std::vector<bool>(r.contacts.begin(), r.contacts.end());
@@ -243,7 +244,8 @@ py::dict load_dataset(const std::string& dir) {
   py::dict out;
   for (const char* name : {"obs", "priv", "episode_start"}) {
     const fs::path file = folder / (std::string(name) + ".npy");
-    if (!fs::is_regular_file(file)) throw std::runtime_error(file.string() + ": not found (a dataset has obs.npy, priv.npy and episode_start.npy)");
+    if (!fs::is_regular_file(file))
+      throw std::runtime_error(file.string() + ": not found (a dataset has obs.npy, priv.npy and episode_start.npy)");
     out[name] = np.attr("load")(file.string(), py::arg("mmap_mode") = "r");
   }
   for (const auto& entry : fs::directory_iterator(folder))
@@ -254,9 +256,10 @@ py::dict load_dataset(const std::string& dir) {
   if (cols("obs") != kObsDim || cols("priv") != kPrivDim || rows("obs") != rows("priv"))
     throw std::runtime_error(dir + ": obs.npy must be N x 47 and priv.npy N x 4 with the same N");
   const fs::path meta = folder / "meta.json";
-  out["meta"] = fs::is_regular_file(meta) ? py::module_::import("json").attr("loads")(
-                                                py::module_::import("pathlib").attr("Path")(meta.string()).attr("read_text")())
-                                          : py::object(py::dict());
+  out["meta"] = fs::is_regular_file(meta)
+                    ? py::module_::import("json").attr("loads")(
+                          py::module_::import("pathlib").attr("Path")(meta.string()).attr("read_text")())
+                    : py::object(py::dict());
   return out;
 }
 
@@ -321,11 +324,14 @@ PYBIND11_MODULE(set_inspector, m) {
   py::module_::import("atexit").attr("register")(py::cpp_function([] {
     for (auto& object : python_held()) *object = py::object();
   }));
-  m.def("set_root", [](const std::string& root) { set::set_default_root(root); },
-        "Use assets/ and configs/ from this folder (default: the source tree the module was built from).");
-  m.def("estimator_kinds", [] { return set::estimator_kinds(); }, "Every estimator kind, in the registry's order.");
-  m.def("available_estimators", [] { return set::available_estimators(set::default_root()); },
-        "Every estimator name that can be made now (kinds and the variants with weights).");
+  m.def(
+      "set_root", [](const std::string& root) { set::set_default_root(root); },
+      "Use assets/ and configs/ from this folder (default: the source tree the module was built from).");
+  m.def(
+      "estimator_kinds", [] { return set::estimator_kinds(); }, "Every estimator kind, in the registry's order.");
+  m.def(
+      "available_estimators", [] { return set::available_estimators(set::default_root()); },
+      "Every estimator name that can be made now (kinds and the variants with weights).");
   py::class_<PyEpisode>(m, "Episode",
                         "One trial of a scenario, stepped one estimator tick (50 Hz) at a time, as eval --scenario "
                         "runs trial `index` for `seed`.")

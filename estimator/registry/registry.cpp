@@ -13,7 +13,8 @@ namespace set {
 namespace {
 
 // One entry: the name, its summary and how it is made; the rest is set by the caller.
-EstimatorKind kind(const std::string& name, const std::string& summary, EstimatorKind::Made made, MakeEstimator make = nullptr) {
+EstimatorKind kind(const std::string& name, const std::string& summary, EstimatorKind::Made made,
+                   MakeEstimator make = nullptr) {
   EstimatorKind k;
   k.name = name;
   k.summary = summary;
@@ -24,14 +25,19 @@ EstimatorKind kind(const std::string& name, const std::string& summary, Estimato
 
 std::vector<EstimatorKind> builtin_kinds() {
   using Made = EstimatorKind::Made;
-  auto set_from = [](const EstimatorSource& s) -> std::unique_ptr<Estimator> { return SetEstimator::load(s.file, s.name); };
+  auto set_from = [](const EstimatorSource& s) -> std::unique_ptr<Estimator> {
+    return SetEstimator::load(s.file, s.name);
+  };
   EstimatorKind set = kind("set", "the State Estimation Transformer, trained with feedback noise on its fed-back o'",
                            Made::FromWeights, set_from);
-  set.trains_as = "set", set.train = train_set, set.feeds_back = true, set.attends = true, set.paper_label = "SET (ours)";
+  set.trains_as = "set", set.train = train_set, set.feeds_back = true, set.attends = true,
+  set.paper_label = "SET (ours)";
   EstimatorKind set_tf = set;
-  set_tf.name = "set-tf", set_tf.summary = "SET trained purely teacher-forced (the paper's recipe)", set_tf.paper_label = "";
-  EstimatorKind mlp = kind("mlp", "an MLP over a short history of o", Made::FromWeights,
-                           [](const EstimatorSource& s) -> std::unique_ptr<Estimator> { return MlpEstimator::load(s.file, s.name); });
+  set_tf.name = "set-tf", set_tf.summary = "SET trained purely teacher-forced (the paper's recipe)",
+  set_tf.paper_label = "";
+  EstimatorKind mlp =
+      kind("mlp", "an MLP over a short history of o", Made::FromWeights,
+           [](const EstimatorSource& s) -> std::unique_ptr<Estimator> { return MlpEstimator::load(s.file, s.name); });
   mlp.trains_as = "mlp", mlp.train = train_mlp, mlp.paper_label = "MLP";
   EstimatorKind kf = kind("kf", "a linear Kalman filter on the IMU and leg kinematics (configs/estimators/kf.json)",
                           Made::FromConfig, [](const EstimatorSource& s) -> std::unique_ptr<Estimator> {
@@ -63,8 +69,10 @@ const EstimatorKind* find_estimator_kind(const std::string& name) {
 
 void register_estimator_kind(EstimatorKind kind) {
   if (kind.name.empty() || kind.name.find_first_of(":,/ ") != std::string::npos)
-    throw std::invalid_argument("estimator kind '" + kind.name + "': a name is non-empty, without ':', ',', '/' or spaces");
-  if (find_estimator_kind(kind.name)) throw std::invalid_argument("estimator kind '" + kind.name + "' is already registered");
+    throw std::invalid_argument("estimator kind '" + kind.name +
+                                "': a name is non-empty, without ':', ',', '/' or spaces");
+  if (find_estimator_kind(kind.name))
+    throw std::invalid_argument("estimator kind '" + kind.name + "' is already registered");
   if (kind.made != EstimatorKind::Made::ByEpisode && !kind.make)
     throw std::invalid_argument("estimator kind '" + kind.name + "' has no make function");
   if (kind.made == EstimatorKind::Made::ByEpisode)

@@ -31,15 +31,15 @@ using TrainEstimator =
 
 struct EstimatorKind {
   enum class Made {
-    ByEpisode,  // truth and none: the episode builds them (truth reads the simulator)
-    FromConfig, // from the project's configs alone (kf: configs/estimators/kf.json); no variants
-    FromWeights,// from assets/weights/<name>-<variant>.safetensors; variants by training task
-    FromFile    // from the file named after the colon (torch:MODULE.pt), or one in assets/weights/
+    ByEpisode,    // truth and none: the episode builds them (truth reads the simulator)
+    FromConfig,   // from the project's configs alone (kf: configs/estimators/kf.json); no variants
+    FromWeights,  // from assets/weights/<name>-<variant>.safetensors; variants by training task
+    FromFile      // from the file named after the colon (torch:MODULE.pt), or one in assets/weights/
   };
   std::string name;     // as written in --estimators: "set", "mlp", "kf", ...
   std::string summary;  // one line for --help and listings
   Made made = Made::FromConfig;
-  MakeEstimator make;   // null for Made::ByEpisode
+  MakeEstimator make;  // null for Made::ByEpisode
   // Training, for a kind that trains on datasets: the training config's "model" key it needs
   // (configs/training/<name>.json by default) and the function; both empty when it does not train.
   std::string trains_as;

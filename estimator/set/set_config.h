@@ -16,7 +16,8 @@ struct SetConfig {
   int blocks = 6;       // GPT decoder blocks (the paper: 6)
   int context = 20;     // H, steps per window (the paper: 20); 2H tokens
   double dropout = 0.1; // embedding, attention and residual dropout, training only
-  bool feedback = true; // o' tokens fed back; false: the ablation on o tokens alone (optional key, in the file only when false)
+  bool feedback = true; // o' tokens fed back; false: the ablation on o tokens alone (optional key;
+                        // written into the file only when false)
 
   int head_dim() const { return d_model / heads; }
   int tokens_per_step() const { return feedback ? 2 : 1; }

@@ -38,7 +38,8 @@ void embedding(const Pass<T>& f, const SetBatch<T>& batch, SetCache<T>& cache, R
       interleave_tokens(eo.data() + b * window, ep.data() + b * window, f.P + L.step, f.n, f.n, f.d,
                         x0.data() + 2 * b * window);
   } else {
-    for (int b = 0; b < f.B; ++b) obs_only_tokens(eo.data() + b * window, f.P + L.step, f.n, f.d, x0.data() + b * window);
+    for (int b = 0; b < f.B; ++b)
+      obs_only_tokens(eo.data() + b * window, f.P + L.step, f.n, f.d, x0.data() + b * window);
   }
   layer_norm_forward(x0, f.P + L.eln_g, f.P + L.eln_b, cache.eln, x);
   if (f.dropout_p > 0) apply_dropout(x, f.dropout_p, f.rng, cache.embed_mask);

@@ -131,7 +131,8 @@ void SetEstimator::embedding(int n) {
   const int d = config_.d_model, od = config_.obs_dim, pd = config_.priv_dim, T = window_tokens(n);
   kernels::matmul_bias(obs_win_.data(), n, od, od, embed_obs_.wt, d, embed_obs_.b, d, eo_.data(), d);  // (n, d)
   if (config_.feedback) {
-    if (n > 1) kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
+    if (n > 1)
+      kernels::matmul_bias(priv_win_.data(), n - 1, pd, pd, embed_priv_.wt, d, embed_priv_.b, d, ep_.data(), d);
     interleave_tokens(eo_.data(), ep_.data(), step_, n, n - 1, d, x_.data());
   } else {
     obs_only_tokens(eo_.data(), step_, n, d, x_.data());

@@ -9,11 +9,7 @@ namespace set {
 
 namespace fs = std::filesystem;
 
-fs::path torch_contract_path(const fs::path& module) {
-  fs::path p = module;
-  p.replace_extension(".contract.json");
-  return p;
-}
+fs::path torch_contract_path(fs::path module) { return module.replace_extension(".contract.json"); }
 
 namespace {
 
@@ -39,7 +35,8 @@ TorchContract read_torch_contract(const fs::path& file) {
   const std::vector<std::string> allowed(o_names.begin(), o_names.end());
   for (const auto& name : r.string_list("inputs", allowed)) {
     const int index = observation_index(name);
-    if (std::find(c.inputs.begin(), c.inputs.end(), index) != c.inputs.end()) r.fail("inputs", "\"" + name + "\" is listed twice");
+    if (std::find(c.inputs.begin(), c.inputs.end(), index) != c.inputs.end())
+      r.fail("inputs", "\"" + name + "\" is listed twice");
     c.inputs.push_back(index);
   }
   read_normalization(r, "input", c.inputs.size(), c.input_mean, c.input_std);
@@ -48,10 +45,12 @@ TorchContract read_torch_contract(const fs::path& file) {
   const auto& p_names = privileged_names();
   const std::vector<std::string> targets(p_names.begin(), p_names.end());
   const auto outputs = r.string_list("outputs", targets);
-  if (outputs.size() != kPrivDim) r.fail("outputs", "expected each of h, vx, vy, vz once, got " + std::to_string(outputs.size()));
+  if (outputs.size() != kPrivDim)
+    r.fail("outputs", "expected each of h, vx, vy, vz once, got " + std::to_string(outputs.size()));
   for (int k = 0; k < kPrivDim; ++k) {
     c.outputs[k] = static_cast<int>(std::find(targets.begin(), targets.end(), outputs[k]) - targets.begin());
-    if (std::count(outputs.begin(), outputs.end(), outputs[k]) > 1) r.fail("outputs", "\"" + outputs[k] + "\" is listed twice");
+    if (std::count(outputs.begin(), outputs.end(), outputs[k]) > 1)
+      r.fail("outputs", "\"" + outputs[k] + "\" is listed twice");
   }
   std::vector<float> mean, std;
   read_normalization(r, "output", kPrivDim, mean, std);

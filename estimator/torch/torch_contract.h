@@ -36,12 +36,12 @@ struct TorchContract {
   std::vector<float> input_mean, input_std;  // one per input (0 and 1 when the file gives none)
   int context = 1;
   bool feedback = false;
-  std::array<int, kPrivDim> outputs{0, 1, 2, 3};  // the o' index of each output column
+  std::array<int, kPrivDim> outputs{0, 1, 2, 3};                      // the o' index of each output column
   std::array<float, kPrivDim> output_mean{}, output_std{1, 1, 1, 1};  // per output column
 };
 
 // The contract file beside a module: MODULE.pt -> MODULE.contract.json.
-std::filesystem::path torch_contract_path(const std::filesystem::path& module);
+std::filesystem::path torch_contract_path(std::filesystem::path module);
 // Throws ConfigError naming the file and the field at fault.
 TorchContract read_torch_contract(const std::filesystem::path& file);
 

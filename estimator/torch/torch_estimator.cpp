@@ -55,14 +55,14 @@ void check_against_module(TorchEstimator::Module& m, const TorchContract& c, con
     } catch (const std::exception& e) {
       throw TorchModelError(where + "inputs: the module refused x of shape (1, " + std::to_string(steps) + ", " +
                             std::to_string(c.inputs.size()) + ")" + (c.feedback ? " with y (1, T, 4)" : "") +
-                            " (the contract lists " + std::to_string(c.inputs.size()) + " inputs): " +
-                            first_line(e.what()));
+                            " (the contract lists " + std::to_string(c.inputs.size()) +
+                            " inputs): " + first_line(e.what()));
     }
     const bool shape_ok = (out.dim() == 2 && out.size(0) == 1 && out.size(1) == kPrivDim) ||
                           (out.dim() == 3 && out.size(0) == 1 && out.size(1) == steps && out.size(2) == kPrivDim);
     if (!shape_ok)
-      throw TorchModelError(where + "outputs: the module returned shape " + shape_text(out) + " for T = " +
-                            std::to_string(steps) + ", expected (1, 4) or (1, T, 4)");
+      throw TorchModelError(where + "outputs: the module returned shape " + shape_text(out) +
+                            " for T = " + std::to_string(steps) + ", expected (1, 4) or (1, T, 4)");
     if (out.scalar_type() != torch::kFloat32)
       throw TorchModelError(where + "outputs: the module returned " + std::string(c10::toString(out.scalar_type())) +
                             ", expected float32");
@@ -95,7 +95,8 @@ std::unique_ptr<TorchEstimator> TorchEstimator::load(const fs::path& file, std::
     c10::InferenceMode guard;
     check_against_module(*m, contract, file);
   }
-  auto estimator = std::unique_ptr<TorchEstimator>(new TorchEstimator(std::move(m), std::move(contract), std::move(name)));
+  auto estimator =
+      std::unique_ptr<TorchEstimator>(new TorchEstimator(std::move(m), std::move(contract), std::move(name)));
   estimator->reset();
   return estimator;
 }
@@ -149,7 +150,9 @@ void register_torch_estimator_kind() {
   kind.name = "torch";
   kind.summary = "a TorchScript module and its contract: torch:MODULE.pt (docs/python.md)";
   kind.made = EstimatorKind::Made::FromFile;
-  kind.make = [](const EstimatorSource& s) -> std::unique_ptr<Estimator> { return TorchEstimator::load(s.file, s.name); };
+  kind.make = [](const EstimatorSource& s) -> std::unique_ptr<Estimator> {
+    return TorchEstimator::load(s.file, s.name);
+  };
   kind.feeds_back = true;  // when its contract says so: the object's teacher_forcing() tells
   register_estimator_kind(kind);
 }

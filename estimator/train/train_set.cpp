@@ -28,7 +28,8 @@ class SetTrainable : public TrainableModel {
       SetUnrollCache<float>& cache = unroll_caches_[worker];
       double sse = set_unrolled_forward(config_, layout_, params, batch, unroll_.steps, dropout_p, dropout_seed, cache);
       if (grad)
-        set_unrolled_backward(config_, layout_, params, batch, cache, unroll_.gradient, static_cast<float>(scale), grad);
+        set_unrolled_backward(config_, layout_, params, batch, cache, unroll_.gradient, static_cast<float>(scale),
+                              grad);
       return sse;
     }
     SetCache<float>& cache = caches_[worker];

@@ -106,6 +106,18 @@ struct LoopState {
   double seconds = 0;       // wall time spent before this process
 };
 
+// The plateau stop rule after a validation: true once `patience` validations in a row did not beat
+// the last counted improvement by more than min_delta.
+bool plateau_reached(const StopConfig& stop, double val_loss, LoopState& state) {
+  if (val_loss < state.plateau_best - stop.min_delta) {
+    state.plateau_best = val_loss;
+    state.plateau_count = 0;
+  } else {
+    ++state.plateau_count;
+  }
+  return state.plateau_count >= stop.patience;
+}
+
 nlohmann::json progress_json(const TrainProgress& p) {
   return {p.step, p.total_steps, p.train_loss, p.val_loss, p.best_val_loss, p.learning_rate, p.grad_norm, p.seconds};
 }
@@ -261,7 +273,9 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
     seconds_before = state.seconds;
     result.plateaued = cfg.stop.patience > 0 && state.plateau_count >= cfg.stop.patience;  // saved as it ended
   }
-  auto elapsed = [&] { return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto elapsed = [&] {
+    return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   double last_state_at = elapsed();
   auto save_state = [&](int steps_done) {
     state.step = steps_done;
@@ -318,14 +332,7 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
         result.best_params = params;
         if (!out_path.empty()) model.save(out_path, params, result.normalization, meta(p.step, p.val_loss));
       }
-      if (cfg.stop.patience > 0) {
-        if (p.val_loss < state.plateau_best - cfg.stop.min_delta) {
-          state.plateau_best = p.val_loss;
-          state.plateau_count = 0;
-        } else if (++state.plateau_count >= cfg.stop.patience) {
-          result.plateaued = true;
-        }
-      }
+      if (cfg.stop.patience > 0) result.plateaued = plateau_reached(cfg.stop, p.val_loss, state);
     }
     p.best_val_loss = result.best_val_loss;
     p.seconds = elapsed();

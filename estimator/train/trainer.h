@@ -2,8 +2,9 @@
 // The training loop shared by SET and the MLP: split by episode, normalization from the training
 // split, minibatches of windows that never cross an episode start, AdamW with warm-up + cosine,
 // global-norm clipping, validation every N steps, the best validation checkpoint written as
-// safetensors, an optional plateau stop, and a resumable state (TrainControl). Gradients are computed per chunk of windows on `threads` threads and summed in
-// chunk order, so a seed gives the same weights for any thread count.
+// safetensors, an optional plateau stop, and a resumable state (TrainControl). Gradients are
+// computed per chunk of windows on `threads` threads and summed in chunk order, so a seed gives
+// the same weights for any thread count.
 #include <cstdint>
 #include <functional>
 #include <stdexcept>

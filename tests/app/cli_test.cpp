@@ -244,8 +244,9 @@ TEST(CliInputs, TrainPolicyRefusesBadFlagsConfigsAndFolders) {
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk"}), "--out DIR is required"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--model", "set", "--out", out}), "not both"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--data", "x", "--out", out}), "--data has no effect"));
-  EXPECT_TRUE(contains(answer_of("train", {"--model", "mlp", "--resume", "--data", "x", "--out", "w.safetensors"}),
-                       "--resume has no effect without --policy"));
+  EXPECT_TRUE(contains(
+      answer_of("train", {"--model", "mlp", "--init-from", "r", "--data", "x", "--out", "w.safetensors"}),
+      "--init-from has no effect without --policy"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--iterations", "0"}), "--iterations"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--threads", "x"}), "--threads"));
   EXPECT_TRUE(contains(answer_of("train", {"--policy", "rl-walk", "--out", out, "--observations", "eyes"}),

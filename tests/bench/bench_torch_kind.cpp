@@ -4,7 +4,6 @@
 // calling thread (malloc interposed: tests/estimator/malloc_counter.cpp).
 // Run: build/bin/bench_torch_kind --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
@@ -28,10 +27,10 @@ const fs::path& modules() {
     fs::create_directories(d);
     const fs::path root = set::project_root();
     const std::string set_cmd = "/usr/bin/python3 " + (root / "examples/pytorch/export_set.py").string() + " " +
-                                (root / "assets/weights/set-all.safetensors").string() + " " + (d / "set-all.pt").string() +
-                                " > /dev/null";
-    const std::string gru_cmd = "/usr/bin/python3 " + (root / "tests/bench/torch_bench_gru.py").string() + " " +
-                                (d / "gru.pt").string();
+                                (root / "assets/weights/set-all.safetensors").string() + " " +
+                                (d / "set-all.pt").string() + " > /dev/null";
+    const std::string gru_cmd =
+        "/usr/bin/python3 " + (root / "tests/bench/torch_bench_gru.py").string() + " " + (d / "gru.pt").string();
     if (std::system(set_cmd.c_str()) != 0 || std::system(gru_cmd.c_str()) != 0)
       throw std::runtime_error("writing the modules failed (needs Debian's python3-torch)");
     return d;

@@ -1,10 +1,11 @@
 // The policy config hash follows what the configs say, not how their comments read.
+#include "common/provenance.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "common/provenance.h"
 #include "tests/common/temp_dir.h"
 
 namespace set {

@@ -1,8 +1,8 @@
 // The estimator registry: the built-in kinds in their order and what each offers; a kind
 // registered from outside is found, listed after them and made; bad registrations are refused.
-#include <gtest/gtest.h>
-
 #include "estimator/registry/registry.h"
+
+#include <gtest/gtest.h>
 
 namespace set {
 namespace {

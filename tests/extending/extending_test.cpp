@@ -14,9 +14,9 @@
 #include "engine/lab/evaluation/paper_plan.h"
 #include "engine/lab/evaluation/paper_suite.h"
 #include "engine/lab/evaluation/scenario_run.h"
+#include "engine/policy/policy.h"
 #include "engine/robot/estimator_factory.h"
 #include "estimator/registry/registry.h"
-#include "engine/policy/policy.h"
 #include "tests/extending/hop_skill.h"
 #include "tests/lab/eval_support.h"
 #include "tests/web/live_server.h"
@@ -92,7 +92,7 @@ TEST(Extending, ThePaperSuitePlansTheNewEstimatorAsARowOfItsTables) {
   ASSERT_NE(row, rows.end());
   EXPECT_EQ(row->label, "Leg odometry");
   EXPECT_EQ(rows.back().kind, "truth");  // the reference rows stay last
-  const RootWithHop root;  // this program also registers the hop: the suite plans its scenario too
+  const RootWithHop root;                // this program also registers the hop: the suite plans its scenario too
   const PaperPlan plan = plan_paper_suite(root.path(), paper_config(root.path()), 1, 1, {});
   int driven = 0, shadowed = 0;
   for (const auto& run : plan.runs) {

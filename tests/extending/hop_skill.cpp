@@ -9,10 +9,8 @@ HopConfig load_hop_config(const std::filesystem::path& file) {
     r.read("height_range", c.height_range, 0.2, 0.6);
     r.read("crouch_time", c.crouch_time, 0.05, 1.0);
     r.read("push_time", c.push_time, 0.02, 0.5);
-    r.read("land_time", c.land_time, 0.1, 2.0);
     r.read("crouch_pose", c.crouch_pose, -3.0, 3.0);
     r.read("push_pose", c.push_pose, -3.0, 3.0);
-    r.read("push_kp", c.push_kp, 1.0, 500.0);
   });
 }
 
@@ -20,6 +18,9 @@ namespace {
 
 // Crouch, push (the legs straightened with stiff PD), land (the stand pose, soft), back to the trot.
 class Hop : public SkillState {
+  static constexpr double kLandTime = 0.6;  // s: in the stand pose with soft gains before the trot
+  static constexpr double kPushKp = 90;     // N·m/rad: the torque clamp (12 N·m) limits what it gives
+
  public:
   Hop(const PolicyConfig& policy, const HopConfig& config)
       : SkillState(config.height_range[0]), stand_(policy.stand_pose), gains_(policy.stand), config_(config) {}
@@ -35,13 +36,13 @@ class Hop : public SkillState {
     for (int leg = 0; leg < kNumLegs; ++leg)
       for (int j = 0; j < 3; ++j) {
         targets.q[3 * leg + j] = pose[j];
-        targets.kp[3 * leg + j] = pushing ? config_.push_kp : gains_.joint_kp[j] * (crouching ? 1.0 : 0.6);
+        targets.kp[3 * leg + j] = pushing ? kPushKp : gains_.joint_kp[j] * (crouching ? 1.0 : 0.6);
         targets.kd[3 * leg + j] = gains_.joint_kd[j];
       }
     return targets;
   }
   std::optional<StateId> next(const PolicyTick& tick) const override {
-    if (tick.time_in_state >= config_.crouch_time + config_.push_time + config_.land_time) return StateId::Locomotion;
+    if (tick.time_in_state >= config_.crouch_time + config_.push_time + kLandTime) return StateId::Locomotion;
     return std::nullopt;
   }
   std::array<double, 2> height_range() const override { return config_.height_range; }

@@ -13,10 +13,8 @@ struct HopConfig {
   std::array<double, 2> height_range{0.25, 0.35};  // m: the apex targets it accepts
   double crouch_time = 0.15;                        // s: down to the crouch
   double push_time = 0.10;                          // s: straightening the legs hard
-  double land_time = 0.6;                           // s: back to the stand pose, soft, then Locomotion
   std::array<double, 3> crouch_pose{0.0, 0.95, -1.8};  // abad, hip, knee (rad)
   std::array<double, 3> push_pose{0.0, 0.75, -1.3};
-  double push_kp = 90;  // N·m/rad: the torque clamp (12 N·m) limits what it gives
 };
 
 HopConfig load_hop_config(const std::filesystem::path& file);

@@ -1,6 +1,8 @@
 // The torch estimator kind: TorchScript modules written by tests/torch/make_modules.py (Debian's
 // python3-torch) run through LibTorch as the contract beside each says; every broken field of a
 // contract is refused with a message naming it.
+#include "estimator/torch/torch_estimator.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include "common/config_reader.h"
 #include "common/paths.h"
 #include "engine/robot/estimator_factory.h"
-#include "estimator/torch/torch_estimator.h"
 #include "tests/common/temp_dir.h"
 
 namespace set {
@@ -23,8 +24,8 @@ namespace fs = std::filesystem;
 const fs::path& modules() {
   static const test::TempDir dir;
   static const bool written = [] {
-    const std::string run = "/usr/bin/python3 " + (project_root() / "tests/torch/make_modules.py").string() + " " +
-                            dir.path.string();
+    const std::string run =
+        "/usr/bin/python3 " + (project_root() / "tests/torch/make_modules.py").string() + " " + dir.path.string();
     return std::system(run.c_str()) == 0;
   }();
   EXPECT_TRUE(written) << "tests/torch/make_modules.py failed (needs Debian's python3-torch)";
@@ -90,22 +91,22 @@ TEST(TorchEstimator, FeedsBackItsOwnOutputsAndTheTruthWhenTeacherForced) {
 }
 
 TEST(TorchEstimator, ABrokenContractIsRefusedNamingTheField) {
-  EXPECT_NE(load_error("wrong_width").find("inputs: the module refused x of shape (1, 1, 4)"), std::string::npos)
-      << load_error("wrong_width");
-  EXPECT_NE(load_error("three_outputs").find("outputs: the module returned shape [1, 3]"), std::string::npos)
-      << load_error("three_outputs");
-  EXPECT_NE(load_error("not_finite").find("outputs: the module returned non-finite values"), std::string::npos)
-      << load_error("not_finite");
-  EXPECT_NE(load_error("feedback_arity").find("feedback: the contract says true"), std::string::npos)
-      << load_error("feedback_arity");
-  EXPECT_NE(load_error("unknown_input").find("key \"inputs\": element 3 \"gravity_w\" is not one of"), std::string::npos)
-      << load_error("unknown_input");
-  EXPECT_NE(load_error("missing_output").find("key \"outputs\": expected each of h, vx, vy, vz once"), std::string::npos)
-      << load_error("missing_output");
-  EXPECT_NE(load_error("wrong_unit").find("units.h"), std::string::npos) << load_error("wrong_unit");
-  EXPECT_NE(load_error("unknown_key").find("colour"), std::string::npos) << load_error("unknown_key");
-  EXPECT_NE(load_error("no_contract").find("no_contract.contract.json"), std::string::npos) << load_error("no_contract");
-  EXPECT_NE(load_error("not_a_module").find("not a TorchScript module"), std::string::npos) << load_error("not_a_module");
+  const std::pair<const char*, const char*> cases[] = {  // module, what its error says
+      {"wrong_width", "inputs: the module refused x of shape (1, 1, 4)"},
+      {"three_outputs", "outputs: the module returned shape [1, 3]"},
+      {"not_finite", "outputs: the module returned non-finite values"},
+      {"feedback_arity", "feedback: the contract says true"},
+      {"unknown_input", "key \"inputs\": element 3 \"gravity_w\" is not one of"},
+      {"missing_output", "key \"outputs\": expected each of h, vx, vy, vz once"},
+      {"wrong_unit", "units.h"},
+      {"unknown_key", "colour"},
+      {"no_contract", "no_contract.contract.json"},
+      {"not_a_module", "not a TorchScript module"},
+  };
+  for (const auto& [module, expected] : cases) {
+    const std::string error = load_error(module);
+    EXPECT_NE(error.find(expected), std::string::npos) << module << ": " << error;
+  }
 }
 
 TEST(TorchEstimator, TheFactoryMakesTorchNamesAndRefusesBadOnes) {

@@ -186,34 +186,30 @@ std::string and_list(const std::vector<std::string>& items) {
 
 // The title, N, the wall time, the estimators behind the names and the plan's notes.
 void write_preamble(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const PaperPlan& plan = in.plan;
-  const int n = result.trials;
+  const int n = in.result.trials;
   out << "# Evaluation report (`set-inspector eval --suite paper`)\n\n";
-  out << "N = " << n << " trials per cell (the paper: 2048), seed " << (result.runs.empty() ? 0 : result.runs[0].seed)
-      << ", " << result.logs.size()
+  out << "N = " << n << " trials per cell (the paper: 2048), seed "
+      << (in.result.runs.empty() ? 0 : in.result.runs[0].seed) << ", " << in.result.logs.size()
       << " trials in all. Every number below is computed from `trials.jsonl` (one record per trial); `results.json` "
          "holds the same runs. RMSE: h in m, velocities in m/s; ticks after a fall are left out and the fall "
          "counted.\n\n";
-  out << wall_time_line(result) << "\n\n";
-  out << "Estimators: SET = `" << resolved(plan, "set") << "`, MLP = `" << resolved(plan, "mlp") << "`, set-tf = `"
-      << resolved(plan, "set-tf")
+  out << wall_time_line(in.result) << "\n\n";
+  out << "Estimators: SET = `" << resolved(in.plan, "set") << "`, MLP = `" << resolved(in.plan, "mlp")
+      << "`, set-tf = `" << resolved(in.plan, "set-tf")
       << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune "
          "--estimator kf`)";
   for (const auto& d : paper_drivers())  // kinds registered beside the built-in ones
-    if (find_estimator_kind(d.kind)->registered) out << ", " << d.label << " = `" << resolved(plan, d.kind) << "`";
+    if (find_estimator_kind(d.kind)->registered) out << ", " << d.label << " = `" << resolved(in.plan, d.kind) << "`";
   out << ".\n\n";
-  if (!plan.notes.empty()) {
+  if (!in.plan.notes.empty()) {
     out << "Notes:\n\n";
-    for (const auto& note : plan.notes) out << "- " << note << "\n";
+    for (const auto& note : in.plan.notes) out << "- " << note << "\n";
     out << "\n";
   }
 }
 
 // Table I: each paper row driving the walk, its tracking error paired against Ground-true.
 void write_walking_tracking(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const PaperPlan& plan = in.plan;
   out << "## Table I: walking (`configs/scenarios/walk.json`, configured noise and randomization)\n\n";
   out << "Tracking error: RMSE of the stride-averaged true body velocity against the command (m/s; yaw rate "
          "rad/s), in Locomotion from 1 s after each command change, with each driver in the loop.\n\n";
@@ -222,33 +218,31 @@ void write_walking_tracking(std::ostream& out, const ReportInputs& in) {
          "(lower), worse or no difference.\n\n";
   out << header({"driver", "estimator", "trials", "falls", "tracking vx", "tracking vy", "tracking yaw",
                  "vs Ground-true (paired)"});
-  const auto truth_tracking = tracking_per_trial(result.logs, "walk", "nominal", "truth");
+  const auto truth_tracking = tracking_per_trial(in.result.logs, "walk", "nominal", "truth");
   for (const auto& d : paper_drivers()) {
-    const std::string name = resolved(plan, d.kind);
-    if (const RunResult* run = find_run(result, "walk", "nominal", name)) {
-      out << row(tracking_cells({d.label, name}, *run, tracking_per_trial(result.logs, "walk", "nominal", name),
+    const std::string name = resolved(in.plan, d.kind);
+    if (const RunResult* run = find_run(in.result, "walk", "nominal", name)) {
+      out << row(tracking_cells({d.label, name}, *run, tracking_per_trial(in.result.logs, "walk", "nominal", name),
                                 truth_tracking, name == "truth"));
     } else
-      out << row({d.label, name, "—", "—", unavailable_reason(plan, "walk", "nominal", name), "", "", ""});
+      out << row({d.label, name, "—", "—", unavailable_reason(in.plan, "walk", "nominal", name), "", "", ""});
   }
   out << row({"Implicit", "—", "—", "—", "a learned policy's row: the table below", "", "", ""});
 }
 
 // Table I, estimation: each estimator's shadow and in-loop error, SET paired against each other one.
 void write_walking_estimation(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const PaperPlan& plan = in.plan;
   out << "\nEstimation error: shadow = on the truth-driven trajectories (every estimator sees the same data); "
          "in-loop = the estimator's own driving run.\n\n";
   out << "SET against each other estimator: the paired difference of their shadow RMSE over the same trials.\n\n";
   out << header({"estimator", "model", "shadow h", "shadow vx", "shadow vy", "shadow vz", "in-loop vx", "in-loop vy",
                  "SET against it (shadow, paired)"});
-  const RunResult* walk_truth = find_run(result, "walk", "nominal", "truth");
-  const std::string set_name = resolved(plan, "set");
+  const RunResult* walk_truth = find_run(in.result, "walk", "nominal", "truth");
+  const std::string set_name = resolved(in.plan, "set");
   for (const auto& d : paper_drivers()) {
     if (d.kind == "truth" || d.kind == "none") continue;
-    const std::string name = resolved(plan, d.kind);
-    const RunResult* own = find_run(result, "walk", "nominal", name);
+    const std::string name = resolved(in.plan, d.kind);
+    const RunResult* own = find_run(in.result, "walk", "nominal", name);
     if (walk_truth && walk_truth->shadow_rmse.count(name) && own) {
       auto t = targets_of(walk_truth->shadow_rmse.at(name));
       const std::string paired = d.kind == "set" || !walk_truth->shadow_per_trial.count(set_name)
@@ -259,15 +253,14 @@ void write_walking_estimation(std::ostream& out, const ReportInputs& in) {
                                                      {"h", "vx", "vy", "vz"});
       out << row({d.label, name, t[0], t[1], t[2], t[3], format_v(own->rmse[1]), format_v(own->rmse[2]), paired});
     } else {
-      out << row({d.label, name, plan.why_missing(d.kind).empty() ? "not run" : plan.why_missing(d.kind)});
+      out << row({d.label, name, in.plan.why_missing(d.kind).empty() ? "not run" : in.plan.why_missing(d.kind)});
     }
   }
 }
 
 // Table I's ablation rows (SET-1e4, SET-H1): shadow only, on the truth-driven walk.
 void write_walking_ablations(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const RunResult* walk_truth = find_run(result, "walk", "nominal", "truth");
+  const RunResult* walk_truth = find_run(in.result, "walk", "nominal", "truth");
   const std::vector<std::array<std::string, 3>> ablation_rows = {
       {"SET-1e4", "set:walk-1e4",
        "no weights: train `set` on a tenth of the walk data into assets/weights/set-walk-1e4.safetensors"},
@@ -285,19 +278,17 @@ void write_walking_ablations(std::ostream& out, const ReportInputs& in) {
 
 // Table II: every shadow estimator on the truth-driven jump tasks, whole episode and skill window.
 void write_shadow_table(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const PaperPlan& plan = in.plan;
   out << "\n## Table II: shadow RMSE on the jump tasks (truth driving, `configs/scenarios/<task>.json`)\n\n";
   out << "Whole episode and skill window (request to touchdown + 0.5 s); teacher-forced = true o' fed back as "
          "context (only SETs feed back, so MLP and KF have no teacher-forced row).\n\n";
   out << header({"task", "estimator", "mode", "trials", "ticks", "h", "vx", "vy", "vz", "window ticks", "window h",
                  "window vx", "window vy", "window vz"});
   std::vector<std::string> table2;  // every kind scored in shadow, as it resolved
-  for (const auto& kind : shadow_kinds()) table2.push_back(resolved(plan, kind));
+  for (const auto& kind : shadow_kinds()) table2.push_back(resolved(in.plan, kind));
   for (const auto& task : jump_tasks()) {
-    const RunResult* run = find_run(result, task, "nominal", "truth");
+    const RunResult* run = find_run(in.result, task, "nominal", "truth");
     if (!run) {
-      out << row({task, "—", "—", "—", unavailable_reason(plan, task, "nominal", "truth")});
+      out << row({task, "—", "—", "—", unavailable_reason(in.plan, task, "nominal", "truth")});
       continue;
     }
     for (const auto& name : table2)
@@ -318,18 +309,17 @@ void write_shadow_table(std::ostream& out, const ReportInputs& in) {
 
 // Table II, paired: SET against each other paper estimator per task, and the counts over all.
 void write_shadow_comparison(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const PaperPlan& plan = in.plan;
-  const std::string set_name = resolved(plan, "set");
+  const std::string set_name = resolved(in.plan, "set");
   std::vector<std::string> others, labels;  // the other paper rows that estimate (not none, not truth)
   for (const auto& d : paper_drivers())
-    if (d.kind != "set" && !is_builtin_estimator(d.kind)) others.push_back(resolved(plan, d.kind)), labels.push_back(d.label);
+    if (d.kind != "set" && !is_builtin_estimator(d.kind))
+      others.push_back(resolved(in.plan, d.kind)), labels.push_back(d.label);
   out << "\nSET (`" << set_name << "`) against " << and_list(labels)
       << ", shadow over whole episodes, paired over the same trials (95 % bootstrap interval "
          "of the RMSE difference):\n\n";
   std::vector<VerdictCounts> table2_counts(others.size());
   for (const auto& task : jump_tasks()) {
-    const RunResult* run = find_run(result, task, "nominal", "truth");
+    const RunResult* run = find_run(in.result, task, "nominal", "truth");
     if (!run || !run->shadow_per_trial.count(set_name)) continue;
     std::vector<std::string> against;
     for (size_t o = 0; o < others.size(); ++o) {
@@ -343,14 +333,13 @@ void write_shadow_comparison(std::ostream& out, const ReportInputs& in) {
   }
   std::vector<std::string> totals;
   for (size_t o = 0; o < others.size(); ++o)
-    if (table2_counts[o].compared > 0) totals.push_back("against " + others[o] + " " + verdict_counts_text(table2_counts[o]));
+    if (table2_counts[o].compared > 0)
+      totals.push_back("against " + others[o] + " " + verdict_counts_text(table2_counts[o]));
   if (!totals.empty()) out << "\nSET over Table II's tasks and targets: " << join(totals, "; ") << ".\n";
 }
 
 // Fig. 4: SET and the MLP trained on each task applied to each task, paired per target.
 void write_cross_transfer(std::ostream& out, const ReportInputs& in) {
-  const CrossTransfer& cross = in.cross;
-  const std::vector<std::string>& figures = in.figures;
   out << "\n## Fig. 4: cross-transfer (shadow RMSE, truth driving)\n\n";
   out << "Estimators trained on a task (rows) applied to a task (columns). The paper's grid is trained on jump, "
          "backflip, sideflip and all × applied to the three jump tasks × 4 targets = 48 cells; walk is an extra "
@@ -360,30 +349,30 @@ void write_cross_transfer(std::ostream& out, const ReportInputs& in) {
       << BootstrapOptions{}.min_trials_for_verdict << " trials it cannot tell: no difference).\n\n";
   out << header({"trained on", "applied to", "SET h", "SET vx", "SET vy", "SET vz", "MLP h", "MLP vx", "MLP vy",
                  "MLP vz", "SET vs MLP"});
-  for (size_t r = 0; r < cross.trained_on.size(); ++r)
-    for (size_t a = 0; a < cross.applied_to.size(); ++a) {
-      const CrossCell& cl = cross.cells[r][a];
+  for (size_t r = 0; r < in.cross.trained_on.size(); ++r)
+    for (size_t a = 0; a < in.cross.applied_to.size(); ++a) {
+      const CrossCell& cl = in.cross.cells[r][a];
       if (!cl.set_ok || !cl.mlp_ok) {
         std::string why =
             cl.why == "no weights" ? "no weights (train `set` and `mlp` with `set-inspector train --data <" +
-                                         cross.trained_on[r] + " dataset>`)"
-            : cl.why == "skill not built" ? "not available: the policy has no " + cross.applied_to[a] + " skill yet"
+                                         in.cross.trained_on[r] + " dataset>`)"
+            : cl.why == "skill not built" ? "not available: the policy has no " + in.cross.applied_to[a] + " skill yet"
                                           : cl.why;
-        out << row({cross.trained_on[r], cross.applied_to[a], why});
+        out << row({in.cross.trained_on[r], in.cross.applied_to[a], why});
         continue;
       }
       auto s = targets_of(cl.set), m = targets_of(cl.mlp);
       VerdictCounts cell;
       for (Verdict v : cl.set_vs_mlp) cell.add(v);
-      out << row({cross.trained_on[r], cross.applied_to[a], s[0], s[1], s[2], s[3], m[0], m[1], m[2], m[3],
+      out << row({in.cross.trained_on[r], in.cross.applied_to[a], s[0], s[1], s[2], s[3], m[0], m[1], m[2], m[3],
                   verdict_counts_text(cell)});
     }
-  out << "\nSET against MLP over the paper's 48 cells: " << verdict_counts_text(cross.paper) << " ("
-      << 48 - cross.paper.compared
+  out << "\nSET against MLP over the paper's 48 cells: " << verdict_counts_text(in.cross.paper) << " ("
+      << 48 - in.cross.paper.compared
       << " not compared: no weights, no skill or left out by --tables; the paper: SET lower in 32 of 48, on point "
          "values). Walk row: "
-      << verdict_counts_text(cross.walk) << "."
-      << (std::find(figures.begin(), figures.end(), "fig4-cross-transfer.png") != figures.end()
+      << verdict_counts_text(in.cross.walk) << "."
+      << (std::find(in.figures.begin(), in.figures.end(), "fig4-cross-transfer.png") != in.figures.end()
               ? " Heatmap: `fig4-cross-transfer.png`."
               : "")
       << "\n";
@@ -391,22 +380,19 @@ void write_cross_transfer(std::ostream& out, const ReportInputs& in) {
 
 // Table III: success rates under stress per task and driver; the pairs whose rates differ go to `separations`.
 void write_success_rates(std::ostream& out, const ReportInputs& in, std::vector<std::string>& separations) {
-  const PaperSuiteResult& result = in.result;
-  const PaperConfig& paper = in.paper;
-  const TrialRules& rules = in.rules;
-  const PaperPlan& plan = in.plan;
   char stress[300];
   std::snprintf(stress, sizeof stress,
                 "sensor noise × %.2f, friction [%.2f, %.2f], payload [%.2f, %.2f] kg, motor strength [%.2f, %.2f], PD "
                 "gains × [%.2f, %.2f] (`configs/evaluation/paper.json` \"stress\")",
-                paper.noise_scale, paper.friction[0], paper.friction[1], paper.payload_mass[0], paper.payload_mass[1],
-                paper.motor_strength[0], paper.motor_strength[1], paper.pd_gain_scale[0], paper.pd_gain_scale[1]);
+                in.paper.noise_scale, in.paper.friction[0], in.paper.friction[1], in.paper.payload_mass[0],
+                in.paper.payload_mass[1], in.paper.motor_strength[0], in.paper.motor_strength[1],
+                in.paper.pd_gain_scale[0], in.paper.pd_gain_scale[1]);
   out << "\n## Table III analogue: success rates under stronger noise and randomization\n\n";
   out << "The stand-in for the real world: " << stress
       << ". A skill succeeds when it lands and is back in Locomotion with no fall "
-      << fmt("%g", rules.skill_success.verdict_after_landing) << " s later, heading within "
-      << fmt("%.0f", degrees(rules.skill_success.heading_tolerance)) << "° (flips: 360° ± "
-      << fmt("%.0f", degrees(rules.skill_success.turn_tolerance)) << "° turned). Wilson 95 % intervals.\n\n";
+      << fmt("%g", in.rules.skill_success.verdict_after_landing) << " s later, heading within "
+      << fmt("%.0f", degrees(in.rules.skill_success.heading_tolerance)) << "° (flips: 360° ± "
+      << fmt("%.0f", degrees(in.rules.skill_success.turn_tolerance)) << "° turned). Wilson 95 % intervals.\n\n";
   out << header({"task", "driver", "estimator", "trials", "successes", "rate", "Wilson 95 %", "falls"});
   std::vector<std::string> tasks = jump_tasks();
   for (const auto& task : jump_tasks()) tasks.push_back("distillation-" + task);
@@ -415,10 +401,10 @@ void write_success_rates(std::ostream& out, const ReportInputs& in, std::vector<
     std::vector<DriverRow> drivers = paper_drivers();
     if (task.rfind("distillation-", 0) == 0) drivers = {{"SET (all)", "set:all"}, {"MLP (all)", "mlp:all"}};
     for (const auto& d : drivers) {
-      const std::string name = resolved(plan, d.kind);
-      const RunResult* run = find_run(result, task, "stress", name);
+      const std::string name = resolved(in.plan, d.kind);
+      const RunResult* run = find_run(in.result, task, "stress", name);
       if (!run) {
-        out << row({task, d.label, name, "—", unavailable_reason(plan, task, "stress", name)});
+        out << row({task, d.label, name, "—", unavailable_reason(in.plan, task, "stress", name)});
         continue;
       }
       measured.push_back({d.label, run});
@@ -434,30 +420,27 @@ void write_success_rates(std::ostream& out, const ReportInputs& in, std::vector<
         const Interval d = newcombe_difference(a.successes, a.attempts, b.successes, b.attempts);
         if (d.lo > 0)
           separations.push_back(task + ": " + measured[i].first + " above " + measured[j].first + " by " +
-                                fmt("%.2f", a.success_rate - b.success_rate) +
-                                " [" + fmt("%.2f", d.lo) + ", " + fmt("%.2f", d.hi) + "]");
+                                fmt("%.2f", a.success_rate - b.success_rate) + " [" + fmt("%.2f", d.lo) + ", " +
+                                fmt("%.2f", d.hi) + "]");
       }
   }
 }
 
 // Table III, reset: falls, stand-ups and the reset policy's missed and false triggers per driver.
 void write_reset(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const TrialRules& rules = in.rules;
-  const PaperPlan& plan = in.plan;
   out << "\nReset (`configs/scenarios/reset.json`: running, then a shove that knocks the robot over): missed "
          "triggers = falls without a reset-policy trigger within "
-      << fmt("%g", rules.scenario.reset_within)
+      << fmt("%g", in.rules.scenario.reset_within)
       << " s; false triggers = triggers with the true trunk CoM above h*_walk; stand-ups = back in Locomotion, "
          "upright, within "
-      << fmt("%g", rules.fall.stand_within) << " s of the fall.\n\n";
+      << fmt("%g", in.rules.fall.stand_within) << " s of the fall.\n\n";
   out << header(
       {"driver", "estimator", "trials", "falls", "stand-ups", "reset success", "missed triggers", "false triggers"});
   for (const auto& d : paper_drivers()) {
-    const std::string name = resolved(plan, d.kind);
-    const RunResult* run = find_run(result, "reset", "stress", name);
+    const std::string name = resolved(in.plan, d.kind);
+    const RunResult* run = find_run(in.result, "reset", "stress", name);
     if (!run) {
-      out << row({d.label, name, "—", unavailable_reason(plan, "reset", "stress", name)});
+      out << row({d.label, name, "—", unavailable_reason(in.plan, "reset", "stress", name)});
       continue;
     }
     out << row({d.label, name, std::to_string(run->trials), std::to_string(run->falls), std::to_string(run->stand_ups),
@@ -475,8 +458,6 @@ void write_separations(std::ostream& out, const std::vector<std::string>& separa
 
 // The leak check: SET with and without the cmd inputs on the running jump.
 void write_leak_check(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
-  const PaperPlan& plan = in.plan;
   out << "\n## Leak check: the jump bit of o\n\n";
   out << "The jump bit (cmd[4] of o) clears when ĥ reaches the target, so it carries information about h. The check "
          "compares SET's skill-window h error with a SET trained without the cmd inputs.\n\n";
@@ -486,10 +467,10 @@ void write_leak_check(std::ostream& out, const ReportInputs& in) {
          "run, the task they were trained for.\n\n";
   out << header({"task", "SET", "window h (full inputs)", "SET without cmd", "window h (without cmd inputs)",
                  "whole h (full)", "whole h (without cmd)"});
-  const RunResult* jump_truth = find_run(result, "jump", "nominal", "truth");
+  const RunResult* jump_truth = find_run(in.result, "jump", "nominal", "truth");
   const std::string full = "set:jump", blind = "set:jump-nocmd";
   if (!jump_truth) {
-    out << row({"jump", full, unavailable_reason(plan, "jump", "nominal", "truth"), "—"});
+    out << row({"jump", full, unavailable_reason(in.plan, "jump", "nominal", "truth"), "—"});
   } else {
     const auto& window = jump_truth->window_rmse;
     auto window_h = [&](const std::string& name, const std::string& missing) {
@@ -506,18 +487,17 @@ void write_leak_check(std::ostream& out, const ReportInputs& in) {
 
 // The runs with trials that failed without a fall, or with non-finite estimates.
 void write_failures(std::ostream& out, const ReportInputs& in) {
-  const PaperSuiteResult& result = in.result;
   out << "\n## Trials that failed without a fall\n\n";
   int failed_runs = 0;
-  for (const auto& run : result.runs) {
+  for (const auto& run : in.result.runs) {
     std::vector<std::string> faults;
     for (const auto& [name, count] : run.estimator_faults)
       if (count > 0) faults.push_back(name + " in " + std::to_string(count));
     if (run.failures == 0 && faults.empty()) continue;
     ++failed_runs;
     out << "- " << run.task << " (" << run.condition << ") driven by " << run.estimator << ": " << run.failures
-        << " failed (" << run.diverged << " diverged)" << (faults.empty() ? "" : "; non-finite estimates: " + join(faults))
-        << "\n";
+        << " failed (" << run.diverged << " diverged)"
+        << (faults.empty() ? "" : "; non-finite estimates: " + join(faults)) << "\n";
   }
   if (failed_runs == 0)
     out << "None: no simulation diverged, no estimate went non-finite, no trial ended off the ground.\n";
@@ -525,22 +505,20 @@ void write_failures(std::ostream& out, const ReportInputs& in) {
 
 // What was not run, and why.
 void write_unavailable(std::ostream& out, const ReportInputs& in) {
-  const PaperPlan& plan = in.plan;
   out << "\n## Not available, and why\n\n";
-  for (const auto& p : plan.runs)
+  for (const auto& p : in.plan.runs)
     if (!p.unavailable.empty())
       out << "- " << p.spec.task << " (" << p.spec.condition << ") driven by " << p.spec.driver << ": " << p.unavailable
           << "\n";
   for (const auto& variant : ablation_variants())
-    if (std::find(plan.ablations.begin(), plan.ablations.end(), "set:" + variant) == plan.ablations.end())
+    if (std::find(in.plan.ablations.begin(), in.plan.ablations.end(), "set:" + variant) == in.plan.ablations.end())
       out << "- set:" << variant << ": no weights.\n";
 }
 
 // The figures, inline.
 void write_figures(std::ostream& out, const ReportInputs& in) {
-  const std::vector<std::string>& figures = in.figures;
   out << "\n## Figures\n\n";
-  for (const auto& f : figures) out << "![" << f << "](" << f << ")\n\n";
+  for (const auto& f : in.figures) out << "![" << f << "](" << f << ")\n\n";
 }
 
 }  // namespace

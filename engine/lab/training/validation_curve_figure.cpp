@@ -57,7 +57,8 @@ void plot_validation_curve(const std::filesystem::path& file, const TrainResult&
     }
     cairo_stroke(c.cr());
   }
-  legend(c, 20, 46, {{"validation", palette(0)}, {"best validation", palette(1)}, {"training (mean between validations)", palette(2)}});
+  legend(c, 20, 46,
+         {{"validation", palette(0)}, {"best validation", palette(1)}, {"training (mean between validations)", palette(2)}});
   c.save(file);
 }
 
