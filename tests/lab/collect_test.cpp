@@ -485,10 +485,22 @@ TEST(Provenance, PolicyConfigHashFollowsThePolicyAndRobotFiles) {
     fs::copy_file(real / f, root / f, fs::copy_options::overwrite_existing);
   }
   EXPECT_EQ(policy_config_hash(root), policy_config_hash(real));
+  // A value changed (the first number of the file, + 0.01) changes the hash; white space does not.
+  auto retune = [](const fs::path& file) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+    for (auto& [key, value] : j.items())
+      if (value.is_number()) {
+        value = value.get<double>() + 0.01;
+        break;
+      }
+    std::ofstream(file) << j.dump(2);
+  };
   std::ofstream(root / "configs" / "policy" / "locomotion.json", std::ios::app) << " ";
+  EXPECT_EQ(policy_config_hash(root), policy_config_hash(real));
+  retune(root / "configs" / "policy" / "locomotion.json");
   const std::string retuned = policy_config_hash(root);
   EXPECT_NE(retuned, policy_config_hash(real));
-  std::ofstream(root / "configs" / "robot.json", std::ios::app) << " ";
+  retune(root / "configs" / "robot.json");
   EXPECT_NE(policy_config_hash(root), retuned);
   // A skill config has its own hash, outside the walking policy's.
   const std::string walking = policy_config_hash(root);

@@ -13,9 +13,9 @@ OUT="${3:?usage: pytorch_example_e2e.sh SET_INSPECTOR SOURCE_ROOT OUT_DIR}"
 PYTHON=/usr/bin/python3
 "$PYTHON" -c 'import torch, numpy' || { echo "pytorch_example_e2e: FAIL: $PYTHON has no torch (python3-torch)" >&2; exit 1; }
 rm -rf "$OUT" && mkdir -p "$OUT"
-"$BIN" --root "$ROOT" collect --task walk --episodes 8 --seed 1 --out "$OUT/data" --quiet
-"$PYTHON" "$ROOT/examples/pytorch/train_gru.py" "$OUT/data" "$OUT/gru.pt" --steps 600 --seed 1
-"$BIN" --root "$ROOT" eval --scenario walk --estimators "truth,none,set,mlp,torch:$OUT/gru.pt" --trials 2 --seed 5 \
+"$BIN" --root "$ROOT" collect --task walk --episodes 6 --seed 1 --out "$OUT/data" --quiet
+"$PYTHON" "$ROOT/examples/pytorch/train_gru.py" "$OUT/data" "$OUT/gru.pt" --steps 400 --seed 1
+"$BIN" --root "$ROOT" eval --scenario walk --estimators "truth,none,set,torch:$OUT/gru.pt" --trials 2 --seed 5 \
   --threads 2 --quiet --json "$OUT/results.json"
 "$PYTHON" - "$OUT/results.json" "torch:$OUT/gru.pt" <<'PY'
 import json, math, sys

@@ -12,6 +12,7 @@
 
 #include "common/config_reader.h"
 #include "common/paths.h"
+#include "common/provenance.h"
 #include "engine/robot/estimator_factory.h"
 #include "tests/common/temp_dir.h"
 
@@ -20,16 +21,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The modules, written once for the whole test program.
-const fs::path& modules() {
-  static const test::TempDir dir;
-  static const bool written = [] {
-    const std::string run =
-        "/usr/bin/python3 " + (project_root() / "tests/torch/make_modules.py").string() + " " + dir.path.string();
-    return std::system(run.c_str()) == 0;
+// The modules, written once per version of make_modules.py and shared by the test processes (ctest
+// runs each test in its own): a folder named by the script's hash, made under another name and
+// renamed into place, so that a process never sees half of it.
+fs::path modules() {
+  static const fs::path dir = [] {
+    const fs::path script = project_root() / "tests/torch/make_modules.py";
+    const fs::path done = fs::temp_directory_path() / ("set-torch-modules-" + fnv1a_hex(hash_file(script)));
+    if (fs::exists(done / "echo.pt")) return done;
+    const test::TempDir scratch;
+    const fs::path making = scratch.path / "modules";
+    const std::string run = "/usr/bin/python3 " + script.string() + " " + making.string();
+    EXPECT_EQ(std::system(run.c_str()), 0) << run << " (needs Debian's python3-torch)";
+    std::error_code ec;
+    fs::rename(making, done, ec);  // fails when another process was first: its folder is as good
+    return done;
   }();
-  EXPECT_TRUE(written) << "tests/torch/make_modules.py failed (needs Debian's python3-torch)";
-  return dir.path;
+  return dir;
 }
 
 Observation observation(double omega_x, double omega_y, double omega_z, double gravity_z) {
