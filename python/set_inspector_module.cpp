@@ -93,20 +93,20 @@ class PyEpisode {
     if (index) index_ = *index;
     {
       py::gil_scoped_release release;
-      script_ = trial_scenario(spec_.scenario, spec_.source, spec_.policy.command_range, spec_.seed, index_);
+      trial_.script = trial_scenario(spec_.scenario, spec_.source, spec_.policy.command_range, spec_.seed, index_);
       EngineConfig engine = spec_.engine;
-      if (script_.randomization) engine.randomization.enabled = *script_.randomization;
-      player_.reset();
-      episode_ = std::make_unique<Episode>(engine, spec_.policy);
-      add_estimators(*episode_, spec_.estimators, engine.root);
-      episode_->set_driver(static_cast<int>(std::find(spec_.estimators.begin(), spec_.estimators.end(), spec_.driver) -
+      if (trial_.script.randomization) engine.randomization.enabled = *trial_.script.randomization;
+      trial_.player.reset();
+      trial_.episode = std::make_unique<Episode>(engine, spec_.policy);
+      add_estimators(*trial_.episode, spec_.estimators, engine.root);
+      trial_.episode->set_driver(static_cast<int>(std::find(spec_.estimators.begin(), spec_.estimators.end(), spec_.driver) -
                                             spec_.estimators.begin()));
-      player_ = std::make_unique<ScenarioPlayer>(*episode_, script_, spec_.estimators);
-      player_->reset();
+      trial_.player = std::make_unique<ScenarioPlayer>(*trial_.episode, trial_.script, spec_.estimators);
+      trial_.player->reset();
     }
     py::dict info;
-    info["seed"] = script_.seed;
-    info["duration"] = script_.duration;
+    info["seed"] = trial_.script.seed;
+    info["duration"] = trial_.script.duration;
     info["estimators"] = spec_.estimators;
     info["driver"] = spec_.driver;
     return py::make_tuple(py::none(), info);
@@ -118,22 +118,22 @@ class PyEpisode {
     bool row = false;
     {
       py::gil_scoped_release release;
-      const double dt = episode_->policy().dt();
+      const double dt = trial_.episode->policy().dt();
       while (!over(dt) && !row) {
-        player_->apply_due();
-        row = episode_->tick();
+        trial_.player->apply_due();
+        row = trial_.episode->tick();
       }
     }
     py::dict info;
-    info["diverged"] = episode_->diverged();
-    info["last_event"] = player_->last_event();
-    return py::make_tuple(row ? tick_dict() : py::object(py::none()), 0.0, over(episode_->policy().dt()), false, info);
+    info["diverged"] = trial_.episode->diverged();
+    info["last_event"] = trial_.player->last_event();
+    return py::make_tuple(row ? tick_dict() : py::object(py::none()), 0.0, over(trial_.episode->policy().dt()), false, info);
   }
 
   py::dict request(const py::dict& event) {
     check_reset();
     const Request r = request_from_json(dict_to_json(event), spec_.policy.command_range, "request: ");
-    const Applied a = apply(*episode_, r, spec_.estimators);
+    const Applied a = apply(*trial_.episode, r, spec_.estimators);
     py::dict out;
     out["outcome"] = a.outcome == Outcome::Applied ? "applied" : a.outcome == Outcome::Clamped ? "clamped" : "refused";
     out["text"] = a.text;
@@ -143,23 +143,23 @@ class PyEpisode {
 
   py::array_t<double> truth() {
     check_reset();
-    return array_of(episode_->sim().truth());
+    return array_of(trial_.episode->sim().truth());
   }
   double time() {
     check_reset();
-    return player_->scenario_time();
+    return trial_.player->scenario_time();
   }
 
  private:
   void check_reset() const {
-    if (!episode_) throw std::logic_error("Episode: call reset() first");
+    if (!trial_.episode) throw std::logic_error("Episode: call reset() first");
   }
-  bool over(double dt) const { return player_->scenario_time() >= script_.duration - 0.5 * dt; }
+  bool over(double dt) const { return trial_.player->scenario_time() >= trial_.script.duration - 0.5 * dt; }
 
   py::dict tick_dict() const {
-    const TelemetryRow& r = episode_->last_row();
+    const TelemetryRow& r = trial_.episode->last_row();
     py::dict tick;
-    tick["time"] = player_->scenario_time();
+    tick["time"] = trial_.player->scenario_time();
     tick["o"] = array_of(r.observation.values.data(), r.observation.values.size());
     tick["truth"] = array_of(r.truth);
     py::dict estimates;
@@ -174,9 +174,11 @@ class PyEpisode {
 
   ScenarioRunSpec spec_;
   int index_;
-  Scenario script_;
-  std::unique_ptr<Episode> episode_;
-  std::unique_ptr<ScenarioPlayer> player_;
+  struct Trial {  // the trial as it runs: its drawn scenario, its episode and the player of its requests
+    Scenario script;
+    std::unique_ptr<Episode> episode;
+    std::unique_ptr<ScenarioPlayer> player;
+  } trial_;
 };
 
 // A Python estimator: `make()` gives an object per episode with update(o, imu) -> 4 numbers

@@ -10,6 +10,8 @@
 #include "estimator/nn/adamw.h"
 #include "estimator/train/train_set.h"
 #include "synthetic_data.h"
+#include "tests/common/csv_file.h"
+#include "tests/common/error_text.h"
 
 namespace fs = std::filesystem;
 using namespace set;
@@ -26,6 +28,24 @@ TrainConfig tiny_set_config() {
   c.adamw.weight_decay = 0.01;
   c.eval_every = 50;
   c.val_windows = 400;
+  return c;
+}
+
+// What parse_train_config says of a bad config ("" when it takes it).
+std::string error_of(const nlohmann::json& bad) {
+  return test::error_text<ConfigError>([&] { parse_train_config(bad, "t.json"); }, "");
+}
+
+// tiny_set_config shortened to `steps` (warm-up and validation interval with it), with dropout and
+// feedback noise 0.1 and the given unroll: the unrolled-training tests' config.
+TrainConfig tiny_unrolled_config(int steps, int warmup_steps, int eval_every, UnrollConfig unroll) {
+  TrainConfig c = tiny_set_config();
+  c.steps = steps;
+  c.warmup_steps = warmup_steps;
+  c.eval_every = eval_every;
+  c.set.dropout = 0.1;
+  c.feedback_noise_std = 0.1;
+  c.unroll = unroll;
   return c;
 }
 
@@ -109,13 +129,7 @@ TEST(TrainSet, WithoutCommandInputsTheModelIgnoresThem) {
 // matter, and the validation loss falls.
 TEST(TrainSet, UnrolledTrainingIsReproducibleAndLearns) {
   Dataset data = test::synthetic_dataset(10, 30, 4);
-  TrainConfig c = tiny_set_config();
-  c.steps = 200;
-  c.warmup_steps = 10;
-  c.eval_every = 50;
-  c.set.dropout = 0.1;
-  c.feedback_noise_std = 0.1;
-  c.unroll = {2, true};
+  TrainConfig c = tiny_unrolled_config(200, 10, 50, {2, true});
   c.threads = 1;
   TrainResult one = train_set(data, c, "", nullptr);
   c.threads = 2;
@@ -151,13 +165,7 @@ TEST(TrainSet, WithoutFeedbackTrainsOnOTokensAndTheFileSaysSo) {
 // Stop after N steps with the state written, resume to 2N: the same bits as 2N steps in one go.
 TEST(TrainSet, AResumedRunEndsWithTheSameBitsAsAnUninterruptedOne) {
   Dataset data = test::synthetic_dataset(10, 30, 6);
-  TrainConfig c = tiny_set_config();
-  c.steps = 24;
-  c.warmup_steps = 4;
-  c.eval_every = 5;
-  c.set.dropout = 0.1;
-  c.feedback_noise_std = 0.1;
-  c.unroll = {1, true};
+  TrainConfig c = tiny_unrolled_config(24, 4, 5, {1, true});
   const auto whole_out = temp_file("whole.safetensors"), resumed_out = temp_file("resumed.safetensors");
   const auto state = temp_file("resumed.state");
   fs::remove(state);
@@ -213,13 +221,9 @@ TEST(TrainSet, PlateauStopEndsTheRunAndTheValidationCurveHasARowPerValidation) {
   EXPECT_EQ(r.steps_done, 60);
   const auto csv = temp_file("validation.csv");
   write_validation_curve_csv(csv.string(), r);
-  std::ifstream in(csv);
-  std::string line;
-  int rows = 0;
-  std::getline(in, line);
-  EXPECT_EQ(line, "step,val_loss,best_val_loss,train_loss,learning_rate,seconds");
-  while (std::getline(in, line)) ++rows;
-  EXPECT_EQ(rows, 12);
+  const test::CsvFile curve = test::read_csv_file(csv);
+  EXPECT_EQ(curve.header, "step,val_loss,best_val_loss,train_loss,learning_rate,seconds");
+  EXPECT_EQ(curve.rows, 12);
 }
 
 TEST(TrainConfig, UnrollAndFeedbackKeysAreOptionalAndChecked) {
@@ -238,14 +242,6 @@ TEST(TrainConfig, UnrollAndFeedbackKeysAreOptionalAndChecked) {
   EXPECT_EQ(c.unroll.steps, 3);
   EXPECT_TRUE(c.unroll.gradient);
   EXPECT_EQ(c.to_json()["unroll"], j["unroll"]);
-  auto error_of = [](const nlohmann::json& bad) {
-    try {
-      parse_train_config(bad, "t.json");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   nlohmann::json zero = j;
   zero["unroll"]["steps"] = 0;
   EXPECT_NE(error_of(zero).find("unroll.steps"), std::string::npos) << error_of(zero);
@@ -288,14 +284,6 @@ TEST(TrainConfig, ShippedConfigsParseAndBadKeysNameFileAndKey) {
   j["architecture"].erase("obs_dim");
   j["architecture"].erase("priv_dim");
   EXPECT_EQ(parse_train_config(j, "x.json").to_json(), set.to_json());  // to_json and parse agree
-  auto error_of = [](nlohmann::json bad) {
-    try {
-      parse_train_config(bad, "t.json");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   nlohmann::json typo = j;
   typo["learning_rat"] = 1e-3;
   EXPECT_NE(error_of(typo).find("learning_rat"), std::string::npos);

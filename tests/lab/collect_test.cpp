@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "tests/estimator/test_normalization.h"
+#include "tests/common/csv_file.h"
 #include "common/paths.h"
 #include "common/random.h"
 #include "engine/lab/collect/collector.h"
@@ -19,6 +20,7 @@
 #include "engine/lab/training/training_data.h"
 #include "estimator/io/npy.h"
 #include "tests/estimator/synthetic_data.h"
+#include "tests/lab/train_support.h"
 #include "estimator/io/safetensors.h"
 #include "estimator/mlp/mlp_inference.h"
 #include "estimator/set/set_inference.h"
@@ -522,18 +524,8 @@ TEST(TrainRun, WritesScoredWeightsWithProvenanceAndALossCurve) {
   d.meta = {{"policy_config_hash", "fnv1a64:feedfeedfeedfeed"}, {"task", "walk"}};
   save_dataset(dir, d);
   for (const std::string model : {"set", "mlp"}) {
-    TrainRunOptions o;
-    o.model = model;
-    o.data = {dir};
-    o.out = out;
-    o.root = project_root();
-    o.config = test::tiny_train_config(model);
-    o.config.set.blocks = 1;
-    o.config.steps = 3;
-    o.config.batch_size = 8;
-    o.config.chunk_size = 4;
+    TrainRunOptions o = test::tiny_train_run(model, dir, out, 3);
     o.config.warmup_steps = 1;
-    o.config.val_windows = 16;
     std::vector<std::string> warnings;
     o.warn = [&](const std::string& w) { warnings.push_back(w); };
     const TrainRunResult r = run_training(o);
@@ -562,13 +554,9 @@ TEST(TrainRun, WritesScoredWeightsWithProvenanceAndALossCurve) {
       for (int k = 0; k < 4; ++k) EXPECT_EQ(r.test_teacher_forced.rmse[k], r.test_autoregressive.rmse[k]);
     }
 
-    std::ifstream csv(loss_curve_path(out));
-    std::string line;
-    int lines = 0;
-    std::getline(csv, line);
-    EXPECT_EQ(line, "step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds");
-    while (std::getline(csv, line)) ++lines;
-    EXPECT_EQ(lines, 3);
+    const test::CsvFile curve = test::read_csv_file(loss_curve_path(out));
+    EXPECT_EQ(curve.header, "step,train_loss,val_loss,best_val_loss,learning_rate,grad_norm,seconds");
+    EXPECT_EQ(curve.rows, 3);
   }
   fs::remove_all(dir);
   fs::remove(out);

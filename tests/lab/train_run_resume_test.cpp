@@ -12,6 +12,8 @@
 #include "estimator/io/safetensors.h"
 #include "estimator/set/set_model.h"
 #include "tests/estimator/synthetic_data.h"
+#include "tests/common/csv_file.h"
+#include "tests/lab/train_support.h"
 
 namespace set {
 namespace {
@@ -25,18 +27,8 @@ fs::path scratch(const std::string& name) {
 }
 
 TrainRunOptions options(const fs::path& data, const fs::path& out) {
-  TrainRunOptions o;
-  o.model = "set";
-  o.data = {data};
-  o.out = out;
-  o.root = project_root();
-  o.config = test::tiny_train_config("set");
-  o.config.set.blocks = 1;
-  o.config.steps = 12;
-  o.config.batch_size = 8;
-  o.config.chunk_size = 4;
+  TrainRunOptions o = test::tiny_train_run("set", data, out, 12);
   o.config.eval_every = 3;
-  o.config.val_windows = 16;
   return o;
 }
 
@@ -63,13 +55,9 @@ TEST(TrainRun, AStoppedRunResumesToTheSameWeightsAndWritesTheValidationCurve) {
   EXPECT_EQ(load_set_model(resumed).params, load_set_model(whole).params);
   EXPECT_EQ(b.test_autoregressive.rmse, a.test_autoregressive.rmse);
 
-  std::ifstream csv(b.validation_curve);
-  std::string line;
-  int rows = 0;
-  std::getline(csv, line);
-  EXPECT_EQ(line, "step,val_loss,best_val_loss,train_loss,learning_rate,seconds");
-  while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 4);
+  const test::CsvFile curve = test::read_csv_file(b.validation_curve);
+  EXPECT_EQ(curve.header, "step,val_loss,best_val_loss,train_loss,learning_rate,seconds");
+  EXPECT_EQ(curve.rows, 4);
   EXPECT_EQ(b.validation_curve, validation_curve_path(resumed, ".csv"));
   EXPECT_GT(fs::file_size(b.validation_figure), 1000u);
 
