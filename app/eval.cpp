@@ -211,6 +211,13 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
         options.tables.push_back(t);
     }
   }
+  if (args.has("estimators")) {  // beside the registry's kinds: each must load now, not hours later
+    options.estimators = cli::split_list(args.str("estimators"), "--estimators");
+    for (const auto& name : options.estimators)
+      for (const auto& row : paper_drivers())
+        if (row.kind == name) throw cli::UsageError("--estimators: '" + name + "' is a row of the suite already");
+    check_estimators_flag(options.estimators, root);
+  }
   try {
     check_output_folder(options.out);  // run_paper_suite checks it too; here it is a usage error
   } catch (const OutputPathError& e) {
@@ -310,7 +317,7 @@ int run_eval(const cli::Args& args) {
     args.refuse_given({"policy"}, "with --suite " + suite + " (for --suite locomotion and --scenario)");
   if (suite == "paper") {
     args.refuse_given({"json", "teacher-forced", "condition"}, "with --suite paper (they are for --scenario)");
-    args.refuse_given({"estimators", "skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
+    args.refuse_given({"skills"}, "with --suite paper (configs/evaluation/paper.json names them)");
     return eval_paper(args, root);
   }
   args.refuse_given({"json", "teacher-forced", "condition"}, "with --suite " + suite + " (they are for --scenario)");
@@ -381,7 +388,8 @@ cli::Command eval_command() {
           {"estimators", "LIST",
            "comma-separated estimators, each driving one run (suites locomotion, skills, speeds: truth, none; default "
            "truth,none, speeds: truth. "
-           "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow)",
+           "--scenario: any estimator; default set,mlp,kf,truth,none, all also scored in shadow; --suite paper: "
+           "estimators beside its own (e.g. torch:MODULE.pt), each a row of Tables I and III and a shadow of Table II)",
            ""},
           {"skills", "LIST", "--suite skills, speeds: the skills to measure (those without a config are skipped)",
            join(skill_names(), ",")},

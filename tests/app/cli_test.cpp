@@ -114,8 +114,10 @@ TEST(Cli, AFlagGivenTwiceAndAFlagAModeDoesNotReadAreRefused) {
   };
   EXPECT_EQ(refused({"--scenario", "walk", "--trials", "1", "--skills", "jump"}),
             "--skills has no effect with --scenario");
+  EXPECT_EQ(refused({"--suite", "paper", "--out", "x", "--skills", "jump"}),
+            "--skills has no effect with --suite paper (configs/evaluation/paper.json names them)");
   EXPECT_EQ(refused({"--suite", "paper", "--out", "x", "--estimators", "truth"}),
-            "--estimators has no effect with --suite paper (configs/evaluation/paper.json names them)");
+            "--estimators: 'truth' is a row of the suite already");
   EXPECT_EQ(refused({"--suite", "skills", "--json", "x.json"}),
             "--json has no effect with --suite skills (they are for --scenario)");
   EXPECT_EQ(refused({"--suite", "locomotion", "--out", "x"}),

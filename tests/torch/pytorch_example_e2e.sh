@@ -2,8 +2,9 @@
 # The PyTorch example end to end (ctest Torch.PyTorchExampleEndToEnd): `set-inspector collect`
 # writes a small walk dataset, examples/pytorch/train_gru.py trains a GRU on it in PyTorch and
 # exports it with its contract, and `set-inspector eval --scenario walk` runs it beside SET and the
-# MLP, in shadow and driving. Passes when every score of the exported estimator is finite and its
-# shadow error is below the `none` estimator's in every target.
+# MLP, in shadow and driving, then in the paper suite's Table II. Passes when every score of the
+# exported estimator is finite, its shadow error is below the `none` estimator's in every target,
+# and the paper report has its row.
 #   tests/torch/pytorch_example_e2e.sh BUILD/bin/set-inspector SOURCE_ROOT OUT_DIR
 # Fails (never skips) when Debian's python3-torch is missing: scripts/setup.sh installs it.
 set -euo pipefail
@@ -31,4 +32,9 @@ driving = runs[name]
 assert all(math.isfinite(v) for v in driving["rmse"].values()), driving["rmse"]
 print("the exported estimator drove", driving["trials"], "trials; in-loop RMSE", driving["rmse"])
 PY
+# The same module in the paper suite: a row of its own in Table II's shadow scores.
+"$BIN" --root "$ROOT" eval --suite paper --tables II --trials 1 --seed 5 --threads 2 --quiet \
+  --estimators "torch:$OUT/gru.pt" --out "$OUT/paper"
+grep -q "| jump | torch:$OUT/gru.pt | shadow | 1 |" "$OUT/paper/report.md" ||
+  { echo "pytorch_example_e2e: FAIL: report.md has no Table II row of torch:$OUT/gru.pt" >&2; exit 1; }
 echo "pytorch_example_e2e: PASS"

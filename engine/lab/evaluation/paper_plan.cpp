@@ -79,8 +79,8 @@ void add_unique(std::vector<std::string>& list, const std::string& name) {
 void resolve_estimators(const fs::path& root, PaperPlan& plan) {
   // Every paper row's kind, every kind scored in shadow, the distillation rows' and the learned rows'.
   std::vector<std::string> kinds;
-  for (const auto& row : paper_drivers()) add_unique(kinds, row.kind);
-  for (const auto& kind : shadow_kinds()) add_unique(kinds, kind);
+  for (const auto& row : plan.drivers) add_unique(kinds, row.kind);
+  for (const auto& kind : plan.shadow) add_unique(kinds, kind);
   for (const std::string kind : {"set:all", "mlp:all"}) add_unique(kinds, kind);
   for (const auto& kind : learned_row_estimators()) add_unique(kinds, kind);
   for (const std::string& kind : kinds) {
@@ -103,7 +103,7 @@ void resolve_estimators(const fs::path& root, PaperPlan& plan) {
 
 // The per-task variants and the ablations that have weights in assets/weights/.
 void find_variants(const fs::path& root, PaperPlan& plan) {
-  for (const auto& row : paper_drivers())  // the learned kinds of the paper's rows, by training task
+  for (const auto& row : plan.drivers)  // the learned kinds of the paper's rows, by training task
     for (const auto& task : is_learned_kind(row.kind) ? weight_tasks() : std::vector<std::string>{}) {
       std::error_code ec;
       if (fs::exists(weight_file(root, row.kind, task), ec)) plan.variants.push_back(row.kind + ":" + task);
@@ -171,9 +171,9 @@ class PaperPlanner {
   void plan_walking() {
     table_ = "I";
     std::vector<std::string> walk_estimators;
-    for (const auto& row : paper_drivers())
+    for (const auto& row : plan_.drivers)
       if (plan_.resolved.count(row.kind)) walk_estimators.push_back(plan_.resolved[row.kind]);
-    for (const auto& row : paper_drivers()) {
+    for (const auto& row : plan_.drivers) {
       ScenarioRunSpec s = spec("walk", "nominal");
       s.estimators = walk_estimators;
       if (row.kind == "truth")
@@ -215,9 +215,9 @@ class PaperPlanner {
       // The kinds without weights (kf), the learned kinds without a paper row as they resolve
       // (set-tf), then the paper rows' learned kinds by training task.
       s.estimators = {"truth"};
-      for (const auto& kind : shadow_kinds())
+      for (const auto& kind : plan_.shadow)
         if (!is_learned_kind(kind)) s.estimators.push_back(kind);
-      for (const auto& kind : shadow_kinds())
+      for (const auto& kind : plan_.shadow)
         if (is_learned_kind(kind) && find_estimator_kind(kind)->paper_label.empty() && plan_.resolved.count(kind))
           s.estimators.push_back(plan_.resolved[kind]);
       for (const auto& v : plan_.variants) s.estimators.push_back(v);
@@ -233,7 +233,7 @@ class PaperPlanner {
   void plan_stress() {
     table_ = "III";
     for (const auto& task : jump_tasks())
-      for (const auto& row : paper_drivers()) {
+      for (const auto& row : plan_.drivers) {
         ScenarioRunSpec s = spec(task, "stress");
         s.driver = resolved_or_kind(row.kind);
         s.estimators = {s.driver};
@@ -249,7 +249,7 @@ class PaperPlanner {
         std::string why = plan_.skill_missing[task];
         add(s, why.empty() ? plan_.why_missing(kind) : why);
       }
-    for (const auto& row : paper_drivers()) {
+    for (const auto& row : plan_.drivers) {
       ScenarioRunSpec s = spec("reset", "stress");
       s.driver = resolved_or_kind(row.kind);
       s.estimators = {s.driver};
@@ -309,8 +309,14 @@ class PaperPlanner {
 }  // namespace
 
 PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int trials, uint64_t seed,
-                           const std::vector<std::string>& tables) {
+                           const std::vector<std::string>& tables, const std::vector<std::string>& extra) {
   PaperPlan plan;
+  plan.drivers = paper_drivers();
+  plan.shadow = shadow_kinds();
+  for (const auto& name : extra) {
+    plan.drivers.insert(plan.drivers.end() - 2, {name, name});  // before w/o Estimator and Ground-true
+    plan.shadow.push_back(name);
+  }
   PaperPlanner planner(root, plan, load_engine_config(root), paper, trials, seed, tables);
   resolve_estimators(root, plan);
   find_variants(root, plan);

@@ -50,6 +50,11 @@ bool is_paper_table(const std::string& table);
 bool table_selected(const std::vector<std::string>& selected, const std::string& table);
 
 struct PaperPlan {
+  // The rows of Tables I and III: paper_drivers() with the extra estimators (each under its own
+  // name, e.g. torch:gru.pt) before w/o Estimator and Ground-true; and the estimators scored in
+  // shadow in Table II: shadow_kinds() and the extra ones.
+  std::vector<DriverRow> drivers;
+  std::vector<std::string> shadow;
   std::vector<PlannedRun> runs;
   std::vector<std::string> notes;
   std::map<std::string, std::string> resolved;  // kind -> name, only for kinds that load
@@ -62,9 +67,10 @@ struct PaperPlan {
 };
 
 // tables: the tables to run (empty: all); the runs of the others are planned as unavailable,
-// "left out (--tables ...)".
+// "left out (--tables ...)". extra: estimators made by name beside the registry's (eval --suite
+// paper --estimators, e.g. torch:MODULE.pt), each a row of Tables I and III and a shadow of Table II.
 PaperPlan plan_paper_suite(const std::filesystem::path& root, const PaperConfig& paper, int trials, uint64_t seed,
-                           const std::vector<std::string>& tables = {});
+                           const std::vector<std::string>& tables = {}, const std::vector<std::string>& extra = {});
 
 // Fig. 4: estimators trained on a task (rows) applied to a task (columns), shadow RMSE per target.
 // SET against MLP per target: the paired bootstrap of their RMSE difference over the same trials.

@@ -198,8 +198,10 @@ void write_preamble(std::ostream& out, const ReportInputs& in) {
       << "`, set-tf = `" << resolved(in.plan, "set-tf")
       << "`, KF = `kf` (`configs/estimators/kf.json`, its noise tuned on validation data by `set-inspector tune "
          "--estimator kf`)";
-  for (const auto& d : paper_drivers())  // kinds registered beside the built-in ones
-    if (find_estimator_kind(d.kind)->registered) out << ", " << d.label << " = `" << resolved(in.plan, d.kind) << "`";
+  for (const auto& d : in.plan.drivers) {  // kinds registered beside the built-in ones, extra estimators
+    const EstimatorKind* kind = find_estimator_kind(d.kind);
+    if (!kind || kind->registered) out << ", " << d.label << " = `" << resolved(in.plan, d.kind) << "`";
+  }
   out << ".\n\n";
   if (!in.plan.notes.empty()) {
     out << "Notes:\n\n";
@@ -219,7 +221,7 @@ void write_walking_tracking(std::ostream& out, const ReportInputs& in) {
   out << header({"driver", "estimator", "trials", "falls", "tracking vx", "tracking vy", "tracking yaw",
                  "vs Ground-true (paired)"});
   const auto truth_tracking = tracking_per_trial(in.result.logs, "walk", "nominal", "truth");
-  for (const auto& d : paper_drivers()) {
+  for (const auto& d : in.plan.drivers) {
     const std::string name = resolved(in.plan, d.kind);
     if (const RunResult* run = find_run(in.result, "walk", "nominal", name)) {
       out << row(tracking_cells({d.label, name}, *run, tracking_per_trial(in.result.logs, "walk", "nominal", name),
@@ -239,7 +241,7 @@ void write_walking_estimation(std::ostream& out, const ReportInputs& in) {
                  "SET against it (shadow, paired)"});
   const RunResult* walk_truth = find_run(in.result, "walk", "nominal", "truth");
   const std::string set_name = resolved(in.plan, "set");
-  for (const auto& d : paper_drivers()) {
+  for (const auto& d : in.plan.drivers) {
     if (d.kind == "truth" || d.kind == "none") continue;
     const std::string name = resolved(in.plan, d.kind);
     const RunResult* own = find_run(in.result, "walk", "nominal", name);
@@ -284,7 +286,7 @@ void write_shadow_table(std::ostream& out, const ReportInputs& in) {
   out << header({"task", "estimator", "mode", "trials", "ticks", "h", "vx", "vy", "vz", "window ticks", "window h",
                  "window vx", "window vy", "window vz"});
   std::vector<std::string> table2;  // every kind scored in shadow, as it resolved
-  for (const auto& kind : shadow_kinds()) table2.push_back(resolved(in.plan, kind));
+  for (const auto& kind : in.plan.shadow) table2.push_back(resolved(in.plan, kind));
   for (const auto& task : jump_tasks()) {
     const RunResult* run = find_run(in.result, task, "nominal", "truth");
     if (!run) {
@@ -311,7 +313,7 @@ void write_shadow_table(std::ostream& out, const ReportInputs& in) {
 void write_shadow_comparison(std::ostream& out, const ReportInputs& in) {
   const std::string set_name = resolved(in.plan, "set");
   std::vector<std::string> others, labels;  // the other paper rows that estimate (not none, not truth)
-  for (const auto& d : paper_drivers())
+  for (const auto& d : in.plan.drivers)
     if (d.kind != "set" && !is_builtin_estimator(d.kind))
       others.push_back(resolved(in.plan, d.kind)), labels.push_back(d.label);
   out << "\nSET (`" << set_name << "`) against " << and_list(labels)
@@ -398,7 +400,7 @@ void write_success_rates(std::ostream& out, const ReportInputs& in, std::vector<
   for (const auto& task : jump_tasks()) tasks.push_back("distillation-" + task);
   for (const auto& task : tasks) {
     std::vector<std::pair<std::string, const RunResult*>> measured;
-    std::vector<DriverRow> drivers = paper_drivers();
+    std::vector<DriverRow> drivers = in.plan.drivers;
     if (task.rfind("distillation-", 0) == 0) drivers = {{"SET (all)", "set:all"}, {"MLP (all)", "mlp:all"}};
     for (const auto& d : drivers) {
       const std::string name = resolved(in.plan, d.kind);
@@ -436,7 +438,7 @@ void write_reset(std::ostream& out, const ReportInputs& in) {
       << fmt("%g", in.rules.fall.stand_within) << " s of the fall.\n\n";
   out << header(
       {"driver", "estimator", "trials", "falls", "stand-ups", "reset success", "missed triggers", "false triggers"});
-  for (const auto& d : paper_drivers()) {
+  for (const auto& d : in.plan.drivers) {
     const std::string name = resolved(in.plan, d.kind);
     const RunResult* run = find_run(in.result, "reset", "stress", name);
     if (!run) {

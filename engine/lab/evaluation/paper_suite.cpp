@@ -62,7 +62,8 @@ struct Job {
 // The suite as planned: its config, its plan, and every available run's trial scenarios.
 struct Suite {
   PaperConfig paper;
-  std::vector<std::string> tables;  // selected (empty: all)
+  std::vector<std::string> tables;      // selected (empty: all)
+  std::vector<std::string> estimators;  // beside the registry's (--estimators; empty: none)
   bool has_table(const std::string& t) const { return table_selected(tables, t); }
   PaperPlan plan;
   std::vector<int> run_of_plan;                  // the plan entry of each available run
@@ -92,12 +93,13 @@ void create_output_folder(const fs::path& out) {
 }
 
 Suite plan_suite(const fs::path& root, int trials, uint64_t seed, const std::vector<std::string>& tables,
-                 PaperSuiteResult& result) {
+                 const std::vector<std::string>& estimators, PaperSuiteResult& result) {
   Suite suite;
   suite.paper = paper_config(root);
   suite.tables = tables;
+  suite.estimators = estimators;
   result.trials = trials > 0 ? trials : suite.paper.trials;
-  suite.plan = plan_paper_suite(root, suite.paper, result.trials, seed, tables);
+  suite.plan = plan_paper_suite(root, suite.paper, result.trials, seed, tables, estimators);
   result.plan = suite.plan.runs;
   result.notes = suite.plan.notes;
   result.resolved = suite.plan.resolved;
@@ -118,6 +120,7 @@ nlohmann::json suite_manifest(const Suite& suite, const PaperSuiteResult& result
                    (p.unavailable.empty() ? "" : " (not run: " + p.unavailable + ")"));
   nlohmann::json manifest = {{"command", "eval --suite paper"}, {"seed", seed},           {"trials", result.trials},
                              {"configs", configs_hash(root)},   {"tables", suite.tables}, {"plan", plan}};
+  if (!suite.estimators.empty()) manifest["estimators"] = suite.estimators;
   manifest.update(result.provenance);
   return manifest;
 }
@@ -242,7 +245,7 @@ PaperSuiteResult run_paper_suite(const PaperSuiteOptions& options) {
     throw OutputPathError(options.out.string() + ": exists already (a part is never written over)");
   PaperSuiteResult result;
   result.threads = options.threads;
-  const Suite suite = plan_suite(options.root, options.trials, options.seed, options.tables, result);
+  const Suite suite = plan_suite(options.root, options.trials, options.seed, options.tables, options.estimators, result);
 
   // Every trial is one job, so both cores stay busy to the end.
   const std::vector<Job> jobs = suite.jobs(options.shard);
@@ -285,7 +288,7 @@ double PaperCost::mine_cpu_seconds() const {
 
 PaperCost measure_paper_cost(const PaperSuiteOptions& options, bool timed) {
   PaperSuiteResult result;
-  const Suite suite = plan_suite(options.root, options.trials, options.seed, options.tables, result);
+  const Suite suite = plan_suite(options.root, options.trials, options.seed, options.tables, options.estimators, result);
   PaperCost cost;
   cost.runs = static_cast<int>(suite.scenarios.size());
   cost.trials_per_cell = result.trials;
@@ -337,9 +340,18 @@ PaperSuiteResult merge_paper_parts(const Parts& parts, const fs::path& out, cons
       tables.push_back(t.get<std::string>());
     }
   }
+  std::vector<std::string> estimators;  // the extra estimators, when the run had some
+  if (manifest.contains("estimators")) {
+    if (!manifest["estimators"].is_array())
+      throw PartError(parts.paths[0].string() + ": its manifest's estimators is not a list");
+    for (const auto& e : manifest["estimators"]) {
+      if (!e.is_string()) throw PartError(parts.paths[0].string() + ": its manifest names an estimator " + e.dump());
+      estimators.push_back(e.get<std::string>());
+    }
+  }
   PaperSuiteResult result;
-  const Suite suite =
-      plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, tables, result);
+  const Suite suite = plan_suite(root, static_cast<int>(std::min<uint64_t>(number("trials"), 100000)), seed, tables,
+                                 estimators, result);
   check_parts_made_here(parts, suite_manifest(suite, result, seed, root), root);
   result.shards = parts.layouts;
 

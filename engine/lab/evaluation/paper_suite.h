@@ -38,6 +38,9 @@ struct PaperSuiteOptions {
   // The tables to run (paper_tables(): I, I-learned, II, III); empty: all of them. The others'
   // cells say "left out".
   std::vector<std::string> tables;
+  // Estimators beside the registry's kinds (e.g. torch:MODULE.pt), each a row of Tables I and III
+  // and scored in shadow in Table II.
+  std::vector<std::string> estimators;
 };
 
 // One planned run, or a cell that cannot run and why.
