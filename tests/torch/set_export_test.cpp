@@ -16,14 +16,20 @@
 namespace set {
 namespace {
 
-TEST(TorchSetExport, TheTorchScriptSetAgreesWithTheCppSetOnEveryTick) {
-  const eval_test::TempDir dir;
-  const auto module = dir.path / "set-all.pt";
+// The shipped set-all exported into dir (examples/pytorch/export_set.py), the torch kind registered.
+std::filesystem::path exported_set_all(const std::filesystem::path& dir) {
+  const auto module = dir / "set-all.pt";
   const std::string run = "/usr/bin/python3 " + (project_root() / "examples/pytorch/export_set.py").string() + " " +
                           (project_root() / "assets/weights/set-all.safetensors").string() + " " + module.string() +
                           " > /dev/null";
-  ASSERT_EQ(std::system(run.c_str()), 0) << run;
+  EXPECT_EQ(std::system(run.c_str()), 0) << run;
   register_torch_estimator_kind();
+  return module;
+}
+
+TEST(TorchSetExport, TheTorchScriptSetAgreesWithTheCppSetOnEveryTick) {
+  const eval_test::TempDir dir;
+  const auto module = exported_set_all(dir.path);
   const std::string torch_name = "torch:" + module.string();
   const ScenarioRunSpec spec = eval_test::spec_for("walk", {"truth", "set:all", torch_name}, "truth");
   Trace trace;
@@ -45,12 +51,7 @@ TEST(TorchSetExport, TheTorchScriptSetAgreesWithTheCppSetOnEveryTick) {
 // I and III (driving the walk, the stress runs and the reset) and a shadow of Table II.
 TEST(TorchSetExport, AModuleIsARowOfThePaperSuite) {
   const eval_test::TempDir dir;
-  const auto module = dir.path / "set-all.pt";
-  const std::string run = "/usr/bin/python3 " + (project_root() / "examples/pytorch/export_set.py").string() + " " +
-                          (project_root() / "assets/weights/set-all.safetensors").string() + " " + module.string() +
-                          " > /dev/null";
-  ASSERT_EQ(std::system(run.c_str()), 0) << run;
-  register_torch_estimator_kind();
+  const auto module = exported_set_all(dir.path);
   const std::string name = "torch:" + module.string();
   const PaperPlan plan = plan_paper_suite(project_root(), paper_config(project_root()), 1, 1, {}, {name});
   ASSERT_GE(plan.drivers.size(), 3u);
