@@ -84,8 +84,7 @@ ScenarioRunSpec scenario_spec_flags(const cli::Args& args, const std::filesystem
   const std::string condition = apply_condition(args, root, spec.engine);
   spec.condition = condition;
   spec.source = file.string();
-  spec.task = spec.scenario.is_object() && spec.scenario.value("name", "").size() ? spec.scenario.value("name", "")
-                                                                                  : file.stem().string();
+  spec.task = scenario_task_name(spec.scenario, file);
   args.read("trials", spec.trials, 1, 100000);
   args.read("seed", spec.seed, 0, 1LL << 62);
   spec.estimators =
@@ -213,8 +212,9 @@ int eval_paper(const cli::Args& args, const std::filesystem::path& root) {
   }
   if (args.has("estimators")) {  // beside the registry's kinds: each must load now, not hours later
     options.estimators = cli::split_list(args.str("estimators"), "--estimators");
+    const std::vector<DriverRow> rows = paper_drivers();
     for (const auto& name : options.estimators)
-      for (const auto& row : paper_drivers())
+      for (const auto& row : rows)
         if (row.kind == name) throw cli::UsageError("--estimators: '" + name + "' is a row of the suite already");
     check_estimators_flag(options.estimators, root);
   }

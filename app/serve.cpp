@@ -166,17 +166,6 @@ int run_serve(const cli::Args& args) {
   return 0;
 }
 
-// Every kind of the registry, as --estimators names them by default: truth and none, the kinds
-// made from configs (kf), then the learned kinds (set, set-tf, mlp; their all variant).
-std::string default_estimator_list() {
-  using Made = EstimatorKind::Made;
-  std::vector<std::string> names;
-  for (Made made : {Made::ByEpisode, Made::FromConfig, Made::FromWeights})
-    for (const auto& n : estimator_kind_names([made](const EstimatorKind& k) { return k.made == made; }))
-      names.push_back(n);
-  return join(names, ",");
-}
-
 }  // namespace
 
 cli::Command serve_command() {
@@ -200,7 +189,7 @@ cli::Command serve_command() {
            "estimators the session runs beside the driver, comma-separated (bare set, set-tf, mlp: their all variant); "
            "all = every variant with weights; by default also the learned policies' own (set:rl-walk, mlp:rl-walk) "
            "where their weights ship",
-           default_estimator_list()},
+           join(listed_kind_names(), ",")},
           {"speed", "X", "sim speed factor, 0.1 to 2", "1"},
           {"width", "PX", "video width", "640"},
           {"height", "PX", "video height", "480"},

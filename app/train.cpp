@@ -130,7 +130,7 @@ int run_train(const cli::Args& args) {
                  "parameters, stance trust), not by weights.\n";
     return 2;
   }
-  const std::string trainable = join(estimator_kind_names([](const EstimatorKind& k) { return k.trains(); }));
+  const std::string trainable = join(trainable_kind_names());
   const EstimatorKind* kind = find_estimator_kind(model);
   if (!kind || !kind->trains())
     throw cli::UsageError(model.empty() ? "--model is required (" + trainable + ")"

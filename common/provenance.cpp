@@ -46,12 +46,14 @@ std::vector<fs::path> json_files_in(const fs::path& root, const fs::path& folder
   return files;
 }
 
-uint64_t hash_named_files(const fs::path& base, const std::vector<fs::path>& files) {
+// FNV-1a over each file's relative name and then what hash_one adds for the file, in order.
+uint64_t hash_named_files(const fs::path& base, const std::vector<fs::path>& files,
+                          uint64_t (*hash_one)(const fs::path&, uint64_t) = hash_file) {
   uint64_t hash = 0xCBF29CE484222325ull;
   for (const auto& f : files) {
     const std::string name = f.generic_string();
     hash = fnv1a(name.data(), name.size() + 1, hash);  // with the terminating zero: names and bytes cannot run together
-    hash = hash_file(base / f, hash);
+    hash = hash_one(base / f, hash);
   }
   return hash;
 }
@@ -66,18 +68,11 @@ void drop_comments(nlohmann::json& json) {
   }
 }
 
-// Like hash_named_files over config files, each hashed by its content without comments (its JSON
-// with the "_comment" keys dropped, written compactly with sorted keys): rewording a comment
-// changes no hash.
-uint64_t hash_named_configs(const fs::path& base, const std::vector<fs::path>& files) {
-  uint64_t hash = 0xCBF29CE484222325ull;
-  for (const auto& f : files) {
-    const std::string name = f.generic_string();
-    hash = fnv1a(name.data(), name.size() + 1, hash);
-    const std::string text = config_content(base / f);
-    hash = fnv1a(text.data(), text.size(), hash);
-  }
-  return hash;
+// A config file's content without comments (config_content) hashed on top of hash: rewording a
+// comment changes no hash.
+uint64_t hash_config(const fs::path& file, uint64_t hash) {
+  const std::string text = config_content(file);
+  return fnv1a(text.data(), text.size(), hash);
 }
 
 }  // namespace
@@ -105,15 +100,13 @@ nlohmann::json config_file_hashes(const fs::path& root) {
   nlohmann::json hashes = nlohmann::json::object();
   std::error_code ec;
   for (const auto& f : files)
-    if (fs::is_regular_file(root / f, ec)) {
-      const std::string text = config_content(root / f);
-      hashes[f.generic_string()] = "fnv1a64:" + fnv1a_hex(fnv1a(text.data(), text.size()));
-    }
+    if (fs::is_regular_file(root / f, ec))
+      hashes[f.generic_string()] = "fnv1a64:" + fnv1a_hex(hash_config(root / f, 0xCBF29CE484222325ull));
   return hashes;
 }
 
 std::string policy_config_hash(const fs::path& root) {
-  return "fnv1a64:" + fnv1a_hex(hash_named_configs(root, policy_config_files(root)));
+  return "fnv1a64:" + fnv1a_hex(hash_named_files(root, policy_config_files(root), hash_config));
 }
 
 std::string dataset_hash(const fs::path& dir) {

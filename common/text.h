@@ -10,6 +10,8 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 // "a,b,c" -> {"a", "b", "c"}: split at each separator, items as they are. Empty items are kept
 // as "" so a caller can refuse them by name.
 std::vector<std::string> split(const std::string& text, char separator = ',');
+// "a", "a and b", "a, b and c" (last = "and"; "or" for choices).
+std::string join_list(const std::vector<std::string>& items, const std::string& last);
 // "12.34 s": a time for messages, to the centisecond.
 std::string seconds_text(double seconds);
 // The name of each row of a table (rows with a .name), in the table's order: the names a flag or

@@ -68,8 +68,7 @@ ScenarioRunSpec make_spec(const std::string& scenario, const std::vector<std::st
   const fs::path file = resolve_scenario(scenario, root);
   spec.source = file.string();
   spec.scenario = read_scenario_json(file);
-  spec.task = spec.scenario.is_object() && !spec.scenario.value("name", "").empty() ? spec.scenario.value("name", "")
-                                                                                    : file.stem().string();
+  spec.task = scenario_task_name(spec.scenario, file);
   if (estimators.empty()) throw std::invalid_argument("estimators: give at least one");
   for (const auto& name : estimators) parse_estimator_name(name);  // an unknown name fails here
   spec.estimators = estimators;
@@ -277,10 +276,14 @@ py::object run_scenario(const std::string& scenario, const std::vector<std::stri
   std::vector<Trace> kept;
   {
     py::gil_scoped_release release;
+    ScenarioRunSpec spec = make_spec(scenario, estimators, drivers.front(), seed, condition, policy);
+    spec.trials = trials;
+    for (const auto& driver : drivers)
+      if (std::find(estimators.begin(), estimators.end(), driver) == estimators.end())
+        throw std::invalid_argument("driver: '" + driver + "' is not among the estimators");
     std::vector<TrialLog> logs;
     for (const auto& driver : drivers) {
-      ScenarioRunSpec spec = make_spec(scenario, estimators, driver, seed, condition, policy);
-      spec.trials = trials;
+      spec.driver = driver;
       auto run = run_scenario_trials(spec, threads);
       logs.insert(logs.end(), run.begin(), run.end());
       if (trace) {
@@ -288,9 +291,8 @@ py::object run_scenario(const std::string& scenario, const std::vector<std::stri
         run_scenario_trial(spec, trial_scenarios(spec).at(trace_trial), trace_trial, &kept.back());
       }
     }
-    const ScenarioRunSpec first = make_spec(scenario, estimators, drivers.front(), seed, condition, policy);
-    const auto runs = scenario_runs(logs, drivers, first.task, seed, trials);
-    results = scenario_results(first.source, seed, trials, estimators, runs, default_root());
+    const auto runs = scenario_runs(logs, drivers, spec.task, seed, trials);
+    results = scenario_results(spec.source, seed, trials, estimators, runs, default_root());
   }
   py::object out = json_to_python(results);
   if (trace) {

@@ -91,7 +91,6 @@ struct CheckpointFile {
       throw fail("not a PPO checkpoint (metadata \"format\" is not \"" + std::string(kFormat) + "\")");
   }
   FormatError fail(const std::string& what) const { return FormatError(f.source + ": " + what); }
-  nlohmann::json parse(const std::string& key) const { return f.meta_json(key); }
   // The observation normalizer in the "state" metadata, of obs_dim values.
   RunningNormalizer normalizer(const nlohmann::json& state, int obs_dim) const {
     RunningNormalizer n;
@@ -112,7 +111,7 @@ struct CheckpointFile {
 
 int warm_start_from_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
   const CheckpointFile c(file);
-  const nlohmann::json config = c.parse("config"), state = c.parse("state");
+  const nlohmann::json config = c.f.meta_json("config"), state = c.f.meta_json("state");
   const nlohmann::json expected = comparable_config(t);
   for (const char* key : {"obs_dim", "act_dim", "actor_hidden", "critic_hidden"})
     if (!config.is_object() || !config.contains(key) || config[key] != expected[key])
@@ -141,7 +140,7 @@ int warm_start_from_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& f
 
 void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
   const CheckpointFile c(file);
-  const nlohmann::json config = c.parse("config");
+  const nlohmann::json config = c.f.meta_json("config");
   const nlohmann::json expected = comparable_config(t);
   if (config != expected) {
     std::string key = "?";
@@ -158,7 +157,7 @@ void load_ppo_checkpoint(PpoTrainer& t, const std::filesystem::path& file) {
   std::vector<float> flat(L.list.total());
   params_from_file(L.list, c.f, flat.data());  // presence and shape of every tensor, no foreign ones
 
-  const nlohmann::json state = c.parse("state");
+  const nlohmann::json state = c.f.meta_json("state");
   const int N = t.config().num_envs;
   const size_t P = t.model().params().size();
   std::vector<uint64_t> action_rngs, episodes_started;

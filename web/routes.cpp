@@ -80,6 +80,7 @@ nlohmann::json recording_json(ServerContext& ctx) {
 }
 
 // Every estimator kind of the registry, for the dashboard's lists: what it is and what it offers.
+// The table is complete before the server starts: the state route builds this once.
 nlohmann::json estimator_kinds_json() {
   static const char* made[] = {"episode", "config", "weights", "file"};
   nlohmann::json kinds = nlohmann::json::array();
@@ -116,8 +117,10 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
     return json_error(res, 503, "starting: no video frame yet");
   }
   session::SessionStatus st = ctx.session.status();
-  nlohmann::json skills = nlohmann::json::object();
-  for (Skill s : all_skills()) skills[skill_name(s)] = ctx.session.skill_available(s);
+  static const nlohmann::json estimator_kinds = estimator_kinds_json();
+  const nlohmann::json skill_table = skill_table_json(ctx);
+  nlohmann::json skills = nlohmann::json::object();  // name -> available, as the table has it
+  for (const auto& e : skill_table) skills[e["name"].get<std::string>()] = e["available"];
   std::vector<std::string> notes;
   bool uplot = std::filesystem::is_regular_file(ctx.options.uplot_dir / "uPlot.iife.min.js");
   if (!uplot) notes.push_back("uPlot not installed (run npm ci): the dashboard draws simple canvas plots");
@@ -147,9 +150,9 @@ void get_state(ServerContext& ctx, const httplib::Request&, httplib::Response& r
                           {"applied_request", st.applied_request},
                           {"estimators", ctx.session.estimator_names()},
                           {"missing_estimators", ctx.session.missing_estimators()},
-                          {"estimator_kinds", estimator_kinds_json()},
+                          {"estimator_kinds", estimator_kinds},
                           {"skills", skills},
-                          {"skill_table", skill_table_json(ctx)},
+                          {"skill_table", skill_table},
                           {"cameras", render::camera_names()},
                           {"video", video_json(ctx)},
                           {"streams", {{"events", ctx.event_clients.load()}, {"max", ctx.options.max_stream_clients}}},

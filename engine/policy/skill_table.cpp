@@ -1,5 +1,7 @@
 #include "engine/policy/skill_table.h"
 
+#include "common/text.h"
+
 #include <deque>
 #include <stdexcept>
 
@@ -65,17 +67,10 @@ std::vector<Skill> all_skills() {
   return skills;
 }
 
-std::vector<std::string> skill_names() {
-  std::vector<std::string> names;
-  for (const auto& e : table()) names.push_back(e.name);
-  return names;
-}
+std::vector<std::string> skill_names() { return names_of(table()); }
 
 std::string skill_choices() {
-  const std::vector<std::string> names = skill_names();
-  std::string text;
-  for (size_t i = 0; i < names.size(); ++i) text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-  return text;
+  return join_list(skill_names(), "or");
 }
 
 const SkillEntry& skill_entry(Skill skill) {

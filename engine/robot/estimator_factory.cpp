@@ -39,18 +39,19 @@ const std::vector<std::string>& weight_variants() {
   return variants;
 }
 
-bool is_builtin_estimator(const std::string& name) {
+namespace {
+
+// Whether name is a kind of the registry made the given way.
+bool made_as(const std::string& name, EstimatorKind::Made made) {
   const EstimatorKind* kind = find_estimator_kind(name);
-  return kind && kind->made == EstimatorKind::Made::ByEpisode;
+  return kind && kind->made == made;
 }
-bool is_learned_kind(const std::string& name) {
-  const EstimatorKind* kind = find_estimator_kind(name);
-  return kind && kind->learned();
-}
-bool is_file_kind(const std::string& name) {
-  const EstimatorKind* kind = find_estimator_kind(name);
-  return kind && kind->made == EstimatorKind::Made::FromFile;
-}
+
+}  // namespace
+
+bool is_builtin_estimator(const std::string& name) { return made_as(name, EstimatorKind::Made::ByEpisode); }
+bool is_learned_kind(const std::string& name) { return made_as(name, EstimatorKind::Made::FromWeights); }
+bool is_file_kind(const std::string& name) { return made_as(name, EstimatorKind::Made::FromFile); }
 
 EstimatorName parse_estimator_name(const std::string& name) {
   EstimatorName n;
@@ -111,27 +112,20 @@ std::string resolve_estimator_name(const std::string& name, const fs::path& root
 }
 
 std::vector<std::string> available_estimators(const fs::path& root) {
-  using Made = EstimatorKind::Made;
-  std::vector<std::string> names = estimator_kind_names([](const EstimatorKind& k) { return k.made == Made::ByEpisode; });
-  for (const auto& kind : estimator_kind_names([](const EstimatorKind& k) { return k.made == Made::FromConfig; }))
-    names.push_back(kind);
-  for (const auto& kind : estimator_kind_names([](const EstimatorKind& k) { return k.learned(); }))
+  std::vector<std::string> names;
+  for (const auto& kind : listed_kind_names()) {
+    if (!is_learned_kind(kind)) {
+      names.push_back(kind);
+      continue;
+    }
     for (const auto& task : weight_variants()) {
       std::error_code ec;
       if (fs::is_regular_file(weight_file(root, kind, task), ec)) names.push_back(kind + ":" + task);
     }
-  // The shipped modules of file kinds: assets/weights/NAME.pt with its NAME.contract.json.
-  std::vector<std::string> modules;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(root / "assets" / "weights", ec)) {
-    const fs::path p = entry.path();
-    fs::path contract = p;
-    contract.replace_extension(".contract.json");
-    if (p.extension() == ".pt" && fs::is_regular_file(contract, ec)) modules.push_back(p.filename().string());
   }
-  std::sort(modules.begin(), modules.end());
-  for (const auto& kind : estimator_kind_names([](const EstimatorKind& k) { return k.made == Made::FromFile; }))
-    for (const auto& m : modules) names.push_back(kind + ":" + m);
+  for (const auto& kind : estimator_kind_table())
+    if (kind.shipped)
+      for (const auto& file : kind.shipped(root)) names.push_back(kind.name + ":" + file);
   return names;
 }
 
@@ -179,7 +173,6 @@ MadeEstimator make_estimator(const std::string& requested, const fs::path& root)
   const EstimatorKind& kind = *find_estimator_kind(n.kind);
   MadeEstimator made;
   if (kind.made == EstimatorKind::Made::FromFile) {
-    MadeEstimator made;
     made.name = requested;
     made.file = module_file(root, n.task);
     std::error_code ec;

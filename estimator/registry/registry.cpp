@@ -83,6 +83,15 @@ void register_estimator_kind(EstimatorKind kind) {
   table().push_back(std::move(kind));
 }
 
+std::vector<std::string> listed_kind_names() {
+  using Made = EstimatorKind::Made;
+  std::vector<std::string> names;
+  for (Made made : {Made::ByEpisode, Made::FromConfig, Made::FromWeights})
+    for (const auto& k : table())
+      if (k.made == made) names.push_back(k.name);
+  return names;
+}
+
 std::vector<std::string> estimator_kind_names(const std::function<bool(const EstimatorKind&)>& keep) {
   std::vector<std::string> names;
   for (const auto& k : table())

@@ -44,6 +44,9 @@ struct EstimatorKind {
   // (configs/training/<name>.json by default) and the function; both empty when it does not train.
   std::string trains_as;
   TrainEstimator train;
+  // For a kind made from a file: the names of its files that ship in assets/weights/ (what follows
+  // the colon, e.g. "gru.pt"), for listings; null when none are listed.
+  std::function<std::vector<std::string>(const std::filesystem::path& root)> shipped;
   // What it offers, for listings (the objects offer the same through Estimator's interfaces).
   bool feeds_back = false;  // feeds back its own past outputs (SET): scored teacher-forced too
   bool attends = false;     // shows its attention (Estimator::attention)
@@ -65,6 +68,10 @@ const EstimatorKind* find_estimator_kind(const std::string& name);
 // Adds a kind after the built-ins. Throws std::invalid_argument for an empty or taken name, a
 // name with ':' or ',', or an entry that cannot be made (no make function where one is needed).
 void register_estimator_kind(EstimatorKind kind);
+// The kinds that can be named without a file, as listings order them: those made by the episode
+// (truth, none), then those made from configs (kf, ...), then those made from weights (set, set-tf,
+// mlp, ...), each group in table order.
+std::vector<std::string> listed_kind_names();
 // The names of the kinds for which `keep` holds, in table order.
 std::vector<std::string> estimator_kind_names(const std::function<bool(const EstimatorKind&)>& keep = nullptr);
 

@@ -121,7 +121,8 @@ void SetEstimator::gather_window(int n) {
   for (int s = 0; s < n; ++s) {
     const int slot = (oldest + s) % H;
     std::copy_n(obs_ring_.data() + static_cast<size_t>(slot) * od, od, obs_win_.data() + static_cast<size_t>(s) * od);
-    std::copy_n(priv_ring_.data() + static_cast<size_t>(slot) * pd, pd, priv_win_.data() + static_cast<size_t>(s) * pd);
+    if (config_.feedback)  // a model without feedback reads no o' tokens
+      std::copy_n(priv_ring_.data() + static_cast<size_t>(slot) * pd, pd, priv_win_.data() + static_cast<size_t>(s) * pd);
   }
 }
 

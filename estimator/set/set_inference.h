@@ -30,7 +30,8 @@ class SetEstimator : public Estimator, public TeacherForcing {
 
   // Teacher-forced scoring: replace the o' token of the latest step (its own output) by the truth.
   void replace_last_feedback(const Privileged& truth) override;
-  TeacherForcing* teacher_forcing() override { return this; }
+  // Only a model that feeds back its outputs can be teacher-forced.
+  TeacherForcing* teacher_forcing() override { return config_.feedback ? this : nullptr; }
   // The same tick on normalized values: obs (obs_dim) in, o' (priv_dim) out. Used by update().
   void update_normalized(const float* obs, float* priv_out);
 

@@ -3,6 +3,7 @@
 #include <ATen/Parallel.h>
 #include <torch/script.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -29,12 +30,18 @@ std::string shape_text(const torch::Tensor& t) {
   return s.str();
 }
 
-// Runs forward on the first `steps` rows of the window; the output's last row as a (4) tensor.
-torch::Tensor run(TorchEstimator::Module& m, int steps, bool feedback) {
+// forward on the first `steps` rows of the window (the whole window when it is full): the module's
+// output as it returns it.
+torch::Tensor forward(TorchEstimator::Module& m, int steps, bool feedback) {
+  const bool full = steps == m.x.size(1);
   std::vector<torch::jit::IValue> args;
-  args.emplace_back(m.x.narrow(1, 0, steps));
-  if (feedback) args.emplace_back(m.y.narrow(1, 0, steps));
-  torch::Tensor out = m.module.forward(args).toTensor();
+  args.emplace_back(full ? m.x : m.x.narrow(1, 0, steps));
+  if (feedback) args.emplace_back(full ? m.y : m.y.narrow(1, 0, steps));
+  return m.module.forward(std::move(args)).toTensor();
+}
+
+// This tick's row of an output of shape (1, 4) or (1, T, 4), as a (4) tensor.
+torch::Tensor last_row(const torch::Tensor& out) {
   return out.dim() == 3 ? out.select(1, out.size(1) - 1).reshape({-1}) : out.reshape({-1});
 }
 
@@ -48,10 +55,7 @@ void check_against_module(TorchEstimator::Module& m, const TorchContract& c, con
   for (int steps : {1, c.context}) {
     torch::Tensor out;
     try {
-      std::vector<torch::jit::IValue> args;
-      args.emplace_back(m.x.narrow(1, 0, steps));
-      if (c.feedback) args.emplace_back(m.y.narrow(1, 0, steps));
-      out = m.module.forward(args).toTensor();
+      out = forward(m, steps, c.feedback);
     } catch (const std::exception& e) {
       throw TorchModelError(where + "inputs: the module refused x of shape (1, " + std::to_string(steps) + ", " +
                             std::to_string(c.inputs.size()) + ")" + (c.feedback ? " with y (1, T, 4)" : "") +
@@ -125,7 +129,7 @@ Privileged TorchEstimator::update(const Observation& o, const ImuExtension&) {
   torch::Tensor out;
   {
     c10::InferenceMode guard;
-    out = run(*module_, steps_, c.feedback).contiguous();
+    out = last_row(forward(*module_, steps_, c.feedback)).contiguous();
   }
   const float* raw = out.data_ptr<float>();
   std::array<double, kPrivDim> estimate{};
@@ -152,6 +156,15 @@ void register_torch_estimator_kind() {
   kind.made = EstimatorKind::Made::FromFile;
   kind.make = [](const EstimatorSource& s) -> std::unique_ptr<Estimator> {
     return TorchEstimator::load(s.file, s.name);
+  };
+  kind.shipped = [](const fs::path& root) {  // assets/weights/NAME.pt with its contract beside it
+    std::vector<std::string> modules;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(root / "assets" / "weights", ec))
+      if (entry.path().extension() == ".pt" && fs::is_regular_file(torch_contract_path(entry.path()), ec))
+        modules.push_back(entry.path().filename().string());
+    std::sort(modules.begin(), modules.end());
+    return modules;
   };
   kind.feeds_back = true;  // when its contract says so: the object's teacher_forcing() tells
   register_estimator_kind(kind);

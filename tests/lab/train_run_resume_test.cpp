@@ -5,26 +5,19 @@
 #include <filesystem>
 #include <fstream>
 
-#include <unistd.h>
-
 #include "common/paths.h"
 #include "engine/lab/training/train_run.h"
 #include "estimator/io/safetensors.h"
 #include "estimator/set/set_model.h"
-#include "tests/estimator/synthetic_data.h"
 #include "tests/common/csv_file.h"
+#include "tests/common/temp_dir.h"
+#include "tests/estimator/synthetic_data.h"
 #include "tests/lab/train_support.h"
 
 namespace set {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("set_train_resume_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
 
 TrainRunOptions options(const fs::path& data, const fs::path& out) {
   TrainRunOptions o = test::tiny_train_run("set", data, out, 12);
@@ -33,6 +26,8 @@ TrainRunOptions options(const fs::path& data, const fs::path& out) {
 }
 
 TEST(TrainRun, AStoppedRunResumesToTheSameWeightsAndWritesTheValidationCurve) {
+  const test::TempDir dir;
+  auto scratch = [&](const std::string& name) { return dir.path / name; };
   const fs::path data = scratch("data");
   save_dataset(data, test::synthetic_dataset(10, 30, 2));
   const fs::path whole = scratch("whole.safetensors"), resumed = scratch("resumed.safetensors");
@@ -63,7 +58,6 @@ TEST(TrainRun, AStoppedRunResumesToTheSameWeightsAndWritesTheValidationCurve) {
 
   second.out = scratch("never.safetensors");  // nothing to resume
   EXPECT_THROW(run_training(second), std::invalid_argument);
-  fs::remove_all(scratch("").parent_path());
 }
 
 }  // namespace

@@ -112,7 +112,7 @@ std::vector<std::string> outside_citations(const fs::path& root) {
   const std::regex cite(design + "|" + notes + R"(|issue [0-9]|\(#[0-9]+\)|[Ii]ssue #?[0-9]|[Ii]ssue ")");
   const std::set<std::string> extensions = {".cpp", ".h",  ".json", ".md",  ".sh",  ".py",
                                             ".js",  ".mjs", ".html", ".css", ".txt", ".xml"};
-  const std::set<std::string> skipped = {"node_modules", "datasets", "runs", "out"};
+  const std::set<std::string> skipped = {"datasets", "runs", "out"};
   std::vector<std::string> found;
   for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
     const std::string name = it->path().filename().string();

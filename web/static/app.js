@@ -606,7 +606,7 @@ function skill(type) {
 // The skill buttons and keys, one per entry of the server's skill table (GET /api/state
 // skill_table), in its order; rebuilt only when the table's names change.
 const skillKeys = {};  // key -> skill name
-function skillButton(name) { return $('skill-buttons').querySelector(`button[data-skill="${name}"]`); }
+function skillButton(name) { return $(name); }  // each button's id is its skill's name
 function buildSkillButtons(table) {
   const box = $('skill-buttons'), names = table.map((e) => e.name).join(',');
   if (box.dataset.names === names) return;
@@ -619,7 +619,6 @@ function buildSkillButtons(table) {
     b.className = 'skill';
     b.dataset.skill = e.name;
     b.dataset.key = e.key.toUpperCase();
-    b.title = b.dataset.key;
     b.textContent = e.label;
     b.onclick = () => skill(e.name);
     box.appendChild(b);

@@ -14,10 +14,11 @@ namespace set {
 
 namespace fs = std::filesystem;
 
-std::vector<DriverRow> paper_drivers() {
+std::vector<DriverRow> paper_drivers(const std::vector<std::string>& extra) {
   std::vector<DriverRow> rows;
   for (const auto& kind : estimator_kind_table())
     if (kind.made != EstimatorKind::Made::ByEpisode && !kind.paper_label.empty()) rows.push_back({kind.paper_label, kind.name});
+  for (const auto& name : extra) rows.push_back({name, name});
   for (const std::string name : {"none", "truth"}) rows.push_back({find_estimator_kind(name)->paper_label, name});
   return rows;
 }
@@ -311,12 +312,9 @@ class PaperPlanner {
 PaperPlan plan_paper_suite(const fs::path& root, const PaperConfig& paper, int trials, uint64_t seed,
                            const std::vector<std::string>& tables, const std::vector<std::string>& extra) {
   PaperPlan plan;
-  plan.drivers = paper_drivers();
+  plan.drivers = paper_drivers(extra);
   plan.shadow = shadow_kinds();
-  for (const auto& name : extra) {
-    plan.drivers.insert(plan.drivers.end() - 2, {name, name});  // before w/o Estimator and Ground-true
-    plan.shadow.push_back(name);
-  }
+  plan.shadow.insert(plan.shadow.end(), extra.begin(), extra.end());
   PaperPlanner planner(root, plan, load_engine_config(root), paper, trials, seed, tables);
   resolve_estimators(root, plan);
   find_variants(root, plan);

@@ -20,7 +20,8 @@ namespace set {
 struct DriverRow {
   std::string label, kind;  // "SET (ours)", "set"
 };
-std::vector<DriverRow> paper_drivers();
+// extra: estimators named beside the registry's (each a row under its own name, before the last two).
+std::vector<DriverRow> paper_drivers(const std::vector<std::string>& extra = {});
 // The kinds scored in shadow beside the truth in Table II: every kind that is neither made by the
 // episode nor named by a file (torch:MODULE.pt), in the registry's order (set, set-tf, mlp, kf, then
 // registered kinds).

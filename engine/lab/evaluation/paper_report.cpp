@@ -177,13 +177,6 @@ struct ReportInputs {
   const std::vector<std::string>& figures;
 };
 
-// "A", "A and B", "A, B and C".
-std::string and_list(const std::vector<std::string>& items) {
-  if (items.size() < 2) return items.empty() ? "" : items[0];
-  std::vector<std::string> head(items.begin(), items.end() - 1);
-  return join(head) + " and " + items.back();
-}
-
 // The title, N, the wall time, the estimators behind the names and the plan's notes.
 void write_preamble(std::ostream& out, const ReportInputs& in) {
   const int n = in.result.trials;
@@ -316,7 +309,7 @@ void write_shadow_comparison(std::ostream& out, const ReportInputs& in) {
   for (const auto& d : in.plan.drivers)
     if (d.kind != "set" && !is_builtin_estimator(d.kind))
       others.push_back(resolved(in.plan, d.kind)), labels.push_back(d.label);
-  out << "\nSET (`" << set_name << "`) against " << and_list(labels)
+  out << "\nSET (`" << set_name << "`) against " << join_list(labels, "and")
       << ", shadow over whole episodes, paired over the same trials (95 % bootstrap interval "
          "of the RMSE difference):\n\n";
   std::vector<VerdictCounts> table2_counts(others.size());

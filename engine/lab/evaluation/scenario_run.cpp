@@ -351,6 +351,11 @@ std::vector<Scenario> trial_scenarios(const ScenarioRunSpec& spec) {
   return scripts;
 }
 
+std::string scenario_task_name(const nlohmann::json& scenario, const std::filesystem::path& file) {
+  const std::string name = scenario.is_object() ? scenario.value("name", "") : "";
+  return name.empty() ? file.stem().string() : name;
+}
+
 TrialLog run_scenario_trial(const ScenarioRunSpec& spec, const Scenario& script, int index, Trace* trace) {
   return ScenarioTrial(spec, script, index, trace).run();
 }

@@ -35,6 +35,9 @@ struct ScenarioRunSpec {
   Shard shard;  // the trials this process runs (all by default)
 };
 
+// The name a scenario's runs go by (ScenarioRunSpec::task): its "name", else its file's stem.
+std::string scenario_task_name(const nlohmann::json& scenario, const std::filesystem::path& file);
+
 // Trial index of a run: values drawn from derive_seed("eval-scenario-values", seed, index), the
 // episode seeded with derive_seed("eval-scenario", seed, index). Throws ScenarioError naming the
 // file, the event and the field.

@@ -38,10 +38,14 @@ nlohmann::json rmse_json(const TargetRmse& r) {
 
 }  // namespace
 
+std::vector<std::string> trainable_kind_names() {
+  return estimator_kind_names([](const EstimatorKind& k) { return k.trains(); });
+}
+
 const EstimatorKind* trainable_kind(const std::string& model) {
   const EstimatorKind* kind = find_estimator_kind(model);
   if (!kind || !kind->trains()) {
-    const std::string trainable = join(estimator_kind_names([](const EstimatorKind& k) { return k.trains(); }));
+    const std::string trainable = join(trainable_kind_names());
     throw std::invalid_argument(
         (model.empty() ? std::string("no model given") : "model '" + model + "' " + (kind ? "does not train" : "is unknown")) +
         " (models that train: " + trainable + ")");

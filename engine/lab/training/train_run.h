@@ -50,6 +50,8 @@ std::filesystem::path training_state_path(const std::filesystem::path& out);
 // The registry's entry for a model that trains; std::invalid_argument naming the models that
 // train for any other name.
 const EstimatorKind* trainable_kind(const std::string& model);
+// The kinds that train (set, set-tf, mlp, ...), in the registry's order.
+std::vector<std::string> trainable_kind_names();
 
 // Throws std::invalid_argument for a model that does not train or that the config is not for,
 // FormatError for bad data.

@@ -6,6 +6,7 @@
 #include "common/text.h"
 #include "engine/robot/estimator_factory.h"
 #include "engine/scenario/request.h"
+#include "estimator/registry/registry.h"
 
 namespace set::session {
 
@@ -30,11 +31,10 @@ LoadedEstimators::LoadedEstimators(Episode& episode, const std::vector<std::stri
 
 int LoadedEstimators::index(const std::string& name) const { return index_of_estimator(names_, name); }
 
-void LoadedEstimators::check(const std::string& name) const {
-  if (index(name) >= 0) return;
+const std::string& LoadedEstimators::check(const std::string& name) const {
+  if (const int i = index(name); i >= 0) return names_[static_cast<size_t>(i)];
   const std::string loaded = join(names_);
-  const std::vector<std::string> kinds = estimator_kinds();
-  if (std::find(kinds.begin(), kinds.end(), name.substr(0, name.find(':'))) != kinds.end())
+  if (find_estimator_kind(name.substr(0, name.find(':'))))
     throw Unavailable("estimator '" + name + "' is not loaded in this session (loaded: " + loaded + ")");
   throw std::invalid_argument("name: unknown estimator '" + name + "' (loaded: " + loaded + ")");
 }

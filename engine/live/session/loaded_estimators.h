@@ -28,8 +28,9 @@ class LoadedEstimators {
   const std::vector<std::string>& missing() const { return missing_; }
   const std::string& name(int index) const { return names_[static_cast<size_t>(index)]; }
   int index(const std::string& name) const;  // as index_of_estimator: "set" finds "set:all"; -1: none
-  // Throws Unavailable for a known kind that is not loaded, std::invalid_argument for an unknown name.
-  void check(const std::string& name) const;
+  // The loaded name name stands for ("set" -> "set:all"); throws Unavailable for a known kind that
+  // is not loaded, std::invalid_argument for an unknown name.
+  const std::string& check(const std::string& name) const;
 
   const std::vector<Attending>& attending() const { return attending_; }
   // The one whose attention the dashboard watches: the driver if it attends, else the first that

@@ -108,8 +108,7 @@ uint64_t Session::request_skill(Skill skill, std::optional<double> height) {
 uint64_t Session::push(const PushRequest& push) { return submit(Request(validated_push(push))); }
 
 uint64_t Session::set_estimator(const std::string& name) {
-  estimators_.check(name);
-  return submit(Request(EstimatorRequest{estimators_.name(estimators_.index(name))}));
+  return submit(Request(EstimatorRequest{estimators_.check(name)}));
 }
 
 uint64_t Session::pause() { return submit(PauseRequest{true}); }

@@ -48,12 +48,12 @@ HistoryFrame Session::review(std::optional<double> t, int step) {
 std::optional<HistoryFrame> Session::reviewed() const { return published_.reviewed(); }
 
 uint64_t Session::fork(double t, const std::string& estimator) {
-  if (!estimator.empty()) estimators_.check(estimator);
+  const std::string driver = estimator.empty() ? "" : estimators_.check(estimator);
   if (fork_progress().active) throw Unavailable("a fork is replaying already: wait until it is live");
   ForkRequest r;
   r.expected = history_at(t);
   r.episode = r.expected.episode;
-  if (!estimator.empty()) r.estimator = estimators_.name(estimators_.index(estimator));
+  r.estimator = driver;
   r.until = r.expected.time;
   r.replay = events_.before(r.until);
   return submit(std::move(r));
