@@ -40,6 +40,7 @@ int run_collect(const cli::Args& args) {
   args.read("threads", options.threads, 1, 64);
   options.progress = !args.on("quiet");
   options.driver = args.str("driver");
+  options.imu = args.on("imu");
   if (args.has("start")) {
     const std::string start_state = args.str("start");
     if (start_state != "stand_up" && start_state != "locomotion")
@@ -148,6 +149,10 @@ cli::Command collect_command() {
               {"start", "STATE",
                "how each episode starts: stand_up (as scenarios and the dashboard do: stand up, then walk) "
                "or locomotion (walking from the first tick); default: configs/collect.json",
+               ""},
+              {"imu", "",
+               "also write the IMU extension the estimators saw (imu.npy, stance_phase.npy): what the Kalman "
+               "filter's offline scoring and tune --estimator kf read; without it a dataset is a third of the size",
                ""},
               {"force", "", "replace DIR if it exists", ""},
               {"shard", "I/N",

@@ -14,6 +14,8 @@ cli::Command eval_command();
 cli::Command record_command();
 cli::Command tune_command();
 cli::Command merge_command();
+cli::Command scaling_command();
+cli::Command exposure_command();
 
 // Every subcommand, in the order the overview lists them.
 std::vector<cli::Command> all_commands();

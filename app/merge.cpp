@@ -35,7 +35,7 @@ int run_merge(const cli::Args& args) {
       const CollectOptions options = collect_options_of(parts, default_root());
       DatasetWriter writer(out, false);
       const CollectSetup setup = load_collect_setup(default_root());
-      writer.commit(assemble_collection(setup, options, read_collect_parts(parts, options)));
+      merge_collect_parts(parts, options, setup, writer);
       wrote = out.string() + " (the dataset)";
     } else {
       throw cli::UsageError(paths[0].string() + ": a part of '" + command + "', which merge does not know");

@@ -1,6 +1,7 @@
 // set-inspector tune: offline black-box tuning of a skill's keyframes (cross-entropy method),
 // with truth driving plus noise and randomization; writes configs/skills/NAME.json.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "common/text.h"
 #include "engine/lab/tuning/cem.h"
 #include "engine/lab/tuning/flip_objective.h"
+#include "engine/lab/tuning/flip_trajopt.h"
 #include "engine/lab/tuning/kf_objective.h"
 #include "engine/lab/tuning/recover_objective.h"
 #include "engine/policy/skill_table.h"
@@ -74,6 +76,59 @@ int tune_flip(const std::string& name, const TrialSetup& setup, const CemOptions
   std::printf("tune %s: best succeeds %.0f%%, trunk on the floor in %.0f%%, mean turn %.0f deg (score %.3f); wrote %s\n",
               name.c_str(), 100 * final_score.success_rate, 100 * final_score.trunk_contact_rate,
               final_score.mean_rotation * 180 / M_PI, final_score.score, out.c_str());
+  return 0;
+}
+
+// A flip's dense plan by the trajectory optimizer, from a run, started from --from (default: the
+// shipped file); written to --out only if it beats the start on the final rollouts.
+int tune_flip_trajopt(const std::string& name, const TrialSetup& setup, const cli::Args& args,
+                      const CemOptions& options, int rollouts, const std::filesystem::path& out) {
+  const Skill skill = *skill_from_name(name);
+  FlipTrajoptOptions o;
+  o.cem = options;
+  o.rollouts = rollouts;
+  args.read("final-trials", o.final_rollouts, 1, 100000);
+  args.read("knots", o.knots, 2, 64);
+  args.read("approach-speed", o.approach_speed, 0.5, 2.0);
+  o.resume = args.on("resume");
+  o.checkpoint = args.str("checkpoint").empty() ? std::filesystem::path("trajopt-" + name + ".checkpoint.json")
+                                                : std::filesystem::path(args.str("checkpoint"));
+  const std::filesystem::path from = args.str("from").empty() ? default_root() / ("configs/skills/" + name + ".json")
+                                                              : std::filesystem::path(args.str("from"));
+  if (!std::filesystem::exists(from))
+    throw cli::UsageError("tune --skill " + name + " --method trajopt: no start plan at " + from.string());
+  const FlipConfig file_plan = load_flip_config(from);
+  const double limit = setup.engine.robot.torque_limit;
+  check_flip_torques(file_plan, limit, from.string());
+  const FlipConfig start = trajopt_start_plan(file_plan, o);
+  std::printf(
+      "tune %s --method trajopt: start %s (%d knots, approach cap %.2f m/s), %d iterations x %d candidates x %d "
+      "rollouts at %.1f-%.1f m/s, %.0f N·m; checkpoint %s%s\n",
+      name.c_str(), from.c_str(), o.knots, o.approach_speed, o.cem.iterations, o.cem.population, o.rollouts,
+      o.range.speed[0], o.range.speed[1], limit, o.checkpoint.c_str(), o.resume ? " (resuming)" : "");
+  std::fflush(stdout);
+  const auto started = std::chrono::steady_clock::now();
+  int first_iteration = -1;
+  auto result = run_flip_trajopt(setup, skill, start, o, [&](const FlipTrajoptProgress& p) {
+    const int done = p.state->iteration;
+    if (first_iteration < 0) first_iteration = done - 1;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double eta = elapsed / (done - first_iteration) * (o.cem.iterations - done);
+    const CemIteration& it = p.state->history.back();
+    std::printf("  iteration %3d/%d: best %.3f, elite mean %.3f | mean: %s | best: %s | %.0f s, ETA %.0f s\n", done,
+                o.cem.iterations, it.best, it.elite_mean, describe(*p.mean).c_str(), describe(*p.best).c_str(), elapsed,
+                eta);
+    std::fflush(stdout);
+  });
+  std::printf("tune %s: on %d final rollouts\n  start: %s\n  mean:  %s\n  best candidate: %s\n", name.c_str(),
+              o.final_rollouts, describe(result.start_score).c_str(), describe(result.mean_score).c_str(),
+              describe(result.best_candidate_score).c_str());
+  if (!result.improved) {
+    std::printf("tune %s: the search did not beat its start; %s left unchanged\n", name.c_str(), out.c_str());
+    return 0;
+  }
+  save_flip_config(result.best, out);
+  std::printf("tune %s: wrote %s\n", name.c_str(), out.c_str());
   return 0;
 }
 
@@ -160,6 +215,16 @@ int run_tune(const cli::Args& args) {
   TrialSetup setup = load_trial_setup(default_root());
   const std::string condition = apply_condition(args, default_root(), setup.engine);
   std::printf("tune %s: %s condition\n", skill.c_str(), condition.c_str());
+  const std::string method = args.str("method");
+  if (method != "keyframes" && method != "trajopt")
+    throw cli::UsageError("unknown --method '" + method + "' (keyframes | trajopt)");
+  if (method == "trajopt") {
+    if (skill == "recover")
+      throw cli::UsageError("--method trajopt optimizes a flip (" + join(tunable) + " but recover)");
+    return tune_flip_trajopt(skill, setup, args, options, trials, out);
+  }
+  args.refuse_given({"knots", "final-trials", "checkpoint", "resume", "approach-speed", "from"},
+                    "without --method trajopt");
   if (skill != "recover") return tune_flip(skill, setup, options, trials, out);
 
   RecoverConfig start = setup.policy.recover;
@@ -200,7 +265,14 @@ cli::Command tune_command() {
       "Tune a skill's keyframes offline (cross-entropy method).",
       "Tune a skill's keyframes offline with the cross-entropy method, truth driving\n"
       "with sensor noise and randomization on; or, with --estimator kf, the Kalman\n"
-      "filter's noise settings on the validation episodes of datasets. Deterministic for a seed.",
+      "filter's noise settings on the validation episodes of datasets. Deterministic for a seed.\n"
+      "--method trajopt optimizes a flip's dense plan from a run (1.0-1.5 m/s, gently turning\n"
+      "run-up): joint targets, feed-forward torques and PD shares per knot for each leg group,\n"
+      "each candidate on the same randomized rollouts per iteration, a rollout failed where a body\n"
+      "but the feet touches the floor from take-off until back in Locomotion (the trunk: at any\n"
+      "time); a checkpoint after every iteration, --resume continues it to the same bits. Example:\n"
+      "  set-inspector tune --skill sideflip --method trajopt --iterations 40 --population 24\n"
+      "      --elites 5 --trials 6 --threads 1 --seed 11 --out plan.json",
       {
           {"skill", "NAME", join(tunable_skills(), " | "), "recover"},
           {"iterations", "N", "CEM iterations", "12"},
@@ -215,6 +287,17 @@ cli::Command tune_command() {
           {"estimator", "NAME",
            "kf: tune the Kalman filter's noise on the validation episodes of --data instead of a skill", ""},
           {"data", "DIR[,DIR...]", "truth-driven datasets for --estimator kf", ""},
+          {"method", "NAME",
+           "keyframes: CEM over the skill's keyframes; trajopt: the flip trajectory optimizer (--trials: rollouts per "
+           "candidate)",
+           "keyframes"},
+          {"knots", "N", "trajopt: knots of the dense push", "10"},
+          {"final-trials", "N", "trajopt: rollouts on which the start, the final mean and the best are judged", "40"},
+          {"approach-speed", "M/S", "trajopt: the plan's approach cap (the trot slows to at most this)", "1.5"},
+          {"from", "FILE", "trajopt: the start plan (default: configs/skills/NAME.json)", ""},
+          {"checkpoint", "FILE",
+           "trajopt: the checkpoint written every iteration (default trajopt-NAME.checkpoint.json)", ""},
+          {"resume", "", "trajopt: continue the run in --checkpoint", ""},
           {"out", "FILE",
            "where to write the tuned config (default: configs/skills/NAME.json; kf: configs/estimators/kf.json)", ""},
       },

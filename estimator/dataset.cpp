@@ -1,5 +1,6 @@
 #include "estimator/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -15,15 +16,26 @@ void Dataset::validate(const std::string& where) const {
   if (obs.size() % obs_dim != 0) throw fail("obs size is not a multiple of obs_dim");
   if (static_cast<int64_t>(priv.size()) != rows() * priv_dim)
     throw fail("obs has " + std::to_string(rows()) + " rows but priv has " + std::to_string(priv.size() / priv_dim));
-  if (rows() > 0 && (episode_start.empty() || episode_start[0] != 0))
-    throw fail("episode_start must begin with 0");
-  for (size_t e = 1; e < episode_start.size(); ++e)
-    if (episode_start[e] <= episode_start[e - 1] || episode_start[e] >= rows())
-      throw fail("episode_start[" + std::to_string(e) + "] = " + std::to_string(episode_start[e]) +
+  check_episode_index(where, episode_start, episode_tasks.size(), rows());
+}
+
+void check_episode_index(const std::string& where, const std::vector<int64_t>& starts, size_t tasks, int64_t rows) {
+  auto fail = [&](const std::string& what) { return FormatError(where + ": " + what); };
+  if (rows > 0 && (starts.empty() || starts[0] != 0)) throw fail("episode_start must begin with 0");
+  for (size_t e = 1; e < starts.size(); ++e)
+    if (starts[e] <= starts[e - 1] || starts[e] >= rows)
+      throw fail("episode_start[" + std::to_string(e) + "] = " + std::to_string(starts[e]) +
                  " is not increasing inside [1, rows)");
-  if (episode_tasks.size() != episode_start.size())
-    throw fail(std::to_string(episode_start.size()) + " episodes but " + std::to_string(episode_tasks.size()) +
-               " entries in episode_tasks");
+  if (tasks != starts.size())
+    throw fail(std::to_string(starts.size()) + " episodes but " + std::to_string(tasks) + " entries in episode_tasks");
+}
+
+void Dataset::read_rows(int64_t first, int64_t count, float* obs_out, float* priv_out) const {
+  if (first < 0 || count < 0 || first + count > rows())
+    throw FormatError("dataset: rows [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                      ") are outside its " + std::to_string(rows()) + " rows");
+  if (obs_out) std::copy_n(obs.data() + first * obs_dim, count * obs_dim, obs_out);
+  if (priv_out) std::copy_n(priv.data() + first * priv_dim, count * priv_dim, priv_out);
 }
 
 Dataset load_dataset(const std::filesystem::path& dir) {
@@ -64,23 +76,27 @@ Dataset load_dataset(const std::filesystem::path& dir) {
   return d;
 }
 
-void save_dataset(const std::filesystem::path& dir, const Dataset& data) {
-  data.validate(dir.string());
-  std::filesystem::create_directories(dir);
-  nlohmann::json meta = data.meta;
-  meta["obs_dim"] = data.obs_dim;
-  meta["priv_dim"] = data.priv_dim;
-  meta["rows"] = data.rows();
-  meta["episode_tasks"] = data.episode_tasks;
-  write_npy(dir / "obs.npy", data.obs.data(), data.rows(), data.obs_dim);
-  write_npy(dir / "priv.npy", data.priv.data(), data.rows(), data.priv_dim);
-  write_npy(dir / "episode_start.npy", data.episode_start);
+void write_dataset_meta(const std::filesystem::path& dir, nlohmann::json meta, int obs_dim, int priv_dim, int64_t rows,
+                        const std::vector<std::string>& episode_tasks) {
+  meta["obs_dim"] = obs_dim;
+  meta["priv_dim"] = priv_dim;
+  meta["rows"] = rows;
+  meta["episode_tasks"] = episode_tasks;
   std::ofstream out(dir / "meta.json");
   out << meta.dump(2) << "\n";
   if (!out) throw FormatError((dir / "meta.json").string() + ": write failed");
 }
 
-DatasetSplit split_by_episode(const Dataset& data, double val_fraction, double test_fraction, uint64_t seed) {
+void save_dataset(const std::filesystem::path& dir, const Dataset& data) {
+  data.validate(dir.string());
+  std::filesystem::create_directories(dir);
+  write_npy(dir / "obs.npy", data.obs.data(), data.rows(), data.obs_dim);
+  write_npy(dir / "priv.npy", data.priv.data(), data.rows(), data.priv_dim);
+  write_npy(dir / "episode_start.npy", data.episode_start);
+  write_dataset_meta(dir, data.meta, data.obs_dim, data.priv_dim, data.rows(), data.episode_tasks);
+}
+
+DatasetSplit split_by_episode(const DatasetRows& data, double val_fraction, double test_fraction, uint64_t seed) {
   const int n = data.episodes();
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
@@ -145,31 +161,54 @@ Normalization Normalization::from_json(const nlohmann::json& j, int obs_dim, int
   return n;
 }
 
-Normalization compute_normalization(const Dataset& data, const std::vector<int>& episodes) {
-  auto stats = [&](const std::vector<float>& values, int dim, std::vector<float>& mean, std::vector<float>& stdev) {
-    std::vector<double> sum(dim, 0.0), sum2(dim, 0.0);
-    int64_t count = 0;
+Normalization compute_normalization(const DatasetRows& data, const std::vector<int>& episodes) {
+  const int od = data.obs_dim, pd = data.priv_dim;
+  constexpr int64_t kBlock = 4096;  // rows read at a time
+  std::vector<float> obs, priv;
+  // Calls f(obs_row, priv_row) for every row of the episodes, in order.
+  auto each_row = [&](auto&& f) {
     for (int e : episodes)
-      for (int64_t r = data.episode_begin(e); r < data.episode_end(e); ++r, ++count)
-        for (int k = 0; k < dim; ++k) sum[k] += values[r * dim + k];
-    mean.assign(dim, 0.f);
-    stdev.assign(dim, 1.f);
-    if (count == 0) return;
-    for (int k = 0; k < dim; ++k) mean[k] = static_cast<float>(sum[k] / count);
-    for (int e : episodes)  // two passes: no cancellation for large offsets such as h
-      for (int64_t r = data.episode_begin(e); r < data.episode_end(e); ++r)
-        for (int k = 0; k < dim; ++k) {
-          double d = values[r * dim + k] - sum[k] / count;
-          sum2[k] += d * d;
-        }
-    for (int k = 0; k < dim; ++k) {
-      double s = std::sqrt(sum2[k] / count);
+      for (int64_t r = data.episode_begin(e); r < data.episode_end(e); r += kBlock) {
+        const int64_t n = std::min(kBlock, data.episode_end(e) - r);
+        obs.resize(static_cast<size_t>(n * od));
+        priv.resize(static_cast<size_t>(n * pd));
+        data.read_rows(r, n, obs.data(), priv.data());
+        for (int64_t i = 0; i < n; ++i) f(&obs[i * od], &priv[i * pd]);
+      }
+  };
+  std::vector<double> obs_sum(od, 0.0), obs_sum2(od, 0.0), priv_sum(pd, 0.0), priv_sum2(pd, 0.0);
+  int64_t count = 0;
+  each_row([&](const float* o, const float* p) {
+    for (int k = 0; k < od; ++k) obs_sum[k] += o[k];
+    for (int k = 0; k < pd; ++k) priv_sum[k] += p[k];
+    ++count;
+  });
+  Normalization n;
+  n.obs_mean.assign(od, 0.f);
+  n.obs_std.assign(od, 1.f);
+  n.priv_mean.assign(pd, 0.f);
+  n.priv_std.assign(pd, 1.f);
+  if (count == 0) return n;
+  each_row([&](const float* o, const float* p) {  // two passes: no cancellation for large offsets such as h
+    for (int k = 0; k < od; ++k) {
+      const double d = o[k] - obs_sum[k] / count;
+      obs_sum2[k] += d * d;
+    }
+    for (int k = 0; k < pd; ++k) {
+      const double d = p[k] - priv_sum[k] / count;
+      priv_sum2[k] += d * d;
+    }
+  });
+  auto finish = [&](const std::vector<double>& sum, const std::vector<double>& sum2, std::vector<float>& mean,
+                    std::vector<float>& stdev) {
+    for (size_t k = 0; k < sum.size(); ++k) {
+      mean[k] = static_cast<float>(sum[k] / count);
+      const double s = std::sqrt(sum2[k] / count);
       stdev[k] = s < 1e-6 ? 1.f : static_cast<float>(s);
     }
   };
-  Normalization n;
-  stats(data.obs, data.obs_dim, n.obs_mean, n.obs_std);
-  stats(data.priv, data.priv_dim, n.priv_mean, n.priv_std);
+  finish(obs_sum, obs_sum2, n.obs_mean, n.obs_std);
+  finish(priv_sum, priv_sum2, n.priv_mean, n.priv_std);
   return n;
 }
 

@@ -6,31 +6,26 @@
 //   obs.npy            N x 47 float32, o in Observation's order (estimator/types.h)
 //   priv.npy           N x 4  float32, o' = (h, vx, vy, vz)
 //   episode_start.npy  int64, the first row of each episode, increasing, starting at 0
+// Dataset holds every row in memory; training reads datasets from disk (estimator/disk_dataset.h)
+// through the same DatasetRows.
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "estimator/dataset_rows.h"
 #include "estimator/io/format_error.h"
 
 namespace set {
 
-struct Dataset {
-  int obs_dim = 47;
-  int priv_dim = 4;
+struct Dataset : DatasetRows {
   std::vector<float> obs;    // rows x obs_dim, row-major
   std::vector<float> priv;   // rows x priv_dim
-  std::vector<int64_t> episode_start;
-  std::vector<std::string> episode_tasks;  // one per episode
   nlohmann::json meta = nlohmann::json::object();
 
-  int64_t rows() const { return static_cast<int64_t>(obs.size()) / obs_dim; }
-  int episodes() const { return static_cast<int>(episode_start.size()); }
-  int64_t episode_begin(int e) const { return episode_start[e]; }
-  int64_t episode_end(int e) const { return e + 1 < episodes() ? episode_start[e + 1] : rows(); }
-  int64_t episode_length(int e) const { return episode_end(e) - episode_begin(e); }
+  int64_t rows() const override { return static_cast<int64_t>(obs.size()) / obs_dim; }
+  void read_rows(int64_t first, int64_t count, float* obs_out, float* priv_out) const override;
   const float* obs_row(int64_t r) const { return obs.data() + r * obs_dim; }
   const float* priv_row(int64_t r) const { return priv.data() + r * priv_dim; }
 
@@ -38,10 +33,17 @@ struct Dataset {
   void validate(const std::string& where) const;
 };
 
+// Throws FormatError (naming `where`) unless starts begins with 0 (when there are rows), increases
+// inside [1, rows) and has one entry per task.
+void check_episode_index(const std::string& where, const std::vector<int64_t>& starts, size_t tasks, int64_t rows);
+
 // Throws FormatError naming the directory or file for a missing array, a wrong shape, a bad meta.json.
 Dataset load_dataset(const std::filesystem::path& dir);
 // Creates the directory; fills obs_dim, priv_dim, rows and episode_tasks into meta.json.
 void save_dataset(const std::filesystem::path& dir, const Dataset& data);
+// Writes dir/meta.json as save_dataset does: meta with obs_dim, priv_dim, rows and episode_tasks filled in.
+void write_dataset_meta(const std::filesystem::path& dir, nlohmann::json meta, int obs_dim, int priv_dim, int64_t rows,
+                        const std::vector<std::string>& episode_tasks);
 
 // Episodes (indices) of each split, chosen by a seeded shuffle: the same seed gives the same split.
 struct DatasetSplit {
@@ -49,7 +51,7 @@ struct DatasetSplit {
 };
 // At least one training episode; val/test get at least one episode each when their fraction is > 0
 // and there are enough episodes (>= 3).
-DatasetSplit split_by_episode(const Dataset& data, double val_fraction, double test_fraction, uint64_t seed);
+DatasetSplit split_by_episode(const DatasetRows& data, double val_fraction, double test_fraction, uint64_t seed);
 
 // Per-dimension mean and standard deviation of inputs and targets.
 struct Normalization {
@@ -77,8 +79,10 @@ struct Normalization {
   // Throws FormatError naming `where` for missing keys or wrong lengths.
   static Normalization from_json(const nlohmann::json& j, int obs_dim, int priv_dim, const std::string& where);
 };
-// Statistics over the rows of the given episodes only (the training split). A dimension that does
-// not vary (std < 1e-6, e.g. the jump signal in walking data) gets std 1 so it passes unscaled.
-Normalization compute_normalization(const Dataset& data, const std::vector<int>& episodes);
+// Statistics over the rows of the given episodes only (the training split), read one episode at a
+// time in two passes (the mean, then the squared deviations from it): the same numbers for a
+// dataset in memory and on disk. A dimension that does not vary (std < 1e-6, e.g. the jump signal
+// in walking data) gets std 1 so it passes unscaled.
+Normalization compute_normalization(const DatasetRows& data, const std::vector<int>& episodes);
 
 }  // namespace set

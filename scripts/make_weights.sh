@@ -43,11 +43,12 @@ collect() {
 
 # --- The truth-driven datasets (the paper's stage-2 data) -----------------------------------------
 # The s1 and s2 datasets behind the shipped weights were collected walking from the first tick
-# (--start locomotion); the s3 rounds stand up first (configs/collect.json's default).
-collect --task walk     --episodes 150 --seconds 20 --seed 1 --start locomotion --out datasets/walk-s1      # ~1-2 min
-collect --task jump     --episodes 100 --seconds 20 --seed 1 --start locomotion --out datasets/jump-s1      # ~1 min
-collect --task backflip --episodes 100 --seconds 20 --seed 1 --start locomotion --out datasets/backflip-s1  # ~1 min
-collect --task sideflip --episodes 100 --seconds 20 --seed 1 --start locomotion --out datasets/sideflip-s1  # ~1 min
+# (--start locomotion); the s3 rounds stand up first (configs/collect.json's default). The s1
+# datasets keep the IMU extension (--imu): tune --estimator kf scores the filter on them.
+collect --task walk     --episodes 150 --seconds 20 --seed 1 --start locomotion --imu --out datasets/walk-s1      # ~1-2 min
+collect --task jump     --episodes 100 --seconds 20 --seed 1 --start locomotion --imu --out datasets/jump-s1      # ~1 min
+collect --task backflip --episodes 100 --seconds 20 --seed 1 --start locomotion --imu --out datasets/backflip-s1  # ~1 min
+collect --task sideflip --episodes 100 --seconds 20 --seed 1 --start locomotion --imu --out datasets/sideflip-s1  # ~1 min
 
 # --- Per task: set-<task>.safetensors and mlp-<task>.safetensors ----------------------------------
 # Round 0 SET on the truth-driven data, a DAgger round driven by it (s2), round 1 SET, a second

@@ -10,7 +10,7 @@ set(SET_TEST_SUPPORT malloc_counter leg_odometry_estimator hop_skill)
 set(SET_INTEGRATION_TESTS
   test_torch_reference                                                 # estimator: against PyTorch
   estimator_factory_test                                               # robot: the shipped weights drive
-  locomotion_test flip_test recover_test                               # policy: whole episodes
+  locomotion_test flip_test recover_test skill_chain_test              # policy: whole episodes
   paper_report_test scenario_run_test                                  # lab: suites and trials
   record_test record_cli_test                                          # live: videos
   server_test save_last_route_test record_route_test report_routes_test review_route_test  # web: a live server

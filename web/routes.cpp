@@ -101,11 +101,13 @@ nlohmann::json skill_table_json(ServerContext& ctx) {
   for (Skill s : all_skills()) {
     const SkillEntry& e = skill_entry(s);
     const auto range = ctx.session.skill_height_range(s);
-    table.push_back({{"name", e.name},
-                     {"label", e.label},
-                     {"key", e.key},
-                     {"available", ctx.session.skill_available(s)},
-                     {"height_range", range ? nlohmann::json(*range) : nlohmann::json(nullptr)}});
+    table.push_back(
+        {{"name", e.name},
+         {"label", e.label},
+         {"key", e.key},
+         {"available", ctx.session.skill_available(s)},
+         {"height_range", range ? nlohmann::json(*range) : nlohmann::json(nullptr)},
+         {"default_height", range ? nlohmann::json(0.5 * ((*range)[0] + (*range)[1])) : nlohmann::json(nullptr)}});
   }
   return table;
 }

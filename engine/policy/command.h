@@ -8,7 +8,7 @@ namespace set {
 
 struct Command {
   double vx = 0, vy = 0, yaw_rate = 0;  // m/s, m/s, rad/s, body frame
-  double jump_height = 0.4;             // m, trunk-CoM apex target for every skill
+  double jump_height = 0.4;             // m, cmd[3] of o: the latest accepted skill request's apex target
 };
 
 struct CommandRange {

@@ -53,15 +53,25 @@ JointTargets Flip::pose(LegTriple FlipGroup::*which, double kp, double kd) const
   return t;
 }
 
-// The plan's torques at progress ∈ [0, 1] of the push: hip and knee by feed-forward alone, abad
-// held at the crouch by PD plus its feed-forward.
+// The plan's torques at progress ∈ [0, 1] of the push, linear between knots: hip and knee by
+// feed-forward alone, abad held at the crouch by PD plus its feed-forward; with targets, every
+// joint also tracks the knots' targets (hip and knee with the knot's share of push_kp, push_kd).
 JointTargets Flip::push(double progress) const {
   JointTargets t = pose(&FlipGroup::crouch, 0, 0);
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const auto& knots = group(leg).torque;
+    const FlipGroup& g = group(leg);
+    const auto& knots = g.torque;
     const double u = std::clamp(progress, 0.0, 1.0) * static_cast<double>(knots.size() - 1);
     const size_t i = std::min(static_cast<size_t>(u), knots.size() - 2);
     const double f = u - static_cast<double>(i);
+    if (!g.target.empty()) {
+      Eigen::Vector3d q;
+      for (int j = 0; j < 3; ++j) q[j] = g.target[i][j] * (1 - f) + g.target[i + 1][j] * f;
+      q[0] *= outward(leg);
+      const double w = g.gain[i] * (1 - f) + g.gain[i + 1] * f;
+      set_leg_pd(t, leg, q, Eigen::Vector3d::Zero(), {config_.pose_kp, w * config_.push_kp, w * config_.push_kp},
+                 {config_.pose_kd, w * config_.push_kd, w * config_.push_kd});
+    }
     for (int j = 0; j < 3; ++j) {
       const double tau = knots[i][j] * (1 - f) + knots[i + 1][j] * f;
       t.tau_ff[3 * leg + j] = j == 0 ? outward(leg) * tau : tau;

@@ -1,5 +1,8 @@
 #include "engine/policy/flip_config.h"
 
+#include <cmath>
+#include <utility>
+
 #include "common/config_reader.h"
 #include "common/config_writer.h"
 #include "engine/policy/joint_ranges.h"
@@ -20,6 +23,20 @@ FlipGroup load_group(ConfigReader r) {
     throw ConfigError(r.file() + ": torque: needs at least two knots of (abad, hip, knee), got " +
                       std::to_string(flat.size()) + " numbers");
   for (size_t i = 0; i < flat.size(); i += 3) g.torque.push_back({flat[i], flat[i + 1], flat[i + 2]});
+  if (r.has("target") != r.has("gain"))
+    r.fail(r.has("target") ? "gain" : "target", "target and gain come together (one per torque knot)");
+  if (r.has("target")) {
+    const size_t knots = g.torque.size();
+    const std::vector<double> q = r.number_list("target", -kPi, kPi);
+    if (q.size() != 3 * knots)
+      r.fail("target", "needs 3 numbers (abad, hip, knee) per torque knot: " + std::to_string(3 * knots) + ", got " +
+                           std::to_string(q.size()));
+    for (size_t i = 0; i < q.size(); i += 3) g.target.push_back({q[i], q[i + 1], q[i + 2]});
+    g.gain = r.number_list("gain", 0.0, 1.0);
+    if (g.gain.size() != knots)
+      r.fail("gain",
+             "needs one number per torque knot: " + std::to_string(knots) + ", got " + std::to_string(g.gain.size()));
+  }
   r.finish();
   return g;
 }
@@ -30,6 +47,12 @@ nlohmann::ordered_json group_json(const FlipGroup& g) {
   std::vector<double> flat;
   for (const auto& k : g.torque) flat.insert(flat.end(), k.begin(), k.end());
   j["torque"] = flat;
+  if (!g.target.empty()) {
+    std::vector<double> q;
+    for (const auto& k : g.target) q.insert(q.end(), k.begin(), k.end());
+    j["target"] = q;
+    j["gain"] = g.gain;
+  }
   j["tuck"] = g.tuck;
   j["land"] = g.land;
   return j;
@@ -54,6 +77,12 @@ FlipConfig load_flip_config(const std::filesystem::path& file) {
     c.pivot = load_group(r.child("pivot"));
     if (c.lead.torque.size() != c.pivot.torque.size())
       r.fail("pivot", "pivot.torque needs as many knots as lead.torque");
+    if (c.lead.target.empty() != c.pivot.target.empty())
+      r.fail("pivot", "lead and pivot both have push targets (target, gain) or neither");
+    if (has_push_targets(c)) {
+      r.read("push_kp", c.push_kp, 0, 500);
+      r.read("push_kd", c.push_kd, 0, 50);
+    }
     r.read("open_turn", c.open_turn, 0.0, 7.0);
     r.read("open_lead_time", c.open_lead_time, 0.0, 1.0);
     r.read("pose_kp", c.pose_kp, 0, 500);
@@ -81,6 +110,10 @@ void save_flip_config(const FlipConfig& c, const std::filesystem::path& file) {
   j["crouch_time"] = c.crouch_time;
   j["push_turn"] = c.push_turn;
   j["push_time"] = c.push_time;
+  if (has_push_targets(c)) {
+    j["push_kp"] = c.push_kp;
+    j["push_kd"] = c.push_kd;
+  }
   j["lead"] = group_json(c.lead);
   j["pivot"] = group_json(c.pivot);
   j["open_turn"] = c.open_turn;
@@ -95,6 +128,18 @@ void save_flip_config(const FlipConfig& c, const std::filesystem::path& file) {
   j["max_flight_time"] = c.max_flight_time;
   j["landing_time"] = c.landing_time;
   write_config_file(file, j);
+}
+
+bool has_push_targets(const FlipConfig& c) { return !c.lead.target.empty(); }
+
+void check_flip_torques(const FlipConfig& c, double torque_limit, const std::string& file) {
+  for (const auto& [name, g] : {std::pair<const char*, const FlipGroup*>{"lead", &c.lead}, {"pivot", &c.pivot}})
+    for (size_t k = 0; k < g->torque.size(); ++k)
+      for (int j = 0; j < 3; ++j)
+        if (std::abs(g->torque[k][j]) > torque_limit)
+          throw ConfigError(file + ": " + name + ".torque: knot " + std::to_string(k) + " asks for " +
+                            std::to_string(g->torque[k][j]) + " N·m, beyond the robot's torque limit of " +
+                            std::to_string(torque_limit) + " N·m");
 }
 
 // Layout: crouch_time, push_time, open_turn, then per group (lead, pivot): crouch hip, knee

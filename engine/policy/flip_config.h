@@ -6,6 +6,7 @@
 // rad or N·m, with abad signed outward (+ away from the body's midline), as in the reset policy.
 #include <array>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace set {
@@ -15,6 +16,11 @@ using LegTriple = std::array<double, 3>;  // abad (outward +), hip, knee
 struct FlipGroup {
   LegTriple crouch{0, 1.2, -2.2};      // rad: gathered on all four feet before the push
   std::vector<LegTriple> torque;       // N·m: knots spread evenly over the push, linear between
+  // Optional, both or neither, one per torque knot: joint targets (rad) and the share ∈ [0, 1] of
+  // push_kp, push_kd on hip and knee with which the push tracks them (abad keeps the pose gains).
+  // Without them the push holds abad at the crouch and drives hip and knee by torque alone.
+  std::vector<LegTriple> target;
+  std::vector<double> gain;
   LegTriple tuck{0, 1.6, -2.4};        // rad: folded in flight
   LegTriple land{0, 0.8, -1.5};        // rad: unfolded for the landing
 };
@@ -30,6 +36,7 @@ struct FlipConfig {
   // trunk over the pivot feet at a rate the robot's strength and gains change; 0: time alone.
   double push_turn = 0.0;
   double push_time = 0.45;      // s: feed-forward torques alone on hip and knee (abad held by PD)
+  double push_kp = 0, push_kd = 0;  // hip and knee gains of a push with targets (keys present with them)
   FlipGroup lead, pivot;
   double open_turn = 5.0;       // rad turned (gyro-integrated): unfold for the landing
   // ...or earlier, when the estimated fall (ĥ, world v̂z) reaches the landing height within this.
@@ -42,6 +49,10 @@ struct FlipConfig {
 
 FlipConfig load_flip_config(const std::filesystem::path& file);
 void save_flip_config(const FlipConfig& config, const std::filesystem::path& file);
+// Throws ConfigError naming the file, the group and the knot where a feed-forward torque of the
+// plan lies beyond ±torque_limit (N·m, the robot's: configs/robot.json).
+void check_flip_torques(const FlipConfig& config, double torque_limit, const std::string& file);
+bool has_push_targets(const FlipConfig& config);  // the push tracks joint targets (FlipGroup::target)
 
 // The tuner's view: the crouch, the push time, every torque knot, the opening turn, the tuck and
 // landing poses, as one vector with bounds (torques within ±torque_limit).

@@ -2,6 +2,8 @@
 // Trot and flying trot at the commanded velocity: Raibert footholds with feedback on the
 // *estimated* velocity, swing trajectories tracked in joint space, and the balance controller's
 // stance forces holding the *estimated* height at h_walk.
+#include <cmath>
+
 #include "engine/policy/balance_controller.h"
 #include "engine/policy/fsm_state.h"
 #include "engine/policy/gait.h"
@@ -20,6 +22,10 @@ class Locomotion : public FsmState {
   bool touched_down() const { return touched_down_; }
   // Turn by this angle (rad) on top of the command, e.g. back to the heading before a skill.
   void add_heading_correction(double angle) { heading_correction_ += angle; }
+  // The angle (rad) still to turn back; a pending skill starts once it is below kTurnedBack (a skill
+  // started while turning back would take the unturned rest as its own heading change).
+  double heading_correction() const { return heading_correction_; }
+  static constexpr double kTurnedBack = 2.0 * M_PI / 180;  // rad
 
  private:
   void ramp_command(const Command& goal, double dt);

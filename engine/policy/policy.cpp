@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "common/text.h"
 #include "engine/policy/learned_locomotion.h"
@@ -123,9 +124,11 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
     tick.time_in_state = 0;
   }
   // A requested skill starts when a trot pair has just touched down: all four feet are then
-  // on or near the ground.
+  // on or near the ground. Asked for while Locomotion still turns back the heading the last skill
+  // changed, it waits until that is done.
   const bool slowed = !slowing || std::abs(view.velocity.x() - effective.vx) < 0.15 || pending_time_ > 2.0;
   if (pending_skill_ != Skill::None && state() == StateId::Locomotion && slowed &&
+      std::abs(static_cast<Locomotion&>(*current_).heading_correction()) < Locomotion::kTurnedBack &&
       static_cast<Locomotion&>(*current_).touched_down()) {
     active_skill_ = pending_skill_;
     pending_skill_ = Skill::None;
@@ -143,7 +146,7 @@ JointTargets Policy::update(const Observation& o, const Privileged& estimate, co
   return targets;
 }
 
-std::string Policy::request_skill(Skill skill, double height) {
+std::string Policy::request_skill(Skill skill, std::optional<double> requested) {
   if (!skill_available(skill) && config_.learned_walk)
     return std::string("skill '") + skill_name(skill) + "' is not available: the learned walking policy has no skills";
   if (!skill_available(skill)) {
@@ -153,9 +156,13 @@ std::string Policy::request_skill(Skill skill, double height) {
   if (state() == StateId::Skill || pending_skill_ != Skill::None) return "a skill is already running";
   if (state() != StateId::Locomotion) return std::string("skills start from locomotion; the robot is in ") + state_name();
   const auto range = skill_state(skill)->height_range();
-  if (!(height >= range[0] && height <= range[1]))
-    return "target height " + std::to_string(height) + " m is outside [" + std::to_string(range[0]) + ", " +
-           std::to_string(range[1]) + "]";
+  const double height = requested.value_or(default_height(skill));
+  if (!(height >= range[0] && height <= range[1])) {
+    char text[160];
+    std::snprintf(text, sizeof text, "target height %.3g m is outside %s's range [%.3g, %.3g] m", height,
+                  skill_name(skill), range[0], range[1]);
+    return text;
+  }
   pending_skill_ = skill;
   pending_height_ = height;
   return "";

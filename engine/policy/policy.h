@@ -4,6 +4,7 @@
 // Inputs are o, the estimate ô', the IMU extension and the command: never the simulator's truth.
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,14 +25,22 @@ class Policy {
   // One control tick (policy rate).
   JointTargets update(const Observation& o, const Privileged& estimate, const ImuExtension& imu,
                       const Command& command);
-  // Asks for a skill; it starts at the next trot touchdown. Returns "" if accepted, else why not.
-  std::string request_skill(Skill skill, double height);
+  // Asks for a skill aiming at height (m, the trunk-CoM apex; nullopt: the skill's default_height);
+  // it starts at the next trot touchdown. Returns "" if accepted, else why not.
+  std::string request_skill(Skill skill, std::optional<double> height = std::nullopt);
   bool skill_available(Skill skill) const { return skill_state(skill) != nullptr; }
   // The apex targets a skill accepts (m); {0, 0} where the skill is not available.
   std::array<double, 2> height_range(Skill skill) const {
     auto* s = skill_state(skill);
     return s ? s->height_range() : std::array<double, 2>{0, 0};
   }
+  // The height a request without one aims at: the middle of the skill's height_range (m).
+  double default_height(Skill skill) const {
+    const auto range = height_range(skill);
+    return 0.5 * (range[0] + range[1]);
+  }
+  // The height of the pending or running skill's request (m); 0 when none.
+  double requested_height() const { return active_skill() == Skill::None ? 0.0 : pending_height_; }
   Skill active_skill() const { return state() == StateId::Skill ? active_skill_ : pending_skill_; }
   // cmd[4] of o: set by a request, cleared when ĥ reaches the target, at touchdown or after 1 s.
   bool jump_signal() const;

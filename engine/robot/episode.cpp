@@ -71,7 +71,12 @@ std::string Episode::set_command(const Command& command) {
   return clamp_command(command_, policy_.config().command_range);
 }
 
-std::string Episode::request_skill(Skill skill) { return policy_.request_skill(skill, command_.jump_height); }
+std::string Episode::request_skill(Skill skill, std::optional<double> height) {
+  const double target = height.value_or(policy_.default_height(skill));
+  std::string refused = policy_.request_skill(skill, target);
+  if (refused.empty()) command_.jump_height = target;
+  return refused;
+}
 
 bool Episode::tick() {
   Observation o = sim_.observe();

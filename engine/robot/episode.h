@@ -3,6 +3,7 @@
 // The driver estimator's output feeds the policy; the others run in shadow on the same data.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,9 @@ class Episode {
   void set_policy(const PolicyConfig& config);
   // Applies at the next tick boundary; returns what was clamped ("" if nothing).
   std::string set_command(const Command& command);
-  // Asks the policy for a skill at the command's jump height; "" if accepted, else why not.
-  std::string request_skill(Skill skill);
+  // Asks the policy for a skill aiming at height (m; nullopt: the skill's default height); "" if
+  // accepted, else why not. Accepted, its height is cmd[3] of o from the next tick on.
+  std::string request_skill(Skill skill, std::optional<double> height = std::nullopt);
   // One policy tick. Returns true if an estimator tick happened (a new telemetry row).
   bool tick();
 

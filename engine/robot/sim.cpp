@@ -237,4 +237,23 @@ bool Sim::trunk_touches_floor() const {
   return false;
 }
 
+bool Sim::non_foot_touches_floor() const {
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& con = data_->contact[i];
+    const int other = con.geom1 == index_.floor_geom ? con.geom2 : con.geom2 == index_.floor_geom ? con.geom1 : -1;
+    if (other < 0 || model_->geom_bodyid[other] == 0) continue;  // not the floor, or another world geom
+    if (std::find(index_.foot_geom.begin(), index_.foot_geom.end(), other) != index_.foot_geom.end()) continue;
+    // The calf's lower end lies beside its foot sphere: a contact there is the foot's.
+    bool at_a_foot = false;
+    for (int foot : index_.foot_geom) {
+      if (model_->geom_bodyid[foot] != model_->geom_bodyid[other]) continue;
+      const double* f = data_->geom_xpos + 3 * foot;
+      const double dx = con.pos[0] - f[0], dy = con.pos[1] - f[1], dz = con.pos[2] - f[2];
+      at_a_foot |= std::sqrt(dx * dx + dy * dy + dz * dz) < kFootEndRadius;
+    }
+    if (!at_a_foot) return true;
+  }
+  return false;
+}
+
 }  // namespace set

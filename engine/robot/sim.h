@@ -62,6 +62,12 @@ class Sim {
   double pending_push_impulse() const;
   std::array<bool, kNumLegs> foot_contacts() const;  // truth, for metrics only
   bool trunk_touches_floor() const;                  // a geom of the trunk body (not a leg) on the floor; metrics only
+  // Any robot geom but the four feet on the floor: the trunk, the head, an abad, a thigh, a calf or
+  // a knee; what a person sees as the body touching down. A calf contact within kFootEndRadius of
+  // its foot's centre is the foot's (the calf box ends beside the foot sphere: such contacts come
+  // with every step). Metrics only.
+  bool non_foot_touches_floor() const;
+  static constexpr double kFootEndRadius = 0.03;  // m
 
   double time() const { return data_->time; }
   uint64_t seed() const { return seed_; }

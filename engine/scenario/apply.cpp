@@ -34,13 +34,11 @@ Applied apply(Episode& episode, const Request& request, const std::vector<std::s
     if (!a.reason.empty()) a.outcome = Outcome::Clamped;
     std::snprintf(text, sizeof text, "command vx %.2f vy %.2f yaw %.2f", c.vx, c.vy, c.yaw_rate);
   } else if (auto* r = std::get_if<SkillRequest>(&request)) {
-    Command c = episode.command();
-    if (r->height > 0) c.jump_height = r->height;
-    episode.set_command(c);
-    a.effective = SkillRequest{r->skill, c.jump_height};
-    a.reason = episode.request_skill(r->skill);
+    const double height = r->height >= 0 ? r->height : episode.policy().default_height(r->skill);
+    a.effective = SkillRequest{r->skill, height};
+    a.reason = episode.request_skill(r->skill, height);
     if (a.reason.empty()) {
-      std::snprintf(text, sizeof text, "%s to %.2f m", skill_name(r->skill), c.jump_height);
+      std::snprintf(text, sizeof text, "%s to %.2f m", skill_name(r->skill), height);
     } else {
       a.outcome = Outcome::Refused;
       std::snprintf(text, sizeof text, "%s refused: %s", skill_name(r->skill), a.reason.c_str());

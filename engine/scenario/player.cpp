@@ -21,6 +21,8 @@ void ScenarioPlayer::reset(std::optional<uint64_t> seed_override) {
   episode_.reset(seed_override.value_or(scenario_.seed), scenario_.pose, scenario_.start);
   start_time_ = episode_.sim().time();
   next_ = 0;
+  awaiting_landing_ = false;
+  landed_at_ = -1;
   last_event_.clear();
   last_event_time_ = -1;
   refusals_.clear();
@@ -30,9 +32,22 @@ double ScenarioPlayer::scenario_time() const { return episode_.sim().time() - st
 
 void ScenarioPlayer::apply_due() {
   const double t = scenario_time();
-  while (next_ < scenario_.events.size() && scenario_.events[next_].t <= t + 1e-9) {
+  const Policy& policy = episode_.policy();
+  if (awaiting_landing_ && policy.state() == StateId::Locomotion && policy.active_skill() == Skill::None) {
+    awaiting_landing_ = false;
+    landed_at_ = t;
+  }
+  auto due = [&](const TimedRequest& e) {
+    if (!e.after_landing) return e.t <= t + 1e-9;
+    return !awaiting_landing_ && landed_at_ >= 0 && landed_at_ + *e.after_landing <= t + 1e-9;
+  };
+  while (next_ < scenario_.events.size() && due(scenario_.events[next_])) {
     const Request& request = scenario_.events[next_++].request;
     Applied a = apply(episode_, request, names_);
+    if (std::holds_alternative<SkillRequest>(request)) {
+      awaiting_landing_ = a.outcome != Outcome::Refused;
+      landed_at_ = t;
+    }
     if (a.outcome == Outcome::Clamped) {
       refusals_.push_back("t " + std::to_string(t) + " s: command: " + a.reason);
     } else if (a.outcome == Outcome::Refused) {

@@ -1,6 +1,9 @@
 #pragma once
 // A scenario played against one Episode headless, in sim time: its requests apply at the first
-// tick boundary at or after their times, through engine/scenario/apply.h.
+// tick boundary at or after their times, in file order, through engine/scenario/apply.h. An event
+// timed after_landing is due that long after the robot is back in Locomotion from the latest skill
+// request before it (a refused request: after the refusal); one timed by t is due at t, but not
+// before the events before it.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -33,7 +36,8 @@ class ScenarioPlayer {
   void reset(std::optional<uint64_t> seed_override = std::nullopt);
   double scenario_time() const;                      // s since reset
   double start_time() const { return start_time_; }  // sim time at reset
-  // Applies every request due at the current scenario time; call before each tick.
+  // Applies every request due at the current scenario time; call before each tick (it also
+  // watches for the landing that after_landing events count from).
   void apply_due();
   // Applies due requests, then ticks until scenario time reaches t (tick boundaries: the first
   // tick at or after t). Returns the telemetry rows made on the way (estimator ticks).
@@ -52,6 +56,10 @@ class ScenarioPlayer {
   PlayOptions options_;
   size_t next_ = 0;
   double start_time_ = 0;
+  // The latest skill request: waiting for it to land, and the scenario time it landed (or was
+  // refused) at; -1 before any.
+  bool awaiting_landing_ = false;
+  double landed_at_ = -1;
   std::string last_event_;
   double last_event_time_ = -1;
   std::vector<std::string> refusals_;

@@ -35,7 +35,7 @@ void allow_only(const nlohmann::json& j, std::initializer_list<const char*> keys
 }
 
 PushRequest push_from_json(const nlohmann::json& event, const std::string& where) {
-  allow_only(event, {"t", "type", "dv", "force", "direction", "duration", "frame"}, where);
+  allow_only(event, {"t", "after_landing", "type", "dv", "force", "direction", "duration", "frame"}, where);
   PushRequest p;
   if (event.contains("frame")) {
     const auto& f = event["frame"];
@@ -124,14 +124,14 @@ Request request_from_json(const nlohmann::json& event, const CommandRange& range
     throw std::invalid_argument(where + "type: missing or not a string");
   const std::string type = *type_it;
   if (type == "command") {
-    allow_only(event, {"t", "type", "vx", "vy", "yaw_rate", "height"}, where);
+    allow_only(event, {"t", "after_landing", "type", "vx", "vy", "yaw_rate", "height"}, where);
     auto opt = [&](const char* k) { return event.contains(k) ? number_at(event, k, where) : 0.0; };
     CommandRequest r = make_command_request(opt("vx"), opt("vy"), opt("yaw_rate"), range, where);
     if (event.contains("height")) r.jump_height = check_jump_height(number_at(event, "height", where), where);
     return r;
   }
   if (type == "jump") {
-    allow_only(event, {"t", "type", "skill", "height"}, where);
+    allow_only(event, {"t", "after_landing", "type", "skill", "height"}, where);
     auto s = event.find("skill");
     if (s == event.end() || !s->is_string() || !skill_from_name(*s))
       throw std::invalid_argument(where + "skill: must be " + skill_choices());
@@ -141,7 +141,7 @@ Request request_from_json(const nlohmann::json& event, const CommandRange& range
   }
   if (type == "push") return push_from_json(event, where);
   if (type == "estimator") {
-    allow_only(event, {"t", "type", "name"}, where);
+    allow_only(event, {"t", "after_landing", "type", "name"}, where);
     auto n = event.find("name");
     if (n == event.end() || !n->is_string()) throw std::invalid_argument(where + "name: missing or not a string");
     return EstimatorRequest{*n};

@@ -39,13 +39,15 @@ struct Limits {
 };
 
 struct CommandRequest {
-  Command command;                    // vx, vy, yaw_rate
-  std::optional<double> jump_height;  // m, the height later skills aim at; nullopt: as the episode has it
+  Command command;  // vx, vy, yaw_rate
+  // m, cmd[3] of o until the next accepted skill request (a skill aims at its own request's
+  // height, not at this one); nullopt: as the episode has it.
+  std::optional<double> jump_height;
 };
 
 struct SkillRequest {
   Skill skill = Skill::Jump;
-  double height = -1;  // m, the apex target; < 0: keep the current target
+  double height = -1;  // m, the apex target; < 0: the skill's default (Policy::default_height)
 };
 
 enum class PushKind { VelocityChange, Force };
@@ -73,11 +75,11 @@ CommandRequest make_command_request(double vx, double vy, double yaw_rate, const
 // Checks magnitude, duration and direction (non-zero, finite) and normalizes the direction.
 PushRequest validated_push(PushRequest push, const std::string& where = "");
 // Throws std::invalid_argument "<where>height: ..." outside the jump-height limits; no height
-// keeps the episode's current target.
+// aims at the skill's default height. Each skill's own range is checked when it is applied.
 SkillRequest make_skill_request(Skill skill, std::optional<double> height, const std::string& where = "");
 
-// One event's request from its JSON ({"type": command|jump|push|estimator, ...}; "t" is allowed
-// and ignored here). Throws std::invalid_argument "<where>field: ..." naming the field.
+// One event's request from its JSON ({"type": command|jump|push|estimator, ...}; "t" and
+// "after_landing" are allowed and ignored here). Throws std::invalid_argument "<where>field: ..." naming the field.
 Request request_from_json(const nlohmann::json& event, const CommandRange& range, const std::string& where = "");
 // The JSON fields of a request, without "t": what request_from_json reads back to the same request.
 nlohmann::json to_json(const Request& request);

@@ -41,6 +41,7 @@ std::vector<TimedRequest> events_from_json(const nlohmann::json& events, const C
                                            const std::string& prefix) {
   std::vector<TimedRequest> out;
   double previous = -1;
+  bool skill_before = false;
   for (size_t k = 0; k < events.size(); ++k) {
     const std::string at = "events[" + std::to_string(k) + "]";
     auto fail = [&](const std::string& what) { throw ScenarioError(prefix + at + what + event_kind(events, k)); };
@@ -51,22 +52,43 @@ std::vector<TimedRequest> events_from_json(const nlohmann::json& events, const C
     const std::string name = *type;
     if (name != "command" && name != "jump" && name != "push" && name != "estimator")
       fail(".type: unknown event type '" + name + "' (command, jump, push, estimator)");
+    TimedRequest event;
     auto t = ev.find("t");
-    if (t == ev.end() || !t->is_number()) fail(".t: missing or not a number (s from the scenario start)");
-    const double time = t->get<double>();
-    if (!std::isfinite(time) || time < 0) fail(".t: " + t->dump() + " s is not a time >= 0");
-    if (time < previous) {
-      char text[160];
-      std::snprintf(text, sizeof text, ".t: %g s is before the previous event's %g s; events must be in time order",
-                    time, previous);
-      fail(text);
+    auto after = ev.find("after_landing");
+    if (t != ev.end() && after != ev.end())
+      fail(
+          ".after_landing: give t (s from the scenario start) or after_landing (s after the previous landing), "
+          "not both");
+    if (after != ev.end()) {
+      if (!after->is_number()) fail(".after_landing: must be a number (s after the previous skill's landing)");
+      const double delay = after->get<double>();
+      if (!std::isfinite(delay) || delay < 0 || delay > kMaxAfterLanding)
+        fail(".after_landing: " + after->dump() + " s is outside [0, " +
+             std::to_string(static_cast<int>(kMaxAfterLanding)) + "] s");
+      if (!skill_before) fail(".after_landing: no jump event before it, so no landing to count from");
+      event.after_landing = delay;
+    } else {
+      if (t == ev.end() || !t->is_number())
+        fail(
+            ".t: missing or not a number (s from the scenario start; or after_landing: s after the previous "
+            "skill's landing)");
+      event.t = t->get<double>();
+      if (!std::isfinite(event.t) || event.t < 0) fail(".t: " + t->dump() + " s is not a time >= 0");
+      if (event.t < previous) {
+        char text[160];
+        std::snprintf(text, sizeof text, ".t: %g s is before the previous event's %g s; events must be in time order",
+                      event.t, previous);
+        fail(text);
+      }
+      previous = event.t;
     }
-    previous = time;
     try {
-      out.push_back({time, request_from_json(ev, range, at + ".")});
+      event.request = request_from_json(ev, range, at + ".");
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(prefix + e.what() + event_kind(events, k));
     }
+    skill_before |= std::holds_alternative<SkillRequest>(event.request);
+    out.push_back(std::move(event));
   }
   return out;
 }
@@ -84,7 +106,7 @@ std::vector<std::string> Scenario::event_estimators() const {
 std::vector<std::pair<double, Skill>> Scenario::skill_requests() const {
   std::vector<std::pair<double, Skill>> out;
   for (const auto& e : events)
-    if (auto* r = std::get_if<SkillRequest>(&e.request)) out.emplace_back(e.t, r->skill);
+    if (auto* r = std::get_if<SkillRequest>(&e.request)) out.emplace_back(e.after_landing ? -1.0 : e.t, r->skill);
   return out;
 }
 
@@ -179,7 +201,8 @@ nlohmann::json to_json(const Scenario& s) {
   if (!s.estimator.empty()) j["estimator"] = s.estimator;
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : s.events) {
-    nlohmann::json event = {{"t", e.t}};
+    nlohmann::json event = e.after_landing ? nlohmann::json{{"after_landing", *e.after_landing}}
+                                           : nlohmann::json{{"t", e.t}};
     event.update(to_json(e.request));
     events.push_back(std::move(event));
   }

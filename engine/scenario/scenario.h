@@ -10,7 +10,8 @@
 //    "initial": {"pose": "stand|side|back", "state": "stand_up|locomotion|..."},
 //    "estimator": "set",                       // the driver when the command line names none
 //    "events": [{"t": 1.0, "type": "command", "vx": 1.0}, {"t": 3, "type": "jump", "skill": "jump"},
-//               {"t": 5, "type": "push", "dv": 1.5, "direction": "left"}, {"t": 8, "type": "estimator", "name": "kf"}]}
+//               {"t": 5, "type": "push", "dv": 1.5, "direction": "left"}, {"t": 8, "type": "estimator", "name": "kf"},
+//               {"after_landing": 1.5, "type": "jump", "skill": "backflip"}]}
 //
 // A template (values given as {"uniform": [lo, hi]} or {"choice": [...]},
 // engine/scenario/scenario_template.h) is drawn from its own seed when read as one scenario.
@@ -36,9 +37,16 @@ struct ScenarioError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The longest after_landing delay a scenario may give (s).
+inline constexpr double kMaxAfterLanding = 600;
+
 struct TimedRequest {
-  double t = 0;  // s from the scenario's start
+  double t = 0;  // s from the scenario's start (an event timed after_landing: 0, unused)
   Request request;
+  // s after the landing of the latest skill request before it in the file: the robot back in
+  // Locomotion after that skill (after a fall, once the reset policy has it walking again; a
+  // refused request counts from the refusal). nullopt: the event comes at t.
+  std::optional<double> after_landing;
 };
 
 struct Scenario {
@@ -50,12 +58,13 @@ struct Scenario {
   std::optional<bool> randomization;  // nullopt: configs/randomization.json decides
   InitialPose pose = InitialPose::Stand;
   StateId start = StateId::StandUp;
-  std::string estimator;              // the scenario's driver, "" if it names none
-  std::vector<TimedRequest> events;   // in time order
+  std::string estimator;             // the scenario's driver, "" if it names none
+  std::vector<TimedRequest> events;  // in file order (the events timed by t among themselves in time order)
 
   // Names in "estimator" events, in order of first use.
   std::vector<std::string> event_estimators() const;
-  // The skill requests' times and skills, in order.
+  // The skill requests' times (-1 for one timed after_landing: known only when it is played) and
+  // skills, in order.
   std::vector<std::pair<double, Skill>> skill_requests() const;
 };
 

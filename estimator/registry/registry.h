@@ -26,7 +26,7 @@ struct EstimatorSource {
 
 using MakeEstimator = std::function<std::unique_ptr<Estimator>(const EstimatorSource&)>;
 using TrainEstimator =
-    std::function<TrainResult(const Dataset& data, const TrainConfig& config, const std::string& out_path,
+    std::function<TrainResult(const DatasetRows& data, const TrainConfig& config, const std::string& out_path,
                               const ProgressCallback& progress, const TrainControl& control)>;
 
 struct EstimatorKind {

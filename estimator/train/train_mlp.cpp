@@ -49,7 +49,7 @@ class MlpTrainable : public TrainableModel {
 
 }  // namespace
 
-TrainResult train_mlp(const Dataset& data, const TrainConfig& config, const std::string& out_path,
+TrainResult train_mlp(const DatasetRows& data, const TrainConfig& config, const std::string& out_path,
                       const ProgressCallback& progress, const TrainControl& control) {
   return train_model_of<MlpTrainable>("mlp", config.mlp, data, config, out_path, progress, control);
 }

@@ -8,7 +8,7 @@
 namespace set {
 
 // config.model must be "mlp"; writes the best validation checkpoint to out_path (safetensors).
-TrainResult train_mlp(const Dataset& data, const TrainConfig& config, const std::string& out_path,
+TrainResult train_mlp(const DatasetRows& data, const TrainConfig& config, const std::string& out_path,
                       const ProgressCallback& progress = nullptr, const TrainControl& control = {});
 
 }  // namespace set

@@ -52,7 +52,7 @@ class SetTrainable : public TrainableModel {
 
 }  // namespace
 
-TrainResult train_set(const Dataset& data, const TrainConfig& config, const std::string& out_path,
+TrainResult train_set(const DatasetRows& data, const TrainConfig& config, const std::string& out_path,
                       const ProgressCallback& progress, const TrainControl& control) {
   return train_model_of<SetTrainable>("set", config.set, data, config, out_path, progress, control);
 }

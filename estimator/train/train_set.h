@@ -10,7 +10,7 @@
 namespace set {
 
 // config.model must be "set"; writes the best validation checkpoint to out_path (safetensors).
-TrainResult train_set(const Dataset& data, const TrainConfig& config, const std::string& out_path,
+TrainResult train_set(const DatasetRows& data, const TrainConfig& config, const std::string& out_path,
                       const ProgressCallback& progress = nullptr, const TrainControl& control = {});
 
 }  // namespace set

@@ -1,9 +1,11 @@
 #include "estimator/train/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -40,49 +42,64 @@ void run_chunks(int chunks, int threads, F&& f) {
     if (e) std::rethrow_exception(e);
 }
 
+// Explicit windows: the last row of each and the first row of its episode.
 struct Windows {
-  std::vector<int64_t> ends;  // last row of each window
-  std::vector<int64_t> begins;  // first row of the window's episode
+  std::vector<int64_t> ends;
+  std::vector<int64_t> begins;
 };
 
-Windows enumerate_windows(const Dataset& data, const std::vector<int>& episodes, int steps, bool pads) {
-  Windows w;
-  for (int e : episodes) {
-    const int64_t b = data.episode_begin(e), end = data.episode_end(e);
-    for (int64_t r = pads ? b : b + steps - 1; r < end; ++r) {
-      w.ends.push_back(r);
-      w.begins.push_back(b);
+// Every window of some episodes, numbered in episode order and found by number, without a list of
+// them: per episode only its first window's last row, its first row and the windows before it.
+class WindowIndex {
+ public:
+  WindowIndex(const DatasetRows& data, const std::vector<int>& episodes, int steps, bool pads) {
+    for (int e : episodes) {
+      const int64_t b = data.episode_begin(e), first = pads ? b : b + steps - 1, n = data.episode_end(e) - first;
+      if (n <= 0) continue;
+      first_end_.push_back(first);
+      begin_.push_back(b);
+      before_.push_back(size_);
+      size_ += n;
     }
   }
-  return w;
-}
+  int64_t size() const { return size_; }
+  // Window k's last row and its episode's first row.
+  void at(int64_t k, int64_t& end, int64_t& begin) const {
+    const size_t i = static_cast<size_t>(std::upper_bound(before_.begin(), before_.end(), k) - before_.begin()) - 1;
+    end = first_end_[i] + (k - before_[i]);
+    begin = begin_[i];
+  }
+
+ private:
+  std::vector<int64_t> first_end_, begin_, before_;
+  int64_t size_ = 0;
+};
 
 class BatchBuilder {
  public:
-  BatchBuilder(const Dataset& data, const Normalization& n, int steps) : data_(data), steps_(steps) {
-    const int od = data.obs_dim, pd = data.priv_dim;
-    obs_.resize(data.obs.size());
-    priv_.resize(data.priv.size());
-    for (int64_t r = 0; r < data.rows(); ++r) {
-      for (int k = 0; k < od; ++k) obs_[r * od + k] = n.obs(k, data.obs[r * od + k]);
-      for (int k = 0; k < pd; ++k) priv_[r * pd + k] = n.priv(k, data.priv[r * pd + k]);
-    }
-  }
-  // Fills windows [0, count) from the given (end, episode begin) pairs; noise on priv_in if std > 0.
+  BatchBuilder(const DatasetRows& data, const Normalization& n, int steps) : data_(data), norm_(n), steps_(steps) {}
+  // Fills windows [0, count) from the given (end, episode begin) pairs, reading their rows from the
+  // data and normalizing them; noise on priv_in if std > 0.
   void build(const std::vector<int64_t>& ends, const std::vector<int64_t>& begins, double noise_std, Rng* noise) {
     const int od = data_.obs_dim, pd = data_.priv_dim, n = static_cast<int>(ends.size());
     obs_b_.resize(static_cast<size_t>(n) * steps_ * od);
     priv_b_.resize(static_cast<size_t>(n) * steps_ * pd);
     target_b_.resize(priv_b_.size());
-    for (int i = 0; i < n; ++i)
+    raw_obs_.resize(static_cast<size_t>(steps_) * od);
+    raw_priv_.resize(static_cast<size_t>(steps_) * pd);
+    for (int i = 0; i < n; ++i) {
+      const int64_t first = std::max(begins[i], ends[i] - steps_ + 1);
+      data_.read_rows(first, ends[i] - first + 1, raw_obs_.data(), raw_priv_.data());
       for (int s = 0; s < steps_; ++s) {
-        const int64_t r = std::max(begins[i], ends[i] - steps_ + 1 + s);  // oldest row repeats at an episode start
+        const int64_t r =
+            std::max(begins[i], ends[i] - steps_ + 1 + s) - first;  // oldest row repeats at an episode start
         const size_t w = static_cast<size_t>(i) * steps_ + s;
-        std::copy_n(&obs_[r * od], od, &obs_b_[w * od]);
-        std::copy_n(&priv_[r * pd], pd, &target_b_[w * pd]);
+        for (int k = 0; k < od; ++k) obs_b_[w * od + k] = norm_.obs(k, raw_obs_[r * od + k]);
+        for (int k = 0; k < pd; ++k) target_b_[w * pd + k] = norm_.priv(k, raw_priv_[r * pd + k]);
         for (int k = 0; k < pd; ++k)
           priv_b_[w * pd + k] = target_b_[w * pd + k] + (noise_std > 0 ? static_cast<float>(noise_std * noise->normal()) : 0.f);
       }
+    }
   }
   WindowBatch chunk(int first, int count) const {
     const size_t o = static_cast<size_t>(first) * steps_;
@@ -91,9 +108,10 @@ class BatchBuilder {
   }
 
  private:
-  const Dataset& data_;
+  const DatasetRows& data_;
+  const Normalization& norm_;
   int steps_;
-  std::vector<float> obs_, priv_, obs_b_, priv_b_, target_b_;
+  std::vector<float> raw_obs_, raw_priv_, obs_b_, priv_b_, target_b_;
 };
 
 // What a resumed run needs besides the data and the config: everything the loop changes.
@@ -195,8 +213,8 @@ void read_state(const std::string& path, const TrainConfig& cfg, size_t param_co
 
 }  // namespace
 
-TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& cfg, const std::string& out_path,
-                        const ProgressCallback& progress, const TrainControl& control) {
+TrainResult train_model(TrainableModel& model, const DatasetRows& data, const TrainConfig& cfg,
+                        const std::string& out_path, const ProgressCallback& progress, const TrainControl& control) {
   const auto t0 = std::chrono::steady_clock::now();
   const int steps = model.window_steps(), pd = data.priv_dim;
   if (cfg.batch_size % cfg.chunk_size != 0) throw std::invalid_argument("train: chunk_size must divide batch_size");
@@ -208,18 +226,20 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
   result.normalization = compute_normalization(data, result.split.train);
   if (cfg.drop_command_inputs)
     for (int k = Observation::kCmd; k < kObsDim; ++k) result.normalization.ignored_obs.push_back(k);  // the 5 cmd inputs
-  const Windows train = enumerate_windows(data, result.split.train, steps, model.pads_episode_start());
-  Windows val = enumerate_windows(data, result.split.val, steps, model.pads_episode_start());
-  if (train.ends.empty() || val.ends.empty())
+  const WindowIndex train(data, result.split.train, steps, model.pads_episode_start());
+  const WindowIndex val_all(data, result.split.val, steps, model.pads_episode_start());
+  if (train.size() == 0 || val_all.size() == 0)
     throw std::invalid_argument("train: no episode is long enough for a window of " + std::to_string(steps) + " steps");
-  if (static_cast<int>(val.ends.size()) > cfg.val_windows) {  // evenly spread subset
-    Windows sub;
-    for (int i = 0; i < cfg.val_windows; ++i) {
-      size_t k = static_cast<size_t>(i) * val.ends.size() / cfg.val_windows;
-      sub.ends.push_back(val.ends[k]);
-      sub.begins.push_back(val.begins[k]);
-    }
-    val = std::move(sub);
+  if (train.size() > std::numeric_limits<int>::max())
+    throw std::invalid_argument("train: " + std::to_string(train.size()) + " training windows, more than the " +
+                                std::to_string(std::numeric_limits<int>::max()) + " a run samples from");
+  Windows val;  // every validation window, or an evenly spread subset of val_windows
+  const int64_t val_count = std::min<int64_t>(val_all.size(), cfg.val_windows);
+  val.ends.resize(static_cast<size_t>(val_count));
+  val.begins.resize(val.ends.size());
+  for (int64_t i = 0; i < val_count; ++i) {
+    const int64_t k = val_all.size() > cfg.val_windows ? i * val_all.size() / cfg.val_windows : i;
+    val_all.at(k, val.ends[i], val.begins[i]);
   }
 
   const int P = static_cast<int>(model.params().total());
@@ -300,9 +320,7 @@ TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainC
   int step = first_step;
   for (; step < cfg.steps && !result.plateaued; ++step) {
     for (int i = 0; i < cfg.batch_size; ++i) {
-      const int k = sample_rng.index(static_cast<int>(train.ends.size()));
-      ends[i] = train.ends[k];
-      begins[i] = train.begins[k];
+      train.at(sample_rng.index(static_cast<int>(train.size())), ends[i], begins[i]);
     }
     train_batch.build(ends, begins, cfg.feedback_noise_std, &noise_rng);
     run_chunks(chunks, cfg.threads, [&](int c, int w) {

@@ -4,7 +4,10 @@
 // global-norm clipping, validation every N steps, the best validation checkpoint written as
 // safetensors, an optional plateau stop, and a resumable state (TrainControl). Gradients are
 // computed per chunk of windows on `threads` threads and summed in chunk order, so a seed gives
-// the same weights for any thread count.
+// the same weights for any thread count. The data is any DatasetRows (estimator/dataset_rows.h):
+// each batch's windows are read from it when sampled, so what the loop holds beside the model is
+// the episode index, one batch and the validation windows (at most val_windows); the same data in
+// memory or on disk gives the same weights.
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -84,14 +87,14 @@ struct TrainResult {
 // run ends with the same bits as one that ran uninterrupted.
 // Throws FormatError / std::invalid_argument with context when the data cannot make a window, or
 // when the state to resume is missing or is for another config.
-TrainResult train_model(TrainableModel& model, const Dataset& data, const TrainConfig& config,
+TrainResult train_model(TrainableModel& model, const DatasetRows& data, const TrainConfig& config,
                         const std::string& out_path, const ProgressCallback& progress,
                         const TrainControl& control = {});
 
 // Trains a Model (a TrainableModel made from its config and the training config) named model_name
 // in config.model, its config given the dataset's dimensions and checked first.
 template <typename Model, typename ModelConfig>
-TrainResult train_model_of(const std::string& model_name, ModelConfig model_config, const Dataset& data,
+TrainResult train_model_of(const std::string& model_name, ModelConfig model_config, const DatasetRows& data,
                            const TrainConfig& config, const std::string& out_path, const ProgressCallback& progress,
                            const TrainControl& control) {
   const std::string who = "train_" + model_name;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "tests/app/command_answer.h"
 #include "estimator/dataset.h"
 #include "estimator/io/safetensors.h"
 #include "tests/common/error_text.h"
@@ -51,7 +52,8 @@ TEST(Cli, EverySubcommandHasAUniqueNameAndAHelpTextListingEachFlag) {
       EXPECT_NE(text.find("--" + f.name), std::string::npos) << c.name << " --" << f.name;
     }
   }
-  EXPECT_EQ(names, (std::set<std::string>{"serve", "demo", "collect", "train", "eval", "merge", "record", "tune"}));
+  EXPECT_EQ(names, (std::set<std::string>{"serve", "demo", "collect", "train", "eval", "merge", "record", "tune",
+                                          "scaling", "exposure"}));
 }
 
 TEST(Cli, SharedFlagsAreSpelledAlikeInEverySubcommand) {
@@ -149,20 +151,6 @@ TEST(Cli, TheRootFlagIsTakenOnceFromTheFront) {
   for (std::vector<std::string> bad : {std::vector<std::string>{"--root", "a", "--root", "b", "demo"},
                                        std::vector<std::string>{"--root"}, std::vector<std::string>{"--root=", "x"}})
     EXPECT_THROW(take_root_flag(bad), UsageError) << bad[0];
-}
-
-// What a subcommand answers to argv: "ok", or the error it threw (the type named when it is not
-// a UsageError, which main() answers with exit code 1 instead of 2).
-std::string answer_of(const std::string& command, const std::vector<std::string>& argv) {
-  const Command c = command_named(command);
-  try {
-    c.run(Args(c.flags, argv));
-  } catch (const UsageError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("error: ") + e.what();
-  }
-  return "ok";
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }

@@ -96,7 +96,8 @@ TEST_F(ShardMerge, BadShardFlagsAreRefused) {
 TEST_F(ShardMerge, FourMergedCollectShardsAreTheUnshardedDataset) {
   const auto collect_args = [&](const fs::path& out, const std::string& shard = "", const std::string& seed = "5") {
     std::vector<std::string> a = {"--task", "walk",     "--episodes", "7",       "--seconds", "2",         "--seed",
-                                  seed,     "--driver", "kf",         "--quiet", "--out",     out.string()};
+                                  seed,     "--driver", "kf",         "--quiet", "--imu",     "--out",
+                                  out.string()};
     if (!shard.empty()) a.insert(a.end(), {"--shard", shard});
     return a;
   };
@@ -114,7 +115,7 @@ TEST_F(ShardMerge, FourMergedCollectShardsAreTheUnshardedDataset) {
     EXPECT_EQ(test::read_bytes(merged / f.path().filename()), test::read_bytes(f.path())) << f.path().filename();
     ++files;
   }
-  EXPECT_GE(files, 11) << "obs, priv, episode_start, meta.json, estimate and the extras";
+  EXPECT_GE(files, 11) << "obs, priv, episode_start, meta.json, estimate and the extras (the IMU's with --imu)";
   EXPECT_NE(test::read_bytes(whole / "meta.json").find("\"estimator_faults\""), std::string::npos);
 
   // A foreign part, and a part whose files do not agree, are refused naming them.

@@ -92,6 +92,7 @@ class RecordingEstimator : public Estimator {
 TEST(Collect, OneAndTwoThreadsWriteByteIdenticalArrays) {
   const CollectSetup setup = default_setup();
   CollectOptions options = tiny_options(3, 1.5);
+  options.imu = true;
   const fs::path one = scratch("threads1"), two = scratch("threads2");
   options.threads = 1;
   {
@@ -121,7 +122,8 @@ TEST(Collect, OneAndTwoThreadsWriteByteIdenticalArrays) {
 
 TEST(Collect, RowsHoldWhatTheEstimatorsSawAndTheTruth) {
   const CollectSetup setup = default_setup();
-  const CollectOptions options = tiny_options(1, 2.0);
+  CollectOptions options = tiny_options(1, 2.0);
+  options.imu = true;
   std::vector<Observation> seen;
   std::vector<ImuExtension> imu;
   std::vector<Privileged> truth;

@@ -26,6 +26,7 @@ const KfTuningData& walk_data() {
     o.seed = 11;
     o.progress = false;
     o.design.hold_seconds = {1.0, 1.5};
+    o.imu = true;
     const fs::path dir = fs::temp_directory_path() / ("kf_tuning_test_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     DatasetWriter writer(dir, false);
@@ -90,6 +91,8 @@ TEST(KfTuning, ADatasetWithoutTheImuExtensionIsAClearError) {
     ADD_FAILURE() << "loaded without imu.npy";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("IMU extension"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("collect --imu"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
 }

@@ -59,7 +59,12 @@ TEST(ScenarioRun, SkillWindowsRunFromTheRequestToTouchdownPlusHalfASecond) {
   int successes = 0, started = 0;
   for (size_t i = 0; i < log.skill_outcomes.size(); ++i) {
     const SkillOutcome& o = log.skill_outcomes[i];
-    EXPECT_NEAR(o.requested_at, scripts[0].skill_requests()[i].first, 0.03);
+    const double scheduled = scripts[0].skill_requests()[i].first;
+    if (scheduled >= 0)
+      EXPECT_NEAR(o.requested_at, scheduled, 0.03);
+    else  // timed after the previous landing: 1.5-2.5 s after it
+      EXPECT_GT(o.requested_at, log.skill_outcomes[i - 1].requested_at + 1.5);
+    EXPECT_EQ(o.skill, "jump");
     EXPECT_NE(std::find(std::begin(kSkillOutcomes), std::end(kSkillOutcomes), o.outcome), std::end(kSkillOutcomes))
         << o.outcome;
     successes += o.outcome == "success";
@@ -106,10 +111,10 @@ TrialLog jump_trial_with_events(const char* events) {
   return run_scenario_trial(spec, trial_scenarios(spec)[0], 0);
 }
 
-// A skill is judged verdict_after_landing after its landing, or at the next request when that
+// A skill is judged verdict_after_landing after its landing, or as the next skill starts when that
 // comes first: a jump requested 1.6 s after the last one landed is in the air 2 s after that
 // landing, and the first jump must not be judged "not in locomotion" for it.
-TEST(ScenarioRun, ASkillIsJudgedAtTheNextRequestWhenThatComesBeforeItsVerdictTime) {
+TEST(ScenarioRun, ASkillIsJudgedAsTheNextStartsWhenThatComesBeforeItsVerdictTime) {
   const TrialLog log = jump_trial_with_events(R"([
     {"t": 1.5, "type": "command", "vx": 0.6},
     {"t": 2.5, "type": "command", "vx": 1.0},

@@ -344,7 +344,7 @@ TEST(Session, ASkillThePolicyRefusesIsReportedWithItsReason) {
   EXPECT_EQ(s->status().notices, 0);
   ASSERT_TRUE(s->wait_applied(s->request_skill(Skill::Jump, 0.5), 10s));
   const SessionStatus st = s->status();
-  EXPECT_DOUBLE_EQ(st.command.jump_height, 0.5);
+  EXPECT_DOUBLE_EQ(st.command.jump_height, Command{}.jump_height) << "a refused request leaves cmd[3] as it was";
   EXPECT_EQ(st.notices, 1);
   EXPECT_NE(st.last_notice.text.find("jump refused: "), std::string::npos) << st.last_notice.text;
   EXPECT_GE(st.last_notice.time, 0.0);

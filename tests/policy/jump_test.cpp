@@ -1,6 +1,8 @@
 // Policy II rows at small N (the full table: set-inspector eval --suite skills).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "common/paths.h"
 #include "common/random.h"
 #include "engine/lab/evaluation/skill_suite.h"
@@ -62,15 +64,57 @@ TEST(RunningJump, RequestsOutsideLocomotionOrTheHeightRangeAreRefusedWithAReason
   EXPECT_NE(episode.request_skill(Skill::Jump).find("locomotion"), std::string::npos);
   episode.reset(5);
   episode.tick();
-  Command c;
-  c.jump_height = 0.9;
-  episode.set_command(c);
-  EXPECT_NE(episode.request_skill(Skill::Jump).find("outside"), std::string::npos);
-  c.jump_height = 0.35;
-  episode.set_command(c);
-  EXPECT_EQ(episode.request_skill(Skill::Jump), "");
+  EXPECT_NE(episode.request_skill(Skill::Jump, 0.9).find("outside"), std::string::npos);
+  EXPECT_EQ(episode.request_skill(Skill::Jump, 0.35), "");
   EXPECT_NE(episode.request_skill(Skill::Jump).find("already"), std::string::npos);
   EXPECT_NE(episode.request_skill(Skill::Backflip).find("already"), std::string::npos);  // the shipped backflip
+}
+
+// The range a refusal names, as the policy words it: "[0.3, 0.4] m".
+std::string range_text(const Policy& policy, Skill skill) {
+  const auto range = policy.height_range(skill);
+  char text[64];
+  std::snprintf(text, sizeof text, "[%.3g, %.3g] m", range[0], range[1]);
+  return text;
+}
+
+TEST(SkillHeight, ARequestWithoutAHeightAimsAtItsOwnSkillsDefaultWhateverTheLastOneAskedFor) {
+  auto setup = truth_setup();
+  auto episode_ptr = episode_asking_height(setup, 0.35);
+  Episode& episode = *episode_ptr;
+  const Policy& policy = episode.policy();
+  for (Skill skill : {Skill::Jump, Skill::Backflip, Skill::Sideflip}) {
+    const auto range = policy.height_range(skill);
+    EXPECT_GE(policy.default_height(skill), range[0]) << skill_name(skill);
+    EXPECT_LE(policy.default_height(skill), range[1]) << skill_name(skill);
+  }
+  ASSERT_GT(policy.height_range(Skill::Backflip)[0], policy.height_range(Skill::Jump)[0])
+      << "the shipped flips aim higher than the jump: a height shared between them would not fit both";
+  EXPECT_EQ(episode.request_skill(Skill::Jump), "");
+  EXPECT_DOUBLE_EQ(episode.command().jump_height, policy.default_height(Skill::Jump)) << "cmd[3] carries it";
+  EXPECT_DOUBLE_EQ(policy.requested_height(), policy.default_height(Skill::Jump));
+  episode.reset(5);
+  episode.tick();
+  EXPECT_EQ(episode.request_skill(Skill::Backflip), "") << "the jump's height is not the backflip's";
+  EXPECT_DOUBLE_EQ(episode.command().jump_height, policy.default_height(Skill::Backflip));
+}
+
+TEST(SkillHeight, AnExplicitHeightOutsideTheSkillsOwnRangeIsRefusedNamingThatRange) {
+  auto setup = truth_setup();
+  auto episode_ptr = episode_asking_height(setup, 0.35);
+  Episode& episode = *episode_ptr;
+  const double before = episode.command().jump_height;
+  const double below_flips = episode.policy().height_range(Skill::Backflip)[0] - 0.05;
+  const std::string refused = episode.request_skill(Skill::Backflip, below_flips);
+  EXPECT_NE(refused.find("outside backflip's range " + range_text(episode.policy(), Skill::Backflip)),
+            std::string::npos)
+      << refused;
+  EXPECT_EQ(episode.command().jump_height, before) << "a refused request leaves cmd[3] as it was";
+  EXPECT_EQ(episode.policy().active_skill(), Skill::None);
+  const double above_jump = episode.policy().height_range(Skill::Jump)[1] + 0.05;
+  EXPECT_NE(episode.request_skill(Skill::Jump, above_jump).find(range_text(episode.policy(), Skill::Jump)),
+            std::string::npos);
+  EXPECT_EQ(episode.request_skill(Skill::Jump, below_flips), "") << "in the jump's range, though not the flips'";
 }
 
 TEST(RunningJump, SkillsThePolicyLacksAreRefusedNamingTheirConfigFile) {

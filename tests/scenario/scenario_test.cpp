@@ -88,7 +88,7 @@ TEST(Scenario, ToJsonReadsBackToTheSameScenario) {
   EXPECT_EQ(written["estimator"], "kf");
 }
 
-TEST(Scenario, ACommandMayCarryTheHeightLaterSkillsAimAt) {
+TEST(Scenario, ACommandMayCarryCmd3sHeightButASkillAimsAtItsOwn) {
   const Scenario s = parse(R"({"seed": 1, "duration": 2, "initial": {"state": "locomotion"},
     "events": [{"t": 0.1, "type": "command", "vx": 0.5, "height": 0.5},
                {"t": 0.2, "type": "command", "vx": 0.6}]})");
@@ -112,6 +112,104 @@ TEST(Scenario, ACommandMayCarryTheHeightLaterSkillsAimAt) {
   apply(episode, s.events[1].request, {"truth"});
   EXPECT_EQ(episode.command().vx, 0.6);
   EXPECT_EQ(episode.command().jump_height, 0.5) << "a command without a height keeps the one asked before";
+  const Applied jump = apply(episode, SkillRequest{Skill::Jump, -1}, {"truth"});
+  EXPECT_EQ(jump.outcome, Outcome::Applied) << jump.reason;
+  const double own = episode.policy().default_height(Skill::Jump);
+  EXPECT_EQ(std::get<SkillRequest>(jump.effective).height, own) << "the jump's default, not the command's 0.5";
+  EXPECT_EQ(episode.command().jump_height, own) << "cmd[3] then carries the request's height";
+}
+
+TEST(Scenario, AnEventMayComeAfterThePreviousLandingAndReadsBackTheSame) {
+  const Scenario s = parse(R"({"seed": 1, "duration": 9, "initial": {"state": "locomotion"},
+    "events": [{"t": 0.5, "type": "jump", "skill": "jump"},
+               {"after_landing": 1.5, "type": "jump", "skill": "backflip"},
+               {"after_landing": 2, "type": "command", "vx": 0},
+               {"t": 1.0, "type": "push", "dv": 0.3}]})");
+  ASSERT_EQ(s.events.size(), 4u);
+  EXPECT_FALSE(s.events[0].after_landing.has_value());
+  ASSERT_TRUE(s.events[1].after_landing.has_value());
+  EXPECT_EQ(*s.events[1].after_landing, 1.5);
+  EXPECT_EQ(*s.events[2].after_landing, 2.0);
+  EXPECT_EQ(s.skill_requests()[1].first, -1.0) << "its time is known only when it is played";
+  const nlohmann::json written = to_json(s);
+  EXPECT_EQ(written["events"][1]["after_landing"], 1.5);
+  EXPECT_FALSE(written["events"][1].contains("t"));
+  EXPECT_EQ(to_json(parse_scenario(written, CommandRange{})), written);
+}
+
+TEST(Scenario, BadAfterLandingTimingsNameTheEventAndWhy) {
+  const std::string head = R"({"seed": 1, "duration": 5, "events": [{"t": 1, "type": "jump", "skill": "jump"}, )";
+  const struct {
+    std::string json;
+    const char* says;
+  } cases[] = {
+      {R"({"seed": 1, "duration": 5, "events": [{"after_landing": 1, "type": "jump", "skill": "jump"}]})",
+       "events[0].after_landing: no jump event before it"},
+      {head + R"({"t": 2, "after_landing": 1, "type": "jump", "skill": "backflip"}]})", "not both"},
+      {head + R"({"after_landing": -0.5, "type": "jump", "skill": "backflip"}]})",
+       "events[1].after_landing: -0.5 s is outside [0, 600] s"},
+      {head + R"({"after_landing": "soon", "type": "push", "dv": 0.3}]})", "events[1].after_landing: must be a number"},
+      {head + R"({"type": "push", "dv": 0.3}]})", "events[1].t: missing"},
+  };
+  for (const auto& c : cases) {
+    try {
+      parse(c.json, "chain.json");
+      ADD_FAILURE() << "no error for " << c.json;
+    } catch (const ScenarioError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("chain.json: ", 0), 0u) << m;
+      EXPECT_NE(m.find(c.says), std::string::npos) << "'" << c.says << "' not in: " << m;
+    }
+  }
+}
+
+TEST(Scenario, AnAfterLandingEventComesThatLongAfterTheRobotIsBackInLocomotion) {
+  auto script = parse(R"({"seed": 3, "duration": 8, "randomization": false, "initial": {"state": "locomotion"},
+    "events": [{"t": 0.2, "type": "command", "vx": 0.6},
+               {"t": 1.5, "type": "jump", "skill": "jump"},
+               {"after_landing": 0.6, "type": "command", "vx": 0.3},
+               {"t": 1.6, "type": "command", "vx": 0.9}]})");
+  EngineConfig engine = load_engine_config(project_root());
+  engine.randomization.enabled = false;
+  Episode episode(engine, policy_config_for(engine));
+  add_estimators(episode, {"truth"}, project_root());
+  std::vector<double> applied;
+  PlayOptions options;
+  options.on_applied = [&](const Request&, const Applied&) { applied.push_back(episode.sim().time()); };
+  ScenarioPlayer player(episode, script, {"truth"}, options);
+  player.reset();
+  const double dt = episode.policy().dt();
+  double back_in_locomotion = -1;
+  bool left = false;
+  while (player.scenario_time() < 6.0 && applied.size() < 3) {
+    player.apply_due();
+    episode.tick();
+    left |= episode.policy().state() == StateId::Skill;
+    if (left && back_in_locomotion < 0 && episode.policy().state() == StateId::Locomotion)
+      back_in_locomotion = player.scenario_time();
+  }
+  player.apply_due();
+  ASSERT_GT(back_in_locomotion, 1.5) << "the jump ran and landed";
+  ASSERT_EQ(applied.size(), 4u) << "the event timed by t after it waits for it, then comes at once";
+  EXPECT_NEAR(applied[2] - player.start_time(), back_in_locomotion + 0.6, 1.5 * dt);
+  EXPECT_EQ(applied[3], applied[2]);
+  EXPECT_EQ(episode.command().vx, 0.9);
+}
+
+TEST(Scenario, AnAfterLandingEventAfterARefusedRequestCountsFromTheRefusal) {
+  auto script = parse(R"({"seed": 3, "duration": 3, "initial": {"state": "stand_up"},
+    "events": [{"t": 0.1, "type": "jump", "skill": "jump"},
+               {"after_landing": 0.3, "type": "command", "vx": 0.4}]})");
+  EngineConfig engine = load_engine_config(project_root());
+  Episode episode(engine, policy_config_for(engine));
+  add_estimators(episode, {"truth"}, project_root());
+  ScenarioPlayer player(episode, script, {"truth"});
+  player.reset();
+  player.advance_to(0.38);
+  ASSERT_EQ(player.refusals().size(), 1u) << "skills start from locomotion";
+  EXPECT_EQ(episode.command().vx, 0.0);
+  player.advance_to(0.41);
+  EXPECT_EQ(episode.command().vx, 0.4);
 }
 
 TEST(Scenario, PlayerAppliesEventsAtTheirTimesOnTickBoundaries) {
@@ -170,10 +268,20 @@ TEST(Scenario, RefusedSkillRequestsAreReportedNotFatal) {
 
 TEST(Scenario, ShippedScenariosLoadAndTheirEventsCheck) {
   const fs::path dir = project_root() / "configs" / "scenarios";
-  for (const char* name : {"walk.json", "jump.json", "showcase.json"}) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    ++files;
+    const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
-    Scenario s = read_scenario(dir / name, CommandRange{});
+    Scenario s = read_scenario(entry.path(), CommandRange{});
     EXPECT_GE(s.duration, 5.0);
+    // A skill that follows another comes 1.5-2.5 s after its landing.
+    for (const auto& e : s.events)
+      if (std::holds_alternative<SkillRequest>(e.request) && e.after_landing) {
+        EXPECT_GE(*e.after_landing, 1.5);
+        EXPECT_LE(*e.after_landing, 2.5);
+      }
     EngineConfig engine = load_engine_config(project_root());
     Episode episode(engine, policy_config_for(engine));
     std::vector<std::string> names = {"truth"};
@@ -181,6 +289,7 @@ TEST(Scenario, ShippedScenariosLoadAndTheirEventsCheck) {
     add_estimators(episode, names, project_root());
     EXPECT_NO_THROW(ScenarioPlayer(episode, s, names));
   }
+  EXPECT_GE(files, 7) << "walk, jump, backflip, sideflip, reset, showcase, chain";
 }
 
 }  // namespace

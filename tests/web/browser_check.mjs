@@ -157,11 +157,29 @@ try {
   // Each skill the server must offer (Policy II): its button starts it from locomotion; the telemetry
   // shows the skill state, then locomotion again. Backflip first, then the rest.
   let lastBack = -Infinity;  // when the previous skill handed back to locomotion
+  const heightsSet = {};     // the height each skill's request carried
   for (const name of offered) {
     const label = name[0].toUpperCase() + name.slice(1);
     await page.waitForFunction(() => window.inspector.last && window.inspector.last.state === 'locomotion', null, timeout);
+    // Each skill keeps its own height: the slider, set to this skill, spans the skill's own range
+    // from /api/state's skill_table; a height a quarter into it is the one the request carries.
+    const entry = (await getState()).skill_table.find((e) => e.name === name);
+    await page.selectOption('#height-skill', name);
+    const slider = await page.evaluate(() => { const el = document.getElementById('jump-height'); return [+el.min, +el.max, +el.value]; });
+    const [lo, hi] = entry.height_range;
+    check(slider[0] === lo && slider[1] === hi && slider[2] >= lo && slider[2] <= hi,
+          `${label}: the height slider spans its own range [${lo}, ${hi}] m (shows [${slider[0]}, ${slider[1]}], at ${slider[2]})`);
+    const height = Math.round((lo + 0.25 * (hi - lo)) * 100) / 100;
+    heightsSet[name] = height;
+    await page.evaluate((h) => {
+      const el = document.getElementById('jump-height');
+      el.value = String(h);
+      el.dispatchEvent(new Event('input'));
+    }, height);
     const tStart = await page.evaluate(() => window.inspector.last.t);
     await page.click(`#${name}`);
+    const carried = await waitFor(async () => { const s = await getState(); return Math.abs(s.command.jump_height - height) < 1e-9 && s; }, 10000);
+    check(carried !== null, `${label}: the request carries its own height ${height} m (cmd[3] in /api/state)`);
     const inSkill = await page.waitForFunction(
       (t) => { const s = window.inspector.last; return s.t > t && s.state === 'skill' && s.t; }, tStart, { timeout: 10000 })
       .then((h) => h.jsonValue(), () => null);
@@ -182,6 +200,12 @@ try {
     const during = rows.filter((r) => r.t >= tStart && r.t <= (back ?? tStart + 5)).map((r) => r.h_true);
     const h0 = before.length ? Math.max(...before) : NaN, apex = during.length ? Math.max(...during) : NaN;
     check(apex > h0 + 0.05, `${label}: the true height rises from ${fmt(h0, 3)} m to ${fmt(apex, 3)} m`);
+  }
+  // Every skill kept the height set for it while the others were set.
+  for (const name of offered) {
+    await page.selectOption('#height-skill', name);
+    const shown = await page.evaluate(() => +document.getElementById('jump-height').value);
+    check(shown === heightsSet[name], `${name}: the slider still shows its own ${heightsSet[name]} m (${shown})`);
   }
   // A skill the server's policy lacks: its key says "not available" and nothing reaches the session.
   for (const missing of withoutSkills) {

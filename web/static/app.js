@@ -385,6 +385,7 @@ function applyState(s) {
   if (window.showReviewState) window.showReviewState(s);
   followFork(s);
   buildSkillButtons(s.skill_table || []);
+  updateSkillHeights(s.skill_table || []);
   for (const e of s.skill_table || []) {
     const b = skillButton(e.name), ok = e.available;
     const range = e.height_range ? `, apex ${e.height_range[0].toFixed(2)}–${e.height_range[1].toFixed(2)} m` : '';
@@ -590,7 +591,41 @@ function bindSlider(id, onChange, digits = 2) {
 const setVx = bindSlider('vx', sendCommand);
 const setVy = bindSlider('vy', sendCommand);
 const setYaw = bindSlider('yaw', sendCommand);
-bindSlider('jump-height', null);
+// Each skill keeps its own apex target (m), within the range the server's skill table gives it; the
+// height slider shows and sets the selected skill's (the one chosen beside it, or last asked for).
+const skillHeights = {}, skillRanges = {};
+const setSkillHeight = bindSlider('jump-height', () => {
+  const name = $('height-skill').value;
+  if (skillRanges[name]) skillHeights[name] = +$('jump-height').value;
+});
+function showSkillHeight() {
+  const name = $('height-skill').value, range = skillRanges[name], el = $('jump-height');
+  el.disabled = !range;
+  if (!range) return;
+  el.min = String(range[0]);
+  el.max = String(range[1]);
+  setSkillHeight(skillHeights[name]);
+}
+function selectHeightSkill(name) {
+  if ($('height-skill').value === name) return;
+  $('height-skill').value = name;
+  showSkillHeight();
+}
+// The table's ranges; a skill's height starts at its default and is kept inside its range.
+function updateSkillHeights(table) {
+  let changed = false;
+  for (const e of table) {
+    const range = e.height_range, old = skillRanges[e.name];
+    if (!range) { changed ||= Boolean(old); delete skillRanges[e.name]; continue; }
+    if (!old || old[0] !== range[0] || old[1] !== range[1]) changed = true;
+    skillRanges[e.name] = range;
+    const h = skillHeights[e.name];
+    if (typeof h !== 'number' || h < range[0] || h > range[1])
+      skillHeights[e.name] = typeof e.default_height === 'number' ? e.default_height : (range[0] + range[1]) / 2;
+  }
+  if (changed) showSkillHeight();
+}
+$('height-skill').addEventListener('change', showSkillHeight);
 bindSlider('push-dv', null, 1);
 
 function nudge(id, setter, delta) {
@@ -601,7 +636,9 @@ function stopCommand() { setVx(0); setVy(0); setYaw(0); }
 function skill(type) {
   const b = skillButton(type);
   if (!b || b.disabled) return flash(`${type}: not available yet`);
-  post('/api/jump', { type, height: +$('jump-height').value });
+  selectHeightSkill(type);
+  const height = skillHeights[type];
+  post('/api/jump', typeof height === 'number' ? { type, height } : { type });
 }
 // The skill buttons and keys, one per entry of the server's skill table (GET /api/state
 // skill_table), in its order; rebuilt only when the table's names change.
@@ -625,6 +662,9 @@ function buildSkillButtons(table) {
     skillKeys[e.key] = e.name;
   }
   $('skill-keys').textContent = table.map((e) => `, ${e.key.toUpperCase()} ${e.name}`).join('');
+  const select = $('height-skill'), selected = select.value;
+  select.replaceChildren(...table.map((e) => new Option(e.label, e.name)));
+  if (table.some((e) => e.name === selected)) select.value = selected;
 }
 function push(direction, scale = 1, frame = 'heading') {
   return post('/api/push', { dv: +(Math.min(3, +$('push-dv').value * scale)).toFixed(2), direction, duration: 0.1, frame });

@@ -7,6 +7,7 @@
 #include "common/provenance.h"
 #include "engine/robot/estimator_factory.h"
 #include "estimator/io/npy.h"
+#include "estimator/io/npy_rows.h"
 
 namespace set {
 
@@ -21,15 +22,18 @@ struct FloatArray {
   std::vector<float> EpisodeRecording::*values;  // nullptr: imu or stance_phase, inside ImuRows
 };
 
-std::vector<FloatArray> float_arrays(int imu_cols) {
-  return {{"obs", kObsDim, &EpisodeRecording::obs},
-          {"priv", kPrivDim, &EpisodeRecording::priv},
-          {"estimate", kPrivDim, &EpisodeRecording::estimate},
-          {"time", 1, &EpisodeRecording::time},
-          {"command", 4, &EpisodeRecording::command},
-          {"contacts", 4, &EpisodeRecording::contacts},
-          {"imu", imu_cols, nullptr},
-          {"stance_phase", kNumLegs, nullptr}};
+// contacts (uint8) and state (uint8, 1-D) are written apart; imu and stance_phase only when recorded.
+std::vector<FloatArray> float_arrays(int imu_cols, bool imu) {
+  std::vector<FloatArray> arrays = {{"obs", kObsDim, &EpisodeRecording::obs},
+                                    {"priv", kPrivDim, &EpisodeRecording::priv},
+                                    {"estimate", kPrivDim, &EpisodeRecording::estimate},
+                                    {"time", 1, &EpisodeRecording::time},
+                                    {"command", 4, &EpisodeRecording::command}};
+  if (imu) {
+    arrays.push_back({"imu", imu_cols, nullptr});
+    arrays.push_back({"stance_phase", kNumLegs, nullptr});
+  }
+  return arrays;
 }
 
 // The recording's rows of a (const for a const recording).
@@ -120,6 +124,7 @@ nlohmann::json collect_manifest(const CollectOptions& options, const fs::path& r
                              {"seconds", options.seconds},
                              {"driver", options.driver},
                              {"start", options.stand_up ? "stand_up" : "locomotion"},
+                             {"imu", options.imu},
                              {"configs", configs_hash(root)}};
   if (is_learned_kind(parse_estimator_name(options.driver).kind))
     manifest["driver_weights"] = fnv1a_hex(hash_file(make_estimator(options.driver, root).file));
@@ -138,7 +143,7 @@ void write_collect_part(const fs::path& dir, const CollectOptions& options,
     rows += r.rows;
   }
   const int64_t imu_cols = imu_cols_of(recordings);
-  for (const auto& a : float_arrays(imu_cols)) {
+  for (const auto& a : float_arrays(imu_cols, options.imu)) {
     std::vector<float> all;
     for (const auto& r : recordings) {
       const auto& values = array_of(r, a);
@@ -149,8 +154,13 @@ void write_collect_part(const fs::path& dir, const CollectOptions& options,
     write_npy(dir / (std::string(a.name) + ".npy"), all.data(), rows, a.cols);
   }
   std::vector<int64_t> state;
-  for (const auto& r : recordings) state.insert(state.end(), r.state.begin(), r.state.end());
-  write_npy(dir / "state.npy", state);
+  std::vector<float> contacts;
+  for (const auto& r : recordings) {
+    state.insert(state.end(), r.state.begin(), r.state.end());
+    contacts.insert(contacts.end(), r.contacts.begin(), r.contacts.end());
+  }
+  write_npy(dir / "state.npy", state_bytes(state));
+  write_npy(dir / "contacts.npy", contacts_bytes(contacts).data(), rows, 4);
   std::ofstream(dir / "episodes.json") << episodes.dump(1) << "\n";
   write_part_manifest(dir / "part.json", collect_manifest(options, root), options.shard, root,
                       {{"threads", options.threads}, {"wall_seconds", seconds}});
@@ -166,6 +176,7 @@ CollectOptions collect_options_of(const Parts& parts, const fs::path& root) {
     options.seconds = m.at("seconds");
     options.driver = m.at("driver");
     options.stand_up = m.at("start") == "stand_up";
+    options.imu = m.at("imu").get<bool>();
   } catch (const std::exception& e) {
     throw PartError(parts.paths[0].string() + ": its manifest is not collect's: " + e.what());
   }
@@ -178,58 +189,46 @@ CollectOptions collect_options_of(const Parts& parts, const fs::path& root) {
   return options;
 }
 
-std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const CollectOptions& options) {
-  std::map<int, EpisodeRecording> by_index;
-  const int count = static_cast<int>(parts.paths.size());
-  for (int shard = 0; shard < count; ++shard) {
-    const fs::path& dir = parts.paths[shard];
-    const auto refuse = [&](const std::string& why) { throw PartError(dir.string() + ": " + why); };
-    std::vector<EpisodeRecording> recordings;
-    std::ifstream in(dir / "episodes.json");
-    if (!in) refuse("cannot read episodes.json");
-    int64_t rows = 0, imu_cols = 1;
-    try {
-      const nlohmann::json list = parse_json(in);
-      if (!list.is_array()) throw std::invalid_argument("not a list of episodes");
-      for (const auto& e : list) {
-        recordings.push_back(episode_from_json(e));
-        rows += recordings.back().rows;  // at most 10^6 episodes of 10^8 rows: no overflow
-      }
-      imu_cols = imu_cols_of(recordings);
-    } catch (const std::exception& e) {
-      refuse(std::string("episodes.json: ") + e.what());
+namespace {
+
+// A part's episodes as episodes.json lists them (no rows) and their rows in all.
+struct PartIndex {
+  std::vector<EpisodeRecording> recordings;
+  int64_t rows = 0;
+};
+
+PartIndex read_part_index(const fs::path& dir) {
+  const auto refuse = [&](const std::string& why) { throw PartError(dir.string() + ": " + why); };
+  PartIndex p;
+  std::ifstream in(dir / "episodes.json");
+  if (!in) refuse("cannot read episodes.json");
+  try {
+    const nlohmann::json list = parse_json(in);
+    if (!list.is_array()) throw std::invalid_argument("not a list of episodes");
+    for (const auto& e : list) {
+      p.recordings.push_back(episode_from_json(e));
+      p.rows += p.recordings.back().rows;  // at most 10^6 episodes of 10^8 rows: no overflow
     }
-    try {
-      for (const auto& a : float_arrays(imu_cols)) {
-        const NpyMatrix m = read_npy_matrix(dir / (std::string(a.name) + ".npy"), a.cols);
-        if (m.rows != rows)
-          refuse(std::string(a.name) + ".npy has " + std::to_string(m.rows) + " rows, episodes.json " +
-                 std::to_string(rows));
-        int64_t at = 0;
-        for (auto& r : recordings) {
-          array_of(r, a).assign(m.values.begin() + at * a.cols, m.values.begin() + (at + r.rows) * a.cols);
-          at += r.rows;
-        }
-      }
-      const std::vector<int64_t> state = read_npy_int64(dir / "state.npy");
-      if (static_cast<int64_t>(state.size()) != rows) refuse("state.npy's length is not the rows of episodes.json");
-      int64_t at = 0;
-      for (auto& r : recordings) {
-        r.state.assign(state.begin() + at, state.begin() + at + r.rows);
-        at += r.rows;
-      }
-    } catch (const FormatError& e) {
-      refuse(e.what());
-    }
-    for (auto& r : recordings) {
-      if (r.index >= options.episodes || !Shard{shard, count}.has(r.index))
-        refuse("episode " + std::to_string(r.index) + " is not one of this shard's");
-      if (by_index.count(r.index)) refuse("episode " + std::to_string(r.index) + " is there twice");
-      if (r.seed != collect_episode_seed(options.task, options.seed, r.index))
-        refuse("episode " + std::to_string(r.index) + " has another seed than the run gives it");
-      by_index.emplace(r.index, std::move(r));
-    }
+    imu_cols_of(p.recordings);  // one IMU width in the part
+  } catch (const std::exception& e) {
+    refuse(std::string("episodes.json: ") + e.what());
   }
+  return p;
+}
+
+// Checks that a part's episode belongs to its shard, is not there twice and has its seed.
+void check_part_episode(const fs::path& dir, const EpisodeRecording& r, int shard, int count,
+                        const CollectOptions& options, const std::map<int, EpisodeRecording>& seen) {
+  const auto refuse = [&](const std::string& why) { throw PartError(dir.string() + ": " + why); };
+  if (r.index >= options.episodes || !Shard{shard, count}.has(r.index))
+    refuse("episode " + std::to_string(r.index) + " is not one of this shard's");
+  if (seen.count(r.index)) refuse("episode " + std::to_string(r.index) + " is there twice");
+  if (r.seed != collect_episode_seed(options.task, options.seed, r.index))
+    refuse("episode " + std::to_string(r.index) + " has another seed than the run gives it");
+}
+
+// Every episode 0..episodes-1 of by_index, in index order.
+std::vector<EpisodeRecording> in_index_order(std::map<int, EpisodeRecording>& by_index, const CollectOptions& options) {
   std::vector<EpisodeRecording> all;
   for (int i = 0; i < options.episodes; ++i) {
     auto it = by_index.find(i);
@@ -242,6 +241,77 @@ std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const Colle
     throw PartError(std::string("the parts do not make one dataset: ") + e.what());
   }
   return all;
+}
+
+}  // namespace
+
+void merge_collect_parts(const Parts& parts, const CollectOptions& options, const CollectSetup& setup,
+                         DatasetWriter& writer) {
+  struct Place {
+    int part = 0;
+    int64_t first_row = 0;  // in the part's arrays
+  };
+  std::map<int, EpisodeRecording> by_index;
+  std::map<int, Place> places;
+  std::vector<int64_t> part_rows;
+  const int count = static_cast<int>(parts.paths.size());
+  for (int shard = 0; shard < count; ++shard) {
+    const fs::path& dir = parts.paths[shard];
+    PartIndex index = read_part_index(dir);
+    int64_t at = 0;
+    for (auto& r : index.recordings) {
+      check_part_episode(dir, r, shard, count, options, by_index);
+      places[r.index] = {shard, at};
+      at += r.rows;
+      by_index.emplace(r.index, std::move(r));
+    }
+    part_rows.push_back(index.rows);
+  }
+  const std::vector<EpisodeRecording> all = in_index_order(by_index, options);
+  const Collection index = collection_index(setup, options, all);
+  const int64_t imu_cols = imu_cols_of(all);
+
+  struct Array {
+    std::string name, descr;
+    int64_t cols;  // 0: a 1-D array
+  };
+  std::vector<Array> arrays = {{"obs", "<f4", kObsDim}, {"priv", "<f4", kPrivDim}};
+  if (options.driver != "truth") arrays.push_back({"estimate", "<f4", kPrivDim});
+  arrays.insert(arrays.end(), {{"time", "<f4", 1}, {"command", "<f4", 4}, {"contacts", "|u1", 4}, {"state", "|u1", 0}});
+  if (options.imu) arrays.insert(arrays.end(), {{"imu", "<f4", imu_cols}, {"stance_phase", "<f4", kNumLegs}});
+  try {
+    std::vector<std::vector<NpyRowReader>> readers(count);  // [part][array]
+    for (int p = 0; p < count; ++p)
+      for (const auto& a : arrays) {
+        const fs::path file = parts.paths[p] / (a.name + ".npy");
+        NpyRowReader r(file, a.cols > 0 ? a.cols : 1);
+        const size_t rank = read_npy_header(file).shape.size(), expected_rank = a.cols > 0 ? 2 : 1;
+        if (r.descr() != a.descr || rank != expected_rank)
+          throw PartError(file.string() + ": a " + std::to_string(rank) + "-D '" + r.descr() +
+                          "' array, collect writes " + std::to_string(expected_rank) + "-D '" + a.descr + "'");
+        if (r.rows() != part_rows[p])
+          throw PartError(file.string() + ": has " + std::to_string(r.rows()) + " rows, episodes.json " +
+                          std::to_string(part_rows[p]));
+        readers[p].push_back(std::move(r));
+      }
+    writer.commit_streamed(index, [&](const fs::path& tmp) {
+      write_npy(tmp / "episode_start.npy", index.dataset.episode_start);
+      std::vector<char> buffer;
+      for (size_t k = 0; k < arrays.size(); ++k) {
+        NpyRowWriter out(tmp / (arrays[k].name + ".npy"), arrays[k].descr, index.summary.rows, arrays[k].cols);
+        for (const auto& r : all) {
+          if (r.rows == 0) continue;
+          const Place& at = places.at(r.index);
+          buffer.resize(static_cast<size_t>(r.rows * out.row_bytes()));
+          readers[at.part][k].read_raw(at.first_row, r.rows, buffer.data());
+          out.append(buffer.data(), r.rows);
+        }
+        out.close();
+      }
+    });
+  } catch (const FormatError& e) {
+    throw PartError(e.what());
+  }
 }
 
 }  // namespace set

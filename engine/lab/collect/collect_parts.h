@@ -21,7 +21,11 @@ void write_collect_part(const std::filesystem::path& dir, const CollectOptions& 
 // The options the parts were collected with (the manifest's flags over configs/collect.json's
 // design), checked against this source tree; throws PartError naming what differs.
 CollectOptions collect_options_of(const Parts& parts, const std::filesystem::path& root);
-// Every part's episodes, in index order; throws PartError naming a part whose files do not agree.
-std::vector<EpisodeRecording> read_collect_parts(const Parts& parts, const CollectOptions& options);
+// The parts joined into the dataset the unsharded collect writes, byte for byte, committed through
+// writer: the rows are copied from the parts' files one episode at a time (what is held is every
+// episode's entry of episodes.json and one episode's rows). Throws PartError naming a part whose
+// files do not agree (a missing, doubled or foreign episode, a truncated or mismatched array).
+void merge_collect_parts(const Parts& parts, const CollectOptions& options, const CollectSetup& setup,
+                         DatasetWriter& writer);
 
 }  // namespace set

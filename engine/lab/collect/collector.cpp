@@ -143,7 +143,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   const int gyro_z = episode.sim().index().gyro_adr + 2;
   TrackingAverager tracking(stride_ticks(setup.policy.locomotion, estimator_hz));
   const double walks_at = options.stand_up ? setup.policy.stand.stand_up_time + setup.policy.stand.stand_settle_time : 0;
-  double next_change = walks_at, changed_at = walks_at, skill_at = -1;
+  double next_change = walks_at, changed_at = walks_at, skill_at = -1, skill_height = -1;
   const bool flip = is_flip(skill);
   const CollectConfig& design = options.design;
   int driver = episode.driver();
@@ -170,7 +170,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         c.yaw_rate = commands.uniform(-range.yaw_rate, range.yaw_rate);
       }
       CommandRequest segment{c, std::nullopt};
-      if (skill != Skill::None) segment.jump_height = c.jump_height;
+      if (skill != Skill::None) segment.jump_height = skill_height = c.jump_height;  // cmd[3] in the run-up too
       apply(episode, segment, {});
       double hold = commands.uniform(design.hold_seconds[0], design.hold_seconds[1]);
       if (skill != Skill::None) {
@@ -202,11 +202,10 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       push_at = -1;
     }
     if (skill_at >= 0 && t >= skill_at) {
-      const std::string refused = apply(episode, SkillRequest{skill, -1}, {}).reason;
+      const std::string refused = apply(episode, SkillRequest{skill, skill_height}, {}).reason;
       ++rec.skill_requests;
       rec.skills_accepted += refused.empty();
-      rec.skills.push_back({{"time", t}, {"height", episode.command().jump_height}, {"accepted", refused.empty()},
-                            {"reason", refused}});
+      rec.skills.push_back({{"time", t}, {"height", skill_height}, {"accepted", refused.empty()}, {"reason", refused}});
       skill_at = -1;
     }
     const bool row = episode.tick();
@@ -249,6 +248,10 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
     }
   }
   rec.imu.truncate(rec.rows);  // a tick that diverged reached the recorder but not the rows
+  if (!options.imu) {
+    rec.imu.imu = {};
+    rec.imu.stance_phase = {};
+  }
   return rec;
 }
 
@@ -305,8 +308,6 @@ void count_episode(const EpisodeRecording& r, CollectSummary& s) {
 // A recording's rows, appended to the collection's arrays as its next episode.
 void append_rows(const EpisodeRecording& r, Collection& c) {
   Dataset& d = c.dataset;
-  d.episode_start.push_back(d.rows());
-  d.episode_tasks.push_back(r.task);
   d.obs.insert(d.obs.end(), r.obs.begin(), r.obs.end());
   d.priv.insert(d.priv.end(), r.priv.begin(), r.priv.end());
   c.estimate.insert(c.estimate.end(), r.estimate.begin(), r.estimate.end());
@@ -314,8 +315,6 @@ void append_rows(const EpisodeRecording& r, Collection& c) {
   c.command.insert(c.command.end(), r.command.begin(), r.command.end());
   c.contacts.insert(c.contacts.end(), r.contacts.begin(), r.contacts.end());
   c.state.insert(c.state.end(), r.state.begin(), r.state.end());
-  c.imu.samples_per_row = r.imu.samples_per_row;
-  c.imu.dt = r.imu.dt;
   c.imu.imu.insert(c.imu.imu.end(), r.imu.imu.begin(), r.imu.imu.end());
   c.imu.stance_phase.insert(c.imu.stance_phase.end(), r.imu.stance_phase.begin(), r.imu.stance_phase.end());
 }
@@ -384,18 +383,22 @@ nlohmann::json skill_segment_json(const PolicyConfig& policy, const CollectConfi
 }
 
 // What each array of the dataset holds (the estimate's entry is added when a learned estimator drove).
-nlohmann::json array_descriptions() {
-  return {{"obs", "rows x 47 float32: o as the estimators saw it (noisy; cmd as it stood after the previous tick)"},
-          {"priv", "rows x 4 float32: truth o' = (h, vx, vy, vz)"},
-          {"episode_start", "episodes int64: first row of each episode"},
-          {"time", "rows x 1 float32: s since the episode start"},
-          {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
-          {"state", "rows int64: the policy FSM state (state_names)"},
-          {"contacts", "rows x 4 float32: true foot contacts FR, FL, RR, RL (metrics only)"},
-          {"imu",
-           "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
-           "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded"},
-          {"stance_phase", "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)"}};
+nlohmann::json array_descriptions(bool imu) {
+  nlohmann::json arrays = {
+      {"obs", "rows x 47 float32: o as the estimators saw it (noisy; cmd as it stood after the previous tick)"},
+      {"priv", "rows x 4 float32: truth o' = (h, vx, vy, vz)"},
+      {"episode_start", "episodes int64: first row of each episode"},
+      {"time", "rows x 1 float32: s since the episode start"},
+      {"command", "rows x 4 float32: vx, vy, yaw rate, jump height of the command"},
+      {"state", "rows uint8: the policy FSM state (state_names)"},
+      {"contacts", "rows x 4 uint8: true foot contacts FR, FL, RR, RL, 0 or 1 (metrics only)"}};
+  if (imu) {
+    arrays["imu"] =
+        "rows x (1 + 6 k) float32: the IMU extension the estimators saw: sample count, then k samples of "
+        "(gyro xyz rad/s, accelerometer xyz m/s^2), body frame, noisy, zero-padded";
+    arrays["stance_phase"] = "rows x 4 float32: the policy's planned stance phase per leg (0..1 stance, -1 swing)";
+  }
+  return arrays;
 }
 
 // meta.json: how the dataset was made (design, configs, revision), its counts and its layout.
@@ -457,16 +460,16 @@ nlohmann::json dataset_meta(const CollectSetup& setup, const CollectOptions& opt
       {"priv_names", {"h", "vx", "vy", "vz"}},
       {"priv_definition", "h: world z of the trunk CoM (m); v: trunk-CoM velocity in the trunk frame (m/s)"},
       {"state_names", state_names},
-      {"arrays", array_descriptions()},
+      {"arrays", array_descriptions(options.imu)},
+      {"imu_recorded", options.imu},
       {"imu_samples_per_row", c.imu.samples_per_row},
       {"imu_dt", c.imu.dt},
   };
 }
 
-}  // namespace
-
-Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
-                               const std::vector<EpisodeRecording>& recordings) {
+// The collection of the recordings: its index, meta and summary, and its rows when with_rows.
+Collection make_collection(const CollectSetup& setup, const CollectOptions& options,
+                           const std::vector<EpisodeRecording>& recordings, bool with_rows) {
   const TaskSelection selection = select_tasks(options.task, policy_skills(setup.policy));
   Collection c;
   Dataset& d = c.dataset;
@@ -478,11 +481,15 @@ Collection assemble_collection(const CollectSetup& setup, const CollectOptions& 
       ++s.empty_dropped;
       continue;
     }
-    append_rows(r, c);
+    d.episode_start.push_back(s.rows);
+    d.episode_tasks.push_back(r.task);
+    c.imu.samples_per_row = r.imu.samples_per_row;
+    c.imu.dt = r.imu.dt;
+    if (with_rows) append_rows(r, c);
+    s.rows += r.rows;
     seeds.push_back(r.seed);
     episode_info.push_back(episode_meta(r));
   }
-  s.rows = d.rows();
   set_rmse(recordings, s);
   if (d.episode_start.empty()) throw std::runtime_error("collect: every episode was empty (a fall at the first tick)");
 
@@ -496,6 +503,33 @@ Collection assemble_collection(const CollectSetup& setup, const CollectOptions& 
   }
   d.meta["tracking_rmse"] = {{"vx", s.tracking_rmse[0]}, {"vy", s.tracking_rmse[1]}, {"yaw_rate", s.tracking_rmse[2]}};
   return c;
+}
+
+}  // namespace
+
+Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
+                               const std::vector<EpisodeRecording>& recordings) {
+  return make_collection(setup, options, recordings, true);
+}
+
+Collection collection_index(const CollectSetup& setup, const CollectOptions& options,
+                            const std::vector<EpisodeRecording>& recordings) {
+  return make_collection(setup, options, recordings, false);
+}
+
+std::vector<uint8_t> contacts_bytes(const std::vector<float>& contacts) {
+  std::vector<uint8_t> bytes(contacts.size());
+  for (size_t i = 0; i < contacts.size(); ++i) bytes[i] = contacts[i] != 0.f ? 1 : 0;
+  return bytes;
+}
+
+std::vector<uint8_t> state_bytes(const std::vector<int64_t>& state) {
+  std::vector<uint8_t> bytes(state.size());
+  for (size_t i = 0; i < state.size(); ++i) {
+    if (state[i] < 0 || state[i] > 255) throw std::logic_error("collect: a policy state outside 0..255");
+    bytes[i] = static_cast<uint8_t>(state[i]);
+  }
+  return bytes;
 }
 
 DatasetWriter::DatasetWriter(const fs::path& out, bool replace) : out_(out), replace_(replace) {
@@ -533,10 +567,23 @@ void DatasetWriter::commit(const Collection& c) {
   if (!c.estimate.empty()) write_npy(tmp_ / "estimate.npy", c.estimate.data(), n, 4);
   write_npy(tmp_ / "time.npy", c.time.data(), n, 1);
   write_npy(tmp_ / "command.npy", c.command.data(), n, 4);
-  write_npy(tmp_ / "contacts.npy", c.contacts.data(), n, 4);
-  write_npy(tmp_ / "state.npy", c.state);
-  write_npy(tmp_ / "imu.npy", c.imu.imu.data(), n, 1 + 6 * static_cast<int64_t>(c.imu.samples_per_row));
-  write_npy(tmp_ / "stance_phase.npy", c.imu.stance_phase.data(), n, kNumLegs);
+  write_npy(tmp_ / "contacts.npy", contacts_bytes(c.contacts).data(), n, 4);
+  write_npy(tmp_ / "state.npy", state_bytes(c.state));
+  if (c.imu.rows() > 0) {
+    write_npy(tmp_ / "imu.npy", c.imu.imu.data(), n, 1 + 6 * static_cast<int64_t>(c.imu.samples_per_row));
+    write_npy(tmp_ / "stance_phase.npy", c.imu.stance_phase.data(), n, kNumLegs);
+  }
+  std::error_code ec;
+  if (replace_ && fs::exists(out_, ec)) fs::remove_all(out_);
+  fs::rename(tmp_, out_);
+  committed_ = true;
+}
+
+void DatasetWriter::commit_streamed(const Collection& index,
+                                    const std::function<void(const fs::path& tmp)>& write_arrays) {
+  const Dataset& d = index.dataset;
+  write_arrays(tmp_);
+  write_dataset_meta(tmp_, d.meta, d.obs_dim, d.priv_dim, index.summary.rows, d.episode_tasks);
   std::error_code ec;
   if (replace_ && fs::exists(out_, ec)) fs::remove_all(out_);
   fs::rename(tmp_, out_);

@@ -41,6 +41,9 @@ struct CollectOptions {
   CollectConfig design;  // the segments, pushes and skill segments (configs/collect.json)
   // --shard I/N: record_episodes records only episodes i with i mod N = I (each with its seed).
   Shard shard;
+  // --imu: keep the IMU extension the estimators saw (imu.npy and stance_phase.npy, for the Kalman
+  // filter's offline scoring and tuning); false leaves it out, two thirds of a dataset's bytes.
+  bool imu = false;
 };
 
 // The options of configs/collect.json under root: its design, and its defaults for seconds and
@@ -60,7 +63,7 @@ struct EpisodeRecording {
   std::vector<float> command;   // rows x 4: vx, vy, yaw rate, jump height
   std::vector<float> contacts;  // rows x 4: true foot contacts (FR, FL, RR, RL), 0 or 1
   std::vector<int64_t> state;   // rows: StateId of the policy's FSM
-  ImuRows imu;                  // the IMU extension the estimators saw (samples, stance phase)
+  ImuRows imu;                  // the IMU extension the estimators saw (samples, stance phase); rows only with --imu
   int64_t planned_rows = 0;     // estimator ticks in `seconds`
   bool fell = false;
   double fell_at = -1;          // s
@@ -129,16 +132,28 @@ std::vector<EpisodeRecording> record_episodes(const CollectSetup& setup, const C
                                               const EpisodeHook& hook = nullptr, std::string* note = nullptr);
 Collection assemble_collection(const CollectSetup& setup, const CollectOptions& options,
                                const std::vector<EpisodeRecording>& recordings);
+// The same collection's episode index (episode_start, tasks), meta and summary, its rows left out:
+// what a merge needs beside rows it copies from the parts (recordings may hold no rows).
+Collection collection_index(const CollectSetup& setup, const CollectOptions& options,
+                            const std::vector<EpisodeRecording>& recordings);
 
-// Writes out/ as a dataset (docs/formats.md) plus the extra arrays (time, command, state, contacts, imu,
-// stance_phase, and estimate when a learned estimator drove). Everything goes to "<out>.tmp" first and is renamed
-// on success. An existing out is an error unless replace is set.
+// The extra arrays of a dataset as written: contacts (rows x 4) and state (rows) as uint8.
+std::vector<uint8_t> contacts_bytes(const std::vector<float>& contacts);
+std::vector<uint8_t> state_bytes(const std::vector<int64_t>& state);
+
+// Writes out/ as a dataset (docs/formats.md) plus the extra arrays (time, command, state and contacts as
+// uint8, imu and stance_phase when recorded, and estimate when a learned estimator drove). Everything
+// goes to "<out>.tmp" first and is renamed on success. An existing out is an error unless replace is set.
 class DatasetWriter {
  public:
   // Checks that out can be written (creates "<out>.tmp" now, so a bad path fails before any work).
   DatasetWriter(const std::filesystem::path& out, bool replace);
   ~DatasetWriter();  // removes "<out>.tmp" unless committed
   void commit(const Collection& collection);
+  // The same for a collection whose rows come from elsewhere: write_arrays writes every .npy file
+  // into tmp(), then meta.json of the index (collection_index's) is written and out renamed.
+  void commit_streamed(const Collection& index,
+                       const std::function<void(const std::filesystem::path& tmp)>& write_arrays);
   const std::filesystem::path& tmp() const { return tmp_; }
 
  private:

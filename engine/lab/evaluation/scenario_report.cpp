@@ -1,5 +1,6 @@
 #include "engine/lab/evaluation/scenario_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -48,24 +49,36 @@ std::string skill_request_summary(const std::string& driver, const std::vector<T
         for (const auto& o : log.skill_outcomes) n += o.outcome == outcome;
     if (n > 0) line += (line.empty() ? "" : ", ") + std::string(outcome) + " " + std::to_string(n);
   }
-  int fell = 0, stood = 0;                            // trials with a fall, and of those stood up within 8 s
-  int started = 0, touched = 0, touched_success = 0;  // skills that ran, with the trunk on the floor
-  double apex_sum = 0;
+  int fell = 0, stood = 0;  // trials with a fall, and of those stood up within 8 s
+  // Per skill, in the order first requested: those that ran, their successes, apex, flights and
+  // landings on the body.
+  struct PerSkill {
+    std::string name;
+    int run = 0, successes = 0, flew = 0, touched = 0;
+    double apex_sum = 0, flight_sum = 0;
+  };
+  std::vector<PerSkill> skills;
   for (const auto& log : logs) {
     if (log.driver != driver) continue;
     if (log.fell) ++fell, stood += log.stood_up;
     for (const auto& o : log.skill_outcomes) {
       if (o.apex_m <= 0) continue;  // never started
-      ++started, apex_sum += o.apex_m;
-      touched += o.trunk_contact;
-      touched_success += o.trunk_contact && o.outcome == "success";
+      const std::string name = o.skill.empty() ? "skills" : o.skill;
+      auto it = std::find_if(skills.begin(), skills.end(), [&](const PerSkill& k) { return k.name == name; });
+      if (it == skills.end()) it = skills.insert(skills.end(), PerSkill{name});
+      ++it->run, it->apex_sum += o.apex_m;
+      it->successes += o.outcome == "success";
+      it->touched += o.trunk_contact;
+      if (o.flight_s > 0) ++it->flew, it->flight_sum += o.flight_s;
     }
   }
-  if (started > 0) {
-    char text[160];
+  for (const auto& k : skills) {
+    char text[240];
     std::snprintf(text, sizeof text,
-                  "; skills run %d, mean apex %.3f m, trunk on the floor in %d (%d of them successes)", started,
-                  apex_sum / started, touched, touched_success);
+                  "; %s: run %d, success %d, mean apex %.3f m, mean flight %.3f s (%d flew), "
+                  "body on the floor in %d",
+                  k.name.c_str(), k.run, k.successes, k.apex_sum / k.run, k.flew > 0 ? k.flight_sum / k.flew : 0.0,
+                  k.flew, k.touched);
     line += text;
   }
   if (fell > 0)

@@ -15,8 +15,10 @@ namespace set {
 std::string scenario_report(const std::string& file, const ScenarioRunSpec& spec, const std::vector<RunResult>& runs,
                             const std::vector<TrialLog>& logs);
 
-// The skill requests of one driver's trials: each outcome's count, the skills that ran (mean
-// apex, trunk on the floor), the trials with a fall and how many stood up; "" when none of these.
+// The skill requests of one driver's trials: each outcome's count; per skill that ran (in the
+// order first requested) how many ran and succeeded, the mean apex, the mean flight time (take-off
+// to landing, over those that flew) and how many came down on a body but the feet; the trials
+// with a fall and how many stood up; "" when none of these.
 std::string skill_request_summary(const std::string& driver, const std::vector<TrialLog>& logs);
 
 }  // namespace set

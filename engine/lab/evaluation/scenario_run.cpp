@@ -24,9 +24,10 @@ struct SkillWatch {
   Skill skill = Skill::Jump;
   bool started = false, decided = false;
   double yaw_before = 0;
-  double commanded_turn = 0;  // rad the command turned Locomotion by since the request
+  double commanded_turn = 0;  // rad the command turned Locomotion by since the skill started
   SkillOutcome outcome;
   FlipTurnMeter turn{Skill::Jump};
+  TakeoffContactMeter contact;
   bool open(double t, const ScenarioTrialWindows& windows) const {
     if (landed_at >= 0) return t <= landed_at + windows.window_after_touchdown;
     return t <= requested_at + windows.window_if_no_touchdown;
@@ -53,7 +54,8 @@ class ScenarioTrial {
         episode_(engine_, spec.policy),
         names_(add_trial_estimators()),
         driver_(set_trial_driver()),
-        player_(episode_, script, names_),
+        player_(episode_, script, names_,
+                PlayOptions{true, [this](const Request& r, const Applied&) { on_applied(r); }}),
         sim_(episode_.sim()),
         rules_(trial_rules(engine_.root)),
         windows_(rules_.scenario),
@@ -128,7 +130,6 @@ class ScenarioTrial {
   bool step() {
     player_.apply_due();
     const double t = player_.scenario_time();
-    open_due_watches(t);
     note_command(t);
     const double commanded_yaw_rate = episode_.policy().commanded_yaw_rate();
     const bool row = episode_.tick();
@@ -146,19 +147,17 @@ class ScenarioTrial {
     return true;
   }
 
-  void open_due_watches(double t) {
-    while (watches_.size() < requests_.size() && requests_[watches_.size()].first <= t + 1e-9) {
-      // A request within the last one's verdict time judges that one now, before it acts.
-      for (auto& w : watches_)
-        if (!w.decided && w.landed_at >= 0) decide(w);
-      SkillWatch w;
-      w.requested_at = t;
-      w.skill = requests_[watches_.size()].second;
-      w.turn = FlipTurnMeter(w.skill);
-      w.turn.update(sim_, false);
-      w.yaw_before = trunk_yaw(sim_);
-      watches_.push_back(w);
-    }
+  // Every skill request the player applies (or refuses) is followed from then on.
+  void on_applied(const Request& request) {
+    const auto* skill = std::get_if<SkillRequest>(&request);
+    if (!skill) return;
+    SkillWatch w;
+    w.requested_at = player_.scenario_time();
+    w.skill = skill->skill;
+    w.turn = FlipTurnMeter(w.skill);
+    w.turn.update(sim_, false);
+    w.yaw_before = trunk_yaw(sim_);
+    watches_.push_back(w);
   }
 
   void note_command(double t) {
@@ -190,15 +189,30 @@ class ScenarioTrial {
 
   // Follows every skill request through the tick; true while any of their windows is open.
   bool watch_skills(double t, bool in_skill) {
+    // A skill starting within the last one's verdict time judges that one now, as it starts.
+    if (in_skill)
+      for (const auto& next : watches_)
+        if (!next.started && next.landed_at < 0 && t - next.requested_at < windows_.window_if_no_touchdown) {
+          for (auto& w : watches_)
+            if (!w.decided && w.landed_at >= 0) decide(w, true);
+          break;
+        }
     bool in_window = false;
     for (auto& w : watches_) {
-      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows_.window_if_no_touchdown)
+      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows_.window_if_no_touchdown) {
+        // The heading counts from the start: a pending skill waits for Locomotion to turn back the
+        // last skill's heading change, which is that skill's, not this one's.
         w.started = true;
-      w.turn.update(sim_, w.started && in_skill && !w.decided);  // through the landing too
-      if (w.started && in_skill && w.landed_at < 0) {
-        w.outcome.apex_m = std::max(w.outcome.apex_m, sim_.truth().h);
-        w.outcome.trunk_contact |= sim_.trunk_touches_floor();
+        w.yaw_before = trunk_yaw(sim_);
+        w.commanded_turn = 0;
       }
+      w.turn.update(sim_, w.started && in_skill && !w.decided);  // through the landing too
+      if (w.started && !w.decided) {
+        w.contact.update(sim_, in_skill, episode_.policy().skill_phase());
+        w.outcome.trunk_contact = w.contact.touched();
+        w.outcome.flight_s = w.contact.flight_time();
+      }
+      if (w.started && in_skill && w.landed_at < 0) w.outcome.apex_m = std::max(w.outcome.apex_m, sim_.truth().h);
       if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode_.policy().skill_phase()) == "land"))
         w.landed_at = t;
       in_window |= w.open(t, windows_);
@@ -207,15 +221,15 @@ class ScenarioTrial {
     return in_window;
   }
 
-  // The verdict on a landed skill: verdict_after_landing after its landing, or at the next
-  // request if that comes first.
-  void decide(SkillWatch& w) {
+  // The verdict on a landed skill: verdict_after_landing after its landing, or as the next skill
+  // starts if that comes first (next_started: it started from Locomotion this tick).
+  void decide(SkillWatch& w, bool next_started = false) {
     w.decided = true;
     const double heading = wrap_angle(trunk_yaw(sim_) - w.yaw_before - w.commanded_turn);
-    w.outcome.outcome =
-        log_.fell ? "fell"
-                  : skill_verdict(rules_.skill_success, w.skill, episode_.policy().state() == StateId::Locomotion,
-                                  w.turn.rotation(), heading);
+    const bool in_locomotion = next_started || episode_.policy().state() == StateId::Locomotion;
+    w.outcome.outcome = log_.fell ? "fell"
+                                  : skill_verdict(rules_.skill_success, w.skill, in_locomotion, w.turn.rotation(),
+                                                  heading, w.outcome.trunk_contact);
     w.outcome.rotation_deg = is_flip(w.skill) ? w.turn.rotation() * 180 / M_PI : 0;
     w.outcome.heading_deg = std::abs(heading) * 180 / M_PI;
     log_.skill_successes += w.outcome.outcome == "success";
@@ -285,10 +299,11 @@ class ScenarioTrial {
                             : log_.fell       ? "fell"
                                               : "no verdict";
       w.outcome.requested_at = w.requested_at;
+      w.outcome.skill = skill_name(w.skill);
       log_.skill_outcomes.push_back(w.outcome);
     }
     for (size_t i = watches_.size(); i < requests_.size(); ++i)  // the trial ended before the request
-      log_.skill_outcomes.push_back({requests_[i].first, "not started", 0, 0});
+      log_.skill_outcomes.push_back({requests_[i].first, "not started", skill_name(requests_[i].second)});
     const double end = player_.scenario_time();
     if (!log_.fell && log_.failure.empty() && end - last_contact_ > windows_.airborne_at_end)
       log_.failure = "off the ground for the last " + seconds_text(end - last_contact_) + " of the scenario";

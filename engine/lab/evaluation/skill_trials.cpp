@@ -29,33 +29,55 @@ void FlipTurnMeter::update(const Sim& sim, bool counting) {
   last_roll_ = roll;
 }
 
+void TakeoffContactMeter::update(const Sim& sim, bool in_skill, const char* phase) {
+  if (landed_) return;
+  const bool flying = in_skill && std::string_view(phase) == "flight";
+  if (!airborne_) {
+    if (!flying) return;
+    airborne_ = true;
+    takeoff_at_ = sim.time();
+  }
+  if (!flying && touchdown_at_ < 0) touchdown_at_ = sim.time();
+  if (!in_skill) {
+    landed_ = true;
+    return;
+  }
+  touched_ |= sim.non_foot_touches_floor();
+}
+
 const char* skill_verdict(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
-                          double heading_change) {
+                          double heading_change, bool body_contact) {
   if (!in_locomotion) return "not in locomotion";
+  if (body_contact) return "body on the floor";
   if (is_flip(skill) && std::abs(rotation - 2 * M_PI) > rule.turn_tolerance) return "rotation";
   if (std::abs(heading_change) > rule.heading_tolerance) return "heading";
   return "success";
 }
 
 bool skill_succeeded(const SkillSuccessRule& rule, Skill skill, bool in_locomotion, double rotation,
-                     double heading_change) {
-  return std::string_view(skill_verdict(rule, skill, in_locomotion, rotation, heading_change)) == "success";
+                     double heading_change, bool body_contact) {
+  return std::string_view(skill_verdict(rule, skill, in_locomotion, rotation, heading_change, body_contact)) ==
+         "success";
 }
 
 namespace {
 
 // Both trials' run-up: a running speed drawn from the suite's run_speed (or the one given: the
 // draw is made either way, so the other draws stay the same) and an apex target from the
-// skill's range; returns the request time, drawn from the suite's request_at.
-double start_running(const SkillSuiteConfig& suite, Episode& episode, Skill skill, Rng& rng,
-                     std::optional<double> speed = std::nullopt) {
+// skill's range (cmd[3] of o in the run-up too); returns the request time, drawn from the suite's
+// request_at, and the target.
+struct RunUp {
+  double request_at = 0, target = 0;  // s, m
+};
+RunUp start_running(const SkillSuiteConfig& suite, Episode& episode, Skill skill, Rng& rng,
+                    std::optional<double> speed = std::nullopt) {
   Command c;
   c.vx = rng.uniform(suite.run_speed[0], suite.run_speed[1]);
   if (speed) c.vx = *speed;
   const auto range = episode.policy().height_range(skill);
   c.jump_height = rng.uniform(range[0], range[1]);
   episode.set_command(c);
-  return rng.uniform(suite.request_at[0], suite.request_at[1]);
+  return {rng.uniform(suite.request_at[0], suite.request_at[1]), c.jump_height};
 }
 
 }  // namespace
@@ -68,32 +90,33 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
   episode.reset(seed);
   Rng rng(derive_seed("skill-trial", seed, 0));
   SkillTrialResult r;
-  const double request_time = start_running(suite, episode, skill, rng, speed);
+  const RunUp run_up = start_running(suite, episode, skill, rng, speed);
+  const double request_time = run_up.request_at;
   r.speed = episode.command().vx;
-  r.target = episode.command().jump_height;
+  r.target = run_up.target;
   const Sim& sim = episode.sim();
   while (sim.time() < request_time) {
     episode.tick();
     if (has_fallen(sim, rules.fall) || episode.diverged()) return r;
   }
   const double yaw_before = trunk_yaw(sim);
-  r.accepted = episode.request_skill(skill).empty();
+  r.accepted = episode.request_skill(skill, r.target).empty();
   if (!r.accepted) return r;
   double landed_at = -1;
   FlipTurnMeter meter(skill);
+  TakeoffContactMeter contact;
   bool started = false;
   while (sim.time() < request_time + suite.watch) {
     bool row = episode.tick();
     if (row && episode.last_row().reset_triggered) ++r.reset_triggers;
     const bool in_skill = episode.policy().state() == StateId::Skill;
     meter.update(sim, in_skill);
+    contact.update(sim, in_skill, episode.policy().skill_phase());
+    r.trunk_contact = contact.touched();
     if (in_skill) {
       started = true;
       r.rotation = meter.rotation();
-      if (landed_at < 0) {  // between the start and the landing
-        r.apex = std::max(r.apex, sim.truth().h);
-        r.trunk_contact |= sim.trunk_touches_floor();
-      }
+      if (landed_at < 0) r.apex = std::max(r.apex, sim.truth().h);  // between the start and the landing
     }
     if (started && landed_at < 0 && episode.policy().state() != StateId::Skill) landed_at = sim.time();
     if (started && landed_at < 0 && std::string(episode.policy().skill_phase()) == "land") landed_at = sim.time();
@@ -104,7 +127,7 @@ SkillTrialResult run_skill_trial(const TrialSetup& setup, Skill skill, uint64_t 
   r.landed = landed_at >= 0;
   r.heading_change = std::abs(wrap_angle(trunk_yaw(sim) - yaw_before));
   r.success = r.landed && skill_succeeded(rules.skill_success, skill, episode.policy().state() == StateId::Locomotion,
-                                          r.rotation, r.heading_change);
+                                          r.rotation, r.heading_change, r.trunk_contact);
   return r;
 }
 
@@ -118,11 +141,12 @@ FailedFlipResult run_failed_flip_trial(const TrialSetup& setup, Skill skill, uin
   episode.add_builtin_estimator(setup.estimator);
   episode.reset(seed);
   Rng rng(derive_seed("failed-flip-trial", seed, 0));
-  const double request_time = start_running(suite, episode, skill, rng);
+  const RunUp run_up = start_running(suite, episode, skill, rng);
+  const double request_time = run_up.request_at;
   Sim& sim = episode.sim();
   FailedFlipResult r;
   while (sim.time() < request_time) episode.tick();
-  if (!episode.request_skill(skill).empty()) return r;
+  if (!episode.request_skill(skill, run_up.target).empty()) return r;
   const FlipConfig& flip = *(setup.policy.*skill_entry(skill).flip);
   const double h_walk = setup.policy.stand.h_walk;
   double fell_at = 0;

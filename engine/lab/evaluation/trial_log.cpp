@@ -59,11 +59,13 @@ nlohmann::json to_json(const TrialLog& log) {
   nlohmann::json outcomes = nlohmann::json::array();
   for (const auto& o : log.skill_outcomes)
     outcomes.push_back({{"t", o.requested_at},
+                        {"skill", o.skill},
                         {"outcome", o.outcome},
                         {"rotation_deg", o.rotation_deg},
                         {"heading_deg", o.heading_deg},
                         {"apex_m", o.apex_m},
-                        {"trunk_contact", o.trunk_contact}});
+                        {"trunk_contact", o.trunk_contact},
+                        {"flight_s", o.flight_s}});
   return {{"task", log.task},
           {"driver", log.driver},
           {"condition", log.condition},
@@ -131,8 +133,9 @@ TrialLog trial_log_from_json(const nlohmann::json& j) {
     log.failure = j.value("failure", "");
     if (j.contains("skill_outcomes"))  // optional: records written before it have none
       for (const auto& o : j.at("skill_outcomes"))
-        log.skill_outcomes.push_back({o.at("t"), o.at("outcome"), o.at("rotation_deg"), o.at("heading_deg"),
-                                      o.value("apex_m", 0.0), o.value("trunk_contact", false)});
+        log.skill_outcomes.push_back({o.at("t"), o.at("outcome"), o.value("skill", ""), o.at("rotation_deg"),
+                                      o.at("heading_deg"), o.value("apex_m", 0.0), o.value("trunk_contact", false),
+                                      o.value("flight_s", 0.0)});
     return log;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("bad trial record: ") + e.what());

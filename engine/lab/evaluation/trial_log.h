@@ -38,17 +38,20 @@ struct EstimatorErrors {
 // What became of one skill request of a scenario trial: outcome is "success" or why not, the
 // first that applies of "not started" (refused, or never ran), "no landing", "no verdict" (the
 // scenario ended before it), "fell" (a fall before the verdict, this skill's or an earlier one's),
-// then skill_verdict's "not in locomotion", "rotation", "heading".
-inline constexpr const char* kSkillOutcomes[] = {"success", "not started",       "no landing", "no verdict",
-                                                 "fell",    "not in locomotion", "rotation",   "heading"};
+// then skill_verdict's "not in locomotion", "body on the floor", "rotation", "heading".
+inline constexpr const char* kSkillOutcomes[] = {"success",           "not started", "no landing",
+                                                 "no verdict",        "fell",        "not in locomotion",
+                                                 "body on the floor", "rotation",    "heading"};
 
 struct SkillOutcome {
   double requested_at = 0;  // s of scenario time
   std::string outcome;
+  std::string skill;        // the skill's name (jump, backflip, ...)
   double rotation_deg = 0;  // a flip's turn at the verdict (0 for a jump or without a verdict)
   double heading_deg = 0;   // |heading change| at the verdict
   double apex_m = 0;        // highest true trunk-CoM height while the skill ran (0 if it never started)
-  bool trunk_contact = false;  // the trunk (not a leg) touched the floor while the skill ran
+  bool trunk_contact = false;  // a body but the feet touched the floor between take-off and landing
+  double flight_s = 0;         // s from take-off (its flight phase) to landing; 0 if it never flew and landed
 };
 
 // The trial's domain-randomization draw (the nominal robot's values when randomization is off).

@@ -45,7 +45,7 @@ std::string number(double v) {
   return text;
 }
 
-void Panel::frame(Canvas& c, const std::string& label) const {
+void Panel::frame(Canvas& c, const std::string& label, bool x_end_labels) const {
   cairo_t* cr = c.cr();
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   cairo_set_line_width(cr, 1);
@@ -60,8 +60,10 @@ void Panel::frame(Canvas& c, const std::string& label) const {
   cairo_set_source_rgb(cr, 0, 0, 0);
   c.text(x - 52, y + 10, number(y1), 10);
   c.text(x - 52, y + h, number(y0), 10);
-  c.text(x, y + h + 13, number(x0), 10);
-  c.text(x + w - 30, y + h + 13, number(x1), 10);
+  if (x_end_labels) {
+    c.text(x, y + h + 13, number(x0), 10);
+    c.text(x + w - 30, y + h + 13, number(x1), 10);
+  }
   c.text(x + 4, y + 14, label, 12);
 }
 
@@ -72,6 +74,22 @@ double tick_step(double lo, double hi) {
   return 10 * base;
 }
 
+namespace {
+
+// A light vertical grid line at data x = t; its pixel column.
+double grid_line(Canvas& c, const Panel& p, double t) {
+  cairo_t* cr = c.cr();
+  const double x = std::round(p.px(t)) + 0.5;
+  cairo_set_line_width(cr, 1);
+  cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+  cairo_move_to(cr, x, p.y);
+  cairo_line_to(cr, x, p.y + p.h);
+  cairo_stroke(cr);
+  return x;
+}
+
+}  // namespace
+
 void draw_x_ticks(Canvas& c, const Panel& p) {
   if (!(p.x1 > p.x0)) return;
   cairo_t* cr = c.cr();
@@ -79,12 +97,7 @@ void draw_x_ticks(Canvas& c, const Panel& p) {
   // Ticks at whole multiples of the step (k · step, so that none reads "-0" or drifts).
   for (long k = std::lround(std::ceil(p.x0 / step)); k * step <= p.x1 + 1e-9; ++k) {
     const double t = static_cast<double>(k) * step;
-    const double x = std::round(p.px(t)) + 0.5;
-    cairo_set_line_width(cr, 1);
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, x, p.y);
-    cairo_line_to(cr, x, p.y + p.h);
-    cairo_stroke(cr);
+    const double x = grid_line(c, p, t);
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
     cairo_move_to(cr, x, p.y + p.h);
     cairo_line_to(cr, x, p.y + p.h + 4);
@@ -93,6 +106,17 @@ void draw_x_ticks(Canvas& c, const Panel& p) {
     cairo_set_source_rgb(cr, 0, 0, 0);
     c.text(x - 8, p.y + p.h + 13, number(t), 10);
   }
+}
+
+void draw_log_x_ticks(Canvas& c, const Panel& p) {
+  for (int k = static_cast<int>(std::floor(p.x0)); k <= static_cast<int>(std::ceil(p.x1)); ++k)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, k), t = std::log10(v);
+      if (t < p.x0 - 1e-9 || t > p.x1 + 1e-9) continue;
+      const double x = grid_line(c, p, t);
+      cairo_set_source_rgb(c.cr(), 0, 0, 0);
+      c.text(x, p.y + p.h + 13, number(v), 10, true);
+    }
 }
 
 void widen(double& lo, double& hi) {

@@ -44,13 +44,17 @@ struct Panel {
   double x0, x1, y0, y1;  // data
   double px(double v) const { return x + (v - x0) / (x1 - x0) * w; }
   double py(double v) const { return y + h - (v - y0) / (y1 - y0) * h; }
-  void frame(Canvas& c, const std::string& label) const;
+  // The box, the zero line, the y ends' labels, the label; the x ends' labels unless x_end_labels
+  // is false (a log axis labels its own ticks).
+  void frame(Canvas& c, const std::string& label, bool x_end_labels = true) const;
 };
 
 // A step of 1, 2 or 5 × 10^k that cuts [lo, hi] into at most about eight parts.
 double tick_step(double lo, double hi);
 // Tick marks, light grid lines and labels at every step of the x axis between its two ends.
 void draw_x_ticks(Canvas& c, const Panel& p);
+// On a panel whose x is log10 of the value: light grid lines and labels at 1, 2 and 5 × 10^k.
+void draw_log_x_ticks(Canvas& c, const Panel& p);
 // Pads [lo, hi] by 5 % on each side (an empty range first becomes one unit wide).
 void widen(double& lo, double& hi);
 // Colour swatches with their names in a row from (x, y).

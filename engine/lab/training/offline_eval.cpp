@@ -58,33 +58,57 @@ ImuRows load_imu_rows(const std::filesystem::path& dir, double dt) {
   return rows;
 }
 
-TargetRmse offline_rmse(Estimator& estimator, const Dataset& data, const std::vector<int>& episodes, FeedbackMode mode,
-                        const ImuRows* imu) {
+namespace {
+
+// offline_estimates with the row's truth o' beside the estimate.
+void run_offline(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes, FeedbackMode mode,
+                 const ImuRows* imu,
+                 const std::function<void(int64_t row, const Privileged& estimate, const float* truth)>& visit) {
   if (data.obs_dim != kObsDim || data.priv_dim != kPrivDim)
     throw std::invalid_argument("offline_rmse: the dataset has obs_dim " + std::to_string(data.obs_dim) +
                                 " and priv_dim " + std::to_string(data.priv_dim));
   if (imu && !imu->empty() && static_cast<int64_t>(imu->stance_phase.size()) != data.rows() * kNumLegs)
     throw std::invalid_argument("offline_rmse: the IMU rows do not match the dataset's rows");
   TeacherForcing* forcing = estimator.teacher_forcing();
-  TargetRmse result;
-  std::array<double, 4> sq{};
   Observation o;
   ImuExtension ext;
   ext.stance_phase = {0.5, 0.5, 0.5, 0.5};
+  std::vector<float> obs_rows, priv_rows;
   for (int e : episodes) {
     estimator.reset();
-    for (int64_t r = data.episode_begin(e); r < data.episode_end(e); ++r) {
-      const float* obs = data.obs_row(r);
+    const int64_t begin = data.episode_begin(e), n = data.episode_length(e);
+    obs_rows.resize(static_cast<size_t>(n) * kObsDim);
+    priv_rows.resize(static_cast<size_t>(n) * kPrivDim);
+    data.read_rows(begin, n, obs_rows.data(), priv_rows.data());
+    for (int64_t r = begin; r < begin + n; ++r) {
+      const float* obs = &obs_rows[(r - begin) * kObsDim];
       for (int k = 0; k < kObsDim; ++k) o.values[k] = obs[k];
       if (imu && !imu->empty()) imu->fill(r, ext);
-      const Privileged estimate = estimator.update(o, ext);
-      const float* p = data.priv_row(r);
-      const auto a = estimate.as_array();
-      for (int k = 0; k < kPrivDim; ++k) sq[k] += (a[k] - p[k]) * (a[k] - p[k]);
-      ++result.rows;
+      const float* p = &priv_rows[(r - begin) * kPrivDim];
+      visit(r, estimator.update(o, ext), p);
       if (mode == FeedbackMode::TeacherForced && forcing) forcing->replace_last_feedback(Privileged{p[0], p[1], p[2], p[3]});
     }
   }
+}
+
+}  // namespace
+
+void offline_estimates(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
+                       FeedbackMode mode, const ImuRows* imu,
+                       const std::function<void(int64_t row, const Privileged& estimate)>& visit) {
+  run_offline(estimator, data, episodes, mode, imu,
+              [&](int64_t r, const Privileged& estimate, const float*) { visit(r, estimate); });
+}
+
+TargetRmse offline_rmse(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
+                        FeedbackMode mode, const ImuRows* imu) {
+  TargetRmse result;
+  std::array<double, 4> sq{};
+  run_offline(estimator, data, episodes, mode, imu, [&](int64_t, const Privileged& estimate, const float* p) {
+    const auto a = estimate.as_array();
+    for (int k = 0; k < kPrivDim; ++k) sq[k] += (a[k] - p[k]) * (a[k] - p[k]);
+    ++result.rows;
+  });
   for (int k = 0; k < kPrivDim; ++k) result.rmse[k] = result.rows ? std::sqrt(sq[k] / result.rows) : 0.0;
   return result;
 }

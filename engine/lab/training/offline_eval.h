@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,10 +42,18 @@ struct ImuRows {
 // Reads imu.npy and stance_phase.npy of a dataset directory; empty when the files are absent.
 ImuRows load_imu_rows(const std::filesystem::path& dir, double dt);
 
+// Runs the estimator over the rows of the given episodes as offline_rmse scores them (reset at each
+// episode start, one update per row, the truth fed back after the row in TeacherForced mode) and
+// calls visit with each row and the estimate made at it. The rows are read one episode at a time
+// (a dataset in memory or on disk).
+void offline_estimates(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
+                       FeedbackMode mode, const ImuRows* imu,
+                       const std::function<void(int64_t row, const Privileged& estimate)>& visit);
+
 // The RMSE over the rows of the given episodes. imu may be null (then every row gets an empty
 // IMU extension with stance phase 0.5: fine for SET and MLP, useless for the KF).
-TargetRmse offline_rmse(Estimator& estimator, const Dataset& data, const std::vector<int>& episodes, FeedbackMode mode,
-                        const ImuRows* imu = nullptr);
+TargetRmse offline_rmse(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
+                        FeedbackMode mode, const ImuRows* imu = nullptr);
 
 // "h 0.0042 m  vx 0.031  vy 0.024  vz 0.018 m/s"
 std::string format_rmse(const TargetRmse& r);

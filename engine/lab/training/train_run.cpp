@@ -58,7 +58,7 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   if (o.config.model != kind->trains_as)
     throw std::invalid_argument("the training config is for '" + o.config.model + "', model " + o.model + " needs '" +
                                 kind->trains_as + "'");
-  TrainingData data = load_training_data(o.data);
+  DiskTrainingData data = open_training_data(o.data);
   TrainRunResult run;
   run.episodes = data.dataset.episodes();
   run.rows = data.dataset.rows();

@@ -12,7 +12,7 @@ nlohmann::json DatasetSource::to_json() const {
           {"episodes", episodes},         {"rows", rows}};
 }
 
-std::string TrainingData::policy_config_hash() const {
+std::string TrainingSources::policy_config_hash() const {
   std::string hash;
   for (const auto& s : sources) {
     if (s.policy_config_hash.empty()) continue;
@@ -65,6 +65,27 @@ TrainingData load_training_data(const std::vector<std::filesystem::path>& dirs) 
   for (const auto& s : out.sources) sources.push_back(s.to_json());
   all.meta = {{"sources", sources}};
   all.validate("training data");
+  return out;
+}
+
+DiskTrainingData open_training_data(const std::vector<std::filesystem::path>& dirs) {
+  if (dirs.empty()) throw std::invalid_argument("no dataset given");
+  DiskTrainingData out;
+  for (const auto& dir : dirs) {
+    const int episodes_before = out.dataset.episodes();
+    const int64_t rows_before = out.dataset.rows();
+    const nlohmann::json meta = out.dataset.append(dir);
+    DatasetSource s;
+    s.dir = dir;
+    s.hash = dataset_hash(dir);
+    s.policy_config_hash = meta_string(meta, "policy_config_hash");
+    s.git_revision = meta_string(meta, "git_revision");
+    s.task = meta_string(meta, "task");
+    s.driver = meta_string(meta, "driver");
+    s.episodes = out.dataset.episodes() - episodes_before;
+    s.rows = out.dataset.rows() - rows_before;
+    out.sources.push_back(std::move(s));
+  }
   return out;
 }
 

@@ -1,13 +1,15 @@
 #pragma once
 // The datasets a model is trained on: one or more dataset directories concatenated in the order
-// given (their episodes keep their tasks), with the provenance recorded in the weight file.
+// given (their episodes keep their tasks), with the provenance recorded in the weight file; in
+// memory (TrainingData) or on disk (DiskTrainingData, estimator/disk_dataset.h: the episode index
+// held, the rows read when asked for; what `train` uses).
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "estimator/dataset.h"
+#include "estimator/disk_dataset.h"
 
 namespace set {
 
@@ -23,15 +25,25 @@ struct DatasetSource {
   nlohmann::json to_json() const;
 };
 
-struct TrainingData {
-  Dataset dataset;
+struct TrainingSources {
   std::vector<DatasetSource> sources;
   // The policy config hash the data came from: the one every source agrees on, "mixed" when
   // they differ, "" when none records it.
   std::string policy_config_hash() const;
 };
 
+struct TrainingData : TrainingSources {
+  Dataset dataset;  // meta: {"sources": [...]}
+};
+
+struct DiskTrainingData : TrainingSources {
+  DiskDataset dataset;
+};
+
 // Throws FormatError naming the directory (missing, bad, dims that differ between sources).
 TrainingData load_training_data(const std::vector<std::filesystem::path>& dirs);
+// The same datasets on disk, checked as load_training_data checks them except for the values
+// themselves (a value that is not finite is refused when its row is read).
+DiskTrainingData open_training_data(const std::vector<std::filesystem::path>& dirs);
 
 }  // namespace set

@@ -19,7 +19,9 @@ KfTuningData load_kf_tuning_data(const std::filesystem::path& dir, double val_fr
   const auto dt = d.dataset.meta.find("imu_dt");
   d.imu = load_imu_rows(dir, dt != d.dataset.meta.end() && dt->is_number() ? dt->get<double>() : 0.001);
   if (d.imu.empty() || d.imu.rows() != d.dataset.rows())
-    throw FormatError(dir.string() + ": no IMU extension for every row (imu.npy, stance_phase.npy): the KF needs it");
+    throw FormatError(dir.string() +
+                      ": no IMU extension for every row (imu.npy, stance_phase.npy): the KF needs it; "
+                      "collect the dataset with collect --imu");
   d.episodes = split_by_episode(d.dataset, val_fraction, test_fraction, split_seed).val;
   if (d.episodes.empty()) throw FormatError(dir.string() + ": too few episodes for a validation split");
   return d;

@@ -130,8 +130,8 @@ uint64_t Session::reset(std::optional<uint64_t> seed) { return submit(ResetReque
 
 uint64_t Session::load_scenario(const nlohmann::json& json) {
   Scenario scenario = parse_scenario(json, policies_.command_range(), "");
-  for (const auto& [t, request] : scenario.events)
-    if (auto* r = std::get_if<SkillRequest>(&request); r && !skill_available(r->skill))
+  for (const auto& event : scenario.events)
+    if (auto* r = std::get_if<SkillRequest>(&event.request); r && !skill_available(r->skill))
       throw Unavailable(std::string("skill not available yet: the policy has no ") + skill_name(r->skill) + " skill");
   for (const auto& name : scenario.event_estimators()) estimators_.check(name);
   if (!scenario.estimator.empty()) estimators_.check(scenario.estimator);
