@@ -5,6 +5,7 @@
 #include "common/json_text.h"
 #include "common/text.h"
 #include "engine/live/render/renderer.h"
+#include "engine/policy/policy.h"
 #include "engine/policy/skill_table.h"
 #include "engine/robot/estimator_factory.h"
 #include "estimator/registry/registry.h"
@@ -107,7 +108,7 @@ nlohmann::json skill_table_json(ServerContext& ctx) {
          {"key", e.key},
          {"available", ctx.session.skill_available(s)},
          {"height_range", range ? nlohmann::json(*range) : nlohmann::json(nullptr)},
-         {"default_height", range ? nlohmann::json(0.5 * ((*range)[0] + (*range)[1])) : nlohmann::json(nullptr)}});
+         {"default_height", range ? nlohmann::json(Policy::default_height_in(*range)) : nlohmann::json(nullptr)}});
   }
   return table;
 }

@@ -35,10 +35,8 @@ class Policy {
     return s ? s->height_range() : std::array<double, 2>{0, 0};
   }
   // The height a request without one aims at: the middle of the skill's height_range (m).
-  double default_height(Skill skill) const {
-    const auto range = height_range(skill);
-    return 0.5 * (range[0] + range[1]);
-  }
+  double default_height(Skill skill) const { return default_height_in(height_range(skill)); }
+  static double default_height_in(const std::array<double, 2>& range) { return 0.5 * (range[0] + range[1]); }
   // The height of the pending or running skill's request (m); 0 when none.
   double requested_height() const { return active_skill() == Skill::None ? 0.0 : pending_height_; }
   Skill active_skill() const { return state() == StateId::Skill ? active_skill_ : pending_skill_; }

@@ -215,32 +215,36 @@ void Sim::restore(const SimState& s) {
   warnings_seen_ = warning_total(d);
 }
 
+namespace {
+
+// The geom a contact presses against the floor, or -1 when the floor is not one of its two.
+int on_floor(const mjContact& con, int floor_geom) {
+  return con.geom1 == floor_geom ? con.geom2 : con.geom2 == floor_geom ? con.geom1 : -1;
+}
+
+}  // namespace
+
 std::array<bool, kNumLegs> Sim::foot_contacts() const {
   std::array<bool, kNumLegs> c{};
   for (int i = 0; i < data_->ncon; ++i) {
-    const mjContact& con = data_->contact[i];
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      int f = index_.foot_geom[leg];
-      if ((con.geom1 == f && con.geom2 == index_.floor_geom) || (con.geom2 == f && con.geom1 == index_.floor_geom))
-        c[leg] = true;
-    }
+    const int other = on_floor(data_->contact[i], index_.floor_geom);
+    for (int leg = 0; leg < kNumLegs; ++leg) c[leg] |= other >= 0 && other == index_.foot_geom[leg];
   }
   return c;
 }
 
 bool Sim::trunk_touches_floor() const {
   for (int i = 0; i < data_->ncon; ++i) {
-    const mjContact& con = data_->contact[i];
-    const int other = con.geom1 == index_.floor_geom ? con.geom2 : con.geom2 == index_.floor_geom ? con.geom1 : -1;
+    const int other = on_floor(data_->contact[i], index_.floor_geom);
     if (other >= 0 && model_->geom_bodyid[other] == index_.trunk_body) return true;
   }
   return false;
 }
 
-bool Sim::non_foot_touches_floor() const {
+int Sim::non_foot_floor_geom() const {
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& con = data_->contact[i];
-    const int other = con.geom1 == index_.floor_geom ? con.geom2 : con.geom2 == index_.floor_geom ? con.geom1 : -1;
+    const int other = on_floor(con, index_.floor_geom);
     if (other < 0 || model_->geom_bodyid[other] == 0) continue;  // not the floor, or another world geom
     if (std::find(index_.foot_geom.begin(), index_.foot_geom.end(), other) != index_.foot_geom.end()) continue;
     // The calf's lower end lies beside its foot sphere: a contact there is the foot's.
@@ -251,9 +255,9 @@ bool Sim::non_foot_touches_floor() const {
       const double dx = con.pos[0] - f[0], dy = con.pos[1] - f[1], dz = con.pos[2] - f[2];
       at_a_foot |= std::sqrt(dx * dx + dy * dy + dz * dz) < kFootEndRadius;
     }
-    if (!at_a_foot) return true;
+    if (!at_a_foot) return other;
   }
-  return false;
+  return -1;
 }
 
 }  // namespace set

@@ -66,7 +66,8 @@ class Sim {
   // a knee; what a person sees as the body touching down. A calf contact within kFootEndRadius of
   // its foot's centre is the foot's (the calf box ends beside the foot sphere: such contacts come
   // with every step). Metrics only.
-  bool non_foot_touches_floor() const;
+  bool non_foot_touches_floor() const { return non_foot_floor_geom() >= 0; }
+  int non_foot_floor_geom() const;  // the first such geom on the floor, -1 where there is none
   static constexpr double kFootEndRadius = 0.03;  // m
 
   double time() const { return data_->time; }

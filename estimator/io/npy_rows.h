@@ -26,6 +26,7 @@ class NpyRowReader {
 
   const std::filesystem::path& file() const { return file_; }
   const std::string& descr() const { return header_.descr; }
+  const NpyHeader& header() const { return header_; }
   int64_t rows() const { return rows_; }
   int64_t cols() const { return cols_; }
   int64_t row_bytes() const { return cols_ * header_.element_size; }

@@ -621,7 +621,7 @@ function updateSkillHeights(table) {
     skillRanges[e.name] = range;
     const h = skillHeights[e.name];
     if (typeof h !== 'number' || h < range[0] || h > range[1])
-      skillHeights[e.name] = typeof e.default_height === 'number' ? e.default_height : (range[0] + range[1]) / 2;
+      skillHeights[e.name] = e.default_height;
   }
   if (changed) showSkillHeight();
 }
@@ -643,7 +643,7 @@ function skill(type) {
 // The skill buttons and keys, one per entry of the server's skill table (GET /api/state
 // skill_table), in its order; rebuilt only when the table's names change.
 const skillKeys = {};  // key -> skill name
-function skillButton(name) { return $(name); }  // each button's id is its skill's name
+function skillButton(name) { return $('skill-buttons').querySelector(`button[data-skill="${name}"]`); }
 function buildSkillButtons(table) {
   const box = $('skill-buttons'), names = table.map((e) => e.name).join(',');
   if (box.dataset.names === names) return;

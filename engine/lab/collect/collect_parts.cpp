@@ -285,7 +285,7 @@ void merge_collect_parts(const Parts& parts, const CollectOptions& options, cons
       for (const auto& a : arrays) {
         const fs::path file = parts.paths[p] / (a.name + ".npy");
         NpyRowReader r(file, a.cols > 0 ? a.cols : 1);
-        const size_t rank = read_npy_header(file).shape.size(), expected_rank = a.cols > 0 ? 2 : 1;
+        const size_t rank = r.header().shape.size(), expected_rank = a.cols > 0 ? 2 : 1;
         if (r.descr() != a.descr || rank != expected_rank)
           throw PartError(file.string() + ": a " + std::to_string(rank) + "-D '" + r.descr() +
                           "' array, collect writes " + std::to_string(expected_rank) + "-D '" + a.descr + "'");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "common/random.h"
 #include "common/text.h"
@@ -187,19 +188,21 @@ class ScenarioTrial {
     return false;
   }
 
+  // A pending request whose skill the policy runs from this tick on (within its window).
+  bool starts_now(const SkillWatch& w, double t, bool in_skill) const {
+    return in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows_.window_if_no_touchdown;
+  }
+
   // Follows every skill request through the tick; true while any of their windows is open.
   bool watch_skills(double t, bool in_skill) {
     // A skill starting within the last one's verdict time judges that one now, as it starts.
-    if (in_skill)
-      for (const auto& next : watches_)
-        if (!next.started && next.landed_at < 0 && t - next.requested_at < windows_.window_if_no_touchdown) {
-          for (auto& w : watches_)
-            if (!w.decided && w.landed_at >= 0) decide(w, true);
-          break;
-        }
+    if (std::any_of(watches_.begin(), watches_.end(), [&](const SkillWatch& w) { return starts_now(w, t, in_skill); }))
+      for (auto& w : watches_)
+        if (!w.decided && w.landed_at >= 0) decide(w, true);
+    const char* phase = episode_.policy().skill_phase();
     bool in_window = false;
     for (auto& w : watches_) {
-      if (in_skill && !w.started && w.landed_at < 0 && t - w.requested_at < windows_.window_if_no_touchdown) {
+      if (starts_now(w, t, in_skill)) {
         // The heading counts from the start: a pending skill waits for Locomotion to turn back the
         // last skill's heading change, which is that skill's, not this one's.
         w.started = true;
@@ -208,12 +211,12 @@ class ScenarioTrial {
       }
       w.turn.update(sim_, w.started && in_skill && !w.decided);  // through the landing too
       if (w.started && !w.decided) {
-        w.contact.update(sim_, in_skill, episode_.policy().skill_phase());
+        w.contact.update(sim_, in_skill, phase);
         w.outcome.trunk_contact = w.contact.touched();
         w.outcome.flight_s = w.contact.flight_time();
       }
       if (w.started && in_skill && w.landed_at < 0) w.outcome.apex_m = std::max(w.outcome.apex_m, sim_.truth().h);
-      if (w.started && w.landed_at < 0 && (!in_skill || std::string(episode_.policy().skill_phase()) == "land"))
+      if (w.started && w.landed_at < 0 && (!in_skill || std::string_view(phase) == "land"))
         w.landed_at = t;
       in_window |= w.open(t, windows_);
       if (!w.decided && w.landed_at >= 0 && t >= w.landed_at + rules_.skill_success.verdict_after_landing) decide(w);

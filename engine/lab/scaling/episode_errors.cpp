@@ -10,14 +10,9 @@ std::vector<EpisodeErrors> episode_errors(Estimator& estimator, const DatasetRow
                                           const std::vector<bool>& in_skill) {
   std::vector<EpisodeErrors> out;
   out.reserve(episodes.size());
-  std::vector<float> truth;
   for (int e : episodes) {
-    const int64_t begin = data.episode_begin(e), n = data.episode_length(e);
-    truth.resize(static_cast<size_t>(n) * data.priv_dim);
-    data.read_rows(begin, n, nullptr, truth.data());
     EpisodeErrors errors;
-    offline_estimates(estimator, data, {e}, mode, nullptr, [&](int64_t r, const Privileged& estimate) {
-      const float* p = &truth[static_cast<size_t>(r - begin) * data.priv_dim];
+    offline_estimates(estimator, data, {e}, mode, nullptr, [&](int64_t r, const Privileged& estimate, const float* p) {
       const std::array<double, 4> t = {p[0], p[1], p[2], p[3]};
       errors.whole.add(estimate.as_array(), t);
       if (!in_skill.empty() && in_skill[r]) errors.window.add(estimate.as_array(), t);

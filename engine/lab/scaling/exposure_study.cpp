@@ -19,6 +19,8 @@ namespace {
 using study_text::csv_number;
 using study_text::fixed;
 using study_text::kUnits;
+using study_text::rmse_of;
+using study_text::write_text;
 const std::array<std::string, kPrivDim>& kTargets = privileged_names();
 
 StudyMethod method(const std::string& name, const std::string& label, const std::string& model, const std::string& file,
@@ -30,12 +32,6 @@ StudyMethod method(const std::string& name, const std::string& label, const std:
   m.source = "configs/training/" + file;
   m.config = apply_study_budget(read_train_config(root / "configs" / "training" / file), budget);
   return m;
-}
-
-std::array<double, 4> rmse_of(const std::vector<SquaredErrors>& records) {
-  SquaredErrors all;
-  for (const auto& r : records) all.add(r);
-  return all.rmse();
 }
 
 }  // namespace
@@ -144,13 +140,8 @@ ExposureResult run_exposure_study(const ExposureOptions& options) {
   }
   result.table = options.study.out / "exposure.md";
   result.csv = options.study.out / "exposure.csv";
-  auto write = [](const fs::path& file, const std::string& text) {
-    std::ofstream f(file);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + file.string());
-  };
-  write(result.table, md.str());
-  write(result.csv, csv.str());
+  write_text(result.table, md.str());
+  write_text(result.csv, csv.str());
   return result;
 }
 

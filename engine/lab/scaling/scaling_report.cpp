@@ -22,19 +22,10 @@ namespace {
 using study_text::csv_number;
 using study_text::fixed;
 using study_text::kUnits;
+using study_text::rmse_of;
+using study_text::ticks_of;
+using study_text::write_text;
 const std::array<std::string, kPrivDim>& kTargets = privileged_names();
-
-int64_t ticks_of(const std::vector<SquaredErrors>& records) {
-  int64_t ticks = 0;
-  for (const auto& r : records) ticks += r.ticks;
-  return ticks;
-}
-
-std::array<double, 4> rmse_of(const std::vector<SquaredErrors>& records) {
-  SquaredErrors all;
-  for (const auto& r : records) all.add(r);
-  return all.rmse();
-}
 
 ScalingPoint point_of(int size, const std::vector<SquaredErrors>& set_records,
                       const std::vector<SquaredErrors>& mlp_records, const BootstrapOptions& bootstrap) {
@@ -208,13 +199,8 @@ void write_scaling_report(const Study& study, const ScalingOptions& options,
   }
   md << "\n![RMSE and SET − MLP against the training episodes](" << figure.filename().string() << ")\n";
 
-  auto write = [](const fs::path& file, const std::string& text) {
-    std::ofstream f(file);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + file.string());
-  };
-  write(table, md.str());
-  write(csv, out_csv.str());
+  write_text(table, md.str());
+  write_text(csv, out_csv.str());
   plot_scaling(
       figure, measures,
       "SET and the MLP against the training episodes (" + std::to_string(study.draw().test.size()) + " test episodes)");

@@ -171,7 +171,7 @@ Study::Study(StudyOptions options, std::vector<StudyMethod> methods, const nlohm
     if (!fs::is_regular_file(scenario_file(options_.root, task), ec))
       throw std::invalid_argument("no scenario for the in-loop task '" + task + "' (" +
                                   scenario_file(options_.root, task).string() + " is missing)");
-    if (options_.in_loop.trials > 0) trial_scenarios(in_loop_spec(options_.root, task, options_.in_loop));
+    trial_scenarios(in_loop_spec(options_.root, task, options_.in_loop));
   }
 
   nlohmann::json recorded = settings;

@@ -58,12 +58,9 @@ ImuRows load_imu_rows(const std::filesystem::path& dir, double dt) {
   return rows;
 }
 
-namespace {
-
-// offline_estimates with the row's truth o' beside the estimate.
-void run_offline(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes, FeedbackMode mode,
-                 const ImuRows* imu,
-                 const std::function<void(int64_t row, const Privileged& estimate, const float* truth)>& visit) {
+void offline_estimates(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
+                       FeedbackMode mode, const ImuRows* imu,
+                       const std::function<void(int64_t row, const Privileged& estimate, const float* truth)>& visit) {
   if (data.obs_dim != kObsDim || data.priv_dim != kPrivDim)
     throw std::invalid_argument("offline_rmse: the dataset has obs_dim " + std::to_string(data.obs_dim) +
                                 " and priv_dim " + std::to_string(data.priv_dim));
@@ -91,20 +88,11 @@ void run_offline(Estimator& estimator, const DatasetRows& data, const std::vecto
   }
 }
 
-}  // namespace
-
-void offline_estimates(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
-                       FeedbackMode mode, const ImuRows* imu,
-                       const std::function<void(int64_t row, const Privileged& estimate)>& visit) {
-  run_offline(estimator, data, episodes, mode, imu,
-              [&](int64_t r, const Privileged& estimate, const float*) { visit(r, estimate); });
-}
-
 TargetRmse offline_rmse(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
                         FeedbackMode mode, const ImuRows* imu) {
   TargetRmse result;
   std::array<double, 4> sq{};
-  run_offline(estimator, data, episodes, mode, imu, [&](int64_t, const Privileged& estimate, const float* p) {
+  offline_estimates(estimator, data, episodes, mode, imu, [&](int64_t, const Privileged& estimate, const float* p) {
     const auto a = estimate.as_array();
     for (int k = 0; k < kPrivDim; ++k) sq[k] += (a[k] - p[k]) * (a[k] - p[k]);
     ++result.rows;

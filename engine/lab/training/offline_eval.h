@@ -44,11 +44,11 @@ ImuRows load_imu_rows(const std::filesystem::path& dir, double dt);
 
 // Runs the estimator over the rows of the given episodes as offline_rmse scores them (reset at each
 // episode start, one update per row, the truth fed back after the row in TeacherForced mode) and
-// calls visit with each row and the estimate made at it. The rows are read one episode at a time
-// (a dataset in memory or on disk).
+// calls visit with each row, the estimate made at it and the row's true o' (priv_dim floats). The
+// rows are read one episode at a time (a dataset in memory or on disk).
 void offline_estimates(Estimator& estimator, const DatasetRows& data, const std::vector<int>& episodes,
                        FeedbackMode mode, const ImuRows* imu,
-                       const std::function<void(int64_t row, const Privileged& estimate)>& visit);
+                       const std::function<void(int64_t row, const Privileged& estimate, const float* truth)>& visit);
 
 // The RMSE over the rows of the given episodes. imu may be null (then every row gets an empty
 // IMU extension with stance phase 0.5: fine for SET and MLP, useless for the KF).

@@ -21,25 +21,16 @@ const std::vector<std::string>& flip_failure_classes() {
 
 namespace {
 double forward_speed(const Sim& sim) {
-  const double* R = sim.data()->xmat + 9 * sim.index().trunk_body;
-  const double yaw = std::atan2(R[3], R[0]);
+  const double yaw = trunk_yaw(sim);
   const double* v = sim.data()->qvel;  // free joint: world linear velocity first
   return std::cos(yaw) * v[0] + std::sin(yaw) * v[1];
 }
-// The name of a robot geom on the floor other than a foot, "" where there is none.
+// The name of a robot geom on the floor other than a foot (Sim::non_foot_floor_geom), "" where there is none.
 std::string body_on_floor(const Sim& sim) {
-  const mjModel* m = sim.model();
-  const mjData* d = sim.data();
-  const RobotIndex& index = sim.index();
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& con = d->contact[i];
-    const int other = con.geom1 == index.floor_geom ? con.geom2 : con.geom2 == index.floor_geom ? con.geom1 : -1;
-    if (other < 0 || m->geom_bodyid[other] == 0) continue;
-    if (std::find(index.foot_geom.begin(), index.foot_geom.end(), other) != index.foot_geom.end()) continue;
-    const char* name = mj_id2name(m, mjOBJ_GEOM, other);
-    return name ? name : "geom " + std::to_string(other);
-  }
-  return "";
+  const int geom = sim.non_foot_floor_geom();
+  if (geom < 0) return "";
+  const char* name = mj_id2name(sim.model(), mjOBJ_GEOM, geom);
+  return name ? name : "geom " + std::to_string(geom);
 }
 
 }  // namespace

@@ -86,14 +86,15 @@ FlipPlanScore score_flip_plan(const TrialSetup& setup, Skill skill, const FlipCo
 namespace {
 
 nlohmann::json run_meta(Skill skill, const FlipConfig& start, const FlipTrajoptOptions& o) {
+  const std::vector<double> start_vector = dense_plan_vector(start);
   return {{"skill", skill_name(skill)},
           {"seed", o.cem.seed},
           {"population", o.cem.population},
           {"elites", o.cem.elites},
           {"rollouts", o.rollouts},
           {"knots", o.knots},
-          {"dimension", dense_plan_vector(start).size()},
-          {"start", dense_plan_vector(start)},
+          {"dimension", start_vector.size()},
+          {"start", start_vector},
           {"min_std_fraction", o.cem.min_std_fraction},
           {"apex_target", o.apex_target},
           {"speed", {o.range.speed[0], o.range.speed[1]}},
@@ -130,7 +131,6 @@ FlipTrajoptResult run_flip_trajopt(const TrialSetup& setup, Skill skill, const F
     set_dense_plan_vector(c, x);
     return c;
   };
-  CemOptions serial = options.cem;
   std::vector<FlipPlanScore> scores(options.cem.population);
   auto objective = [&](const std::vector<double>& x, int iteration, int candidate) {
     scores[candidate] =
@@ -139,7 +139,7 @@ FlipTrajoptResult run_flip_trajopt(const TrialSetup& setup, Skill skill, const F
     return scores[candidate].reward;
   };
   while (state.iteration < options.cem.iterations) {
-    state = cem_search_step(std::move(state), bounds, objective, serial);
+    state = cem_search_step(std::move(state), bounds, objective, options.cem);
     if (!options.checkpoint.empty()) save_cem_state(state, meta, options.checkpoint);
     if (on_iteration) {
       const auto best =
