@@ -5,6 +5,7 @@
 // errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -119,6 +120,45 @@ void expect_most_flips_land(Skill skill, const std::vector<uint64_t>& seeds, int
 
 TEST(Flip, BackflipFromARunTurnsAFullCircleInTheAirAndRunsOn) {
   expect_most_flips_land(Skill::Backflip, {11, 12, 13, 14, 15, 16, 17, 18}, 8, true);
+}
+
+// Asked for while trotting at 1.3 m/s, the backflip starts out of the run: the true forward speed
+// stays above 0.8 m/s from the request to the step, and the flip lands back in Locomotion with a
+// full turn and nothing but the feet on the floor after take-off.
+TEST(Flip, BackflipStartsStraightOutOfARunWithoutSlowingBelow0_8) {
+  const TrialSetup setup = shipped_setup();
+  for (uint64_t seed : {31, 32, 33}) {
+    Episode episode(setup.engine, setup.policy);
+    episode.add_builtin_estimator("truth");
+    episode.reset(seed);
+    Command c;
+    c.vx = 1.3;
+    c.jump_height = 0.45;
+    episode.set_command(c);
+    const Sim& sim = episode.sim();
+    while (sim.time() < 3.0) episode.tick();
+    ASSERT_EQ(episode.request_skill(Skill::Backflip), "");
+    FlipTurnMeter turn(Skill::Backflip);
+    TakeoffContactMeter contact;
+    double slowest = 1e9;
+    bool started = false, landed = false;
+    while (sim.time() < 8.0 && !landed) {
+      episode.tick();
+      const bool in_skill = episode.policy().state() == StateId::Skill;
+      const double yaw = trunk_yaw(sim);
+      if (!started && !in_skill)
+        slowest = std::min(slowest, std::cos(yaw) * sim.data()->qvel[0] + std::sin(yaw) * sim.data()->qvel[1]);
+      started |= in_skill;
+      turn.update(sim, in_skill);
+      contact.update(sim, in_skill, in_skill ? episode.policy().skill_phase() : "");
+      landed = started && !in_skill;
+    }
+    ASSERT_TRUE(landed) << "seed " << seed;
+    EXPECT_GT(slowest, 0.8) << "seed " << seed;
+    EXPECT_NEAR(turn.rotation(), 2 * M_PI, M_PI / 6) << "seed " << seed;
+    EXPECT_FALSE(contact.touched()) << "seed " << seed;
+    EXPECT_EQ(episode.policy().state(), StateId::Locomotion) << "seed " << seed;
+  }
 }
 
 // The shipped sideflip rolls over the ground more than it flies (docs/policy.md): it is held to
