@@ -66,14 +66,17 @@ for t in walk jump backflip sideflip; do
 done
 
 # --- set-all.safetensors and mlp-all.safetensors (every task; the default `set` and `mlp`) --------
-ALL=datasets/walk-s1,datasets/jump-s1,datasets/backflip-s1,datasets/sideflip-s1
-run train --model set --data $ALL --out assets/weights/set-all.safetensors --steps 2000                     # round 0, ~7 min
-collect --task all --driver set:all --episodes 40 --seconds 20 --seed 2 --start locomotion --out datasets/all-setdriven-s2     # task i mod 4, ~1 min
-run train --model set --data $ALL,datasets/all-setdriven-s2 --out assets/weights/set-all.safetensors --steps 5000   # shipped set-all, ~17 min
-run train --model mlp --data $ALL,datasets/all-setdriven-s2 --out assets/weights/mlp-all.safetensors --steps 4000   # shipped mlp-all, ~3 min
+# 3000 truth-driven episodes, task i mod 4 (750 of each task); SET trained unrolled (its own
+# predictions fed back as its o' tokens, configs/training/set-unroll.json), the MLP on the same data
+# for the same 16000 steps (docs/results/set-all/).
+collect --task all --episodes 3000 --seconds 20 --seed 21 --start locomotion --out datasets/all-s21                 # ~20 min, 655 MB
+run train --model set --config configs/training/set-unroll.json --data datasets/all-s21 \
+   --out assets/weights/set-all.safetensors --steps 16000 --threads 1                                       # ~56 min
+run train --model mlp --data datasets/all-s21 --out assets/weights/mlp-all.safetensors --steps 16000 --threads 1   # ~28 min
 
 # --- set-tf-all, set-tf-walk, set-tf-jump: the paper-faithful, purely teacher-forced SETs ----------
 # (truth-driven data only, as in the paper)
+ALL=datasets/walk-s1,datasets/jump-s1,datasets/backflip-s1,datasets/sideflip-s1
 run train --model set-tf --data $ALL --out assets/weights/set-tf-all.safetensors --steps 4000               # ~14 min
 run train --model set-tf --data datasets/walk-s1 --out assets/weights/set-tf-walk.safetensors --steps 2500  # ~9 min
 run train --model set-tf --data datasets/jump-s1 --out assets/weights/set-tf-jump.safetensors --steps 2500  # ~9 min
