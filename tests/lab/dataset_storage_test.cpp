@@ -3,10 +3,8 @@
 // its absence is a clear error for the Kalman filter's tuning; the parts of a sharded collect merge,
 // streamed, into the unsharded dataset byte for byte, and a truncated part is refused by name.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "common/paths.h"
 #include "engine/lab/collect/collect_parts.h"
@@ -14,22 +12,14 @@
 #include "engine/lab/training/training_data.h"
 #include "engine/lab/tuning/kf_objective.h"
 #include "estimator/io/npy.h"
+#include "tests/common/temp_dir.h"
 
 namespace set {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("dataset_storage_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-std::string file_bytes(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test::read_bytes;
 
 CollectOptions options(bool imu) {
   CollectOptions o = collect_options(project_root());
@@ -46,7 +36,8 @@ CollectOptions options(bool imu) {
 
 TEST(DatasetStorage, CompactArraysHoldTheCollectionAndLoad) {
   const CollectSetup setup = load_collect_setup(project_root());
-  const fs::path dir = scratch("compact");
+  const test::TempDir tmp;
+  const fs::path dir = tmp.path / "compact";
   const Collection c = collect(setup, options(false));
   {
     DatasetWriter w(dir, false);
@@ -80,12 +71,12 @@ TEST(DatasetStorage, CompactArraysHoldTheCollectionAndLoad) {
     EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("collect --imu"), std::string::npos) << e.what();
   }
-  fs::remove_all(dir);
 }
 
 TEST(DatasetStorage, WithImuTheExtensionIsWrittenAndTheRestIsTheSame) {
   const CollectSetup setup = load_collect_setup(project_root());
-  const fs::path plain = scratch("plain"), with = scratch("imu");
+  const test::TempDir tmp;
+  const fs::path plain = tmp.path / "plain", with = tmp.path / "imu";
   {
     DatasetWriter w(plain, false);
     w.commit(collect(setup, options(false)));
@@ -101,16 +92,15 @@ TEST(DatasetStorage, WithImuTheExtensionIsWrittenAndTheRestIsTheSame) {
   EXPECT_EQ(imu.rows(), c.dataset.rows());
   for (const char* f :
        {"obs.npy", "priv.npy", "episode_start.npy", "time.npy", "command.npy", "contacts.npy", "state.npy"})
-    EXPECT_EQ(file_bytes(plain / f), file_bytes(with / f)) << f;
+    EXPECT_EQ(read_bytes(plain / f), read_bytes(with / f)) << f;
   EXPECT_NO_THROW(load_kf_tuning_data(with, 0.34, 0.0, 1));
-  fs::remove_all(plain);
-  fs::remove_all(with);
 }
 
 TEST(DatasetStorage, PartsMergeStreamedIntoTheUnshardedDatasetAndATruncatedPartIsNamed) {
   const CollectSetup setup = load_collect_setup(project_root());
   for (bool imu : {false, true}) {
-    const fs::path whole = scratch("whole"), merged = scratch("merged");
+    const test::TempDir tmp;
+    const fs::path whole = tmp.path / "whole", merged = tmp.path / "merged";
     const CollectOptions o = options(imu);
     {
       DatasetWriter w(whole, false);
@@ -120,7 +110,7 @@ TEST(DatasetStorage, PartsMergeStreamedIntoTheUnshardedDatasetAndATruncatedPartI
     for (int i = 0; i < 2; ++i) {
       CollectOptions s = o;
       s.shard = Shard{i, 2};
-      part_dirs.push_back(scratch("part" + std::to_string(i)));
+      part_dirs.push_back(tmp.path / ("part" + std::to_string(i)));
       write_collect_part(part_dirs.back(), s, record_episodes(setup, s), 1.0, project_root());
     }
     const Parts parts = read_parts(part_dirs);
@@ -134,13 +124,13 @@ TEST(DatasetStorage, PartsMergeStreamedIntoTheUnshardedDatasetAndATruncatedPartI
     for (const auto& entry : fs::directory_iterator(whole)) {
       const fs::path other = merged / entry.path().filename();
       ASSERT_TRUE(fs::exists(other)) << other;
-      EXPECT_EQ(file_bytes(entry.path()), file_bytes(other)) << entry.path().filename();
+      EXPECT_EQ(read_bytes(entry.path()), read_bytes(other)) << entry.path().filename();
       ++compared;
     }
     EXPECT_EQ(compared, imu ? 10 : 8);  // the arrays and meta.json
     // A part whose rows are cut short is refused, naming the file; no dataset appears.
     fs::resize_file(part_dirs[1] / "time.npy", fs::file_size(part_dirs[1] / "time.npy") - 8);
-    const fs::path refused = scratch("refused");
+    const fs::path refused = tmp.path / "refused";
     try {
       DatasetWriter w(refused, false);
       merge_collect_parts(read_parts(part_dirs), of, setup, w);
@@ -150,9 +140,6 @@ TEST(DatasetStorage, PartsMergeStreamedIntoTheUnshardedDatasetAndATruncatedPartI
       EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
     }
     EXPECT_FALSE(fs::exists(refused));
-    for (const auto& p : part_dirs) fs::remove_all(p);
-    fs::remove_all(whole);
-    fs::remove_all(merged);
   }
 }
 

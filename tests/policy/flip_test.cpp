@@ -27,18 +27,23 @@ TrialSetup shipped_setup() {
   return load_trial_setup(project_root());
 }
 
+// Truth driving, trotting at `vx` from `seed`'s start until sim time `until`.
+void trot_until(Episode& episode, uint64_t seed, double vx, double until) {
+  episode.add_builtin_estimator("truth");
+  episode.reset(seed);
+  Command c;
+  c.vx = vx;
+  c.jump_height = 0.45;
+  episode.set_command(c);
+  while (episode.sim().time() < until) episode.tick();
+}
+
 // The phases a flip goes through from a run, in order of first appearance.
 std::vector<std::string> flip_phases(const TrialSetup& setup, Skill skill, uint64_t seed,
                                      int* triggers_while_flipping) {
   Episode episode(setup.engine, setup.policy);
-  episode.add_builtin_estimator("truth");
-  episode.reset(seed);
-  Command c;
-  c.vx = 1.0;
-  c.jump_height = 0.45;
-  episode.set_command(c);
+  trot_until(episode, seed, 1.0, 2.5);
   const Sim& sim = episode.sim();
-  while (sim.time() < 2.5) episode.tick();
   EXPECT_EQ(episode.request_skill(skill), "");
   std::vector<std::string> phases;
   *triggers_while_flipping = 0;
@@ -129,14 +134,8 @@ TEST(Flip, BackflipStartsStraightOutOfARunWithoutSlowingBelow0_8) {
   const TrialSetup setup = shipped_setup();
   for (uint64_t seed : {31, 32, 33}) {
     Episode episode(setup.engine, setup.policy);
-    episode.add_builtin_estimator("truth");
-    episode.reset(seed);
-    Command c;
-    c.vx = 1.3;
-    c.jump_height = 0.45;
-    episode.set_command(c);
+    trot_until(episode, seed, 1.3, 3.0);
     const Sim& sim = episode.sim();
-    while (sim.time() < 3.0) episode.tick();
     ASSERT_EQ(episode.request_skill(Skill::Backflip), "");
     FlipTurnMeter turn(Skill::Backflip);
     TakeoffContactMeter contact;

@@ -25,13 +25,7 @@ const std::array<std::string, kPrivDim>& kTargets = privileged_names();
 
 StudyMethod method(const std::string& name, const std::string& label, const std::string& model, const std::string& file,
                    const fs::path& root, const StudyBudget& budget) {
-  StudyMethod m;
-  m.name = name;
-  m.label = label;
-  m.model = model;
-  m.source = "configs/training/" + file;
-  m.config = apply_study_budget(read_train_config(root / "configs" / "training" / file), budget);
-  return m;
+  return study_method(name, label, model, root / "configs" / "training" / file, root, budget);
 }
 
 }  // namespace

@@ -9,28 +9,12 @@ namespace set {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-StudyMethod method_from(const std::string& name, const std::string& label, const fs::path& file, const fs::path& root,
-                        const StudyBudget& budget) {
-  StudyMethod m;
-  m.name = name;
-  m.label = label;
-  m.model = name;
-  const fs::path relative = file.lexically_relative(root);
-  m.source = !relative.empty() && relative.native().rfind("..", 0) != 0 ? relative.generic_string() : file.string();
-  m.config = apply_study_budget(read_train_config(file), budget);
-  return m;
-}
-
-}  // namespace
-
 std::vector<StudyMethod> scaling_methods(const ScalingOptions& o) {
   const fs::path dir = o.study.root / "configs" / "training";
   const fs::path set_file = o.set_config.empty() ? dir / "set.json" : o.set_config;
   const fs::path mlp_file = o.mlp_config.empty() ? dir / "mlp.json" : o.mlp_config;
-  std::vector<StudyMethod> methods = {method_from("set", "SET", set_file, o.study.root, o.study.budget),
-                                      method_from("mlp", "MLP", mlp_file, o.study.root, o.study.budget)};
+  std::vector<StudyMethod> methods = {study_method("set", "SET", "set", set_file, o.study.root, o.study.budget),
+                                      study_method("mlp", "MLP", "mlp", mlp_file, o.study.root, o.study.budget)};
   if (methods[0].config.model != "set")
     throw std::invalid_argument(set_file.string() + ": model is '" + methods[0].config.model + "', SET needs 'set'");
   if (methods[1].config.model != "mlp")

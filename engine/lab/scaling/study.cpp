@@ -35,6 +35,18 @@ TrainConfig apply_study_budget(TrainConfig config, const StudyBudget& budget) {
   return config;
 }
 
+StudyMethod study_method(const std::string& name, const std::string& label, const std::string& model,
+                         const fs::path& file, const fs::path& root, const StudyBudget& budget) {
+  StudyMethod m;
+  m.name = name;
+  m.label = label;
+  m.model = model;
+  const fs::path relative = file.lexically_relative(root);
+  m.source = !relative.empty() && relative.native().rfind("..", 0) != 0 ? relative.generic_string() : file.string();
+  m.config = apply_study_budget(read_train_config(file), budget);
+  return m;
+}
+
 nlohmann::json JobScores::to_json() const {
   nlohmann::json loop = nlohmann::json::array();
   for (const auto& r : in_loop) {

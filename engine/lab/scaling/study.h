@@ -51,6 +51,12 @@ struct StudyBudget {
 };
 TrainConfig apply_study_budget(TrainConfig config, const StudyBudget& budget);
 
+// A method trained from the config `file` with the study's budget applied; its source is the file
+// relative to `root` where it lies inside it (as the tables print it), else the path as given.
+StudyMethod study_method(const std::string& name, const std::string& label, const std::string& model,
+                         const std::filesystem::path& file, const std::filesystem::path& root,
+                         const StudyBudget& budget);
+
 // The in-loop part of a job: `trials` trials of each scenario template (configs/scenarios/<task>.json)
 // with the job's estimator driving, trial i the same scenario and episode seed for every job.
 struct InLoopSpec {
