@@ -41,6 +41,8 @@ int run_collect(const cli::Args& args) {
   options.progress = !args.on("quiet");
   options.driver = args.str("driver");
   options.imu = args.on("imu");
+  options.keep_falls = args.on("keep-falls");
+  if (args.has("knockdowns")) args.read("knockdowns", options.design.knockdown_probability, 0.0, 1.0);
   if (args.has("start")) {
     const std::string start_state = args.str("start");
     if (start_state != "stand_up" && start_state != "locomotion")
@@ -133,7 +135,8 @@ cli::Command collect_command() {
           "Roll out the policy with truth driving and write a dataset.",
           "Roll the policy out through randomized commands (configs/collect.json), occasional pushes,\n"
           "sensor noise and domain randomization, and write a dataset (obs.npy, priv.npy,\n"
-          "episode_start.npy, extras and meta.json; the format: docs/formats.md). Rows after a fall are cut.",
+          "episode_start.npy, extras and meta.json; the format: docs/formats.md). Rows after a fall are cut\n"
+          "unless --keep-falls.",
           {
               {"task", "NAME", single_tasks() + ", or all (every task the policy has skills for)", "walk"},
               {"episodes", "N", "episodes to roll out", ""},
@@ -153,6 +156,14 @@ cli::Command collect_command() {
               {"imu", "",
                "also write the IMU extension the estimators saw (imu.npy, stance_phase.npy): what the Kalman "
                "filter's offline scoring and tune --estimator kf read; without it a dataset is a third of the size",
+               ""},
+              {"knockdowns", "P",
+               "probability per walk segment of a knockdown, a sideways shove with a lift that tips the trot "
+               "over (configs/collect.json's knockdowns; default: its probability)",
+               ""},
+              {"keep-falls", "",
+               "keep the rows after a fall (the reset policy's trigger, roll and stand-up) to the episode's end "
+               "instead of cutting them",
                ""},
               {"force", "", "replace DIR if it exists", ""},
               {"shard", "I/N",

@@ -93,20 +93,38 @@ TEST(TorchReference, ShippedSetMatchesPyTorchOnRandomInputs) {
   EXPECT_LE(r.max_diff_inference, 1e-4 * r.max_y) << "max |y| " << r.max_y;
 }
 
-TEST(TorchReference, SmallModelWithAShorterWindowMatchesPyTorch) {
+namespace {
+
+// A small SET with a shorter window than its context, its weights perturbed off the init's zeros and ones.
+Compared compare_small_model_with_torch(bool feedback) {
   SetModelFile m;
   m.config.d_model = 16;
   m.config.heads = 2;
   m.config.blocks = 2;
   m.config.context = 8;
+  m.config.feedback = feedback;
   m.params = init_set_params(m.config, 5);
   Rng rng(9);
-  for (float& p : m.params) p += static_cast<float>(0.05 * rng.normal());  // not the init's zeros and ones
+  for (float& p : m.params) p += static_cast<float>(0.05 * rng.normal());
   m.normalization = test::identity_normalization();
   const fs::path weights = fs::temp_directory_path() / ("torch_ref_small_" + std::to_string(::getpid()) + ".safetensors");
   save_set_model(weights, m);
   const Compared r = compare_with_torch(weights, 3, 5, 2);  // 5 < H = 8 steps
   fs::remove(weights);
+  return r;
+}
+
+}  // namespace
+
+TEST(TorchReference, SmallModelWithAShorterWindowMatchesPyTorch) {
+  const Compared r = compare_small_model_with_torch(true);
+  ASSERT_GT(r.max_y, 0.01);
+  EXPECT_LE(r.max_diff_forward, 1e-4 * r.max_y) << "max |y| " << r.max_y;
+  EXPECT_LE(r.max_diff_inference, 1e-4 * r.max_y) << "max |y| " << r.max_y;
+}
+
+TEST(TorchReference, SmallModelWithoutFeedbackMatchesPyTorch) {
+  const Compared r = compare_small_model_with_torch(false);
   ASSERT_GT(r.max_y, 0.01);
   EXPECT_LE(r.max_diff_forward, 1e-4 * r.max_y) << "max |y| " << r.max_y;
   EXPECT_LE(r.max_diff_inference, 1e-4 * r.max_y) << "max |y| " << r.max_y;

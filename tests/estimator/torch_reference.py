@@ -4,7 +4,8 @@ tests/estimator/test_torch_reference.cpp (outputs within 1e-4 of the largest out
 
   torch_reference.py forward WEIGHTS OBS.npy PRIV.npy STEPS OUT.npy
       OBS (B n, obs_dim) and PRIV (B n, priv_dim), normalized, B windows of STEPS steps each;
-      writes the predictions at the o_t tokens, (B n, priv_dim), float32.
+      writes the predictions at the o_t tokens, (B n, priv_dim), float32; a SET without feedback
+      reads no PRIV.
   torch_reference.py bench WEIGHTS [--repetitions R]
       one JSON line: the BLAS library loaded, the median ms of one inference tick (a full window,
       one sequence, no grad) at 1 and 2 threads, and training sequences/s (forward + backward +
@@ -91,9 +92,35 @@ class Set(nn.Module):
         return self.head(self.ln_f(x[:, 0::2]))
 
 
+class SetOnObservations(nn.Module):
+    """SET without fed-back o' (the config's "feedback": false): tokens (o_1, ..., o_n), each with
+    its step embedding, LayerNorm, the same GPT blocks, o'_t read at every o_t token."""
+
+    def __init__(self, config):
+        super().__init__()
+        d = config["d_model"]
+        self.embed_obs = nn.Linear(config["obs_dim"], d)
+        self.embed_step = nn.Embedding(config["context"], d)
+        self.embed_ln = nn.LayerNorm(d)
+        self.blocks = nn.ModuleList(Block(d, config["heads"]) for _ in range(config["blocks"]))
+        self.ln_f = nn.LayerNorm(d)
+        self.head = nn.Linear(d, config["priv_dim"])
+
+    def forward(self, obs):
+        x = self.embed_ln(self.embed_obs(obs) + self.embed_step(torch.arange(obs.shape[1])))
+        for block in self.blocks:
+            x = block(x)
+        return self.head(self.ln_f(x))
+
+
+def feeds_back(config):
+    return config.get("feedback", True)
+
+
 def load_model(path):
     tensors, meta = read_safetensors(path)
-    model = Set(json.loads(meta["config"]))
+    config = json.loads(meta["config"])
+    model = Set(config) if feeds_back(config) else SetOnObservations(config)
     model.load_state_dict(tensors, strict=True)
     return model.eval()
 
@@ -103,8 +130,11 @@ def forward(weights, obs_file, priv_file, steps, out_file):
     model = load_model(weights)
     obs, priv = (torch.from_numpy(np.load(f).astype(np.float32)) for f in (obs_file, priv_file))
     n = int(steps)
+    windows = (obs.reshape(-1, n, obs.shape[1]),)
+    if isinstance(model, Set):
+        windows += (priv.reshape(-1, n, priv.shape[1]),)  # PRIV is not read without feedback
     with torch.no_grad():
-        out = model(obs.reshape(-1, n, obs.shape[1]), priv.reshape(-1, n, priv.shape[1]))
+        out = model(*windows)
     np.save(out_file, out.reshape(-1, out.shape[2]).numpy().astype(np.float32))
 
 
@@ -121,23 +151,25 @@ def bench(weights, repetitions):
     h, od, pd = config["context"], config["obs_dim"], config["priv_dim"]
     gen = torch.Generator().manual_seed(1)
     obs, priv = torch.randn(1, h, od, generator=gen), torch.randn(1, h, pd, generator=gen)
+    inputs = (obs, priv) if feeds_back(config) else (obs,)
     result = {"torch": torch.__version__, "repetitions": repetitions, "tick_ms": {}, "train": []}
     for threads in (1, 2):
         torch.set_num_threads(threads)
         ticks = []
         with torch.no_grad():
             for _ in range(20):
-                model(obs, priv)
+                model(*inputs)
             for _ in range(repetitions):
                 start = time.perf_counter()
                 for _ in range(200):
-                    model(obs, priv)
+                    model(*inputs)
                 ticks.append((time.perf_counter() - start) / 200 * 1e3)
         result["tick_ms"][str(threads)] = statistics.median(ticks)
     model.train()
     optimizer = torch.optim.AdamW(model.parameters(), lr=6e-4, betas=(0.9, 0.95), weight_decay=0.1)
     for batch_size in (64, 256):
         batch = tuple(torch.randn(batch_size, h, d, generator=gen) for d in (od, pd, pd))
+        batch_inputs = batch[:2] if feeds_back(config) else batch[:1]
         steps = max(2, 2560 // batch_size)
         for threads in (1, 2):
             torch.set_num_threads(threads)
@@ -146,7 +178,7 @@ def bench(weights, repetitions):
                 start = time.perf_counter()
                 for _ in range(steps):
                     optimizer.zero_grad()
-                    loss = ((model(batch[0], batch[1]) - batch[2]) ** 2).sum()
+                    loss = ((model(*batch_inputs) - batch[2]) ** 2).sum()
                     loss.backward()
                     nn.utils.clip_grad_norm_(model.parameters(), 1.0)
                     optimizer.step()

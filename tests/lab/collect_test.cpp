@@ -192,6 +192,36 @@ TEST(Collect, RowsAfterAFallAreCutAndCounted) {
   EXPECT_TRUE(c.dataset.meta.at("episodes")[0].at("fell").get<bool>());
 }
 
+TEST(Collect, KnockdownsTipTheTrotOverAndKeptFallsHoldTheResetPolicysStandUp) {
+  const CollectSetup setup = default_setup();
+  CollectOptions options = tiny_options(1, 12.0);
+  options.design.push_probability = 0;
+  options.design.hold_seconds = {6.0, 6.0};  // a knockdown in each of two segments, the stand-up between
+  options.design.knockdown_probability = 1.0;
+  options.keep_falls = true;
+  Collection kept = collect(setup, options);
+  const auto& episode = kept.dataset.meta.at("episodes")[0];
+  EXPECT_TRUE(episode.at("fell").get<bool>());
+  EXPECT_EQ(kept.dataset.rows(), 600);  // every planned row: nothing cut after the fall
+  EXPECT_EQ(kept.dataset.meta.at("counts").at("rows_cut_after_fall"), 0);
+  EXPECT_EQ(kept.dataset.meta.at("after_fall"), "kept");
+  ASSERT_EQ(episode.at("knockdowns").size(), 2u);
+  EXPECT_GE(episode.at("reset_triggers").get<int>(), 1);
+  const auto recovering = std::find(kept.state.begin(), kept.state.end(), static_cast<int64_t>(StateId::Recover));
+  ASSERT_NE(recovering, kept.state.end());
+  EXPECT_NE(std::find(recovering, kept.state.end(), static_cast<int64_t>(StateId::Locomotion)), kept.state.end())
+      << "the reset policy stood the robot up and it walked on";
+  double lowest = 1;
+  for (int64_t i = 0; i < kept.dataset.rows(); ++i) lowest = std::min<double>(lowest, kept.dataset.priv[i * kPrivDim]);
+  EXPECT_LT(lowest, setup.policy.stand.h_walk / 2) << "the trunk lay on the floor in the rows";
+
+  options.keep_falls = false;  // the same episode, cut at its fall
+  Collection cut = collect(setup, options);
+  EXPECT_EQ(cut.dataset.meta.at("after_fall"), "cut");
+  EXPECT_LT(cut.dataset.rows(), kept.dataset.rows());
+  EXPECT_TRUE(std::equal(cut.dataset.obs.begin(), cut.dataset.obs.end(), kept.dataset.obs.begin()));
+}
+
 TEST(Collect, TasksWithoutTheirSkillAreRefusedAndAllNamesThem) {
   const SkillAvailable walking_only = [](Skill) { return false; };
   EXPECT_THROW(select_tasks("run", walking_only), std::invalid_argument);
@@ -334,6 +364,16 @@ TEST(Collect, BadOptionsAreClearErrors) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("unknown task 'trot'"), std::string::npos);
+  }
+  o = tiny_options();
+  o.design.knockdown_probability = 0.5;
+  o.design.knockdown_force = {300, 350};
+  o.design.knockdown_duration = 0.2;  // 70 N·s: more than any push may carry
+  try {
+    validate_collect_options(o, [](Skill) { return false; });
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("knockdowns: force × duration"), std::string::npos);
   }
 }
 

@@ -264,9 +264,12 @@ TEST(ExposureStudy, WritesEveryMethodTeacherForcedAndAutoregressiveWithSetTfShar
     std::stringstream s(line);
     for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
     ASSERT_GE(cells.size(), 6u) << line;
-    if (cells[0] == "mlp" || cells[0] == "set-nofeedback")
+    if (cells[0] == "mlp" || cells[0] == "set-nofeedback") {
       EXPECT_EQ(cells[3], cells[4]) << "nothing fed back: teacher-forced and autoregressive agree: " << line;
-    if (cells[0] == "set-noise-0" && cells[2] == "vx") EXPECT_NE(cells[3], cells[4]) << line;
+    }
+    if (cells[0] == "set-noise-0" && cells[2] == "vx") {
+      EXPECT_NE(cells[3], cells[4]) << line;
+    }
   }
   EXPECT_EQ(rows, 8 * 4) << "8 methods x 4 targets";
 }

@@ -1,6 +1,7 @@
 #include "engine/lab/collect/collect_config.h"
 
 #include "common/config_reader.h"
+#include "engine/scenario/request.h"
 
 namespace set {
 
@@ -18,6 +19,13 @@ CollectConfig load_collect_config(const std::filesystem::path& file) {
       c.push_speed = p.interval("speed", 0, 20);
       p.read("duration", c.push_duration, 0.001, 10);
       c.push_at = p.interval("at", 0, 1);
+    });
+    r.read_section("knockdowns", c, [](ConfigReader& k, CollectConfig& c) {
+      k.read("probability", c.knockdown_probability, 0, 1);
+      c.knockdown_force = k.interval("force", 0, Limits::kPushForceMax);
+      k.read("lift", c.knockdown_lift, 0, 10);
+      k.read("duration", c.knockdown_duration, Limits::kPushDurationMin, Limits::kPushDurationMax);
+      c.knockdown_at = k.interval("at", 0, 1);
     });
     r.read_section("skill_segments", c, [](ConfigReader& s, CollectConfig& c) {
       c.skill_run_speed = s.interval("run_speed", -5, 5);

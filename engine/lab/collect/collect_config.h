@@ -19,6 +19,16 @@ struct CollectConfig {
   std::array<double, 2> push_speed{};    // m/s
   double push_duration = 0;              // s
   std::array<double, 2> push_at{};       // fraction of the segment's hold
+  // Walk episodes: a knockdown in the middle of a segment (at a fraction of its hold drawn from
+  // knockdown_at), a sideways shove to the left or right with a lift, of a force drawn from
+  // knockdown_force over knockdown_duration, in the heading frame: (0, ±1, knockdown_lift). It
+  // tips a trotting robot over, so that the data hold tilted, falling and lying trunks
+  // (with --keep-falls, also the reset policy's roll and stand-up).
+  double knockdown_probability = 0;         // per command segment (--knockdowns)
+  std::array<double, 2> knockdown_force{};  // N
+  double knockdown_lift = 0;                // z of the direction before it is normalized
+  double knockdown_duration = 0;            // s
+  std::array<double, 2> knockdown_at{};     // fraction of the segment's hold
   // Skill episodes (jump, ...): each segment runs forward at a speed from skill_run_speed, with a
   // lateral and a yaw command drawn from ±skill_vy, ±skill_yaw_rate, and requests the skill once,
   // at a target height drawn from the skill's height range, between skill_request_after s into

@@ -56,6 +56,7 @@ nlohmann::json episode_json(const EpisodeRecording& r) {
           {"reset_triggers", r.reset_triggers},
           {"false_resets", r.false_resets},
           {"pushes", r.pushes},
+          {"knockdowns", r.knockdowns},
           {"skills", r.skills},
           {"skill_requests", r.skill_requests},
           {"skills_accepted", r.skills_accepted},
@@ -89,6 +90,7 @@ EpisodeRecording episode_from_json(const nlohmann::json& j) {
   r.reset_triggers = static_cast<int>(integer(j, "reset_triggers", 0, 1000000));
   r.false_resets = static_cast<int>(integer(j, "false_resets", 0, 1000000));
   r.pushes = j.at("pushes");
+  r.knockdowns = j.at("knockdowns");
   r.skills = j.at("skills");
   r.skill_requests = static_cast<int>(integer(j, "skill_requests", 0, 1000000));
   r.skills_accepted = static_cast<int>(integer(j, "skills_accepted", 0, 1000000));
@@ -125,6 +127,8 @@ nlohmann::json collect_manifest(const CollectOptions& options, const fs::path& r
                              {"driver", options.driver},
                              {"start", options.stand_up ? "stand_up" : "locomotion"},
                              {"imu", options.imu},
+                             {"knockdowns", options.design.knockdown_probability},
+                             {"keep_falls", options.keep_falls},
                              {"configs", configs_hash(root)}};
   if (is_learned_kind(parse_estimator_name(options.driver).kind))
     manifest["driver_weights"] = fnv1a_hex(hash_file(make_estimator(options.driver, root).file));
@@ -177,6 +181,8 @@ CollectOptions collect_options_of(const Parts& parts, const fs::path& root) {
     options.driver = m.at("driver");
     options.stand_up = m.at("start") == "stand_up";
     options.imu = m.at("imu").get<bool>();
+    options.design.knockdown_probability = m.at("knockdowns").get<double>();
+    options.keep_falls = m.at("keep_falls").get<bool>();
   } catch (const std::exception& e) {
     throw PartError(parts.paths[0].string() + ": its manifest is not collect's: " + e.what());
   }

@@ -137,6 +137,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   rec.planned_rows = static_cast<int64_t>(std::ceil(options.seconds * estimator_hz - 1e-9));
   Rng commands(derive_seed("collect-commands", episode_seed, 0));
   Rng pushes(derive_seed("collect-pushes", episode_seed, 0));
+  Rng knockdowns(derive_seed("collect-knockdowns", episode_seed, 0));
   const CommandRange& range = setup.policy.command_range;
   const FallRule& fall = trial_rules(setup.engine.root).fall;
   const double h_walk = setup.policy.stand.h_walk;
@@ -149,6 +150,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
   int driver = episode.driver();
   double push_at = -1;  // s: when pending_push applies; < 0: none pending
   PushRequest pending_push;
+  double knockdown_at = -1;  // s: when pending_knockdown applies; < 0: none pending
+  PushRequest pending_knockdown;
 
   const long policy_ticks = rec.planned_rows * setup.engine.sim.policy_per_estimator();
   for (long tick = 0; tick < policy_ticks; ++tick) {  // counted, not timed: no extra row from rounding
@@ -193,6 +196,25 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         pending_push = push;
         push_at = at;
       }
+      if (skill == Skill::None && design.knockdown_probability > 0 &&
+          knockdowns.uniform() < design.knockdown_probability) {
+        knockdown_at = t + hold * knockdowns.uniform(design.knockdown_at[0], design.knockdown_at[1]);
+        pending_knockdown.kind = PushKind::Force;
+        pending_knockdown.magnitude = knockdowns.uniform(design.knockdown_force[0], design.knockdown_force[1]);
+        pending_knockdown.direction = {0.0, knockdowns.uniform() < 0.5 ? -1.0 : 1.0, design.knockdown_lift};
+        pending_knockdown.duration = design.knockdown_duration;
+        pending_knockdown = validated_push(pending_knockdown, "knockdown ");
+      }
+    }
+    if (knockdown_at >= 0 && t >= knockdown_at) {
+      const std::string refused = apply(episode, pending_knockdown, {}).reason;
+      const auto& d = pending_knockdown.direction;
+      rec.knockdowns.push_back({{"time", t},
+                                {"force", {pending_knockdown.magnitude * d[0], pending_knockdown.magnitude * d[1],
+                                           pending_knockdown.magnitude * d[2]}},
+                                {"frame", "heading"},
+                                {"accepted", refused.empty()}});
+      knockdown_at = -1;
     }
     if (push_at >= 0 && t >= push_at) {
       apply(episode, pending_push, {});
@@ -241,10 +263,10 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         ++rec.tracking_count;
       }
     }
-    if (has_fallen_outside_skill(episode, fall)) {
+    if (!rec.fell && has_fallen_outside_skill(episode, fall)) {
       rec.fell = true;
       rec.fell_at = episode.sim().time();
-      break;
+      if (!options.keep_falls) break;
     }
   }
   rec.imu.truncate(rec.rows);  // a tick that diverged reached the recorder but not the rows
@@ -260,6 +282,10 @@ void validate_collect_options(const CollectOptions& o, const SkillAvailable& ava
   if (o.episodes < 1) throw std::invalid_argument("episodes must be at least 1, got " + std::to_string(o.episodes));
   if (!(o.seconds > 0)) throw std::invalid_argument("seconds per episode must be positive");
   if (o.threads < 1) throw std::invalid_argument("threads must be at least 1");
+  if (o.design.knockdown_probability > 0 &&
+      o.design.knockdown_force[1] * o.design.knockdown_duration > Limits::kPushImpulseMax * (1 + 1e-9))
+    throw std::invalid_argument("knockdowns: force × duration is above the " +
+                                std::to_string(static_cast<int>(Limits::kPushImpulseMax)) + " N·s a push may carry");
   if (!(o.design.hold_seconds[0] > 0 && o.design.hold_seconds[1] >= o.design.hold_seconds[0]))
     throw std::invalid_argument("command hold range must be positive and increasing");
 }
@@ -298,6 +324,7 @@ void count_episode(const EpisodeRecording& r, CollectSummary& s) {
   s.diverged += r.diverged;
   s.estimator_faults += r.estimator_fault;
   s.pushes += static_cast<int>(r.pushes.size());
+  s.knockdowns += static_cast<int>(r.knockdowns.size());
   s.skill_requests += r.skill_requests;
   s.skills_accepted += r.skills_accepted;
   s.reset_triggers += r.reset_triggers;
@@ -331,6 +358,7 @@ nlohmann::json episode_meta(const EpisodeRecording& r) {
           {"rows_cut_after_fall", r.rows_cut()},
           {"reset_triggers", r.reset_triggers},
           {"pushes", r.pushes},
+          {"knockdowns", r.knockdowns},
           {"skills", r.skills}};
 }
 
@@ -363,6 +391,16 @@ nlohmann::json push_design_json(const CollectConfig& design) {
           {"speed", design.push_speed},
           {"duration", design.push_duration},
           {"at", design.push_at},
+          {"episodes", "walk only"}};
+}
+
+nlohmann::json knockdown_design_json(const CollectConfig& design) {
+  return {{"probability_per_segment", design.knockdown_probability},
+          {"force", design.knockdown_force},
+          {"direction", "heading frame (0, ±1, lift), normalized"},
+          {"lift", design.knockdown_lift},
+          {"duration", design.knockdown_duration},
+          {"at", design.knockdown_at},
           {"episodes", "walk only"}};
 }
 
@@ -435,6 +473,8 @@ nlohmann::json dataset_meta(const CollectSetup& setup, const CollectOptions& opt
         {"accel_bias", e.randomization.accel_bias}}},
       {"commands", command_design_json(setup.policy.command_range, options.design)},
       {"pushes", push_design_json(options.design)},
+      {"knockdowns", knockdown_design_json(options.design)},
+      {"after_fall", options.keep_falls ? "kept" : "cut"},
       {"skill_segments", skill_segment_json(setup.policy, options.design)},
       {"git_revision", git.commit},
       {"git_dirty", git.dirty},
@@ -451,6 +491,7 @@ nlohmann::json dataset_meta(const CollectSetup& setup, const CollectOptions& opt
         {"rows_cut_after_fall", s.rows_cut},
         {"empty_episodes_dropped", s.empty_dropped},
         {"pushes", s.pushes},
+        {"knockdowns", s.knockdowns},
         {"skill_requests", s.skill_requests},
         {"skills_accepted", s.skills_accepted},
         {"reset_triggers", s.reset_triggers},

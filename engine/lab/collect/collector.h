@@ -7,7 +7,8 @@
 //
 // Each episode is built and run from its own seed, derive_seed("collect-<task>", seed, index),
 // on a fresh Episode, and the episodes are concatenated in index order: the dataset does not
-// depend on the thread count. Rows after a fall (has_fallen) are cut, and counted.
+// depend on the thread count. Rows after a fall (has_fallen) are cut, and counted, unless
+// keep_falls.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -44,6 +45,9 @@ struct CollectOptions {
   // --imu: keep the IMU extension the estimators saw (imu.npy and stance_phase.npy, for the Kalman
   // filter's offline scoring and tuning); false leaves it out, two thirds of a dataset's bytes.
   bool imu = false;
+  // --keep-falls: rows after a fall go on (the reset policy's trigger, roll and stand-up) to the
+  // episode's end; false cuts them, as the estimators' shipped datasets are.
+  bool keep_falls = false;
 };
 
 // The options of configs/collect.json under root: its design, and its defaults for seconds and
@@ -71,6 +75,7 @@ struct EpisodeRecording {
   bool estimator_fault = false;  // the driver's estimate went non-finite (also counted as a fall)
   int reset_triggers = 0, false_resets = 0;
   nlohmann::json pushes = nlohmann::json::array();  // [{time, dv}]
+  nlohmann::json knockdowns = nlohmann::json::array();  // [{time, force, frame, accepted}]
   nlohmann::json skills = nlohmann::json::array();  // [{time, height, accepted, reason}]
   int skill_requests = 0, skills_accepted = 0;
   // Stride-averaged velocity tracking (true v against the command), counted from 1 s after each
@@ -101,7 +106,7 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
                                 uint64_t episode_seed, const EpisodeHook& hook = nullptr);
 
 struct CollectSummary {
-  int episodes = 0, falls = 0, diverged = 0, estimator_faults = 0, empty_dropped = 0, pushes = 0;
+  int episodes = 0, falls = 0, diverged = 0, estimator_faults = 0, empty_dropped = 0, pushes = 0, knockdowns = 0;
   int skill_requests = 0, skills_accepted = 0;
   int reset_triggers = 0, false_resets = 0;
   int64_t rows = 0, rows_cut = 0;
