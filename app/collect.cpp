@@ -162,8 +162,8 @@ cli::Command collect_command() {
                "over (configs/collect.json's knockdowns; default: its probability)",
                ""},
               {"keep-falls", "",
-               "keep the rows after a fall (the reset policy's trigger, roll and stand-up) to the episode's end "
-               "instead of cutting them",
+               "keep the rows after a fall, the trunk tilting and falling, up to the reset policy's trigger, where "
+               "the episode ends, instead of cutting them at the fall",
                ""},
               {"force", "", "replace DIR if it exists", ""},
               {"shard", "I/N",

@@ -192,28 +192,26 @@ TEST(Collect, RowsAfterAFallAreCutAndCounted) {
   EXPECT_TRUE(c.dataset.meta.at("episodes")[0].at("fell").get<bool>());
 }
 
-TEST(Collect, KnockdownsTipTheTrotOverAndKeptFallsHoldTheResetPolicysStandUp) {
+TEST(Collect, KnockdownsTipTheTrotOverAndKeptFallsRunToTheResetTrigger) {
   const CollectSetup setup = default_setup();
   CollectOptions options = tiny_options(1, 12.0);
   options.design.push_probability = 0;
-  options.design.hold_seconds = {6.0, 6.0};  // a knockdown in each of two segments, the stand-up between
+  options.design.hold_seconds = {6.0, 6.0};
   options.design.knockdown_probability = 1.0;
   options.keep_falls = true;
   Collection kept = collect(setup, options);
   const auto& episode = kept.dataset.meta.at("episodes")[0];
   EXPECT_TRUE(episode.at("fell").get<bool>());
-  EXPECT_EQ(kept.dataset.rows(), 600);  // every planned row: nothing cut after the fall
-  EXPECT_EQ(kept.dataset.meta.at("counts").at("rows_cut_after_fall"), 0);
   EXPECT_EQ(kept.dataset.meta.at("after_fall"), "kept");
-  ASSERT_EQ(episode.at("knockdowns").size(), 2u);
-  EXPECT_GE(episode.at("reset_triggers").get<int>(), 1);
-  const auto recovering = std::find(kept.state.begin(), kept.state.end(), static_cast<int64_t>(StateId::Recover));
-  ASSERT_NE(recovering, kept.state.end());
-  EXPECT_NE(std::find(recovering, kept.state.end(), static_cast<int64_t>(StateId::Locomotion)), kept.state.end())
-      << "the reset policy stood the robot up and it walked on";
-  double lowest = 1;
-  for (int64_t i = 0; i < kept.dataset.rows(); ++i) lowest = std::min<double>(lowest, kept.dataset.priv[i * kPrivDim]);
-  EXPECT_LT(lowest, setup.policy.stand.h_walk / 2) << "the trunk lay on the floor in the rows";
+  ASSERT_EQ(episode.at("knockdowns").size(), 1u) << "the first segment's knockdown ends the episode";
+  EXPECT_EQ(episode.at("reset_triggers"), 1);
+  ASSERT_FALSE(kept.state.empty());
+  EXPECT_EQ(kept.state.back(), static_cast<int64_t>(StateId::Recover)) << "the last row is the trigger's";
+  EXPECT_EQ(std::count(kept.state.begin(), kept.state.end(), static_cast<int64_t>(StateId::Recover)), 1)
+      << "the roll and the stand-up are not recorded";
+  const int64_t last = kept.dataset.rows() - 1;
+  EXPECT_LT(kept.dataset.priv[last * kPrivDim], setup.policy.stand.h_walk) << "the trigger's trunk is low";
+  EXPECT_EQ(kept.dataset.meta.at("counts").at("rows_cut_after_fall").get<int64_t>(), 600 - kept.dataset.rows());
 
   options.keep_falls = false;  // the same episode, cut at its fall
   Collection cut = collect(setup, options);

@@ -22,8 +22,8 @@ struct CollectConfig {
   // Walk episodes: a knockdown in the middle of a segment (at a fraction of its hold drawn from
   // knockdown_at), a sideways shove to the left or right with a lift, of a force drawn from
   // knockdown_force over knockdown_duration, in the heading frame: (0, ±1, knockdown_lift). It
-  // tips a trotting robot over, so that the data hold tilted, falling and lying trunks
-  // (with --keep-falls, also the reset policy's roll and stand-up).
+  // tips a trotting robot over, so that the data hold tilted and (with --keep-falls) falling
+  // trunks, the rows the reset policy's trigger reads.
   double knockdown_probability = 0;         // per command segment (--knockdowns)
   std::array<double, 2> knockdown_force{};  // N
   double knockdown_lift = 0;                // z of the direction before it is normalized

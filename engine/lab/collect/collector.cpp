@@ -263,11 +263,12 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
         ++rec.tracking_count;
       }
     }
-    if (!rec.fell && has_fallen_outside_skill(episode, fall)) {
+    const bool reset_policy_takes_over = options.keep_falls && row && episode.last_row().reset_triggered;
+    if (!rec.fell && (reset_policy_takes_over || has_fallen_outside_skill(episode, fall))) {
       rec.fell = true;
       rec.fell_at = episode.sim().time();
-      if (!options.keep_falls) break;
     }
+    if (rec.fell && (!options.keep_falls || reset_policy_takes_over)) break;
   }
   rec.imu.truncate(rec.rows);  // a tick that diverged reached the recorder but not the rows
   if (!options.imu) {

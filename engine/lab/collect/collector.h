@@ -7,8 +7,8 @@
 //
 // Each episode is built and run from its own seed, derive_seed("collect-<task>", seed, index),
 // on a fresh Episode, and the episodes are concatenated in index order: the dataset does not
-// depend on the thread count. Rows after a fall (has_fallen) are cut, and counted, unless
-// keep_falls.
+// depend on the thread count. Rows after a fall (has_fallen) are cut, and counted; with
+// keep_falls, the rows up to the reset policy's trigger are kept.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -45,8 +45,9 @@ struct CollectOptions {
   // --imu: keep the IMU extension the estimators saw (imu.npy and stance_phase.npy, for the Kalman
   // filter's offline scoring and tuning); false leaves it out, two thirds of a dataset's bytes.
   bool imu = false;
-  // --keep-falls: rows after a fall go on (the reset policy's trigger, roll and stand-up) to the
-  // episode's end; false cuts them, as the estimators' shipped datasets are.
+  // --keep-falls: rows after a fall go on while the trunk tilts and falls, up to and with the
+  // row of the reset policy's trigger, where the episode ends (its roll and stand-up are not
+  // recorded); false cuts them at the fall.
   bool keep_falls = false;
 };
 
