@@ -66,12 +66,12 @@ for t in walk jump backflip sideflip; do
 done
 
 # --- set-all.safetensors and mlp-all.safetensors (every task; the default `set` and `mlp`) --------
-# 3000 truth-driven episodes, task i mod 4 (750 of each task); SET trained unrolled (its own
-# predictions fed back as its o' tokens, configs/training/set-unroll.json), the MLP on the same data
-# for the same 16000 steps (docs/results/set-all/).
+# 3000 truth-driven episodes, task i mod 4 (750 of each task); SET on o tokens alone (no fed-back
+# o', configs/training/set-nofeedback.json: the most accurate SET measured on these data), the MLP on
+# the same data for the same 16000 steps (docs/results/set-all/).
 collect --task all --episodes 3000 --seconds 20 --seed 21 --start locomotion --out datasets/all-s21                 # ~20 min, 655 MB
-run train --model set --config configs/training/set-unroll.json --data datasets/all-s21 \
-   --out assets/weights/set-all.safetensors --steps 16000 --threads 1                                       # ~56 min
+run train --model set --config configs/training/set-nofeedback.json --data datasets/all-s21 \
+   --out assets/weights/set-all.safetensors --steps 16000 --threads 1                                       # ~10 min
 run train --model mlp --data datasets/all-s21 --out assets/weights/mlp-all.safetensors --steps 16000 --threads 1   # ~28 min
 
 # --- set-tf-all, set-tf-walk, set-tf-jump: the paper-faithful, purely teacher-forced SETs ----------

@@ -1,6 +1,7 @@
 // The shipped SET exported as TorchScript by examples/pytorch/export_set.py (tests/estimator/
 // torch_reference.py's model, Debian's python3-torch) runs in the loop beside the C++ SET: on every
-// tick of a walk episode, both feeding back their own outputs, they agree within 1e-5.
+// tick of a walk episode (each feeding back its own outputs where its config has feedback) they
+// agree within 1e-5.
 #include <gtest/gtest.h>
 
 #include <algorithm>
