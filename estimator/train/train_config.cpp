@@ -32,6 +32,7 @@ nlohmann::json TrainConfig::to_json() const {
           {"seed", seed}};
   if (unroll.steps > 0) j["unroll"] = {{"steps", unroll.steps}, {"gradient", unroll.gradient}};  // absent when off
   if (stop.patience > 0) j["stop"] = {{"patience", stop.patience}, {"min_delta", stop.min_delta}};
+  if (huber_delta > 0) j["huber_delta"] = huber_delta;  // absent for the squared error
   return j;
 }
 
@@ -57,6 +58,7 @@ TrainConfig parse_train_config(const nlohmann::json& json, const std::string& fi
   r.read("grad_clip", c.grad_clip, 0.0, 1e6);
   r.read("feedback_noise_std", c.feedback_noise_std, 0.0, 10.0);
   if (r.has("drop_command_inputs")) c.drop_command_inputs = r.boolean("drop_command_inputs");
+  if (r.has("huber_delta")) r.read("huber_delta", c.huber_delta, 0.0, 100.0);
   if (r.has("unroll")) {
     if (c.model != "set") r.fail("unroll", "is for SET only (model '" + c.model + "' feeds nothing back)");
     if (!c.set.feedback) r.fail("unroll", "needs fed-back o' tokens (architecture.feedback is false)");

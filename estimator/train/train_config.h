@@ -44,6 +44,7 @@ struct TrainConfig {
   AdamWConfig adamw;
   double grad_clip = 1.0;      // global L2 norm; 0 = off
   double feedback_noise_std = 0.0;  // exposure bias: N(0, std) added to the fed-in o' tokens (normalized units)
+  double huber_delta = 0.0;    // > 0: the Huber loss with this δ (normalized units, huber_loss.h); 0: squared error (optional key)
   bool drop_command_inputs = false;  // the leak check: the 5 cmd inputs of o are 0 for the model (optional key)
   UnrollConfig unroll;         // SET only (optional key)
   StopConfig stop;             // optional key

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "estimator/mlp/mlp_model.h"
+#include "estimator/train/huber_loss.h"
 
 namespace set {
 
@@ -10,7 +11,8 @@ namespace {
 
 class MlpTrainable : public TrainableModel {
  public:
-  MlpTrainable(const MlpConfig& c, const TrainConfig&) : config_(c), layout_(make_mlp_layout(c)) {}
+  MlpTrainable(const MlpConfig& c, const TrainConfig& t)
+      : config_(c), layout_(make_mlp_layout(c)), huber_delta_(t.huber_delta) {}
   const ParamList& params() const override { return layout_.params; }
   int window_steps() const override { return config_.history; }
   bool pads_episode_start() const override { return true; }
@@ -19,6 +21,7 @@ class MlpTrainable : public TrainableModel {
   void prepare_workers(int workers) override {
     caches_.resize(workers);
     targets_.resize(workers);
+    surrogates_.resize(workers);
   }
   double dropout() const override { return config_.dropout; }
   double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed, double scale,
@@ -30,10 +33,16 @@ class MlpTrainable : public TrainableModel {
     for (int i = 0; i < chunk.count; ++i)
       std::copy_n(chunk.target + (static_cast<size_t>(i) * steps + steps - 1) * pd, pd, &target[static_cast<size_t>(i) * pd]);
     MlpCache<float>& cache = caches_[worker];
-    double sse = mlp_forward(config_, layout_, params, chunk.count, chunk.obs, target.data(), dropout_p, dropout_seed, cache);
-    if (grad)
-      mlp_backward(config_, layout_, params, chunk.count, chunk.obs, target.data(), cache, static_cast<float>(scale), grad);
-    return sse;
+    double loss = mlp_forward(config_, layout_, params, chunk.count, chunk.obs, target.data(), dropout_p, dropout_seed, cache);
+    const float* fitted = target.data();
+    if (huber_delta_ > 0) {  // the Huber loss, and its targets' surrogates for the backward pass (huber_loss.h)
+      std::vector<float>& surrogate = surrogates_[worker];
+      surrogate.resize(target.size());
+      loss = huber_surrogate(cache.pred.data(), target.data(), target.size(), huber_delta_, surrogate.data());
+      fitted = surrogate.data();
+    }
+    if (grad) mlp_backward(config_, layout_, params, chunk.count, chunk.obs, fitted, cache, static_cast<float>(scale), grad);
+    return loss;
   }
   void save(const std::string& path, const std::vector<float>& params, const Normalization& norm,
             const nlohmann::json& meta) const override {
@@ -43,8 +52,9 @@ class MlpTrainable : public TrainableModel {
  private:
   MlpConfig config_;
   MlpLayout layout_;
+  double huber_delta_;
   std::vector<MlpCache<float>> caches_;
-  std::vector<std::vector<float>> targets_;
+  std::vector<std::vector<float>> targets_, surrogates_;
 };
 
 }  // namespace

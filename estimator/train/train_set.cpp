@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "estimator/set/set_unroll.h"
+#include "estimator/train/huber_loss.h"
 
 namespace set {
 
@@ -10,7 +11,8 @@ namespace {
 
 class SetTrainable : public TrainableModel {
  public:
-  SetTrainable(const SetConfig& c, const TrainConfig& t) : config_(c), layout_(make_set_layout(c)), unroll_(t.unroll) {}
+  SetTrainable(const SetConfig& c, const TrainConfig& t)
+      : config_(c), layout_(make_set_layout(c)), unroll_(t.unroll), huber_delta_(t.huber_delta) {}
   const ParamList& params() const override { return layout_.params; }
   int window_steps() const override { return config_.context; }
   bool pads_episode_start() const override { return false; }
@@ -19,6 +21,7 @@ class SetTrainable : public TrainableModel {
   void prepare_workers(int workers) override {
     caches_.resize(workers);
     if (unroll_.steps > 0) unroll_caches_.resize(workers);
+    surrogates_.resize(workers);
   }
   double dropout() const override { return config_.dropout; }
   double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed, double scale,
@@ -26,16 +29,18 @@ class SetTrainable : public TrainableModel {
     SetBatch<float> batch{chunk.count, chunk.steps, chunk.obs, chunk.priv_in, chunk.target};
     if (unroll_.steps > 0) {  // validation scores the same unrolled loss, so the best checkpoint is the best unrolled
       SetUnrollCache<float>& cache = unroll_caches_[worker];
-      double sse = set_unrolled_forward(config_, layout_, params, batch, unroll_.steps, dropout_p, dropout_seed, cache);
+      double loss = set_unrolled_forward(config_, layout_, params, batch, unroll_.steps, dropout_p, dropout_seed, cache);
+      const SetBatch<float> fitted = huber(cache.passes.back().pred, batch, worker, loss);
       if (grad)
-        set_unrolled_backward(config_, layout_, params, batch, cache, unroll_.gradient, static_cast<float>(scale),
+        set_unrolled_backward(config_, layout_, params, fitted, cache, unroll_.gradient, static_cast<float>(scale),
                               grad);
-      return sse;
+      return loss;
     }
     SetCache<float>& cache = caches_[worker];
-    double sse = set_forward(config_, layout_, params, batch, dropout_p, dropout_seed, cache);
-    if (grad) set_backward(config_, layout_, params, batch, cache, static_cast<float>(scale), grad);
-    return sse;
+    double loss = set_forward(config_, layout_, params, batch, dropout_p, dropout_seed, cache);
+    const SetBatch<float> fitted = huber(cache.pred, batch, worker, loss);
+    if (grad) set_backward(config_, layout_, params, fitted, cache, static_cast<float>(scale), grad);
+    return loss;
   }
   void save(const std::string& path, const std::vector<float>& params, const Normalization& norm,
             const nlohmann::json& meta) const override {
@@ -43,9 +48,22 @@ class SetTrainable : public TrainableModel {
   }
 
  private:
+  // With the Huber loss: loss becomes it, and the batch its targets' surrogates (huber_loss.h).
+  SetBatch<float> huber(const RowMat<float>& pred, const SetBatch<float>& batch, int worker, double& loss) {
+    if (huber_delta_ <= 0 || !batch.target) return batch;
+    std::vector<float>& surrogate = surrogates_[worker];
+    surrogate.resize(static_cast<size_t>(pred.size()));
+    loss = huber_surrogate(pred.data(), batch.target, surrogate.size(), huber_delta_, surrogate.data());
+    SetBatch<float> fitted = batch;
+    fitted.target = surrogate.data();
+    return fitted;
+  }
+
   SetConfig config_;
   SetLayout layout_;
   UnrollConfig unroll_;
+  double huber_delta_;
+  std::vector<std::vector<float>> surrogates_;
   std::vector<SetCache<float>> caches_;
   std::vector<SetUnrollCache<float>> unroll_caches_;
 };

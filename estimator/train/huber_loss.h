@@ -1,0 +1,18 @@
+#pragma once
+// The Huber loss on the models' predictions, for training on data where a few rows (a falling,
+// tumbling trunk) carry errors far above the rest: per element r = pred - target, r² while
+// |r| ≤ δ and 2δ|r| - δ² beyond (equal to the squared error near 0, its slope capped at 2δ), so
+// such rows pull on the weights no harder than a row with |r| = δ. In normalized units; a
+// training config's "huber_delta" (absent or 0: the squared error).
+//
+// The models' backward passes are those of the squared error, d/dpred = 2 (pred - target). For
+// the Huber loss they are run against a surrogate target, pred - clip(r, -δ, δ), whose
+// squared-error gradient at pred is the Huber loss's: no model carries a loss of its own.
+#include <cstddef>
+
+namespace set {
+
+// The Huber loss summed over n elements; writes the surrogate targets into surrogate (n).
+double huber_surrogate(const float* pred, const float* target, size_t n, double delta, float* surrogate);
+
+}  // namespace set
