@@ -67,20 +67,26 @@ class Block(nn.Module):
         return x + self.mlp.c_proj(nn.functional.gelu(self.mlp.c_fc(self.ln_2(x)), approximate="tanh"))
 
 
+def add_layers(model, config):
+    """The layers every SET has, named as in the weight file: the o embedding, the step embedding,
+    the embedding LayerNorm, the blocks, the final LayerNorm and the head."""
+    d = config["d_model"]
+    model.embed_obs = nn.Linear(config["obs_dim"], d)
+    model.embed_step = nn.Embedding(config["context"], d)
+    model.embed_ln = nn.LayerNorm(d)
+    model.blocks = nn.ModuleList(Block(d, config["heads"]) for _ in range(config["blocks"]))
+    model.ln_f = nn.LayerNorm(d)
+    model.head = nn.Linear(d, config["priv_dim"])
+
+
 class Set(nn.Module):
     """Tokens (o_1, o'_1, ..., o_n, o'_n), a step embedding on both tokens of a step, LayerNorm,
     GPT blocks under a causal mask, o'_t read at the o_t token."""
 
     def __init__(self, config):
         super().__init__()
-        d = config["d_model"]
-        self.embed_obs = nn.Linear(config["obs_dim"], d)
-        self.embed_priv = nn.Linear(config["priv_dim"], d)
-        self.embed_step = nn.Embedding(config["context"], d)
-        self.embed_ln = nn.LayerNorm(d)
-        self.blocks = nn.ModuleList(Block(d, config["heads"]) for _ in range(config["blocks"]))
-        self.ln_f = nn.LayerNorm(d)
-        self.head = nn.Linear(d, config["priv_dim"])
+        add_layers(self, config)
+        self.embed_priv = nn.Linear(config["priv_dim"], config["d_model"])
 
     def forward(self, obs, priv):
         b, n, _ = obs.shape
@@ -98,13 +104,7 @@ class SetOnObservations(nn.Module):
 
     def __init__(self, config):
         super().__init__()
-        d = config["d_model"]
-        self.embed_obs = nn.Linear(config["obs_dim"], d)
-        self.embed_step = nn.Embedding(config["context"], d)
-        self.embed_ln = nn.LayerNorm(d)
-        self.blocks = nn.ModuleList(Block(d, config["heads"]) for _ in range(config["blocks"]))
-        self.ln_f = nn.LayerNorm(d)
-        self.head = nn.Linear(d, config["priv_dim"])
+        add_layers(self, config)
 
     def forward(self, obs):
         x = self.embed_ln(self.embed_obs(obs) + self.embed_step(torch.arange(obs.shape[1])))
