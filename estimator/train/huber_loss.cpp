@@ -16,4 +16,11 @@ double huber_surrogate(const float* pred, const float* target, size_t n, double 
   return loss;
 }
 
+const float* HuberTargets::fit(const float* pred, const float* target, size_t n, double& loss) {
+  if (delta_ <= 0) return target;
+  surrogate_.resize(n);
+  loss = huber_surrogate(pred, target, n, delta_, surrogate_.data());
+  return surrogate_.data();
+}
+
 }  // namespace set

@@ -9,10 +9,24 @@
 // the Huber loss they are run against a surrogate target, pred - clip(r, -δ, δ), whose
 // squared-error gradient at pred is the Huber loss's: no model carries a loss of its own.
 #include <cstddef>
+#include <vector>
 
 namespace set {
 
 // The Huber loss summed over n elements; writes the surrogate targets into surrogate (n).
 double huber_surrogate(const float* pred, const float* target, size_t n, double delta, float* surrogate);
+
+// One training worker's targets for a model's squared-error backward pass.
+class HuberTargets {
+ public:
+  explicit HuberTargets(double delta = 0) : delta_(delta) {}
+  // δ 0: target itself, loss untouched. δ > 0: the surrogates of huber_surrogate, loss set to the
+  // Huber loss of pred against target (n elements each).
+  const float* fit(const float* pred, const float* target, size_t n, double& loss);
+
+ private:
+  double delta_;
+  std::vector<float> surrogate_;
+};
 
 }  // namespace set

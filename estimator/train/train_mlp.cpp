@@ -21,7 +21,7 @@ class MlpTrainable : public TrainableModel {
   void prepare_workers(int workers) override {
     caches_.resize(workers);
     targets_.resize(workers);
-    surrogates_.resize(workers);
+    fit_targets_.assign(workers, HuberTargets(huber_delta_));
   }
   double dropout() const override { return config_.dropout; }
   double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed, double scale,
@@ -34,13 +34,7 @@ class MlpTrainable : public TrainableModel {
       std::copy_n(chunk.target + (static_cast<size_t>(i) * steps + steps - 1) * pd, pd, &target[static_cast<size_t>(i) * pd]);
     MlpCache<float>& cache = caches_[worker];
     double loss = mlp_forward(config_, layout_, params, chunk.count, chunk.obs, target.data(), dropout_p, dropout_seed, cache);
-    const float* fitted = target.data();
-    if (huber_delta_ > 0) {  // the Huber loss, and its targets' surrogates for the backward pass (huber_loss.h)
-      std::vector<float>& surrogate = surrogates_[worker];
-      surrogate.resize(target.size());
-      loss = huber_surrogate(cache.pred.data(), target.data(), target.size(), huber_delta_, surrogate.data());
-      fitted = surrogate.data();
-    }
+    const float* fitted = fit_targets_[worker].fit(cache.pred.data(), target.data(), target.size(), loss);  // huber_loss.h
     if (grad) mlp_backward(config_, layout_, params, chunk.count, chunk.obs, fitted, cache, static_cast<float>(scale), grad);
     return loss;
   }
@@ -54,7 +48,8 @@ class MlpTrainable : public TrainableModel {
   MlpLayout layout_;
   double huber_delta_;
   std::vector<MlpCache<float>> caches_;
-  std::vector<std::vector<float>> targets_, surrogates_;
+  std::vector<std::vector<float>> targets_;
+  std::vector<HuberTargets> fit_targets_;
 };
 
 }  // namespace

@@ -21,7 +21,7 @@ class SetTrainable : public TrainableModel {
   void prepare_workers(int workers) override {
     caches_.resize(workers);
     if (unroll_.steps > 0) unroll_caches_.resize(workers);
-    surrogates_.resize(workers);
+    fit_targets_.assign(workers, HuberTargets(huber_delta_));
   }
   double dropout() const override { return config_.dropout; }
   double loss(const float* params, const WindowBatch& chunk, double dropout_p, uint64_t dropout_seed, double scale,
@@ -30,16 +30,16 @@ class SetTrainable : public TrainableModel {
     if (unroll_.steps > 0) {  // validation scores the same unrolled loss, so the best checkpoint is the best unrolled
       SetUnrollCache<float>& cache = unroll_caches_[worker];
       double loss = set_unrolled_forward(config_, layout_, params, batch, unroll_.steps, dropout_p, dropout_seed, cache);
-      const SetBatch<float> fitted = huber(cache.passes.back().pred, batch, worker, loss);
+      const SetBatch<float> fit = with_fitted_targets(cache.passes.back().pred, batch, worker, loss);
       if (grad)
-        set_unrolled_backward(config_, layout_, params, fitted, cache, unroll_.gradient, static_cast<float>(scale),
+        set_unrolled_backward(config_, layout_, params, fit, cache, unroll_.gradient, static_cast<float>(scale),
                               grad);
       return loss;
     }
     SetCache<float>& cache = caches_[worker];
     double loss = set_forward(config_, layout_, params, batch, dropout_p, dropout_seed, cache);
-    const SetBatch<float> fitted = huber(cache.pred, batch, worker, loss);
-    if (grad) set_backward(config_, layout_, params, fitted, cache, static_cast<float>(scale), grad);
+    const SetBatch<float> fit = with_fitted_targets(cache.pred, batch, worker, loss);
+    if (grad) set_backward(config_, layout_, params, fit, cache, static_cast<float>(scale), grad);
     return loss;
   }
   void save(const std::string& path, const std::vector<float>& params, const Normalization& norm,
@@ -48,22 +48,20 @@ class SetTrainable : public TrainableModel {
   }
 
  private:
-  // With the Huber loss: loss becomes it, and the batch its targets' surrogates (huber_loss.h).
-  SetBatch<float> huber(const RowMat<float>& pred, const SetBatch<float>& batch, int worker, double& loss) {
-    if (huber_delta_ <= 0 || !batch.target) return batch;
-    std::vector<float>& surrogate = surrogates_[worker];
-    surrogate.resize(static_cast<size_t>(pred.size()));
-    loss = huber_surrogate(pred.data(), batch.target, surrogate.size(), huber_delta_, surrogate.data());
-    SetBatch<float> fitted = batch;
-    fitted.target = surrogate.data();
-    return fitted;
+  // The batch with the targets the backward pass fits (huber_loss.h); loss becomes the Huber loss.
+  SetBatch<float> with_fitted_targets(const RowMat<float>& pred, const SetBatch<float>& batch, int worker,
+                                      double& loss) {
+    SetBatch<float> out = batch;
+    if (batch.target)
+      out.target = fit_targets_[worker].fit(pred.data(), batch.target, static_cast<size_t>(pred.size()), loss);
+    return out;
   }
 
   SetConfig config_;
   SetLayout layout_;
   UnrollConfig unroll_;
   double huber_delta_;
-  std::vector<std::vector<float>> surrogates_;
+  std::vector<HuberTargets> fit_targets_;
   std::vector<SetCache<float>> caches_;
   std::vector<SetUnrollCache<float>> unroll_caches_;
 };

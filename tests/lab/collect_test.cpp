@@ -371,7 +371,7 @@ TEST(Collect, BadOptionsAreClearErrors) {
     validate_collect_options(o, [](Skill) { return false; });
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("knockdowns: force × duration"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("knockdowns: force: force × duration"), std::string::npos);
   }
 }
 

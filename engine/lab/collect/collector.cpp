@@ -97,6 +97,18 @@ nlohmann::json skill_height_ranges(const PolicyConfig& p) {
   return j;
 }
 
+// A knockdown of the design: a sideways shove to the left (side +1) or right (-1) with its lift,
+// of `force` N, in the heading frame; validated as every push is (its direction normalized, its
+// impulse within the limit).
+PushRequest knockdown_push(const CollectConfig& design, double side, double force) {
+  PushRequest push;
+  push.kind = PushKind::Force;
+  push.magnitude = force;
+  push.direction = {0.0, side, design.knockdown_lift};
+  push.duration = design.knockdown_duration;
+  return validated_push(push, "knockdowns: ");
+}
+
 }  // namespace
 
 CollectOptions collect_options(const fs::path& root) {
@@ -199,11 +211,8 @@ EpisodeRecording record_episode(const CollectSetup& setup, const CollectOptions&
       if (skill == Skill::None && design.knockdown_probability > 0 &&
           knockdowns.uniform() < design.knockdown_probability) {
         knockdown_at = t + hold * knockdowns.uniform(design.knockdown_at[0], design.knockdown_at[1]);
-        pending_knockdown.kind = PushKind::Force;
-        pending_knockdown.magnitude = knockdowns.uniform(design.knockdown_force[0], design.knockdown_force[1]);
-        pending_knockdown.direction = {0.0, knockdowns.uniform() < 0.5 ? -1.0 : 1.0, design.knockdown_lift};
-        pending_knockdown.duration = design.knockdown_duration;
-        pending_knockdown = validated_push(pending_knockdown, "knockdown ");
+        const double force = knockdowns.uniform(design.knockdown_force[0], design.knockdown_force[1]);
+        pending_knockdown = knockdown_push(design, knockdowns.uniform() < 0.5 ? -1.0 : 1.0, force);
       }
     }
     if (knockdown_at >= 0 && t >= knockdown_at) {
@@ -283,10 +292,7 @@ void validate_collect_options(const CollectOptions& o, const SkillAvailable& ava
   if (o.episodes < 1) throw std::invalid_argument("episodes must be at least 1, got " + std::to_string(o.episodes));
   if (!(o.seconds > 0)) throw std::invalid_argument("seconds per episode must be positive");
   if (o.threads < 1) throw std::invalid_argument("threads must be at least 1");
-  if (o.design.knockdown_probability > 0 &&
-      o.design.knockdown_force[1] * o.design.knockdown_duration > Limits::kPushImpulseMax * (1 + 1e-9))
-    throw std::invalid_argument("knockdowns: force × duration is above the " +
-                                std::to_string(static_cast<int>(Limits::kPushImpulseMax)) + " N·s a push may carry");
+  if (o.design.knockdown_probability > 0) knockdown_push(o.design, 1, o.design.knockdown_force[1]);  // the strongest
   if (!(o.design.hold_seconds[0] > 0 && o.design.hold_seconds[1] >= o.design.hold_seconds[0]))
     throw std::invalid_argument("command hold range must be positive and increasing");
 }
