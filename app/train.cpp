@@ -18,6 +18,7 @@
 #include "engine/policy/walk_policy_io.h"
 #include "engine/robot/config.h"
 #include "estimator/registry/registry.h"
+#include "estimator/train/huber_loss.h"
 #include "estimator/train/train_config.h"
 
 namespace set::app {
@@ -221,10 +222,10 @@ int run_train(const cli::Args& args) {
   if (result.plateaued)
     std::printf("stopped at step %d of %d: %d validations without an improvement over min_delta\n", result.steps_done,
                 config.steps, config.stop.patience);
-  std::printf(
-      "best validation loss %.5f at step %d (normalized MSE; start %.5f, mean predictor %.5f); %.0f sequences/s\n",
-      result.best_val_loss, result.best_step, result.initial_val_loss, result.mean_predictor_val_loss,
-      result.sequences_per_second);
+  std::printf("best validation loss %.5f at step %d (%s; start %.5f); mean predictor %.5f (normalized MSE); %.0f "
+              "sequences/s\n",
+              result.best_val_loss, result.best_step, training_loss_name(config.huber_delta).c_str(),
+              result.initial_val_loss, result.mean_predictor_val_loss, result.sequences_per_second);
   if (!r.has_test) {
     std::printf("no test split (test_fraction 0 or too few episodes): no test RMSE\n");
   } else {

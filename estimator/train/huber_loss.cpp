@@ -2,8 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace set {
+
+std::string training_loss_name(double delta) {
+  if (delta <= 0) return "normalized MSE";
+  char text[64];
+  std::snprintf(text, sizeof text, "normalized Huber loss (δ %g)", delta);
+  return text;
+}
 
 double huber_surrogate(const float* pred, const float* target, size_t n, double delta, float* surrogate) {
   double loss = 0;

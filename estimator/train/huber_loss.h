@@ -9,9 +9,14 @@
 // the Huber loss they are run against a surrogate target, pred - clip(r, -δ, δ), whose
 // squared-error gradient at pred is the Huber loss's: no model carries a loss of its own.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace set {
+
+// What a run with this δ minimizes and validates, for reports and figure axes: "normalized MSE"
+// (δ 0) or "normalized Huber loss (δ 0.1)".
+std::string training_loss_name(double delta);
 
 // The Huber loss summed over n elements; writes the surrogate targets into surrogate (n).
 double huber_surrogate(const float* pred, const float* target, size_t n, double delta, float* surrogate);

@@ -88,3 +88,9 @@ TEST(HuberLoss, TheConfigKeyIsOptionalCheckedAndRecorded) {
   j["huber_delta"] = -1;
   EXPECT_THROW(parse_train_config(j, "t.json"), ConfigError);
 }
+
+TEST(HuberLoss, ReportsNameTheLossTheRunMinimizes) {
+  EXPECT_EQ(training_loss_name(0), "normalized MSE");
+  EXPECT_EQ(training_loss_name(0.1), "normalized Huber loss (δ 0.1)");
+  EXPECT_EQ(training_loss_name(0.3), "normalized Huber loss (δ 0.3)");
+}

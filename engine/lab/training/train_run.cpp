@@ -6,6 +6,7 @@
 #include "common/text.h"
 #include "engine/lab/training/training_data.h"
 #include "engine/lab/training/validation_curve_figure.h"
+#include "estimator/train/huber_loss.h"
 #include "estimator/io/safetensors.h"
 
 namespace set {
@@ -129,7 +130,8 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   run.validation_curve = validation_curve_path(o.out, ".csv");
   write_validation_curve_csv(run.validation_curve.string(), t);
   run.validation_figure = validation_curve_path(o.out, ".png");
-  plot_validation_curve(run.validation_figure, t, o.model + " training: " + o.out.filename().string());
+  plot_validation_curve(run.validation_figure, t, o.model + " training: " + o.out.filename().string(),
+                        training_loss_name(o.config.huber_delta));
   return run;
 }
 

@@ -11,7 +11,8 @@ namespace set {
 
 using namespace figure;
 
-void plot_validation_curve(const std::filesystem::path& file, const TrainResult& result, const std::string& title) {
+void plot_validation_curve(const std::filesystem::path& file, const TrainResult& result, const std::string& title,
+                           const std::string& loss_name) {
   std::vector<double> steps, val, best, train;  // per validation; train: the mean since the previous one
   double sum = 0;
   int count = 0;
@@ -40,7 +41,7 @@ void plot_validation_curve(const std::filesystem::path& file, const TrainResult&
   const double x1 = steps.empty() ? 1 : std::max(1.0, steps.back());
   Panel p{80, 60, width - 110.0, height - 120.0, 0, x1, lo, hi};
   draw_x_ticks(c, p);
-  p.frame(c, "log10 normalized MSE");
+  p.frame(c, "log10 " + loss_name);
   cairo_set_source_rgb(c.cr(), 0, 0, 0);
   c.text(p.x + p.w / 2, p.y + p.h + 32, "optimizer step", 11, true);
   for (int k = 0; k < 3; ++k) {

@@ -9,6 +9,8 @@
 namespace set {
 
 // Throws std::runtime_error naming the file when it cannot be written.
-void plot_validation_curve(const std::filesystem::path& file, const TrainResult& result, const std::string& title);
+// loss_name labels the axis (training_loss_name).
+void plot_validation_curve(const std::filesystem::path& file, const TrainResult& result, const std::string& title,
+                           const std::string& loss_name);
 
 }  // namespace set
