@@ -66,13 +66,18 @@ for t in walk jump backflip sideflip; do
 done
 
 # --- set-all.safetensors and mlp-all.safetensors (every task; the default `set` and `mlp`) --------
-# 3000 truth-driven episodes, task i mod 4 (750 of each task); SET on o tokens alone (no fed-back
-# o', configs/training/set-nofeedback.json: the most accurate SET measured on these data), the MLP on
-# the same data for the same 16000 steps (docs/results/set-all/).
+# 3000 truth-driven episodes, task i mod 4 (750 of each task), and 200 walking episodes with
+# knockdown shoves (probability 0.5 per walk segment), kept up to the reset policy's trigger
+# (falling, tilted trunks: without them the reset policy fires on a shoved trunk that is still up). SET on o tokens alone
+# (no fed-back o'), both models with the Huber loss at delta 0.1 (configs/training/set-all.json,
+# mlp-all.json) for the same 16000 steps on the same data (docs/results/set-all/).
 collect --task all --episodes 3000 --seconds 20 --seed 21 --start locomotion --out datasets/all-s21                 # ~20 min, 655 MB
-run train --model set --config configs/training/set-nofeedback.json --data datasets/all-s21 \
-   --out assets/weights/set-all.safetensors --steps 16000 --threads 1                                       # ~10 min
-run train --model mlp --data datasets/all-s21 --out assets/weights/mlp-all.safetensors --steps 16000 --threads 1   # ~28 min
+collect --task walk --episodes 200 --seconds 20 --seed 23 --start locomotion --knockdowns 0.5 --keep-falls \
+   --out datasets/reset-s23                                                                                 # ~1.5 min, 16 MB
+run train --model set --config configs/training/set-all.json --data datasets/all-s21,datasets/reset-s23 \
+   --out assets/weights/set-all.safetensors --steps 16000 --threads 1                                       # ~15 min
+run train --model mlp --config configs/training/mlp-all.json --data datasets/all-s21,datasets/reset-s23 \
+   --out assets/weights/mlp-all.safetensors --steps 16000 --threads 1                                       # ~17 min
 
 # --- set-tf-all, set-tf-walk, set-tf-jump: the paper-faithful, purely teacher-forced SETs ----------
 # (truth-driven data only, as in the paper)
