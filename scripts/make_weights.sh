@@ -68,9 +68,10 @@ done
 # --- set-all.safetensors and mlp-all.safetensors (every task; the default `set` and `mlp`) --------
 # 3000 truth-driven episodes, task i mod 4 (750 of each task), and 200 walking episodes with
 # knockdown shoves (probability 0.5 per walk segment), kept up to the reset policy's trigger
-# (falling, tilted trunks: without them the reset policy fires on a shoved trunk that is still up). SET on o tokens alone
-# (no fed-back o'), both models with the Huber loss at delta 0.1 (configs/training/set-all.json,
-# mlp-all.json) for the same 16000 steps on the same data (docs/results/set-all/).
+# (falling, tilted trunks: without them the reset policy fires on a shoved trunk that is still
+# up). SET on o tokens alone (no fed-back o'), both models with the Huber loss at delta 0.1
+# (configs/training/set-all.json, mlp-all.json) for the same 16000 steps on the same data
+# (docs/results/set-all/).
 collect --task all --episodes 3000 --seconds 20 --seed 21 --start locomotion --out datasets/all-s21                 # ~20 min, 655 MB
 collect --task walk --episodes 200 --seconds 20 --seed 23 --start locomotion --knockdowns 0.5 --keep-falls \
    --out datasets/reset-s23                                                                                 # ~1.5 min, 16 MB

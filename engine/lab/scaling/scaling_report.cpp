@@ -11,6 +11,7 @@
 #include "common/text.h"
 #include "engine/lab/scaling/study_text.h"
 #include "estimator/observation_names.h"
+#include "estimator/train/huber_loss.h"
 #include "engine/lab/figures/figure.h"
 
 namespace set {
@@ -148,7 +149,10 @@ void write_scaling_report(const Study& study, const ScalingOptions& options,
        << (b.plateaued ? " (plateau)" : "") << " | " << b.best_step << " | " << fixed(b.best_val_loss, "%.5f")
        << " |\n";
   }
-  md << "\nBest val: normalized MSE on the size's validation episodes.\n";
+  const std::string set_loss = training_loss_name(set_method.config.huber_delta),
+                    mlp_loss = training_loss_name(mlp_method.config.huber_delta);
+  md << "\nBest val: " << (set_loss == mlp_loss ? set_loss : "SET's " + set_loss + ", the MLP's " + mlp_loss)
+     << " on the size's validation episodes.\n";
 
   std::ostringstream out_csv;
   out_csv << "measure,episodes,target,set_rmse,set_low,set_high,mlp_rmse,mlp_low,mlp_high,difference,difference_low,"

@@ -6,8 +6,8 @@
 #include "common/text.h"
 #include "engine/lab/training/training_data.h"
 #include "engine/lab/training/validation_curve_figure.h"
-#include "estimator/train/huber_loss.h"
 #include "estimator/io/safetensors.h"
+#include "estimator/train/huber_loss.h"
 
 namespace set {
 
